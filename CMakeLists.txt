@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(crowdik VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "FABRIK inverse kinematics for crowds: a Vulkan compute kernel and its CPU reference")
+
+option(CROWDIK_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(CROWDIK_BUILD_BENCH "Build the benchmark" ${PROJECT_IS_TOP_LEVEL})
+option(CROWDIK_BUILD_TOOLS "Build the crowdik command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(CROWDIK_WARNINGS_AS_ERRORS "Turn warnings into errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(glm REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings for the project's own targets (never propagated to users).
+add_library(crowdik_warnings INTERFACE)
+target_compile_options(crowdik_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${CROWDIK_WARNINGS_AS_ERRORS}>:-Werror>
+                       # Vulkan structs are written {VK_STRUCTURE_TYPE_...}, the rest zeroed.
+                       -Wno-missing-field-initializers)
+
+# CPU/GPU equivalence: lavapipe never fuses a*b+c into an FMA, so the C++ must not either.
+# GCC contracts by default as soon as the target has FMA (-march=native on AVX2/AVX-512 hosts);
+# -ffp-contract=off keeps every multiply and add separately rounded, as in the kernel. It is
+# PUBLIC on crowdik::cpu because the solver's inline helpers are compiled in the caller too.
+add_library(crowdik_fp INTERFACE)
+target_compile_options(crowdik_fp INTERFACE -ffp-contract=off)
+
+if(CROWDIK_BUILD_TESTS)
+  enable_testing()
+endif()
+add_subdirectory(cpu_reference)
+add_subdirectory(shaders)
+add_subdirectory(host)
+if(CROWDIK_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(CROWDIK_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(CROWDIK_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+
+# find_package(crowdik) for users: crowdik::cpu and crowdik::vk.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS crowdik_cpu crowdik_vk crowdik_fp EXPORT crowdikTargets)
+install(DIRECTORY cpu_reference/include/ host/include/ TYPE INCLUDE)
+install(EXPORT crowdikTargets NAMESPACE crowdik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake [=[
+include(CMakeFindDependencyMacro)
+find_dependency(glm)
+find_dependency(Threads)
+include(${CMAKE_CURRENT_LIST_DIR}/crowdikTargets.cmake)
+]=])
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/crowdikConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfigVersion.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)

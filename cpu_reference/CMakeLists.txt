@@ -1,0 +1,7 @@
+add_library(crowdik_cpu src/chain_solver.cpp src/compare.cpp src/scenarios.cpp)
+add_library(crowdik::cpu ALIAS crowdik_cpu)
+set_target_properties(crowdik_cpu PROPERTIES EXPORT_NAME cpu POSITION_INDEPENDENT_CODE ON)
+target_include_directories(crowdik_cpu PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(crowdik_cpu PUBLIC glm::glm Threads::Threads crowdik_fp
+  PRIVATE $<BUILD_INTERFACE:crowdik_warnings>)

@@ -1,0 +1,65 @@
+// crowdik/chain_solver.h: the CPU reference FABRIK chain solver.
+//
+// FABRIK: A. Aristidou, J. Lasenby, "FABRIK: A fast, iterative solver for the Inverse
+// Kinematics problem", Graphical Models 73(5), 2011. docs/ALGORITHM.md is the step-by-step
+// specification that this solver and shaders/chain_solver.comp both implement.
+//
+// The caller owns all memory. A batch is a set of spans; the solver allocates nothing.
+#pragma once
+
+#include <crowdik/layout.h>
+
+#include <span>
+#include <string>
+
+namespace crowdik {
+
+// The input of one solve: chains, the joints they index, the limits the joints index.
+struct ChainBatch {
+  std::span<const Chain> chains;
+  std::span<const Joint> joints;
+  std::span<const JointLimit> limits;
+};
+
+// The output of one solve: one pose per joint of the batch, one status per chain.
+// Joints that no chain references are left untouched.
+struct ChainOutput {
+  std::span<JointPose> poses;       // size == batch.joints.size()
+  std::span<ChainStatus> statuses;  // size == batch.chains.size()
+};
+
+// Checks the batch's structure (not each chain's contents, which the solvers flag per chain):
+// output spans sized to the batch, and each chain's joint range inside the joint array, in
+// ascending order without overlap (so that chunks of chains map to contiguous joint ranges and
+// no two chains write the same pose). Returns an empty string when usable, else a sentence that
+// names the first bad chain.
+std::string ValidateBatch(const ChainBatch& batch, const ChainOutput& output);
+
+// Returns true when chain `index` of the batch is solvable (docs/ALGORITHM.md, "Validate").
+// A chain that is not is flagged CROWDIK_STATUS_INVALID and its input pose copied to the output.
+bool ValidateChain(const ChainBatch& batch, std::uint32_t index);
+
+namespace cpu {
+
+// Solves chains [first, first + count) of the batch. Requires ValidateBatch(batch, output) to
+// be empty (asserted in debug builds).
+void SolveChains(const ChainBatch& batch, const ChainOutput& output, std::size_t first,
+                 std::size_t count);
+
+// Solves the whole batch on `thread_count` threads (0 = all hardware threads). Returns
+// ValidateBatch's message and solves nothing when the batch is malformed.
+std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_count = 1);
+
+}  // namespace cpu
+
+// Limit builders: angles in radians, axes unit vectors in the parent joint's local frame.
+// Hinge: the bone turns about `axis` only, between min_angle and max_angle measured
+// counter-clockwise from `reference` (perpendicular to axis); requires min <= max <= min + 2 pi.
+JointLimit HingeLimit(glm::vec3 axis_ls, glm::vec3 reference_ls, float min_angle, float max_angle);
+// Cone: the bone stays within half_angle (0..pi) of `axis`.
+JointLimit ConeLimit(glm::vec3 axis_ls, float half_angle);
+// Adds a twist range (-pi <= min <= 0 <= max <= pi) about the bone to any limit (or to none:
+// pass JointLimit{}).
+JointLimit TwistLimit(JointLimit limit, float min_angle, float max_angle);
+
+}  // namespace crowdik

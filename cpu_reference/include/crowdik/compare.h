@@ -1,0 +1,30 @@
+// crowdik/compare.h: element-by-element comparison of two solves of the same batch (the CPU
+// reference against the kernel, in the tests, the benchmark and the command-line tool).
+#pragma once
+
+#include <crowdik/chain_solver.h>
+
+#include <cstddef>
+
+namespace crowdik {
+
+struct OutputDifference {
+  std::size_t chains = 0;             // chains compared
+  std::size_t chains_differing = 0;   // chains with any bit of any output different
+  std::size_t iteration_mismatches = 0;
+  std::size_t flag_mismatches = 0;
+  float max_position = 0.0f;  // largest |a - b| of a joint position component, metres
+  float max_rotation = 0.0f;  // largest |a - b| of a rotation component
+  float max_distance = 0.0f;  // largest |a - b| of ChainStatus::distance
+  std::size_t worst_chain = 0;  // the chain with max_position
+
+  bool BitIdentical() const { return chains_differing == 0; }
+};
+
+// Compares every pose of every chain and every status field, bit for bit (two NaNs with the
+// same bits are equal, as an invalid chain's copied input may hold one). Requires both outputs
+// to be sized for the batch.
+OutputDifference CompareOutputs(const ChainBatch& batch, const ChainOutput& a,
+                                const ChainOutput& b);
+
+}  // namespace crowdik

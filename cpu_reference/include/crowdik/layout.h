@@ -1,0 +1,115 @@
+// crowdik/layout.h: the data layout shared by the CPU reference, the host and the GLSL kernel.
+//
+// This one file is compiled as C++ (by the libraries) and as GLSL (by glslang, through
+// `#include`). Every struct is made of 4-byte scalars only: a vec3 is `float[3]` in GLSL and
+// `glm::vec3` in C++, a quaternion is `float[4]` (x, y, z, w) in GLSL and `glm::quat` in C++.
+// Under std430 an array of floats has a stride of 4 and a struct of scalars an alignment of 4,
+// so the C++ and GLSL layouts agree with no padding rule to remember; the C++ side checks it
+// with static_asserts below.
+//
+// Layout choice: array of structs, one array per kind of record (chains, joints, limits, poses,
+// statuses). Chains have different joint counts, so a per-joint structure of arrays would need
+// a stride per chain; lavapipe scalarises memory access anyway (AoS vs SoA changed < 10 % there,
+// see docs/ALGORITHM.md), and each invocation reads its own chain's joints contiguously.
+#ifndef CROWDIK_LAYOUT_H
+#define CROWDIK_LAYOUT_H
+
+#ifdef __cplusplus
+#include <cstddef>
+#include <cstdint>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+#define CROWDIK_VEC3(name) glm::vec3 name
+#define CROWDIK_QUAT(name) glm::quat name
+#define CROWDIK_UINT std::uint32_t
+namespace crowdik {
+#else
+#define CROWDIK_VEC3(name) float name[3]
+#define CROWDIK_QUAT(name) float name[4]
+#define CROWDIK_UINT uint
+#endif
+
+// Longest chain both solvers accept (joints, root and tail included).
+#define CROWDIK_MAX_JOINTS 64
+// Largest iteration cap accepted in Chain::max_iterations.
+#define CROWDIK_MAX_ITERATIONS 1024
+// Joint::limit value for "this joint has no limit".
+#define CROWDIK_NO_LIMIT 0xFFFFFFFFu
+
+// JointLimit::type bits. HINGE and CONE exclude each other; TWIST combines with either.
+#define CROWDIK_LIMIT_HINGE 1u
+#define CROWDIK_LIMIT_CONE 2u
+#define CROWDIK_LIMIT_TWIST 4u
+
+// ChainStatus::flags bits.
+#define CROWDIK_STATUS_REACHED 1u      // final distance to target <= tolerance
+#define CROWDIK_STATUS_UNREACHABLE 2u  // target beyond the chain's reach: stretched toward it
+#define CROWDIK_STATUS_LIMITED 4u      // a joint limit clamped a bone in the final pass
+#define CROWDIK_STATUS_INVALID 8u      // input rejected: output is the input pose, untouched
+
+// One chain to solve. Its joints are joints[joint_offset .. joint_offset + joint_count), root
+// first. All positions and directions in world space (_ws), metres by convention.
+struct Chain {
+  CROWDIK_UINT joint_offset;    // first joint in the batch's joint array
+  CROWDIK_UINT joint_count;     // 2 .. CROWDIK_MAX_JOINTS
+  CROWDIK_UINT effector;        // 1 .. joint_count-1; joints past it move rigidly with it
+  CROWDIK_UINT max_iterations;  // FABRIK iteration cap, 0 .. CROWDIK_MAX_ITERATIONS
+  CROWDIK_VEC3(target_position_ws);
+  float tolerance;               // distance to target that counts as reached, >= 0
+  CROWDIK_QUAT(target_rotation_ws);  // effector orientation target, unit
+  float orientation_weight;          // 0..1, scales every joint's orientation_weight
+  CROWDIK_VEC3(pole_direction_ws);   // chain direction: the side the chain bends toward
+  float pole_weight;                 // 0..1; 0 = no pole
+  CROWDIK_QUAT(root_parent_rotation_ws);  // frame of the root joint's limit, unit
+  float ik_weight;                        // 0..1: 0 = input pose, 1 = solved pose
+};
+
+// One joint of a chain: its input (animated) pose and its solver settings.
+struct Joint {
+  CROWDIK_VEC3(position_ws);
+  CROWDIK_QUAT(rotation_ws);  // unit
+  float orientation_weight;   // 0..1: "degree of dependency" on the orientation target
+  CROWDIK_UINT limit;         // index into the batch's limit array, or CROWDIK_NO_LIMIT
+};
+
+// A joint limit, in the frame of the joint's parent (see docs/ALGORITHM.md, "Joint limits").
+// Angles are stored as cosine/sine pairs so that no solver evaluates a trigonometric function:
+// build limits with crowdik::HingeLimit / ConeLimit / TwistLimit (crowdik/chain_solver.h).
+struct JointLimit {
+  CROWDIK_UINT type;             // CROWDIK_LIMIT_* bits
+  CROWDIK_VEC3(axis_ls);         // hinge axis or cone axis, unit, parent-local
+  CROWDIK_VEC3(reference_ls);    // hinge angle 0 direction, unit, perpendicular to axis_ls
+  float hinge_min_cos, hinge_min_sin;  // hinge range: counter-clockwise about axis_ls ...
+  float hinge_max_cos, hinge_max_sin;  // ... from the min angle to the max angle
+  float cone_cos, cone_sin;            // cone half-angle
+  float twist_min_half_cos, twist_min_half_sin;  // twist range, half angles, in [-pi/2, pi/2]
+  float twist_max_half_cos, twist_max_half_sin;
+};
+
+// Solver output for one joint.
+struct JointPose {
+  CROWDIK_VEC3(position_ws);
+  CROWDIK_QUAT(rotation_ws);
+};
+
+// Solver output for one chain.
+struct ChainStatus {
+  CROWDIK_UINT iterations;  // FABRIK iterations run (0 when unreachable or invalid)
+  CROWDIK_UINT flags;       // CROWDIK_STATUS_* bits
+  float distance;           // effector to target after the solve, before the IK weight blend
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(glm::vec3) == 12 && alignof(glm::vec3) == 4);
+static_assert(sizeof(glm::quat) == 16 && alignof(glm::quat) == 4);
+static_assert(offsetof(glm::quat, x) == 0 && offsetof(glm::quat, w) == 12, "quat must be xyzw");
+static_assert(sizeof(Chain) == 88 && offsetof(Chain, target_position_ws) == 16 &&
+              offsetof(Chain, root_parent_rotation_ws) == 68);
+static_assert(sizeof(Joint) == 36 && offsetof(Joint, limit) == 32);
+static_assert(sizeof(JointLimit) == 68 && offsetof(JointLimit, hinge_min_cos) == 28);
+static_assert(sizeof(JointPose) == 28);
+static_assert(sizeof(ChainStatus) == 12);
+}  // namespace crowdik
+#endif
+
+#endif  // CROWDIK_LAYOUT_H

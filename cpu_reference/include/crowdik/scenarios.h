@@ -1,0 +1,42 @@
+// crowdik/scenarios.h: seeded batches of chains for tests, benchmarks and the demo.
+//
+// The same description and seed give the same batch on every machine (the generator uses its
+// own integer PRNG and no library distribution whose output may vary between implementations).
+#pragma once
+
+#include <crowdik/chain_solver.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace crowdik {
+
+// A batch that owns its storage.
+struct ChainSet {
+  std::vector<Chain> chains;
+  std::vector<Joint> joints;
+  std::vector<JointLimit> limits;
+
+  ChainBatch Batch() const { return {chains, joints, limits}; }
+};
+
+struct RandomChainsDesc {
+  std::uint32_t count = 1000;
+  std::uint64_t seed = 1;
+  std::uint32_t min_joints = 2;                   // >= 2
+  std::uint32_t max_joints = CROWDIK_MAX_JOINTS;  // <= CROWDIK_MAX_JOINTS
+  // Mix in effectors in the middle of the chain, poles, joint limits, orientation targets,
+  // partial weights and unreachable targets (otherwise: tip effector, plain FABRIK, reachable
+  // and unreachable targets only).
+  bool features = true;
+  // Mix in degenerate and invalid chains: zero-length bones, target at the root, target at
+  // exactly full reach, target on the line of a straight chain, pole parallel to the chain,
+  // NaN or Inf in an input, bad counts, bad limit indices.
+  bool degenerate = true;
+};
+
+// Builds `desc.count` chains with joint counts in [min_joints, max_joints], laid out one after
+// the other in the joint array.
+ChainSet RandomChains(const RandomChainsDesc& desc);
+
+}  // namespace crowdik

@@ -1,0 +1,439 @@
+// The CPU reference FABRIK solver (Aristidou & Lasenby 2011), following docs/ALGORITHM.md step
+// by step. shaders/chain_solver.comp is the same algorithm with the same stage names; keep the
+// two side by side when changing either.
+#include <crowdik/chain_solver.h>
+
+#include "fabrik_math.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+namespace crowdik {
+
+using namespace detail;
+
+namespace {
+
+bool Finite(float v) { return std::isfinite(v); }
+bool Finite(Vec3 v) { return Finite(v.x) && Finite(v.y) && Finite(v.z); }
+bool Finite(glm::quat q) { return Finite(q.x) && Finite(q.y) && Finite(q.z) && Finite(q.w); }
+bool Weight(float w) { return Finite(w) && w >= 0.0f && w <= 1.0f; }
+bool Unit(Vec3 v) { return std::abs(Dot3(v, v) - 1.0f) <= 1e-3f; }
+bool Unit(glm::quat q) {
+  const Quat v = ToQuat(q);
+  return std::abs(QuatDot(v, v) - 1.0f) <= 1e-3f;
+}
+bool UnitPair(float c, float s) { return std::abs(c * c + s * s - 1.0f) <= 1e-3f; }
+
+bool ValidLimit(const JointLimit& l) {
+  const std::uint32_t known = CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE | CROWDIK_LIMIT_TWIST;
+  const bool hinge = (l.type & CROWDIK_LIMIT_HINGE) != 0;
+  const bool cone = (l.type & CROWDIK_LIMIT_CONE) != 0;
+  const bool twist = (l.type & CROWDIK_LIMIT_TWIST) != 0;
+  if ((l.type & ~known) != 0 || (hinge && cone)) return false;
+  const float all[] = {l.hinge_min_cos, l.hinge_min_sin, l.hinge_max_cos, l.hinge_max_sin,
+                       l.cone_cos, l.cone_sin, l.twist_min_half_cos, l.twist_min_half_sin,
+                       l.twist_max_half_cos, l.twist_max_half_sin};
+  if (!Finite(l.axis_ls) || !Finite(l.reference_ls) ||
+      !std::all_of(std::begin(all), std::end(all), [](float v) { return Finite(v); }))
+    return false;
+  if ((hinge || cone) && !Unit(l.axis_ls)) return false;
+  if (hinge && (!Unit(l.reference_ls) || std::abs(Dot3(l.axis_ls, l.reference_ls)) > 1e-3f ||
+                !UnitPair(l.hinge_min_cos, l.hinge_min_sin) ||
+                !UnitPair(l.hinge_max_cos, l.hinge_max_sin)))
+    return false;
+  if (cone && !UnitPair(l.cone_cos, l.cone_sin)) return false;
+  if (twist && (!UnitPair(l.twist_min_half_cos, l.twist_min_half_sin) ||
+                !UnitPair(l.twist_max_half_cos, l.twist_max_half_sin) ||
+                l.twist_min_half_cos < 0.0f || l.twist_max_half_cos < 0.0f))
+    return false;
+  return true;
+}
+
+// The per-chain working set of docs/ALGORITHM.md "Setup". The kernel keeps the same arrays as
+// private variables of one invocation.
+struct ChainState {
+  ChainState(const ChainBatch& b, const Chain& c, const Joint* j)
+      : batch(b), chain(c), joint(j), n(c.joint_count), e(c.effector) {}
+
+  const ChainBatch& batch;
+  const Chain& chain;
+  const Joint* joint;  // joint[0] is the chain's root
+  std::uint32_t n, e;
+  Vec3 root{}, t{};
+  float reach = 0.0f;
+  bool limited = false;
+  float bone_length[CROWDIK_MAX_JOINTS];
+  Vec3 input_dir[CROWDIK_MAX_JOINTS];
+  Vec3 dir[CROWDIK_MAX_JOINTS];  // bone directions as placed by the last ForwardReach
+  Vec3 p[CROWDIK_MAX_JOINTS];
+  Quat q[CROWDIK_MAX_JOINTS];
+
+  Vec3 InputPosition(std::uint32_t i) const { return joint[i].position_ws; }
+  Quat InputRotation(std::uint32_t i) const { return ToQuat(joint[i].rotation_ws); }
+  const JointLimit* Limit(std::uint32_t i) const {
+    return joint[i].limit == CROWDIK_NO_LIMIT ? nullptr : &batch.limits[joint[i].limit];
+  }
+};
+
+void Setup(ChainState& s) {
+  for (std::uint32_t i = 0; i + 1 < s.n; ++i) {
+    const Vec3 bone = s.InputPosition(i + 1) - s.InputPosition(i);
+    s.bone_length[i] = Length3(bone);
+    s.input_dir[i] = SafeNormalize(bone, Vec3(0.0f));
+  }
+  s.reach = 0.0f;
+  for (std::uint32_t i = 0; i < s.e; ++i) s.reach = s.reach + s.bone_length[i];
+  for (std::uint32_t i = 0; i < s.n; ++i) s.p[i] = s.InputPosition(i);
+  s.root = s.InputPosition(0);
+  s.t = s.chain.target_position_ws;
+  s.limited = false;
+}
+
+// The frame a limit of joint i is expressed in: the parent's swing rotation (ALGORITHM.md,
+// "Joint limits").
+Quat ParentFrame(const ChainState& s, std::uint32_t i) {
+  if (i == 0) return ToQuat(s.chain.root_parent_rotation_ws);
+  if (s.bone_length[i - 1] > kTiny)
+    return QuatMul(SwingBetween(s.input_dir[i - 1], s.dir[i - 1]), s.InputRotation(i - 1));
+  return s.InputRotation(i - 1);
+}
+
+float Cross2(float ax, float ay, float bx, float by) { return ax * by - ay * bx; }
+
+Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
+  const JointLimit& l = *s.Limit(i);
+  const Quat frame = ParentFrame(s, i);
+  const Vec3 axis = QuatRotate(frame, l.axis_ls);
+  if ((l.type & CROWDIK_LIMIT_HINGE) != 0) {
+    const Vec3 ref = QuatRotate(frame, l.reference_ls);
+    const Vec3 side = Cross3(axis, ref);
+    float x = Dot3(u, ref);
+    float y = Dot3(u, side);
+    const float r = std::sqrt(x * x + y * y);
+    if (r <= kTiny) {
+      x = l.hinge_min_cos;
+      y = l.hinge_min_sin;
+      s.limited = true;
+    } else {
+      x = x / r;
+      y = y / r;
+      const float mx = l.hinge_min_cos, my = l.hinge_min_sin;
+      const float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
+      const bool after_min = Cross2(mx, my, x, y) >= 0.0f;
+      const bool before_max = Cross2(x, y, Mx, My) >= 0.0f;
+      const bool inside = Cross2(mx, my, Mx, My) >= 0.0f ? (after_min && before_max)
+                                                         : (after_min || before_max);
+      if (!inside) {
+        const bool nearer_min = mx * x + my * y >= Mx * x + My * y;
+        x = nearer_min ? mx : Mx;
+        y = nearer_min ? my : My;
+        s.limited = true;
+      }
+    }
+    return ref * x + side * y;
+  }
+  // Cone.
+  const float c = Dot3(u, axis);
+  if (c < l.cone_cos) {
+    const Vec3 perp = SafeNormalize(u - axis * c, AnyPerpendicular(axis));
+    s.limited = true;
+    return axis * l.cone_cos + perp * l.cone_sin;
+  }
+  return u;
+}
+
+bool HasDirectionLimit(const ChainState& s, std::uint32_t i) {
+  const JointLimit* l = s.Limit(i);
+  return l != nullptr && (l->type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0 &&
+         s.bone_length[i] > kTiny;
+}
+
+void StretchToward(ChainState& s, Vec3 to_target, float root_distance) {
+  const Vec3 toward = to_target / root_distance;
+  s.limited = false;
+  for (std::uint32_t i = 0; i < s.e; ++i) {
+    Vec3 u = toward;
+    if (HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
+    s.dir[i] = u;
+    s.p[i + 1] = s.p[i] + u * s.bone_length[i];
+  }
+}
+
+void AlignToPole(ChainState& s) {
+  Vec3 axis = s.t - s.root;
+  const float axis_length = Length3(axis);
+  if (axis_length <= kTiny) return;
+  axis = axis / axis_length;
+  const Vec3 pole = s.chain.pole_direction_ws;
+  Vec3 side = pole - axis * Dot3(pole, axis);
+  const float side_length = Length3(side);
+  if (side_length <= 1e-6f * Length3(pole)) return;
+  side = side / side_length;
+  const float w = s.chain.pole_weight;
+  for (std::uint32_t i = 1; i < s.e; ++i) {
+    const Vec3 offset = s.p[i] - s.root;
+    const float along = Dot3(offset, axis);
+    const Vec3 perp = offset - axis * along;
+    float r = Length3(perp);
+    Vec3 dir = r > kTiny ? perp / r : side;
+    if (w < 1.0f)
+      dir = SafeNormalize(dir * (1.0f - w) + side * w, dir);
+    else
+      dir = side;
+    r = std::max(r, 1e-3f * s.reach);
+    s.p[i] = s.root + axis * along + dir * r;
+  }
+}
+
+void BackwardReach(ChainState& s, Quat orient) {
+  s.p[s.e] = s.t;
+  for (std::uint32_t i = s.e; i-- > 0;) {
+    Vec3 dir = SafeNormalize(s.p[i] - s.p[i + 1], -s.input_dir[i]);
+    const float pull = s.chain.orientation_weight * s.joint[i].orientation_weight;
+    if (pull > 0.0f) {
+      const Vec3 want = -QuatRotate(orient, s.input_dir[i]);
+      dir = SafeNormalize(dir * (1.0f - pull) + want * pull, dir);
+    }
+    s.p[i] = s.p[i + 1] + dir * s.bone_length[i];
+  }
+}
+
+void ForwardReach(ChainState& s) {
+  s.p[0] = s.root;
+  s.limited = false;
+  for (std::uint32_t i = 0; i < s.e; ++i) {
+    Vec3 u = SafeNormalize(s.p[i + 1] - s.p[i], s.input_dir[i]);
+    if (HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
+    s.dir[i] = u;
+    s.p[i + 1] = s.p[i] + u * s.bone_length[i];
+  }
+}
+
+Quat ClampTwist(ChainState& s, const JointLimit& l, Quat twist, Vec3 axis) {
+  const float h = Dot3(Xyz(twist), axis);
+  if (h > l.twist_max_half_sin) {
+    s.limited = true;
+    return Quat(axis * l.twist_max_half_sin, l.twist_max_half_cos);
+  }
+  if (h < l.twist_min_half_sin) {
+    s.limited = true;
+    return Quat(axis * l.twist_min_half_sin, l.twist_min_half_cos);
+  }
+  return twist;
+}
+
+void PullTwist(ChainState& s, std::uint32_t i, Quat orient) {
+  const float pull = s.chain.orientation_weight * s.joint[i].orientation_weight;
+  if (!(pull > 0.0f) || !(s.bone_length[i] > kTiny)) return;
+  const Vec3 axis = s.dir[i];
+  const Quat delta = QuatMul(QuatMul(orient, s.InputRotation(i)), QuatConjugate(s.q[i]));
+  Quat twist = QuatNormalize(Quat(axis * Dot3(Xyz(delta), axis), delta.w));
+  if (twist.w < 0.0f) twist = -twist;
+  twist = QuatNlerp(kIdentity, twist, pull);
+  const JointLimit* l = s.Limit(i);
+  if (l != nullptr && (l->type & CROWDIK_LIMIT_TWIST) != 0) twist = ClampTwist(s, *l, twist, axis);
+  s.q[i] = QuatMul(twist, s.q[i]);
+}
+
+void Rotations(ChainState& s, Quat orient) {
+  for (std::uint32_t i = 0; i < s.e; ++i) {
+    s.dir[i] = SafeNormalize(s.p[i + 1] - s.p[i], s.input_dir[i]);
+    const Quat swing =
+        s.bone_length[i] > kTiny ? SwingBetween(s.input_dir[i], s.dir[i]) : kIdentity;
+    s.q[i] = QuatMul(swing, s.InputRotation(i));
+    PullTwist(s, i, orient);
+  }
+  const std::uint32_t e = s.e;
+  const Quat carried = QuatMul(QuatMul(s.q[e - 1], QuatConjugate(s.InputRotation(e - 1))),
+                               s.InputRotation(e));
+  const Quat target = ToQuat(s.chain.target_rotation_ws);
+  const float pull = s.chain.orientation_weight * s.joint[e].orientation_weight;
+  s.q[e] = pull >= 1.0f ? target : pull > 0.0f ? QuatNlerp(carried, target, pull) : carried;
+}
+
+void CarryTail(ChainState& s) {
+  const std::uint32_t e = s.e;
+  const Quat move = QuatMul(s.q[e], QuatConjugate(s.InputRotation(e)));
+  for (std::uint32_t j = e + 1; j < s.n; ++j) {
+    s.p[j] = s.p[e] + QuatRotate(move, s.InputPosition(j) - s.InputPosition(e));
+    s.q[j] = QuatMul(move, s.InputRotation(j));
+  }
+}
+
+void BlendWithInput(const ChainState& s, JointPose* out) {
+  const float w = s.chain.ik_weight;
+  if (w == 0.0f) {
+    for (std::uint32_t i = 0; i < s.n; ++i) out[i] = {s.joint[i].position_ws, s.joint[i].rotation_ws};
+    return;
+  }
+  if (w == 1.0f) {
+    for (std::uint32_t i = 0; i < s.n; ++i) out[i] = {s.p[i], ToGlm(s.q[i])};
+    return;
+  }
+  Vec3 position = s.InputPosition(0);
+  for (std::uint32_t i = 0; i < s.n; ++i) {
+    const Quat change =
+        QuatNlerp(kIdentity, QuatMul(s.q[i], QuatConjugate(s.InputRotation(i))), w);
+    out[i] = {position, ToGlm(QuatMul(change, s.InputRotation(i)))};
+    if (i + 1 < s.n)
+      position = position + QuatRotate(change, s.InputPosition(i + 1) - s.InputPosition(i));
+  }
+}
+
+void SolveChain(const ChainBatch& batch, const ChainOutput& output, std::uint32_t index) {
+  const Chain& chain = batch.chains[index];
+  ChainStatus& status = output.statuses[index];
+  JointPose* out = output.poses.data() + chain.joint_offset;
+  const Joint* joint = batch.joints.data() + chain.joint_offset;
+  if (!ValidateChain(batch, index)) {
+    for (std::uint32_t i = 0; i < chain.joint_count; ++i)
+      out[i] = {joint[i].position_ws, joint[i].rotation_ws};
+    status = {0u, CROWDIK_STATUS_INVALID, 0.0f};
+    return;
+  }
+  ChainState s(batch, chain, joint);
+  Setup(s);
+  std::uint32_t flags = 0u;
+  std::uint32_t iterations = 0u;
+  const Vec3 to_target = s.t - s.root;
+  const float root_distance = Length3(to_target);
+  const Quat orient =
+      QuatMul(ToQuat(chain.target_rotation_ws), QuatConjugate(s.InputRotation(s.e)));
+  if (root_distance > s.reach) {
+    StretchToward(s, to_target, root_distance);
+    flags |= CROWDIK_STATUS_UNREACHABLE;
+  } else {
+    for (std::uint32_t k = 0; k < chain.max_iterations; ++k) {
+      if (Length3(s.p[s.e] - s.t) <= chain.tolerance) break;
+      if (chain.pole_weight > 0.0f) AlignToPole(s);
+      BackwardReach(s, orient);
+      ForwardReach(s);
+      iterations = k + 1;
+    }
+  }
+  Rotations(s, orient);
+  CarryTail(s);
+  const float distance = Length3(s.p[s.e] - s.t);
+  if (distance <= chain.tolerance) flags |= CROWDIK_STATUS_REACHED;
+  if (s.limited) flags |= CROWDIK_STATUS_LIMITED;
+  status = {iterations, flags, distance};
+  BlendWithInput(s, out);
+}
+
+}  // namespace
+
+std::string ValidateBatch(const ChainBatch& batch, const ChainOutput& output) {
+  if (output.poses.size() != batch.joints.size())
+    return "output.poses has " + std::to_string(output.poses.size()) + " entries, batch.joints " +
+           std::to_string(batch.joints.size());
+  if (output.statuses.size() != batch.chains.size())
+    return "output.statuses has " + std::to_string(output.statuses.size()) +
+           " entries, batch.chains " + std::to_string(batch.chains.size());
+  std::uint64_t previous_end = 0;
+  for (std::size_t c = 0; c < batch.chains.size(); ++c) {
+    const Chain& chain = batch.chains[c];
+    const std::uint64_t begin = chain.joint_offset;
+    const std::uint64_t end = begin + chain.joint_count;
+    if (end > batch.joints.size())
+      return "chain " + std::to_string(c) + ": joints [" + std::to_string(begin) + ", " +
+             std::to_string(end) + ") pass the end of batch.joints (" +
+             std::to_string(batch.joints.size()) + ")";
+    if (begin < previous_end)
+      return "chain " + std::to_string(c) + ": joint_offset " + std::to_string(begin) +
+             " overlaps or precedes the previous chain's joints (which end at " +
+             std::to_string(previous_end) + "); chains must index ascending, disjoint ranges";
+    previous_end = end;
+  }
+  return {};
+}
+
+bool ValidateChain(const ChainBatch& batch, std::uint32_t index) {
+  const Chain& c = batch.chains[index];
+  if (c.joint_count < 2 || c.joint_count > CROWDIK_MAX_JOINTS) return false;
+  if (c.effector < 1 || c.effector >= c.joint_count) return false;
+  if (c.max_iterations > CROWDIK_MAX_ITERATIONS) return false;
+  if (!Finite(c.target_position_ws) || !Finite(c.pole_direction_ws) ||
+      !Finite(c.target_rotation_ws) || !Finite(c.root_parent_rotation_ws) ||
+      !Finite(c.tolerance) || !(c.tolerance >= 0.0f))
+    return false;
+  if (!Weight(c.orientation_weight) || !Weight(c.pole_weight) || !Weight(c.ik_weight))
+    return false;
+  if (!Unit(c.target_rotation_ws) || !Unit(c.root_parent_rotation_ws)) return false;
+  if (c.pole_weight > 0.0f && !(Length3(c.pole_direction_ws) > 1e-6f)) return false;
+  for (std::uint32_t i = 0; i < c.joint_count; ++i) {
+    const Joint& j = batch.joints[c.joint_offset + i];
+    if (!Finite(j.position_ws) || !Finite(j.rotation_ws) || !Unit(j.rotation_ws) ||
+        !Weight(j.orientation_weight))
+      return false;
+    if (j.limit != CROWDIK_NO_LIMIT &&
+        (j.limit >= batch.limits.size() || !ValidLimit(batch.limits[j.limit])))
+      return false;
+  }
+  return true;
+}
+
+namespace cpu {
+
+void SolveChains(const ChainBatch& batch, const ChainOutput& output, std::size_t first,
+                 std::size_t count) {
+  assert(ValidateBatch(batch, output).empty());
+  for (std::size_t c = first; c < first + count; ++c)
+    SolveChain(batch, output, static_cast<std::uint32_t>(c));
+}
+
+std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_count) {
+  std::string error = ValidateBatch(batch, output);
+  if (!error.empty()) return error;
+  if (thread_count == 0) thread_count = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t total = batch.chains.size();
+  const std::size_t per_thread = (total + thread_count - 1) / thread_count;
+  if (thread_count == 1 || total < 2 * thread_count) {
+    SolveChains(batch, output, 0, total);
+    return {};
+  }
+  std::vector<std::jthread> workers;
+  for (std::size_t first = 0; first < total; first += per_thread)
+    workers.emplace_back([&, first] {
+      SolveChains(batch, output, first, std::min(per_thread, total - first));
+    });
+  return {};
+}
+
+}  // namespace cpu
+
+JointLimit HingeLimit(glm::vec3 axis_ls, glm::vec3 reference_ls, float min_angle,
+                      float max_angle) {
+  JointLimit l{};
+  l.type = CROWDIK_LIMIT_HINGE;
+  l.axis_ls = axis_ls;
+  l.reference_ls = reference_ls;
+  l.hinge_min_cos = std::cos(min_angle);
+  l.hinge_min_sin = std::sin(min_angle);
+  l.hinge_max_cos = std::cos(max_angle);
+  l.hinge_max_sin = std::sin(max_angle);
+  return l;
+}
+
+JointLimit ConeLimit(glm::vec3 axis_ls, float half_angle) {
+  JointLimit l{};
+  l.type = CROWDIK_LIMIT_CONE;
+  l.axis_ls = axis_ls;
+  l.cone_cos = std::cos(half_angle);
+  l.cone_sin = std::sin(half_angle);
+  return l;
+}
+
+JointLimit TwistLimit(JointLimit limit, float min_angle, float max_angle) {
+  limit.type |= CROWDIK_LIMIT_TWIST;
+  limit.twist_min_half_cos = std::cos(0.5f * min_angle);
+  limit.twist_min_half_sin = std::sin(0.5f * min_angle);
+  limit.twist_max_half_cos = std::cos(0.5f * max_angle);
+  limit.twist_max_half_sin = std::sin(0.5f * max_angle);
+  return limit;
+}
+
+}  // namespace crowdik

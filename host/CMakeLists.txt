@@ -1,0 +1,18 @@
+find_package(VulkanHeaders REQUIRED)
+
+# volk (Debian ships its source, no library): compiled here, outside the warnings target.
+add_library(crowdik_volk OBJECT /usr/include/volk.c)
+set_target_properties(crowdik_volk PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_definitions(crowdik_volk PUBLIC VK_NO_PROTOTYPES)
+target_link_libraries(crowdik_volk PUBLIC Vulkan::Headers)
+
+add_library(crowdik_vk src/context.cpp src/chain_solver_vk.cpp $<TARGET_OBJECTS:crowdik_volk>)
+add_library(crowdik::vk ALIAS crowdik_vk)
+add_dependencies(crowdik_vk crowdik_shaders)
+set_target_properties(crowdik_vk PROPERTIES EXPORT_NAME vk POSITION_INDEPENDENT_CODE ON)
+target_include_directories(crowdik_vk PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CROWDIK_SHADER_DIR})
+target_compile_definitions(crowdik_vk PRIVATE VK_NO_PROTOTYPES)
+target_link_libraries(crowdik_vk PUBLIC crowdik_cpu ${CMAKE_DL_LIBS}
+  PRIVATE $<BUILD_INTERFACE:Vulkan::Headers> $<BUILD_INTERFACE:crowdik_warnings>)

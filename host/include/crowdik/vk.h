@@ -1,0 +1,101 @@
+// crowdik/vk.h: the Vulkan host: a device context and the chain solver kernel on it.
+//
+// Vulkan is loaded at run time through volk; this header exposes no Vulkan type. Every call that
+// can fail because of the environment (no loader, no device, out of memory) returns an Error
+// with the VkResult's name and a sentence; programmer errors are asserted.
+#pragma once
+
+#include <crowdik/chain_solver.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace crowdik::vk {
+
+// Empty when the call succeeded.
+struct Error {
+  std::string message;
+  explicit operator bool() const { return !message.empty(); }
+};
+
+struct PhysicalDeviceInfo {
+  std::uint32_t index = 0;
+  std::string name;
+  std::string type;  // "discrete", "integrated", "virtual", "cpu", "other"
+};
+
+struct ContextDesc {
+  bool validation = false;  // enable VK_LAYER_KHRONOS_validation (+ synchronization checks)
+  // Device choice: by index when >= 0, else the first whose name contains device_name when
+  // non-empty, else the first discrete GPU, then integrated, virtual, CPU.
+  int device_index = -1;
+  std::string device_name;
+};
+
+class Context {
+ public:
+  // Creates the instance, picks the device, creates a device with one compute queue.
+  static std::unique_ptr<Context> Create(const ContextDesc& desc, Error& error);
+  // Lists the physical devices the loader sees.
+  static std::vector<PhysicalDeviceInfo> ListDevices(Error& error);
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  const PhysicalDeviceInfo& device() const;
+  std::string driver() const;   // driver name and info, e.g. "llvmpipe / Mesa 22.3.6"
+  bool is_lavapipe() const;     // Mesa's CPU driver, where results are bit-identical to crowdik::cpu
+  // Messages of severity warning or error the validation layer reported so far.
+  std::uint32_t validation_messages() const;
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  explicit Context(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+struct ChainSolverDesc {
+  std::uint32_t local_size = 64;  // workgroup size (a specialization constant)
+  // Largest buffer the solver allocates (0 = the device's maxStorageBufferRange, at most
+  // 256 MiB). Batches that need more are solved in chunks.
+  std::uint64_t max_buffer_bytes = 0;
+};
+
+// Wall-clock milliseconds of the last Solve, summed over its chunks.
+struct SolveTimings {
+  double upload_ms = 0.0;    // batch copied into the mapped device buffers
+  double dispatch_ms = 0.0;  // submit + wait: the kernel alone
+  double readback_ms = 0.0;  // results copied out
+  std::uint32_t chunks = 0;
+};
+
+// The FABRIK kernel (shaders/chain_solver.comp). Creates its pipeline once; buffers grow to the
+// largest chunk seen and are reused across calls. Not thread-safe; one Solve at a time.
+class ChainSolver {
+ public:
+  static std::unique_ptr<ChainSolver> Create(Context& context, const ChainSolverDesc& desc,
+                                             Error& error);
+  ~ChainSolver();
+  ChainSolver(const ChainSolver&) = delete;
+  ChainSolver& operator=(const ChainSolver&) = delete;
+
+  // Solves the batch on the device, writing the same outputs as crowdik::cpu::Solve. Returns
+  // ValidateBatch's message (nothing solved) or a Vulkan error.
+  Error Solve(const ChainBatch& batch, const ChainOutput& output);
+  // Runs the kernel once on a tiny batch so that the driver compiles it (lavapipe compiles at
+  // the first dispatch, 120-640 ms cold).
+  Error WarmUp();
+  const SolveTimings& last_timings() const;
+
+  struct Impl;
+
+ private:
+  explicit ChainSolver(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crowdik::vk

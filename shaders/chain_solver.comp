@@ -1,0 +1,383 @@
+#version 450
+// The FABRIK chain solver kernel (Aristidou & Lasenby 2011): one invocation solves one chain.
+// It follows docs/ALGORITHM.md step by step, with the stage names and the floating-point
+// operations of cpu_reference/src/chain_solver.cpp; read the two side by side.
+#extension GL_GOOGLE_include_directive : require
+
+#include "crowdik/layout.h"
+#include "fabrik_math.glsl"
+
+layout(local_size_x_id = 0) in;
+
+layout(std430, binding = 0) readonly buffer Chains { Chain chains[]; };
+layout(std430, binding = 1) readonly buffer Joints { Joint joints[]; };
+layout(std430, binding = 2) readonly buffer Limits { JointLimit limits[]; };
+layout(std430, binding = 3) writeonly buffer Poses { JointPose poses[]; };
+layout(std430, binding = 4) writeonly buffer Statuses { ChainStatus statuses[]; };
+
+// This dispatch solves chains[0 .. chain_count); chain joint_offset values are relative to the
+// whole batch, the joint buffers hold the batch's joints from joint_base on.
+layout(push_constant) uniform Dispatch {
+  uint chain_count;
+  uint joint_base;
+  uint limit_count;
+};
+
+vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
+vec4 Q4(float a[4]) { return vec4(a[0], a[1], a[2], a[3]); }
+
+// The per-chain working set of docs/ALGORITHM.md "Setup" (ChainState in the CPU reference).
+Chain chain;
+uint first_joint;  // this chain's root in the joint buffers
+uint n, e;
+vec3 root, t;
+float reach;
+bool limited;
+float bone_length[CROWDIK_MAX_JOINTS];
+vec3 input_dir[CROWDIK_MAX_JOINTS];
+vec3 dir[CROWDIK_MAX_JOINTS];
+vec3 p[CROWDIK_MAX_JOINTS];
+vec4 q[CROWDIK_MAX_JOINTS];
+
+vec3 InputPosition(uint i) { return V3(joints[first_joint + i].position_ws); }
+vec4 InputRotation(uint i) { return Q4(joints[first_joint + i].rotation_ws); }
+uint LimitIndex(uint i) { return joints[first_joint + i].limit; }
+
+bool Finite(float v) { return !isnan(v) && !isinf(v); }
+bool Finite(vec3 v) { return Finite(v.x) && Finite(v.y) && Finite(v.z); }
+bool Finite(vec4 v) { return Finite(v.xyz) && Finite(v.w); }
+bool Weight(float w) { return Finite(w) && w >= 0.0 && w <= 1.0; }
+bool Unit(vec3 v) { return abs(Dot3(v, v) - 1.0) <= 1e-3; }
+bool Unit(vec4 q) { return abs(QuatDot(q, q) - 1.0) <= 1e-3; }
+bool UnitPair(float c, float s) {
+  precise float r = c * c + s * s - 1.0;
+  return abs(r) <= 1e-3;
+}
+
+bool ValidLimit(JointLimit l) {
+  const uint known = CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE | CROWDIK_LIMIT_TWIST;
+  bool hinge = (l.type & CROWDIK_LIMIT_HINGE) != 0u;
+  bool cone = (l.type & CROWDIK_LIMIT_CONE) != 0u;
+  bool twist = (l.type & CROWDIK_LIMIT_TWIST) != 0u;
+  if ((l.type & ~known) != 0u || (hinge && cone)) return false;
+  if (!Finite(V3(l.axis_ls)) || !Finite(V3(l.reference_ls)) ||
+      !Finite(vec4(l.hinge_min_cos, l.hinge_min_sin, l.hinge_max_cos, l.hinge_max_sin)) ||
+      !Finite(vec4(l.cone_cos, l.cone_sin, l.twist_min_half_cos, l.twist_min_half_sin)) ||
+      !Finite(l.twist_max_half_cos) || !Finite(l.twist_max_half_sin))
+    return false;
+  if ((hinge || cone) && !Unit(V3(l.axis_ls))) return false;
+  if (hinge && (!Unit(V3(l.reference_ls)) || abs(Dot3(V3(l.axis_ls), V3(l.reference_ls))) > 1e-3 ||
+                !UnitPair(l.hinge_min_cos, l.hinge_min_sin) ||
+                !UnitPair(l.hinge_max_cos, l.hinge_max_sin)))
+    return false;
+  if (cone && !UnitPair(l.cone_cos, l.cone_sin)) return false;
+  if (twist && (!UnitPair(l.twist_min_half_cos, l.twist_min_half_sin) ||
+                !UnitPair(l.twist_max_half_cos, l.twist_max_half_sin) ||
+                l.twist_min_half_cos < 0.0 || l.twist_max_half_cos < 0.0))
+    return false;
+  return true;
+}
+
+bool ValidateChain() {
+  Chain c = chain;
+  if (c.joint_count < 2u || c.joint_count > CROWDIK_MAX_JOINTS) return false;
+  if (c.effector < 1u || c.effector >= c.joint_count) return false;
+  if (c.max_iterations > CROWDIK_MAX_ITERATIONS) return false;
+  if (!Finite(V3(c.target_position_ws)) || !Finite(V3(c.pole_direction_ws)) ||
+      !Finite(Q4(c.target_rotation_ws)) || !Finite(Q4(c.root_parent_rotation_ws)) ||
+      !Finite(c.tolerance) || !(c.tolerance >= 0.0))
+    return false;
+  if (!Weight(c.orientation_weight) || !Weight(c.pole_weight) || !Weight(c.ik_weight))
+    return false;
+  if (!Unit(Q4(c.target_rotation_ws)) || !Unit(Q4(c.root_parent_rotation_ws))) return false;
+  if (c.pole_weight > 0.0 && !(Length3(V3(c.pole_direction_ws)) > 1e-6)) return false;
+  for (uint i = 0u; i < c.joint_count; ++i) {
+    Joint j = joints[first_joint + i];
+    if (!Finite(V3(j.position_ws)) || !Finite(Q4(j.rotation_ws)) || !Unit(Q4(j.rotation_ws)) ||
+        !Weight(j.orientation_weight))
+      return false;
+    if (j.limit != CROWDIK_NO_LIMIT && (j.limit >= limit_count || !ValidLimit(limits[j.limit])))
+      return false;
+  }
+  return true;
+}
+
+void Setup() {
+  for (uint i = 0u; i + 1u < n; ++i) {
+    precise vec3 bone = InputPosition(i + 1u) - InputPosition(i);
+    bone_length[i] = Length3(bone);
+    input_dir[i] = SafeNormalize(bone, vec3(0.0));
+  }
+  precise float sum = 0.0;
+  for (uint i = 0u; i < e; ++i) sum = sum + bone_length[i];
+  reach = sum;
+  for (uint i = 0u; i < n; ++i) p[i] = InputPosition(i);
+  root = InputPosition(0u);
+  t = V3(chain.target_position_ws);
+  limited = false;
+}
+
+vec4 ParentFrame(uint i) {
+  if (i == 0u) return Q4(chain.root_parent_rotation_ws);
+  if (bone_length[i - 1u] > kTiny)
+    return QuatMul(SwingBetween(input_dir[i - 1u], dir[i - 1u]), InputRotation(i - 1u));
+  return InputRotation(i - 1u);
+}
+
+float Cross2(float ax, float ay, float bx, float by) {
+  precise float r = ax * by - ay * bx;
+  return r;
+}
+
+vec3 ApplyJointLimit(uint i, vec3 u) {
+  JointLimit l = limits[LimitIndex(i)];
+  vec4 frame = ParentFrame(i);
+  vec3 axis = QuatRotate(frame, V3(l.axis_ls));
+  if ((l.type & CROWDIK_LIMIT_HINGE) != 0u) {
+    vec3 ref = QuatRotate(frame, V3(l.reference_ls));
+    vec3 side = Cross3(axis, ref);
+    precise float x = Dot3(u, ref);
+    precise float y = Dot3(u, side);
+    precise float r = sqrt(x * x + y * y);
+    if (r <= kTiny) {
+      x = l.hinge_min_cos;
+      y = l.hinge_min_sin;
+      limited = true;
+    } else {
+      x = x / r;
+      y = y / r;
+      float mx = l.hinge_min_cos, my = l.hinge_min_sin;
+      float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
+      bool after_min = Cross2(mx, my, x, y) >= 0.0;
+      bool before_max = Cross2(x, y, Mx, My) >= 0.0;
+      bool inside = Cross2(mx, my, Mx, My) >= 0.0 ? (after_min && before_max)
+                                                  : (after_min || before_max);
+      if (!inside) {
+        precise float to_min = mx * x + my * y;
+        precise float to_max = Mx * x + My * y;
+        bool nearer_min = to_min >= to_max;
+        x = nearer_min ? mx : Mx;
+        y = nearer_min ? my : My;
+        limited = true;
+      }
+    }
+    precise vec3 result = ref * x + side * y;
+    return result;
+  }
+  // Cone.
+  precise float c = Dot3(u, axis);
+  if (c < l.cone_cos) {
+    precise vec3 away = u - axis * c;
+    vec3 perp = SafeNormalize(away, AnyPerpendicular(axis));
+    limited = true;
+    precise vec3 result = axis * l.cone_cos + perp * l.cone_sin;
+    return result;
+  }
+  return u;
+}
+
+bool HasDirectionLimit(uint i) {
+  uint index = LimitIndex(i);
+  return index != CROWDIK_NO_LIMIT &&
+         (limits[index].type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0u &&
+         bone_length[i] > kTiny;
+}
+
+void StretchToward(vec3 to_target, float root_distance) {
+  precise vec3 toward = to_target / root_distance;
+  limited = false;
+  for (uint i = 0u; i < e; ++i) {
+    vec3 u = toward;
+    if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
+    dir[i] = u;
+    precise vec3 next = p[i] + u * bone_length[i];
+    p[i + 1u] = next;
+  }
+}
+
+void AlignToPole() {
+  precise vec3 axis = t - root;
+  float axis_length = Length3(axis);
+  if (axis_length <= kTiny) return;
+  axis = axis / axis_length;
+  vec3 pole = V3(chain.pole_direction_ws);
+  precise vec3 side = pole - axis * Dot3(pole, axis);
+  float side_length = Length3(side);
+  precise float parallel = 1e-6 * Length3(pole);
+  if (side_length <= parallel) return;
+  side = side / side_length;
+  float w = chain.pole_weight;
+  for (uint i = 1u; i < e; ++i) {
+    precise vec3 offset = p[i] - root;
+    float along = Dot3(offset, axis);
+    precise vec3 perp = offset - axis * along;
+    precise float r = Length3(perp);
+    precise vec3 d = r > kTiny ? perp / r : side;
+    if (w < 1.0) {
+      precise vec3 blend = d * (1.0 - w) + side * w;
+      d = SafeNormalize(blend, d);
+    } else {
+      d = side;
+    }
+    precise float min_bend = 1e-3 * reach;
+    r = max(r, min_bend);
+    precise vec3 placed = root + axis * along + d * r;
+    p[i] = placed;
+  }
+}
+
+void BackwardReach(vec4 orient) {
+  p[e] = t;
+  for (uint i = e; i-- > 0u;) {
+    precise vec3 d = SafeNormalize(p[i] - p[i + 1u], -input_dir[i]);
+    precise float pull = chain.orientation_weight * joints[first_joint + i].orientation_weight;
+    if (pull > 0.0) {
+      vec3 want = -QuatRotate(orient, input_dir[i]);
+      precise vec3 blend = d * (1.0 - pull) + want * pull;
+      d = SafeNormalize(blend, d);
+    }
+    precise vec3 placed = p[i + 1u] + d * bone_length[i];
+    p[i] = placed;
+  }
+}
+
+void ForwardReach() {
+  p[0] = root;
+  limited = false;
+  for (uint i = 0u; i < e; ++i) {
+    vec3 u = SafeNormalize(p[i + 1u] - p[i], input_dir[i]);
+    if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
+    dir[i] = u;
+    precise vec3 placed = p[i] + u * bone_length[i];
+    p[i + 1u] = placed;
+  }
+}
+
+vec4 ClampTwist(JointLimit l, vec4 twist, vec3 axis) {
+  float h = Dot3(twist.xyz, axis);
+  if (h > l.twist_max_half_sin) {
+    limited = true;
+    precise vec3 v = axis * l.twist_max_half_sin;
+    return vec4(v, l.twist_max_half_cos);
+  }
+  if (h < l.twist_min_half_sin) {
+    limited = true;
+    precise vec3 v = axis * l.twist_min_half_sin;
+    return vec4(v, l.twist_min_half_cos);
+  }
+  return twist;
+}
+
+void PullTwist(uint i, vec4 orient) {
+  precise float pull = chain.orientation_weight * joints[first_joint + i].orientation_weight;
+  if (!(pull > 0.0) || !(bone_length[i] > kTiny)) return;
+  vec3 axis = dir[i];
+  vec4 delta = QuatMul(QuatMul(orient, InputRotation(i)), QuatConjugate(q[i]));
+  precise vec3 along = axis * Dot3(delta.xyz, axis);
+  vec4 twist = QuatNormalize(vec4(along, delta.w));
+  if (twist.w < 0.0) twist = -twist;
+  twist = QuatNlerp(kIdentity, twist, pull);
+  uint index = LimitIndex(i);
+  if (index != CROWDIK_NO_LIMIT && (limits[index].type & CROWDIK_LIMIT_TWIST) != 0u)
+    twist = ClampTwist(limits[index], twist, axis);
+  q[i] = QuatMul(twist, q[i]);
+}
+
+void Rotations(vec4 orient) {
+  for (uint i = 0u; i < e; ++i) {
+    dir[i] = SafeNormalize(p[i + 1u] - p[i], input_dir[i]);
+    vec4 swing = bone_length[i] > kTiny ? SwingBetween(input_dir[i], dir[i]) : kIdentity;
+    q[i] = QuatMul(swing, InputRotation(i));
+    PullTwist(i, orient);
+  }
+  vec4 carried = QuatMul(QuatMul(q[e - 1u], QuatConjugate(InputRotation(e - 1u))),
+                         InputRotation(e));
+  vec4 target = Q4(chain.target_rotation_ws);
+  precise float pull = chain.orientation_weight * joints[first_joint + e].orientation_weight;
+  q[e] = pull >= 1.0 ? target : pull > 0.0 ? QuatNlerp(carried, target, pull) : carried;
+}
+
+void CarryTail() {
+  vec4 move = QuatMul(q[e], QuatConjugate(InputRotation(e)));
+  for (uint j = e + 1u; j < n; ++j) {
+    precise vec3 offset = InputPosition(j) - InputPosition(e);
+    precise vec3 placed = p[e] + QuatRotate(move, offset);
+    p[j] = placed;
+    q[j] = QuatMul(move, InputRotation(j));
+  }
+}
+
+void StorePose(uint i, vec3 position, vec4 rotation) {
+  uint k = first_joint + i;
+  poses[k].position_ws[0] = position.x;
+  poses[k].position_ws[1] = position.y;
+  poses[k].position_ws[2] = position.z;
+  poses[k].rotation_ws[0] = rotation.x;
+  poses[k].rotation_ws[1] = rotation.y;
+  poses[k].rotation_ws[2] = rotation.z;
+  poses[k].rotation_ws[3] = rotation.w;
+}
+
+void BlendWithInput() {
+  float w = chain.ik_weight;
+  if (w == 0.0) {
+    for (uint i = 0u; i < n; ++i) StorePose(i, InputPosition(i), InputRotation(i));
+    return;
+  }
+  if (w == 1.0) {
+    for (uint i = 0u; i < n; ++i) StorePose(i, p[i], q[i]);
+    return;
+  }
+  precise vec3 position = InputPosition(0u);
+  for (uint i = 0u; i < n; ++i) {
+    vec4 change = QuatNlerp(kIdentity, QuatMul(q[i], QuatConjugate(InputRotation(i))), w);
+    StorePose(i, position, QuatMul(change, InputRotation(i)));
+    if (i + 1u < n) {
+      precise vec3 bone = InputPosition(i + 1u) - InputPosition(i);
+      position = position + QuatRotate(change, bone);
+    }
+  }
+}
+
+void main() {
+  uint index = gl_GlobalInvocationID.x;
+  if (index >= chain_count) return;
+  chain = chains[index];
+  first_joint = chain.joint_offset - joint_base;
+  n = chain.joint_count;
+  e = chain.effector;
+  if (!ValidateChain()) {
+    for (uint i = 0u; i < n; ++i) StorePose(i, InputPosition(i), InputRotation(i));
+    statuses[index].iterations = 0u;
+    statuses[index].flags = CROWDIK_STATUS_INVALID;
+    statuses[index].distance = 0.0;
+    return;
+  }
+  Setup();
+  uint flags = 0u;
+  uint iterations = 0u;
+  precise vec3 to_target = t - root;
+  float root_distance = Length3(to_target);
+  vec4 orient = QuatMul(Q4(chain.target_rotation_ws), QuatConjugate(InputRotation(e)));
+  if (root_distance > reach) {
+    StretchToward(to_target, root_distance);
+    flags |= CROWDIK_STATUS_UNREACHABLE;
+  } else {
+    for (uint k = 0u; k < chain.max_iterations; ++k) {
+      if (Length3(p[e] - t) <= chain.tolerance) break;
+      if (chain.pole_weight > 0.0) AlignToPole();
+      BackwardReach(orient);
+      ForwardReach();
+      iterations = k + 1u;
+    }
+  }
+  Rotations(orient);
+  CarryTail();
+  float distance = Length3(p[e] - t);
+  if (distance <= chain.tolerance) flags |= CROWDIK_STATUS_REACHED;
+  if (limited) flags |= CROWDIK_STATUS_LIMITED;
+  statuses[index].iterations = iterations;
+  statuses[index].flags = flags;
+  statuses[index].distance = distance;
+  BlendWithInput();
+}

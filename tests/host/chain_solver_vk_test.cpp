@@ -1,0 +1,197 @@
+// The kernel against the CPU reference, element by element, plus the host's error paths and a
+// run under the Khronos validation layer.
+#include <crowdik/compare.h>
+#include <crowdik/scenarios.h>
+#include <crowdik/vk.h>
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <vector>
+
+using namespace crowdik;
+
+namespace {
+
+struct Outputs {
+  std::vector<JointPose> poses;
+  std::vector<ChainStatus> statuses;
+
+  explicit Outputs(const ChainSet& set) : poses(set.joints.size()), statuses(set.chains.size()) {}
+  ChainOutput View() { return {poses, statuses}; }
+};
+
+std::unique_ptr<vk::Context> MakeContext(const vk::ContextDesc& desc = {}) {
+  vk::Error error;
+  auto context = vk::Context::Create(desc, error);
+  INFO(error.message);
+  REQUIRE(context);
+  return context;
+}
+
+std::unique_ptr<vk::ChainSolver> MakeSolver(vk::Context& context,
+                                            const vk::ChainSolverDesc& desc = {}) {
+  vk::Error error;
+  auto solver = vk::ChainSolver::Create(context, desc, error);
+  INFO(error.message);
+  REQUIRE(solver);
+  return solver;
+}
+
+std::size_t CountFlag(const std::vector<ChainStatus>& statuses, std::uint32_t flag) {
+  std::size_t n = 0;
+  for (const ChainStatus& s : statuses) n += (s.flags & flag) != 0;
+  return n;
+}
+
+// Off lavapipe the kernel may fuse or reorder float operations (see docs/ALGORITHM.md); the
+// bound a device must meet then is 1 mm of joint position and 1e-3 of a rotation component.
+// Not yet measured on a GPU: see README, "Limits".
+constexpr float kOtherDevicePositionBound = 1e-3f;
+constexpr float kOtherDeviceRotationBound = 1e-3f;
+
+void RequireEquivalent(const vk::Context& context, const ChainSet& set, const Outputs& cpu,
+                       const Outputs& gpu) {
+  Outputs cpu_copy = cpu, gpu_copy = gpu;
+  const OutputDifference d = CompareOutputs(set.Batch(), cpu_copy.View(), gpu_copy.View());
+  std::printf(
+      "equivalence on %s (%s): %zu chains, %zu joints; differing chains %zu, iteration "
+      "mismatches %zu, flag mismatches %zu; largest differences: position %.9g m, rotation %.9g, "
+      "distance %.9g m (worst chain %zu)\n",
+      context.device().name.c_str(), context.driver().c_str(), d.chains, set.joints.size(),
+      d.chains_differing, d.iteration_mismatches, d.flag_mismatches, d.max_position,
+      d.max_rotation, d.max_distance, d.worst_chain);
+  if (context.is_lavapipe()) {
+    REQUIRE(d.BitIdentical());
+  } else {
+    REQUIRE(d.max_position <= kOtherDevicePositionBound);
+    REQUIRE(d.max_rotation <= kOtherDeviceRotationBound);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("The kernel matches the CPU reference on every output of a mixed batch",
+          "[equivalence]") {
+  auto context = MakeContext();
+  auto solver = MakeSolver(*context);
+  RandomChainsDesc desc;
+  desc.count = 120000;
+  desc.seed = 20261212;
+  const ChainSet set = RandomChains(desc);
+  Outputs cpu(set), gpu(set);
+  REQUIRE(cpu::Solve(set.Batch(), cpu.View(), 0).empty());
+  const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+
+  // The batch must really contain what the equivalence claims to cover.
+  const std::size_t invalid = CountFlag(cpu.statuses, CROWDIK_STATUS_INVALID);
+  const std::size_t unreachable = CountFlag(cpu.statuses, CROWDIK_STATUS_UNREACHABLE);
+  const std::size_t limited = CountFlag(cpu.statuses, CROWDIK_STATUS_LIMITED);
+  const std::size_t reached = CountFlag(cpu.statuses, CROWDIK_STATUS_REACHED);
+  std::printf("batch: %zu reached, %zu unreachable, %zu limited, %zu invalid\n", reached,
+              unreachable, limited, invalid);
+  CHECK(invalid > 0);
+  CHECK(unreachable > 0);
+  CHECK(limited > 0);
+  CHECK(reached > 0);
+  RequireEquivalent(*context, set, cpu, gpu);
+}
+
+TEST_CASE("Plain FABRIK chains of every length match, in chunks and odd workgroups",
+          "[equivalence]") {
+  auto context = MakeContext();
+  vk::ChainSolverDesc solver_desc;
+  solver_desc.local_size = 7;  // a partial last workgroup in every chunk
+  solver_desc.max_buffer_bytes = 64 << 10;  // forces many chunks
+  auto solver = MakeSolver(*context, solver_desc);
+  RandomChainsDesc desc;
+  desc.count = 20000;
+  desc.seed = 7;
+  desc.features = false;
+  desc.degenerate = false;
+  const ChainSet set = RandomChains(desc);
+  Outputs cpu(set), gpu(set);
+  REQUIRE(cpu::Solve(set.Batch(), cpu.View(), 0).empty());
+  const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  CHECK(solver->last_timings().chunks > 10);
+  RequireEquivalent(*context, set, cpu, gpu);
+}
+
+TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "[validation]") {
+  vk::ContextDesc context_desc;
+  context_desc.validation = true;
+  auto context = MakeContext(context_desc);
+  vk::ChainSolverDesc solver_desc;
+  solver_desc.max_buffer_bytes = 32 << 10;
+  auto solver = MakeSolver(*context, solver_desc);
+  RandomChainsDesc desc;
+  desc.count = 3000;
+  desc.seed = 99;
+  const ChainSet set = RandomChains(desc);
+  Outputs cpu(set), gpu(set);
+  REQUIRE(cpu::Solve(set.Batch(), cpu.View()).empty());
+  REQUIRE_FALSE(solver->WarmUp());
+  for (int repeat = 0; repeat < 2; ++repeat) {
+    const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+    INFO(error.message);
+    REQUIRE_FALSE(error);
+  }
+  RequireEquivalent(*context, set, cpu, gpu);
+  solver.reset();
+  REQUIRE(context->validation_messages() == 0);
+}
+
+TEST_CASE("The host refuses bad batches and settings with a message", "[errors]") {
+  auto context = MakeContext();
+  RandomChainsDesc desc;
+  desc.count = 10;
+  desc.min_joints = 64;
+  desc.features = false;
+  desc.degenerate = false;
+  ChainSet set = RandomChains(desc);
+
+  SECTION("output sized wrongly") {
+    auto solver = MakeSolver(*context);
+    Outputs out(set);
+    out.poses.pop_back();
+    const vk::Error error = solver->Solve(set.Batch(), out.View());
+    REQUIRE(error);
+    CHECK_THAT(error.message, Catch::Contains("output.poses"));
+  }
+  SECTION("overlapping chains") {
+    auto solver = MakeSolver(*context);
+    set.chains[3].joint_offset = set.chains[2].joint_offset + 1;
+    Outputs out(set);
+    const vk::Error error = solver->Solve(set.Batch(), out.View());
+    REQUIRE(error);
+    CHECK_THAT(error.message, Catch::Contains("chain 3"));
+  }
+  SECTION("a chain larger than a buffer") {
+    vk::ChainSolverDesc solver_desc;
+    solver_desc.max_buffer_bytes = 1024;
+    auto solver = MakeSolver(*context, solver_desc);
+    Outputs out(set);
+    const vk::Error error = solver->Solve(set.Batch(), out.View());
+    REQUIRE(error);
+    CHECK_THAT(error.message, Catch::Contains("chain 0 has 64 joints"));
+  }
+  SECTION("unsupported workgroup size") {
+    vk::ChainSolverDesc solver_desc;
+    solver_desc.local_size = 0;
+    vk::Error error;
+    REQUIRE_FALSE(vk::ChainSolver::Create(*context, solver_desc, error));
+    CHECK_THAT(error.message, Catch::Contains("local_size 0"));
+  }
+  SECTION("no such device") {
+    vk::ContextDesc context_desc;
+    context_desc.device_name = "no-such-device";
+    vk::Error error;
+    REQUIRE_FALSE(vk::Context::Create(context_desc, error));
+    CHECK_THAT(error.message, Catch::Contains("no-such-device"));
+    CHECK_THAT(error.message, Catch::Contains(context->device().name));
+  }
+}

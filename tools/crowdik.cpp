@@ -1,0 +1,112 @@
+// crowdik: the command-line tool.
+//   crowdik devices                  lists the Vulkan devices
+//   crowdik chains [--count N] ...   solves a seeded batch on the device and the CPU reference,
+//                                    prints how many chains matched and each one's throughput
+#include <crowdik/compare.h>
+#include <crowdik/scenarios.h>
+#include <crowdik/vk.h>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+using namespace crowdik;
+
+namespace {
+
+struct ChainsOptions {
+  std::uint32_t count = 100000;
+  std::uint64_t seed = 1;
+  std::uint32_t max_joints = CROWDIK_MAX_JOINTS;
+  unsigned threads = 0;
+  vk::ContextDesc device;
+};
+
+int ListDevices() {
+  vk::Error error;
+  const std::vector<vk::PhysicalDeviceInfo> devices = vk::Context::ListDevices(error);
+  if (error) {
+    std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+    return 1;
+  }
+  for (const vk::PhysicalDeviceInfo& d : devices)
+    std::printf("%u: %s (%s)\n", d.index, d.name.c_str(), d.type.c_str());
+  return 0;
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+int SolveChains(const ChainsOptions& o) {
+  vk::Error error;
+  auto context = vk::Context::Create(o.device, error);
+  std::unique_ptr<vk::ChainSolver> solver;
+  if (!error) solver = vk::ChainSolver::Create(*context, {}, error);
+  if (!error) error = solver->WarmUp();
+  if (error) {
+    std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+    return 1;
+  }
+  RandomChainsDesc desc;
+  desc.count = o.count;
+  desc.seed = o.seed;
+  desc.max_joints = o.max_joints;
+  const ChainSet set = RandomChains(desc);
+  std::vector<JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
+  std::vector<ChainStatus> cpu_statuses(set.chains.size()), gpu_statuses(set.chains.size());
+  const ChainOutput cpu_out{cpu_poses, cpu_statuses}, gpu_out{gpu_poses, gpu_statuses};
+
+  auto start = std::chrono::steady_clock::now();
+  if (std::string message = cpu::Solve(set.Batch(), cpu_out, o.threads); !message.empty()) {
+    std::fprintf(stderr, "crowdik: %s\n", message.c_str());
+    return 1;
+  }
+  const double cpu_s = Seconds(start);
+  start = std::chrono::steady_clock::now();
+  error = solver->Solve(set.Batch(), gpu_out);
+  const double gpu_s = Seconds(start);
+  if (error) {
+    std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+    return 1;
+  }
+  const OutputDifference d = CompareOutputs(set.Batch(), cpu_out, gpu_out);
+  const vk::SolveTimings& t = solver->last_timings();
+  const unsigned threads = o.threads == 0 ? std::thread::hardware_concurrency() : o.threads;
+  std::printf("device: %s (%s, %s)\n", context->device().name.c_str(),
+              context->device().type.c_str(), context->driver().c_str());
+  std::printf("chains: %u (seed %llu, 2-%u joints, %zu joints in all)\n", o.count,
+              static_cast<unsigned long long>(o.seed), o.max_joints, set.joints.size());
+  std::printf("matched: %zu of %zu chains bit for bit (largest difference: position %.3g m, "
+              "rotation %.3g)\n", d.chains - d.chains_differing, d.chains, d.max_position,
+              d.max_rotation);
+  std::printf("cpu reference (%u threads): %.0f chains/s\n", threads, o.count / cpu_s);
+  std::printf("vulkan kernel: %.0f chains/s end to end, %.0f chains/s dispatch only "
+              "(%u chunks)\n", o.count / gpu_s, o.count / (t.dispatch_ms * 1e-3), t.chunks);
+  return d.BitIdentical() || !context->is_lavapipe() ? 0 : 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"crowdik: FABRIK inverse kinematics for crowds, on Vulkan and on the CPU"};
+  app.require_subcommand(1);
+  CLI::App* devices = app.add_subcommand("devices", "List the Vulkan devices");
+  ChainsOptions chains;
+  CLI::App* chains_cmd = app.add_subcommand(
+      "chains", "Solve a seeded batch of random chains on the device and on the CPU reference");
+  chains_cmd->add_option("--count", chains.count, "Chains in the batch")->check(CLI::Range(1u, 1u << 24));
+  chains_cmd->add_option("--seed", chains.seed, "Random seed");
+  chains_cmd->add_option("--max-joints", chains.max_joints, "Longest chain")
+      ->check(CLI::Range(2, CROWDIK_MAX_JOINTS));
+  chains_cmd->add_option("--threads", chains.threads, "CPU reference threads (0 = all cores)");
+  chains_cmd->add_option("--device", chains.device.device_name, "Use the device whose name contains this");
+  chains_cmd->add_option("--device-index", chains.device.device_index, "Use the device with this index");
+  chains_cmd->add_flag("--validation", chains.device.validation, "Enable the Khronos validation layer");
+  CLI11_PARSE(app, argc, argv);
+  if (devices->parsed()) return ListDevices();
+  return SolveChains(chains);
+}
