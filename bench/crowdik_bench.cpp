@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
   int runs = 5;
   std::string json_path = "crowdik_bench.json";
   vk::ContextDesc device;
+  bool plain = false;
+  app.add_flag("--plain", plain, "Plain FABRIK chains (no pole, limit, orientation target or weight)");
   app.add_option("--sizes", sizes, "Batch sizes (chains)")->delimiter(',');
   app.add_option("--joints", joint_counts, "Joints per chain")->delimiter(',')->check(CLI::Range(2, CROWDIK_MAX_JOINTS));
   app.add_option("--runs", runs, "Runs per cell (the median is reported)")->check(CLI::Range(1, 101));
@@ -80,6 +82,7 @@ int main(int argc, char** argv) {
       desc.seed = 2026u + size + joints;
       desc.min_joints = desc.max_joints = joints;
       desc.degenerate = false;
+      desc.features = !plain;
       const ChainSet set = RandomChains(desc);
       std::vector<JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
       std::vector<ChainStatus> cpu_statuses(size), gpu_statuses(size);

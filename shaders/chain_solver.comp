@@ -33,6 +33,8 @@ uint n, e;
 vec3 root, t;
 float reach;
 bool limited;
+bool direction_limits;  // some bone has a hinge or cone limit
+bool orientation_pull;  // the orientation target pulls some bone
 float bone_length[CROWDIK_MAX_JOINTS];
 vec3 input_dir[CROWDIK_MAX_JOINTS];
 vec3 dir[CROWDIK_MAX_JOINTS];
@@ -102,6 +104,8 @@ bool ValidateChain() {
   return true;
 }
 
+bool HasDirectionLimit(uint i);
+
 void Setup() {
   for (uint i = 0u; i + 1u < n; ++i) {
     precise vec3 bone = InputPosition(i + 1u) - InputPosition(i);
@@ -111,6 +115,9 @@ void Setup() {
   precise float sum = 0.0;
   for (uint i = 0u; i < e; ++i) sum = sum + bone_length[i];
   reach = sum;
+  direction_limits = false;
+  for (uint i = 0u; i < e; ++i) direction_limits = direction_limits || HasDirectionLimit(i);
+  orientation_pull = chain.orientation_weight > 0.0;
   for (uint i = 0u; i < n; ++i) p[i] = InputPosition(i);
   root = InputPosition(0u);
   t = V3(chain.target_position_ws);
@@ -188,8 +195,10 @@ void StretchToward(vec3 to_target, float root_distance) {
   limited = false;
   for (uint i = 0u; i < e; ++i) {
     vec3 u = toward;
-    if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
-    dir[i] = u;
+    if (direction_limits) {  // dir[] is the parent frame of the next joint's limit
+      if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
+      dir[i] = u;
+    }
     precise vec3 next = p[i] + u * bone_length[i];
     p[i + 1u] = next;
   }
@@ -228,28 +237,36 @@ void AlignToPole() {
 
 void BackwardReach(vec4 orient) {
   p[e] = t;
+  vec3 next = t;  // p[i + 1], kept in registers
   for (uint i = e; i-- > 0u;) {
-    precise vec3 d = SafeNormalize(p[i] - p[i + 1u], -input_dir[i]);
-    precise float pull = chain.orientation_weight * joints[first_joint + i].orientation_weight;
-    if (pull > 0.0) {
-      vec3 want = -QuatRotate(orient, input_dir[i]);
-      precise vec3 blend = d * (1.0 - pull) + want * pull;
-      d = SafeNormalize(blend, d);
+    precise vec3 d = SafeNormalize(p[i] - next, -input_dir[i]);
+    if (orientation_pull) {
+      precise float pull = chain.orientation_weight * joints[first_joint + i].orientation_weight;
+      if (pull > 0.0) {
+        vec3 want = -QuatRotate(orient, input_dir[i]);
+        precise vec3 blend = d * (1.0 - pull) + want * pull;
+        d = SafeNormalize(blend, d);
+      }
     }
-    precise vec3 placed = p[i + 1u] + d * bone_length[i];
+    precise vec3 placed = next + d * bone_length[i];
     p[i] = placed;
+    next = placed;
   }
 }
 
 void ForwardReach() {
   p[0] = root;
   limited = false;
+  vec3 previous = root;  // p[i], kept in registers
   for (uint i = 0u; i < e; ++i) {
-    vec3 u = SafeNormalize(p[i + 1u] - p[i], input_dir[i]);
-    if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
-    dir[i] = u;
-    precise vec3 placed = p[i] + u * bone_length[i];
+    vec3 u = SafeNormalize(p[i + 1u] - previous, input_dir[i]);
+    if (direction_limits) {  // dir[] is the parent frame of the next joint's limit
+      if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
+      dir[i] = u;
+    }
+    precise vec3 placed = previous + u * bone_length[i];
     p[i + 1u] = placed;
+    previous = placed;
   }
 }
 

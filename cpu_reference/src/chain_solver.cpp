@@ -66,6 +66,8 @@ struct ChainState {
   Vec3 root{}, t{};
   float reach = 0.0f;
   bool limited = false;
+  bool direction_limits = false;  // some bone has a hinge or cone limit
+  bool orientation_pull = false;  // the orientation target pulls some bone
   float bone_length[CROWDIK_MAX_JOINTS];
   Vec3 input_dir[CROWDIK_MAX_JOINTS];
   Vec3 dir[CROWDIK_MAX_JOINTS];  // bone directions as placed by the last ForwardReach
@@ -79,6 +81,12 @@ struct ChainState {
   }
 };
 
+bool HasDirectionLimit(const ChainState& s, std::uint32_t i) {
+  const JointLimit* l = s.Limit(i);
+  return l != nullptr && (l->type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0 &&
+         s.bone_length[i] > kTiny;
+}
+
 void Setup(ChainState& s) {
   for (std::uint32_t i = 0; i + 1 < s.n; ++i) {
     const Vec3 bone = s.InputPosition(i + 1) - s.InputPosition(i);
@@ -87,6 +95,10 @@ void Setup(ChainState& s) {
   }
   s.reach = 0.0f;
   for (std::uint32_t i = 0; i < s.e; ++i) s.reach = s.reach + s.bone_length[i];
+  s.direction_limits = false;
+  for (std::uint32_t i = 0; i < s.e; ++i)
+    s.direction_limits = s.direction_limits || HasDirectionLimit(s, i);
+  s.orientation_pull = s.chain.orientation_weight > 0.0f;
   for (std::uint32_t i = 0; i < s.n; ++i) s.p[i] = s.InputPosition(i);
   s.root = s.InputPosition(0);
   s.t = s.chain.target_position_ws;
@@ -146,19 +158,15 @@ Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
   return u;
 }
 
-bool HasDirectionLimit(const ChainState& s, std::uint32_t i) {
-  const JointLimit* l = s.Limit(i);
-  return l != nullptr && (l->type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0 &&
-         s.bone_length[i] > kTiny;
-}
-
 void StretchToward(ChainState& s, Vec3 to_target, float root_distance) {
   const Vec3 toward = to_target / root_distance;
   s.limited = false;
   for (std::uint32_t i = 0; i < s.e; ++i) {
     Vec3 u = toward;
-    if (HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
-    s.dir[i] = u;
+    if (s.direction_limits) {
+      if (HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
+      s.dir[i] = u;
+    }
     s.p[i + 1] = s.p[i] + u * s.bone_length[i];
   }
 }
@@ -191,25 +199,35 @@ void AlignToPole(ChainState& s) {
 
 void BackwardReach(ChainState& s, Quat orient) {
   s.p[s.e] = s.t;
+  Vec3 next = s.t;  // p[i + 1]
   for (std::uint32_t i = s.e; i-- > 0;) {
-    Vec3 dir = SafeNormalize(s.p[i] - s.p[i + 1], -s.input_dir[i]);
-    const float pull = s.chain.orientation_weight * s.joint[i].orientation_weight;
-    if (pull > 0.0f) {
-      const Vec3 want = -QuatRotate(orient, s.input_dir[i]);
-      dir = SafeNormalize(dir * (1.0f - pull) + want * pull, dir);
+    Vec3 dir = SafeNormalize(s.p[i] - next, -s.input_dir[i]);
+    if (s.orientation_pull) {
+      const float pull = s.chain.orientation_weight * s.joint[i].orientation_weight;
+      if (pull > 0.0f) {
+        const Vec3 want = -QuatRotate(orient, s.input_dir[i]);
+        dir = SafeNormalize(dir * (1.0f - pull) + want * pull, dir);
+      }
     }
-    s.p[i] = s.p[i + 1] + dir * s.bone_length[i];
+    const Vec3 placed = next + dir * s.bone_length[i];
+    s.p[i] = placed;
+    next = placed;
   }
 }
 
 void ForwardReach(ChainState& s) {
   s.p[0] = s.root;
   s.limited = false;
+  Vec3 previous = s.root;  // p[i]
   for (std::uint32_t i = 0; i < s.e; ++i) {
-    Vec3 u = SafeNormalize(s.p[i + 1] - s.p[i], s.input_dir[i]);
-    if (HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
-    s.dir[i] = u;
-    s.p[i + 1] = s.p[i] + u * s.bone_length[i];
+    Vec3 u = SafeNormalize(s.p[i + 1] - previous, s.input_dir[i]);
+    if (s.direction_limits) {  // dir[] is the parent frame of the next joint's limit
+      if (HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
+      s.dir[i] = u;
+    }
+    const Vec3 placed = previous + u * s.bone_length[i];
+    s.p[i + 1] = placed;
+    previous = placed;
   }
 }
 
