@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
-add_executable(crowdik crowdik.cpp)
+add_executable(crowdik crowdik.cpp picture.cpp)
 target_link_libraries(crowdik PRIVATE crowdik::vk CLI11::CLI11 crowdik_warnings)
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)

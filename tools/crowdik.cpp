@@ -2,9 +2,12 @@
 //   crowdik devices                  lists the Vulkan devices
 //   crowdik chains [--count N] ...   solves a seeded batch on the device and the CPU reference,
 //                                    prints how many chains matched and each one's throughput
+//   crowdik picture [--out F]         writes an SVG of a few solved chains
 #include <crowdik/compare.h>
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
+
+#include "picture.h"
 
 #include <CLI/CLI.hpp>
 
@@ -106,7 +109,15 @@ int main(int argc, char** argv) {
   chains_cmd->add_option("--device", chains.device.device_name, "Use the device whose name contains this");
   chains_cmd->add_option("--device-index", chains.device.device_index, "Use the device with this index");
   chains_cmd->add_flag("--validation", chains.device.validation, "Enable the Khronos validation layer");
+  std::string picture_path = "crowdik_chains.svg";
+  CLI::App* picture = app.add_subcommand("picture", "Write an SVG of a few solved chains");
+  picture->add_option("--out", picture_path, "Where to write the SVG");
   CLI11_PARSE(app, argc, argv);
   if (devices->parsed()) return ListDevices();
+  if (picture->parsed()) {
+    if (WritePicture(picture_path)) return 0;
+    std::fprintf(stderr, "crowdik: cannot write %s\n", picture_path.c_str());
+    return 1;
+  }
   return SolveChains(chains);
 }

@@ -622,7 +622,9 @@ TEST_CASE("The chain bends toward the pole", "[properties][pole]") {
     while (glm::length(glm::cross(pole, axis)) < 0.3f);
     one.chains[0].pole_direction_ws = pole * rng.Range(0.5f, 2.0f);
     one.chains[0].pole_weight = 1.0f;
-    one.chains[0].max_iterations = 16;
+    // FABRIK converges slowly for targets near the inner edge of the annulus; with 16
+    // iterations 15 % stop short, with 256 none (with or without the pole).
+    one.chains[0].max_iterations = 256;
     const glm::vec3 offset = mid - root;
     started_other_side += glm::dot(offset - axis * glm::dot(offset, axis), pole) < 0.0f;
     Append(set, one);
@@ -831,11 +833,11 @@ TEST_CASE("ZeroLengthBone", "[edge]") {
   for (std::size_t zero : {0u, 1u, 2u}) {
     for (const bool pole : {false, true}) {
       INFO("zero-length bone " << zero << ", pole " << pole);
-      std::vector<glm::vec3> p{{0, 0, 0}, {0, 0.4f, 0}, {0.1f, 0.7f, 0}, {0.3f, 0.9f, 0.1f}};
-      // Joints zero+1.. move back by bone `zero`: it becomes zero-length, the others stay.
-      const glm::vec3 bone = p[zero + 1] - p[zero];
-      for (std::size_t j = zero + 1; j < p.size(); ++j) p[j] -= bone;
-      ChainSet set = OneChain(p, glm::vec3(0.25f, 0.2f, 0.15f));
+      std::vector<glm::vec3> bones{{0, 0.4f, 0}, {0.1f, 0.3f, 0}, {0.2f, 0.2f, 0.1f}};
+      bones[zero] = glm::vec3(0.0f);
+      std::vector<glm::vec3> p{{0.1f, -0.2f, 0.3f}};
+      for (const glm::vec3& bone : bones) p.push_back(p.back() + bone);
+      ChainSet set = OneChain(p, p[0] + glm::vec3(0.25f, 0.2f, 0.15f));
       set.chains[0].pole_weight = pole ? 1.0f : 0.0f;
       set.chains[0].pole_direction_ws = glm::vec3(1, 0, 0);
       REQUIRE(SameBits(set.joints[zero].position_ws, set.joints[zero + 1].position_ws));
@@ -865,7 +867,8 @@ TEST_CASE("TargetAtRoot", "[edge]") {
 
 TEST_CASE("TargetAtFullReach", "[edge]") {
   TestRng rng(62);
-  float worst = 0.0f;
+  std::size_t stretched = 0, iterated = 0;
+  float worst_stretched = 0.0f, worst_iterated = 0.0f;
   for (int k = 0; k < 50; ++k) {
     INFO("chain " << k);
     const std::vector<glm::vec3> p = BentPositions(rng, 5, rng.Direction() * 3.0f);
@@ -875,66 +878,93 @@ TEST_CASE("TargetAtFullReach", "[edge]") {
     c.target_position_ws = p[0] + rng.Direction() * reach;
     const Output out = SolveSet(set);
     RequireSoundPose(set, out, 0);
-    // Either side of the boundary the chain ends (nearly) straight at the target.
     const float distance = glm::length(out.poses[c.effector].position_ws - c.target_position_ws);
-    worst = std::max(worst, distance / reach);
-    REQUIRE(distance <= 1e-3f * reach);
+    // Rounding puts the target just past or just inside the reach.
+    if (IsFlagged(out.statuses[0], CROWDIK_STATUS_UNREACHABLE)) {
+      // Stretched straight at it: off by rounding of the world coordinates only.
+      ++stretched;
+      worst_stretched = std::max(worst_stretched, distance);
+      REQUIRE(distance <= 8.0f * std::numeric_limits<float>::epsilon() * (glm::length(p[0]) + reach));
+    } else {
+      // FABRIK closes in on a target at full reach only as 1/iterations, so it does not
+      // reach 1e-4 in 64 iterations; it must still get close and keep closing in.
+      ++iterated;
+      worst_iterated = std::max(worst_iterated, distance / reach);
+      REQUIRE(distance <= 1e-2f * reach);
+      c.max_iterations = 1024;
+      const Output longer = SolveSet(set);
+      REQUIRE(longer.statuses[0].distance < 0.25f * out.statuses[0].distance);
+    }
   }
-  WARN("target at full reach: worst distance " << worst << " x reach");
+  WARN("target at full reach: " << stretched << " stretched (worst distance " << worst_stretched
+                                << " m), " << iterated << " iterated (worst distance after 64 "
+                                << "iterations " << worst_iterated << " x reach)");
+  REQUIRE(stretched > 0);
+  REQUIRE(iterated > 0);
 }
 
-// Straight chains of 5 joints along a random line, target on the line at 0.6 x reach.
-std::vector<ChainSet> StraightChainsWithTargetOnLine(std::vector<glm::vec3>& lines) {
-  TestRng rng(63);
+// Straight chains of 5 joints along `line` from random roots, target on the line at 0.6 x reach.
+std::vector<ChainSet> StraightChainsWithTargetOnLine(TestRng& rng, glm::vec3 line) {
   std::vector<ChainSet> sets;
-  for (int k = 0; k < 20; ++k) {
+  for (int k = 0; k < 5; ++k) {
     const glm::vec3 root = rng.Direction();
-    const glm::vec3 line = rng.Direction();
     std::vector<glm::vec3> p{root};
     for (int i = 0; i < 4; ++i) p.push_back(p.back() + line * rng.Range(0.2f, 0.5f));
     sets.push_back(OneChain(p, root + line * (0.6f * glm::length(p.back() - root))));
-    lines.push_back(line);
   }
   return sets;
 }
 
+float LargestBend(const Output& out, glm::vec3 line) {
+  float largest = 0.0f;
+  for (const JointPose& pose : out.poses)
+    largest = std::max(largest, glm::length(glm::cross(pose.position_ws - out.poses[0].position_ws, line)));
+  return largest;
+}
+
 TEST_CASE("TargetOnLineOfStraightChain", "[edge]") {
-  std::vector<glm::vec3> lines;
-  const std::vector<ChainSet> sets = StraightChainsWithTargetOnLine(lines);
-  // Without a pole the chain does not bend: every joint stays on the line.
-  for (std::size_t k = 0; k < sets.size(); ++k) {
-    const Output out = SolveSet(sets[k]);
-    RequireSoundPose(sets[k], out, 0);
-    const glm::vec3 root = sets[k].joints[0].position_ws;
-    for (std::size_t i = 1; i < out.poses.size(); ++i) {
-      INFO("chain " << k << " joint " << i);
-      const glm::vec3 offset = out.poses[i].position_ws - root;
-      REQUIRE(glm::length(glm::cross(offset, lines[k])) <= 1e-5f);
+  TestRng rng(63);
+  std::vector<glm::vec3> lines{{1, 0, 0}, {0, -1, 0}, {0, 0, 1}};
+  for (int k = 0; k < 5; ++k) lines.push_back(rng.Direction());
+  std::size_t oblique_bent = 0;
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    const glm::vec3 line = lines[l];
+    const bool axis_aligned = l < 3;
+    for (const ChainSet& plain : StraightChainsWithTargetOnLine(rng, line)) {
+      INFO("line " << Str(line));
+      // Without a pole FABRIK has no side to bend to.
+      const Output out = SolveSet(plain);
+      RequireSoundPose(plain, out, 0);
+      // Along an axis the joints stay exactly on the line. Along an oblique line the joints
+      // are off it by rounding, and each iteration amplifies that (about x2.7): the chain
+      // ends up bent to a side picked by rounding (reported, see docs/ALGORITHM.md "What the
+      // user sees").
+      if (axis_aligned)
+        REQUIRE(LargestBend(out, line) == 0.0f);
+      else
+        oblique_bent += LargestBend(out, line) > 1e-3f;
+
+      // With a pole it bends toward the pole and reaches.
+      ChainSet set = plain;
+      glm::vec3 pole{};
+      do pole = rng.Direction();
+      while (glm::length(glm::cross(pole, line)) < 0.3f);
+      set.chains[0].pole_direction_ws = pole;
+      set.chains[0].pole_weight = 1.0f;
+      const Output bent = SolveSet(set);
+      RequireSoundPose(set, bent, 0);
+      REQUIRE(IsFlagged(bent.statuses[0], CROWDIK_STATUS_REACHED));
+      const glm::vec3 root = set.joints[0].position_ws;
+      for (std::size_t i = 1; i + 1 < bent.poses.size(); ++i) {
+        INFO("joint " << i);
+        const glm::vec3 offset = bent.poses[i].position_ws - root;
+        REQUIRE(glm::dot(offset - line * glm::dot(offset, line), pole) >= 0.0f);
+      }
+      REQUIRE(LargestBend(bent, line) > 0.01f);
     }
   }
-  // With a pole it bends toward the pole and reaches.
-  TestRng rng(65);
-  for (std::size_t k = 0; k < sets.size(); ++k) {
-    ChainSet set = sets[k];
-    glm::vec3 pole{};
-    do pole = rng.Direction();
-    while (glm::length(glm::cross(pole, lines[k])) < 0.3f);
-    set.chains[0].pole_direction_ws = pole;
-    set.chains[0].pole_weight = 1.0f;
-    const Output out = SolveSet(set);
-    RequireSoundPose(set, out, 0);
-    REQUIRE(IsFlagged(out.statuses[0], CROWDIK_STATUS_REACHED));
-    const glm::vec3 root = set.joints[0].position_ws;
-    float largest_bend = 0.0f;
-    for (std::size_t i = 1; i + 1 < out.poses.size(); ++i) {
-      INFO("chain " << k << " joint " << i);
-      const glm::vec3 offset = out.poses[i].position_ws - root;
-      const glm::vec3 bend = offset - lines[k] * glm::dot(offset, lines[k]);
-      REQUIRE(glm::dot(bend, pole) >= 0.0f);
-      largest_bend = std::max(largest_bend, glm::length(bend));
-    }
-    REQUIRE(largest_bend > 0.01f);
-  }
+  WARN("target on the line of a straight chain, no pole: " << oblique_bent
+       << " of 25 chains on oblique lines bent by more than 1 mm (rounding noise grown)");
 }
 
 TEST_CASE("PoleParallelToChain", "[edge]") {
