@@ -23,6 +23,9 @@ layout(push_constant) uniform Dispatch {
   uint limit_count;
 };
 
+// AlignToPole's first bend, as a fraction of the chain's reach.
+const float kFirstBend = 0.05;
+
 vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
 vec4 Q4(float a[4]) { return vec4(a[0], a[1], a[2], a[3]); }
 
@@ -47,6 +50,10 @@ uint LimitIndex(uint i) { return joints[first_joint + i].limit; }
 
 bool Finite(float v) { return !isnan(v) && !isinf(v); }
 bool Finite(vec3 v) { return Finite(v.x) && Finite(v.y) && Finite(v.z); }
+// A position or direction whose squared length cannot overflow: |component| <= 1e9.
+bool Coordinate(vec3 v) {
+  return Finite(v) && abs(v.x) <= 1e9 && abs(v.y) <= 1e9 && abs(v.z) <= 1e9;
+}
 bool Finite(vec4 v) { return Finite(v.xyz) && Finite(v.w); }
 bool Weight(float w) { return Finite(w) && w >= 0.0 && w <= 1.0; }
 bool Unit(vec3 v) { return abs(Dot3(v, v) - 1.0) <= 1e-3; }
@@ -85,7 +92,7 @@ bool ValidateChain() {
   if (c.joint_count < 2u || c.joint_count > CROWDIK_MAX_JOINTS) return false;
   if (c.effector < 1u || c.effector >= c.joint_count) return false;
   if (c.max_iterations > CROWDIK_MAX_ITERATIONS) return false;
-  if (!Finite(V3(c.target_position_ws)) || !Finite(V3(c.pole_direction_ws)) ||
+  if (!Coordinate(V3(c.target_position_ws)) || !Coordinate(V3(c.pole_direction_ws)) ||
       !Finite(Q4(c.target_rotation_ws)) || !Finite(Q4(c.root_parent_rotation_ws)) ||
       !Finite(c.tolerance) || !(c.tolerance >= 0.0))
     return false;
@@ -95,7 +102,7 @@ bool ValidateChain() {
   if (c.pole_weight > 0.0 && !(Length3(V3(c.pole_direction_ws)) > 1e-6)) return false;
   for (uint i = 0u; i < c.joint_count; ++i) {
     Joint j = joints[first_joint + i];
-    if (!Finite(V3(j.position_ws)) || !Finite(Q4(j.rotation_ws)) || !Unit(Q4(j.rotation_ws)) ||
+    if (!Coordinate(V3(j.position_ws)) || !Finite(Q4(j.rotation_ws)) || !Unit(Q4(j.rotation_ws)) ||
         !Weight(j.orientation_weight))
       return false;
     if (j.limit != CROWDIK_NO_LIMIT && (j.limit >= limit_count || !ValidLimit(limits[j.limit])))
@@ -204,7 +211,7 @@ void StretchToward(vec3 to_target, float root_distance) {
   }
 }
 
-void AlignToPole() {
+void AlignToPole(float min_bend) {
   precise vec3 axis = t - root;
   float axis_length = Length3(axis);
   if (axis_length <= kTiny) return;
@@ -228,7 +235,6 @@ void AlignToPole() {
     } else {
       d = side;
     }
-    precise float min_bend = 1e-3 * reach;
     r = max(r, min_bend);
     precise vec3 placed = root + axis * along + d * r;
     p[i] = placed;
@@ -382,7 +388,10 @@ void main() {
   } else {
     for (uint k = 0u; k < chain.max_iterations; ++k) {
       if (Length3(p[e] - t) <= chain.tolerance) break;
-      if (chain.pole_weight > 0.0) AlignToPole();
+      if (chain.pole_weight > 0.0) {
+        precise float first_bend = kFirstBend * reach;
+        AlignToPole(k == 0u ? first_bend : 0.0);
+      }
       BackwardReach(orient);
       ForwardReach();
       iterations = k + 1u;

@@ -17,8 +17,15 @@ using namespace detail;
 
 namespace {
 
+// AlignToPole's first bend, as a fraction of the chain's reach.
+constexpr float kFirstBend = 0.05f;
+
 bool Finite(float v) { return std::isfinite(v); }
 bool Finite(Vec3 v) { return Finite(v.x) && Finite(v.y) && Finite(v.z); }
+// A position or direction whose squared length cannot overflow: |component| <= 1e9.
+bool Coordinate(Vec3 v) {
+  return Finite(v) && std::abs(v.x) <= 1e9f && std::abs(v.y) <= 1e9f && std::abs(v.z) <= 1e9f;
+}
 bool Finite(glm::quat q) { return Finite(q.x) && Finite(q.y) && Finite(q.z) && Finite(q.w); }
 bool Weight(float w) { return Finite(w) && w >= 0.0f && w <= 1.0f; }
 bool Unit(Vec3 v) { return std::abs(Dot3(v, v) - 1.0f) <= 1e-3f; }
@@ -171,7 +178,7 @@ void StretchToward(ChainState& s, Vec3 to_target, float root_distance) {
   }
 }
 
-void AlignToPole(ChainState& s) {
+void AlignToPole(ChainState& s, float min_bend) {
   Vec3 axis = s.t - s.root;
   const float axis_length = Length3(axis);
   if (axis_length <= kTiny) return;
@@ -192,7 +199,7 @@ void AlignToPole(ChainState& s) {
       dir = SafeNormalize(dir * (1.0f - w) + side * w, dir);
     else
       dir = side;
-    r = std::max(r, 1e-3f * s.reach);
+    r = std::max(r, min_bend);
     s.p[i] = s.root + axis * along + dir * r;
   }
 }
@@ -327,7 +334,8 @@ void SolveChain(const ChainBatch& batch, const ChainOutput& output, std::uint32_
   } else {
     for (std::uint32_t k = 0; k < chain.max_iterations; ++k) {
       if (Length3(s.p[s.e] - s.t) <= chain.tolerance) break;
-      if (chain.pole_weight > 0.0f) AlignToPole(s);
+      // The first alignment unfolds a (nearly) straight chain: see ALGORITHM.md, AlignToPole.
+      if (chain.pole_weight > 0.0f) AlignToPole(s, k == 0 ? kFirstBend * s.reach : 0.0f);
       BackwardReach(s, orient);
       ForwardReach(s);
       iterations = k + 1;
@@ -374,7 +382,7 @@ bool ValidateChain(const ChainBatch& batch, std::uint32_t index) {
   if (c.joint_count < 2 || c.joint_count > CROWDIK_MAX_JOINTS) return false;
   if (c.effector < 1 || c.effector >= c.joint_count) return false;
   if (c.max_iterations > CROWDIK_MAX_ITERATIONS) return false;
-  if (!Finite(c.target_position_ws) || !Finite(c.pole_direction_ws) ||
+  if (!Coordinate(c.target_position_ws) || !Coordinate(c.pole_direction_ws) ||
       !Finite(c.target_rotation_ws) || !Finite(c.root_parent_rotation_ws) ||
       !Finite(c.tolerance) || !(c.tolerance >= 0.0f))
     return false;
@@ -384,7 +392,7 @@ bool ValidateChain(const ChainBatch& batch, std::uint32_t index) {
   if (c.pole_weight > 0.0f && !(Length3(c.pole_direction_ws) > 1e-6f)) return false;
   for (std::uint32_t i = 0; i < c.joint_count; ++i) {
     const Joint& j = batch.joints[c.joint_offset + i];
-    if (!Finite(j.position_ws) || !Finite(j.rotation_ws) || !Unit(j.rotation_ws) ||
+    if (!Coordinate(j.position_ws) || !Finite(j.rotation_ws) || !Unit(j.rotation_ws) ||
         !Weight(j.orientation_weight))
       return false;
     if (j.limit != CROWDIK_NO_LIMIT &&
@@ -408,8 +416,9 @@ std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned t
   if (!error.empty()) return error;
   if (thread_count == 0) thread_count = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t total = batch.chains.size();
+  thread_count = static_cast<unsigned>(std::min<std::size_t>(thread_count, total / 2 + 1));
   const std::size_t per_thread = (total + thread_count - 1) / thread_count;
-  if (thread_count == 1 || total < 2 * thread_count) {
+  if (thread_count == 1) {
     SolveChains(batch, output, 0, total);
     return {};
   }

@@ -3,7 +3,8 @@
 // The same description and seed give the same batch on every machine: every random number comes
 // from splitmix64 and becomes a float by exact integer steps, and poses are built with + - * /
 // and sqrt only, which IEEE 754 rounds the same everywhere. Only the limit builders
-// (HingeLimit, ConeLimit, TwistLimit) evaluate std::cos/std::sin.
+// (HingeLimit, ConeLimit, TwistLimit) evaluate std::cos/std::sin, whose last bit may differ
+// between C libraries.
 #include <crowdik/scenarios.h>
 
 #include <cassert>
@@ -39,10 +40,19 @@ class Rng {
   }
   bool Chance(float p) { return Unit() < p; }
 
+  // Every draw is named before it is combined with another: the order in which a call's
+  // arguments or an operator's operands are evaluated is unspecified (GCC and Clang differ), so
+  // `f(Range(), Range())` would give different batches on different compilers.
+  glm::vec3 InCube() {
+    const float x = Range(-1.0f, 1.0f);
+    const float y = Range(-1.0f, 1.0f);
+    const float z = Range(-1.0f, 1.0f);
+    return glm::vec3(x, y, z);
+  }
   // Uniform in the unit ball, by rejection (no trigonometry, so no libm differences).
   glm::vec3 InBall() {
     for (;;) {
-      const glm::vec3 v(Range(-1.0f, 1.0f), Range(-1.0f, 1.0f), Range(-1.0f, 1.0f));
+      const glm::vec3 v = InCube();
       if (glm::dot(v, v) <= 1.0f) return v;
     }
   }
@@ -56,8 +66,9 @@ class Rng {
   // A uniformly random rotation: a point of the 4-ball, normalised.
   glm::quat Rotation() {
     for (;;) {
-      const glm::quat q(Range(-1.0f, 1.0f), Range(-1.0f, 1.0f), Range(-1.0f, 1.0f),
-                        Range(-1.0f, 1.0f));
+      const glm::vec3 xyz = InCube();
+      const float w = Range(-1.0f, 1.0f);
+      const glm::quat q(w, xyz.x, xyz.y, xyz.z);
       const float l2 = glm::dot(q, q);
       if (l2 > 1e-4f && l2 <= 1.0f) return q / std::sqrt(l2);
     }
@@ -86,7 +97,7 @@ Rng ChainRng(std::uint64_t seed, std::uint32_t c) { return Rng(Mix64(seed) ^ Mix
 // The shortest rotation taking +Y onto the unit vector d.
 glm::quat ArcFromUp(glm::vec3 d) {
   if (d.y < -0.999999f) return glm::quat(0.0f, 1.0f, 0.0f, 0.0f);  // half a turn about +X
-  return glm::normalize(glm::quat(1.0f + d.y, d.z, 0.0f, -d.x));    // (1 + Y.d, Y x d)
+  return glm::normalize(glm::quat(1.0f + d.y, d.z, 0.0f, -d.x));   // (1 + Y.d, Y x d)
 }
 
 enum class Degenerate {
@@ -107,7 +118,8 @@ enum class Degenerate {
 
 Degenerate DrawDegenerate(Rng& rng, bool enabled) {
   if (!enabled || !rng.Chance(0.05f)) return Degenerate::kNone;
-  return static_cast<Degenerate>(rng.Between(1, static_cast<std::uint32_t>(Degenerate::kCount) - 1));
+  return static_cast<Degenerate>(
+      rng.Between(1, static_cast<std::uint32_t>(Degenerate::kCount) - 1));
 }
 
 std::uint32_t DrawJointCount(Rng& rng, const RandomChainsDesc& desc, Degenerate kind) {
@@ -194,9 +206,12 @@ float Reach(const ChainSet& set, const Chain& c) {
 void PlaceTarget(ChainSet& set, Rng& rng, Chain& c) {
   const glm::vec3 root = JointsOf(set, c)[0].position_ws;
   const float reach = Reach(set, c);
-  c.target_position_ws = rng.Chance(0.7f)
-                             ? root + rng.InBall() * (0.9f * reach)
-                             : root + rng.OnSphere() * (reach * rng.Range(1.1f, 2.0f));
+  if (rng.Chance(0.7f)) {
+    c.target_position_ws = root + rng.InBall() * (0.9f * reach);
+    return;
+  }
+  const glm::vec3 direction = rng.OnSphere();
+  c.target_position_ws = root + direction * (reach * rng.Range(1.1f, 2.0f));
 }
 
 void MaybeMidChainEffector(Rng& rng, Chain& c) {
@@ -206,7 +221,8 @@ void MaybeMidChainEffector(Rng& rng, Chain& c) {
 void MaybeAddPole(Rng& rng, Chain& c) {
   if (!rng.Chance(0.4f)) return;
   // Any length will do: the solver only uses the pole's direction.
-  c.pole_direction_ws = rng.OnSphere() * rng.Range(0.5f, 2.0f);
+  const glm::vec3 direction = rng.OnSphere();
+  c.pole_direction_ws = direction * rng.Range(0.5f, 2.0f);
   c.pole_weight = rng.Chance(0.5f) ? 1.0f : rng.Range(0.1f, 1.0f);
 }
 
@@ -221,13 +237,17 @@ JointLimit RandomLimit(Rng& rng, glm::vec3 bone_ls) {
       axis = glm::cross(bone_ls, rng.OnSphere());
       if (glm::dot(axis, axis) > 0.01f) break;
     }
-    limit = HingeLimit(glm::normalize(axis), bone_ls, -rng.Range(0.0f, 30.0f) * kDegree,
-                       rng.Range(60.0f, 150.0f) * kDegree);
+    const float min_angle = -rng.Range(0.0f, 30.0f) * kDegree;
+    const float max_angle = rng.Range(60.0f, 150.0f) * kDegree;
+    limit = HingeLimit(glm::normalize(axis), bone_ls, min_angle, max_angle);
   } else {
     limit = ConeLimit(bone_ls, rng.Range(20.0f, 90.0f) * kDegree);
   }
-  if (rng.Chance(0.3f))
-    limit = TwistLimit(limit, -rng.Range(10.0f, 90.0f) * kDegree, rng.Range(10.0f, 90.0f) * kDegree);
+  if (rng.Chance(0.3f)) {
+    const float min_angle = -rng.Range(10.0f, 90.0f) * kDegree;
+    const float max_angle = rng.Range(10.0f, 90.0f) * kDegree;
+    limit = TwistLimit(limit, min_angle, max_angle);
+  }
   return limit;
 }
 
@@ -285,14 +305,30 @@ void PutNonFinite(ChainSet& set, Rng& rng, Chain& c) {
                                      : std::numeric_limits<float>::infinity();
   Joint& joint = JointsOf(set, c)[rng.Between(0, c.joint_count - 1)];
   switch (rng.Between(0, 7)) {
-    case 0: joint.position_ws[static_cast<int>(rng.Between(0, 2))] = bad; break;
-    case 1: joint.rotation_ws[static_cast<int>(rng.Between(0, 3))] = bad; break;
-    case 2: c.target_position_ws[static_cast<int>(rng.Between(0, 2))] = bad; break;
-    case 3: joint.orientation_weight = bad; break;
-    case 4: c.orientation_weight = bad; break;
-    case 5: c.pole_weight = bad; break;
-    case 6: c.ik_weight = bad; break;
-    default: c.tolerance = bad; break;
+    case 0:
+      joint.position_ws[static_cast<int>(rng.Between(0, 2))] = bad;
+      break;
+    case 1:
+      joint.rotation_ws[static_cast<int>(rng.Between(0, 3))] = bad;
+      break;
+    case 2:
+      c.target_position_ws[static_cast<int>(rng.Between(0, 2))] = bad;
+      break;
+    case 3:
+      joint.orientation_weight = bad;
+      break;
+    case 4:
+      c.orientation_weight = bad;
+      break;
+    case 5:
+      c.pole_weight = bad;
+      break;
+    case 6:
+      c.ik_weight = bad;
+      break;
+    default:
+      c.tolerance = bad;
+      break;
   }
 }
 
@@ -320,14 +356,29 @@ void ApplyDegenerate(ChainSet& set, Rng& rng, Chain& c, Degenerate kind) {
     case Degenerate::kTargetAtFullReach:
       c.target_position_ws = JointsOf(set, c)[0].position_ws + rng.OnSphere() * Reach(set, c);
       break;
-    case Degenerate::kStraightOnLine: TargetOnLine(set, rng, c, false); break;
-    case Degenerate::kStraightOnLineWithPole: TargetOnLine(set, rng, c, true); break;
-    case Degenerate::kPoleParallel: PoleParallel(set, rng, c); break;
-    case Degenerate::kNonFinite: PutNonFinite(set, rng, c); break;
-    case Degenerate::kBadEffector: BadEffector(rng, c); break;
-    case Degenerate::kBadLimitIndex: BadLimitIndex(set, rng, c); break;
-    case Degenerate::kNonUnitRotation: NonUnitRotation(set, rng, c); break;
-    default: break;  // the others are built into the pose or the joint count
+    case Degenerate::kStraightOnLine:
+      TargetOnLine(set, rng, c, false);
+      break;
+    case Degenerate::kStraightOnLineWithPole:
+      TargetOnLine(set, rng, c, true);
+      break;
+    case Degenerate::kPoleParallel:
+      PoleParallel(set, rng, c);
+      break;
+    case Degenerate::kNonFinite:
+      PutNonFinite(set, rng, c);
+      break;
+    case Degenerate::kBadEffector:
+      BadEffector(rng, c);
+      break;
+    case Degenerate::kBadLimitIndex:
+      BadLimitIndex(set, rng, c);
+      break;
+    case Degenerate::kNonUnitRotation:
+      NonUnitRotation(set, rng, c);
+      break;
+    default:
+      break;  // the others are built into the pose or the joint count
   }
 }
 
@@ -337,11 +388,10 @@ void AddChain(ChainSet& set, Rng& rng, const RandomChainsDesc& desc) {
   const bool straight =
       kind == Degenerate::kStraightOnLine || kind == Degenerate::kStraightOnLineWithPole;
   Limb limb = straight ? StraightLimb(rng, joint_count) : BentLimb(rng, joint_count);
-  if (kind == Degenerate::kZeroLengthBone && joint_count >= 2)
-    limb.length[rng.Between(0, joint_count - 2)] = 0.0f;
+  if (kind == Degenerate::kZeroLengthBone) limb.length[rng.Between(0, joint_count - 2)] = 0.0f;
 
   Chain c = PlainChain(rng, static_cast<std::uint32_t>(set.joints.size()), joint_count);
-  const glm::vec3 root(rng.Range(-5.0f, 5.0f), rng.Range(-5.0f, 5.0f), rng.Range(-5.0f, 5.0f));
+  const glm::vec3 root = rng.InCube() * 5.0f;
   AddJoints(set, rng, limb, root);
   if (desc.features) {
     MaybeMidChainEffector(rng, c);

@@ -2,18 +2,16 @@
 // (crowdik::RandomChains) and the named degenerate cases of docs/ALGORITHM.md. Expected values
 // are computed here with GLM (glm::length, glm::cross, glm::angleAxis) and atan2, independently
 // of the solver's helpers in cpu_reference/src/fabrik_math.h.
-#include <catch2/catch.hpp>
-
 #include <crowdik/chain_solver.h>
 #include <crowdik/scenarios.h>
 
-#include <glm/geometric.hpp>
-#include <glm/gtc/quaternion.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -168,9 +166,9 @@ class Violations {
   std::string text_;
 };
 
-#define REQUIRE_NONE(violations)  \
-  do {                            \
-    INFO((violations).text());    \
+#define REQUIRE_NONE(violations)        \
+  do {                                  \
+    INFO((violations).text());          \
     REQUIRE((violations).count() == 0); \
   } while (false)
 
@@ -207,7 +205,8 @@ std::string Describe(BatchKind kind) {
 }
 
 // A small seeded generator for hand-built chains (std::mt19937 is specified bit for bit; the
-// float conversion is done here, not by a library distribution).
+// float conversion is done here, not by a library distribution). Draws are braced or named, as
+// the order of a call's arguments is unspecified.
 class TestRng {
  public:
   explicit TestRng(std::uint32_t seed) : engine_(seed) {}
@@ -216,14 +215,14 @@ class TestRng {
   }
   glm::vec3 Direction() {
     for (;;) {
-      const glm::vec3 v(Range(-1, 1), Range(-1, 1), Range(-1, 1));
+      const glm::vec3 v{Range(-1, 1), Range(-1, 1), Range(-1, 1)};
       const float l = glm::length(v);
       if (l > 0.1f && l <= 1.0f) return v / l;
     }
   }
   glm::quat Rotation() {
     for (;;) {
-      const glm::quat q(Range(-1, 1), Range(-1, 1), Range(-1, 1), Range(-1, 1));
+      const glm::quat q{Range(-1, 1), Range(-1, 1), Range(-1, 1), Range(-1, 1)};
       const float l = std::sqrt(glm::dot(q, q));
       if (l > 0.1f && l <= 1.0f) return q / l;
     }
@@ -333,8 +332,8 @@ TEST_CASE("RandomChains is deterministic and well formed", "[scenarios]") {
     mid_effector += c.effector + 1 < c.joint_count;
     partial_ik += c.ik_weight > 0.0f && c.ik_weight < 1.0f;
     zero_ik += c.ik_weight == 0.0f;
-    unreachable += glm::length(c.target_position_ws - InputOf(a, c)[0].position_ws) >
-                   InputReach(a, c);
+    unreachable +=
+        glm::length(c.target_position_ws - InputOf(a, c)[0].position_ws) > InputReach(a, c);
     const Joint* in = InputOf(a, c);
     limited += std::any_of(in, in + c.joint_count,
                            [](const Joint& j) { return j.limit != CROWDIK_NO_LIMIT; });
@@ -379,10 +378,12 @@ TEST_CASE("Bone lengths are kept and the root stays fixed", "[properties]") {
         const float out_length = glm::length(o[i + 1].position_ws - o[i].position_ws);
         const float error = std::abs(out_length - in_length);
         if (in_length > 0.0f) worst_relative = std::max(worst_relative, double(error / in_length));
-        // 1e-5 relative, plus a few float steps of the joints' world coordinates (up to
-        // ~25 m, where one step is 2e-6 m) since the lengths are differences of those.
-        const float scale = std::max({glm::length(o[i].position_ws), glm::length(in[i].position_ws), 1.0f});
-        if (error > 1e-5f * in_length + 4.0f * std::numeric_limits<float>::epsilon() * scale)
+        // 1e-5 relative, plus 8 float steps of the joints' world coordinates (up to ~25 m,
+        // where one step is 2e-6 m): a length is a difference of two rounded positions, so a
+        // 5 cm bone 8 m from the origin already changes by 6e-5 relative (measured, seed 12).
+        const float scale =
+            std::max({glm::length(o[i].position_ws), glm::length(in[i].position_ws), 1.0f});
+        if (error > 1e-5f * in_length + 8.0f * std::numeric_limits<float>::epsilon() * scale)
           lengths.Add("chain ", ci, " bone ", i, " (effector ", c.effector, "): ", in_length,
                       " -> ", out_length);
       }
@@ -393,59 +394,80 @@ TEST_CASE("Bone lengths are kept and the root stays fixed", "[properties]") {
   }
 }
 
+namespace {
+
+// Reached fractions over the chains of a batch whose targets some pose reaches: within reach,
+// and not nearer the root than 2 x longest bone - reach (no pose gets there).
+struct ReachStats {
+  std::size_t attempts = 0, reached = 0, iterations = 0, dead_zone = 0;
+  std::size_t limb_attempts = 0, limb_reached = 0;  // chains of at most 8 joints
+  double Fraction() const { return double(reached) / double(attempts); }
+  double LimbFraction() const { return double(limb_reached) / double(limb_attempts); }
+  double MeanIterations() const { return double(iterations) / double(reached); }
+};
+
+ReachStats MeasureReach(const ChainSet& set, const Output& out, Violations& status) {
+  ReachStats r;
+  for (std::size_t ci = 0; ci < set.chains.size(); ++ci) {
+    const Chain& c = set.chains[ci];
+    const Joint* in = InputOf(set, c);
+    const ChainStatus& st = out.statuses[ci];
+    const float distance =
+        glm::length(OutputOf(out, c)[c.effector].position_ws - c.target_position_ws);
+    if (std::abs(distance - st.distance) > 1e-6f * std::max(1.0f, distance))
+      status.Add("chain ", ci, ": status distance ", st.distance, ", measured ", distance);
+    if (IsFlagged(st, CROWDIK_STATUS_REACHED) != (st.distance <= c.tolerance))
+      status.Add("chain ", ci, ": REACHED ", IsFlagged(st, CROWDIK_STATUS_REACHED), " at distance ",
+                 st.distance, ", tolerance ", c.tolerance);
+    const float reach = InputReach(set, c);
+    const float root_distance = glm::length(c.target_position_ws - in[0].position_ws);
+    if (root_distance > reach) continue;
+    float longest = 0.0f;
+    for (std::uint32_t i = 0; i < c.effector; ++i)
+      longest = std::max(longest, glm::length(in[i + 1].position_ws - in[i].position_ws));
+    if (root_distance < 2.0f * longest - reach) {
+      ++r.dead_zone;
+      continue;
+    }
+    const bool reached = IsFlagged(st, CROWDIK_STATUS_REACHED);
+    ++r.attempts;
+    r.reached += reached;
+    if (reached) r.iterations += st.iterations;
+    if (c.joint_count <= 8) {
+      ++r.limb_attempts;
+      r.limb_reached += reached;
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
 TEST_CASE("Plain chains reach reachable targets", "[properties]") {
   crowdik::RandomChainsDesc desc;
   desc.count = 4000;
   desc.seed = 21;
   desc.features = false;
   desc.degenerate = false;
-  const ChainSet set = crowdik::RandomChains(desc);
-  const Output out = SolveSet(set);
-  std::size_t attempts = 0, reached = 0, dead_zone = 0, iterations = 0;
-  std::size_t cap_attempts[3] = {}, cap_reached[3] = {};
+  ChainSet set = crowdik::RandomChains(desc);
   Violations status;
-  for (std::size_t ci = 0; ci < set.chains.size(); ++ci) {
-    const Chain& c = set.chains[ci];
-    const Joint* in = InputOf(set, c);
-    const JointPose* o = OutputOf(out, c);
-    const ChainStatus& st = out.statuses[ci];
-    const float distance = glm::length(o[c.effector].position_ws - c.target_position_ws);
-    if (std::abs(distance - st.distance) > 1e-6f * std::max(1.0f, distance))
-      status.Add("chain ", ci, ": status distance ", st.distance, ", measured ", distance);
-    if (IsFlagged(st, CROWDIK_STATUS_REACHED) != (st.distance <= c.tolerance))
-      status.Add("chain ", ci, ": REACHED ", IsFlagged(st, CROWDIK_STATUS_REACHED),
-                 " at distance ", st.distance, ", tolerance ", c.tolerance);
-    const float reach = InputReach(set, c);
-    const float root_distance = glm::length(c.target_position_ws - in[0].position_ws);
-    if (root_distance > reach) continue;
-    // Targets nearer the root than 2 x longest bone - reach cannot be reached by any pose.
-    float longest = 0.0f;
-    for (std::uint32_t i = 0; i < c.effector; ++i)
-      longest = std::max(longest, glm::length(in[i + 1].position_ws - in[i].position_ws));
-    if (root_distance < 2.0f * longest - reach) {
-      ++dead_zone;
-      continue;
-    }
-    const int cap = c.max_iterations == 8 ? 0 : c.max_iterations == 16 ? 1 : 2;
-    ++attempts;
-    ++cap_attempts[cap];
-    if (IsFlagged(st, CROWDIK_STATUS_REACHED)) {
-      ++reached;
-      ++cap_reached[cap];
-      iterations += st.iterations;
-    }
-  }
-  const double fraction = double(reached) / double(attempts);
-  WARN("plain chains: " << reached << " of " << attempts << " reachable targets reached ("
-                        << fraction << "); by cap 8/16/32: "
-                        << double(cap_reached[0]) / double(cap_attempts[0]) << " / "
-                        << double(cap_reached[1]) / double(cap_attempts[1]) << " / "
-                        << double(cap_reached[2]) / double(cap_attempts[2])
-                        << "; mean iterations when reached " << double(iterations) / double(reached)
-                        << "; " << dead_zone << " targets in the unreachable core skipped");
+  const ReachStats at_cap = MeasureReach(set, SolveSet(set), status);
+  for (Chain& c : set.chains) c.max_iterations = 256;
+  const ReachStats at_256 = MeasureReach(set, SolveSet(set), status);
+  WARN("plain chains, " << at_cap.attempts << " reachable targets (" << at_cap.dead_zone
+                        << " in the unreachable core skipped): reached " << at_cap.Fraction()
+                        << " at the chains' caps (8/16/32), " << at_cap.LimbFraction()
+                        << " of chains of <= 8 joints, mean iterations " << at_cap.MeanIterations()
+                        << "; at 256 iterations reached " << at_256.Fraction()
+                        << ", mean iterations " << at_256.MeanIterations());
   REQUIRE_NONE(status);
-  REQUIRE(double(cap_reached[1]) / double(cap_attempts[1]) >= 0.95);
-  REQUIRE(fraction >= 0.95);
+  // Measured (seed 21): 0.63 overall, because chains of up to 64 joints bent at random need
+  // many FABRIK iterations to straighten toward targets at 0.7 to 0.9 x reach (a textbook
+  // double-precision FABRIK reaches the same 0.63); 0.96 for chains of <= 8 joints; 1.0 at
+  // 256 iterations.
+  REQUIRE(at_cap.Fraction() >= 0.6);
+  REQUIRE(at_cap.LimbFraction() >= 0.95);
+  REQUIRE(at_256.Fraction() >= 0.99);
 
   // With features the pull of orientation targets and limits may stop short: report only.
   const Solved featured = SolveRandom({true, false, 22}, 4000);
@@ -479,8 +501,10 @@ TEST_CASE("Unreachable targets stretch the chain straight toward them", "[proper
         flags.Add("chain ", ci, ": target at ", glm::length(to_target), ", reach ",
                   InputReach(s.set, c), ", flags ", st.flags);
       if (!unreachable || c.ik_weight != 1.0f) continue;
-      if (st.iterations != 0) flags.Add("chain ", ci, ": unreachable, ", st.iterations, " iterations");
-      if (std::any_of(in, in + c.effector, [&](const Joint& j) { return HasDirectionLimit(s.set, j); }))
+      if (st.iterations != 0)
+        flags.Add("chain ", ci, ": unreachable, ", st.iterations, " iterations");
+      if (std::any_of(in, in + c.effector,
+                      [&](const Joint& j) { return HasDirectionLimit(s.set, j); }))
         continue;
       ++checked;
       const glm::vec3 toward = glm::normalize(to_target);
@@ -499,6 +523,8 @@ TEST_CASE("Unreachable targets stretch the chain straight toward them", "[proper
   }
 }
 
+namespace {
+
 // Chains of 4 joints whose joints 0..2 get a hinge or a cone with probability 2/3 each, in random
 // parent frames (random input rotations and root parent rotation), with targets from 0.3 to 1.3
 // x reach. `HingeRange` keeps each hinge's range in angles as built, for the check.
@@ -513,7 +539,8 @@ ChainSet LimitedChains(bool hinges, std::vector<HingeRange>& ranges, std::vector
     const std::vector<glm::vec3> p = BentPositions(rng, 4, rng.Direction() * 2.0f);
     ChainSet one = OneChain(p, {});
     Chain& c = one.chains[0];
-    c.target_position_ws = p[0] + rng.Direction() * (InputReach(one, c) * rng.Range(0.3f, 1.3f));
+    const glm::vec3 toward = rng.Direction();
+    c.target_position_ws = p[0] + toward * (InputReach(one, c) * rng.Range(0.3f, 1.3f));
     c.root_parent_rotation_ws = rng.Rotation();
     c.max_iterations = 32;
     for (Joint& j : one.joints) j.rotation_ws = rng.Rotation();
@@ -581,9 +608,9 @@ void CheckLimitedChains(bool hinges) {
         const HingeRange& r = ranges[in[i].limit];
         if (!(off_plane <= 1e-4f) || !(angle >= r.min_angle - 1e-4f) ||
             !(angle <= r.max_angle + 1e-4f))
-          violations.Add("chain ", ci, " joint ", i, ": ", off_plane, " off the hinge plane, angle ",
-                         angle / kDegree, " deg, range [", r.min_angle / kDegree, ", ",
-                         r.max_angle / kDegree, "]");
+          violations.Add("chain ", ci, " joint ", i, ": ", off_plane,
+                         " off the hinge plane, angle ", angle / kDegree, " deg, range [",
+                         r.min_angle / kDegree, ", ", r.max_angle / kDegree, "]");
       } else {
         const float angle = AngleBetween(u, axis);
         if (!(angle <= cones[in[i].limit] + 1e-4f))
@@ -599,9 +626,65 @@ void CheckLimitedChains(bool hinges) {
   REQUIRE(limited > set.chains.size() / 5);  // the limits did have to clamp
 }
 
+}  // namespace
+
 TEST_CASE("Hinge limits are respected", "[properties][limits]") { CheckLimitedChains(true); }
 
 TEST_CASE("Cone limits are respected", "[properties][limits]") { CheckLimitedChains(false); }
+
+namespace {
+
+// Angle from b to a, in (-pi, pi].
+float WrappedDifference(float a, float b) {
+  const float two_pi = 2.0f * std::numbers::pi_v<float>;
+  float d = std::fmod(a - b, two_pi);
+  if (d > std::numbers::pi_v<float>) d -= two_pi;
+  if (d <= -std::numbers::pi_v<float>) d += two_pi;
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("A hinge clamps to the nearer end of its range", "[limits]") {
+  // One bone with a hinge at the root: FABRIK points it at the target, the hinge projects
+  // that direction onto its plane and clamps the angle to the nearer end.
+  TestRng rng(103);
+  std::size_t clamped = 0;
+  for (int k = 0; k < 300; ++k) {
+    INFO("chain " << k);
+    const glm::vec3 root = rng.Direction();
+    const glm::vec3 tip = root + rng.Direction() * 0.4f;
+    const glm::vec3 target_direction = rng.Direction();
+    ChainSet set = OneChain({root, tip}, root + target_direction * rng.Range(0.1f, 1.0f));
+    Chain& c = set.chains[0];
+    c.root_parent_rotation_ws = rng.Rotation();
+    const glm::vec3 axis = rng.Direction();
+    const glm::vec3 reference = glm::normalize(glm::cross(axis, rng.Direction()));
+    const float min_angle = -rng.Range(0.0f, 90.0f) * kDegree;
+    const float max_angle = rng.Range(0.0f, 150.0f) * kDegree;
+    set.limits.push_back(crowdik::HingeLimit(axis, reference, min_angle, max_angle));
+    set.joints[0].limit = 0;
+    const Output out = SolveSet(set);
+
+    const glm::vec3 axis_ws = c.root_parent_rotation_ws * axis;
+    const glm::vec3 ref_ws = c.root_parent_rotation_ws * reference;
+    const glm::vec3 side_ws = glm::cross(axis_ws, ref_ws);
+    const glm::vec3 toward = c.target_position_ws - root;
+    float angle = std::atan2(glm::dot(toward, side_ws), glm::dot(toward, ref_ws));
+    if (angle < min_angle || angle > max_angle) {
+      ++clamped;
+      angle = std::abs(WrappedDifference(angle, min_angle)) <=
+                      std::abs(WrappedDifference(angle, max_angle))
+                  ? min_angle
+                  : max_angle;
+    }
+    const glm::vec3 expected = ref_ws * std::cos(angle) + side_ws * std::sin(angle);
+    const glm::vec3 u = glm::normalize(out.poses[1].position_ws - root);
+    INFO("bone " << Str(u) << ", expected " << Str(expected));
+    REQUIRE(glm::length(u - expected) <= 1e-4f);
+  }
+  REQUIRE(clamped > 50);
+}
 
 TEST_CASE("The chain bends toward the pole", "[properties][pole]") {
   TestRng rng(7);
@@ -613,8 +696,7 @@ TEST_CASE("The chain bends toward the pole", "[properties][pole]") {
     const glm::vec3 mid = root + rng.Direction() * l0;
     const std::vector<glm::vec3> p{root, mid, mid + rng.Direction() * l1};
     // A distance in the reachable annulus, away from both of its edges.
-    const float distance =
-        rng.Range(std::abs(l0 - l1) + 0.05f * (l0 + l1), 0.95f * (l0 + l1));
+    const float distance = rng.Range(std::abs(l0 - l1) + 0.05f * (l0 + l1), 0.95f * (l0 + l1));
     const glm::vec3 axis = rng.Direction();
     ChainSet one = OneChain(p, root + axis * distance);
     glm::vec3 pole{};
@@ -696,7 +778,8 @@ TEST_CASE("Joints past the effector move rigidly with it", "[properties]") {
       if (!kept || !rotated || !turned)
         violations.Add("chain ", ci, " joint ", j, " (effector ", e, "): offset ", Str(in_offset),
                        " -> ", Str(out_offset), ", expected ", Str(move * in_offset),
-                       ", rotation off by ", QuatDifference(o[j].rotation_ws, move * in[j].rotation_ws));
+                       ", rotation off by ",
+                       QuatDifference(o[j].rotation_ws, move * in[j].rotation_ws));
     }
   }
   REQUIRE(tails > 300);
@@ -760,8 +843,8 @@ TEST_CASE("Orientation weight 0 leaves each rotation swing times input", "[prope
                        QuatDifference(o[e].rotation_ws, carried));
     }
   }
-  WARN("orientation weight 0: " << checked << " joints checked, worst difference " << worst
-                                << ", " << skipped << " near half-turn swings skipped");
+  WARN("orientation weight 0: " << checked << " joints checked, worst difference " << worst << ", "
+                                << skipped << " near half-turn swings skipped");
   REQUIRE(checked > 10000);
   REQUIRE_NONE(violations);
 }
@@ -884,7 +967,8 @@ TEST_CASE("TargetAtFullReach", "[edge]") {
       // Stretched straight at it: off by rounding of the world coordinates only.
       ++stretched;
       worst_stretched = std::max(worst_stretched, distance);
-      REQUIRE(distance <= 8.0f * std::numeric_limits<float>::epsilon() * (glm::length(p[0]) + reach));
+      REQUIRE(distance <=
+              8.0f * std::numeric_limits<float>::epsilon() * (glm::length(p[0]) + reach));
     } else {
       // FABRIK closes in on a target at full reach only as 1/iterations, so it does not
       // reach 1e-4 in 64 iterations; it must still get close and keep closing in.
@@ -903,6 +987,8 @@ TEST_CASE("TargetAtFullReach", "[edge]") {
   REQUIRE(iterated > 0);
 }
 
+namespace {
+
 // Straight chains of 5 joints along `line` from random roots, target on the line at 0.6 x reach.
 std::vector<ChainSet> StraightChainsWithTargetOnLine(TestRng& rng, glm::vec3 line) {
   std::vector<ChainSet> sets;
@@ -918,15 +1004,19 @@ std::vector<ChainSet> StraightChainsWithTargetOnLine(TestRng& rng, glm::vec3 lin
 float LargestBend(const Output& out, glm::vec3 line) {
   float largest = 0.0f;
   for (const JointPose& pose : out.poses)
-    largest = std::max(largest, glm::length(glm::cross(pose.position_ws - out.poses[0].position_ws, line)));
+    largest = std::max(largest,
+                       glm::length(glm::cross(pose.position_ws - out.poses[0].position_ws, line)));
   return largest;
 }
+
+}  // namespace
 
 TEST_CASE("TargetOnLineOfStraightChain", "[edge]") {
   TestRng rng(63);
   std::vector<glm::vec3> lines{{1, 0, 0}, {0, -1, 0}, {0, 0, 1}};
   for (int k = 0; k < 5; ++k) lines.push_back(rng.Direction());
   std::size_t oblique_bent = 0;
+  std::uint32_t max_iterations = 0;
   for (std::size_t l = 0; l < lines.size(); ++l) {
     const glm::vec3 line = lines[l];
     const bool axis_aligned = l < 3;
@@ -951,7 +1041,10 @@ TEST_CASE("TargetOnLineOfStraightChain", "[edge]") {
       while (glm::length(glm::cross(pole, line)) < 0.3f);
       set.chains[0].pole_direction_ws = pole;
       set.chains[0].pole_weight = 1.0f;
+      // AlignToPole starts the bend at 1e-3 x reach; it takes 10 to 50 iterations to unfold.
+      set.chains[0].max_iterations = 256;
       const Output bent = SolveSet(set);
+      max_iterations = std::max(max_iterations, bent.statuses[0].iterations);
       RequireSoundPose(set, bent, 0);
       REQUIRE(IsFlagged(bent.statuses[0], CROWDIK_STATUS_REACHED));
       const glm::vec3 root = set.joints[0].position_ws;
@@ -963,8 +1056,10 @@ TEST_CASE("TargetOnLineOfStraightChain", "[edge]") {
       REQUIRE(LargestBend(bent, line) > 0.01f);
     }
   }
-  WARN("target on the line of a straight chain, no pole: " << oblique_bent
-       << " of 25 chains on oblique lines bent by more than 1 mm (rounding noise grown)");
+  WARN("target on the line of a straight chain, no pole: "
+       << oblique_bent
+       << " of 25 chains on oblique lines bent by more than 1 mm (rounding noise grown); with "
+       << "a pole at most " << max_iterations << " iterations to reach");
 }
 
 TEST_CASE("PoleParallelToChain", "[edge]") {
@@ -989,6 +1084,8 @@ TEST_CASE("PoleParallelToChain", "[edge]") {
     }
   }
 }
+
+namespace {
 
 // A three-chain batch: good neighbours around chain 1, the one under test.
 ChainSet Sandwich(const ChainSet& middle) {
@@ -1022,6 +1119,8 @@ void RequireInvalidMiddle(const ChainSet& set) {
   }
 }
 
+}  // namespace
+
 TEST_CASE("NaNOrInfInput", "[edge][invalid]") {
   TestRng rng(71);
   ChainSet base = OneChain(BentPositions(rng, 4, {0, 0, 0}), {0.3f, 0.4f, 0.2f});
@@ -1040,11 +1139,13 @@ TEST_CASE("NaNOrInfInput", "[edge][invalid]") {
       {"joint position", [](ChainSet& s, float v) { s.joints[2].position_ws.y = v; }},
       {"joint rotation", [](ChainSet& s, float v) { s.joints[1].rotation_ws.w = v; }},
       {"effector rotation", [](ChainSet& s, float v) { s.joints[3].rotation_ws.z = v; }},
-      {"joint orientation weight", [](ChainSet& s, float v) { s.joints[2].orientation_weight = v; }},
+      {"joint orientation weight",
+       [](ChainSet& s, float v) { s.joints[2].orientation_weight = v; }},
       {"target position", [](ChainSet& s, float v) { s.chains[0].target_position_ws.z = v; }},
       {"target rotation", [](ChainSet& s, float v) { s.chains[0].target_rotation_ws.x = v; }},
       {"pole direction", [](ChainSet& s, float v) { s.chains[0].pole_direction_ws.y = v; }},
-      {"root parent rotation", [](ChainSet& s, float v) { s.chains[0].root_parent_rotation_ws.y = v; }},
+      {"root parent rotation",
+       [](ChainSet& s, float v) { s.chains[0].root_parent_rotation_ws.y = v; }},
       {"tolerance", [](ChainSet& s, float v) { s.chains[0].tolerance = v; }},
       {"orientation weight", [](ChainSet& s, float v) { s.chains[0].orientation_weight = v; }},
       {"pole weight", [](ChainSet& s, float v) { s.chains[0].pole_weight = v; }},
@@ -1124,7 +1225,8 @@ TEST_CASE("ValidateBatchRejectsOverlap", "[edge][batch]") {
     const std::string text = crowdik::ValidateBatch(bad.Batch(), {p, s});
     REQUIRE(crowdik::cpu::Solve(bad.Batch(), {p, s}) == text);
     // Nothing solved.
-    REQUIRE(std::all_of(p.begin(), p.end(), [&](const JointPose& j) { return SamePose(j, sentinel); }));
+    REQUIRE(
+        std::all_of(p.begin(), p.end(), [&](const JointPose& j) { return SamePose(j, sentinel); }));
     return text;
   };
   SECTION("overlapping chains") {

@@ -126,7 +126,7 @@ TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "
   context_desc.validation = true;
   auto context = MakeContext(context_desc);
   vk::ChainSolverDesc solver_desc;
-  solver_desc.max_buffer_bytes = 32 << 10;
+  solver_desc.max_buffer_bytes = 1 << 20;  // the limits fit one buffer, the joints need chunks
   auto solver = MakeSolver(*context, solver_desc);
   RandomChainsDesc desc;
   desc.count = 3000;
@@ -140,6 +140,7 @@ TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "
     INFO(error.message);
     REQUIRE_FALSE(error);
   }
+  CHECK(solver->last_timings().chunks > 1);
   RequireEquivalent(*context, set, cpu, gpu);
   solver.reset();
   REQUIRE(context->validation_messages() == 0);

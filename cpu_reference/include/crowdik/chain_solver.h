@@ -37,6 +37,7 @@ std::string ValidateBatch(const ChainBatch& batch, const ChainOutput& output);
 
 // Returns true when chain `index` of the batch is solvable (docs/ALGORITHM.md, "Validate").
 // A chain that is not is flagged CROWDIK_STATUS_INVALID and its input pose copied to the output.
+// Requires ValidateBatch to have accepted the batch (the chain's joints must exist).
 bool ValidateChain(const ChainBatch& batch, std::uint32_t index);
 
 namespace cpu {
