@@ -15,3 +15,8 @@ add_test(NAME vk_validation COMMAND host_tests "[validation]")
 add_test(NAME vk_errors COMMAND host_tests "[errors]")
 # The validation run must not pick up a user's layer settings file.
 set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PATH=/nonexistent")
+
+# find_package(crowdik) from an installed tree, as a user's project does.
+add_test(NAME find_package COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR}
+         -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
