@@ -9,7 +9,7 @@ add_custom_command(
   COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 --quiet
           -I${PROJECT_SOURCE_DIR}/cpu_reference/include -I${CMAKE_CURRENT_SOURCE_DIR}
           --vn kChainSolverSpv -o ${spv_header} ${CMAKE_CURRENT_SOURCE_DIR}/chain_solver.comp
-  DEPENDS chain_solver.comp fabrik_math.glsl ${PROJECT_SOURCE_DIR}/cpu_reference/include/crowdik/layout.h
+  DEPENDS chain_solver.comp chain_stages.glsl fabrik_math.glsl ${PROJECT_SOURCE_DIR}/cpu_reference/include/crowdik/layout.h
   COMMENT "glslangValidator chain_solver.comp"
   VERBATIM)
 add_custom_target(crowdik_shaders DEPENDS ${spv_header})

@@ -1,0 +1,365 @@
+// The stages of the chain solver (docs/ALGORITHM.md), shared by the kernels that solve chains:
+// chain_solver.comp (chains read from buffers) and humanoid_solver.comp (chains built from a
+// humanoid's pose). Before including this file the includer declares the `limits` buffer and
+// `limit_count`, and defines the accessors of the current chain's input joints, i counted from
+// the chain's root:
+//   vec3 InputPosition(uint i); vec4 InputRotation(uint i); float InputOrientationWeight(uint i);
+//   uint LimitIndex(uint i);
+// Same stage names and operations as cpu_reference/src/chain_solver.cpp.
+
+// The per-chain working set of docs/ALGORITHM.md "Setup" (ChainState in the CPU reference).
+Chain chain;
+uint n, e;
+vec3 root, t;
+float reach;
+bool limited;
+bool direction_limits;  // some bone has a hinge or cone limit
+bool orientation_pull;  // the orientation target pulls some bone
+float bone_length[CROWDIK_MAX_JOINTS];
+vec3 input_dir[CROWDIK_MAX_JOINTS];
+vec3 dir[CROWDIK_MAX_JOINTS];
+vec3 p[CROWDIK_MAX_JOINTS];
+vec4 q[CROWDIK_MAX_JOINTS];
+
+
+bool Finite(float v) { return !isnan(v) && !isinf(v); }
+bool Finite(vec3 v) { return Finite(v.x) && Finite(v.y) && Finite(v.z); }
+// A position or direction whose squared length cannot overflow: |component| <= 1e9.
+bool Coordinate(vec3 v) {
+  return Finite(v) && abs(v.x) <= 1e9 && abs(v.y) <= 1e9 && abs(v.z) <= 1e9;
+}
+bool Finite(vec4 v) { return Finite(v.xyz) && Finite(v.w); }
+bool Weight(float w) { return Finite(w) && w >= 0.0 && w <= 1.0; }
+bool Unit(vec3 v) { return abs(Dot3(v, v) - 1.0) <= 1e-3; }
+bool Unit(vec4 q) { return abs(QuatDot(q, q) - 1.0) <= 1e-3; }
+bool UnitPair(float c, float s) {
+  precise float r = c * c + s * s - 1.0;
+  return abs(r) <= 1e-3;
+}
+
+bool ValidLimit(JointLimit l) {
+  const uint known = CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE | CROWDIK_LIMIT_TWIST;
+  bool hinge = (l.type & CROWDIK_LIMIT_HINGE) != 0u;
+  bool cone = (l.type & CROWDIK_LIMIT_CONE) != 0u;
+  bool twist = (l.type & CROWDIK_LIMIT_TWIST) != 0u;
+  if ((l.type & ~known) != 0u || (hinge && cone)) return false;
+  if (!Finite(V3(l.axis_ls)) || !Finite(V3(l.reference_ls)) ||
+      !Finite(vec4(l.hinge_min_cos, l.hinge_min_sin, l.hinge_max_cos, l.hinge_max_sin)) ||
+      !Finite(vec4(l.cone_cos, l.cone_sin, l.twist_min_half_cos, l.twist_min_half_sin)) ||
+      !Finite(l.twist_max_half_cos) || !Finite(l.twist_max_half_sin))
+    return false;
+  if ((hinge || cone) && !Unit(V3(l.axis_ls))) return false;
+  if (hinge && (!Unit(V3(l.reference_ls)) || abs(Dot3(V3(l.axis_ls), V3(l.reference_ls))) > 1e-3 ||
+                !UnitPair(l.hinge_min_cos, l.hinge_min_sin) ||
+                !UnitPair(l.hinge_max_cos, l.hinge_max_sin)))
+    return false;
+  if (cone && !UnitPair(l.cone_cos, l.cone_sin)) return false;
+  if (twist && (!UnitPair(l.twist_min_half_cos, l.twist_min_half_sin) ||
+                !UnitPair(l.twist_max_half_cos, l.twist_max_half_sin) ||
+                l.twist_min_half_cos < 0.0 || l.twist_max_half_cos < 0.0))
+    return false;
+  return true;
+}
+
+bool ValidateChain() {
+  Chain c = chain;
+  if (c.joint_count < 2u || c.joint_count > CROWDIK_MAX_JOINTS) return false;
+  if (c.effector < 1u || c.effector >= c.joint_count) return false;
+  if (c.max_iterations > CROWDIK_MAX_ITERATIONS) return false;
+  if (!Coordinate(V3(c.target_position_ws)) || !Coordinate(V3(c.pole_direction_ws)) ||
+      !Finite(Q4(c.target_rotation_ws)) || !Finite(Q4(c.root_parent_rotation_ws)) ||
+      !Finite(c.tolerance) || !(c.tolerance >= 0.0))
+    return false;
+  if (!Weight(c.orientation_weight) || !Weight(c.pole_weight) || !Weight(c.ik_weight))
+    return false;
+  if (!Unit(Q4(c.target_rotation_ws)) || !Unit(Q4(c.root_parent_rotation_ws))) return false;
+  if (c.pole_weight > 0.0 && !(Length3(V3(c.pole_direction_ws)) > 1e-6)) return false;
+  for (uint i = 0u; i < c.joint_count; ++i) {
+    vec4 rotation = InputRotation(i);
+    uint limit = LimitIndex(i);
+    if (!Coordinate(InputPosition(i)) || !Finite(rotation) || !Unit(rotation) ||
+        !Weight(InputOrientationWeight(i)))
+      return false;
+    if (limit != CROWDIK_NO_LIMIT && (limit >= limit_count || !ValidLimit(limits[limit])))
+      return false;
+  }
+  return true;
+}
+
+bool HasDirectionLimit(uint i);
+
+void Setup() {
+  for (uint i = 0u; i + 1u < n; ++i) {
+    precise vec3 bone = InputPosition(i + 1u) - InputPosition(i);
+    bone_length[i] = Length3(bone);
+    input_dir[i] = SafeNormalize(bone, vec3(0.0));
+  }
+  precise float sum = 0.0;
+  for (uint i = 0u; i < e; ++i) sum = sum + bone_length[i];
+  reach = sum;
+  direction_limits = false;
+  for (uint i = 0u; i < e; ++i) direction_limits = direction_limits || HasDirectionLimit(i);
+  orientation_pull = chain.orientation_weight > 0.0;
+  for (uint i = 0u; i < n; ++i) p[i] = InputPosition(i);
+  root = InputPosition(0u);
+  t = V3(chain.target_position_ws);
+  limited = false;
+}
+
+vec4 ParentFrame(uint i) {
+  if (i == 0u) return Q4(chain.root_parent_rotation_ws);
+  if (bone_length[i - 1u] > kTiny)
+    return QuatMul(SwingBetween(input_dir[i - 1u], dir[i - 1u]), InputRotation(i - 1u));
+  return InputRotation(i - 1u);
+}
+
+float Cross2(float ax, float ay, float bx, float by) {
+  precise float r = ax * by - ay * bx;
+  return r;
+}
+
+vec3 ApplyJointLimit(uint i, vec3 u) {
+  JointLimit l = limits[LimitIndex(i)];
+  vec4 frame = ParentFrame(i);
+  vec3 axis = QuatRotate(frame, V3(l.axis_ls));
+  if ((l.type & CROWDIK_LIMIT_HINGE) != 0u) {
+    vec3 ref = QuatRotate(frame, V3(l.reference_ls));
+    vec3 side = Cross3(axis, ref);
+    precise float x = Dot3(u, ref);
+    precise float y = Dot3(u, side);
+    precise float r = sqrt(x * x + y * y);
+    if (r <= kTiny) {
+      x = l.hinge_min_cos;
+      y = l.hinge_min_sin;
+      limited = true;
+    } else {
+      x = x / r;
+      y = y / r;
+      float mx = l.hinge_min_cos, my = l.hinge_min_sin;
+      float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
+      bool after_min = Cross2(mx, my, x, y) >= 0.0;
+      bool before_max = Cross2(x, y, Mx, My) >= 0.0;
+      bool inside = Cross2(mx, my, Mx, My) >= 0.0 ? (after_min && before_max)
+                                                  : (after_min || before_max);
+      if (!inside) {
+        precise float to_min = mx * x + my * y;
+        precise float to_max = Mx * x + My * y;
+        bool nearer_min = to_min >= to_max;
+        x = nearer_min ? mx : Mx;
+        y = nearer_min ? my : My;
+        limited = true;
+      }
+    }
+    precise vec3 result = ref * x + side * y;
+    return result;
+  }
+  // Cone.
+  precise float c = Dot3(u, axis);
+  if (c < l.cone_cos) {
+    precise vec3 away = u - axis * c;
+    vec3 perp = SafeNormalize(away, AnyPerpendicular(axis));
+    limited = true;
+    precise vec3 result = axis * l.cone_cos + perp * l.cone_sin;
+    return result;
+  }
+  return u;
+}
+
+bool HasDirectionLimit(uint i) {
+  uint index = LimitIndex(i);
+  return index != CROWDIK_NO_LIMIT &&
+         (limits[index].type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0u &&
+         bone_length[i] > kTiny;
+}
+
+void StretchToward(vec3 to_target, float root_distance) {
+  precise vec3 toward = to_target / root_distance;
+  limited = false;
+  for (uint i = 0u; i < e; ++i) {
+    vec3 u = toward;
+    if (direction_limits) {  // dir[] is the parent frame of the next joint's limit
+      if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
+      dir[i] = u;
+    }
+    precise vec3 next = p[i] + u * bone_length[i];
+    p[i + 1u] = next;
+  }
+}
+
+void AlignToPole(float min_bend) {
+  precise vec3 axis = t - root;
+  float axis_length = Length3(axis);
+  if (axis_length <= kTiny) return;
+  axis = axis / axis_length;
+  vec3 pole = V3(chain.pole_direction_ws);
+  precise vec3 side = pole - axis * Dot3(pole, axis);
+  float side_length = Length3(side);
+  precise float parallel = 1e-6 * Length3(pole);
+  if (side_length <= parallel) return;
+  side = side / side_length;
+  float w = chain.pole_weight;
+  for (uint i = 1u; i < e; ++i) {
+    precise vec3 offset = p[i] - root;
+    float along = Dot3(offset, axis);
+    precise vec3 perp = offset - axis * along;
+    precise float r = Length3(perp);
+    precise vec3 d = r > kTiny ? perp / r : side;
+    if (w < 1.0) {
+      precise vec3 blend = d * (1.0 - w) + side * w;
+      d = SafeNormalize(blend, d);
+    } else {
+      d = side;
+    }
+    r = max(r, min_bend);
+    precise vec3 placed = root + axis * along + d * r;
+    p[i] = placed;
+  }
+}
+
+void BackwardReach(vec4 orient) {
+  p[e] = t;
+  vec3 next = t;  // p[i + 1], kept in registers
+  for (uint i = e; i-- > 0u;) {
+    precise vec3 d = SafeNormalize(p[i] - next, -input_dir[i]);
+    if (orientation_pull) {
+      precise float pull = chain.orientation_weight * InputOrientationWeight(i);
+      if (pull > 0.0) {
+        vec3 want = -QuatRotate(orient, input_dir[i]);
+        precise vec3 blend = d * (1.0 - pull) + want * pull;
+        d = SafeNormalize(blend, d);
+      }
+    }
+    precise vec3 placed = next + d * bone_length[i];
+    p[i] = placed;
+    next = placed;
+  }
+}
+
+void ForwardReach() {
+  p[0] = root;
+  limited = false;
+  vec3 previous = root;  // p[i], kept in registers
+  for (uint i = 0u; i < e; ++i) {
+    vec3 u = SafeNormalize(p[i + 1u] - previous, input_dir[i]);
+    if (direction_limits) {  // dir[] is the parent frame of the next joint's limit
+      if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
+      dir[i] = u;
+    }
+    precise vec3 placed = previous + u * bone_length[i];
+    p[i + 1u] = placed;
+    previous = placed;
+  }
+}
+
+vec4 ClampTwist(JointLimit l, vec4 twist, vec3 axis) {
+  float h = Dot3(twist.xyz, axis);
+  if (h > l.twist_max_half_sin) {
+    limited = true;
+    precise vec3 v = axis * l.twist_max_half_sin;
+    return vec4(v, l.twist_max_half_cos);
+  }
+  if (h < l.twist_min_half_sin) {
+    limited = true;
+    precise vec3 v = axis * l.twist_min_half_sin;
+    return vec4(v, l.twist_min_half_cos);
+  }
+  return twist;
+}
+
+void PullTwist(uint i, vec4 orient) {
+  precise float pull = chain.orientation_weight * InputOrientationWeight(i);
+  if (!(pull > 0.0) || !(bone_length[i] > kTiny)) return;
+  vec3 axis = dir[i];
+  vec4 delta = QuatMul(QuatMul(orient, InputRotation(i)), QuatConjugate(q[i]));
+  precise vec3 along = axis * Dot3(delta.xyz, axis);
+  vec4 twist = QuatNormalize(vec4(along, delta.w));
+  if (twist.w < 0.0) twist = -twist;
+  twist = QuatNlerp(kIdentity, twist, pull);
+  uint index = LimitIndex(i);
+  if (index != CROWDIK_NO_LIMIT && (limits[index].type & CROWDIK_LIMIT_TWIST) != 0u)
+    twist = ClampTwist(limits[index], twist, axis);
+  q[i] = QuatMul(twist, q[i]);
+}
+
+void Rotations(vec4 orient) {
+  for (uint i = 0u; i < e; ++i) {
+    dir[i] = SafeNormalize(p[i + 1u] - p[i], input_dir[i]);
+    vec4 swing = bone_length[i] > kTiny ? SwingBetween(input_dir[i], dir[i]) : kIdentity;
+    q[i] = QuatMul(swing, InputRotation(i));
+    PullTwist(i, orient);
+  }
+  vec4 carried = QuatMul(QuatMul(q[e - 1u], QuatConjugate(InputRotation(e - 1u))),
+                         InputRotation(e));
+  vec4 target = Q4(chain.target_rotation_ws);
+  precise float pull = chain.orientation_weight * InputOrientationWeight(e);
+  q[e] = pull >= 1.0 ? target : pull > 0.0 ? QuatNlerp(carried, target, pull) : carried;
+}
+
+void CarryTail() {
+  vec4 move = QuatMul(q[e], QuatConjugate(InputRotation(e)));
+  for (uint j = e + 1u; j < n; ++j) {
+    precise vec3 offset = InputPosition(j) - InputPosition(e);
+    precise vec3 placed = p[e] + QuatRotate(move, offset);
+    p[j] = placed;
+    q[j] = QuatMul(move, InputRotation(j));
+  }
+}
+
+void BlendWithInput() {
+  float w = chain.ik_weight;
+  if (w == 0.0) {
+    for (uint i = 0u; i < n; ++i) {
+      p[i] = InputPosition(i);
+      q[i] = InputRotation(i);
+    }
+    return;
+  }
+  if (w == 1.0) return;
+  precise vec3 position = InputPosition(0u);
+  for (uint i = 0u; i < n; ++i) {
+    vec4 change = QuatNlerp(kIdentity, QuatMul(q[i], QuatConjugate(InputRotation(i))), w);
+    p[i] = position;
+    q[i] = QuatMul(change, InputRotation(i));
+    if (i + 1u < n) {
+      precise vec3 bone = InputPosition(i + 1u) - InputPosition(i);
+      position = position + QuatRotate(change, bone);
+    }
+  }
+}
+
+// Solves `chain` (set by the caller, with the accessors pointing at its joints): the result is
+// p[0 .. n), q[0 .. n) and the returned status (docs/ALGORITHM.md, every step). For an invalid
+// chain p and q are not written (its joint count may exceed them): the caller copies the input.
+ChainStatus SolveChain() {
+  n = chain.joint_count;
+  e = chain.effector;
+  if (!ValidateChain()) return ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
+  Setup();
+  uint flags = 0u;
+  uint iterations = 0u;
+  precise vec3 to_target = t - root;
+  float root_distance = Length3(to_target);
+  vec4 orient = QuatMul(Q4(chain.target_rotation_ws), QuatConjugate(InputRotation(e)));
+  if (root_distance > reach) {
+    StretchToward(to_target, root_distance);
+    flags |= CROWDIK_STATUS_UNREACHABLE;
+  } else {
+    for (uint k = 0u; k < chain.max_iterations; ++k) {
+      if (Length3(p[e] - t) <= chain.tolerance) break;
+      if (chain.pole_weight > 0.0) {
+        precise float first_bend = kFirstBend * reach;
+        AlignToPole(k == 0u ? first_bend : 0.0);
+      }
+      BackwardReach(orient);
+      ForwardReach();
+      iterations = k + 1u;
+    }
+  }
+  Rotations(orient);
+  CarryTail();
+  float distance = Length3(p[e] - t);
+  if (distance <= chain.tolerance) flags |= CROWDIK_STATUS_REACHED;
+  if (limited) flags |= CROWDIK_STATUS_LIMITED;
+  BlendWithInput();
+  return ChainStatus(iterations, flags, distance);
+}
