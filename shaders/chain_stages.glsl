@@ -22,7 +22,9 @@ vec3 p[CROWDIK_MAX_JOINTS];
 vec4 q[CROWDIK_MAX_JOINTS];
 
 
-bool Finite(float v) { return !isnan(v) && !isinf(v); }
+// By the bits (exponent not all ones): isnan/isinf may be folded away by a driver that assumes
+// finite math.
+bool Finite(float v) { return (floatBitsToUint(v) & 0x7f800000u) != 0x7f800000u; }
 bool Finite(vec3 v) { return Finite(v.x) && Finite(v.y) && Finite(v.z); }
 // A position or direction whose squared length cannot overflow: |component| <= 1e9.
 bool Coordinate(vec3 v) {
@@ -137,10 +139,11 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
       y = y / r;
       float mx = l.hinge_min_cos, my = l.hinge_min_sin;
       float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
+      bool full_turn = mx == Mx && my == My;
       bool after_min = Cross2(mx, my, x, y) >= 0.0;
       bool before_max = Cross2(x, y, Mx, My) >= 0.0;
-      bool inside = Cross2(mx, my, Mx, My) >= 0.0 ? (after_min && before_max)
-                                                  : (after_min || before_max);
+      bool inside = full_turn || (Cross2(mx, my, Mx, My) >= 0.0 ? (after_min && before_max)
+                                                                : (after_min || before_max));
       if (!inside) {
         precise float to_min = mx * x + my * y;
         precise float to_max = Mx * x + My * y;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 #include <thread>
 #include <vector>
 
@@ -142,10 +143,11 @@ Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
       y = y / r;
       const float mx = l.hinge_min_cos, my = l.hinge_min_sin;
       const float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
+      const bool full_turn = mx == Mx && my == My;
       const bool after_min = Cross2(mx, my, x, y) >= 0.0f;
       const bool before_max = Cross2(x, y, Mx, My) >= 0.0f;
-      const bool inside = Cross2(mx, my, Mx, My) >= 0.0f ? (after_min && before_max)
-                                                         : (after_min || before_max);
+      const bool inside = full_turn || (Cross2(mx, my, Mx, My) >= 0.0f ? (after_min && before_max)
+                                                                       : (after_min || before_max));
       if (!inside) {
         const bool nearer_min = mx * x + my * y >= Mx * x + My * y;
         x = nearer_min ? mx : Mx;
@@ -440,8 +442,11 @@ JointLimit HingeLimit(glm::vec3 axis_ls, glm::vec3 reference_ls, float min_angle
   l.reference_ls = reference_ls;
   l.hinge_min_cos = std::cos(min_angle);
   l.hinge_min_sin = std::sin(min_angle);
-  l.hinge_max_cos = std::cos(max_angle);
-  l.hinge_max_sin = std::sin(max_angle);
+  // A full turn or more is stored as min == max exactly, which the solvers read as "no range":
+  // the rounded sines of min and min + 2 pi differ, and would make a tiny arc of it.
+  const bool full_turn = max_angle - min_angle >= 2.0f * std::numbers::pi_v<float> - 1e-6f;
+  l.hinge_max_cos = full_turn ? l.hinge_min_cos : std::cos(max_angle);
+  l.hinge_max_sin = full_turn ? l.hinge_min_sin : std::sin(max_angle);
   return l;
 }
 
@@ -456,9 +461,10 @@ JointLimit ConeLimit(glm::vec3 axis_ls, float half_angle) {
 
 JointLimit TwistLimit(JointLimit limit, float min_angle, float max_angle) {
   limit.type |= CROWDIK_LIMIT_TWIST;
-  limit.twist_min_half_cos = std::cos(0.5f * min_angle);
+  // cos(pi / 2) rounds to -4e-8 in float; the half angles are within [-pi/2, pi/2].
+  limit.twist_min_half_cos = std::max(0.0f, std::cos(0.5f * min_angle));
   limit.twist_min_half_sin = std::sin(0.5f * min_angle);
-  limit.twist_max_half_cos = std::cos(0.5f * max_angle);
+  limit.twist_max_half_cos = std::max(0.0f, std::cos(0.5f * max_angle));
   limit.twist_max_half_sin = std::sin(0.5f * max_angle);
   return limit;
 }

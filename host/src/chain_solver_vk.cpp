@@ -57,6 +57,9 @@ struct ChainSolver::Impl {
   VkFence fence = VK_NULL_HANDLE;
   Buffer buffers[kBindingCount];
   SolveTimings timings;
+  // Set when a submitted dispatch could not be waited for: the command buffer and the buffers
+  // may still be in use, so the solver refuses further work.
+  std::string broken;
 
   explicit Impl(Context::Impl& context) : c(context) {}
   ~Impl();
@@ -173,23 +176,36 @@ Error ChainSolver::Impl::Reserve(Binding binding, std::uint64_t records) {
   if (r != VK_SUCCESS) return VkError("vkCreateBuffer of " + std::to_string(size) + " bytes failed", r);
   VkMemoryRequirements needs;
   vkGetBufferMemoryRequirements(c.device, b.buffer, &needs);
+  // Memory types in order of preference; a type whose heap is too small is skipped, and an
+  // allocation that fails moves on to the next (a discrete GPU without resizable BAR has a
+  // device-local host-visible heap of only 256 MiB). Results are read back from host-cached
+  // memory where there is some: reading write-combined memory is slow.
   const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
                                      VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-  std::uint32_t type = UINT32_MAX;
-  for (const VkMemoryPropertyFlags wanted : {host | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, host}) {
-    for (std::uint32_t i = 0; i < c.memory.memoryTypeCount && type == UINT32_MAX; ++i)
-      if ((needs.memoryTypeBits & (1u << i)) != 0 &&
-          (c.memory.memoryTypes[i].propertyFlags & wanted) == wanted)
-        type = i;
-    if (type != UINT32_MAX) break;
+  const bool readback = binding == kPoses || binding == kStatuses;
+  const VkMemoryPropertyFlags preferences[] = {
+      readback ? host | VK_MEMORY_PROPERTY_HOST_CACHED_BIT : host | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+      host};
+  r = VK_ERROR_OUT_OF_DEVICE_MEMORY;
+  for (const VkMemoryPropertyFlags wanted : preferences) {
+    for (std::uint32_t i = 0; i < c.memory.memoryTypeCount && r != VK_SUCCESS; ++i) {
+      const VkMemoryType& type = c.memory.memoryTypes[i];
+      if ((needs.memoryTypeBits & (1u << i)) == 0 || (type.propertyFlags & wanted) != wanted ||
+          c.memory.memoryHeaps[type.heapIndex].size < needs.size)
+        continue;
+      VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+      alloc.allocationSize = needs.size;
+      alloc.memoryTypeIndex = i;
+      r = vkAllocateMemory(c.device, &alloc, nullptr, &b.memory);
+    }
+    if (r == VK_SUCCESS) break;
   }
-  if (type == UINT32_MAX) return {"no host-visible coherent memory type on " + c.info.name};
-  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  alloc.allocationSize = needs.size;
-  alloc.memoryTypeIndex = type;
-  r = vkAllocateMemory(c.device, &alloc, nullptr, &b.memory);
-  if (r != VK_SUCCESS)
-    return VkError("out of device memory: allocating " + std::to_string(needs.size) + " bytes", r);
+  if (r != VK_SUCCESS) {
+    vkDestroyBuffer(c.device, b.buffer, nullptr);
+    b = {};
+    return VkError("out of memory: no host-visible coherent memory of " +
+                   std::to_string(needs.size) + " bytes on " + c.info.name, r);
+  }
   r = vkBindBufferMemory(c.device, b.buffer, b.memory, 0);
   if (r == VK_SUCCESS) r = vkMapMemory(c.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped);
   if (r != VK_SUCCESS) return VkError("binding or mapping a buffer failed", r);
@@ -230,14 +246,17 @@ Error ChainSolver::Impl::Dispatch(const PushConstants& push) {
   r = vkQueueSubmit(c.queue, 1, &submit, fence);
   if (r != VK_SUCCESS) return VkError("vkQueueSubmit failed", r);
   r = vkWaitForFences(c.device, 1, &fence, VK_TRUE, UINT64_MAX);
-  if (r != VK_SUCCESS) return VkError("vkWaitForFences failed", r);
-  r = vkResetFences(c.device, 1, &fence);
-  if (r != VK_SUCCESS) return VkError("vkResetFences failed", r);
+  if (r == VK_SUCCESS) r = vkResetFences(c.device, 1, &fence);
+  if (r != VK_SUCCESS) {
+    broken = VkError("waiting for the kernel failed; the solver cannot be used again", r).message;
+    return {broken};
+  }
   return {};
 }
 
 Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& output) {
   timings = {};
+  if (!broken.empty()) return {broken};
   if (std::string message = ValidateBatch(batch, output); !message.empty()) return {message};
   if (batch.chains.empty()) return {};
   if (Error e = Reserve(kLimits, batch.limits.size())) return e;
@@ -249,19 +268,31 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
                                                                          sizeof(ChainStatus)),
                                             max_chains_per_dispatch);
   const std::uint64_t max_joints = max_buffer_bytes / std::max(sizeof(Joint), sizeof(JointPose));
+  auto end_of = [&](std::size_t chain) {  // one past the chain's last joint, without overflow
+    return std::uint64_t{batch.chains[chain].joint_offset} + batch.chains[chain].joint_count;
+  };
   std::size_t first = 0;
   while (first < batch.chains.size()) {
     const std::uint64_t joint_base = batch.chains[first].joint_offset;
     std::size_t last = first;  // one past the chunk's last chain
     while (last < batch.chains.size() && last - first < max_chains &&
-           batch.chains[last].joint_offset + batch.chains[last].joint_count - joint_base <= max_joints)
+           end_of(last) - joint_base <= max_joints)
       ++last;
-    if (last == first)
-      return {"chain " + std::to_string(first) + " has " +
-              std::to_string(batch.chains[first].joint_count) +
-              " joints, more than one storage buffer holds on " + c.info.name};
-    const std::uint64_t joint_count =
-        batch.chains[last - 1].joint_offset + batch.chains[last - 1].joint_count - joint_base;
+    if (last == first) {
+      const Chain& chain = batch.chains[first];
+      if (chain.joint_count <= CROWDIK_MAX_JOINTS)
+        return {"chain " + std::to_string(first) + " has " + std::to_string(chain.joint_count) +
+                " joints, more than one storage buffer of " + std::to_string(max_buffer_bytes) +
+                " bytes holds on " + c.info.name};
+      // Longer than any chain may be, so invalid: its input is copied through here, as the
+      // kernel does for an invalid chain that fits (and crowdik::cpu for any).
+      for (std::uint64_t j = chain.joint_offset; j < end_of(first); ++j)
+        output.poses[j] = {batch.joints[j].position_ws, batch.joints[j].rotation_ws};
+      output.statuses[first] = {0u, CROWDIK_STATUS_INVALID, 0.0f};
+      ++first;
+      continue;
+    }
+    const std::uint64_t joint_count = end_of(last - 1) - joint_base;
     for (const auto& [binding, records] :
          {std::pair{kChains, last - first}, std::pair{kStatuses, last - first},
           std::pair{kJoints, joint_count}, std::pair{kPoses, joint_count}})
@@ -287,11 +318,9 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     const auto* poses = static_cast<const JointPose*>(buffers[kPoses].mapped);
     for (std::size_t run = first; run < last;) {
       std::size_t end = run + 1;
-      while (end < last && batch.chains[end].joint_offset ==
-                               batch.chains[end - 1].joint_offset + batch.chains[end - 1].joint_count)
-        ++end;
+      while (end < last && batch.chains[end].joint_offset == end_of(end - 1)) ++end;
       const std::uint64_t begin_joint = batch.chains[run].joint_offset;
-      const std::uint64_t end_joint = batch.chains[end - 1].joint_offset + batch.chains[end - 1].joint_count;
+      const std::uint64_t end_joint = end_of(end - 1);
       std::memcpy(output.poses.data() + begin_joint, poses + (begin_joint - joint_base),
                   (end_joint - begin_joint) * sizeof(JointPose));
       run = end;

@@ -38,7 +38,7 @@ Error VkError(const std::string& what, VkResult result) {
 
 Context::Impl::~Impl() {
   if (device != VK_NULL_HANDLE) vkDestroyDevice(device, nullptr);
-  if (messenger != VK_NULL_HANDLE) vkDestroyDebugUtilsMessengerEXT(instance, messenger, nullptr);
+  if (messenger != VK_NULL_HANDLE) destroy_messenger(instance, messenger, nullptr);
   if (instance != VK_NULL_HANDLE) vkDestroyInstance(instance, nullptr);
 }
 
@@ -119,8 +119,15 @@ Error CreateInstance(Context::Impl& c, bool validation) {
     info.ppEnabledExtensionNames = &extension;
   }
   const VkResult r = vkCreateInstance(&info, nullptr, &c.instance);
+  if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
+    return VkError("no Vulkan driver found: install one (Debian: mesa-vulkan-drivers for "
+                   "lavapipe)", r);
   if (r != VK_SUCCESS) return VkError("vkCreateInstance failed", r);
-  volkLoadInstanceOnly(c.instance);
+  // volk's function pointers are process-wide, and the next instance reloads them: device
+  // functions are therefore taken as the loader's trampolines (volkLoadInstance, never
+  // volkLoadDevice), which dispatch on the handle and so serve every context, and the one
+  // extension function a context needs later is kept in the context.
+  volkLoadInstance(c.instance);
   if (validation) {
     VkDebugUtilsMessengerCreateInfoEXT m{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
     m.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
@@ -132,6 +139,7 @@ Error CreateInstance(Context::Impl& c, bool validation) {
     m.pUserData = &c;
     const VkResult mr = vkCreateDebugUtilsMessengerEXT(c.instance, &m, nullptr, &c.messenger);
     if (mr != VK_SUCCESS) return VkError("vkCreateDebugUtilsMessengerEXT failed", mr);
+    c.destroy_messenger = vkDestroyDebugUtilsMessengerEXT;
   }
   return {};
 }
@@ -218,7 +226,6 @@ Error CreateDevice(Context::Impl& c) {
   info.pQueueCreateInfos = &queue;
   const VkResult r = vkCreateDevice(c.physical_device, &info, nullptr, &c.device);
   if (r != VK_SUCCESS) return VkError("vkCreateDevice failed for " + c.info.name, r);
-  volkLoadDevice(c.device);
   vkGetDeviceQueue(c.device, c.queue_family, 0, &c.queue);
   return {};
 }

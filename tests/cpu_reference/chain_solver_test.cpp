@@ -1251,3 +1251,28 @@ TEST_CASE("ValidateBatchRejectsOverlap", "[edge][batch]") {
     REQUIRE_THAT(message(set, poses, long_statuses), Catch::Contains("statuses"));
   }
 }
+
+TEST_CASE("FullTurnHinge only keeps the bone in the hinge plane", "[edge][limits]") {
+  const float pi = std::numbers::pi_v<float>;
+  for (const auto& [lo, hi] : {std::pair{0.0f, 2.0f * pi}, std::pair{-pi, pi},
+                               std::pair{-0.1f, 2.0f * pi - 0.1f}}) {
+    CAPTURE(lo, hi);
+    // In the z = 0 plane about the z axis: every in-plane target is allowed.
+    ChainSet set = OneChain({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {0.3f, 1.5f, 0.0f});
+    set.limits.push_back(crowdik::HingeLimit({0, 0, 1}, {1, 0, 0}, lo, hi));
+    set.joints[1].limit = 0;
+    const Output out = SolveSet(set);
+    CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_REACHED));
+    CHECK_FALSE(IsFlagged(out.statuses[0], CROWDIK_STATUS_LIMITED));
+  }
+}
+
+TEST_CASE("TwistLimitOfHalfTurn is a valid limit", "[edge][limits]") {
+  const float pi = std::numbers::pi_v<float>;
+  ChainSet set = OneChain({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {1.0f, 1.0f, 0.0f});
+  set.limits.push_back(crowdik::TwistLimit(crowdik::JointLimit{}, -pi, pi));
+  set.joints[1].limit = 0;
+  const Output out = SolveSet(set);
+  CHECK_FALSE(IsFlagged(out.statuses[0], CROWDIK_STATUS_INVALID));
+  CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_REACHED));
+}

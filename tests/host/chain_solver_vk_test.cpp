@@ -146,6 +146,20 @@ TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "
   REQUIRE(context->validation_messages() == 0);
 }
 
+TEST_CASE("Contexts with and without validation coexist", "[validation]") {
+  vk::ContextDesc with_validation;
+  with_validation.validation = true;
+  auto first = MakeContext(with_validation);
+  vk::Error error;
+  REQUIRE_FALSE(vk::Context::ListDevices(error).empty());
+  auto second = MakeContext();
+  auto solver = MakeSolver(*second);
+  REQUIRE_FALSE(solver->WarmUp());
+  solver.reset();
+  first.reset();  // destroys its debug messenger after another instance was created
+  second.reset();
+}
+
 TEST_CASE("The host refuses bad batches and settings with a message", "[errors]") {
   auto context = MakeContext();
   RandomChainsDesc desc;
@@ -179,6 +193,28 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     const vk::Error error = solver->Solve(set.Batch(), out.View());
     REQUIRE(error);
     CHECK_THAT(error.message, Catch::Contains("chain 0 has 64 joints"));
+  }
+  SECTION("a chain longer than a buffer and than any chain is flagged, not refused") {
+    vk::ChainSolverDesc solver_desc;
+    solver_desc.max_buffer_bytes = 4096;
+    auto solver = MakeSolver(*context, solver_desc);
+    RandomChainsDesc long_desc = desc;
+    long_desc.count = 3;
+    long_desc.min_joints = long_desc.max_joints = 4;
+    ChainSet three = RandomChains(long_desc);
+    // Make chain 1 claim 200 joints (more than CROWDIK_MAX_JOINTS and than 4096 bytes hold).
+    const std::uint32_t extra = 200 - three.chains[1].joint_count;
+    three.joints.insert(three.joints.begin() + three.chains[2].joint_offset, extra,
+                        three.joints[three.chains[1].joint_offset]);
+    three.chains[1].joint_count = 200;
+    three.chains[2].joint_offset += extra;
+    Outputs gpu(three), cpu_out(three);
+    const vk::Error error = solver->Solve(three.Batch(), gpu.View());
+    INFO(error.message);
+    REQUIRE_FALSE(error);
+    REQUIRE(cpu::Solve(three.Batch(), cpu_out.View()).empty());
+    CHECK(gpu.statuses[1].flags == CROWDIK_STATUS_INVALID);
+    CHECK(CompareOutputs(three.Batch(), cpu_out.View(), gpu.View()).BitIdentical());
   }
   SECTION("unsupported workgroup size") {
     vk::ChainSolverDesc solver_desc;

@@ -9,8 +9,8 @@
 //
 // Layout choice: array of structs, one array per kind of record (chains, joints, limits, poses,
 // statuses). Chains have different joint counts, so a per-joint structure of arrays would need
-// a stride per chain; lavapipe scalarises memory access anyway (AoS vs SoA changed < 10 % there,
-// see docs/ALGORITHM.md), and each invocation reads its own chain's joints contiguously.
+// a stride per chain; lavapipe scalarises memory access anyway (AoS vs SoA measured < 10 %
+// apart there), and each invocation reads its own chain's joints contiguously.
 #ifndef CROWDIK_LAYOUT_H
 #define CROWDIK_LAYOUT_H
 

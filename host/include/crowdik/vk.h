@@ -28,8 +28,9 @@ struct PhysicalDeviceInfo {
 
 struct ContextDesc {
   bool validation = false;  // enable VK_LAYER_KHRONOS_validation (+ synchronization checks)
-  // Device choice: by index when >= 0, else the first whose name contains device_name when
-  // non-empty, else the first discrete GPU, then integrated, virtual, CPU.
+  // Device choice: the device with this index when >= 0; else, among the devices whose name
+  // contains device_name (all of them when it is empty), the first discrete GPU, else the first
+  // integrated, virtual, CPU device, in that order.
   int device_index = -1;
   std::string device_name;
 };
