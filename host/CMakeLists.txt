@@ -6,7 +6,8 @@ set_target_properties(crowdik_volk PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(crowdik_volk PUBLIC VK_NO_PROTOTYPES)
 target_link_libraries(crowdik_volk PUBLIC Vulkan::Headers)
 
-add_library(crowdik_vk src/context.cpp src/chain_solver_vk.cpp $<TARGET_OBJECTS:crowdik_volk>)
+add_library(crowdik_vk src/context.cpp src/kernel.cpp src/chain_solver_vk.cpp src/humanoid_solver_vk.cpp
+            $<TARGET_OBJECTS:crowdik_volk>)
 add_library(crowdik::vk ALIAS crowdik_vk)
 add_dependencies(crowdik_vk crowdik_shaders)
 set_target_properties(crowdik_vk PROPERTIES EXPORT_NAME vk POSITION_INDEPENDENT_CODE ON)

@@ -23,9 +23,6 @@ layout(push_constant) uniform Dispatch {
   uint limit_count;
 };
 
-// AlignToPole's first bend, as a fraction of the chain's reach.
-const float kFirstBend = 0.05;
-
 vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
 vec4 Q4(float a[4]) { return vec4(a[0], a[1], a[2], a[3]); }
 

@@ -7,6 +7,9 @@
 //   uint LimitIndex(uint i);
 // Same stage names and operations as cpu_reference/src/chain_solver.cpp.
 
+// AlignToPole's first bend, as a fraction of the chain's reach.
+const float kFirstBend = 0.05;
+
 // The per-chain working set of docs/ALGORITHM.md "Setup" (ChainState in the CPU reference).
 Chain chain;
 uint n, e;

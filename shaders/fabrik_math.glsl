@@ -7,6 +7,10 @@
 const float kTiny = 1e-12;
 const vec4 kIdentity = vec4(0.0, 0.0, 0.0, 1.0);
 
+// min and max as selects, the same in C++: the builtins may return either zero of -0 and +0.
+float Min(float a, float b) { return b < a ? b : a; }
+float Max(float a, float b) { return a < b ? b : a; }
+
 float Dot3(vec3 a, vec3 b) {
   precise float r = a.x * b.x + a.y * b.y + a.z * b.z;
   return r;

@@ -4,13 +4,12 @@
 #include <crowdik/chain_solver.h>
 
 #include "fabrik_math.h"
+#include "parallel.h"
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <numbers>
-#include <thread>
-#include <vector>
 
 namespace crowdik {
 
@@ -416,19 +415,9 @@ void SolveChains(const ChainBatch& batch, const ChainOutput& output, std::size_t
 std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_count) {
   std::string error = ValidateBatch(batch, output);
   if (!error.empty()) return error;
-  if (thread_count == 0) thread_count = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t total = batch.chains.size();
-  thread_count = static_cast<unsigned>(std::min<std::size_t>(thread_count, total / 2 + 1));
-  const std::size_t per_thread = (total + thread_count - 1) / thread_count;
-  if (thread_count == 1) {
-    SolveChains(batch, output, 0, total);
-    return {};
-  }
-  std::vector<std::jthread> workers;
-  for (std::size_t first = 0; first < total; first += per_thread)
-    workers.emplace_back([&, first] {
-      SolveChains(batch, output, first, std::min(per_thread, total - first));
-    });
+  ParallelFor(batch.chains.size(), thread_count, [&](std::size_t first, std::size_t count) {
+    SolveChains(batch, output, first, count);
+  });
   return {};
 }
 

@@ -21,6 +21,10 @@ inline Vec3 Xyz(Quat q) { return Vec3(q.x, q.y, q.z); }
 inline Quat ToQuat(glm::quat q) { return Quat(q.x, q.y, q.z, q.w); }
 inline glm::quat ToGlm(Quat q) { return glm::quat(q.w, q.x, q.y, q.z); }
 
+// min and max as selects, the same in GLSL: its builtins may return either zero of -0 and +0.
+inline float Min(float a, float b) { return b < a ? b : a; }
+inline float Max(float a, float b) { return a < b ? b : a; }
+
 inline float Dot3(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
 inline Vec3 Cross3(Vec3 a, Vec3 b) {

@@ -99,7 +99,105 @@ struct ChainStatus {
   float distance;           // effector to target after the solve, before the IK weight blend
 };
 
+// ---- Humanoids (docs/ALGORITHM.md, "Humanoids") ----
+
+#define CROWDIK_MAX_RIG_JOINTS 64
+#define CROWDIK_MAX_RIG_CHAINS 8
+#define CROWDIK_MAX_RIG_CHAIN_JOINTS 16
+#define CROWDIK_MAX_LEGS 4
+#define CROWDIK_NO_PARENT 0xFFFFFFFFu
+#define CROWDIK_NO_CHAIN 0xFFFFFFFFu
+
+// RigChain::role: the order of the full-body solve (legs, then spine, then arms).
+#define CROWDIK_ROLE_LEG 0u    // grounded: its effector is the ankle, its target from the walk
+#define CROWDIK_ROLE_SPINE 1u  // from the pelvis to the sub-base (chest), which the arms pull
+#define CROWDIK_ROLE_ARM 2u    // rooted below the sub-base, toward the humanoid's hand target
+
+// HumanoidStatus::flags bits.
+#define CROWDIK_HUMANOID_INVALID 1u      // input rejected: poses zeroed, chains flagged INVALID
+#define CROWDIK_HUMANOID_OFF_TERRAIN 2u  // a foot sampled outside the heightfield (edge height)
+#define CROWDIK_HUMANOID_STEP_TOO_HIGH 4u  // ground above a foot by more than max_step
+
+// A joint of the rig. Rest rotations are the identity: a local rotation is the rotation from
+// the parent's frame, and the rest offset is in the parent's frame (model space at rest).
+struct RigJoint {
+  CROWDIK_UINT parent;     // index of an earlier joint, or CROWDIK_NO_PARENT for the root (joint 0)
+  CROWDIK_VEC3(offset_ls);  // from the parent at rest, metres at scale 1 (root: unused)
+  CROWDIK_UINT chain;       // the chain it belongs to, or CROWDIK_NO_CHAIN
+};
+
+// A chain of the rig: rig joint indices root to tip, each with its limit (index into the rig's
+// limit array or CROWDIK_NO_LIMIT).
+struct RigChain {
+  CROWDIK_UINT role;          // CROWDIK_ROLE_*
+  CROWDIK_UINT joint_count;   // 2 .. CROWDIK_MAX_RIG_CHAIN_JOINTS
+  CROWDIK_UINT effector;      // index in this chain
+  CROWDIK_UINT max_iterations;
+  float tolerance;            // metres at scale 1
+  float weight;               // arms: how hard the chain pulls the sub-base, 0..
+  float pole_weight;
+  CROWDIK_VEC3(pole_ms);      // chain direction in model space (knees forward, elbows back)
+  CROWDIK_VEC3(heel_ls);      // legs: sole points relative to the ankle, in the ankle's frame,
+  CROWDIK_VEC3(toe_ls);       //   metres at scale 1
+  CROWDIK_UINT joint[CROWDIK_MAX_RIG_CHAIN_JOINTS];
+  CROWDIK_UINT limit[CROWDIK_MAX_RIG_CHAIN_JOINTS];
+};
+
+// The rig as a whole and the grounding settings; also the terrain's grid (heights in a buffer).
+struct RigInfo {
+  CROWDIK_UINT joint_count;
+  CROWDIK_UINT chain_count;
+  CROWDIK_UINT sub_base;          // the joint the spine chain ends at and the arms hang from
+  CROWDIK_UINT leg_count;
+  float max_ankle_cos, max_ankle_sin;  // the foot tilts toward the ground normal up to this
+  float max_step;                 // metres at scale 1: a foot climbs at most this much
+  float max_pelvis_drop;          // metres at scale 1
+  float max_offset_speed;         // m/s at scale 1: how fast foot and pelvis offsets may change
+  CROWDIK_VEC3(terrain_origin_ws);  // world position of height sample (0, 0); its y is added
+  float terrain_cell;             // metres between samples, in x and in z
+  CROWDIK_UINT terrain_samples_x;  // >= 2; heights[z * samples_x + x]
+  CROWDIK_UINT terrain_samples_z;  // >= 2
+};
+
+// One humanoid's input for one frame (besides its local rotations and chain targets).
+struct Humanoid {
+  CROWDIK_VEC3(root_position_ws);  // the root joint's world position, animated
+  float scale;                     // rig scale, > 0
+  CROWDIK_QUAT(root_rotation_ws);  // the root's parent frame: heading (the root's local rotation
+                                   // comes on top of it)
+  float floor_y;                   // height of the floor the animation was made on
+  float ground_weight;             // 0..1: how much of the lower foot's deficit the pelvis drops
+  float dt;                        // seconds since the previous frame; 0: no offset speed limit
+};
+
+// One chain target of one humanoid (legs: where the animation puts the ankle on its floor).
+struct HumanoidTarget {
+  CROWDIK_VEC3(position_ws);
+  float weight;                // the chain's IK weight (legs: 1 for grounding)
+  CROWDIK_QUAT(rotation_ws);   // effector orientation target (arms; legs use the ground's)
+  float rotation_weight;
+};
+
+// What grounding carries from one frame to the next, per humanoid (output of a frame, input of
+// the next): the offsets applied, so that their speed can be limited.
+struct GroundState {
+  float pelvis_offset;
+  float foot_offset[CROWDIK_MAX_LEGS];
+};
+
+struct HumanoidStatus {
+  CROWDIK_UINT flags;  // CROWDIK_HUMANOID_*
+  GroundState state;   // feed to the next frame
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(RigJoint) == 20);
+static_assert(sizeof(RigChain) == 192);
+static_assert(sizeof(RigInfo) == 60);
+static_assert(sizeof(Humanoid) == 44);
+static_assert(sizeof(HumanoidTarget) == 36);
+static_assert(sizeof(GroundState) == 20);
+static_assert(sizeof(HumanoidStatus) == 24);
 static_assert(sizeof(glm::vec3) == 12 && alignof(glm::vec3) == 4);
 static_assert(sizeof(glm::quat) == 16 && alignof(glm::quat) == 4);
 static_assert(offsetof(glm::quat, x) == 0 && offsetof(glm::quat, w) == 12, "quat must be xyzw");

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <crowdik/chain_solver.h>
+#include <crowdik/humanoid.h>
 
 #include <cstdint>
 #include <memory>
@@ -96,6 +97,28 @@ class ChainSolver {
 
  private:
   explicit ChainSolver(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// The humanoid kernel (shaders/humanoid_solver.comp): one dispatch per chunk of humanoids
+// solves a frame of the whole crowd, with the same outputs as crowdik::cpu::SolveHumanoids.
+// Creates its pipeline once; buffers grow to the largest chunk seen. Not thread-safe.
+class HumanoidSolver {
+ public:
+  static std::unique_ptr<HumanoidSolver> Create(Context& context, const ChainSolverDesc& desc,
+                                                Error& error);
+  ~HumanoidSolver();
+  HumanoidSolver(const HumanoidSolver&) = delete;
+  HumanoidSolver& operator=(const HumanoidSolver&) = delete;
+
+  // Returns ValidateHumanoidBatch's message (nothing solved) or a Vulkan error.
+  Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
+  const SolveTimings& last_timings() const;
+
+  struct Impl;
+
+ private:
+  explicit HumanoidSolver(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

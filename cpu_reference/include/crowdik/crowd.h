@@ -1,0 +1,55 @@
+// crowdik/crowd.h: built-in terrains, a procedural walk cycle and a crowd generator: the
+// animated input the humanoid solvers ground and solve (crowdik/humanoid.h). Input generation
+// runs on the CPU only; both solvers then get the same frames.
+#pragma once
+
+#include <crowdik/humanoid.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace crowdik {
+
+// Built-in terrains, walked along +x. All of them span z in [-depth/2, depth/2].
+Terrain PlaneTerrain(float length, float depth, float cell, float height = 0.0f);
+// Flat for `approach` metres, then `steps` steps of `rise` up and `run` deep, then flat.
+Terrain StairsTerrain(float length, float depth, float cell, float approach, std::uint32_t steps,
+                      float rise, float run);
+// Flat for `approach` metres, then rising at `angle_degrees` until `length`.
+Terrain SlopeTerrain(float length, float depth, float cell, float approach, float angle_degrees);
+// The demo course along +x: flat, stairs up, a landing, a slope down, flat, a slope up.
+Terrain CourseTerrain(float cell = 0.01f);
+
+// One walker: where it starts, which way it goes, how it steps.
+struct Walker {
+  glm::vec2 start_xz{0.0f};
+  float heading = 0.0f;      // radians about +y; 0 walks along +x
+  float phase = 0.0f;        // 0..1, where in its cycle it is at time 0
+  float stride = 1.3f;       // metres covered per cycle (two steps) at scale 1
+  float step_height = 0.12f; // swing foot lift at scale 1
+  float speed = 1.0f;        // m/s at scale 1
+  float scale = 1.0f;        // rig scale
+};
+
+struct CrowdDesc {
+  std::uint32_t count = 10000;
+  std::uint64_t seed = 1;
+  glm::vec2 area_min{0.5f, -1.5f};  // where walkers start (xz)
+  glm::vec2 area_max{2.0f, 1.5f};
+  float min_scale = 0.85f, max_scale = 1.15f;
+  float min_speed = 0.6f, max_speed = 1.0f;  // at scale 1
+  float max_heading = 0.15f;                 // radians either side of +x
+};
+
+// Seeded walkers: random phases, headings, sizes and speeds within the description.
+std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
+
+// One frame of input for the walkers at `time` seconds: per walker its Humanoid (dt as given),
+// rig.joints.size() local rotations and rig.chains.size() targets (legs: the walk's ankle
+// targets on the animation's floor; arms and spine: weight 0, the animation stands). The
+// vectors are resized to fit. The floor under each walker follows the terrain smoothly.
+void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
+                  float time, float dt, std::vector<Humanoid>& humanoids,
+                  std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets);
+
+}  // namespace crowdik

@@ -1,0 +1,91 @@
+// crowdik/humanoid.h: rigs, terrains and the full-body humanoid solve of the CPU reference.
+//
+// A humanoid is solved per frame in the order of docs/ALGORITHM.md, "Humanoids": animated pose
+// (forward kinematics), foot grounding on a heightfield, pelvis drop, legs, spine to the
+// sub-base the arms pull, arms, each chain by the chain solver of crowdik/chain_solver.h. The
+// kernel shaders/humanoid_solver.comp does the same, operation for operation.
+#pragma once
+
+#include <crowdik/chain_solver.h>
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace crowdik {
+
+// A rig as loaded from its JSON description (see cpu_reference/rigs/humanoid.json), with the
+// names kept for messages and tools, and its packed form for the solvers.
+struct Rig {
+  std::vector<std::string> joint_names;  // joint_names[i] names joints[i]
+  std::vector<std::string> chain_names;
+  std::vector<RigJoint> joints;          // parents before children, joint 0 the root
+  std::vector<RigChain> chains;          // legs first, then the spine, then arms
+  std::vector<JointLimit> limits;
+  RigInfo info{};                        // terrain fields are filled by Terrain::Apply
+
+  // Index of the joint or chain with this name, or -1.
+  int JointIndex(std::string_view name) const;
+  int ChainIndex(std::string_view name) const;
+};
+
+// Parses and checks a rig description. Returns false and a message naming the bad joint or
+// chain (cycle in parents, index or name out of range, chain not a parent path, zero-length
+// bone where a direction is needed, ...) when the rig is unusable.
+bool LoadRig(std::string_view json, Rig& rig, std::string& error);
+
+// The humanoid shipped with crowdik: 22 joints, legs, arms and spine (rigs/humanoid.json).
+const Rig& DefaultHumanoidRig();
+
+// A heightfield: heights[z * samples_x + x] at origin + (x * cell, 0, z * cell), plus origin.y.
+struct Terrain {
+  glm::vec3 origin_ws{0.0f};
+  float cell = 0.05f;
+  std::uint32_t samples_x = 2, samples_z = 2;
+  std::vector<float> heights = std::vector<float>(4, 0.0f);
+
+  // Empty when usable, else what is wrong (too few samples, size mismatch, non-finite height).
+  std::string Validate() const;
+  // Copies the grid description into the rig info the solvers read.
+  void Apply(RigInfo& info) const;
+};
+
+// The input of one frame: humanoids share one rig and one terrain. Per humanoid: its Humanoid,
+// its local rotations (rig.joints.size() of them, relative to the rest pose), its chain targets
+// (rig.chains.size()) and the ground state the previous frame returned.
+struct HumanoidBatch {
+  const Rig* rig = nullptr;  // with terrain fields applied (Terrain::Apply)
+  const Terrain* terrain = nullptr;
+  std::span<const Humanoid> humanoids;
+  std::span<const glm::quat> locals;            // humanoids.size() * joints
+  std::span<const HumanoidTarget> targets;      // humanoids.size() * chains
+  std::span<const GroundState> states;          // humanoids.size()
+};
+
+struct HumanoidOutput {
+  std::span<JointPose> poses;              // humanoids.size() * joints, world space
+  std::span<ChainStatus> chain_statuses;   // humanoids.size() * chains
+  std::span<HumanoidStatus> statuses;      // humanoids.size()
+};
+
+// Checks that the spans fit the rig and each other and that the terrain is valid. Empty when
+// usable, else the first problem.
+std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output);
+
+namespace cpu {
+
+// Solves every humanoid of the batch on `thread_count` threads (0 = all). Returns
+// ValidateHumanoidBatch's message, solving nothing, when the batch is malformed.
+std::string SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
+                           unsigned thread_count = 1);
+
+}  // namespace cpu
+
+// Bilinear height and the ground normal of the terrain at (x, z) (docs/ALGORITHM.md,
+// "Terrain"). `outside` is set when (x, z) lies beyond the grid, where the edge is extended.
+float TerrainHeight(const RigInfo& info, std::span<const float> heights, float x, float z,
+                    bool& outside);
+glm::vec3 TerrainNormal(const RigInfo& info, std::span<const float> heights, float x, float z);
+
+}  // namespace crowdik

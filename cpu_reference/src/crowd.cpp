@@ -1,0 +1,345 @@
+// Built-in terrains, seeded crowds and the procedural walk cycle (crowdik/crowd.h).
+//
+// This is input generation, not part of the solve: it only has to be deterministic and
+// plausible. The walk plants each ankle target still on the animation's floor for half a cycle
+// and swings it to the next plant point for the other half; the animated leg pose only roughly
+// follows (it is the solvers' starting point, the targets are what the legs are solved to).
+#include <crowdik/crowd.h>
+
+#include "rng.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+namespace crowdik {
+
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kDegree = kPi / 180.0f;
+constexpr glm::vec3 kAxisX{1.0f, 0.0f, 0.0f};
+constexpr glm::vec3 kAxisY{0.0f, 1.0f, 0.0f};
+constexpr glm::vec3 kAxisZ{0.0f, 0.0f, 1.0f};
+constexpr glm::quat kNoRotation{1.0f, 0.0f, 0.0f, 0.0f};
+
+// ---- Terrains ----
+
+// A terrain over x in [0, length], z in [-depth/2, depth/2] whose height depends on x only.
+template <class Profile>
+Terrain ProfileTerrain(float length, float depth, float cell, Profile height_at_x) {
+  const auto samples = [cell](float extent) {
+    return std::max(static_cast<std::uint32_t>(std::lround(extent / cell)) + 1u, 2u);
+  };
+  Terrain t;
+  t.origin_ws = glm::vec3(0.0f, 0.0f, -0.5f * depth);
+  t.cell = cell;
+  t.samples_x = samples(length);
+  t.samples_z = samples(depth);
+  t.heights.resize(std::size_t{t.samples_x} * t.samples_z);
+  for (std::uint32_t x = 0; x < t.samples_x; ++x) {
+    const float h = height_at_x(static_cast<float>(x) * cell);
+    for (std::uint32_t z = 0; z < t.samples_z; ++z) t.heights[std::size_t{z} * t.samples_x + x] = h;
+  }
+  return t;
+}
+
+// Step k (1..steps) rises at approach + (k - 1) * run; the last tread is the top. Half a cell of
+// slack puts a sample that lies on an edge, up to rounding, on the higher tread, so that every
+// tread is the same number of samples deep whatever the rounding of x * cell.
+float StairsHeight(float x, float cell, float approach, std::uint32_t steps, float rise, float run) {
+  const float climbed = std::floor((x - approach + 0.5f * cell) / run) + 1.0f;
+  return rise * std::min(std::max(climbed, 0.0f), static_cast<float>(steps));
+}
+
+// The demo course, section by section along +x (metres, degrees).
+constexpr float kCourseLength = 16.0f, kCourseDepth = 4.0f;
+constexpr float kCourseApproach = 2.0f;
+constexpr std::uint32_t kCourseSteps = 6;
+constexpr float kCourseRise = 0.15f, kCourseRun = 0.30f;
+constexpr float kCourseLanding = 1.5f;
+constexpr float kCourseDownAngle = 12.0f, kCourseDownLength = 3.0f;
+constexpr float kCourseFlat = 2.0f;
+constexpr float kCourseUpAngle = 10.0f;
+
+// ---- The walk ----
+
+constexpr float kCycleSeconds = 1.25f;  // stride / speed: one left and one right step
+
+// The animation's floor is the mean terrain height over this window along the walking direction
+// around the root, so that the root climbs stairs as a ramp. The samples are one centimetre
+// apart, not coarser: with samples 5 cm apart, the 30 cm treads of the course make three
+// samples cross a riser in the same frame, a 2.6 cm jump of the mean.
+constexpr float kFloorHalfWindow = 0.4f;
+constexpr int kFloorSamplesPerSide = 40;
+
+// Motion amplitudes of the walk (radians, metres at scale 1).
+constexpr float kBob = 0.02f;                  // pelvis rise from double support to mid-stance
+constexpr float kReach = 0.98f;                // of the leg's length: the stretch of a planted leg
+constexpr float kPelvisYaw = 4.0f * kDegree;   // toward the forward leg
+constexpr float kPelvisRoll = 3.0f * kDegree;  // the swing side dips
+constexpr float kChestYaw = 3.0f * kDegree;    // counter to the pelvis
+constexpr float kArmDown = 75.0f * kDegree;    // from the T-pose toward the body
+constexpr float kArmSwing = 20.0f * kDegree;   // forward and back, against the same-side leg
+constexpr float kElbowBend = 22.5f * kDegree, kElbowSwing = 7.5f * kDegree;
+constexpr float kKneeStance = 5.0f * kDegree, kKneeMidStance = 10.0f * kDegree;
+constexpr float kKneeSwing = 55.0f * kDegree;
+
+// The parts of the rig the walk moves, found by chain role. Sides come from the rest pose:
+// +x is the character's left.
+struct Leg {
+  std::uint32_t chain, thigh, knee, ankle;
+  float hip_x;               // the hip's lateral offset from the root, metres at scale 1
+  float phase_offset;        // cycles: left 0, right 0.5
+};
+struct Arm {
+  std::uint32_t upper, lower;
+  float side;  // +1 left, -1 right
+};
+struct WalkRig {
+  std::vector<Leg> legs;
+  std::vector<Arm> arms;
+  std::uint32_t spine_base = CROWDIK_NO_PARENT;
+  float leg_length = 0.0f;    // hip to ankle along the bones, at scale 1
+  float root_above_hip = 0.0f;
+  float ankle_height = 0.0f;  // above the sole
+};
+
+std::vector<glm::vec3> RestPositionsMs(const Rig& rig) {
+  std::vector<glm::vec3> rest(rig.joints.size(), glm::vec3(0.0f));
+  for (std::size_t j = 1; j < rig.joints.size(); ++j)
+    rest[j] = rest[rig.joints[j].parent] + rig.joints[j].offset_ls;
+  return rest;
+}
+
+WalkRig FindWalkRig(const Rig& rig) {
+  const std::vector<glm::vec3> rest = RestPositionsMs(rig);
+  WalkRig walk;
+  for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
+    const RigChain& chain = rig.chains[c];
+    if (chain.role == CROWDIK_ROLE_LEG) {
+      Leg leg{};
+      leg.chain = c;
+      leg.thigh = chain.joint[0];
+      leg.knee = chain.joint[1];
+      leg.ankle = chain.joint[chain.effector];
+      leg.hip_x = rest[leg.thigh].x;
+      leg.phase_offset = leg.hip_x >= 0.0f ? 0.0f : 0.5f;
+      if (walk.legs.empty()) {
+        for (std::uint32_t k = 1; k <= chain.effector; ++k)
+          walk.leg_length += glm::length(rig.joints[chain.joint[k]].offset_ls);
+        walk.root_above_hip = -rest[leg.thigh].y;
+        walk.ankle_height = -chain.heel_ls.y;
+      }
+      walk.legs.push_back(leg);
+    } else if (chain.role == CROWDIK_ROLE_ARM) {
+      walk.arms.push_back({chain.joint[0], chain.joint[1], rest[chain.joint[0]].x >= 0.0f ? 1.0f : -1.0f});
+    } else if (chain.role == CROWDIK_ROLE_SPINE) {
+      walk.spine_base = chain.joint[0];
+    }
+  }
+  return walk;
+}
+
+// The walk's floor: see kFloorHalfWindow.
+float WalkFloor(const RigInfo& info, const Terrain& terrain, glm::vec2 xz, glm::vec2 dir) {
+  float sum = 0.0f;
+  for (int k = -kFloorSamplesPerSide; k <= kFloorSamplesPerSide; ++k) {
+    const float along = kFloorHalfWindow * static_cast<float>(k) / static_cast<float>(kFloorSamplesPerSide);
+    bool outside = false;
+    sum += TerrainHeight(info, terrain.heights, xz.x + dir.x * along, xz.y + dir.y * along, outside);
+  }
+  return sum / static_cast<float>(2 * kFloorSamplesPerSide + 1);
+}
+
+// One foot at leg phase `phi` (cycles): how far along the path it is, in strides from the
+// start, and where in its swing. Stance is the first half of each leg cycle, with the foot
+// planted where the root passes over it at mid-stance; swing is the second half, to the next
+// plant point one stride on.
+struct FootPhase {
+  float along;  // strides from the walker's start
+  float swing;  // 0..1 through the swing; 0 in stance
+  bool stance;
+};
+
+FootPhase FootAt(float phi, float offset, float phase) {
+  const float k = std::floor(phi);
+  const float f = phi - k;
+  const float plant = k + 0.25f - offset - phase;  // the root is here at mid-stance
+  if (f < 0.5f) return {plant, 0.0f, true};
+  const float s = 2.0f * f - 1.0f;
+  return {plant + s * s * (3.0f - 2.0f * s), s, false};  // smoothstep: still at both ends
+}
+
+// One walker's frame: its Humanoid, locals and targets.
+void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, const Terrain& terrain,
+                   const Walker& walker, float time, float dt, Humanoid& humanoid,
+                   glm::quat* locals, HumanoidTarget* targets) {
+  const float s = walker.scale;
+  const float stride = walker.stride * s;
+  const float cycle = walker.phase + time * walker.speed / walker.stride;
+  const float travelled = (cycle - walker.phase) * stride;
+  const float cos_h = std::cos(walker.heading), sin_h = std::sin(walker.heading);
+  // Heading h turns +x about +y by h; model +z (forward) turns onto it by h + 90 degrees, and
+  // model +x (left) onto `left`.
+  const glm::vec2 dir(cos_h, -sin_h);
+  const glm::vec2 left(-sin_h, -cos_h);
+  const glm::vec2 root_xz = walker.start_xz + dir * travelled;
+  const float floor_y = WalkFloor(info, terrain, root_xz, dir);
+
+  // The pelvis is lowest at double support, where the feet are a quarter stride ahead of and
+  // behind the hips, and low enough there for the legs to reach them; it rises by the bob (as
+  // far as the legs reach) toward mid-stance, twice a cycle.
+  const float reach = kReach * walk.leg_length * s;
+  const float quarter = 0.25f * stride;
+  const float hip_low = std::sqrt(std::max(reach * reach - quarter * quarter, 0.0f));
+  const float bob = std::min(kBob * s, reach - hip_low) * 0.5f * (1.0f - std::cos(4.0f * kPi * cycle));
+  const float hip_above_ankle = hip_low + bob;
+  const float ankle_y = floor_y + walk.ankle_height * s;
+
+  humanoid.root_position_ws =
+      glm::vec3(root_xz.x, ankle_y + hip_above_ankle + walk.root_above_hip * s, root_xz.y);
+  humanoid.scale = s;
+  humanoid.root_rotation_ws = glm::angleAxis(0.5f * kPi + walker.heading, kAxisY);
+  humanoid.floor_y = floor_y;
+  humanoid.ground_weight = 1.0f;
+  humanoid.dt = dt;
+
+  std::fill(locals, locals + rig.joints.size(), kNoRotation);
+  // The left leg is forward at cycle 0 (heel strike), so the pelvis turns its left hip forward
+  // then, and dips on the swing side during each stance.
+  const float sway = std::cos(2.0f * kPi * cycle);
+  const glm::quat pelvis = glm::angleAxis(-kPelvisYaw * sway, kAxisY) *
+                           glm::angleAxis(kPelvisRoll * std::sin(2.0f * kPi * cycle), kAxisZ);
+  locals[0] = pelvis;
+  // The spine undoes the pelvis and turns the shoulders the other way.
+  if (walk.spine_base != CROWDIK_NO_PARENT)
+    locals[walk.spine_base] = glm::conjugate(pelvis) * glm::angleAxis(kChestYaw * sway, kAxisY);
+
+  for (const Leg& leg : walk.legs) {
+    const FootPhase foot = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
+    const glm::vec2 foot_xz = walker.start_xz + dir * (foot.along * stride) + left * (leg.hip_x * s);
+    const float lift = foot.stance ? 0.0f : walker.step_height * s * std::sin(kPi * foot.swing);
+    HumanoidTarget& target = targets[leg.chain];
+    target.position_ws = glm::vec3(foot_xz.x, ankle_y + lift, foot_xz.y);
+    target.weight = 1.0f;
+    target.rotation_ws = kNoRotation;
+    target.rotation_weight = 0.0f;
+
+    // The thigh points at the ankle target, and forward by half the knee bend more, so that the
+    // knee bends forward; the foot undoes both to stay flat.
+    const float ahead = (foot.along - (cycle - walker.phase)) * stride;
+    const float pitch = std::atan2(ahead, hip_above_ankle - lift);
+    const float knee =
+        foot.stance ? kKneeStance + kKneeMidStance * std::sin(2.0f * kPi * (cycle + leg.phase_offset))
+                    : kKneeStance + kKneeSwing * std::sin(kPi * foot.swing);
+    const float thigh = pitch + 0.5f * knee;
+    locals[leg.thigh] = glm::angleAxis(-thigh, kAxisX);  // -x turns -y toward +z: forward
+    locals[leg.knee] = glm::angleAxis(knee, kAxisX);     // +x turns the shin back
+    locals[leg.ankle] = glm::angleAxis(thigh - knee, kAxisX);
+  }
+
+  // Each arm hangs ~75 degrees down from the T-pose and swings against the leg of its side.
+  for (const Arm& arm : walk.arms) {
+    const float forward = -arm.side * kArmSwing * sway;  // left arm back at cycle 0
+    locals[arm.upper] = glm::angleAxis(-forward, kAxisX) * glm::angleAxis(-arm.side * kArmDown, kAxisZ);
+    // Bends the forearm toward +z: about -y for the left arm (rest +x), +y for the right.
+    const float elbow = kElbowBend + kElbowSwing * forward / kArmSwing;
+    locals[arm.lower] = glm::angleAxis(-arm.side * elbow, kAxisY);
+  }
+
+  // Spine and arm targets: where the animation puts their effectors, weight 0 (the animation
+  // stands). Forward kinematics of the animated pose gives them.
+  assert(rig.joints.size() <= CROWDIK_MAX_RIG_JOINTS);
+  glm::vec3 position[CROWDIK_MAX_RIG_JOINTS];
+  glm::quat rotation[CROWDIK_MAX_RIG_JOINTS];
+  position[0] = humanoid.root_position_ws;
+  rotation[0] = humanoid.root_rotation_ws * locals[0];
+  for (std::size_t j = 1; j < rig.joints.size(); ++j) {
+    const std::uint32_t p = rig.joints[j].parent;
+    position[j] = position[p] + rotation[p] * (rig.joints[j].offset_ls * s);
+    rotation[j] = rotation[p] * locals[j];
+  }
+  for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
+    const RigChain& chain = rig.chains[c];
+    if (chain.role == CROWDIK_ROLE_LEG) continue;
+    targets[c] = {position[chain.joint[chain.effector]], 0.0f, kNoRotation, 0.0f};
+  }
+}
+
+}  // namespace
+
+Terrain PlaneTerrain(float length, float depth, float cell, float height) {
+  return ProfileTerrain(length, depth, cell, [height](float) { return height; });
+}
+
+Terrain StairsTerrain(float length, float depth, float cell, float approach, std::uint32_t steps,
+                      float rise, float run) {
+  return ProfileTerrain(length, depth, cell, [=](float x) {
+    return StairsHeight(x, cell, approach, steps, rise, run);
+  });
+}
+
+Terrain SlopeTerrain(float length, float depth, float cell, float approach, float angle_degrees) {
+  const float tangent = std::tan(angle_degrees * kDegree);
+  return ProfileTerrain(length, depth, cell, [=](float x) {
+    return std::max(x - approach, 0.0f) * tangent;
+  });
+}
+
+Terrain CourseTerrain(float cell) {
+  const float stairs_end = kCourseApproach + static_cast<float>(kCourseSteps) * kCourseRun;
+  const float landing_end = stairs_end + kCourseLanding;
+  const float down_end = landing_end + kCourseDownLength;
+  const float flat_end = down_end + kCourseFlat;
+  const float top = static_cast<float>(kCourseSteps) * kCourseRise;
+  const float down = std::tan(kCourseDownAngle * kDegree);
+  const float up = std::tan(kCourseUpAngle * kDegree);
+  const float bottom = top - kCourseDownLength * down;
+  return ProfileTerrain(kCourseLength, kCourseDepth, cell, [=](float x) {
+    if (x < stairs_end) return StairsHeight(x, cell, kCourseApproach, kCourseSteps, kCourseRise, kCourseRun);
+    if (x < landing_end) return top;
+    if (x < down_end) return top - (x - landing_end) * down;
+    if (x < flat_end) return bottom;
+    return bottom + (x - flat_end) * up;
+  });
+}
+
+std::vector<Walker> MakeCrowd(const CrowdDesc& desc) {
+  std::vector<Walker> walkers(desc.count);
+  for (std::uint32_t w = 0; w < desc.count; ++w) {
+    // One generator per walker, so that a crowd of n is a prefix of a crowd of n + 1. Every draw
+    // is named before it is used: argument evaluation order is unspecified.
+    detail::Rng rng(detail::Mix64(desc.seed) ^ detail::Mix64(w));
+    Walker& walker = walkers[w];
+    const float x = rng.Range(desc.area_min.x, desc.area_max.x);
+    const float z = rng.Range(desc.area_min.y, desc.area_max.y);
+    walker.start_xz = glm::vec2(x, z);
+    walker.heading = rng.Range(-desc.max_heading, desc.max_heading);
+    walker.phase = rng.Unit();
+    walker.scale = rng.Range(desc.min_scale, desc.max_scale);
+    walker.speed = rng.Range(desc.min_speed, desc.max_speed);
+    walker.stride = walker.speed * kCycleSeconds;
+    walker.step_height = rng.Range(0.10f, 0.14f);
+  }
+  return walkers;
+}
+
+void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
+                  float time, float dt, std::vector<Humanoid>& humanoids,
+                  std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets) {
+  const WalkRig walk = FindWalkRig(rig);
+  assert(!walk.legs.empty() && "the walk needs a rig with leg chains");
+  RigInfo info{};
+  terrain.Apply(info);
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  humanoids.resize(walkers.size());
+  locals.resize(walkers.size() * joints);
+  targets.resize(walkers.size() * chains);
+  for (std::size_t w = 0; w < walkers.size(); ++w)
+    AnimateWalker(rig, walk, info, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],
+                  &targets[w * chains]);
+}
+
+}  // namespace crowdik

@@ -1,0 +1,361 @@
+// The full-body humanoid solve of the CPU reference, following docs/ALGORITHM.md "Humanoids"
+// step by step: AnimatedPose, GroundFeet, DropPelvis, the legs, PullSubBase and the spine,
+// CarryUnsolved, the arms, CarryUnsolved again. Every chain is solved by the chain solver
+// (chain_solver.cpp). shaders/humanoid_solver.comp is the same, operation for operation.
+// Grounding after FinalIK's Grounder and Unreal's Foot Placement: feet to the ground with the
+// animation's lift kept, the pelvis down by the lower foot's deficit, offsets speed-limited.
+#include <crowdik/humanoid.h>
+
+#include "fabrik_math.h"
+#include "parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace crowdik {
+
+using namespace detail;
+
+std::string Terrain::Validate() const {
+  if (samples_x < 2 || samples_z < 2) return "a terrain needs at least 2 x 2 height samples";
+  if (heights.size() != std::size_t{samples_x} * samples_z)
+    return "terrain heights has " + std::to_string(heights.size()) + " values, samples_x * samples_z is " +
+           std::to_string(std::size_t{samples_x} * samples_z);
+  if (!(cell > 0.0f) || !std::isfinite(cell)) return "terrain cell must be a positive number";
+  if (!std::isfinite(origin_ws.x) || !std::isfinite(origin_ws.y) || !std::isfinite(origin_ws.z))
+    return "terrain origin must be finite";
+  for (std::size_t i = 0; i < heights.size(); ++i)
+    if (!std::isfinite(heights[i]) || std::abs(heights[i]) > 1e6f)
+      return "terrain height " + std::to_string(i) + " is not a finite number within 1e6 m";
+  return {};
+}
+
+void Terrain::Apply(RigInfo& info) const {
+  info.terrain_origin_ws = origin_ws;
+  info.terrain_cell = cell;
+  info.terrain_samples_x = samples_x;
+  info.terrain_samples_z = samples_z;
+}
+
+namespace {
+
+// The grid cell under (x, z) and the position inside it (docs/ALGORITHM.md, "Terrain").
+struct Cell {
+  float h00, h10, h01, h11;  // heights at (ix, iz), (ix+1, iz), (ix, iz+1), (ix+1, iz+1)
+  float fx, fz;              // 0..1 inside the cell
+  bool outside;
+};
+
+Cell TerrainCell(const RigInfo& info, std::span<const float> heights, float x, float z) {
+  float gx = (x - info.terrain_origin_ws.x) / info.terrain_cell;
+  float gz = (z - info.terrain_origin_ws.z) / info.terrain_cell;
+  const float max_x = static_cast<float>(info.terrain_samples_x - 1);
+  const float max_z = static_cast<float>(info.terrain_samples_z - 1);
+  Cell c{};
+  c.outside = gx < 0.0f || gz < 0.0f || gx > max_x || gz > max_z;
+  gx = Min(Max(gx, 0.0f), max_x);
+  gz = Min(Max(gz, 0.0f), max_z);
+  const std::uint32_t ix = std::min(static_cast<std::uint32_t>(std::floor(gx)), info.terrain_samples_x - 2);
+  const std::uint32_t iz = std::min(static_cast<std::uint32_t>(std::floor(gz)), info.terrain_samples_z - 2);
+  c.fx = gx - static_cast<float>(ix);
+  c.fz = gz - static_cast<float>(iz);
+  const std::size_t row = std::size_t{iz} * info.terrain_samples_x + ix;
+  c.h00 = heights[row];
+  c.h10 = heights[row + 1];
+  c.h01 = heights[row + info.terrain_samples_x];
+  c.h11 = heights[row + info.terrain_samples_x + 1];
+  return c;
+}
+
+}  // namespace
+
+float TerrainHeight(const RigInfo& info, std::span<const float> heights, float x, float z,
+                    bool& outside) {
+  const Cell c = TerrainCell(info, heights, x, z);
+  outside = c.outside;
+  const float h0 = c.h00 * (1.0f - c.fx) + c.h10 * c.fx;
+  const float h1 = c.h01 * (1.0f - c.fx) + c.h11 * c.fx;
+  return info.terrain_origin_ws.y + (h0 * (1.0f - c.fz) + h1 * c.fz);
+}
+
+glm::vec3 TerrainNormal(const RigInfo& info, std::span<const float> heights, float x, float z) {
+  const Cell c = TerrainCell(info, heights, x, z);
+  const float dhdx = ((c.h10 - c.h00) * (1.0f - c.fz) + (c.h11 - c.h01) * c.fz) / info.terrain_cell;
+  const float dhdz = ((c.h01 - c.h00) * (1.0f - c.fx) + (c.h11 - c.h10) * c.fx) / info.terrain_cell;
+  return SafeNormalize(Vec3(-dhdx, 1.0f, -dhdz), Vec3(0.0f, 1.0f, 0.0f));
+}
+
+namespace {
+
+bool Finite(float v) { return std::isfinite(v); }
+bool Coordinate(Vec3 v) {
+  return Finite(v.x) && Finite(v.y) && Finite(v.z) && std::abs(v.x) <= 1e9f &&
+         std::abs(v.y) <= 1e9f && std::abs(v.z) <= 1e9f;
+}
+bool UnitRotation(glm::quat q) {
+  const Quat v = ToQuat(q);
+  return Finite(v.x) && Finite(v.y) && Finite(v.z) && Finite(v.w) &&
+         std::abs(QuatDot(v, v) - 1.0f) <= 1e-3f;
+}
+bool Weight(float w) { return Finite(w) && w >= 0.0f && w <= 1.0f; }
+
+// One humanoid's working set: its pose as the stages move it.
+struct Body {
+  const HumanoidBatch& batch;
+  const Rig& rig;
+  const RigInfo& info;
+  const Humanoid& h;
+  const glm::quat* local;         // rig.joints.size()
+  const HumanoidTarget* target;   // rig.chains.size()
+  const GroundState& state_in;
+  GroundState state_out{};
+  std::uint32_t flags = 0;
+  Vec3 p[CROWDIK_MAX_RIG_JOINTS];
+  Quat q[CROWDIK_MAX_RIG_JOINTS];
+  Vec3 leg_target[CROWDIK_MAX_LEGS];
+  Quat leg_rotation[CROWDIK_MAX_LEGS];
+
+  Body(const HumanoidBatch& b, std::size_t index)
+      : batch(b), rig(*b.rig), info(b.rig->info), h(b.humanoids[index]),
+        local(b.locals.data() + index * b.rig->joints.size()),
+        target(b.targets.data() + index * b.rig->chains.size()), state_in(b.states[index]) {}
+};
+
+bool ValidateHumanoid(const Body& s) {
+  const Humanoid& h = s.h;
+  if (!Coordinate(h.root_position_ws) || !UnitRotation(h.root_rotation_ws)) return false;
+  if (!Finite(h.scale) || !(h.scale > 0.0f) || h.scale > 1e3f) return false;
+  if (!Finite(h.floor_y) || std::abs(h.floor_y) > 1e9f || !Weight(h.ground_weight)) return false;
+  if (!Finite(h.dt) || h.dt < 0.0f || h.dt > 1.0f) return false;
+  for (std::uint32_t j = 0; j < s.info.joint_count; ++j)
+    if (!UnitRotation(s.local[j])) return false;
+  for (std::uint32_t c = 0; c < s.info.chain_count; ++c) {
+    const HumanoidTarget& t = s.target[c];
+    if (!Coordinate(t.position_ws) || !Weight(t.weight) || !UnitRotation(t.rotation_ws) ||
+        !Weight(t.rotation_weight))
+      return false;
+  }
+  if (!Finite(s.state_in.pelvis_offset) || std::abs(s.state_in.pelvis_offset) > 1e6f) return false;
+  for (float o : s.state_in.foot_offset)
+    if (!Finite(o) || std::abs(o) > 1e6f) return false;
+  return true;
+}
+
+void AnimatedPose(Body& s) {
+  for (std::uint32_t j = 0; j < s.info.joint_count; ++j) {
+    const RigJoint& joint = s.rig.joints[j];
+    if (joint.parent == CROWDIK_NO_PARENT) {
+      s.p[j] = s.h.root_position_ws;
+      s.q[j] = QuatMul(ToQuat(s.h.root_rotation_ws), ToQuat(s.local[j]));
+    } else {
+      s.q[j] = QuatMul(s.q[joint.parent], ToQuat(s.local[j]));
+      s.p[j] = s.p[joint.parent] + QuatRotate(s.q[joint.parent], joint.offset_ls * s.h.scale);
+    }
+  }
+}
+
+float Height(Body& s, float x, float z) {
+  bool outside = false;
+  const float y = TerrainHeight(s.info, s.batch.terrain->heights, x, z, outside);
+  if (outside) s.flags |= CROWDIK_HUMANOID_OFF_TERRAIN;
+  return y;
+}
+
+// The speed limit on an offset between frames (none on the first frame, dt == 0).
+float LimitChange(const Body& s, float offset, float previous) {
+  if (!(s.h.dt > 0.0f)) return offset;
+  const float step = s.info.max_offset_speed * s.h.scale * s.h.dt;
+  return Min(Max(offset, previous - step), previous + step);
+}
+
+void GroundFeet(Body& s) {
+  const Vec3 up(0.0f, 1.0f, 0.0f);
+  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg) {
+    const RigChain& chain = s.rig.chains[leg];
+    const Vec3 t = s.target[leg].position_ws;
+    const Quat foot = s.q[chain.joint[chain.effector]];
+    const Vec3 heel_ls = chain.heel_ls * s.h.scale;
+    const Vec3 toe_ls = chain.toe_ls * s.h.scale;
+    // The animation's lift: its lowest sole point above the floor it was made on.
+    const Vec3 heel_animated = QuatRotate(foot, heel_ls);
+    const Vec3 toe_animated = QuatRotate(foot, toe_ls);
+    const float lift =
+        Max((t.y - s.h.floor_y) + Min(heel_animated.y, toe_animated.y), 0.0f);
+    // The sole turns toward the ground normal, at most max_ankle_angle from up.
+    Vec3 normal = TerrainNormal(s.info, s.batch.terrain->heights, t.x, t.z);
+    if (normal.y < s.info.max_ankle_cos) {
+      const Vec3 across = SafeNormalize(Vec3(normal.x, 0.0f, normal.z), Vec3(1.0f, 0.0f, 0.0f));
+      normal = Vec3(across.x * s.info.max_ankle_sin, s.info.max_ankle_cos,
+                    across.z * s.info.max_ankle_sin);
+    }
+    const Quat grounded = QuatMul(SwingBetween(up, normal), foot);
+    // The ankle as low as it can be with neither sole point below the ground, plus the lift.
+    const Vec3 heel = QuatRotate(grounded, heel_ls);
+    const Vec3 toe = QuatRotate(grounded, toe_ls);
+    const float on_heel = Height(s, t.x + heel.x, t.z + heel.z) - heel.y;
+    const float on_toe = Height(s, t.x + toe.x, t.z + toe.z) - toe.y;
+    float offset = Max(on_heel, on_toe) + lift - t.y;
+    const float max_step = s.info.max_step * s.h.scale;
+    if (offset > max_step) {
+      offset = max_step;
+      s.flags |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
+    }
+    offset = LimitChange(s, offset, s.state_in.foot_offset[leg]);
+    s.state_out.foot_offset[leg] = offset;
+    s.leg_target[leg] = Vec3(t.x, t.y + offset, t.z);
+    s.leg_rotation[leg] = grounded;
+  }
+}
+
+void DropPelvis(Body& s) {
+  float drop = 0.0f;
+  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg)
+    drop = Min(drop, s.state_out.foot_offset[leg]);
+  drop = Max(drop, -(s.info.max_pelvis_drop * s.h.scale)) * s.h.ground_weight;
+  drop = LimitChange(s, drop, s.state_in.pelvis_offset);
+  s.state_out.pelvis_offset = drop;
+  for (std::uint32_t j = 0; j < s.info.joint_count; ++j) s.p[j].y = s.p[j].y + drop;
+}
+
+// Solves rig chain c of the body toward a target with the chain solver, and writes the
+// result back into the body's pose.
+ChainStatus SolveRigChain(Body& s, std::uint32_t c, Vec3 target, Quat rotation,
+                          float orientation_weight, float ik_weight) {
+  const RigChain& rc = s.rig.chains[c];
+  // A chain with IK weight 0 keeps its pose: it is not solved (so not flagged either).
+  if (!(ik_weight > 0.0f)) return {0u, 0u, Length3(s.p[rc.joint[rc.effector]] - target)};
+  Joint joints[CROWDIK_MAX_RIG_CHAIN_JOINTS];
+  for (std::uint32_t k = 0; k < rc.joint_count; ++k)
+    joints[k] = {s.p[rc.joint[k]], ToGlm(s.q[rc.joint[k]]), k == rc.effector ? 1.0f : 0.0f,
+                 rc.limit[k]};
+  Chain chain{};
+  chain.joint_count = rc.joint_count;
+  chain.effector = rc.effector;
+  chain.max_iterations = rc.max_iterations;
+  chain.target_position_ws = target;
+  chain.tolerance = rc.tolerance * s.h.scale;
+  chain.target_rotation_ws = ToGlm(rotation);
+  chain.orientation_weight = orientation_weight;
+  chain.pole_direction_ws = QuatRotate(ToQuat(s.h.root_rotation_ws), rc.pole_ms);
+  chain.pole_weight = rc.pole_weight;
+  chain.root_parent_rotation_ws = ToGlm(s.q[s.rig.joints[rc.joint[0]].parent]);
+  chain.ik_weight = ik_weight;
+  JointPose poses[CROWDIK_MAX_RIG_CHAIN_JOINTS];
+  ChainStatus status{};
+  const ChainBatch batch{{&chain, 1}, {joints, rc.joint_count}, s.rig.limits};
+  cpu::SolveChains(batch, {{poses, rc.joint_count}, {&status, 1}}, 0, 1);
+  if ((status.flags & CROWDIK_STATUS_INVALID) == 0)
+    for (std::uint32_t k = 0; k < rc.joint_count; ++k) {
+      s.p[rc.joint[k]] = poses[k].position_ws;
+      s.q[rc.joint[k]] = ToQuat(poses[k].rotation_ws);
+    }
+  return status;
+}
+
+// The sub-base target: the weighted centroid of where the trunk has it (weight 1) and where
+// each arm asks for it (its own weight), an arm asking for the shortfall of its reach.
+Vec3 PullSubBase(const Body& s) {
+  const Vec3 base = s.p[s.info.sub_base];
+  Vec3 pull(0.0f);
+  float total = 1.0f;
+  for (std::uint32_t c = 0; c < s.info.chain_count; ++c) {
+    const RigChain& rc = s.rig.chains[c];
+    const float w = rc.weight * s.target[c].weight;
+    if (rc.role != CROWDIK_ROLE_ARM || !(w > 0.0f)) continue;
+    float reach = 0.0f;
+    for (std::uint32_t k = 0; k < rc.effector; ++k)
+      reach = reach + Length3(s.p[rc.joint[k + 1]] - s.p[rc.joint[k]]);
+    const Vec3 to_target = Vec3(s.target[c].position_ws) - s.p[rc.joint[0]];
+    const float distance = Length3(to_target);
+    if (distance > reach && distance > kTiny)
+      pull = pull + to_target * ((distance - reach) / distance * w);
+    total = total + w;
+  }
+  return base + pull / total;
+}
+
+// Forward kinematics from the animation for the joints whose chain is not solved yet (none,
+// or an arm's while `arms_solved` is false), in rig order so that parents come first.
+void CarryUnsolved(Body& s, bool arms_solved) {
+  for (std::uint32_t j = 1; j < s.info.joint_count; ++j) {
+    const RigJoint& joint = s.rig.joints[j];
+    if (joint.chain != CROWDIK_NO_CHAIN &&
+        (arms_solved || s.rig.chains[joint.chain].role != CROWDIK_ROLE_ARM))
+      continue;
+    s.q[j] = QuatMul(s.q[joint.parent], ToQuat(s.local[j]));
+    s.p[j] = s.p[joint.parent] + QuatRotate(s.q[joint.parent], joint.offset_ls * s.h.scale);
+  }
+}
+
+void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std::size_t index) {
+  Body s(batch, index);
+  const std::uint32_t joints = s.info.joint_count, chains = s.info.chain_count;
+  JointPose* poses = output.poses.data() + index * joints;
+  ChainStatus* chain_status = output.chain_statuses.data() + index * chains;
+  HumanoidStatus& status = output.statuses[index];
+  if (!ValidateHumanoid(s)) {
+    for (std::uint32_t j = 0; j < joints; ++j) poses[j] = {glm::vec3(0.0f), glm::quat(1, 0, 0, 0)};
+    for (std::uint32_t c = 0; c < chains; ++c) chain_status[c] = {0u, CROWDIK_STATUS_INVALID, 0.0f};
+    status = {CROWDIK_HUMANOID_INVALID, s.state_in};
+    return;
+  }
+  AnimatedPose(s);
+  GroundFeet(s);
+  DropPelvis(s);
+  const Quat identity = kIdentity;
+  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg)
+    chain_status[leg] = SolveRigChain(s, leg, s.leg_target[leg], s.leg_rotation[leg], 1.0f,
+                                      s.target[leg].weight);
+  for (std::uint32_t c = s.info.leg_count; c < chains; ++c)
+    if (s.rig.chains[c].role == CROWDIK_ROLE_SPINE)
+      chain_status[c] = SolveRigChain(s, c, PullSubBase(s), identity, 0.0f, 1.0f);
+  CarryUnsolved(s, false);
+  for (std::uint32_t c = s.info.leg_count; c < chains; ++c)
+    if (s.rig.chains[c].role == CROWDIK_ROLE_ARM)
+      chain_status[c] = SolveRigChain(s, c, s.target[c].position_ws, ToQuat(s.target[c].rotation_ws),
+                                      s.target[c].rotation_weight, s.target[c].weight);
+  CarryUnsolved(s, true);
+  for (std::uint32_t j = 0; j < joints; ++j) poses[j] = {s.p[j], ToGlm(s.q[j])};
+  status = {s.flags, s.state_out};
+}
+
+}  // namespace
+
+std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output) {
+  if (batch.rig == nullptr || batch.terrain == nullptr) return "the batch needs a rig and a terrain";
+  if (std::string error = batch.terrain->Validate(); !error.empty()) return error;
+  const RigInfo& info = batch.rig->info;
+  if (info.terrain_samples_x != batch.terrain->samples_x ||
+      info.terrain_samples_z != batch.terrain->samples_z || info.terrain_cell != batch.terrain->cell)
+    return "the rig's terrain fields do not describe this terrain: call terrain.Apply(rig.info)";
+  const std::size_t n = batch.humanoids.size();
+  const std::size_t joints = batch.rig->joints.size(), chains = batch.rig->chains.size();
+  auto sized = [](std::size_t got, std::size_t want, const char* what) {
+    return got == want ? std::string()
+                       : std::string(what) + " has " + std::to_string(got) + " entries, " +
+                             std::to_string(want) + " expected";
+  };
+  for (const std::string& e :
+       {sized(batch.locals.size(), n * joints, "locals"), sized(batch.targets.size(), n * chains, "targets"),
+        sized(batch.states.size(), n, "states"), sized(output.poses.size(), n * joints, "output.poses"),
+        sized(output.chain_statuses.size(), n * chains, "output.chain_statuses"),
+        sized(output.statuses.size(), n, "output.statuses")})
+    if (!e.empty()) return e;
+  return {};
+}
+
+namespace cpu {
+
+std::string SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
+                           unsigned thread_count) {
+  std::string error = ValidateHumanoidBatch(batch, output);
+  if (!error.empty()) return error;
+  ParallelFor(batch.humanoids.size(), thread_count, [&](std::size_t first, std::size_t count) {
+    for (std::size_t i = first; i < first + count; ++i) SolveHumanoid(batch, output, i);
+  });
+  return {};
+}
+
+}  // namespace cpu
+
+}  // namespace crowdik

@@ -1,0 +1,284 @@
+// Rig descriptions: JSON (cpu_reference/rigs/*.json) to crowdik::Rig, with every check a user's
+// rig needs and a message naming the joint or chain at fault. nlohmann-json parses; the shape
+// of the document is checked here.
+#include <crowdik/humanoid.h>
+
+#include <default_rig.h>  // kDefaultHumanoidRigJson, generated from rigs/humanoid.json
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace crowdik {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr float kDegree = std::numbers::pi_v<float> / 180.0f;
+
+// Errors inside the parser are thrown as this and turned into LoadRig's message.
+struct RigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+float Number(const json& j, const std::string& what) {
+  if (!j.is_number()) throw RigError(what + " must be a number");
+  const float v = j.get<float>();
+  if (!std::isfinite(v)) throw RigError(what + " must be finite");
+  return v;
+}
+
+glm::vec3 Vec3(const json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 3) throw RigError(what + " must be an array of 3 numbers");
+  return {Number(j[0], what), Number(j[1], what), Number(j[2], what)};
+}
+
+glm::vec3 UnitVec3(const json& j, const std::string& what) {
+  const glm::vec3 v = Vec3(j, what);
+  const float l = std::sqrt(glm::dot(v, v));
+  if (l < 1e-6f) throw RigError(what + " must not be zero");
+  return v / l;
+}
+
+std::string Text(const json& j, const std::string& what) {
+  if (!j.is_string()) throw RigError(what + " must be a string");
+  return j.get<std::string>();
+}
+
+JointLimit ParseLimit(const json& j, const std::string& what) {
+  JointLimit limit{};
+  if (j.contains("hinge")) {
+    const json& h = j["hinge"];
+    const glm::vec3 axis = UnitVec3(h.at("axis"), what + " hinge axis");
+    const glm::vec3 ref = UnitVec3(h.at("reference"), what + " hinge reference");
+    if (std::abs(glm::dot(axis, ref)) > 1e-3f)
+      throw RigError(what + " hinge reference must be perpendicular to its axis");
+    const json& range = h.at("range");
+    if (!range.is_array() || range.size() != 2) throw RigError(what + " hinge range must be [min, max]");
+    const float lo = Number(range[0], what + " hinge range"), hi = Number(range[1], what + " hinge range");
+    if (lo > hi) throw RigError(what + " hinge range must have min <= max");
+    limit = HingeLimit(axis, ref, lo * kDegree, hi * kDegree);
+  }
+  if (j.contains("cone")) {
+    if (j.contains("hinge")) throw RigError(what + " cannot have both a hinge and a cone");
+    const json& c = j["cone"];
+    const float angle = Number(c.at("angle"), what + " cone angle");
+    if (angle < 0.0f || angle > 180.0f) throw RigError(what + " cone angle must be in [0, 180]");
+    limit = ConeLimit(UnitVec3(c.at("axis"), what + " cone axis"), angle * kDegree);
+  }
+  if (j.contains("twist")) {
+    const json& t = j["twist"];
+    if (!t.is_array() || t.size() != 2) throw RigError(what + " twist must be [min, max]");
+    const float lo = Number(t[0], what + " twist"), hi = Number(t[1], what + " twist");
+    if (lo < -180.0f || lo > 0.0f || hi < 0.0f || hi > 180.0f)
+      throw RigError(what + " twist must have -180 <= min <= 0 <= max <= 180");
+    limit = TwistLimit(limit, lo * kDegree, hi * kDegree);
+  }
+  return limit;
+}
+
+std::uint32_t Role(const std::string& role, const std::string& what) {
+  if (role == "leg") return CROWDIK_ROLE_LEG;
+  if (role == "spine") return CROWDIK_ROLE_SPINE;
+  if (role == "arm") return CROWDIK_ROLE_ARM;
+  throw RigError(what + " role must be leg, spine or arm, not '" + role + "'");
+}
+
+void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
+  const json& joints = doc.at("joints");
+  if (!joints.is_array() || joints.empty() || joints.size() > CROWDIK_MAX_RIG_JOINTS)
+    throw RigError("joints must be an array of 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) +
+                   " joints");
+  for (const json& j : joints) {
+    const std::string name = Text(j.at("name"), "a joint's name");
+    if (rig.JointIndex(name) >= 0) throw RigError("joint '" + name + "' is defined twice");
+    rig.joint_names.push_back(name);
+  }
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const json& j = joints[i];
+    const std::string& name = rig.joint_names[i];
+    RigJoint joint{CROWDIK_NO_PARENT, glm::vec3(0.0f), CROWDIK_NO_CHAIN};
+    rest_ms.push_back(Vec3(j.at("position"), "joint '" + name + "' position"));
+    const json& parent = j.at("parent");
+    if (parent.is_null()) {
+      if (i != 0) throw RigError("joint '" + name + "' has no parent; only the first joint may be the root");
+    } else {
+      const std::string parent_name = Text(parent, "joint '" + name + "' parent");
+      const int p = rig.JointIndex(parent_name);
+      if (p < 0) throw RigError("joint '" + name + "' has parent '" + parent_name + "', which is not a joint");
+      if (p >= static_cast<int>(i))
+        throw RigError("joint '" + name + "' comes before its parent '" + parent_name +
+                       "': list parents first (this also rules out cycles)");
+      joint.parent = static_cast<std::uint32_t>(p);
+      joint.offset_ls = rest_ms[i] - rest_ms[static_cast<std::size_t>(p)];
+    }
+    if (i == 0 && !parent.is_null()) throw RigError("the first joint, '" + name + "', must be the root (parent null)");
+    rig.joints.push_back(joint);
+  }
+}
+
+void ParseChain(const json& c, Rig& rig) {
+  const std::string name = Text(c.at("name"), "a chain's name");
+  const std::string what = "chain '" + name + "'";
+  if (rig.ChainIndex(name) >= 0) throw RigError(what + " is defined twice");
+  RigChain chain{};
+  chain.role = Role(Text(c.at("role"), what + " role"), what);
+  const json& names = c.at("joints");
+  if (!names.is_array() || names.size() < 2 || names.size() > CROWDIK_MAX_RIG_CHAIN_JOINTS)
+    throw RigError(what + " must list 2 to " + std::to_string(CROWDIK_MAX_RIG_CHAIN_JOINTS) + " joints");
+  chain.joint_count = static_cast<std::uint32_t>(names.size());
+  for (std::uint32_t k = 0; k < chain.joint_count; ++k) {
+    const std::string joint_name = Text(names[k], what + " joint");
+    const int j = rig.JointIndex(joint_name);
+    if (j < 0) throw RigError(what + " names joint '" + joint_name + "', which is not a joint");
+    if (k > 0 && rig.joints[static_cast<std::size_t>(j)].parent != chain.joint[k - 1])
+      throw RigError(what + ": joint '" + joint_name + "' is not a child of '" +
+                     rig.joint_names[chain.joint[k - 1]] + "': a chain must be a parent path");
+    if (k > 0 && glm::dot(rig.joints[static_cast<std::size_t>(j)].offset_ls,
+                          rig.joints[static_cast<std::size_t>(j)].offset_ls) < 1e-8f)
+      throw RigError(what + ": the bone to joint '" + joint_name +
+                     "' has zero length, so it has no direction");
+    RigJoint& joint = rig.joints[static_cast<std::size_t>(j)];
+    if (joint.chain != CROWDIK_NO_CHAIN)
+      throw RigError(what + ": joint '" + joint_name + "' is already in chain '" +
+                     rig.chain_names[joint.chain] + "'");
+    joint.chain = static_cast<std::uint32_t>(rig.chains.size());
+    chain.joint[k] = static_cast<std::uint32_t>(j);
+    chain.limit[k] = CROWDIK_NO_LIMIT;
+  }
+  if (chain.joint[0] == 0) throw RigError(what + " must not contain the root joint '" + rig.joint_names[0] + "'");
+  const std::string effector = Text(c.at("effector"), what + " effector");
+  chain.effector = CROWDIK_NO_LIMIT;
+  for (std::uint32_t k = 1; k < chain.joint_count; ++k)
+    if (rig.joint_names[chain.joint[k]] == effector) chain.effector = k;
+  if (chain.effector == CROWDIK_NO_LIMIT)
+    throw RigError(what + " effector '" + effector + "' is not one of its joints after the first");
+  chain.max_iterations = static_cast<std::uint32_t>(Number(c.value("iterations", json(16)), what + " iterations"));
+  if (chain.max_iterations > CROWDIK_MAX_ITERATIONS) throw RigError(what + " has too many iterations");
+  chain.tolerance = Number(c.value("tolerance", json(0.001)), what + " tolerance");
+  chain.weight = Number(c.value("weight", json(0.0)), what + " weight");
+  chain.pole_weight = Number(c.value("pole_weight", json(0.0)), what + " pole_weight");
+  if (chain.tolerance < 0.0f || chain.weight < 0.0f || chain.pole_weight < 0.0f || chain.pole_weight > 1.0f)
+    throw RigError(what + ": tolerance and weight must be >= 0, pole_weight in [0, 1]");
+  chain.pole_ms = c.contains("pole") ? UnitVec3(c["pole"], what + " pole") : glm::vec3(0.0f, 0.0f, 1.0f);
+  if (chain.role == CROWDIK_ROLE_LEG) {
+    chain.heel_ls = Vec3(c.at("heel"), what + " heel");
+    chain.toe_ls = Vec3(c.at("toe"), what + " toe");
+  }
+  if (c.contains("limits")) {
+    for (const auto& [joint_name, limit] : c["limits"].items()) {
+      std::uint32_t k = 0;
+      while (k < chain.joint_count && rig.joint_names[chain.joint[k]] != joint_name) ++k;
+      if (k == chain.joint_count)
+        throw RigError(what + " limits joint '" + joint_name + "', which is not in the chain");
+      chain.limit[k] = static_cast<std::uint32_t>(rig.limits.size());
+      rig.limits.push_back(ParseLimit(limit, what + " joint '" + joint_name + "'"));
+    }
+  }
+  rig.chain_names.push_back(name);
+  rig.chains.push_back(chain);
+}
+
+// Legs first, then the spine, then arms: the solve order, and what the solvers assume.
+void CheckStructure(Rig& rig, const json& doc) {
+  std::uint32_t legs = 0, spines = 0;
+  std::uint32_t previous_role = CROWDIK_ROLE_LEG;
+  for (std::size_t c = 0; c < rig.chains.size(); ++c) {
+    const RigChain& chain = rig.chains[c];
+    if (chain.role < previous_role)
+      throw RigError("chain '" + rig.chain_names[c] + "' must come earlier: list legs, then the spine, then arms");
+    previous_role = chain.role;
+    legs += chain.role == CROWDIK_ROLE_LEG;
+    spines += chain.role == CROWDIK_ROLE_SPINE;
+  }
+  if (legs > CROWDIK_MAX_LEGS) throw RigError("a rig has at most " + std::to_string(CROWDIK_MAX_LEGS) + " legs");
+  if (spines > 1) throw RigError("a rig has at most one spine chain");
+  rig.info.joint_count = static_cast<std::uint32_t>(rig.joints.size());
+  rig.info.chain_count = static_cast<std::uint32_t>(rig.chains.size());
+  rig.info.leg_count = legs;
+  rig.info.sub_base = CROWDIK_NO_PARENT;
+  if (doc.contains("sub_base")) {
+    const std::string sub_base = Text(doc["sub_base"], "sub_base");
+    const int j = rig.JointIndex(sub_base);
+    if (j < 0) throw RigError("sub_base '" + sub_base + "' is not a joint");
+    rig.info.sub_base = static_cast<std::uint32_t>(j);
+  }
+  for (std::size_t c = 0; c < rig.chains.size(); ++c) {
+    const RigChain& chain = rig.chains[c];
+    if (chain.role == CROWDIK_ROLE_SPINE && chain.joint[chain.effector] != rig.info.sub_base)
+      throw RigError("spine chain '" + rig.chain_names[c] + "' must have the sub_base joint as its effector");
+    if (chain.role == CROWDIK_ROLE_ARM) {
+      // The arm must hang from the sub-base through joints outside every chain, so that
+      // forward kinematics can carry its root after the spine moved.
+      std::uint32_t j = rig.joints[chain.joint[0]].parent;
+      while (j != CROWDIK_NO_PARENT && j != rig.info.sub_base) j = rig.joints[j].parent;
+      if (j == CROWDIK_NO_PARENT)
+        throw RigError("arm chain '" + rig.chain_names[c] + "' does not hang below the sub_base joint");
+    }
+  }
+  const json grounding = doc.value("grounding", json::object());
+  const float ankle = Number(grounding.value("max_ankle_angle", json(45.0)), "grounding max_ankle_angle");
+  if (ankle < 0.0f || ankle > 90.0f) throw RigError("grounding max_ankle_angle must be in [0, 90]");
+  rig.info.max_ankle_cos = std::cos(ankle * kDegree);
+  rig.info.max_ankle_sin = std::sin(ankle * kDegree);
+  rig.info.max_step = Number(grounding.value("max_step", json(0.45)), "grounding max_step");
+  rig.info.max_pelvis_drop = Number(grounding.value("max_pelvis_drop", json(0.4)), "grounding max_pelvis_drop");
+  rig.info.max_offset_speed = Number(grounding.value("max_offset_speed", json(1.5)), "grounding max_offset_speed");
+  if (rig.info.max_step < 0.0f || rig.info.max_pelvis_drop < 0.0f || rig.info.max_offset_speed <= 0.0f)
+    throw RigError("grounding: max_step and max_pelvis_drop must be >= 0, max_offset_speed > 0");
+}
+
+}  // namespace
+
+int Rig::JointIndex(std::string_view name) const {
+  for (std::size_t i = 0; i < joint_names.size(); ++i)
+    if (joint_names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+int Rig::ChainIndex(std::string_view name) const {
+  for (std::size_t i = 0; i < chain_names.size(); ++i)
+    if (chain_names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+bool LoadRig(std::string_view text, Rig& rig, std::string& error) {
+  rig = Rig{};
+  try {
+    const json doc = json::parse(text);
+    if (!doc.is_object()) throw RigError("a rig must be a JSON object");
+    std::vector<glm::vec3> rest_ms;
+    ParseJoints(doc, rig, rest_ms);
+    const json& chains = doc.at("chains");
+    if (!chains.is_array() || chains.size() > CROWDIK_MAX_RIG_CHAINS)
+      throw RigError("chains must be an array of at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains");
+    for (const json& c : chains) ParseChain(c, rig);
+    CheckStructure(rig, doc);
+    Terrain{}.Apply(rig.info);
+  } catch (const RigError& e) {
+    error = e.what();
+    rig = Rig{};
+    return false;
+  } catch (const json::exception& e) {
+    error = std::string("rig JSON: ") + e.what();
+    rig = Rig{};
+    return false;
+  }
+  return true;
+}
+
+const Rig& DefaultHumanoidRig() {
+  static const Rig rig = [] {
+    Rig r;
+    std::string error;
+    if (!LoadRig(kDefaultHumanoidRigJson, r, error))
+      throw std::logic_error("the built-in humanoid rig is invalid: " + error);
+    return r;
+  }();
+  return rig;
+}
+
+}  // namespace crowdik

@@ -1,0 +1,131 @@
+// The humanoid solver on a Vulkan device: the rig, the terrain and one chunk of humanoids in
+// twelve storage buffers (layout.h), one dispatch of shaders/humanoid_solver.comp per chunk.
+#include "kernel.h"
+
+#include <humanoid_solver.spv.h>
+
+#include <algorithm>
+#include <cstring>
+
+namespace crowdik::vk {
+
+namespace {
+
+// Buffer bindings of shaders/humanoid_solver.comp, in binding order.
+enum Binding : std::uint32_t {
+  kRigJoints, kRigChains, kLimits, kRigInfo, kHeights,
+  kHumanoids, kLocals, kTargets, kStatesIn,
+  kPoses, kChainStatuses, kStatuses, kBindingCount
+};
+
+struct PushConstants {  // `Dispatch` in the kernel
+  std::uint32_t humanoid_count;
+  std::uint32_t limit_count;
+};
+
+template <class T>
+void Copy(void* to, std::span<const T> from) {
+  if (!from.empty()) std::memcpy(to, from.data(), from.size_bytes());
+}
+
+}  // namespace
+
+struct HumanoidSolver::Impl {
+  Context::Impl& c;
+  Kernel kernel;
+  SolveTimings timings;
+
+  explicit Impl(Context::Impl& context) : c(context) {}
+  Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
+};
+
+Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
+  timings = {};
+  if (std::string message = ValidateHumanoidBatch(batch, output); !message.empty()) return {message};
+  const Rig& rig = *batch.rig;
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  const std::size_t total = batch.humanoids.size();
+  if (total == 0) return {};
+  // The rig and terrain, whole (at least one record each: no binding may be empty).
+  const std::span<const RigInfo> info{&rig.info, 1};
+  const std::span<const float> heights = batch.terrain->heights;
+  for (const auto& [binding, bytes] :
+       {std::pair{kRigJoints, std::span<const RigJoint>(rig.joints).size_bytes()},
+        std::pair{kRigChains, std::span<const RigChain>(rig.chains).size_bytes()},
+        std::pair{kLimits, std::max(std::span<const JointLimit>(rig.limits).size_bytes(), sizeof(JointLimit))},
+        std::pair{kRigInfo, info.size_bytes()}, std::pair{kHeights, heights.size_bytes()}})
+    if (Error e = kernel.Reserve(binding, bytes, false)) return e;
+  auto start = std::chrono::steady_clock::now();
+  Copy(kernel.Mapped(kRigJoints), std::span<const RigJoint>(rig.joints));
+  Copy(kernel.Mapped(kRigChains), std::span<const RigChain>(rig.chains));
+  Copy(kernel.Mapped(kLimits), std::span<const JointLimit>(rig.limits));
+  Copy(kernel.Mapped(kRigInfo), info);
+  Copy(kernel.Mapped(kHeights), heights);
+  timings.upload_ms += Milliseconds(start);
+
+  // Chunks: as many humanoids as the largest per-humanoid buffer (poses) and a dispatch allow.
+  const std::uint64_t per_humanoid =
+      std::max({joints * sizeof(JointPose), joints * sizeof(glm::quat), chains * sizeof(HumanoidTarget),
+                chains * sizeof(ChainStatus), sizeof(Humanoid), sizeof(HumanoidStatus)});
+  const std::size_t chunk = static_cast<std::size_t>(
+      std::min<std::uint64_t>(kernel.max_buffer_bytes / per_humanoid, kernel.max_invocations));
+  for (std::size_t first = 0; first < total; first += chunk) {
+    const std::size_t n = std::min(chunk, total - first);
+    for (const auto& [binding, bytes, readback] :
+         {std::tuple{kHumanoids, n * sizeof(Humanoid), false},
+          std::tuple{kLocals, n * joints * sizeof(glm::quat), false},
+          std::tuple{kTargets, n * chains * sizeof(HumanoidTarget), false},
+          std::tuple{kStatesIn, n * sizeof(GroundState), false},
+          std::tuple{kPoses, n * joints * sizeof(JointPose), true},
+          std::tuple{kChainStatuses, n * chains * sizeof(ChainStatus), true},
+          std::tuple{kStatuses, n * sizeof(HumanoidStatus), true}})
+      if (Error e = kernel.Reserve(binding, bytes, readback)) return e;
+    start = std::chrono::steady_clock::now();
+    Copy(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n));
+    Copy(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints));
+    Copy(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains));
+    Copy(kernel.Mapped(kStatesIn), batch.states.subspan(first, n));
+    timings.upload_ms += Milliseconds(start);
+
+    start = std::chrono::steady_clock::now();
+    const PushConstants push{static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(rig.limits.size())};
+    if (Error e = kernel.Run(push.humanoid_count, &push)) return e;
+    timings.dispatch_ms += Milliseconds(start);
+
+    start = std::chrono::steady_clock::now();
+    std::memcpy(output.poses.data() + first * joints, kernel.Mapped(kPoses), n * joints * sizeof(JointPose));
+    std::memcpy(output.chain_statuses.data() + first * chains, kernel.Mapped(kChainStatuses),
+                n * chains * sizeof(ChainStatus));
+    std::memcpy(output.statuses.data() + first, kernel.Mapped(kStatuses), n * sizeof(HumanoidStatus));
+    timings.readback_ms += Milliseconds(start);
+    ++timings.chunks;
+  }
+  return {};
+}
+
+HumanoidSolver::HumanoidSolver(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+HumanoidSolver::~HumanoidSolver() = default;
+
+std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context,
+                                                       const ChainSolverDesc& desc, Error& error) {
+  Context::Impl& c = context.impl();
+  if (desc.local_size == 0 || desc.local_size > c.properties.limits.maxComputeWorkGroupSize[0] ||
+      desc.local_size > c.properties.limits.maxComputeWorkGroupInvocations) {
+    error = {"local_size " + std::to_string(desc.local_size) + " is not supported by " +
+             c.info.name};
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>(c);
+  error = impl->kernel.Create(c, {kHumanoidSolverSpv, kBindingCount, sizeof(PushConstants),
+                                  desc.local_size, desc.max_buffer_bytes});
+  if (error) return nullptr;
+  return std::unique_ptr<HumanoidSolver>(new HumanoidSolver(std::move(impl)));
+}
+
+Error HumanoidSolver::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
+  return impl_->Solve(batch, output);
+}
+
+const SolveTimings& HumanoidSolver::last_timings() const { return impl_->timings; }
+
+}  // namespace crowdik::vk

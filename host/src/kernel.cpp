@@ -1,0 +1,209 @@
+// The shared compute-kernel plumbing of the host (kernel.h).
+//
+// Memory: host-visible, coherent and persistently mapped, device-local too where the device
+// offers it (lavapipe, integrated GPUs, resizable BAR). Batches are written straight into the
+// mapped buffers: on lavapipe a staging copy measured 2-3.6x slower than that.
+#include "kernel.h"
+
+#include <algorithm>
+
+namespace crowdik::vk {
+
+double Milliseconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
+Kernel::~Kernel() {
+  if (c == nullptr || c->device == VK_NULL_HANDLE) return;
+  vkDeviceWaitIdle(c->device);
+  for (Buffer& b : buffers) {
+    if (b.buffer != VK_NULL_HANDLE) vkDestroyBuffer(c->device, b.buffer, nullptr);
+    if (b.memory != VK_NULL_HANDLE) vkFreeMemory(c->device, b.memory, nullptr);
+  }
+  vkDestroyFence(c->device, fence, nullptr);
+  vkDestroyCommandPool(c->device, command_pool, nullptr);
+  vkDestroyDescriptorPool(c->device, pool, nullptr);
+  vkDestroyPipeline(c->device, pipeline, nullptr);
+  vkDestroyPipelineLayout(c->device, pipeline_layout, nullptr);
+  vkDestroyDescriptorSetLayout(c->device, set_layout, nullptr);
+}
+
+Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
+  c = &context;
+  binding_count = desc.binding_count;
+  buffers.resize(binding_count);
+  push_constant_bytes = desc.push_constant_bytes;
+  local_size = desc.local_size;
+  const std::uint64_t device_max = std::min<std::uint64_t>(
+      c->properties.limits.maxStorageBufferRange, std::uint64_t{256} << 20);
+  max_buffer_bytes =
+      desc.max_buffer_bytes == 0 ? device_max : std::min(desc.max_buffer_bytes, device_max);
+  max_invocations = std::uint64_t{c->properties.limits.maxComputeWorkGroupCount[0]} * local_size;
+  std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
+  for (std::uint32_t i = 0; i < binding_count; ++i)
+    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  set_info.bindingCount = binding_count;
+  set_info.pBindings = bindings.data();
+  VkResult r = vkCreateDescriptorSetLayout(c->device, &set_info, nullptr, &set_layout);
+  if (r != VK_SUCCESS) return VkError("vkCreateDescriptorSetLayout failed", r);
+
+  const VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
+  VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  layout_info.setLayoutCount = 1;
+  layout_info.pSetLayouts = &set_layout;
+  layout_info.pushConstantRangeCount = 1;
+  layout_info.pPushConstantRanges = &push;
+  r = vkCreatePipelineLayout(c->device, &layout_info, nullptr, &pipeline_layout);
+  if (r != VK_SUCCESS) return VkError("vkCreatePipelineLayout failed", r);
+
+  VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  module_info.codeSize = desc.spirv.size_bytes();
+  module_info.pCode = desc.spirv.data();
+  VkShaderModule module = VK_NULL_HANDLE;
+  r = vkCreateShaderModule(c->device, &module_info, nullptr, &module);
+  if (r != VK_SUCCESS) return VkError("vkCreateShaderModule failed", r);
+
+  const VkSpecializationMapEntry entry{0, 0, sizeof(std::uint32_t)};
+  const VkSpecializationInfo spec{1, &entry, sizeof(std::uint32_t), &local_size};
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  info.stage.pSpecializationInfo = &spec;
+  info.layout = pipeline_layout;
+  r = vkCreateComputePipelines(c->device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
+  vkDestroyShaderModule(c->device, module, nullptr);
+  if (r != VK_SUCCESS) return VkError("vkCreateComputePipelines failed", r);
+
+  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, binding_count};
+  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pool_info.maxSets = 1;
+  pool_info.poolSizeCount = 1;
+  pool_info.pPoolSizes = &size;
+  r = vkCreateDescriptorPool(c->device, &pool_info, nullptr, &pool);
+  if (r != VK_SUCCESS) return VkError("vkCreateDescriptorPool failed", r);
+  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  alloc.descriptorPool = pool;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &set_layout;
+  r = vkAllocateDescriptorSets(c->device, &alloc, &set);
+  if (r != VK_SUCCESS) return VkError("vkAllocateDescriptorSets failed", r);
+
+  VkCommandPoolCreateInfo command_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  command_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  command_info.queueFamilyIndex = c->queue_family;
+  r = vkCreateCommandPool(c->device, &command_info, nullptr, &command_pool);
+  if (r != VK_SUCCESS) return VkError("vkCreateCommandPool failed", r);
+  VkCommandBufferAllocateInfo buffer_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  buffer_info.commandPool = command_pool;
+  buffer_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  buffer_info.commandBufferCount = 1;
+  r = vkAllocateCommandBuffers(c->device, &buffer_info, &command_buffer);
+  if (r != VK_SUCCESS) return VkError("vkAllocateCommandBuffers failed", r);
+  VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  r = vkCreateFence(c->device, &fence_info, nullptr, &fence);
+  if (r != VK_SUCCESS) return VkError("vkCreateFence failed", r);
+  return {};
+}
+
+Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) {
+  Buffer& b = buffers[binding];
+  if (b.size >= size) return {};
+  if (size > max_buffer_bytes)
+    return {"the batch needs a " + std::to_string(size) + "-byte buffer (binding " +
+            std::to_string(binding) + "), more than the " + std::to_string(max_buffer_bytes) +
+            " bytes one storage buffer may hold on " + c->info.name};
+  if (b.buffer != VK_NULL_HANDLE) {
+    vkDestroyBuffer(c->device, b.buffer, nullptr);
+    vkFreeMemory(c->device, b.memory, nullptr);
+    b = {};
+  }
+  VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  info.size = size;
+  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  VkResult r = vkCreateBuffer(c->device, &info, nullptr, &b.buffer);
+  if (r != VK_SUCCESS) return VkError("vkCreateBuffer of " + std::to_string(size) + " bytes failed", r);
+  VkMemoryRequirements needs;
+  vkGetBufferMemoryRequirements(c->device, b.buffer, &needs);
+  // Memory types in order of preference; a type whose heap is too small is skipped, and an
+  // allocation that fails moves on to the next (a discrete GPU without resizable BAR has a
+  // device-local host-visible heap of only 256 MiB). Results are read back from host-cached
+  // memory where there is some: reading write-combined memory is slow.
+  const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
+                                     VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  const VkMemoryPropertyFlags preferences[] = {
+      readback ? host | VK_MEMORY_PROPERTY_HOST_CACHED_BIT : host | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+      host};
+  r = VK_ERROR_OUT_OF_DEVICE_MEMORY;
+  for (const VkMemoryPropertyFlags wanted : preferences) {
+    for (std::uint32_t i = 0; i < c->memory.memoryTypeCount && r != VK_SUCCESS; ++i) {
+      const VkMemoryType& type = c->memory.memoryTypes[i];
+      if ((needs.memoryTypeBits & (1u << i)) == 0 || (type.propertyFlags & wanted) != wanted ||
+          c->memory.memoryHeaps[type.heapIndex].size < needs.size)
+        continue;
+      VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+      alloc.allocationSize = needs.size;
+      alloc.memoryTypeIndex = i;
+      r = vkAllocateMemory(c->device, &alloc, nullptr, &b.memory);
+    }
+    if (r == VK_SUCCESS) break;
+  }
+  if (r != VK_SUCCESS) {
+    vkDestroyBuffer(c->device, b.buffer, nullptr);
+    b = {};
+    return VkError("out of memory: no host-visible coherent memory of " +
+                   std::to_string(needs.size) + " bytes on " + c->info.name, r);
+  }
+  r = vkBindBufferMemory(c->device, b.buffer, b.memory, 0);
+  if (r == VK_SUCCESS) r = vkMapMemory(c->device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped);
+  if (r != VK_SUCCESS) return VkError("binding or mapping a buffer failed", r);
+  b.size = size;
+  const VkDescriptorBufferInfo buffer_info{b.buffer, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = set;
+  write.dstBinding = binding;
+  write.descriptorCount = 1;
+  write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  write.pBufferInfo = &buffer_info;
+  vkUpdateDescriptorSets(c->device, 1, &write, 0, nullptr);
+  return {};
+}
+
+Error Kernel::Run(std::uint32_t invocations, const void* push) {
+  if (!broken.empty()) return {broken};
+  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VkResult r = vkBeginCommandBuffer(command_buffer, &begin);
+  if (r != VK_SUCCESS) return VkError("vkBeginCommandBuffer failed", r);
+  vkCmdBindPipeline(command_buffer, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+  vkCmdBindDescriptorSets(command_buffer, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout, 0, 1,
+                          &set, 0, nullptr);
+  vkCmdPushConstants(command_buffer, pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                     push_constant_bytes, push);
+  vkCmdDispatch(command_buffer, (invocations + local_size - 1) / local_size, 1, 1);
+  // The kernel's writes must be visible to the host's reads after the fence.
+  VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+  barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(command_buffer, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                       VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+  r = vkEndCommandBuffer(command_buffer);
+  if (r != VK_SUCCESS) return VkError("vkEndCommandBuffer failed", r);
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &command_buffer;
+  r = vkQueueSubmit(c->queue, 1, &submit, fence);
+  if (r != VK_SUCCESS) return VkError("vkQueueSubmit failed", r);
+  r = vkWaitForFences(c->device, 1, &fence, VK_TRUE, UINT64_MAX);
+  if (r == VK_SUCCESS) r = vkResetFences(c->device, 1, &fence);
+  if (r != VK_SUCCESS) {
+    broken = VkError("waiting for the kernel failed; the solver cannot be used again", r).message;
+    return {broken};
+  }
+  return {};
+}
+
+}  // namespace crowdik::vk

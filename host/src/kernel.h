@@ -1,0 +1,69 @@
+// One compute kernel and its storage buffers: the Vulkan objects every solver of the host needs
+// (descriptor set, pipeline, command buffer, fence, persistently mapped buffers), written once.
+#pragma once
+
+#include "context_impl.h"
+
+#include <chrono>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace crowdik::vk {
+
+struct KernelDesc {
+  std::span<const std::uint32_t> spirv;
+  std::uint32_t binding_count = 0;   // storage buffers at bindings 0 .. binding_count-1
+  std::uint32_t push_constant_bytes = 0;
+  std::uint32_t local_size = 64;     // specialization constant 0
+  std::uint64_t max_buffer_bytes = 0;  // 0: the device's maxStorageBufferRange, <= 256 MiB
+};
+
+// Wall-clock milliseconds since `since`, for the solvers' timings.
+double Milliseconds(std::chrono::steady_clock::time_point since);
+
+class Kernel {
+ public:
+  Kernel() = default;
+  Kernel(const Kernel&) = delete;
+  Kernel& operator=(const Kernel&) = delete;
+  ~Kernel();
+
+  Error Create(Context::Impl& context, const KernelDesc& desc);
+  // Makes `binding` hold at least `size` bytes (keeping a larger buffer from an earlier call);
+  // `readback` buffers prefer host-cached memory. Fails past max_buffer_bytes.
+  Error Reserve(std::uint32_t binding, std::uint64_t size, bool readback);
+  void* Mapped(std::uint32_t binding) const { return buffers[binding].mapped; }
+  // Runs `invocations` invocations with these push constants and waits for them; the buffers
+  // are visible to the host afterwards.
+  Error Run(std::uint32_t invocations, const void* push);
+
+  std::uint64_t max_buffer_bytes = 0;
+  std::uint64_t max_invocations = 0;  // per Run: maxComputeWorkGroupCount[0] * local_size
+
+ private:
+  struct Buffer {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    std::uint64_t size = 0;
+    void* mapped = nullptr;
+  };
+
+  Context::Impl* c = nullptr;
+  std::uint32_t binding_count = 0, push_constant_bytes = 0, local_size = 0;
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  VkCommandPool command_pool = VK_NULL_HANDLE;
+  VkCommandBuffer command_buffer = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+  std::vector<Buffer> buffers;
+  // Set when a submitted dispatch could not be waited for: the command buffer and the buffers
+  // may still be in use, so the kernel refuses further work.
+  std::string broken;
+};
+
+}  // namespace crowdik::vk

@@ -1,0 +1,314 @@
+#version 450
+// The full-body humanoid solve: one invocation solves one humanoid for one frame, following
+// docs/ALGORITHM.md "Humanoids" with the stage names and float operations of
+// cpu_reference/src/humanoid.cpp. Each chain goes through the chain solver's stages
+// (chain_stages.glsl), fed from the body's pose through the accessors below.
+#extension GL_GOOGLE_include_directive : require
+
+#include "crowdik/layout.h"
+#include "fabrik_math.glsl"
+
+layout(local_size_x_id = 0) in;
+
+layout(std430, binding = 0) readonly buffer RigJoints { RigJoint rig_joints[]; };
+layout(std430, binding = 1) readonly buffer RigChains { RigChain rig_chains[]; };
+layout(std430, binding = 2) readonly buffer Limits { JointLimit limits[]; };
+layout(std430, binding = 3) readonly buffer RigInfos { RigInfo info; };
+layout(std430, binding = 4) readonly buffer Heights { float heights[]; };
+layout(std430, binding = 5) readonly buffer Humanoids { Humanoid humanoids[]; };
+layout(std430, binding = 6) readonly buffer Locals { float locals[]; };  // 4 per joint, xyzw
+layout(std430, binding = 7) readonly buffer Targets { HumanoidTarget targets[]; };
+layout(std430, binding = 8) readonly buffer StatesIn { GroundState states_in[]; };
+layout(std430, binding = 9) writeonly buffer Poses { JointPose poses[]; };
+layout(std430, binding = 10) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
+layout(std430, binding = 11) writeonly buffer Statuses { HumanoidStatus statuses[]; };
+
+// This dispatch solves humanoids[0 .. humanoid_count) of the buffers.
+layout(push_constant) uniform Dispatch {
+  uint humanoid_count;
+  uint limit_count;
+};
+
+vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
+vec4 Q4(float a[4]) { return vec4(a[0], a[1], a[2], a[3]); }
+
+// The chain being solved: copied from the body's pose, since the solve overwrites p and q.
+vec3 chain_in_p[CROWDIK_MAX_RIG_CHAIN_JOINTS];
+vec4 chain_in_q[CROWDIK_MAX_RIG_CHAIN_JOINTS];
+uint chain_effector;
+uint chain_rig;  // index of the rig chain
+vec3 InputPosition(uint i) { return chain_in_p[i]; }
+vec4 InputRotation(uint i) { return chain_in_q[i]; }
+float InputOrientationWeight(uint i) { return i == chain_effector ? 1.0 : 0.0; }
+uint LimitIndex(uint i) { return rig_chains[chain_rig].limit[i]; }
+
+#include "chain_stages.glsl"
+
+// The body: one humanoid's working set (Body in the CPU reference).
+uint humanoid;  // its index in this dispatch
+Humanoid h;
+uint flags_out;
+GroundState state_in;
+GroundState state_out;
+vec3 bp[CROWDIK_MAX_RIG_JOINTS];
+vec4 bq[CROWDIK_MAX_RIG_JOINTS];
+vec3 leg_target[CROWDIK_MAX_LEGS];
+vec4 leg_rotation[CROWDIK_MAX_LEGS];
+
+vec4 Local(uint j) {
+  uint k = (humanoid * info.joint_count + j) * 4u;
+  return vec4(locals[k], locals[k + 1u], locals[k + 2u], locals[k + 3u]);
+}
+HumanoidTarget Target(uint c) { return targets[humanoid * info.chain_count + c]; }
+
+bool UnitRotation(vec4 q) { return Finite(q) && abs(QuatDot(q, q) - 1.0) <= 1e-3; }
+
+bool ValidateHumanoid() {
+  if (!Coordinate(V3(h.root_position_ws)) || !UnitRotation(Q4(h.root_rotation_ws))) return false;
+  if (!Finite(h.scale) || !(h.scale > 0.0) || h.scale > 1e3) return false;
+  if (!Finite(h.floor_y) || abs(h.floor_y) > 1e9 || !Weight(h.ground_weight)) return false;
+  if (!Finite(h.dt) || h.dt < 0.0 || h.dt > 1.0) return false;
+  for (uint j = 0u; j < info.joint_count; ++j)
+    if (!UnitRotation(Local(j))) return false;
+  for (uint c = 0u; c < info.chain_count; ++c) {
+    HumanoidTarget t = Target(c);
+    if (!Coordinate(V3(t.position_ws)) || !Weight(t.weight) || !UnitRotation(Q4(t.rotation_ws)) ||
+        !Weight(t.rotation_weight))
+      return false;
+  }
+  if (!Finite(state_in.pelvis_offset) || abs(state_in.pelvis_offset) > 1e6) return false;
+  for (uint k = 0u; k < CROWDIK_MAX_LEGS; ++k)
+    if (!Finite(state_in.foot_offset[k]) || abs(state_in.foot_offset[k]) > 1e6) return false;
+  return true;
+}
+
+void AnimatedPose() {
+  for (uint j = 0u; j < info.joint_count; ++j) {
+    RigJoint joint = rig_joints[j];
+    if (joint.parent == CROWDIK_NO_PARENT) {
+      bp[j] = V3(h.root_position_ws);
+      bq[j] = QuatMul(Q4(h.root_rotation_ws), Local(j));
+    } else {
+      bq[j] = QuatMul(bq[joint.parent], Local(j));
+      precise vec3 offset = V3(joint.offset_ls) * h.scale;
+      precise vec3 placed = bp[joint.parent] + QuatRotate(bq[joint.parent], offset);
+      bp[j] = placed;
+    }
+  }
+}
+
+// docs/ALGORITHM.md, "Terrain": the grid cell under (x, z) and the position inside it.
+float c_h00, c_h10, c_h01, c_h11, c_fx, c_fz;
+bool TerrainCell(float x, float z) {
+  vec3 origin = V3(info.terrain_origin_ws);
+  precise float gx = (x - origin.x) / info.terrain_cell;
+  precise float gz = (z - origin.z) / info.terrain_cell;
+  float max_x = float(info.terrain_samples_x - 1u);
+  float max_z = float(info.terrain_samples_z - 1u);
+  bool outside = gx < 0.0 || gz < 0.0 || gx > max_x || gz > max_z;
+  gx = Min(Max(gx, 0.0), max_x);
+  gz = Min(Max(gz, 0.0), max_z);
+  uint ix = min(uint(floor(gx)), info.terrain_samples_x - 2u);
+  uint iz = min(uint(floor(gz)), info.terrain_samples_z - 2u);
+  precise float fx = gx - float(ix);
+  precise float fz = gz - float(iz);
+  c_fx = fx;
+  c_fz = fz;
+  uint row = iz * info.terrain_samples_x + ix;
+  c_h00 = heights[row];
+  c_h10 = heights[row + 1u];
+  c_h01 = heights[row + info.terrain_samples_x];
+  c_h11 = heights[row + info.terrain_samples_x + 1u];
+  return outside;
+}
+
+float Height(float x, float z) {
+  if (TerrainCell(x, z)) flags_out |= CROWDIK_HUMANOID_OFF_TERRAIN;
+  precise float h0 = c_h00 * (1.0 - c_fx) + c_h10 * c_fx;
+  precise float h1 = c_h01 * (1.0 - c_fx) + c_h11 * c_fx;
+  precise float y = info.terrain_origin_ws[1] + (h0 * (1.0 - c_fz) + h1 * c_fz);
+  return y;
+}
+
+vec3 TerrainNormal(float x, float z) {
+  TerrainCell(x, z);
+  precise float dhdx = ((c_h10 - c_h00) * (1.0 - c_fz) + (c_h11 - c_h01) * c_fz) / info.terrain_cell;
+  precise float dhdz = ((c_h01 - c_h00) * (1.0 - c_fx) + (c_h11 - c_h10) * c_fx) / info.terrain_cell;
+  return SafeNormalize(vec3(-dhdx, 1.0, -dhdz), vec3(0.0, 1.0, 0.0));
+}
+
+float LimitChange(float offset, float previous) {
+  if (!(h.dt > 0.0)) return offset;
+  precise float step = info.max_offset_speed * h.scale * h.dt;
+  precise float low = previous - step;
+  precise float high = previous + step;
+  return Min(Max(offset, low), high);
+}
+
+void GroundFeet() {
+  const vec3 up = vec3(0.0, 1.0, 0.0);
+  for (uint leg = 0u; leg < info.leg_count; ++leg) {
+    RigChain chain = rig_chains[leg];
+    vec3 t = V3(Target(leg).position_ws);
+    vec4 foot = bq[chain.joint[chain.effector]];
+    precise vec3 heel_ls = V3(chain.heel_ls) * h.scale;
+    precise vec3 toe_ls = V3(chain.toe_ls) * h.scale;
+    vec3 heel_animated = QuatRotate(foot, heel_ls);
+    vec3 toe_animated = QuatRotate(foot, toe_ls);
+    precise float lift = Max((t.y - h.floor_y) + Min(heel_animated.y, toe_animated.y), 0.0);
+    vec3 normal = TerrainNormal(t.x, t.z);
+    if (normal.y < info.max_ankle_cos) {
+      vec3 across = SafeNormalize(vec3(normal.x, 0.0, normal.z), vec3(1.0, 0.0, 0.0));
+      precise float nx = across.x * info.max_ankle_sin;
+      precise float nz = across.z * info.max_ankle_sin;
+      normal = vec3(nx, info.max_ankle_cos, nz);
+    }
+    vec4 grounded = QuatMul(SwingBetween(up, normal), foot);
+    vec3 heel = QuatRotate(grounded, heel_ls);
+    vec3 toe = QuatRotate(grounded, toe_ls);
+    precise float heel_x = t.x + heel.x;
+    precise float heel_z = t.z + heel.z;
+    precise float toe_x = t.x + toe.x;
+    precise float toe_z = t.z + toe.z;
+    precise float on_heel = Height(heel_x, heel_z) - heel.y;
+    precise float on_toe = Height(toe_x, toe_z) - toe.y;
+    precise float offset = Max(on_heel, on_toe) + lift - t.y;
+    precise float max_step = info.max_step * h.scale;
+    if (offset > max_step) {
+      offset = max_step;
+      flags_out |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
+    }
+    offset = LimitChange(offset, state_in.foot_offset[leg]);
+    state_out.foot_offset[leg] = offset;
+    precise float y = t.y + offset;
+    leg_target[leg] = vec3(t.x, y, t.z);
+    leg_rotation[leg] = grounded;
+  }
+}
+
+void DropPelvis() {
+  float drop = 0.0;
+  for (uint leg = 0u; leg < info.leg_count; ++leg) drop = Min(drop, state_out.foot_offset[leg]);
+  precise float floor_drop = -(info.max_pelvis_drop * h.scale);
+  precise float weighted = Max(drop, floor_drop) * h.ground_weight;
+  drop = LimitChange(weighted, state_in.pelvis_offset);
+  state_out.pelvis_offset = drop;
+  for (uint j = 0u; j < info.joint_count; ++j) {
+    precise float y = bp[j].y + drop;
+    bp[j].y = y;
+  }
+}
+
+ChainStatus SolveRigChain(uint c, vec3 target, vec4 rotation, float orientation_weight,
+                          float ik_weight) {
+  RigChain rc = rig_chains[c];
+  if (!(ik_weight > 0.0)) return ChainStatus(0u, 0u, Length3(bp[rc.joint[rc.effector]] - target));
+  for (uint k = 0u; k < rc.joint_count; ++k) {
+    chain_in_p[k] = bp[rc.joint[k]];
+    chain_in_q[k] = bq[rc.joint[k]];
+  }
+  chain_effector = rc.effector;
+  chain_rig = c;
+  chain.joint_offset = 0u;
+  chain.joint_count = rc.joint_count;
+  chain.effector = rc.effector;
+  chain.max_iterations = rc.max_iterations;
+  chain.target_position_ws = float[3](target.x, target.y, target.z);
+  precise float tolerance = rc.tolerance * h.scale;
+  chain.tolerance = tolerance;
+  chain.target_rotation_ws = float[4](rotation.x, rotation.y, rotation.z, rotation.w);
+  chain.orientation_weight = orientation_weight;
+  vec3 pole = QuatRotate(Q4(h.root_rotation_ws), V3(rc.pole_ms));
+  chain.pole_direction_ws = float[3](pole.x, pole.y, pole.z);
+  chain.pole_weight = rc.pole_weight;
+  vec4 parent = bq[rig_joints[rc.joint[0]].parent];
+  chain.root_parent_rotation_ws = float[4](parent.x, parent.y, parent.z, parent.w);
+  chain.ik_weight = ik_weight;
+  ChainStatus status = SolveChain();
+  if ((status.flags & CROWDIK_STATUS_INVALID) == 0u)
+    for (uint k = 0u; k < rc.joint_count; ++k) {
+      bp[rc.joint[k]] = p[k];
+      bq[rc.joint[k]] = q[k];
+    }
+  return status;
+}
+
+vec3 PullSubBase() {
+  vec3 base = bp[info.sub_base];
+  precise vec3 pull = vec3(0.0);
+  precise float total = 1.0;
+  for (uint c = 0u; c < info.chain_count; ++c) {
+    RigChain rc = rig_chains[c];
+    HumanoidTarget target = Target(c);
+    precise float w = rc.weight * target.weight;
+    if (rc.role != CROWDIK_ROLE_ARM || !(w > 0.0)) continue;
+    precise float arm_reach = 0.0;
+    for (uint k = 0u; k < rc.effector; ++k)
+      arm_reach = arm_reach + Length3(bp[rc.joint[k + 1u]] - bp[rc.joint[k]]);
+    precise vec3 to_target = V3(target.position_ws) - bp[rc.joint[0]];
+    float distance = Length3(to_target);
+    if (distance > arm_reach && distance > kTiny) {
+      precise float share = (distance - arm_reach) / distance * w;
+      pull = pull + to_target * share;
+    }
+    total = total + w;
+  }
+  precise vec3 result = base + pull / total;
+  return result;
+}
+
+void CarryUnsolved(bool arms_solved) {
+  for (uint j = 1u; j < info.joint_count; ++j) {
+    RigJoint joint = rig_joints[j];
+    if (joint.chain != CROWDIK_NO_CHAIN &&
+        (arms_solved || rig_chains[joint.chain].role != CROWDIK_ROLE_ARM))
+      continue;
+    bq[j] = QuatMul(bq[joint.parent], Local(j));
+    precise vec3 offset = V3(joint.offset_ls) * h.scale;
+    precise vec3 placed = bp[joint.parent] + QuatRotate(bq[joint.parent], offset);
+    bp[j] = placed;
+  }
+}
+
+void main() {
+  humanoid = gl_GlobalInvocationID.x;
+  if (humanoid >= humanoid_count) return;
+  h = humanoids[humanoid];
+  state_in = states_in[humanoid];
+  state_out = GroundState(0.0, float[CROWDIK_MAX_LEGS](0.0, 0.0, 0.0, 0.0));
+  flags_out = 0u;
+  uint joints = info.joint_count, chains = info.chain_count;
+  if (!ValidateHumanoid()) {
+    for (uint j = 0u; j < joints; ++j)
+      poses[humanoid * joints + j] = JointPose(float[3](0.0, 0.0, 0.0), float[4](0.0, 0.0, 0.0, 1.0));
+    for (uint c = 0u; c < chains; ++c)
+      chain_statuses[humanoid * chains + c] = ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
+    statuses[humanoid] = HumanoidStatus(CROWDIK_HUMANOID_INVALID, state_in);
+    return;
+  }
+  AnimatedPose();
+  GroundFeet();
+  DropPelvis();
+  for (uint leg = 0u; leg < info.leg_count; ++leg)
+    chain_statuses[humanoid * chains + leg] =
+        SolveRigChain(leg, leg_target[leg], leg_rotation[leg], 1.0, Target(leg).weight);
+  for (uint c = info.leg_count; c < chains; ++c)
+    if (rig_chains[c].role == CROWDIK_ROLE_SPINE)
+      chain_statuses[humanoid * chains + c] = SolveRigChain(c, PullSubBase(), kIdentity, 0.0, 1.0);
+  CarryUnsolved(false);
+  for (uint c = info.leg_count; c < chains; ++c)
+    if (rig_chains[c].role == CROWDIK_ROLE_ARM) {
+      HumanoidTarget target = Target(c);
+      chain_statuses[humanoid * chains + c] =
+          SolveRigChain(c, V3(target.position_ws), Q4(target.rotation_ws), target.rotation_weight,
+                        target.weight);
+    }
+  CarryUnsolved(true);
+  for (uint j = 0u; j < joints; ++j) {
+    vec3 position = bp[j];
+    vec4 rotation = bq[j];
+    poses[humanoid * joints + j] = JointPose(float[3](position.x, position.y, position.z),
+                                          float[4](rotation.x, rotation.y, rotation.z, rotation.w));
+  }
+  statuses[humanoid] = HumanoidStatus(flags_out, state_out);
+}
