@@ -128,10 +128,22 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
   vec4 frame = ParentFrame(i);
   vec3 axis = QuatRotate(frame, V3(l.axis_ls));
   if ((l.type & CROWDIK_LIMIT_HINGE) != 0u) {
+    // The bend: the bone's angle from `ref`, positive toward `side`; its plane is left free.
     vec3 ref = QuatRotate(frame, V3(l.reference_ls));
-    vec3 side = Cross3(axis, ref);
+    vec3 positive = Cross3(axis, ref);
     precise float x = Dot3(u, ref);
-    precise float y = Dot3(u, side);
+    precise vec3 across = u - ref * x;
+    float bend = Length3(across);
+    vec3 side = positive;
+    precise float y = 0.0;
+    if (bend > kTiny) {
+      side = across / bend;
+      y = bend;
+      if (Dot3(side, positive) < 0.0) {
+        side = -side;
+        y = -bend;
+      }
+    }
     precise float r = sqrt(x * x + y * y);
     if (r <= kTiny) {
       x = l.hinge_min_cos;

@@ -289,20 +289,33 @@ void main() {
   AnimatedPose();
   GroundFeet();
   DropPelvis();
-  for (uint leg = 0u; leg < info.leg_count; ++leg)
-    chain_statuses[humanoid * chains + leg] =
-        SolveRigChain(leg, leg_target[leg], leg_rotation[leg], 1.0, Target(leg).weight);
-  for (uint c = info.leg_count; c < chains; ++c)
-    if (rig_chains[c].role == CROWDIK_ROLE_SPINE)
-      chain_statuses[humanoid * chains + c] = SolveRigChain(c, PullSubBase(), kIdentity, 0.0, 1.0);
-  CarryUnsolved(false);
-  for (uint c = info.leg_count; c < chains; ++c)
-    if (rig_chains[c].role == CROWDIK_ROLE_ARM) {
-      HumanoidTarget target = Target(c);
-      chain_statuses[humanoid * chains + c] =
-          SolveRigChain(c, V3(target.position_ws), Q4(target.rotation_ws), target.rotation_weight,
-                        target.weight);
+  // The chains in rig order, legs, spine, arms, through one call of the chain solver (a kernel
+  // compiles each call site of it separately).
+  bool arms_carried = false;
+  for (uint c = 0u; c < chains; ++c) {
+    uint role = rig_chains[c].role;
+    if (role == CROWDIK_ROLE_ARM && !arms_carried) {
+      CarryUnsolved(false);
+      arms_carried = true;
     }
+    HumanoidTarget target = Target(c);
+    vec3 position = V3(target.position_ws);
+    vec4 rotation = Q4(target.rotation_ws);
+    float orientation_weight = target.rotation_weight;
+    float ik_weight = target.weight;
+    if (role == CROWDIK_ROLE_LEG) {
+      position = leg_target[c];
+      rotation = leg_rotation[c];
+      orientation_weight = 1.0;
+    } else if (role == CROWDIK_ROLE_SPINE) {
+      position = PullSubBase();
+      rotation = kIdentity;
+      orientation_weight = 0.0;
+      ik_weight = 1.0;
+    }
+    chain_statuses[humanoid * chains + c] =
+        SolveRigChain(c, position, rotation, orientation_weight, ik_weight);
+  }
   CarryUnsolved(true);
   for (uint j = 0u; j < joints; ++j) {
     vec3 position = bp[j];

@@ -128,10 +128,23 @@ Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
   const Quat frame = ParentFrame(s, i);
   const Vec3 axis = QuatRotate(frame, l.axis_ls);
   if ((l.type & CROWDIK_LIMIT_HINGE) != 0) {
+    // The bend: the bone's angle from `ref`, positive toward `side`. The plane it bends in is
+    // left free (the parent may twist about its bone), so that the chain direction decides it.
     const Vec3 ref = QuatRotate(frame, l.reference_ls);
-    const Vec3 side = Cross3(axis, ref);
+    const Vec3 positive = Cross3(axis, ref);
     float x = Dot3(u, ref);
-    float y = Dot3(u, side);
+    const Vec3 across = u - ref * x;
+    const float bend = Length3(across);
+    Vec3 side = positive;
+    float y = 0.0f;
+    if (bend > kTiny) {
+      side = across / bend;
+      y = bend;
+      if (Dot3(side, positive) < 0.0f) {
+        side = -side;
+        y = -bend;
+      }
+    }
     const float r = std::sqrt(x * x + y * y);
     if (r <= kTiny) {
       x = l.hinge_min_cos;

@@ -48,7 +48,8 @@ Terrain ProfileTerrain(float length, float depth, float cell, Profile height_at_
 // Step k (1..steps) rises at approach + (k - 1) * run; the last tread is the top. Half a cell of
 // slack puts a sample that lies on an edge, up to rounding, on the higher tread, so that every
 // tread is the same number of samples deep whatever the rounding of x * cell.
-float StairsHeight(float x, float cell, float approach, std::uint32_t steps, float rise, float run) {
+float StairsHeight(float x, float cell, float approach, std::uint32_t steps, float rise,
+                   float run) {
   const float climbed = std::floor((x - approach + 0.5f * cell) / run) + 1.0f;
   return rise * std::min(std::max(climbed, 0.0f), static_cast<float>(steps));
 }
@@ -90,8 +91,8 @@ constexpr float kKneeSwing = 55.0f * kDegree;
 // +x is the character's left.
 struct Leg {
   std::uint32_t chain, thigh, knee, ankle;
-  float hip_x;               // the hip's lateral offset from the root, metres at scale 1
-  float phase_offset;        // cycles: left 0, right 0.5
+  float hip_x;         // the hip's lateral offset from the root, metres at scale 1
+  float phase_offset;  // cycles: left 0, right 0.5
 };
 struct Arm {
   std::uint32_t upper, lower;
@@ -101,7 +102,7 @@ struct WalkRig {
   std::vector<Leg> legs;
   std::vector<Arm> arms;
   std::uint32_t spine_base = CROWDIK_NO_PARENT;
-  float leg_length = 0.0f;    // hip to ankle along the bones, at scale 1
+  float leg_length = 0.0f;  // hip to ankle along the bones, at scale 1
   float root_above_hip = 0.0f;
   float ankle_height = 0.0f;  // above the sole
 };
@@ -134,7 +135,8 @@ WalkRig FindWalkRig(const Rig& rig) {
       }
       walk.legs.push_back(leg);
     } else if (chain.role == CROWDIK_ROLE_ARM) {
-      walk.arms.push_back({chain.joint[0], chain.joint[1], rest[chain.joint[0]].x >= 0.0f ? 1.0f : -1.0f});
+      walk.arms.push_back(
+          {chain.joint[0], chain.joint[1], rest[chain.joint[0]].x >= 0.0f ? 1.0f : -1.0f});
     } else if (chain.role == CROWDIK_ROLE_SPINE) {
       walk.spine_base = chain.joint[0];
     }
@@ -142,13 +144,15 @@ WalkRig FindWalkRig(const Rig& rig) {
   return walk;
 }
 
-// The walk's floor: see kFloorHalfWindow.
+// The walk's floor (see kFloorHalfWindow), sampled with the solvers' own bilinear TerrainHeight.
 float WalkFloor(const RigInfo& info, const Terrain& terrain, glm::vec2 xz, glm::vec2 dir) {
   float sum = 0.0f;
   for (int k = -kFloorSamplesPerSide; k <= kFloorSamplesPerSide; ++k) {
-    const float along = kFloorHalfWindow * static_cast<float>(k) / static_cast<float>(kFloorSamplesPerSide);
+    const float along =
+        kFloorHalfWindow * static_cast<float>(k) / static_cast<float>(kFloorSamplesPerSide);
     bool outside = false;
-    sum += TerrainHeight(info, terrain.heights, xz.x + dir.x * along, xz.y + dir.y * along, outside);
+    sum +=
+        TerrainHeight(info, terrain.heights, xz.x + dir.x * along, xz.y + dir.y * along, outside);
   }
   return sum / static_cast<float>(2 * kFloorSamplesPerSide + 1);
 }
@@ -194,7 +198,8 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   const float reach = kReach * walk.leg_length * s;
   const float quarter = 0.25f * stride;
   const float hip_low = std::sqrt(std::max(reach * reach - quarter * quarter, 0.0f));
-  const float bob = std::min(kBob * s, reach - hip_low) * 0.5f * (1.0f - std::cos(4.0f * kPi * cycle));
+  const float bob =
+      std::min(kBob * s, reach - hip_low) * 0.5f * (1.0f - std::cos(4.0f * kPi * cycle));
   const float hip_above_ankle = hip_low + bob;
   const float ankle_y = floor_y + walk.ankle_height * s;
 
@@ -219,7 +224,8 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
 
   for (const Leg& leg : walk.legs) {
     const FootPhase foot = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
-    const glm::vec2 foot_xz = walker.start_xz + dir * (foot.along * stride) + left * (leg.hip_x * s);
+    const glm::vec2 foot_xz =
+        walker.start_xz + dir * (foot.along * stride) + left * (leg.hip_x * s);
     const float lift = foot.stance ? 0.0f : walker.step_height * s * std::sin(kPi * foot.swing);
     HumanoidTarget& target = targets[leg.chain];
     target.position_ws = glm::vec3(foot_xz.x, ankle_y + lift, foot_xz.y);
@@ -232,8 +238,9 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
     const float ahead = (foot.along - (cycle - walker.phase)) * stride;
     const float pitch = std::atan2(ahead, hip_above_ankle - lift);
     const float knee =
-        foot.stance ? kKneeStance + kKneeMidStance * std::sin(2.0f * kPi * (cycle + leg.phase_offset))
-                    : kKneeStance + kKneeSwing * std::sin(kPi * foot.swing);
+        foot.stance
+            ? kKneeStance + kKneeMidStance * std::sin(2.0f * kPi * (cycle + leg.phase_offset))
+            : kKneeStance + kKneeSwing * std::sin(kPi * foot.swing);
     const float thigh = pitch + 0.5f * knee;
     locals[leg.thigh] = glm::angleAxis(-thigh, kAxisX);  // -x turns -y toward +z: forward
     locals[leg.knee] = glm::angleAxis(knee, kAxisX);     // +x turns the shin back
@@ -243,7 +250,8 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   // Each arm hangs ~75 degrees down from the T-pose and swings against the leg of its side.
   for (const Arm& arm : walk.arms) {
     const float forward = -arm.side * kArmSwing * sway;  // left arm back at cycle 0
-    locals[arm.upper] = glm::angleAxis(-forward, kAxisX) * glm::angleAxis(-arm.side * kArmDown, kAxisZ);
+    locals[arm.upper] =
+        glm::angleAxis(-forward, kAxisX) * glm::angleAxis(-arm.side * kArmDown, kAxisZ);
     // Bends the forearm toward +z: about -y for the left arm (rest +x), +y for the right.
     const float elbow = kElbowBend + kElbowSwing * forward / kArmSwing;
     locals[arm.lower] = glm::angleAxis(-arm.side * elbow, kAxisY);
@@ -276,16 +284,14 @@ Terrain PlaneTerrain(float length, float depth, float cell, float height) {
 
 Terrain StairsTerrain(float length, float depth, float cell, float approach, std::uint32_t steps,
                       float rise, float run) {
-  return ProfileTerrain(length, depth, cell, [=](float x) {
-    return StairsHeight(x, cell, approach, steps, rise, run);
-  });
+  return ProfileTerrain(length, depth, cell,
+                        [=](float x) { return StairsHeight(x, cell, approach, steps, rise, run); });
 }
 
 Terrain SlopeTerrain(float length, float depth, float cell, float approach, float angle_degrees) {
   const float tangent = std::tan(angle_degrees * kDegree);
-  return ProfileTerrain(length, depth, cell, [=](float x) {
-    return std::max(x - approach, 0.0f) * tangent;
-  });
+  return ProfileTerrain(length, depth, cell,
+                        [=](float x) { return std::max(x - approach, 0.0f) * tangent; });
 }
 
 Terrain CourseTerrain(float cell) {
@@ -298,7 +304,8 @@ Terrain CourseTerrain(float cell) {
   const float up = std::tan(kCourseUpAngle * kDegree);
   const float bottom = top - kCourseDownLength * down;
   return ProfileTerrain(kCourseLength, kCourseDepth, cell, [=](float x) {
-    if (x < stairs_end) return StairsHeight(x, cell, kCourseApproach, kCourseSteps, kCourseRise, kCourseRun);
+    if (x < stairs_end)
+      return StairsHeight(x, cell, kCourseApproach, kCourseSteps, kCourseRise, kCourseRun);
     if (x < landing_end) return top;
     if (x < down_end) return top - (x - landing_end) * down;
     if (x < flat_end) return bottom;

@@ -302,18 +302,31 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
   AnimatedPose(s);
   GroundFeet(s);
   DropPelvis(s);
-  const Quat identity = kIdentity;
-  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg)
-    chain_status[leg] = SolveRigChain(s, leg, s.leg_target[leg], s.leg_rotation[leg], 1.0f,
-                                      s.target[leg].weight);
-  for (std::uint32_t c = s.info.leg_count; c < chains; ++c)
-    if (s.rig.chains[c].role == CROWDIK_ROLE_SPINE)
-      chain_status[c] = SolveRigChain(s, c, PullSubBase(s), identity, 0.0f, 1.0f);
-  CarryUnsolved(s, false);
-  for (std::uint32_t c = s.info.leg_count; c < chains; ++c)
-    if (s.rig.chains[c].role == CROWDIK_ROLE_ARM)
-      chain_status[c] = SolveRigChain(s, c, s.target[c].position_ws, ToQuat(s.target[c].rotation_ws),
-                                      s.target[c].rotation_weight, s.target[c].weight);
+  // The chains in rig order: legs, spine, arms (whose roots the spine moved: carried first).
+  bool arms_carried = false;
+  for (std::uint32_t c = 0; c < chains; ++c) {
+    const std::uint32_t role = s.rig.chains[c].role;
+    if (role == CROWDIK_ROLE_ARM && !arms_carried) {
+      CarryUnsolved(s, false);
+      arms_carried = true;
+    }
+    const HumanoidTarget& target = s.target[c];
+    Vec3 position = target.position_ws;
+    Quat rotation = ToQuat(target.rotation_ws);
+    float orientation_weight = target.rotation_weight;
+    float ik_weight = target.weight;
+    if (role == CROWDIK_ROLE_LEG) {
+      position = s.leg_target[c];
+      rotation = s.leg_rotation[c];
+      orientation_weight = 1.0f;
+    } else if (role == CROWDIK_ROLE_SPINE) {
+      position = PullSubBase(s);
+      rotation = kIdentity;
+      orientation_weight = 0.0f;
+      ik_weight = 1.0f;
+    }
+    chain_status[c] = SolveRigChain(s, c, position, rotation, orientation_weight, ik_weight);
+  }
   CarryUnsolved(s, true);
   for (std::uint32_t j = 0; j < joints; ++j) poses[j] = {s.p[j], ToGlm(s.q[j])};
   status = {s.flags, s.state_out};

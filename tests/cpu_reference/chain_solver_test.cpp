@@ -601,16 +601,17 @@ void CheckLimitedChains(bool hinges) {
       const glm::vec3 u = glm::normalize(o[i + 1].position_ws - o[i].position_ws);
       const glm::vec3 axis = frame * l.axis_ls;
       if (hinges) {
+        // The bend angle from the reference, signed by the side of the hinge's positive
+        // rotation; the bend plane itself is free (docs/ALGORITHM.md, "Joint limits").
         const glm::vec3 ref = frame * l.reference_ls;
-        const glm::vec3 side = glm::cross(axis, ref);
-        const float off_plane = std::abs(glm::dot(u, axis));
-        const float angle = std::atan2(glm::dot(u, side), glm::dot(u, ref));
+        const glm::vec3 positive = glm::cross(axis, ref);
+        const glm::vec3 across = u - ref * glm::dot(u, ref);
+        const float sign = glm::dot(across, positive) < 0.0f ? -1.0f : 1.0f;
+        const float angle = std::atan2(sign * glm::length(across), glm::dot(u, ref));
         const HingeRange& r = ranges[in[i].limit];
-        if (!(off_plane <= 1e-4f) || !(angle >= r.min_angle - 1e-4f) ||
-            !(angle <= r.max_angle + 1e-4f))
-          violations.Add("chain ", ci, " joint ", i, ": ", off_plane,
-                         " off the hinge plane, angle ", angle / kDegree, " deg, range [",
-                         r.min_angle / kDegree, ", ", r.max_angle / kDegree, "]");
+        if (!(angle >= r.min_angle - 1e-4f) || !(angle <= r.max_angle + 1e-4f))
+          violations.Add("chain ", ci, " joint ", i, ": bend ", angle / kDegree,
+                         " deg, range [", r.min_angle / kDegree, ", ", r.max_angle / kDegree, "]");
       } else {
         const float angle = AngleBetween(u, axis);
         if (!(angle <= cones[in[i].limit] + 1e-4f))
@@ -646,8 +647,9 @@ float WrappedDifference(float a, float b) {
 }  // namespace
 
 TEST_CASE("A hinge clamps to the nearer end of its range", "[limits]") {
-  // One bone with a hinge at the root: FABRIK points it at the target, the hinge projects
-  // that direction onto its plane and clamps the angle to the nearer end.
+  // One bone with a hinge at the root: FABRIK points it at the target, the hinge measures the
+  // bend from its reference (signed by the side of its axis, in whatever plane the bone is) and
+  // clamps it to the nearer end, staying in that plane.
   TestRng rng(103);
   std::size_t clamped = 0;
   for (int k = 0; k < 300; ++k) {
@@ -668,9 +670,12 @@ TEST_CASE("A hinge clamps to the nearer end of its range", "[limits]") {
 
     const glm::vec3 axis_ws = c.root_parent_rotation_ws * axis;
     const glm::vec3 ref_ws = c.root_parent_rotation_ws * reference;
-    const glm::vec3 side_ws = glm::cross(axis_ws, ref_ws);
-    const glm::vec3 toward = c.target_position_ws - root;
-    float angle = std::atan2(glm::dot(toward, side_ws), glm::dot(toward, ref_ws));
+    const glm::vec3 positive_ws = glm::cross(axis_ws, ref_ws);
+    const glm::vec3 toward = glm::normalize(c.target_position_ws - root);
+    const glm::vec3 across = toward - ref_ws * glm::dot(toward, ref_ws);
+    const float sign = glm::dot(across, positive_ws) < 0.0f ? -1.0f : 1.0f;
+    const glm::vec3 side_ws = glm::normalize(across) * sign;  // the bend plane's positive side
+    float angle = std::atan2(sign * glm::length(across), glm::dot(toward, ref_ws));
     if (angle < min_angle || angle > max_angle) {
       ++clamped;
       angle = std::abs(WrappedDifference(angle, min_angle)) <=
@@ -1252,7 +1257,7 @@ TEST_CASE("ValidateBatchRejectsOverlap", "[edge][batch]") {
   }
 }
 
-TEST_CASE("FullTurnHinge only keeps the bone in the hinge plane", "[edge][limits]") {
+TEST_CASE("FullTurnHinge constrains nothing", "[edge][limits]") {
   const float pi = std::numbers::pi_v<float>;
   for (const auto& [lo, hi] : {std::pair{0.0f, 2.0f * pi}, std::pair{-pi, pi},
                                std::pair{-0.1f, 2.0f * pi - 0.1f}}) {

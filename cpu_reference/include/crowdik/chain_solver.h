@@ -54,8 +54,10 @@ std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned t
 }  // namespace cpu
 
 // Limit builders: angles in radians, axes unit vectors in the parent joint's local frame.
-// Hinge: the bone turns about `axis` only, between min_angle and max_angle measured
-// counter-clockwise from `reference` (perpendicular to axis); requires min <= max <= min + 2 pi.
+// Hinge: the bone's bend from `reference` (perpendicular to `axis`) stays within min_angle ..
+// max_angle, positive toward the side that a turn about `axis` takes `reference` to; the plane
+// of the bend is free (the parent may twist), so a pole decides it. Requires min <= max; a range
+// of a full turn or more constrains nothing.
 JointLimit HingeLimit(glm::vec3 axis_ls, glm::vec3 reference_ls, float min_angle, float max_angle);
 // Cone: the bone stays within half_angle (0..pi) of `axis`.
 JointLimit ConeLimit(glm::vec3 axis_ls, float half_angle);
