@@ -1,8 +1,9 @@
-// crowdik_bench: chains per second of the CPU reference (1 thread, all cores) and of the Vulkan
-// kernel (dispatch only, and end to end with upload and readback), side by side in one process.
-// Each cell is the median of several runs after a warm-up (lavapipe compiles the kernel at its
-// first dispatch). Prints a table and writes JSON.
+// crowdik_bench: throughput of the CPU reference (1 thread, all cores) and of the Vulkan kernels
+// (dispatch only, and end to end with upload and readback), side by side in one process, for
+// chains and for whole humanoids. Each cell is the median of several runs after a warm-up
+// (lavapipe compiles a kernel at its first dispatch). Prints tables and writes JSON.
 #include <crowdik/compare.h>
+#include <crowdik/crowd.h>
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
 
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <thread>
 #include <vector>
@@ -33,49 +35,101 @@ double SecondsOf(F&& f) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Median seconds per run of each way to solve one batch.
+struct Timing {
+  std::vector<double> cpu_1, cpu_all, dispatch, end_to_end;
+};
+
 struct Row {
-  std::uint32_t chains, joints;
-  double cpu_1, cpu_all, gpu_dispatch, gpu_end_to_end;  // chains per second
+  std::string kind;  // "chains" or "humanoids"
+  std::uint32_t count, joints;
+  double cpu_1, cpu_all, dispatch, end_to_end;  // seconds per batch (median)
   bool matched;
 };
+
+void PrintRow(const Row& r) {
+  const double n = r.count;
+  if (r.kind == "chains")
+    std::printf("| %u | %u | %.3g | %.3g | %.3g | %.3g | %.2fx | %s |\n", r.count, r.joints,
+                n / r.cpu_1, n / r.cpu_all, n / r.dispatch, n / r.end_to_end,
+                r.cpu_1 / r.end_to_end, r.matched ? "yes" : "no");
+  else
+    std::printf("| %u | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.2fx | %s |\n",
+                r.count, n / r.cpu_1, r.cpu_1 * 1e3, n / r.cpu_all, r.cpu_all * 1e3,
+                n / r.dispatch, r.dispatch * 1e3, n / r.end_to_end, r.end_to_end * 1e3,
+                r.cpu_1 / r.end_to_end, r.matched ? "yes" : "no");
+  std::fflush(stdout);
+}
+
+// Runs `runs` rounds of the four ways; returns false (with the message printed) on a Vulkan error.
+template <class Cpu, class Gpu>
+bool Measure(int runs, unsigned cores, Timing& t, const Cpu& cpu, const Gpu& gpu) {
+  for (int r = 0; r < runs; ++r) {
+    t.cpu_1.push_back(SecondsOf([&] { cpu(1u); }));
+    t.cpu_all.push_back(SecondsOf([&] { cpu(cores); }));
+    vk::Error error;
+    double dispatch_s = 0.0;
+    t.end_to_end.push_back(SecondsOf([&] { error = gpu(dispatch_s); }));
+    if (error) {
+      std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
+      return false;
+    }
+    t.dispatch.push_back(dispatch_s);
+  }
+  return true;
+}
+
+template <class T>
+bool SameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"crowdik_bench: chains per second, CPU reference vs Vulkan kernel"};
+  CLI::App app{"crowdik_bench: chains and humanoids per second, CPU reference vs Vulkan kernel"};
   std::vector<std::uint32_t> sizes{1000, 10000, 100000, 1000000};
   std::vector<std::uint32_t> joint_counts{4, 8};
+  // The seed paper's crowd sizes, then crowds.
+  std::vector<std::uint32_t> humanoid_sizes{1, 50, 100, 150, 200, 1000, 10000, 100000, 1000000};
   int runs = 5;
   std::string json_path = "crowdik_bench.json";
   vk::ContextDesc device;
   bool plain = false;
   app.add_flag("--plain", plain, "Plain FABRIK chains (no pole, limit, orientation target or weight)");
-  app.add_option("--sizes", sizes, "Batch sizes (chains)")->delimiter(',');
+  app.add_option("--sizes", sizes, "Chain batch sizes (none: skip chains)")->delimiter(',');
   app.add_option("--joints", joint_counts, "Joints per chain")->delimiter(',')->check(CLI::Range(2, CROWDIK_MAX_JOINTS));
-  app.add_option("--runs", runs, "Runs per cell (the median is reported)")->check(CLI::Range(1, 101));
+  app.add_option("--humanoids", humanoid_sizes, "Crowd sizes (none: skip humanoids)")->delimiter(',');
+  app.add_option("--runs", runs, "Runs per cell (the median is reported; 3 at most past 100k)")->check(CLI::Range(1, 101));
   app.add_option("--json", json_path, "Where to write the results");
   app.add_option("--device", device.device_name, "Use the device whose name contains this");
   CLI11_PARSE(app, argc, argv);
 
   vk::Error error;
   auto context = vk::Context::Create(device, error);
-  std::unique_ptr<vk::ChainSolver> solver;
-  if (!error) solver = vk::ChainSolver::Create(*context, {}, error);
-  if (!error) error = solver->WarmUp();
+  std::unique_ptr<vk::ChainSolver> chain_solver;
+  std::unique_ptr<vk::HumanoidSolver> humanoid_solver;
+  if (!error) chain_solver = vk::ChainSolver::Create(*context, {}, error);
+  if (!error) humanoid_solver = vk::HumanoidSolver::Create(*context, {}, error);
+  if (!error) error = chain_solver->WarmUp();
   if (error) {
     std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
     return 1;
   }
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  std::printf("device: %s (%s, %s); CPU: %u hardware threads; median of %d runs\n\n",
+  std::printf("device: %s (%s, %s); CPU: %u hardware threads; median of %d runs\n",
               context->device().name.c_str(), context->device().type.c_str(),
               context->driver().c_str(), cores, runs);
-  std::printf("| chains | joints | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | bit-identical |\n",
-              cores);
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
-
+  auto runs_for = [&](std::uint32_t n) { return n > 100000 ? std::min(runs, 3) : runs; };
   std::vector<Row> rows;
-  for (const std::uint32_t joints : joint_counts)
+
+  if (!sizes.empty() && !joint_counts.empty()) {
+    std::printf("\nChains per second (%s):\n\n", plain ? "plain FABRIK" : "full feature mix");
+    std::printf("| chains | joints | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | bit-identical |\n",
+                cores);
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
+  }
+  for (const std::uint32_t joints : sizes.empty() ? std::vector<std::uint32_t>{} : joint_counts)
     for (const std::uint32_t size : sizes) {
       RandomChainsDesc desc;
       desc.count = size;
@@ -87,27 +141,71 @@ int main(int argc, char** argv) {
       std::vector<JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
       std::vector<ChainStatus> cpu_statuses(size), gpu_statuses(size);
       const ChainOutput cpu_out{cpu_poses, cpu_statuses}, gpu_out{gpu_poses, gpu_statuses};
-      std::vector<double> cpu_1, cpu_all, dispatch, end_to_end;
-      for (int r = 0; r < runs; ++r) {
-        cpu_1.push_back(SecondsOf([&] { cpu::Solve(set.Batch(), cpu_out, 1); }));
-        cpu_all.push_back(SecondsOf([&] { cpu::Solve(set.Batch(), cpu_out, cores); }));
-        end_to_end.push_back(SecondsOf([&] { error = solver->Solve(set.Batch(), gpu_out); }));
-        if (error) {
-          std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
-          return 1;
-        }
-        dispatch.push_back(solver->last_timings().dispatch_ms * 1e-3);
-      }
-      const bool matched = CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical();
-      const Row row{size, joints, size / Median(cpu_1), size / Median(cpu_all),
-                    size / Median(dispatch), size / Median(end_to_end), matched};
-      rows.push_back(row);
-      std::printf("| %u | %u | %.3g | %.3g | %.3g | %.3g | %.2fx | %s |\n", row.chains, row.joints,
-                  row.cpu_1, row.cpu_all, row.gpu_dispatch, row.gpu_end_to_end,
-                  row.gpu_end_to_end / row.cpu_1, row.matched ? "yes" : "no");
-      std::fflush(stdout);
+      Timing t;
+      if (!Measure(runs_for(size), cores, t,
+                   [&](unsigned threads) { cpu::Solve(set.Batch(), cpu_out, threads); },
+                   [&](double& dispatch_s) {
+                     vk::Error e = chain_solver->Solve(set.Batch(), gpu_out);
+                     dispatch_s = chain_solver->last_timings().dispatch_ms * 1e-3;
+                     return e;
+                   }))
+        return 1;
+      rows.push_back({"chains", size, joints, Median(t.cpu_1), Median(t.cpu_all),
+                      Median(t.dispatch), Median(t.end_to_end),
+                      CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical()});
+      PrintRow(rows.back());
     }
-  std::printf("\nunits: chains per second\n");
+
+  if (!humanoid_sizes.empty()) {
+    std::printf("\nHumanoids per second (and time per frame): one frame of a crowd walking the\n"
+                "stairs-and-slopes course, full solve (FK, grounding, 2 legs, spine, 2 arms):\n\n");
+    std::printf("| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | bit-identical |\n",
+                cores);
+    std::printf("|---:|---:|---:|---:|---:|---:|:---:|\n");
+  }
+  Rig rig = DefaultHumanoidRig();
+  const Terrain terrain = CourseTerrain();
+  terrain.Apply(rig.info);
+  bool warmed = false;
+  for (const std::uint32_t size : humanoid_sizes) {
+    CrowdDesc crowd_desc;
+    crowd_desc.count = size;
+    crowd_desc.seed = 7;
+    const std::vector<Walker> walkers = MakeCrowd(crowd_desc);
+    std::vector<Humanoid> humanoids;
+    std::vector<glm::quat> locals;
+    std::vector<HumanoidTarget> targets;
+    AnimateCrowd(rig, terrain, walkers, 1.0f, 1.0f / 60.0f, humanoids, locals, targets);
+    const std::vector<GroundState> states(size, GroundState{});
+    const HumanoidBatch batch{&rig, &terrain, humanoids, locals, targets, states};
+    const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+    std::vector<JointPose> cpu_poses(size * joints), gpu_poses(size * joints);
+    std::vector<ChainStatus> cpu_chains(size * chains), gpu_chains(size * chains);
+    std::vector<HumanoidStatus> cpu_status(size), gpu_status(size);
+    const HumanoidOutput cpu_out{cpu_poses, cpu_chains, cpu_status};
+    const HumanoidOutput gpu_out{gpu_poses, gpu_chains, gpu_status};
+    if (!warmed) {  // the humanoid kernel's first dispatch compiles it
+      if (vk::Error e = humanoid_solver->Solve(batch, gpu_out)) {
+        std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
+        return 1;
+      }
+      warmed = true;
+    }
+    Timing t;
+    if (!Measure(runs_for(size), cores, t,
+                 [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
+                 [&](double& dispatch_s) {
+                   vk::Error e = humanoid_solver->Solve(batch, gpu_out);
+                   dispatch_s = humanoid_solver->last_timings().dispatch_ms * 1e-3;
+                   return e;
+                 }))
+      return 1;
+    const bool matched = SameBytes(cpu_poses, gpu_poses) && SameBytes(cpu_chains, gpu_chains) &&
+                         SameBytes(cpu_status, gpu_status);
+    rows.push_back({"humanoids", size, static_cast<std::uint32_t>(joints), Median(t.cpu_1),
+                    Median(t.cpu_all), Median(t.dispatch), Median(t.end_to_end), matched});
+    PrintRow(rows.back());
+  }
 
   nlohmann::json out;
   out["device"] = {{"name", context->device().name},
@@ -115,18 +213,23 @@ int main(int argc, char** argv) {
                    {"driver", context->driver()}};
   out["cpu_threads"] = cores;
   out["runs"] = runs;
-  out["unit"] = "chains per second (median)";
+  out["unit"] = "items per second (median of runs), and seconds per batch";
   for (const Row& r : rows)
-    out["rows"].push_back({{"chains", r.chains},
+    out["rows"].push_back({{"kind", r.kind},
+                           {"count", r.count},
                            {"joints", r.joints},
-                           {"cpu_1_thread", r.cpu_1},
-                           {"cpu_all_threads", r.cpu_all},
-                           {"kernel_dispatch", r.gpu_dispatch},
-                           {"kernel_end_to_end", r.gpu_end_to_end},
+                           {"cpu_1_thread_per_s", r.count / r.cpu_1},
+                           {"cpu_all_threads_per_s", r.count / r.cpu_all},
+                           {"kernel_dispatch_per_s", r.count / r.dispatch},
+                           {"kernel_end_to_end_per_s", r.count / r.end_to_end},
+                           {"cpu_1_thread_s", r.cpu_1},
+                           {"cpu_all_threads_s", r.cpu_all},
+                           {"kernel_dispatch_s", r.dispatch},
+                           {"kernel_end_to_end_s", r.end_to_end},
                            {"bit_identical", r.matched}});
   std::ofstream(json_path) << out.dump(2) << '\n';
-  std::printf("wrote %s\n", json_path.c_str());
-  // On lavapipe the kernel must agree with the CPU reference bit for bit (docs/ALGORITHM.md).
+  std::printf("\nwrote %s\n", json_path.c_str());
+  // On lavapipe the kernels must agree with the CPU reference bit for bit (docs/ALGORITHM.md).
   const bool all_matched = std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.matched; });
   return all_matched || !context->is_lavapipe() ? 0 : 2;
 }

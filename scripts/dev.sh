@@ -11,7 +11,7 @@ packages=(
   build-essential cmake pkg-config
   mesa-vulkan-drivers libvulkan-dev libvulkan-volk-dev vulkan-tools vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
-  libglm-dev catch2 libcli11-dev nlohmann-json3-dev
+  libglm-dev catch2 libcli11-dev nlohmann-json3-dev libcairo2-dev
 )
 
 install_missing() {

@@ -4,15 +4,18 @@ add_library(crowdik_test_main OBJECT test_main.cpp)
 target_link_libraries(crowdik_test_main PUBLIC Catch2::Catch2)
 
 # Tests mirror the sources: tests/cpu_reference for cpu_reference/, tests/host for host/.
-add_executable(cpu_reference_tests cpu_reference/chain_solver_test.cpp)
+add_executable(cpu_reference_tests cpu_reference/chain_solver_test.cpp cpu_reference/humanoid_test.cpp)
 target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik::cpu crowdik_warnings)
-add_test(NAME cpu_properties COMMAND cpu_reference_tests)
+add_test(NAME cpu_properties COMMAND cpu_reference_tests "~[humanoid]")
+add_test(NAME humanoid_edge_cases COMMAND cpu_reference_tests "[humanoid]")
 
-add_executable(host_tests host/chain_solver_vk_test.cpp)
+add_executable(host_tests host/chain_solver_vk_test.cpp host/humanoid_vk_test.cpp)
 target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::vk crowdik_warnings)
 add_test(NAME equivalence COMMAND host_tests "[equivalence]")
 add_test(NAME vk_validation COMMAND host_tests "[validation]")
 add_test(NAME vk_errors COMMAND host_tests "[errors]")
+add_test(NAME humanoid_equivalence COMMAND host_tests "[humanoid-equivalence]")
+add_test(NAME humanoid_motion COMMAND host_tests "[motion]")
 # The validation run must not pick up a user's layer settings file.
 set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PATH=/nonexistent")
 
