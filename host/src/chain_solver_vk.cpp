@@ -124,13 +124,6 @@ ChainSolver::~ChainSolver() = default;
 std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSolverDesc& desc,
                                                  Error& error) {
   Context::Impl& c = context.impl();
-  if (desc.local_size == 0 || desc.local_size > c.properties.limits.maxComputeWorkGroupSize[0] ||
-      desc.local_size > c.properties.limits.maxComputeWorkGroupInvocations) {
-    error = {"local_size " + std::to_string(desc.local_size) + " is not supported by " +
-             c.info.name + " (max " +
-             std::to_string(c.properties.limits.maxComputeWorkGroupSize[0]) + ")"};
-    return nullptr;
-  }
   auto impl = std::make_unique<Impl>(c);
   error = impl->kernel.Create(c, {kChainSolverSpv, kBindingCount, sizeof(PushConstants),
                                   desc.local_size, desc.max_buffer_bytes});

@@ -109,12 +109,6 @@ HumanoidSolver::~HumanoidSolver() = default;
 std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context,
                                                        const ChainSolverDesc& desc, Error& error) {
   Context::Impl& c = context.impl();
-  if (desc.local_size == 0 || desc.local_size > c.properties.limits.maxComputeWorkGroupSize[0] ||
-      desc.local_size > c.properties.limits.maxComputeWorkGroupInvocations) {
-    error = {"local_size " + std::to_string(desc.local_size) + " is not supported by " +
-             c.info.name};
-    return nullptr;
-  }
   auto impl = std::make_unique<Impl>(c);
   error = impl->kernel.Create(c, {kHumanoidSolverSpv, kBindingCount, sizeof(PushConstants),
                                   desc.local_size, desc.max_buffer_bytes});

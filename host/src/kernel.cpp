@@ -30,6 +30,11 @@ Kernel::~Kernel() {
 }
 
 Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
+  const VkPhysicalDeviceLimits& limits = context.properties.limits;
+  if (desc.local_size == 0 || desc.local_size > limits.maxComputeWorkGroupSize[0] ||
+      desc.local_size > limits.maxComputeWorkGroupInvocations)
+    return {"local_size " + std::to_string(desc.local_size) + " is not supported by " +
+            context.info.name + " (max " + std::to_string(limits.maxComputeWorkGroupSize[0]) + ")"};
   c = &context;
   binding_count = desc.binding_count;
   buffers.resize(binding_count);

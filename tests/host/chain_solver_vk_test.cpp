@@ -1,6 +1,7 @@
 // The kernel against the CPU reference, element by element, plus the host's error paths and a
 // run under the Khronos validation layer.
 #include <crowdik/compare.h>
+#include <crowdik/crowd.h>
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
 
@@ -142,6 +143,45 @@ TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "
   }
   CHECK(solver->last_timings().chunks > 1);
   RequireEquivalent(*context, set, cpu, gpu);
+  solver.reset();
+  REQUIRE(context->validation_messages() == 0);
+}
+
+TEST_CASE("The validation layer reports nothing for chunked humanoid solves", "[validation]") {
+  vk::ContextDesc context_desc;
+  context_desc.validation = true;
+  auto context = MakeContext(context_desc);
+  vk::ChainSolverDesc solver_desc;
+  solver_desc.max_buffer_bytes = 64 << 10;  // the terrain fits, the crowd needs chunks
+  vk::Error error;
+  auto solver = vk::HumanoidSolver::Create(*context, solver_desc, error);
+  INFO(error.message);
+  REQUIRE(solver);
+  Rig rig = DefaultHumanoidRig();
+  const Terrain terrain = StairsTerrain(6.0f, 2.0f, 0.05f, 1.0f, 4, 0.15f, 0.3f);
+  terrain.Apply(rig.info);
+  CrowdDesc crowd;
+  crowd.count = 300;
+  crowd.area_min = {0.2f, -0.5f};
+  crowd.area_max = {1.0f, 0.5f};
+  const std::vector<Walker> walkers = MakeCrowd(crowd);
+  std::vector<Humanoid> humanoids;
+  std::vector<glm::quat> locals;
+  std::vector<HumanoidTarget> targets;
+  std::vector<GroundState> states(crowd.count);
+  std::vector<JointPose> poses(crowd.count * rig.joints.size());
+  std::vector<ChainStatus> chains(crowd.count * rig.chains.size());
+  std::vector<HumanoidStatus> statuses(crowd.count);
+  for (int frame = 0; frame < 2; ++frame) {
+    AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) / 60.0f,
+                 frame == 0 ? 0.0f : 1.0f / 60.0f, humanoids, locals, targets);
+    error = solver->Solve({&rig, &terrain, humanoids, locals, targets, states},
+                          {poses, chains, statuses});
+    INFO(error.message);
+    REQUIRE_FALSE(error);
+    CHECK(solver->last_timings().chunks > 1);
+    for (std::size_t i = 0; i < states.size(); ++i) states[i] = statuses[i].state;
+  }
   solver.reset();
   REQUIRE(context->validation_messages() == 0);
 }
