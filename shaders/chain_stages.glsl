@@ -136,8 +136,9 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
     float bend = Length3(across);
     vec3 side = positive;
     precise float y = 0.0;
-    if (bend > kTiny) {
-      side = across / bend;
+    if (bend > 1e-4) {
+      precise vec3 square = across - ref * Dot3(across, ref);
+      side = SafeNormalize(square, positive);
       y = bend;
       if (Dot3(side, positive) < 0.0) {
         side = -side;

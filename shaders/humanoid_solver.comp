@@ -157,6 +157,14 @@ void GroundFeet() {
     vec3 toe_animated = QuatRotate(foot, toe_ls);
     precise float lift = Max((t.y - h.floor_y) + Min(heel_animated.y, toe_animated.y), 0.0);
     vec3 normal = TerrainNormal(t.x, t.z);
+    precise float heel_ax = t.x + heel_animated.x;
+    precise float heel_az = t.z + heel_animated.z;
+    precise float toe_ax = t.x + toe_animated.x;
+    precise float toe_az = t.z + toe_animated.z;
+    vec3 under_heel = TerrainNormal(heel_ax, heel_az);
+    vec3 under_toe = TerrainNormal(toe_ax, toe_az);
+    if (under_heel.y > normal.y) normal = under_heel;
+    if (under_toe.y > normal.y) normal = under_toe;
     if (normal.y < info.max_ankle_cos) {
       vec3 across = SafeNormalize(vec3(normal.x, 0.0, normal.z), vec3(1.0, 0.0, 0.0));
       precise float nx = across.x * info.max_ankle_sin;
@@ -172,13 +180,22 @@ void GroundFeet() {
     precise float toe_z = t.z + toe.z;
     precise float on_heel = Height(heel_x, heel_z) - heel.y;
     precise float on_toe = Height(toe_x, toe_z) - toe.y;
-    precise float offset = Max(on_heel, on_toe) + lift - t.y;
+    precise float ground = Max(on_heel, on_toe);
+    if (lift > 0.0) {
+      vec3 forward = SafeNormalize(vec3(toe.x - heel.x, 0.0, toe.z - heel.z), vec3(0.0));
+      precise float ahead = lift * info.swing_look_ahead;
+      precise float ahead_x = t.x + toe.x + forward.x * ahead;
+      precise float ahead_z = t.z + toe.z + forward.z * ahead;
+      precise float on_ahead = Height(ahead_x, ahead_z) - toe.y;
+      ground = Max(ground, on_ahead);
+    }
+    precise float offset = ground + lift - t.y;
     precise float max_step = info.max_step * h.scale;
     if (offset > max_step) {
       offset = max_step;
       flags_out |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
     }
-    offset = LimitChange(offset, state_in.foot_offset[leg]);
+    if (lift > 0.0) offset = LimitChange(offset, state_in.foot_offset[leg]);
     state_out.foot_offset[leg] = offset;
     precise float y = t.y + offset;
     leg_target[leg] = vec3(t.x, y, t.z);

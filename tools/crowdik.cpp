@@ -3,10 +3,13 @@
 //   crowdik chains [--count N] ...   solves a seeded batch on the device and the CPU reference,
 //                                    prints how many chains matched and each one's throughput
 //   crowdik picture [--out F]         writes an SVG of a few solved chains
+//   crowdik crowd [--count N] ...     walks a crowd over the demo course on the device, checks a
+//                                    sample against the CPU reference, writes PNG pictures
 #include <crowdik/compare.h>
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
 
+#include "crowd.h"
 #include "picture.h"
 
 #include <CLI/CLI.hpp>
@@ -112,8 +115,21 @@ int main(int argc, char** argv) {
   std::string picture_path = "crowdik_chains.svg";
   CLI::App* picture = app.add_subcommand("picture", "Write an SVG of a few solved chains");
   picture->add_option("--out", picture_path, "Where to write the SVG");
+  CrowdOptions crowd;
+  CLI::App* crowd_cmd = app.add_subcommand(
+      "crowd", "Walk a crowd over the demo course on the device, check a sample against the CPU "
+               "reference every frame, and write PNG pictures");
+  crowd_cmd->add_option("--count", crowd.count, "Humanoids in the crowd")->check(CLI::Range(1u, 1u << 22));
+  crowd_cmd->add_option("--frames", crowd.frames, "Frames at 60 fps")->check(CLI::Range(1u, 1u << 20));
+  crowd_cmd->add_option("--seed", crowd.seed, "Random seed");
+  crowd_cmd->add_option("--sample", crowd.sample, "Humanoids checked against the CPU reference each frame");
+  crowd_cmd->add_option("--out-dir", crowd.out_dir, "Where to write the PNG pictures");
+  crowd_cmd->add_option("--device", crowd.device.device_name, "Use the device whose name contains this");
+  crowd_cmd->add_option("--device-index", crowd.device.device_index, "Use the device with this index");
+  crowd_cmd->add_flag("--validation", crowd.device.validation, "Enable the Khronos validation layer");
   CLI11_PARSE(app, argc, argv);
   if (devices->parsed()) return ListDevices();
+  if (crowd_cmd->parsed()) return RunCrowd(crowd);
   if (picture->parsed()) {
     if (WritePicture(picture_path)) return 0;
     std::fprintf(stderr, "crowdik: cannot write %s\n", picture_path.c_str());

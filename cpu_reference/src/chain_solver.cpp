@@ -135,10 +135,12 @@ Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
     float x = Dot3(u, ref);
     const Vec3 across = u - ref * x;
     const float bend = Length3(across);
+    // A bend below 1e-4 is taken as none: its direction would be rounding noise. Otherwise its
+    // direction is made exactly perpendicular to ref, so that the result stays unit.
     Vec3 side = positive;
     float y = 0.0f;
-    if (bend > kTiny) {
-      side = across / bend;
+    if (bend > 1e-4f) {
+      side = SafeNormalize(across - ref * Dot3(across, ref), positive);
       y = bend;
       if (Dot3(side, positive) < 0.0f) {
         side = -side;

@@ -244,7 +244,8 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
     const float thigh = pitch + 0.5f * knee;
     locals[leg.thigh] = glm::angleAxis(-thigh, kAxisX);  // -x turns -y toward +z: forward
     locals[leg.knee] = glm::angleAxis(knee, kAxisX);     // +x turns the shin back
-    locals[leg.ankle] = glm::angleAxis(thigh - knee, kAxisX);
+    // Flat in the world: the foot undoes the pelvis, thigh and knee (the thigh hangs from it).
+    locals[leg.ankle] = glm::conjugate(pelvis * locals[leg.thigh] * locals[leg.knee]);
   }
 
   // Each arm hangs ~75 degrees down from the T-pose and swings against the leg of its side.

@@ -181,8 +181,15 @@ void GroundFeet(Body& s) {
     const Vec3 toe_animated = QuatRotate(foot, toe_ls);
     const float lift =
         Max((t.y - s.h.floor_y) + Min(heel_animated.y, toe_animated.y), 0.0f);
-    // The sole turns toward the ground normal, at most max_ankle_angle from up.
-    Vec3 normal = TerrainNormal(s.info, s.batch.terrain->heights, t.x, t.z);
+    // The sole turns toward the ground it stands on, at most max_ankle_angle from up: the
+    // flattest of the ground under heel, ankle and toe (a foot at a step edge stands on a tread,
+    // not on the riser between).
+    const std::span<const float> heights = s.batch.terrain->heights;
+    Vec3 normal = TerrainNormal(s.info, heights, t.x, t.z);
+    const Vec3 under_heel = TerrainNormal(s.info, heights, t.x + heel_animated.x, t.z + heel_animated.z);
+    const Vec3 under_toe = TerrainNormal(s.info, heights, t.x + toe_animated.x, t.z + toe_animated.z);
+    if (under_heel.y > normal.y) normal = under_heel;
+    if (under_toe.y > normal.y) normal = under_toe;
     if (normal.y < s.info.max_ankle_cos) {
       const Vec3 across = SafeNormalize(Vec3(normal.x, 0.0f, normal.z), Vec3(1.0f, 0.0f, 0.0f));
       normal = Vec3(across.x * s.info.max_ankle_sin, s.info.max_ankle_cos,
@@ -194,13 +201,24 @@ void GroundFeet(Body& s) {
     const Vec3 toe = QuatRotate(grounded, toe_ls);
     const float on_heel = Height(s, t.x + heel.x, t.z + heel.z) - heel.y;
     const float on_toe = Height(s, t.x + toe.x, t.z + toe.z) - toe.y;
-    float offset = Max(on_heel, on_toe) + lift - t.y;
+    float ground = Max(on_heel, on_toe);
+    if (lift > 0.0f) {
+      // A lifted foot also clears the ground ahead of its toe, further the higher it is, so
+      // that it rises before a step rather than into it.
+      const Vec3 forward = SafeNormalize(Vec3(toe.x - heel.x, 0.0f, toe.z - heel.z), Vec3(0.0f));
+      const float ahead = lift * s.info.swing_look_ahead;
+      const float on_ahead =
+          Height(s, t.x + toe.x + forward.x * ahead, t.z + toe.z + forward.z * ahead) - toe.y;
+      ground = Max(ground, on_ahead);
+    }
+    float offset = ground + lift - t.y;
     const float max_step = s.info.max_step * s.h.scale;
     if (offset > max_step) {
       offset = max_step;
       s.flags |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
     }
-    offset = LimitChange(s, offset, s.state_in.foot_offset[leg]);
+    // Only a lifted foot is slowed: a planted one goes where the ground is.
+    if (lift > 0.0f) offset = LimitChange(s, offset, s.state_in.foot_offset[leg]);
     s.state_out.foot_offset[leg] = offset;
     s.leg_target[leg] = Vec3(t.x, t.y + offset, t.z);
     s.leg_rotation[leg] = grounded;

@@ -152,7 +152,9 @@ struct RigInfo {
   float max_ankle_cos, max_ankle_sin;  // the foot tilts toward the ground normal up to this
   float max_step;                 // metres at scale 1: a foot climbs at most this much
   float max_pelvis_drop;          // metres at scale 1
-  float max_offset_speed;         // m/s at scale 1: how fast foot and pelvis offsets may change
+  float max_offset_speed;         // m/s at scale 1: how fast lifted feet and the pelvis move
+  float swing_look_ahead;         // a lifted foot also stands on the ground this many times its
+                                  // lift ahead of its toe, so that it rises before a step
   CROWDIK_VEC3(terrain_origin_ws);  // world position of height sample (0, 0); its y is added
   float terrain_cell;             // metres between samples, in x and in z
   CROWDIK_UINT terrain_samples_x;  // >= 2; heights[z * samples_x + x]
@@ -193,7 +195,7 @@ struct HumanoidStatus {
 #ifdef __cplusplus
 static_assert(sizeof(RigJoint) == 20);
 static_assert(sizeof(RigChain) == 192);
-static_assert(sizeof(RigInfo) == 60);
+static_assert(sizeof(RigInfo) == 64);
 static_assert(sizeof(Humanoid) == 44);
 static_assert(sizeof(HumanoidTarget) == 36);
 static_assert(sizeof(GroundState) == 20);

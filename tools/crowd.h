@@ -1,0 +1,26 @@
+// The `crowdik crowd` subcommand: a crowd walking over the demo course on the Vulkan device,
+// checked against the CPU reference frame by frame, and the pictures of crowd_pictures.h.
+#pragma once
+
+#include <crowdik/vk.h>
+
+#include <cstdint>
+#include <string>
+
+namespace crowdik {
+
+struct CrowdOptions {
+  std::uint32_t count = 10000;   // humanoids in the crowd
+  std::uint32_t frames = 240;    // at 60 frames per second
+  std::uint64_t seed = 1;
+  std::uint32_t sample = 64;     // the first `sample` humanoids are checked on the CPU every frame
+  std::string out_dir = "crowdik_pictures";
+  vk::ContextDesc device;
+};
+
+// Runs the crowd and writes the pictures; prints the device, the agreement with the CPU
+// reference and the throughputs. Returns 0, 1 on an error (its message on stderr), or 2 when
+// a lavapipe device disagreed with the CPU reference on any bit.
+int RunCrowd(const CrowdOptions& options);
+
+}  // namespace crowdik

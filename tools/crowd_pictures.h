@@ -1,0 +1,27 @@
+// The pictures of `crowdik crowd`: small scenes solved by the Vulkan kernel (and checked bit
+// for bit against the CPU reference), drawn as PNG files with cairo.
+#pragma once
+
+#include <crowdik/vk.h>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace crowdik {
+
+struct PictureReport {
+  std::vector<std::string> files;      // the PNG files written, in order
+  std::size_t humanoid_frames = 0;     // humanoid-frames of the scenes, solved by both solvers
+  std::size_t mismatches = 0;          // of them, those where any output bit differs
+};
+
+// Solves the picture scenes with `solver` and with the CPU reference: a humanoid walking the
+// course's stairs, one walking its slopes, and one standing with a foot on a box too high for
+// a straight leg. Writes crowd_stairs.png, crowd_slope.png, foot_step_edge.png and
+// folded_leg.png into `out_dir` (created when missing). Returns an error message (a solver
+// error, a file that cannot be written), empty on success.
+std::string WriteCrowdPictures(vk::HumanoidSolver& solver, const std::string& out_dir,
+                               PictureReport& report);
+
+}  // namespace crowdik
