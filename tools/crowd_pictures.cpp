@@ -563,7 +563,7 @@ std::string FootPicture(const std::string& path, const Scene& scene, const std::
       std::atan2(rig.info.max_ankle_sin, rig.info.max_ankle_cos) * 180.0 / std::numbers::pi;
   label(ground_point + normal * 0.06f, -12.0, 5.0,
         clamped ? Format("ground normal (tilt clamped to %.0f deg)", max_ankle_degrees)
-                : "ground normal at the ankle target", kNormal);
+                : "ground normal at the ankle target (the foot takes the flattest under it)", kNormal);
   label(target, -12.0, 22.0, "animation's ankle target", kTarget);
 
   const Px legend = {20.0, height - 40.0};
@@ -571,7 +571,7 @@ std::string FootPicture(const std::string& path, const Scene& scene, const std::
         "Sole points: heel and toe, rotated with the ankle (dashed). Grounding lifts the ankle until "
         "neither is below the ground,", 13.0);
   Label(cr, {legend.x, legend.y + 20.0},
-        "and tilts the foot toward the ground normal at the ankle target. One 1 cm cell of the "
+        "and tilts the foot to the flattest ground under heel, ankle and toe. One 1 cm cell of the "
         "heightfield makes the riser.", 13.0);
   Title(cr, "A foot on a step edge (" + rig.chain_names[leg] + ", " + Format("%.2f s", static_cast<double>(f) / kFps) + " into the stairs walk)",
         "side view, x to the right, y up; close-up, 1 m = " + Format("%.0f px", v.scale) +
