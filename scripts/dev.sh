@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # crowdik's one entry point on a fresh Debian 12 machine:
-#   scripts/dev.sh run    install what is missing, build, run the main job (crowdik chains)
+#   scripts/dev.sh run    install what is missing, build, run the main job (crowdik crowd)
 #   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest)
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
 # Idempotent: packages already installed are not fetched again, the build is incremental.
@@ -39,7 +39,7 @@ case "${1:-}" in
   run)
     install_missing && build
     shift
-    build/tools/crowdik chains "$@"
+    build/tools/crowdik crowd "$@"
     ;;
   test)
     install_missing && build

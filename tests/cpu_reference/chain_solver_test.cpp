@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+
+#include "../test_support.h"
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -18,6 +20,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+using namespace crowdik::test;
 
 namespace {
 
@@ -69,10 +73,6 @@ const JointPose* OutputOf(const Output& out, const Chain& c) {
   return out.poses.data() + c.joint_offset;
 }
 
-bool Finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-bool Finite(glm::quat q) {
-  return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
-}
 
 bool IsFlagged(const ChainStatus& s, std::uint32_t flag) { return (s.flags & flag) != 0; }
 
@@ -131,15 +131,6 @@ float AngleBetween(glm::vec3 a, glm::vec3 b) {
   return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }
 
-// Largest component difference of two rotations, either sign of b.
-float QuatDifference(glm::quat a, glm::quat b) {
-  const glm::vec4 d1 = glm::vec4(a.x, a.y, a.z, a.w) - glm::vec4(b.x, b.y, b.z, b.w);
-  const glm::vec4 d2 = glm::vec4(a.x, a.y, a.z, a.w) + glm::vec4(b.x, b.y, b.z, b.w);
-  const auto max_abs = [](glm::vec4 v) {
-    return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z), std::abs(v.w)});
-  };
-  return std::min(max_abs(d1), max_abs(d2));
-}
 
 std::string Str(glm::vec3 v) {
   std::ostringstream s;

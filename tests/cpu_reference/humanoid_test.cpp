@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+
+#include "../test_support.h"
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -24,6 +26,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+using namespace crowdik::test;
 
 namespace {
 
@@ -147,19 +151,7 @@ bool SameBits(const T& a, const T& b) {
   return std::memcmp(&a, &b, sizeof(T)) == 0;
 }
 
-bool Finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-bool Finite(glm::quat q) {
-  return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
-}
 
-float QuatDifference(glm::quat a, glm::quat b) {
-  const glm::vec4 d1 = glm::vec4(a.x, a.y, a.z, a.w) - glm::vec4(b.x, b.y, b.z, b.w);
-  const glm::vec4 d2 = glm::vec4(a.x, a.y, a.z, a.w) + glm::vec4(b.x, b.y, b.z, b.w);
-  const auto max_abs = [](glm::vec4 v) {
-    return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z), std::abs(v.w)});
-  };
-  return std::min(max_abs(d1), max_abs(d2));
-}
 
 // Independent bilinear height of a terrain, in double: (x, z) clamped to the grid.
 double ReferenceHeight(const Terrain& t, double x, double z) {

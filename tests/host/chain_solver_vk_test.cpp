@@ -7,10 +7,14 @@
 
 #include <catch2/catch.hpp>
 
+#include "../test_support.h"
+
 #include <cstdio>
 #include <vector>
 
 using namespace crowdik;
+
+using namespace crowdik::test;
 
 namespace {
 
@@ -45,11 +49,6 @@ std::size_t CountFlag(const std::vector<ChainStatus>& statuses, std::uint32_t fl
   return n;
 }
 
-// Off lavapipe the kernel may fuse or reorder float operations (see docs/ALGORITHM.md); the
-// bound a device must meet then is 1 mm of joint position and 1e-3 of a rotation component.
-// Not yet measured on a GPU: see README, "Limits".
-constexpr float kOtherDevicePositionBound = 1e-3f;
-constexpr float kOtherDeviceRotationBound = 1e-3f;
 
 void RequireEquivalent(const vk::Context& context, const ChainSet& set, const Outputs& cpu,
                        const Outputs& gpu) {

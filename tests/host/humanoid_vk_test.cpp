@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+
+#include "../test_support.h"
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +21,8 @@
 #include <vector>
 
 using namespace crowdik;
+
+using namespace crowdik::test;
 
 namespace {
 
@@ -120,10 +124,6 @@ struct HumanoidDifference {
   }
 };
 
-// Off lavapipe the kernel may fuse or reorder float operations: 1 mm and 1e-3 of a rotation
-// component are the bounds then (as for the chain kernel).
-constexpr float kOtherDevicePositionBound = 1e-3f;
-constexpr float kOtherDeviceRotationBound = 1e-3f;
 
 struct Scene {
   const char* name;

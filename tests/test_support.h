@@ -1,0 +1,34 @@
+// Helpers shared by the test files.
+#pragma once
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace crowdik::test {
+
+// Off lavapipe a kernel may round `/` and `sqrt` differently or fuse operations
+// (docs/ALGORITHM.md): the bound the kernels must meet there against the CPU reference is 1 mm
+// of joint position and 1e-3 of a rotation component. Not yet measured on a GPU.
+inline constexpr float kOtherDevicePositionBound = 1e-3f;
+inline constexpr float kOtherDeviceRotationBound = 1e-3f;
+
+inline bool Finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+inline bool Finite(glm::quat q) {
+  return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
+}
+
+// Largest component difference of two rotations, either sign of b.
+inline float QuatDifference(glm::quat a, glm::quat b) {
+  const glm::vec4 d1 = glm::vec4(a.x, a.y, a.z, a.w) - glm::vec4(b.x, b.y, b.z, b.w);
+  const glm::vec4 d2 = glm::vec4(a.x, a.y, a.z, a.w) + glm::vec4(b.x, b.y, b.z, b.w);
+  const auto max_abs = [](glm::vec4 v) {
+    return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z), std::abs(v.w)});
+  };
+  return std::min(max_abs(d1), max_abs(d2));
+}
+
+}  // namespace crowdik::test
