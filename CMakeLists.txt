@@ -14,6 +14,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)  # before the targets: their install include directory uses it
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -48,7 +49,6 @@ if(CROWDIK_BUILD_TESTS)
 endif()
 
 # find_package(crowdik) for users: crowdik::cpu and crowdik::vk.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS crowdik_cpu crowdik_vk crowdik_fp EXPORT crowdikTargets)
 install(DIRECTORY cpu_reference/include/ host/include/ TYPE INCLUDE)
