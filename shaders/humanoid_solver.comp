@@ -155,7 +155,9 @@ void GroundFeet() {
     precise vec3 toe_ls = V3(chain.toe_ls) * h.scale;
     vec3 heel_animated = QuatRotate(foot, heel_ls);
     vec3 toe_animated = QuatRotate(foot, toe_ls);
-    precise float lift = Max((t.y - h.floor_y) + Min(heel_animated.y, toe_animated.y), 0.0);
+    precise float lift = (t.y - h.floor_y) + Min(heel_animated.y, toe_animated.y);
+    precise float planted_below = 1e-3 * h.scale;
+    if (!(lift > planted_below)) lift = 0.0;
     vec3 normal = TerrainNormal(t.x, t.z);
     precise float heel_ax = t.x + heel_animated.x;
     precise float heel_az = t.z + heel_animated.z;

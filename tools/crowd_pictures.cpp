@@ -450,9 +450,10 @@ std::string SlopePicture(const std::string& path, const Scene& scene, const std:
                      "Walking the course's slopes: 12 degrees down, flat, 10 degrees up", 1600, 700);
 }
 
-// The frame and leg of walker 0 (the stairs walker) whose planted foot best shows a step edge: heel and toe over
-// treads of different heights, in contact with the ground; the middle of the longest such run
-// of frames. Returns false when no frame qualifies.
+// The frame and leg of walker 0 (the stairs walker) whose planted foot best shows a step edge:
+// in contact with its tread, with a riser (a change of over 5 cm) within 6 cm beyond its toe or
+// behind its heel; the middle of the longest such run of frames. Returns false when no frame
+// qualifies.
 bool FindFootOnEdge(const Scene& scene, const std::vector<Frame>& frames, std::uint32_t& frame,
                     std::uint32_t& leg) {
   std::uint32_t best_length = 0;
@@ -465,7 +466,12 @@ bool FindFootOnEdge(const Scene& scene, const std::vector<Frame>& frames, std::u
         const Sole sole = SoleOf(scene.rig, l, scene.Pose(frames[f], 0), scale);
         const float heel_ground = GroundAt(scene, sole.heel), toe_ground = GroundAt(scene, sole.toe);
         const float clearance = std::min(sole.heel.y - heel_ground, sole.toe.y - toe_ground);
-        on_edge = clearance < 0.003f && std::abs(heel_ground - toe_ground) > 0.05f;
+        glm::vec3 forward = sole.toe - sole.heel;
+        forward.y = 0.0f;
+        forward = glm::normalize(forward) * 0.06f;
+        const bool riser = std::abs(GroundAt(scene, sole.toe + forward) - toe_ground) > 0.05f ||
+                           std::abs(GroundAt(scene, sole.heel - forward) - heel_ground) > 0.05f;
+        on_edge = std::abs(clearance) < 0.003f && riser;
       }
       if (on_edge) {
         ++run;
@@ -563,7 +569,7 @@ std::string FootPicture(const std::string& path, const Scene& scene, const std::
       std::atan2(rig.info.max_ankle_sin, rig.info.max_ankle_cos) * 180.0 / std::numbers::pi;
   label(ground_point + normal * 0.06f, -12.0, 5.0,
         clamped ? Format("ground normal (tilt clamped to %.0f deg)", max_ankle_degrees)
-                : "ground normal at the ankle target (the foot takes the flattest under it)", kNormal);
+                : "ground normal at the ankle target", kNormal);
   label(target, -12.0, 22.0, "animation's ankle target", kTarget);
 
   const Px legend = {20.0, height - 40.0};
@@ -571,8 +577,8 @@ std::string FootPicture(const std::string& path, const Scene& scene, const std::
         "Sole points: heel and toe, rotated with the ankle (dashed). Grounding lifts the ankle until "
         "neither is below the ground,", 13.0);
   Label(cr, {legend.x, legend.y + 20.0},
-        "and tilts the foot to the flattest ground under heel, ankle and toe. One 1 cm cell of the "
-        "heightfield makes the riser.", 13.0);
+        "and tilts it to the flattest ground under heel, ankle and toe; the walk plants feet on treads. "
+        "One 1 cm cell makes a riser.", 13.0);
   Title(cr, "A foot on a step edge (" + rig.chain_names[leg] + ", " + Format("%.2f s", static_cast<double>(f) / kFps) + " into the stairs walk)",
         "side view, x to the right, y up; close-up, 1 m = " + Format("%.0f px", v.scale) +
             "; solved by the Vulkan kernel");

@@ -105,6 +105,8 @@ struct WalkRig {
   float leg_length = 0.0f;  // hip to ankle along the bones, at scale 1
   float root_above_hip = 0.0f;
   float ankle_height = 0.0f;  // above the sole
+  float heel_back = 0.0f;     // the sole's extent behind and ahead of the ankle, at scale 1
+  float toe_ahead = 0.0f;
 };
 
 std::vector<glm::vec3> RestPositionsMs(const Rig& rig) {
@@ -132,6 +134,8 @@ WalkRig FindWalkRig(const Rig& rig) {
           walk.leg_length += glm::length(rig.joints[chain.joint[k]].offset_ls);
         walk.root_above_hip = -rest[leg.thigh].y;
         walk.ankle_height = -chain.heel_ls.y;
+        walk.heel_back = -chain.heel_ls.z;
+        walk.toe_ahead = chain.toe_ls.z;
       }
       walk.legs.push_back(leg);
     } else if (chain.role == CROWDIK_ROLE_ARM) {
@@ -162,7 +166,7 @@ float WalkFloor(const RigInfo& info, const Terrain& terrain, glm::vec2 xz, glm::
 // planted where the root passes over it at mid-stance; swing is the second half, to the next
 // plant point one stride on.
 struct FootPhase {
-  float along;  // strides from the walker's start
+  float plant;  // strides from the walker's start to where this stance plants the foot
   float swing;  // 0..1 through the swing; 0 in stance
   bool stance;
 };
@@ -172,8 +176,31 @@ FootPhase FootAt(float phi, float offset, float phase) {
   const float f = phi - k;
   const float plant = k + 0.25f - offset - phase;  // the root is here at mid-stance
   if (f < 0.5f) return {plant, 0.0f, true};
-  const float s = 2.0f * f - 1.0f;
-  return {plant + s * s * (3.0f - 2.0f * s), s, false};  // smoothstep: still at both ends
+  return {plant, 2.0f * f - 1.0f, false};
+}
+
+// Where along the path (metres from the start) a foot meant for `along` is planted: the nearest
+// place within 15 cm where no step edge lies under its sole, from 3 cm behind the heel to 3 cm
+// past the toe (no rise of more than 1 cm between ground samples 1 cm apart), so that feet land
+// on treads, as people place them on stairs. Slopes have no edges and change nothing.
+float PlantOnTread(const RigInfo& info, const Terrain& terrain, glm::vec2 start, glm::vec2 dir,
+                   glm::vec2 lateral, float along, float heel_back, float toe_ahead) {
+  auto clear = [&](float at) {
+    bool outside = false;
+    float previous = 0.0f;
+    for (int k = 0;; ++k) {
+      const float x = at - heel_back - 0.03f + 0.01f * static_cast<float>(k);
+      if (x > at + toe_ahead + 0.03f) return true;
+      const glm::vec2 xz = start + dir * x + lateral;
+      const float h = TerrainHeight(info, terrain.heights, xz.x, xz.y, outside);
+      if (k > 0 && std::abs(h - previous) > 0.01f) return false;
+      previous = h;
+    }
+  };
+  for (int k = 0; k <= 15; ++k)
+    for (const float at : {along + 0.01f * static_cast<float>(k), along - 0.01f * static_cast<float>(k)})
+      if (clear(at)) return at;
+  return along;
 }
 
 // One walker's frame: its Humanoid, locals and targets.
@@ -224,8 +251,16 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
 
   for (const Leg& leg : walk.legs) {
     const FootPhase foot = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
-    const glm::vec2 foot_xz =
-        walker.start_xz + dir * (foot.along * stride) + left * (leg.hip_x * s);
+    const glm::vec2 lateral = left * (leg.hip_x * s);
+    const float from = PlantOnTread(info, terrain, walker.start_xz, dir, lateral, foot.plant * stride,
+                                    walk.heel_back * s, walk.toe_ahead * s);
+    float along = from;
+    if (!foot.stance) {  // smoothstep to the next plant: still at both ends
+      const float to = PlantOnTread(info, terrain, walker.start_xz, dir, lateral,
+                                    (foot.plant + 1.0f) * stride, walk.heel_back * s, walk.toe_ahead * s);
+      along = from + (to - from) * (foot.swing * foot.swing * (3.0f - 2.0f * foot.swing));
+    }
+    const glm::vec2 foot_xz = walker.start_xz + dir * along + lateral;
     const float lift = foot.stance ? 0.0f : walker.step_height * s * std::sin(kPi * foot.swing);
     HumanoidTarget& target = targets[leg.chain];
     target.position_ws = glm::vec3(foot_xz.x, ankle_y + lift, foot_xz.y);
@@ -235,7 +270,7 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
 
     // The thigh points at the ankle target, and forward by half the knee bend more, so that the
     // knee bends forward; the foot undoes both to stay flat.
-    const float ahead = (foot.along - (cycle - walker.phase)) * stride;
+    const float ahead = along - travelled;
     const float pitch = std::atan2(ahead, hip_above_ankle - lift);
     const float knee =
         foot.stance

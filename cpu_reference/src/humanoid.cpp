@@ -179,8 +179,9 @@ void GroundFeet(Body& s) {
     // The animation's lift: its lowest sole point above the floor it was made on.
     const Vec3 heel_animated = QuatRotate(foot, heel_ls);
     const Vec3 toe_animated = QuatRotate(foot, toe_ls);
-    const float lift =
-        Max((t.y - s.h.floor_y) + Min(heel_animated.y, toe_animated.y), 0.0f);
+    // A foot within 1 mm of its floor is planted: rounding must not make it "lifted".
+    float lift = (t.y - s.h.floor_y) + Min(heel_animated.y, toe_animated.y);
+    if (!(lift > 1e-3f * s.h.scale)) lift = 0.0f;
     // The sole turns toward the ground it stands on, at most max_ankle_angle from up: the
     // flattest of the ground under heel, ankle and toe (a foot at a step edge stands on a tread,
     // not on the riser between).

@@ -482,7 +482,7 @@ TEST_CASE("Walkers on the stairs-and-slopes course: knees, bones and pelvis hold
   // On stairs the knees, bone lengths, sole tilt and pelvis drop meet the criteria; three foot
   // figures (planted feet off the ground, sole points below a riser, largest move per frame)
   // do not yet meet 1 mm, 1 mm and 5 cm there: they are measured and printed, and README's
-  // "Limits" gives them. The walk plants feet wherever the stride falls, across step edges too.
+  // "Limits" gives them (the speed-limited offsets lag the risers).
   auto context = MakeHumanoidContext();
   const Walk walk = WalkOver(*context, CourseTerrain(), 0.8f);
   CHECK(walk.furthest > 8.3f);  // past the stairs, the landing and the slope down
