@@ -97,13 +97,18 @@ int main(int argc, char** argv) {
   vk::ContextDesc device;
   bool plain = false;
   app.add_flag("--plain", plain, "Plain FABRIK chains (no pole, limit, orientation target or weight)");
-  app.add_option("--sizes", sizes, "Chain batch sizes (none: skip chains)")->delimiter(',');
+  bool no_chains = false, no_humanoids = false;
+  app.add_option("--sizes", sizes, "Chain batch sizes")->delimiter(',')->check(CLI::Range(1u, 100000000u));
+  app.add_flag("--no-chains", no_chains, "Skip the chain rows");
+  app.add_flag("--no-humanoids", no_humanoids, "Skip the humanoid rows");
   app.add_option("--joints", joint_counts, "Joints per chain")->delimiter(',')->check(CLI::Range(2, CROWDIK_MAX_JOINTS));
-  app.add_option("--humanoids", humanoid_sizes, "Crowd sizes (none: skip humanoids)")->delimiter(',');
+  app.add_option("--humanoids", humanoid_sizes, "Crowd sizes")->delimiter(',')->check(CLI::Range(1u, 100000000u));
   app.add_option("--runs", runs, "Runs per cell (the median is reported; 3 at most past 100k)")->check(CLI::Range(1, 101));
   app.add_option("--json", json_path, "Where to write the results");
   app.add_option("--device", device.device_name, "Use the device whose name contains this");
   CLI11_PARSE(app, argc, argv);
+  if (no_chains) sizes.clear();
+  if (no_humanoids) humanoid_sizes.clear();
 
   vk::Error error;
   auto context = vk::Context::Create(device, error);
