@@ -203,6 +203,14 @@ float PlantOnTread(const RigInfo& info, const Terrain& terrain, glm::vec2 start,
   return along;
 }
 
+// One leg's foot in one frame of the walk.
+struct LegFrame {
+  FootPhase phase;
+  glm::vec2 xz;  // the ankle target's position
+  float ahead;   // how far along the path ahead of the root (behind: negative)
+  float lift;    // above the walk's floor
+};
+
 // One walker's frame: its Humanoid, locals and targets.
 void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, const Terrain& terrain,
                    const Walker& walker, float time, float dt, Humanoid& humanoid,
@@ -227,7 +235,32 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   const float hip_low = std::sqrt(std::max(reach * reach - quarter * quarter, 0.0f));
   const float bob =
       std::min(kBob * s, reach - hip_low) * 0.5f * (1.0f - std::cos(4.0f * kPi * cycle));
-  const float hip_above_ankle = hip_low + bob;
+  // Each foot this frame: where it is along the path, planted on a tread, and its lift.
+  LegFrame feet[CROWDIK_MAX_LEGS];
+  float hip_above_ankle = hip_low + bob;
+  for (std::size_t l = 0; l < walk.legs.size(); ++l) {
+    const Leg& leg = walk.legs[l];
+    LegFrame& foot = feet[l];
+    foot.phase = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
+    const glm::vec2 lateral = left * (leg.hip_x * s);
+    const float from = PlantOnTread(info, terrain, walker.start_xz, dir, lateral,
+                                    foot.phase.plant * stride, walk.heel_back * s, walk.toe_ahead * s);
+    float along = from;
+    if (!foot.phase.stance) {  // smoothstep to the next plant: still at both ends
+      const float to = PlantOnTread(info, terrain, walker.start_xz, dir, lateral,
+                                    (foot.phase.plant + 1.0f) * stride, walk.heel_back * s,
+                                    walk.toe_ahead * s);
+      const float w = foot.phase.swing;
+      along = from + (to - from) * (w * w * (3.0f - 2.0f * w));
+    }
+    foot.xz = walker.start_xz + dir * along + lateral;
+    foot.ahead = along - travelled;
+    foot.lift = foot.phase.stance ? 0.0f : walker.step_height * s * std::sin(kPi * foot.phase.swing);
+    // Low enough for this leg to reach its foot: a plant moved onto a tread can lie further
+    // from the hip than a quarter stride.
+    hip_above_ankle = std::min(
+        hip_above_ankle, std::sqrt(std::max(reach * reach - foot.ahead * foot.ahead, 0.0f)) + foot.lift);
+  }
   const float ankle_y = floor_y + walk.ankle_height * s;
 
   humanoid.root_position_ws =
@@ -249,33 +282,22 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   if (walk.spine_base != CROWDIK_NO_PARENT)
     locals[walk.spine_base] = glm::conjugate(pelvis) * glm::angleAxis(kChestYaw * sway, kAxisY);
 
-  for (const Leg& leg : walk.legs) {
-    const FootPhase foot = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
-    const glm::vec2 lateral = left * (leg.hip_x * s);
-    const float from = PlantOnTread(info, terrain, walker.start_xz, dir, lateral, foot.plant * stride,
-                                    walk.heel_back * s, walk.toe_ahead * s);
-    float along = from;
-    if (!foot.stance) {  // smoothstep to the next plant: still at both ends
-      const float to = PlantOnTread(info, terrain, walker.start_xz, dir, lateral,
-                                    (foot.plant + 1.0f) * stride, walk.heel_back * s, walk.toe_ahead * s);
-      along = from + (to - from) * (foot.swing * foot.swing * (3.0f - 2.0f * foot.swing));
-    }
-    const glm::vec2 foot_xz = walker.start_xz + dir * along + lateral;
-    const float lift = foot.stance ? 0.0f : walker.step_height * s * std::sin(kPi * foot.swing);
+  for (std::size_t l = 0; l < walk.legs.size(); ++l) {
+    const Leg& leg = walk.legs[l];
+    const LegFrame& foot = feet[l];
     HumanoidTarget& target = targets[leg.chain];
-    target.position_ws = glm::vec3(foot_xz.x, ankle_y + lift, foot_xz.y);
+    target.position_ws = glm::vec3(foot.xz.x, ankle_y + foot.lift, foot.xz.y);
     target.weight = 1.0f;
     target.rotation_ws = kNoRotation;
     target.rotation_weight = 0.0f;
 
     // The thigh points at the ankle target, and forward by half the knee bend more, so that the
     // knee bends forward; the foot undoes both to stay flat.
-    const float ahead = along - travelled;
-    const float pitch = std::atan2(ahead, hip_above_ankle - lift);
+    const float pitch = std::atan2(foot.ahead, hip_above_ankle - foot.lift);
     const float knee =
-        foot.stance
+        foot.phase.stance
             ? kKneeStance + kKneeMidStance * std::sin(2.0f * kPi * (cycle + leg.phase_offset))
-            : kKneeStance + kKneeSwing * std::sin(kPi * foot.swing);
+            : kKneeStance + kKneeSwing * std::sin(kPi * foot.phase.swing);
     const float thigh = pitch + 0.5f * knee;
     locals[leg.thigh] = glm::angleAxis(-thigh, kAxisX);  // -x turns -y toward +z: forward
     locals[leg.knee] = glm::angleAxis(knee, kAxisX);     // +x turns the shin back

@@ -479,10 +479,10 @@ TEST_CASE("Walkers on a plane into a 10 degree slope: feet, soles, knees, bones,
 }
 
 TEST_CASE("Walkers on the stairs-and-slopes course: knees, bones and pelvis hold", "[motion]") {
-  // On stairs the knees, bone lengths, sole tilt and pelvis drop meet the criteria; three foot
-  // figures (planted feet off the ground, sole points below a riser, largest move per frame)
-  // do not yet meet 1 mm, 1 mm and 5 cm there: they are measured and printed, and README's
-  // "Limits" gives them (the speed-limited offsets lag the risers).
+  // On stairs the knees, bone lengths, sole tilt and pelvis drop meet the criteria, planted
+  // feet come within 1.3 mm (asserted at 2 mm); two swing figures (sole points below a riser,
+  // largest move per frame) do not yet meet 1 mm and 5 cm there: they are measured and printed,
+  // and README's "Limits" gives them (a swinging foot's speed-limited offset lags the risers).
   auto context = MakeHumanoidContext();
   const Walk walk = WalkOver(*context, CourseTerrain(), 0.8f);
   CHECK(walk.furthest > 8.3f);  // past the stairs, the landing and the slope down
@@ -490,6 +490,8 @@ TEST_CASE("Walkers on the stairs-and-slopes course: knees, bones and pelvis hold
   for (const Motion* m : {&walk.cpu, &walk.gpu}) {
     CHECK(m->knee_flips == 0);
     CHECK(m->bone_max <= 1e-4);
+    CHECK(m->planted > 1000);
+    CHECK(m->planted_max <= 2e-3);
     CHECK(m->tilt_checked > 1000);
     CHECK(m->tilt_max <= 2.0);
     CHECK(m->pelvis_checked > 1000);
