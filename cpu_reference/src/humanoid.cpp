@@ -358,7 +358,8 @@ std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutp
   if (std::string error = batch.terrain->Validate(); !error.empty()) return error;
   const RigInfo& info = batch.rig->info;
   if (info.terrain_samples_x != batch.terrain->samples_x ||
-      info.terrain_samples_z != batch.terrain->samples_z || info.terrain_cell != batch.terrain->cell)
+      info.terrain_samples_z != batch.terrain->samples_z || info.terrain_cell != batch.terrain->cell ||
+      info.terrain_origin_ws != batch.terrain->origin_ws)
     return "the rig's terrain fields do not describe this terrain: call terrain.Apply(rig.info)";
   const std::size_t n = batch.humanoids.size();
   const std::size_t joints = batch.rig->joints.size(), chains = batch.rig->chains.size();

@@ -36,6 +36,14 @@ glm::vec3 Vec3(const json& j, const std::string& what) {
   return {Number(j[0], what), Number(j[1], what), Number(j[2], what)};
 }
 
+// A position or offset of a rig: metres, within 1 km, so that no sum of them overflows.
+glm::vec3 RigVec3(const json& j, const std::string& what) {
+  const glm::vec3 v = Vec3(j, what);
+  if (std::abs(v.x) > 1e3f || std::abs(v.y) > 1e3f || std::abs(v.z) > 1e3f)
+    throw RigError(what + " must be within 1000 m");
+  return v;
+}
+
 glm::vec3 UnitVec3(const json& j, const std::string& what) {
   const glm::vec3 v = Vec3(j, what);
   const float l = std::sqrt(glm::dot(v, v));
@@ -101,7 +109,7 @@ void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
     const json& j = joints[i];
     const std::string& name = rig.joint_names[i];
     RigJoint joint{CROWDIK_NO_PARENT, glm::vec3(0.0f), CROWDIK_NO_CHAIN};
-    rest_ms.push_back(Vec3(j.at("position"), "joint '" + name + "' position"));
+    rest_ms.push_back(RigVec3(j.at("position"), "joint '" + name + "' position"));
     const json& parent = j.at("parent");
     if (parent.is_null()) {
       if (i != 0) throw RigError("joint '" + name + "' has no parent; only the first joint may be the root");
@@ -165,8 +173,8 @@ void ParseChain(const json& c, Rig& rig) {
     throw RigError(what + ": tolerance and weight must be >= 0, pole_weight in [0, 1]");
   chain.pole_ms = c.contains("pole") ? UnitVec3(c["pole"], what + " pole") : glm::vec3(0.0f, 0.0f, 1.0f);
   if (chain.role == CROWDIK_ROLE_LEG) {
-    chain.heel_ls = Vec3(c.at("heel"), what + " heel");
-    chain.toe_ls = Vec3(c.at("toe"), what + " toe");
+    chain.heel_ls = RigVec3(c.at("heel"), what + " heel");
+    chain.toe_ls = RigVec3(c.at("toe"), what + " toe");
   }
   if (c.contains("limits")) {
     for (const auto& [joint_name, limit] : c["limits"].items()) {
@@ -214,7 +222,13 @@ void CheckStructure(Rig& rig, const json& doc) {
       // The arm must hang from the sub-base through joints outside every chain, so that
       // forward kinematics can carry its root after the spine moved.
       std::uint32_t j = rig.joints[chain.joint[0]].parent;
-      while (j != CROWDIK_NO_PARENT && j != rig.info.sub_base) j = rig.joints[j].parent;
+      while (j != CROWDIK_NO_PARENT && j != rig.info.sub_base) {
+        if (rig.joints[j].chain != CROWDIK_NO_CHAIN)
+          throw RigError("arm chain '" + rig.chain_names[c] + "' hangs from joint '" +
+                         rig.joint_names[j] + "' of chain '" + rig.chain_names[rig.joints[j].chain] +
+                         "': an arm must hang from the sub_base through joints outside chains");
+        j = rig.joints[j].parent;
+      }
       if (j == CROWDIK_NO_PARENT)
         throw RigError("arm chain '" + rig.chain_names[c] + "' does not hang below the sub_base joint");
     }

@@ -18,6 +18,9 @@ enum Binding : std::uint32_t {
   kPoses, kChainStatuses, kStatuses, kBindingCount
 };
 
+// Every binding gets a buffer, even for a rig without chains: a binding of size 0 is not allowed.
+constexpr std::uint64_t kMinBinding = 16;
+
 struct PushConstants {  // `Dispatch` in the kernel
   std::uint32_t humanoid_count;
   std::uint32_t limit_count;
@@ -52,9 +55,9 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
   for (const auto& [binding, bytes] :
        {std::pair{kRigJoints, std::span<const RigJoint>(rig.joints).size_bytes()},
         std::pair{kRigChains, std::span<const RigChain>(rig.chains).size_bytes()},
-        std::pair{kLimits, std::max(std::span<const JointLimit>(rig.limits).size_bytes(), sizeof(JointLimit))},
+        std::pair{kLimits, std::span<const JointLimit>(rig.limits).size_bytes()},
         std::pair{kRigInfo, info.size_bytes()}, std::pair{kHeights, heights.size_bytes()}})
-    if (Error e = kernel.Reserve(binding, bytes, false)) return e;
+    if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), false)) return e;
   auto start = std::chrono::steady_clock::now();
   Copy(kernel.Mapped(kRigJoints), std::span<const RigJoint>(rig.joints));
   Copy(kernel.Mapped(kRigChains), std::span<const RigChain>(rig.chains));
@@ -69,6 +72,9 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
                 chains * sizeof(ChainStatus), sizeof(Humanoid), sizeof(HumanoidStatus)});
   const std::size_t chunk = static_cast<std::size_t>(
       std::min<std::uint64_t>(kernel.max_buffer_bytes / per_humanoid, kernel.max_invocations));
+  if (chunk == 0)
+    return {"one humanoid needs " + std::to_string(per_humanoid) + " bytes in a buffer, more than the " +
+            std::to_string(kernel.max_buffer_bytes) + " bytes one storage buffer may hold on " + c.info.name};
   for (std::size_t first = 0; first < total; first += chunk) {
     const std::size_t n = std::min(chunk, total - first);
     for (const auto& [binding, bytes, readback] :
@@ -79,7 +85,8 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
           std::tuple{kPoses, n * joints * sizeof(JointPose), true},
           std::tuple{kChainStatuses, n * chains * sizeof(ChainStatus), true},
           std::tuple{kStatuses, n * sizeof(HumanoidStatus), true}})
-      if (Error e = kernel.Reserve(binding, bytes, readback)) return e;
+      if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
+        return e;
     start = std::chrono::steady_clock::now();
     Copy(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n));
     Copy(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints));
@@ -94,8 +101,9 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
 
     start = std::chrono::steady_clock::now();
     std::memcpy(output.poses.data() + first * joints, kernel.Mapped(kPoses), n * joints * sizeof(JointPose));
-    std::memcpy(output.chain_statuses.data() + first * chains, kernel.Mapped(kChainStatuses),
-                n * chains * sizeof(ChainStatus));
+    if (chains > 0)
+      std::memcpy(output.chain_statuses.data() + first * chains, kernel.Mapped(kChainStatuses),
+                  n * chains * sizeof(ChainStatus));
     std::memcpy(output.statuses.data() + first, kernel.Mapped(kStatuses), n * sizeof(HumanoidStatus));
     timings.readback_ms += Milliseconds(start);
     ++timings.chunks;

@@ -10,6 +10,7 @@
 #include "../test_support.h"
 
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 using namespace crowdik;
@@ -197,6 +198,49 @@ TEST_CASE("Contexts with and without validation coexist", "[validation]") {
   solver.reset();
   first.reset();  // destroys its debug messenger after another instance was created
   second.reset();
+}
+
+TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves chainless rigs",
+          "[errors]") {
+  // 30 joints in a line, no chains: the rig's buffers fit 700 bytes, one humanoid's poses
+  // (30 * 28 bytes) do not.
+  std::string json = R"({"joints": [{"name": "j0", "parent": null, "position": [0, 0, 0]})";
+  for (int j = 1; j < 30; ++j)
+    json += ", {\"name\": \"j" + std::to_string(j) + "\", \"parent\": \"j" + std::to_string(j - 1) +
+            "\", \"position\": [0, " + std::to_string(0.1 * j) + ", 0]}";
+  json += R"(], "chains": []})";
+  Rig rig;
+  std::string rig_error;
+  REQUIRE(LoadRig(json, rig, rig_error));
+  const Terrain terrain;  // one cell
+  terrain.Apply(rig.info);
+  const std::vector<Humanoid> humanoids(3, Humanoid{{0.0f, 1.0f, 0.0f}, 1.0f, glm::quat(1, 0, 0, 0), 0.0f, 1.0f, 0.0f});
+  const std::vector<glm::quat> locals(3 * rig.joints.size(), glm::quat(1, 0, 0, 0));
+  const std::vector<GroundState> states(3, GroundState{});
+  std::vector<JointPose> poses(3 * rig.joints.size());
+  std::vector<HumanoidStatus> statuses(3);
+  const HumanoidBatch batch{&rig, &terrain, humanoids, locals, {}, states};
+  const HumanoidOutput output{poses, {}, statuses};
+  auto context = MakeContext();
+  vk::Error error;
+  vk::ChainSolverDesc small;
+  small.max_buffer_bytes = 700;
+  auto solver = vk::HumanoidSolver::Create(*context, small, error);
+  REQUIRE(solver);
+  error = solver->Solve(batch, output);
+  REQUIRE(error);
+  CHECK_THAT(error.message, Catch::Contains("one humanoid needs 840 bytes"));
+  // With room, the chainless rig is just forward kinematics, the same on both solvers.
+  solver = vk::HumanoidSolver::Create(*context, {}, error);
+  REQUIRE(solver);
+  error = solver->Solve(batch, output);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  std::vector<JointPose> cpu_poses(poses.size());
+  std::vector<HumanoidStatus> cpu_statuses(3);
+  REQUIRE(cpu::SolveHumanoids(batch, {cpu_poses, {}, cpu_statuses}).empty());
+  CHECK(std::memcmp(cpu_poses.data(), poses.data(), poses.size() * sizeof(JointPose)) == 0);
+  CHECK(poses[29].position_ws.y == Approx(3.9f));
 }
 
 TEST_CASE("The host refuses bad batches and settings with a message", "[errors]") {
