@@ -5,6 +5,7 @@
 
 #include "fabrik_math.h"
 #include "parallel.h"
+#include "validate.h"
 
 #include <algorithm>
 #include <cassert>
@@ -19,21 +20,6 @@ namespace {
 
 // AlignToPole's first bend, as a fraction of the chain's reach.
 constexpr float kFirstBend = 0.05f;
-
-bool Finite(float v) { return std::isfinite(v); }
-bool Finite(Vec3 v) { return Finite(v.x) && Finite(v.y) && Finite(v.z); }
-// A position or direction whose squared length cannot overflow: |component| <= 1e9.
-bool Coordinate(Vec3 v) {
-  return Finite(v) && std::abs(v.x) <= 1e9f && std::abs(v.y) <= 1e9f && std::abs(v.z) <= 1e9f;
-}
-bool Finite(glm::quat q) { return Finite(q.x) && Finite(q.y) && Finite(q.z) && Finite(q.w); }
-bool Weight(float w) { return Finite(w) && w >= 0.0f && w <= 1.0f; }
-bool Unit(Vec3 v) { return std::abs(Dot3(v, v) - 1.0f) <= 1e-3f; }
-bool Unit(glm::quat q) {
-  const Quat v = ToQuat(q);
-  return std::abs(QuatDot(v, v) - 1.0f) <= 1e-3f;
-}
-bool UnitPair(float c, float s) { return std::abs(c * c + s * s - 1.0f) <= 1e-3f; }
 
 bool ValidLimit(const JointLimit& l) {
   const std::uint32_t known = CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE | CROWDIK_LIMIT_TWIST;

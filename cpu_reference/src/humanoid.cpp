@@ -8,6 +8,7 @@
 
 #include "fabrik_math.h"
 #include "parallel.h"
+#include "validate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -87,17 +88,7 @@ glm::vec3 TerrainNormal(const RigInfo& info, std::span<const float> heights, flo
 
 namespace {
 
-bool Finite(float v) { return std::isfinite(v); }
-bool Coordinate(Vec3 v) {
-  return Finite(v.x) && Finite(v.y) && Finite(v.z) && std::abs(v.x) <= 1e9f &&
-         std::abs(v.y) <= 1e9f && std::abs(v.z) <= 1e9f;
-}
-bool UnitRotation(glm::quat q) {
-  const Quat v = ToQuat(q);
-  return Finite(v.x) && Finite(v.y) && Finite(v.z) && Finite(v.w) &&
-         std::abs(QuatDot(v, v) - 1.0f) <= 1e-3f;
-}
-bool Weight(float w) { return Finite(w) && w >= 0.0f && w <= 1.0f; }
+bool FiniteUnit(glm::quat q) { return Finite(q) && Unit(q); }
 
 // One humanoid's working set: its pose as the stages move it.
 struct Body {
@@ -123,15 +114,15 @@ struct Body {
 
 bool ValidateHumanoid(const Body& s) {
   const Humanoid& h = s.h;
-  if (!Coordinate(h.root_position_ws) || !UnitRotation(h.root_rotation_ws)) return false;
+  if (!Coordinate(h.root_position_ws) || !FiniteUnit(h.root_rotation_ws)) return false;
   if (!Finite(h.scale) || !(h.scale > 0.0f) || h.scale > 1e3f) return false;
   if (!Finite(h.floor_y) || std::abs(h.floor_y) > 1e9f || !Weight(h.ground_weight)) return false;
   if (!Finite(h.dt) || h.dt < 0.0f || h.dt > 1.0f) return false;
   for (std::uint32_t j = 0; j < s.info.joint_count; ++j)
-    if (!UnitRotation(s.local[j])) return false;
+    if (!FiniteUnit(s.local[j])) return false;
   for (std::uint32_t c = 0; c < s.info.chain_count; ++c) {
     const HumanoidTarget& t = s.target[c];
-    if (!Coordinate(t.position_ws) || !Weight(t.weight) || !UnitRotation(t.rotation_ws) ||
+    if (!Coordinate(t.position_ws) || !Weight(t.weight) || !FiniteUnit(t.rotation_ws) ||
         !Weight(t.rotation_weight))
       return false;
   }
