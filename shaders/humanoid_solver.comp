@@ -66,7 +66,9 @@ bool UnitRotation(vec4 q) { return Finite(q) && abs(QuatDot(q, q) - 1.0) <= 1e-3
 bool ValidateHumanoid() {
   if (!Coordinate(V3(h.root_position_ws)) || !UnitRotation(Q4(h.root_rotation_ws))) return false;
   if (!Finite(h.scale) || !(h.scale > 0.0) || h.scale > 1e3) return false;
-  if (!Finite(h.floor_y) || abs(h.floor_y) > 1e9 || !Weight(h.ground_weight)) return false;
+  if (!Weight(h.ground_weight)) return false;
+  for (uint leg = 0u; leg < info.leg_count; ++leg)
+    if (!Finite(h.floor_y[leg]) || abs(h.floor_y[leg]) > 1e9) return false;
   if (!Finite(h.dt) || h.dt < 0.0 || h.dt > 1.0) return false;
   for (uint j = 0u; j < info.joint_count; ++j)
     if (!UnitRotation(Local(j))) return false;
@@ -155,7 +157,7 @@ void GroundFeet() {
     precise vec3 toe_ls = V3(chain.toe_ls) * h.scale;
     vec3 heel_animated = QuatRotate(foot, heel_ls);
     vec3 toe_animated = QuatRotate(foot, toe_ls);
-    precise float lift = (t.y - h.floor_y) + Min(heel_animated.y, toe_animated.y);
+    precise float lift = (t.y - h.floor_y[leg]) + Min(heel_animated.y, toe_animated.y);
     precise float planted_below = 1e-3 * h.scale;
     if (!(lift > planted_below)) lift = 0.0;
     vec3 normal = TerrainNormal(t.x, t.z);
@@ -173,6 +175,12 @@ void GroundFeet() {
       precise float nz = across.z * info.max_ankle_sin;
       normal = vec3(nx, info.max_ankle_cos, nz);
     }
+    if (lift > 0.0) {
+      precise float fade = info.tilt_fade_height * h.scale;
+      precise float tilt = Max(1.0 - lift / fade, 0.0);
+      precise vec3 tilted = up + (normal - up) * tilt;
+      normal = SafeNormalize(tilted, up);
+    }
     vec4 grounded = QuatMul(SwingBetween(up, normal), foot);
     vec3 heel = QuatRotate(grounded, heel_ls);
     vec3 toe = QuatRotate(grounded, toe_ls);
@@ -182,16 +190,7 @@ void GroundFeet() {
     precise float toe_z = t.z + toe.z;
     precise float on_heel = Height(heel_x, heel_z) - heel.y;
     precise float on_toe = Height(toe_x, toe_z) - toe.y;
-    precise float ground = Max(on_heel, on_toe);
-    if (lift > 0.0) {
-      vec3 forward = SafeNormalize(vec3(toe.x - heel.x, 0.0, toe.z - heel.z), vec3(0.0));
-      precise float ahead = lift * info.swing_look_ahead;
-      precise float ahead_x = t.x + toe.x + forward.x * ahead;
-      precise float ahead_z = t.z + toe.z + forward.z * ahead;
-      precise float on_ahead = Height(ahead_x, ahead_z) - toe.y;
-      ground = Max(ground, on_ahead);
-    }
-    precise float offset = ground + lift - t.y;
+    precise float offset = Max(on_heel, on_toe) + lift - t.y;
     precise float max_step = info.max_step * h.scale;
     if (offset > max_step) {
       offset = max_step;

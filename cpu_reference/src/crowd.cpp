@@ -166,8 +166,10 @@ float WalkFloor(const RigInfo& info, const Terrain& terrain, glm::vec2 xz, glm::
 // planted where the root passes over it at mid-stance; swing is the second half, to the next
 // plant point one stride on.
 struct FootPhase {
-  float plant;  // strides from the walker's start to where this stance plants the foot
-  float swing;  // 0..1 through the swing; 0 in stance
+  float plant;     // strides from the walker's start to where this stance plants the foot
+  float swing;     // 0..1 through the swing; 0 in stance
+  float take_off;  // the walker's cycle at this swing's take-off and landing
+  float landing;
   bool stance;
 };
 
@@ -175,40 +177,158 @@ FootPhase FootAt(float phi, float offset, float phase) {
   const float k = std::floor(phi);
   const float f = phi - k;
   const float plant = k + 0.25f - offset - phase;  // the root is here at mid-stance
-  if (f < 0.5f) return {plant, 0.0f, true};
-  return {plant, 2.0f * f - 1.0f, false};
+  const float take_off = k + 0.5f - offset, landing = k + 1.0f - offset;
+  if (f < 0.5f) return {plant, 0.0f, take_off, landing, true};
+  return {plant, 2.0f * f - 1.0f, take_off, landing, false};
 }
 
 // Where along the path (metres from the start) a foot meant for `along` is planted: the nearest
 // place within 15 cm where no step edge lies under its sole, from 3 cm behind the heel to 3 cm
 // past the toe (no rise of more than 1 cm between ground samples 1 cm apart), so that feet land
-// on treads, as people place them on stairs. Slopes have no edges and change nothing.
+// on treads, as people place them on stairs; where a tread is too short for that, with 2 cm or
+// 1 cm to spare. Slopes have no edges and change nothing.
 float PlantOnTread(const RigInfo& info, const Terrain& terrain, glm::vec2 start, glm::vec2 dir,
                    glm::vec2 lateral, float along, float heel_back, float toe_ahead) {
-  auto clear = [&](float at) {
+  auto clear = [&](float at, float spare) {
     bool outside = false;
     float previous = 0.0f;
     for (int k = 0;; ++k) {
-      const float x = at - heel_back - 0.03f + 0.01f * static_cast<float>(k);
-      if (x > at + toe_ahead + 0.03f) return true;
+      const float x = at - heel_back - spare + 0.01f * static_cast<float>(k);
+      if (x > at + toe_ahead + spare) return true;
       const glm::vec2 xz = start + dir * x + lateral;
       const float h = TerrainHeight(info, terrain.heights, xz.x, xz.y, outside);
       if (k > 0 && std::abs(h - previous) > 0.01f) return false;
       previous = h;
     }
   };
-  for (int k = 0; k <= 15; ++k)
-    for (const float at : {along + 0.01f * static_cast<float>(k), along - 0.01f * static_cast<float>(k)})
-      if (clear(at)) return at;
+  for (const float spare : {0.03f, 0.02f, 0.01f})
+    for (int k = 0; k <= 15; ++k)
+      for (const float at : {along + 0.01f * static_cast<float>(k), along - 0.01f * static_cast<float>(k)})
+        if (clear(at, spare)) return at;
   return along;
 }
 
-// One leg's foot in one frame of the walk.
+float Smoothstep(float w) { return w * w * (3.0f - 2.0f * w); }
+
+// 0..1 at a speed that ramps up over the first quarter, stays, and ramps down over the last: a
+// smooth start and stop whose top speed, 4/3, is below a smoothstep's 3/2.
+float Glide(float u) {
+  constexpr float kRamp = 0.25f, kScale = 1.0f / (2.0f * kRamp * (1.0f - kRamp));
+  if (u < kRamp) return u * u * kScale;
+  if (u > 1.0f - kRamp) return 1.0f - (1.0f - u) * (1.0f - u) * kScale;
+  return (u - 0.5f * kRamp) / (1.0f - kRamp);
+}
+
+// The terrain along one foot's path (a line `lateral` beside the walker's), with one sample per
+// centimetre between `from` and `to` kept: what a swing must clear.
+class PathProfile {
+ public:
+  PathProfile(const RigInfo& info, const Terrain& terrain, glm::vec2 start, glm::vec2 dir,
+              glm::vec2 lateral, float from, float to)
+      : info_(info), terrain_(terrain), start_(start + lateral), dir_(dir),
+        first_(std::floor(from / kStep) * kStep) {
+    samples_.resize(static_cast<std::size_t>(std::ceil((to - first_) / kStep)) + 1);
+    for (std::size_t i = 0; i < samples_.size(); ++i)
+      samples_[i] = Height(first_ + kStep * static_cast<float>(i));
+  }
+
+  // The ground at `along`, exactly as the solvers sample it.
+  float Height(float along) const {
+    const glm::vec2 xz = start_ + dir_ * along;
+    bool outside = false;
+    return TerrainHeight(info_, terrain_.heights, xz.x, xz.y, outside);
+  }
+  // The ground a level sole from `heel` to `toe` stands on, as grounding samples it.
+  float Sole(float heel, float toe) const { return std::max(Height(heel), Height(toe)); }
+  // The highest ground over [a, b]: its ends and the samples between. On these terrains,
+  // whose heights change along the path at most at the centimetre grid's lines, that misses
+  // at most a slope's rise over a centimetre at a crest.
+  float Highest(float a, float b) const {
+    if (b < a) std::swap(a, b);
+    float highest = std::max(Height(a), Height(b));
+    const float last = kStep * static_cast<float>(samples_.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::ceil(std::clamp(a - first_, 0.0f, last) / kStep));
+    const auto hi = static_cast<std::size_t>(std::floor(std::clamp(b - first_, 0.0f, last) / kStep));
+    for (std::size_t i = lo; i <= hi && i < samples_.size(); ++i) highest = std::max(highest, samples_[i]);
+    return highest;
+  }
+
+ private:
+  static constexpr float kStep = 0.01f;
+  const RigInfo& info_;
+  const Terrain& terrain_;
+  glm::vec2 start_, dir_;
+  float first_;  // along the path, metres, of samples_[0]
+  std::vector<float> samples_;
+};
+
+// A swing from one plant to the next, planned over the terrain, since the walk knows both
+// (grounding cannot: it sees one frame). Along the path the foot glides (Glide), after a
+// lift-off lead (it rises before it moves, as on stairs). Its sole rises on a smoothstep from
+// the take-off ground to the landing ground plus an arc sin(pi w) high enough that the sole
+// clears the ground under it, swept between samples, by kSwingClearance, at each of
+// kSwingSamples times. Of the leads in kLiftLeads, the swing takes the one whose path is the
+// slowest at its fastest: no lead on even ground, some before a riser, which would otherwise
+// ask for a very high arc.
+constexpr int kSwingSamples = 32;
+constexpr float kSwingClearance = 0.02f;  // metres at scale 1
+constexpr float kLiftLeads[] = {0.0f, 0.05f, 0.1f, 0.15f, 0.2f};  // of the swing
+
+struct SwingPlan {
+  float from = 0.0f, to = 0.0f;  // plants along the path
+  float lead = 0.0f;
+  float from_ground = 0.0f, to_ground = 0.0f;  // under the sole at the plants
+  float arc = 0.0f;
+
+  float Along(float w) const {
+    return from + (to - from) * Glide(std::clamp((w - lead) / (1.0f - lead), 0.0f, 1.0f));
+  }
+  float Sole(float w) const {
+    return from_ground + (to_ground - from_ground) * Smoothstep(w) + arc * std::sin(kPi * w);
+  }
+};
+
+SwingPlan PlanSwing(const PathProfile& path, float from, float to, float heel_back,
+                    float toe_ahead, float step_height, float scale) {
+  const auto w_at = [](int k) { return static_cast<float>(k) / static_cast<float>(kSwingSamples); };
+  SwingPlan best;
+  float best_speed = 0.0f;  // the largest move between samples
+  for (const float lead : kLiftLeads) {
+    SwingPlan plan;
+    plan.from = from;
+    plan.to = to;
+    plan.lead = lead;
+    plan.from_ground = path.Sole(from - heel_back, from + toe_ahead);
+    plan.to_ground = path.Sole(to - heel_back, to + toe_ahead);
+    float arc = step_height;
+    for (int k = 1; k < kSwingSamples; ++k) {
+      const float w = w_at(k);
+      const float before = plan.Along(w_at(k - 1)), after = plan.Along(w_at(k + 1));
+      const float ground = path.Highest(before - heel_back, after + toe_ahead);
+      const float baseline = plan.Sole(w);  // arc still 0
+      arc = std::max(arc, (ground - baseline) / std::sin(kPi * w) + kSwingClearance * scale);
+    }
+    plan.arc = arc;
+    float speed = 0.0f;
+    for (int k = 1; k <= kSwingSamples; ++k)
+      speed = std::max(speed, std::hypot(plan.Along(w_at(k)) - plan.Along(w_at(k - 1)),
+                                         plan.Sole(w_at(k)) - plan.Sole(w_at(k - 1))));
+    if (lead == kLiftLeads[0] || speed < best_speed) {
+      best = plan;
+      best_speed = speed;
+    }
+  }
+  return best;
+}
+
+// One leg's foot in one frame of the walk: its target in the animation's frame (on the walk's
+// floor, which grounding maps onto the ground), and the floor it has under it.
 struct LegFrame {
   FootPhase phase;
-  glm::vec2 xz;  // the ankle target's position
-  float ahead;   // how far along the path ahead of the root (behind: negative)
-  float lift;    // above the walk's floor
+  glm::vec2 xz;   // the ankle target's position
+  float ahead;    // how far along the path ahead of the root (behind: negative)
+  float height;   // the ankle target above the walk's ankle line (can be negative)
+  float floor_y;  // the floor the animation has under this foot
 };
 
 // One walker's frame: its Humanoid, locals and targets.
@@ -235,7 +355,13 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   const float hip_low = std::sqrt(std::max(reach * reach - quarter * quarter, 0.0f));
   const float bob =
       std::min(kBob * s, reach - hip_low) * 0.5f * (1.0f - std::cos(4.0f * kPi * cycle));
-  // Each foot this frame: where it is along the path, planted on a tread, and its lift.
+  const float ankle_height = walk.ankle_height * s;
+  const float heel_back = walk.heel_back * s, toe_ahead = walk.toe_ahead * s;
+  // Each foot this frame. In stance it is planted on a tread and its target lies on the walk's
+  // floor: grounding puts it onto the ground, and the pelvis drops by its deficit. In swing it
+  // follows its planned path: the floor under it is the ground under its sole, shifted by the
+  // deficit grounding applies, which blends from the take-off's to the landing's; so grounding
+  // adds that deficit and no more, and the swing reaches the ground as planned.
   LegFrame feet[CROWDIK_MAX_LEGS];
   float hip_above_ankle = hip_low + bob;
   for (std::size_t l = 0; l < walk.legs.size(); ++l) {
@@ -244,30 +370,42 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
     foot.phase = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
     const glm::vec2 lateral = left * (leg.hip_x * s);
     const float from = PlantOnTread(info, terrain, walker.start_xz, dir, lateral,
-                                    foot.phase.plant * stride, walk.heel_back * s, walk.toe_ahead * s);
+                                    foot.phase.plant * stride, heel_back, toe_ahead);
     float along = from;
-    if (!foot.phase.stance) {  // smoothstep to the next plant: still at both ends
+    foot.height = 0.0f;
+    foot.floor_y = floor_y;
+    if (!foot.phase.stance) {
       const float to = PlantOnTread(info, terrain, walker.start_xz, dir, lateral,
-                                    (foot.phase.plant + 1.0f) * stride, walk.heel_back * s,
-                                    walk.toe_ahead * s);
+                                    (foot.phase.plant + 1.0f) * stride, heel_back, toe_ahead);
+      const PathProfile path(info, terrain, walker.start_xz, dir, lateral, from - heel_back,
+                             to + toe_ahead);
+      const SwingPlan plan =
+          PlanSwing(path, from, to, heel_back, toe_ahead, walker.step_height * s, s);
       const float w = foot.phase.swing;
-      along = from + (to - from) * (w * w * (3.0f - 2.0f * w));
+      along = plan.Along(w);
+      const auto walk_floor = [&](float at_cycle) {
+        return WalkFloor(info, terrain, walker.start_xz + dir * ((at_cycle - walker.phase) * stride), dir);
+      };
+      const float deficit_from = plan.from_ground - walk_floor(foot.phase.take_off);
+      const float deficit_to = plan.to_ground - walk_floor(foot.phase.landing);
+      const float deficit = deficit_from + (deficit_to - deficit_from) * Smoothstep(w);
+      foot.floor_y = path.Sole(along - heel_back, along + toe_ahead) - deficit;
+      foot.height = plan.Sole(w) - deficit - floor_y;
     }
     foot.xz = walker.start_xz + dir * along + lateral;
     foot.ahead = along - travelled;
-    foot.lift = foot.phase.stance ? 0.0f : walker.step_height * s * std::sin(kPi * foot.phase.swing);
     // Low enough for this leg to reach its foot: a plant moved onto a tread can lie further
     // from the hip than a quarter stride.
-    hip_above_ankle = std::min(
-        hip_above_ankle, std::sqrt(std::max(reach * reach - foot.ahead * foot.ahead, 0.0f)) + foot.lift);
+    hip_above_ankle = std::min(hip_above_ankle,
+                               std::sqrt(std::max(reach * reach - foot.ahead * foot.ahead, 0.0f)) + foot.height);
   }
-  const float ankle_y = floor_y + walk.ankle_height * s;
+  const float ankle_y = floor_y + ankle_height;
 
   humanoid.root_position_ws =
       glm::vec3(root_xz.x, ankle_y + hip_above_ankle + walk.root_above_hip * s, root_xz.y);
   humanoid.scale = s;
   humanoid.root_rotation_ws = glm::angleAxis(0.5f * kPi + walker.heading, kAxisY);
-  humanoid.floor_y = floor_y;
+  for (std::size_t l = 0; l < walk.legs.size(); ++l) humanoid.floor_y[walk.legs[l].chain] = feet[l].floor_y;
   humanoid.ground_weight = 1.0f;
   humanoid.dt = dt;
 
@@ -286,14 +424,14 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
     const Leg& leg = walk.legs[l];
     const LegFrame& foot = feet[l];
     HumanoidTarget& target = targets[leg.chain];
-    target.position_ws = glm::vec3(foot.xz.x, ankle_y + foot.lift, foot.xz.y);
+    target.position_ws = glm::vec3(foot.xz.x, ankle_y + foot.height, foot.xz.y);
     target.weight = 1.0f;
     target.rotation_ws = kNoRotation;
     target.rotation_weight = 0.0f;
 
     // The thigh points at the ankle target, and forward by half the knee bend more, so that the
     // knee bends forward; the foot undoes both to stay flat.
-    const float pitch = std::atan2(foot.ahead, hip_above_ankle - foot.lift);
+    const float pitch = std::atan2(foot.ahead, hip_above_ankle - foot.height);
     const float knee =
         foot.phase.stance
             ? kKneeStance + kKneeMidStance * std::sin(2.0f * kPi * (cycle + leg.phase_offset))

@@ -116,7 +116,9 @@ bool ValidateHumanoid(const Body& s) {
   const Humanoid& h = s.h;
   if (!Coordinate(h.root_position_ws) || !FiniteUnit(h.root_rotation_ws)) return false;
   if (!Finite(h.scale) || !(h.scale > 0.0f) || h.scale > 1e3f) return false;
-  if (!Finite(h.floor_y) || std::abs(h.floor_y) > 1e9f || !Weight(h.ground_weight)) return false;
+  if (!Weight(h.ground_weight)) return false;
+  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg)
+    if (!Finite(h.floor_y[leg]) || std::abs(h.floor_y[leg]) > 1e9f) return false;
   if (!Finite(h.dt) || h.dt < 0.0f || h.dt > 1.0f) return false;
   for (std::uint32_t j = 0; j < s.info.joint_count; ++j)
     if (!FiniteUnit(s.local[j])) return false;
@@ -171,7 +173,7 @@ void GroundFeet(Body& s) {
     const Vec3 heel_animated = QuatRotate(foot, heel_ls);
     const Vec3 toe_animated = QuatRotate(foot, toe_ls);
     // A foot within 1 mm of its floor is planted: rounding must not make it "lifted".
-    float lift = (t.y - s.h.floor_y) + Min(heel_animated.y, toe_animated.y);
+    float lift = (t.y - s.h.floor_y[leg]) + Min(heel_animated.y, toe_animated.y);
     if (!(lift > 1e-3f * s.h.scale)) lift = 0.0f;
     // The sole turns toward the ground it stands on, at most max_ankle_angle from up: the
     // flattest of the ground under heel, ankle and toe (a foot at a step edge stands on a tread,
@@ -187,23 +189,19 @@ void GroundFeet(Body& s) {
       normal = Vec3(across.x * s.info.max_ankle_sin, s.info.max_ankle_cos,
                     across.z * s.info.max_ankle_sin);
     }
+    // A lifted foot tilts less the higher it is: over a kink in the ground, the flattest normal
+    // would turn a swinging foot at once.
+    if (lift > 0.0f) {
+      const float tilt = Max(1.0f - lift / (s.info.tilt_fade_height * s.h.scale), 0.0f);
+      normal = SafeNormalize(up + (normal - up) * tilt, up);
+    }
     const Quat grounded = QuatMul(SwingBetween(up, normal), foot);
     // The ankle as low as it can be with neither sole point below the ground, plus the lift.
     const Vec3 heel = QuatRotate(grounded, heel_ls);
     const Vec3 toe = QuatRotate(grounded, toe_ls);
     const float on_heel = Height(s, t.x + heel.x, t.z + heel.z) - heel.y;
     const float on_toe = Height(s, t.x + toe.x, t.z + toe.z) - toe.y;
-    float ground = Max(on_heel, on_toe);
-    if (lift > 0.0f) {
-      // A lifted foot also clears the ground ahead of its toe, further the higher it is, so
-      // that it rises before a step rather than into it.
-      const Vec3 forward = SafeNormalize(Vec3(toe.x - heel.x, 0.0f, toe.z - heel.z), Vec3(0.0f));
-      const float ahead = lift * s.info.swing_look_ahead;
-      const float on_ahead =
-          Height(s, t.x + toe.x + forward.x * ahead, t.z + toe.z + forward.z * ahead) - toe.y;
-      ground = Max(ground, on_ahead);
-    }
-    float offset = ground + lift - t.y;
+    float offset = Max(on_heel, on_toe) + lift - t.y;
     const float max_step = s.info.max_step * s.h.scale;
     if (offset > max_step) {
       offset = max_step;

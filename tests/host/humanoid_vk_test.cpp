@@ -286,7 +286,7 @@ void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& s
       // animation's floor, ankle height above it).
       const float ankle_height = -chain.heel_ls.y;
       const bool planted =
-          a.targets[h * chains + c].position_ws.y == hu.floor_y + ankle_height * hu.scale;
+          a.targets[h * chains + c].position_ws.y == hu.floor_y[c] + ankle_height * hu.scale;
       if (planted) {
         const double lowest = std::min(heel_clear, toe_clear);
         ++m.planted;
@@ -409,15 +409,15 @@ void RequireMotion(const Motion& m) {
   CHECK(m.pelvis_mismatches == 0);
 }
 
-// A 10 s walk at 60 fps of 64 walkers at 0.6-0.8 m/s over `t`, solved by both solvers, with
-// the motion measured on each.
+// A 10 s walk at 60 fps of 64 walkers at min_speed..max_speed (m/s at scale 1; scales are
+// 0.85-1.15) over `t`, solved by both solvers, with the motion measured on each.
 struct Walk {
   Motion cpu, gpu;
   std::size_t flagged = 0;
   float furthest = 0.0f;
 };
 
-Walk WalkOver(vk::Context& context, const Terrain& t, float max_speed) {
+Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max_speed) {
   auto solver = MakeHumanoidSolver(context);
   Rig rig = DefaultHumanoidRig();
   t.Apply(rig.info);
@@ -426,7 +426,7 @@ Walk WalkOver(vk::Context& context, const Terrain& t, float max_speed) {
   crowd.seed = 2026;
   crowd.area_min = {0.5f, -1.0f};
   crowd.area_max = {1.5f, 1.0f};
-  crowd.min_speed = 0.6f;
+  crowd.min_speed = min_speed;
   crowd.max_speed = max_speed;
   crowd.max_heading = 0.05f;  // 10 s at <= 0.92 m/s: at most 0.46 m sideways, on the terrain
   const std::vector<Walker> walkers = MakeCrowd(crowd);
@@ -451,8 +451,9 @@ Walk WalkOver(vk::Context& context, const Terrain& t, float max_speed) {
     cpu.FeedBack();
     gpu.FeedBack();
   }
-  std::printf("motion: %zu walkers, furthest root x %.2f m, %zu flagged humanoid frames\n",
-              walkers.size(), static_cast<double>(walk.furthest), walk.flagged);
+  std::printf("motion: %zu walkers at %.2f-%.2f m/s, furthest root x %.2f m, %zu flagged humanoid frames\n",
+              walkers.size(), static_cast<double>(min_speed), static_cast<double>(max_speed),
+              static_cast<double>(walk.furthest), walk.flagged);
   ReportMotion("CPU reference", rig, walk.cpu);
   ReportMotion(context.device().name.c_str(), rig, walk.gpu);
   return walk;
@@ -463,9 +464,9 @@ Walk WalkOver(vk::Context& context, const Terrain& t, float max_speed) {
 TEST_CASE("Walkers on a plane into a 10 degree slope: feet, soles, knees, bones, smoothness, pelvis",
           "[motion]") {
   auto context = MakeHumanoidContext();
-  // At most 0.7 m/s: a swing foot peaks at about pi times the walking speed, under 5 cm per
-  // frame here (at 0.75 m/s one toe moved 5.04 cm, at 0.8 m/s 5.2 cm).
-  const Walk walk = WalkOver(*context, SlopeTerrain(12.0f, 4.0f, 0.01f, 3.0f, 10.0f), 0.7f);
+  // At most 0.9 m/s (1.04 m/s at scale 1.15): a swing foot glides at up to about 2.8 times the
+  // walking speed, 4.8 cm per frame here (at 1.0 m/s a knee moved 5.2 cm).
+  const Walk walk = WalkOver(*context, SlopeTerrain(12.0f, 4.0f, 0.01f, 3.0f, 10.0f), 0.6f, 0.9f);
   CHECK(walk.furthest > 6.0f);  // well onto the slope
   CHECK(walk.flagged == 0);
   {
@@ -478,22 +479,42 @@ TEST_CASE("Walkers on a plane into a 10 degree slope: feet, soles, knees, bones,
   }
 }
 
-TEST_CASE("Walkers on the stairs-and-slopes course: knees, bones and pelvis hold", "[motion]") {
-  // On stairs the knees, bone lengths, sole tilt and pelvis drop meet the criteria, planted
-  // feet come within 1.3 mm (asserted at 2 mm); two swing figures (sole points below a riser,
-  // largest move per frame) do not yet meet 1 mm and 5 cm there: they are measured and printed,
-  // and README's "Limits" gives them (a swinging foot's speed-limited offset lags the risers).
+TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bones, smoothness, pelvis",
+          "[motion]") {
+  // At 0.5-0.62 m/s (up to 0.71 m/s at scale 1.15), as people climb stairs: with strides of up
+  // to 0.9 m on 30 cm treads, each swing rises up to three risers, 45 cm.
   auto context = MakeHumanoidContext();
-  const Walk walk = WalkOver(*context, CourseTerrain(), 0.8f);
+  const Walk walk = WalkOver(*context, CourseTerrain(), 0.5f, 0.62f);
+  CHECK(walk.furthest > 8.0f);  // past the stairs and the landing, down the slope
+  CHECK(walk.flagged == 0);
+  {
+    INFO("CPU reference");
+    RequireMotion(walk.cpu);
+  }
+  {
+    INFO("kernel on " << context->device().name);
+    RequireMotion(walk.gpu);
+  }
+}
+
+TEST_CASE("Walkers hurrying up the stairs-and-slopes course: everything but the speed of the feet holds",
+          "[motion]") {
+  // At 0.6-0.8 m/s a swing foot climbing three risers moves up to about 5.8 cm per frame: the
+  // walk's swing is as fast as its stride and cadence ask, and the figure is printed. The rest
+  // of the criteria hold at this pace too.
+  auto context = MakeHumanoidContext();
+  const Walk walk = WalkOver(*context, CourseTerrain(), 0.6f, 0.8f);
   CHECK(walk.furthest > 8.3f);  // past the stairs, the landing and the slope down
   CHECK(walk.flagged == 0);
   for (const Motion* m : {&walk.cpu, &walk.gpu}) {
-    CHECK(m->knee_flips == 0);
-    CHECK(m->bone_max <= 1e-4);
     CHECK(m->planted > 1000);
-    CHECK(m->planted_max <= 2e-3);
+    CHECK(m->planted_max <= 1e-3);
     CHECK(m->tilt_checked > 1000);
     CHECK(m->tilt_max <= 2.0);
+    CHECK(m->below_max <= 1e-3);
+    CHECK(m->knee_flips == 0);
+    CHECK(m->bone_max <= 1e-4);
+    CHECK(m->move_max <= 0.06);
     CHECK(m->pelvis_checked > 1000);
     CHECK(m->pelvis_mismatches == 0);
   }

@@ -153,8 +153,8 @@ struct RigInfo {
   float max_step;                 // metres at scale 1: a foot climbs at most this much
   float max_pelvis_drop;          // metres at scale 1
   float max_offset_speed;         // m/s at scale 1: how fast lifted feet and the pelvis move
-  float swing_look_ahead;         // a lifted foot also stands on the ground this many times its
-                                  // lift ahead of its toe, so that it rises before a step
+  float tilt_fade_height;         // metres at scale 1: a lifted foot tilts to the ground less
+                                  // the higher it is, and not at all from this lift on
   CROWDIK_VEC3(terrain_origin_ws);  // world position of height sample (0, 0); its y is added
   float terrain_cell;             // metres between samples, in x and in z
   CROWDIK_UINT terrain_samples_x;  // >= 2; heights[z * samples_x + x]
@@ -167,7 +167,8 @@ struct Humanoid {
   float scale;                     // rig scale, > 0
   CROWDIK_QUAT(root_rotation_ws);  // the root's parent frame: heading (the root's local rotation
                                    // comes on top of it)
-  float floor_y;                   // height of the floor the animation was made on
+  float floor_y[CROWDIK_MAX_LEGS];  // per leg: the height of the floor the animation has under
+                                   // that foot (a walk made on flat ground: the same for all)
   float ground_weight;             // 0..1: how much of the lower foot's deficit the pelvis drops
   float dt;                        // seconds since the previous frame; 0: no offset speed limit
 };
@@ -196,7 +197,7 @@ struct HumanoidStatus {
 static_assert(sizeof(RigJoint) == 20);
 static_assert(sizeof(RigChain) == 192);
 static_assert(sizeof(RigInfo) == 64);
-static_assert(sizeof(Humanoid) == 44);
+static_assert(sizeof(Humanoid) == 56);
 static_assert(sizeof(HumanoidTarget) == 36);
 static_assert(sizeof(GroundState) == 20);
 static_assert(sizeof(HumanoidStatus) == 24);
