@@ -2,8 +2,9 @@
 //
 // This is input generation, not part of the solve: it only has to be deterministic and
 // plausible. The walk plants each ankle target still on the animation's floor for half a cycle
-// and swings it to the next plant point for the other half; the animated leg pose only roughly
-// follows (it is the solvers' starting point, the targets are what the legs are solved to).
+// and swings it to the next plant point for the other half, on a path planned over the terrain
+// (PlanSwing); the animated leg pose only roughly follows (it is the solvers' starting point,
+// the targets are what the legs are solved to).
 #include <crowdik/crowd.h>
 
 #include "rng.h"
@@ -240,9 +241,9 @@ class PathProfile {
   }
   // The ground a level sole from `heel` to `toe` stands on, as grounding samples it.
   float Sole(float heel, float toe) const { return std::max(Height(heel), Height(toe)); }
-  // The highest ground over [a, b]: its ends and the samples between. On these terrains,
-  // whose heights change along the path at most at the centimetre grid's lines, that misses
-  // at most a slope's rise over a centimetre at a crest.
+  // The highest ground over [a, b]: its ends and the samples between. It can miss what the
+  // ground rises within a centimetre of a crest between two samples: millimetres on a slope,
+  // which the swing's clearance covers (a riser's top is flat, and a sample lies on it).
   float Highest(float a, float b) const {
     if (b < a) std::swap(a, b);
     float highest = std::max(Height(a), Height(b));

@@ -304,6 +304,10 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
     JointNamed(doc, "clavicle_r")["parent"] = "pelvis";
     RequireRefused(doc.dump(), {"arm_r", "sub_base"});
   }
+  SECTION("a tilt fade height of 0") {
+    doc["grounding"]["tilt_fade_height"] = 0.0;
+    RequireRefused(doc.dump(), {"tilt_fade_height"});
+  }
   SECTION("bad JSON") {
     std::string text = DefaultRigText();
     text.resize(text.size() / 2);
@@ -558,6 +562,68 @@ TEST_CASE("A platform under one foot folds that leg, knee forward, up to max_ste
   CHECK((status.flags & CROWDIK_HUMANOID_OFF_TERRAIN) == 0);
 }
 
+TEST_CASE("Each foot's floor says where its animation has the ground: a lifted foot keeps its lift above it",
+          "[humanoid][grounding]") {
+  const Terrain flat = PlaneTerrain(4.0f, 2.0f, 0.01f);
+  const Walker walker = StandingWalker({1.5f, 0.0f});
+  Frame f = Animate(RigFor(flat), flat, {walker}, 0.0f, 0.0f);
+  const std::uint32_t leg_l = ChainOf("leg_l");
+  const float box = 0.15f, lift = 0.05f;
+  glm::vec3& target = f.targets[leg_l].position_ws;
+  const Terrain t = WithBox(flat, target.x + 0.06f, target.z, 0.3f, 0.06f, box);
+  const Rig rig = RigFor(t);
+  const float flat_floor = f.humanoids[0].floor_y[leg_l];
+  REQUIRE(flat_floor == 0.0f);
+  target.y += lift;  // the animation lifts the foot 5 cm above its floor
+  // A walk made on flat ground: grounding carries the lift onto the box.
+  const Solved on_flat = Solve(rig, t, f);
+  // An animation that already has the box under this foot: its floor there is the box's top,
+  // so grounding adds nothing and the foot stays where the animation holds it.
+  f.humanoids[0].floor_y[leg_l] = box;
+  target.y += box;
+  const Solved knows_box = Solve(rig, t, f);
+  const glm::vec3 ankle = PoseOf(knows_box, 0, JointId("foot_l")).position_ws;
+  std::printf("lifted foot over a %.2f m box: offset %.6f m with the flat floor, %.6f m with the "
+              "box as its floor, ankle %.6f m from its target, sole %.6f m above the box\n",
+              static_cast<double>(box), static_cast<double>(on_flat.statuses[0].state.foot_offset[leg_l]),
+              static_cast<double>(knows_box.statuses[0].state.foot_offset[leg_l]),
+              static_cast<double>(glm::length(ankle - target)),
+              static_cast<double>(SoleClearance(rig, t, knows_box, 0, leg_l, walker.scale)));
+  CHECK(on_flat.statuses[0].state.foot_offset[leg_l] == Approx(box).margin(1e-5));
+  CHECK(knows_box.statuses[0].state.foot_offset[leg_l] == Approx(0.0).margin(1e-5));
+  CHECK(glm::length(ankle - target) <= rig.chains[leg_l].tolerance * 1.001f);
+  CHECK(SoleClearance(rig, t, on_flat, 0, leg_l, walker.scale) == Approx(lift).margin(1e-3));
+  CHECK(SoleClearance(rig, t, knows_box, 0, leg_l, walker.scale) == Approx(lift).margin(1e-3));
+  // Both are lifted: neither foot moves the pelvis down.
+  CHECK(knows_box.statuses[0].state.pelvis_offset == 0.0f);
+}
+
+TEST_CASE("A lifted foot tilts to the ground less the higher it is, not at all from tilt_fade_height",
+          "[humanoid][grounding]") {
+  constexpr float kSlope = 20.0f;
+  const Terrain t = SlopeTerrain(4.0f, 2.0f, 0.01f, 0.0f, kSlope);
+  const Rig rig = RigFor(t);
+  const float fade = rig.info.tilt_fade_height;
+  const float lift = GENERATE_COPY(0.0f, 0.25f * fade, 0.5f * fade, fade, 2.0f * fade);
+  // Animated on a level floor at the slope's height under the walker, so that both feet are
+  // planted at lift 0: the left one is then lifted.
+  const Terrain level = PlaneTerrain(4.0f, 2.0f, 0.01f, 1.5f * std::tan(kSlope * kDegree));
+  Frame f = Animate(RigFor(level), level, {StandingWalker({1.5f, 0.0f})}, 0.0f, 0.0f);
+  const std::uint32_t leg_l = ChainOf("leg_l");
+  f.targets[leg_l].position_ws.y += lift;
+  const Solved s = Solve(rig, t, f);
+  const glm::quat foot = PoseOf(s, 0, JointId("foot_l")).rotation_ws;
+  const double tilt = std::acos(std::clamp(static_cast<double>((foot * glm::vec3(0, 1, 0)).y), -1.0, 1.0)) / kDegree;
+  // The normal blended toward up by (1 - lift / fade), in double.
+  const double w = std::max(1.0 - static_cast<double>(lift) / static_cast<double>(fade), 0.0);
+  const double slope = static_cast<double>(kSlope) * std::numbers::pi / 180.0;
+  const double expected = std::atan2(w * std::sin(slope), 1.0 + w * (std::cos(slope) - 1.0)) * 180.0 / std::numbers::pi;
+  std::printf("foot lifted %.4f m on a %.0f degree slope: sole tilt %.4f deg, expected %.4f deg\n",
+              static_cast<double>(lift), static_cast<double>(kSlope), tilt, expected);
+  CHECK(tilt == Approx(expected).margin(0.01));
+  CHECK(SoleClearance(rig, t, s, 0, leg_l, 1.0f) == Approx(lift).margin(1e-3));
+}
+
 TEST_CASE("A step down deeper than the leg: the leg stretches, the pelvis drops at most max_pelvis_drop",
           "[humanoid][grounding]") {
   const Rig& base = DefaultHumanoidRig();
@@ -673,7 +739,7 @@ TEST_CASE("An invalid humanoid is flagged and leaves its neighbours bit for bit"
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   const std::size_t bad = 3;
   const std::string kind = GENERATE(as<std::string>{}, "NaN root", "non-unit local", "scale 0",
-                                    "NaN target", "NaN state", "negative dt");
+                                    "NaN target", "NaN state", "negative dt", "NaN floor");
   Frame corrupt = f;
   if (kind == "NaN root") corrupt.humanoids[bad].root_position_ws.y = kNaN;
   if (kind == "non-unit local") corrupt.locals[bad * joints + JointId("calf_r")] = glm::quat(1.2f, 0, 0, 0);
@@ -681,6 +747,7 @@ TEST_CASE("An invalid humanoid is flagged and leaves its neighbours bit for bit"
   if (kind == "NaN target") corrupt.targets[bad * chains + ChainOf("arm_r")].position_ws.z = kNaN;
   if (kind == "NaN state") corrupt.states[bad].foot_offset[1] = kNaN;
   if (kind == "negative dt") corrupt.humanoids[bad].dt = -0.01f;
+  if (kind == "NaN floor") corrupt.humanoids[bad].floor_y[ChainOf("leg_r")] = kNaN;
   INFO(kind);
   const Solved s = Solve(rig, t, corrupt);
   CHECK(s.statuses[bad].flags == CROWDIK_HUMANOID_INVALID);

@@ -45,9 +45,11 @@ struct CrowdDesc {
 std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
 
 // One frame of input for the walkers at `time` seconds: per walker its Humanoid (dt as given),
-// rig.joints.size() local rotations and rig.chains.size() targets (legs: the walk's ankle
-// targets on the animation's floor; arms and spine: weight 0, the animation stands). The
-// vectors are resized to fit. The floor under each walker follows the terrain smoothly.
+// rig.joints.size() local rotations and rig.chains.size() targets (arms and spine: weight 0,
+// the animation stands). The vectors are resized to fit. The walk's floor follows the terrain
+// smoothly, as a ramp over stairs. Legs: in stance the ankle target lies on that floor, on a
+// tread, and grounding puts it onto the ground; in swing it follows a path planned over the
+// terrain from this plant to the next, and the foot's floor (Humanoid::floor_y) says so.
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets);
