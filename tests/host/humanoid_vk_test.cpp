@@ -396,7 +396,8 @@ void ReportMotion(const char* solver, const Rig& rig, const Motion& m) {
       m.pelvis_checked, m.pelvis_max, m.pelvis_limited, m.pelvis_mismatches);
 }
 
-void RequireMotion(const Motion& m) {
+// The issue's criteria; `max_move` is the largest joint move per frame allowed.
+void RequireMotion(const Motion& m, double max_move) {
   CHECK(m.planted > 1000);
   CHECK(m.tilt_checked > 1000);
   CHECK(m.planted_max <= 1e-3);
@@ -404,7 +405,7 @@ void RequireMotion(const Motion& m) {
   CHECK(m.below_max <= 1e-3);
   CHECK(m.knee_flips == 0);
   CHECK(m.bone_max <= 1e-4);
-  CHECK(m.move_max <= 0.05);
+  CHECK(m.move_max <= max_move);
   CHECK(m.pelvis_checked > 1000);
   CHECK(m.pelvis_mismatches == 0);
 }
@@ -459,6 +460,18 @@ Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max
   return walk;
 }
 
+// The criteria on both solvers' figures of a walk.
+void RequireMotion(const vk::Context& context, const Walk& walk, double max_move) {
+  {
+    INFO("CPU reference");
+    RequireMotion(walk.cpu, max_move);
+  }
+  {
+    INFO("kernel on " << context.device().name);
+    RequireMotion(walk.gpu, max_move);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("Walkers on a plane into a 10 degree slope: feet, soles, knees, bones, smoothness, pelvis",
@@ -469,14 +482,7 @@ TEST_CASE("Walkers on a plane into a 10 degree slope: feet, soles, knees, bones,
   const Walk walk = WalkOver(*context, SlopeTerrain(12.0f, 4.0f, 0.01f, 3.0f, 10.0f), 0.6f, 0.9f);
   CHECK(walk.furthest > 6.0f);  // well onto the slope
   CHECK(walk.flagged == 0);
-  {
-    INFO("CPU reference");
-    RequireMotion(walk.cpu);
-  }
-  {
-    INFO("kernel on " << context->device().name);
-    RequireMotion(walk.gpu);
-  }
+  RequireMotion(*context, walk, 0.05);
 }
 
 TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bones, smoothness, pelvis",
@@ -487,14 +493,7 @@ TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bo
   const Walk walk = WalkOver(*context, CourseTerrain(), 0.5f, 0.62f);
   CHECK(walk.furthest > 8.0f);  // past the stairs and the landing, down the slope
   CHECK(walk.flagged == 0);
-  {
-    INFO("CPU reference");
-    RequireMotion(walk.cpu);
-  }
-  {
-    INFO("kernel on " << context->device().name);
-    RequireMotion(walk.gpu);
-  }
+  RequireMotion(*context, walk, 0.05);
 }
 
 TEST_CASE("Walkers hurrying up the stairs-and-slopes course: everything but the speed of the feet holds",
@@ -506,16 +505,5 @@ TEST_CASE("Walkers hurrying up the stairs-and-slopes course: everything but the 
   const Walk walk = WalkOver(*context, CourseTerrain(), 0.6f, 0.8f);
   CHECK(walk.furthest > 8.3f);  // past the stairs, the landing and the slope down
   CHECK(walk.flagged == 0);
-  for (const Motion* m : {&walk.cpu, &walk.gpu}) {
-    CHECK(m->planted > 1000);
-    CHECK(m->planted_max <= 1e-3);
-    CHECK(m->tilt_checked > 1000);
-    CHECK(m->tilt_max <= 2.0);
-    CHECK(m->below_max <= 1e-3);
-    CHECK(m->knee_flips == 0);
-    CHECK(m->bone_max <= 1e-4);
-    CHECK(m->move_max <= 0.06);
-    CHECK(m->pelvis_checked > 1000);
-    CHECK(m->pelvis_mismatches == 0);
-  }
+  RequireMotion(*context, walk, 0.06);
 }
