@@ -7,6 +7,7 @@
 // the targets are what the legs are solved to).
 #include <crowdik/crowd.h>
 
+#include "parallel.h"
 #include "rng.h"
 
 #include <algorithm>
@@ -271,7 +272,7 @@ class PathProfile {
 // kSwingSamples times. Of the leads in kLiftLeads, the swing takes the one whose path is the
 // slowest at its fastest: no lead on even ground, some before a riser, which would otherwise
 // ask for a very high arc.
-constexpr int kSwingSamples = 32;
+constexpr int kSwingSamples = 16;
 constexpr float kSwingClearance = 0.02f;  // metres at scale 1
 constexpr float kLiftLeads[] = {0.0f, 0.05f, 0.1f, 0.15f, 0.2f};  // of the swing
 
@@ -541,9 +542,12 @@ void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walk
   humanoids.resize(walkers.size());
   locals.resize(walkers.size() * joints);
   targets.resize(walkers.size() * chains);
-  for (std::size_t w = 0; w < walkers.size(); ++w)
-    AnimateWalker(rig, walk, info, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],
-                  &targets[w * chains]);
+  // Walkers are independent: all hardware threads, the same result as one.
+  detail::ParallelFor(walkers.size(), 0, [&](std::size_t first, std::size_t count) {
+    for (std::size_t w = first; w < first + count; ++w)
+      AnimateWalker(rig, walk, info, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],
+                    &targets[w * chains]);
+  });
 }
 
 }  // namespace crowdik

@@ -498,7 +498,7 @@ TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bo
 
 TEST_CASE("Walkers hurrying up the stairs-and-slopes course: everything but the speed of the feet holds",
           "[motion]") {
-  // At 0.6-0.8 m/s a swing foot climbing three risers moves up to about 5.8 cm per frame: the
+  // At 0.6-0.8 m/s a swing foot climbing three risers moves up to about 5.9 cm per frame: the
   // walk's swing is as fast as its stride and cadence ask, and the figure is printed. The rest
   // of the criteria hold at this pace too.
   auto context = MakeHumanoidContext();

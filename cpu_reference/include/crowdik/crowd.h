@@ -50,6 +50,7 @@ std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
 // smoothly, as a ramp over stairs. Legs: in stance the ankle target lies on that floor, on a
 // tread, and grounding puts it onto the ground; in swing it follows a path planned over the
 // terrain from this plant to the next, and the foot's floor (Humanoid::floor_y) says so.
+// Runs on all hardware threads; the result does not depend on how many.
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets);
