@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace crowdik {
@@ -194,14 +195,14 @@ float PlantOnTread(const RigInfo& info, const Terrain& terrain, glm::vec2 start,
   auto clear = [&](float at, float spare) {
     bool outside = false;
     float previous = 0.0f;
-    for (int k = 0;; ++k) {
-      const float x = at - heel_back - spare + 0.01f * static_cast<float>(k);
-      if (x > at + toe_ahead + spare) return true;
-      const glm::vec2 xz = start + dir * x + lateral;
+    const int samples = static_cast<int>((heel_back + toe_ahead + 2.0f * spare) / 0.01f) + 1;
+    for (int k = 0; k < samples; ++k) {
+      const glm::vec2 xz = start + dir * (at - heel_back - spare + 0.01f * static_cast<float>(k)) + lateral;
       const float h = TerrainHeight(info, terrain.heights, xz.x, xz.y, outside);
-      if (k > 0 && std::abs(h - previous) > 0.01f) return false;
+      if (k > 0 && !(std::abs(h - previous) <= 0.01f)) return false;
       previous = h;
     }
+    return true;
   };
   for (const float spare : {0.03f, 0.02f, 0.01f})
     for (int k = 0; k <= 15; ++k)
@@ -222,14 +223,14 @@ float Glide(float u) {
 }
 
 // The terrain along one foot's path (a line `lateral` beside the walker's), with one sample per
-// centimetre between `from` and `to` kept: what a swing must clear.
+// centimetre between `a` and `b` kept: what a swing must clear.
 class PathProfile {
  public:
   PathProfile(const RigInfo& info, const Terrain& terrain, glm::vec2 start, glm::vec2 dir,
-              glm::vec2 lateral, float from, float to)
+              glm::vec2 lateral, float a, float b)
       : info_(info), terrain_(terrain), start_(start + lateral), dir_(dir),
-        first_(std::floor(from / kStep) * kStep) {
-    samples_.resize(static_cast<std::size_t>(std::ceil((to - first_) / kStep)) + 1);
+        first_(std::floor(std::min(a, b) / kStep) * kStep) {
+    samples_.resize(static_cast<std::size_t>(std::ceil((std::max(a, b) - first_) / kStep)) + 1);
     for (std::size_t i = 0; i < samples_.size(); ++i)
       samples_[i] = Height(first_ + kStep * static_cast<float>(i));
   }
@@ -275,6 +276,7 @@ class PathProfile {
 constexpr int kSwingSamples = 16;
 constexpr float kSwingClearance = 0.02f;  // metres at scale 1
 constexpr float kLiftLeads[] = {0.0f, 0.05f, 0.1f, 0.15f, 0.2f};  // of the swing
+static_assert(std::ranges::all_of(kLiftLeads, [](float lead) { return lead >= 0.0f && lead < 1.0f; }));
 
 struct SwingPlan {
   float from = 0.0f, to = 0.0f;  // plants along the path
@@ -332,6 +334,15 @@ struct LegFrame {
   float height;   // the ankle target above the walk's ankle line (can be negative)
   float floor_y;  // the floor the animation has under this foot
 };
+
+// What the walk can animate (crowd.h): finite, stride and scale above 0, speed not below.
+bool ValidWalker(const Walker& w) {
+  const float values[] = {w.start_xz.x, w.start_xz.y, w.heading, w.phase,
+                          w.stride,      w.step_height, w.speed,  w.scale};
+  for (const float v : values)
+    if (!std::isfinite(v)) return false;
+  return w.stride > 0.0f && w.scale > 0.0f && w.speed >= 0.0f && w.step_height >= 0.0f;
+}
 
 // One walker's frame: its Humanoid, locals and targets.
 void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, const Terrain& terrain,
@@ -544,9 +555,18 @@ void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walk
   targets.resize(walkers.size() * chains);
   // Walkers are independent: all hardware threads, the same result as one.
   detail::ParallelFor(walkers.size(), 0, [&](std::size_t first, std::size_t count) {
-    for (std::size_t w = first; w < first + count; ++w)
-      AnimateWalker(rig, walk, info, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],
-                    &targets[w * chains]);
+    for (std::size_t w = first; w < first + count; ++w) {
+      if (ValidWalker(walkers[w])) {
+        AnimateWalker(rig, walk, info, terrain, walkers[w], time, dt, humanoids[w],
+                      &locals[w * joints], &targets[w * chains]);
+        continue;
+      }
+      // Not animated: a humanoid the solvers flag INVALID.
+      humanoids[w] = Humanoid{};
+      humanoids[w].root_position_ws = glm::vec3(std::numeric_limits<float>::quiet_NaN());
+      std::fill_n(&locals[w * joints], joints, kNoRotation);
+      std::fill_n(&targets[w * chains], chains, HumanoidTarget{glm::vec3(0.0f), 0.0f, kNoRotation, 0.0f});
+    }
   });
 }
 

@@ -567,35 +567,40 @@ TEST_CASE("Each foot's floor says where its animation has the ground: a lifted f
   const Terrain flat = PlaneTerrain(4.0f, 2.0f, 0.01f);
   const Walker walker = StandingWalker({1.5f, 0.0f});
   Frame f = Animate(RigFor(flat), flat, {walker}, 0.0f, 0.0f);
-  const std::uint32_t leg_l = ChainOf("leg_l");
+  const char* side = GENERATE("leg_l", "leg_r");
+  const std::uint32_t leg = ChainOf(side), other = 1u - leg;
   const float box = 0.15f, lift = 0.05f;
-  glm::vec3& target = f.targets[leg_l].position_ws;
+  glm::vec3& target = f.targets[leg].position_ws;
   const Terrain t = WithBox(flat, target.x + 0.06f, target.z, 0.3f, 0.06f, box);
   const Rig rig = RigFor(t);
-  const float flat_floor = f.humanoids[0].floor_y[leg_l];
-  REQUIRE(flat_floor == 0.0f);
+  REQUIRE(f.humanoids[0].floor_y[leg] == 0.0f);
   target.y += lift;  // the animation lifts the foot 5 cm above its floor
   // A walk made on flat ground: grounding carries the lift onto the box.
   const Solved on_flat = Solve(rig, t, f);
   // An animation that already has the box under this foot: its floor there is the box's top,
   // so grounding adds nothing and the foot stays where the animation holds it.
-  f.humanoids[0].floor_y[leg_l] = box;
+  f.humanoids[0].floor_y[leg] = box;
   target.y += box;
   const Solved knows_box = Solve(rig, t, f);
-  const glm::vec3 ankle = PoseOf(knows_box, 0, JointId("foot_l")).position_ws;
-  std::printf("lifted foot over a %.2f m box: offset %.6f m with the flat floor, %.6f m with the "
+  const glm::vec3 ankle = PoseOf(knows_box, 0, rig.chains[leg].joint[rig.chains[leg].effector]).position_ws;
+  std::printf("%s lifted over a %.2f m box: offset %.6f m with the flat floor, %.6f m with the "
               "box as its floor, ankle %.6f m from its target, sole %.6f m above the box\n",
-              static_cast<double>(box), static_cast<double>(on_flat.statuses[0].state.foot_offset[leg_l]),
-              static_cast<double>(knows_box.statuses[0].state.foot_offset[leg_l]),
+              side, static_cast<double>(box),
+              static_cast<double>(on_flat.statuses[0].state.foot_offset[leg]),
+              static_cast<double>(knows_box.statuses[0].state.foot_offset[leg]),
               static_cast<double>(glm::length(ankle - target)),
-              static_cast<double>(SoleClearance(rig, t, knows_box, 0, leg_l, walker.scale)));
-  CHECK(on_flat.statuses[0].state.foot_offset[leg_l] == Approx(box).margin(1e-5));
-  CHECK(knows_box.statuses[0].state.foot_offset[leg_l] == Approx(0.0).margin(1e-5));
-  CHECK(glm::length(ankle - target) <= rig.chains[leg_l].tolerance * 1.001f);
-  CHECK(SoleClearance(rig, t, on_flat, 0, leg_l, walker.scale) == Approx(lift).margin(1e-3));
-  CHECK(SoleClearance(rig, t, knows_box, 0, leg_l, walker.scale) == Approx(lift).margin(1e-3));
-  // Both are lifted: neither foot moves the pelvis down.
-  CHECK(knows_box.statuses[0].state.pelvis_offset == 0.0f);
+              static_cast<double>(SoleClearance(rig, t, knows_box, 0, leg, walker.scale)));
+  CHECK(on_flat.statuses[0].state.foot_offset[leg] == Approx(box).margin(1e-5));
+  CHECK(knows_box.statuses[0].state.foot_offset[leg] == Approx(0.0).margin(1e-5));
+  CHECK(glm::length(ankle - target) <= rig.chains[leg].tolerance * 1.001f);
+  CHECK(SoleClearance(rig, t, on_flat, 0, leg, walker.scale) == Approx(lift).margin(1e-3));
+  CHECK(SoleClearance(rig, t, knows_box, 0, leg, walker.scale) == Approx(lift).margin(1e-3));
+  // The other foot, planted on its own (flat) floor, is not moved; neither moves the pelvis.
+  for (const Solved* s : {&on_flat, &knows_box}) {
+    CHECK(s->statuses[0].state.foot_offset[other] == Approx(0.0).margin(1e-6));
+    CHECK(SoleClearance(rig, t, *s, 0, other, walker.scale) == Approx(0.0).margin(1e-3));
+    CHECK(s->statuses[0].state.pelvis_offset == Approx(0.0).margin(1e-6));
+  }
 }
 
 TEST_CASE("A lifted foot tilts to the ground less the higher it is, not at all from tilt_fade_height",
@@ -776,6 +781,38 @@ TEST_CASE("An invalid humanoid is flagged and leaves its neighbours bit for bit"
     ++r;
   }
   CHECK(differing == 0);
+}
+
+TEST_CASE("A walker the walk cannot animate becomes an invalid humanoid; the others are unchanged",
+          "[humanoid][invalid]") {
+  const Terrain t = CourseTerrain(0.02f);
+  const Rig rig = RigFor(t);
+  CrowdDesc desc;
+  desc.count = 5;
+  desc.seed = 77;
+  const std::vector<Walker> walkers = MakeCrowd(desc);
+  const Frame good = Animate(rig, t, walkers, 0.7f, 1.0f / 60.0f);
+  const std::string kind = GENERATE(as<std::string>{}, "stride 0", "NaN heading", "scale -1",
+                                    "negative speed", "infinite start");
+  std::vector<Walker> bad_walkers = walkers;
+  Walker& bad = bad_walkers[2];
+  if (kind == "stride 0") bad.stride = 0.0f;
+  if (kind == "NaN heading") bad.heading = kNaN;
+  if (kind == "scale -1") bad.scale = -1.0f;
+  if (kind == "negative speed") bad.speed = -0.5f;
+  if (kind == "infinite start") bad.start_xz.x = std::numeric_limits<float>::infinity();
+  INFO(kind);
+  const Frame f = Animate(rig, t, bad_walkers, 0.7f, 1.0f / 60.0f);
+  const Solved s = Solve(rig, t, f);
+  CHECK(s.statuses[2].flags == CROWDIK_HUMANOID_INVALID);
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  for (std::size_t h = 0; h < walkers.size(); ++h) {
+    if (h == 2) continue;
+    CHECK(SameBits(f.humanoids[h], good.humanoids[h]));
+    CHECK(std::memcmp(&f.locals[h * joints], &good.locals[h * joints], joints * sizeof(glm::quat)) == 0);
+    CHECK(std::memcmp(&f.targets[h * chains], &good.targets[h * chains], chains * sizeof(HumanoidTarget)) == 0);
+    CHECK((s.statuses[h].flags & CROWDIK_HUMANOID_INVALID) == 0);
+  }
 }
 
 TEST_CASE("Ground weight 0 leaves the pelvis where the animation has it", "[humanoid][grounding]") {

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -216,6 +217,49 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
   }
   std::printf("humanoid equivalence: CPU (all threads) %.1f ms, kernel %.1f ms for %zu frames\n",
               cpu_ms, vk_ms, scenes.size() * kFrames);
+}
+
+TEST_CASE("The kernel flags the same invalid humanoids as the CPU reference, the others bit for bit",
+          "[humanoid-equivalence]") {
+  auto context = MakeHumanoidContext();
+  auto solver = MakeHumanoidSolver(*context);
+  const Terrain t = CourseTerrain(0.02f);
+  Rig rig = DefaultHumanoidRig();
+  t.Apply(rig.info);
+  CrowdDesc crowd;
+  crowd.count = 24;
+  crowd.seed = 5150;
+  Animation a;
+  AnimateCrowd(rig, t, MakeCrowd(crowd), 1.3f, kDt, a.humanoids, a.locals, a.targets);
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  // One bad input per humanoid 1, 3, 5, ...: every check of ValidateHumanoid.
+  a.humanoids[1].root_position_ws.y = kNaN;
+  a.locals[3 * joints + 5] = glm::quat(1.2f, 0.0f, 0.0f, 0.0f);
+  a.humanoids[5].scale = 0.0f;
+  a.targets[7 * chains + 3].position_ws.z = kNaN;
+  a.humanoids[9].dt = -0.01f;
+  a.humanoids[11].floor_y[0] = kNaN;
+  a.humanoids[13].floor_y[1] = 2e9f;
+  a.humanoids[15].ground_weight = 1.5f;
+  const std::vector<std::size_t> bad{1, 3, 5, 7, 9, 11, 13, 15};
+  Side cpu(rig, crowd.count), gpu(rig, crowd.count);
+  SolveCpu(rig, t, a, cpu);
+  SolveVk(*solver, rig, t, a, gpu);
+  for (std::size_t h = 0; h < crowd.count; ++h) {
+    INFO("humanoid " << h);
+    const bool invalid = std::find(bad.begin(), bad.end(), h) != bad.end();
+    CHECK(((cpu.statuses[h].flags & CROWDIK_HUMANOID_INVALID) != 0) == invalid);
+    CHECK(gpu.statuses[h].flags == cpu.statuses[h].flags);
+  }
+  HumanoidDifference d;
+  d.Add(cpu, gpu);
+  if (context->is_lavapipe()) {
+    CHECK(d.BitIdentical());
+  } else {
+    CHECK(d.max_position <= kOtherDevicePositionBound);
+    CHECK(d.max_rotation <= kOtherDeviceRotationBound);
+  }
 }
 
 namespace {
@@ -429,7 +473,7 @@ Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max
   crowd.area_max = {1.5f, 1.0f};
   crowd.min_speed = min_speed;
   crowd.max_speed = max_speed;
-  crowd.max_heading = 0.05f;  // 10 s at <= 0.92 m/s: at most 0.46 m sideways, on the terrain
+  crowd.max_heading = 0.05f;  // 10 s at <= 1.04 m/s: at most 0.52 m sideways, on the terrain
   const std::vector<Walker> walkers = MakeCrowd(crowd);
   constexpr int kFrames = 600;
   Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
@@ -498,7 +542,8 @@ TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bo
 
 TEST_CASE("Walkers hurrying up the stairs-and-slopes course: everything but the speed of the feet holds",
           "[motion]") {
-  // At 0.6-0.8 m/s a swing foot climbing three risers moves up to about 5.9 cm per frame: the
+  // At 0.6-0.8 m/s (strides of up to 1.15 m at scale 1.15) a swing foot climbing up to four
+  // risers moves up to about 5.9 cm per frame: the
   // walk's swing is as fast as its stride and cadence ask, and the figure is printed. The rest
   // of the criteria hold at this pace too.
   auto context = MakeHumanoidContext();

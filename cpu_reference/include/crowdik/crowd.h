@@ -26,7 +26,7 @@ struct Walker {
   float heading = 0.0f;      // radians about +y; 0 walks along +x
   float phase = 0.0f;        // 0..1, where in its cycle it is at time 0
   float stride = 1.3f;       // metres covered per cycle (two steps) at scale 1
-  float step_height = 0.12f; // swing foot lift at scale 1
+  float step_height = 0.12f; // swing foot lift at scale 1 (at least: higher where steps ask)
   float speed = 1.0f;        // m/s at scale 1
   float scale = 1.0f;        // rig scale
 };
@@ -50,7 +50,9 @@ std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
 // smoothly, as a ramp over stairs. Legs: in stance the ankle target lies on that floor, on a
 // tread, and grounding puts it onto the ground; in swing it follows a path planned over the
 // terrain from this plant to the next, and the foot's floor (Humanoid::floor_y) says so.
-// Runs on all hardware threads; the result does not depend on how many.
+// Runs on all hardware threads; the result does not depend on how many. A walker the walk
+// cannot animate (a field not finite, stride or scale not above 0, speed or step height
+// below 0) gets a humanoid with a NaN root, which the solvers flag INVALID.
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets);

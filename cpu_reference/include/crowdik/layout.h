@@ -153,8 +153,8 @@ struct RigInfo {
   float max_step;                 // metres at scale 1: a foot climbs at most this much
   float max_pelvis_drop;          // metres at scale 1
   float max_offset_speed;         // m/s at scale 1: how fast lifted feet and the pelvis move
-  float tilt_fade_height;         // metres at scale 1: a lifted foot tilts to the ground less
-                                  // the higher it is, and not at all from this lift on
+  float tilt_fade_height;         // metres at scale 1, > 0: a lifted foot tilts to the ground
+                                  // less the higher it is, and not at all from this lift on
   CROWDIK_VEC3(terrain_origin_ws);  // world position of height sample (0, 0); its y is added
   float terrain_cell;             // metres between samples, in x and in z
   CROWDIK_UINT terrain_samples_x;  // >= 2; heights[z * samples_x + x]
