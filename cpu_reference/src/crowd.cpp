@@ -151,16 +151,27 @@ WalkRig FindWalkRig(const Rig& rig) {
   return walk;
 }
 
-// The walk's floor (see kFloorHalfWindow), sampled with the solvers' own bilinear TerrainHeight.
-float WalkFloor(const RigInfo& info, const Terrain& terrain, glm::vec2 xz, glm::vec2 dir) {
-  float sum = 0.0f;
-  for (int k = -kFloorSamplesPerSide; k <= kFloorSamplesPerSide; ++k) {
-    const float along =
-        kFloorHalfWindow * static_cast<float>(k) / static_cast<float>(kFloorSamplesPerSide);
+// The ground along a line on the terrain, `lateral` beside the one from `origin` along `dir`
+// (a walker's path, or one of its feet's), sampled with the solvers' own TerrainHeight.
+struct GroundLine {
+  const RigInfo& info;
+  const Terrain& terrain;
+  glm::vec2 origin, dir, lateral{0.0f};
+
+  float Height(float along) const {
+    const glm::vec2 xz = origin + dir * along + lateral;
     bool outside = false;
-    sum +=
-        TerrainHeight(info, terrain.heights, xz.x + dir.x * along, xz.y + dir.y * along, outside);
+    return TerrainHeight(info, terrain.heights, xz.x, xz.y, outside);
   }
+  // The ground a level sole from `heel` to `toe` stands on, as grounding samples it.
+  float Sole(float heel, float toe) const { return std::max(Height(heel), Height(toe)); }
+};
+
+// The walk's floor (see kFloorHalfWindow) around the line's origin, a root's position.
+float WalkFloor(const GroundLine& around) {
+  float sum = 0.0f;
+  for (int k = -kFloorSamplesPerSide; k <= kFloorSamplesPerSide; ++k)
+    sum += around.Height(kFloorHalfWindow * static_cast<float>(k) / static_cast<float>(kFloorSamplesPerSide));
   return sum / static_cast<float>(2 * kFloorSamplesPerSide + 1);
 }
 
@@ -190,15 +201,12 @@ FootPhase FootAt(float phi, float offset, float phase) {
 // past the toe (no rise of more than 1 cm between ground samples 1 cm apart), so that feet land
 // on treads, as people place them on stairs; where a tread is too short for that, with 2 cm or
 // 1 cm to spare. Slopes have no edges and change nothing.
-float PlantOnTread(const RigInfo& info, const Terrain& terrain, glm::vec2 start, glm::vec2 dir,
-                   glm::vec2 lateral, float along, float heel_back, float toe_ahead) {
+float PlantOnTread(const GroundLine& foot, float along, float heel_back, float toe_ahead) {
   auto clear = [&](float at, float spare) {
-    bool outside = false;
     float previous = 0.0f;
     const int samples = static_cast<int>((heel_back + toe_ahead + 2.0f * spare) / 0.01f) + 1;
     for (int k = 0; k < samples; ++k) {
-      const glm::vec2 xz = start + dir * (at - heel_back - spare + 0.01f * static_cast<float>(k)) + lateral;
-      const float h = TerrainHeight(info, terrain.heights, xz.x, xz.y, outside);
+      const float h = foot.Height(at - heel_back - spare + 0.01f * static_cast<float>(k));
       if (k > 0 && !(std::abs(h - previous) <= 0.01f)) return false;
       previous = h;
     }
@@ -222,33 +230,23 @@ float Glide(float u) {
   return (u - 0.5f * kRamp) / (1.0f - kRamp);
 }
 
-// The terrain along one foot's path (a line `lateral` beside the walker's), with one sample per
-// centimetre between `a` and `b` kept: what a swing must clear.
+// The ground along one foot's line with one sample per centimetre between `a` and `b` kept:
+// what a swing must clear.
 class PathProfile {
  public:
-  PathProfile(const RigInfo& info, const Terrain& terrain, glm::vec2 start, glm::vec2 dir,
-              glm::vec2 lateral, float a, float b)
-      : info_(info), terrain_(terrain), start_(start + lateral), dir_(dir),
-        first_(std::floor(std::min(a, b) / kStep) * kStep) {
+  PathProfile(const GroundLine& foot, float a, float b)
+      : foot_(foot), first_(std::floor(std::min(a, b) / kStep) * kStep) {
     samples_.resize(static_cast<std::size_t>(std::ceil((std::max(a, b) - first_) / kStep)) + 1);
     for (std::size_t i = 0; i < samples_.size(); ++i)
-      samples_[i] = Height(first_ + kStep * static_cast<float>(i));
+      samples_[i] = foot_.Height(first_ + kStep * static_cast<float>(i));
   }
 
-  // The ground at `along`, exactly as the solvers sample it.
-  float Height(float along) const {
-    const glm::vec2 xz = start_ + dir_ * along;
-    bool outside = false;
-    return TerrainHeight(info_, terrain_.heights, xz.x, xz.y, outside);
-  }
-  // The ground a level sole from `heel` to `toe` stands on, as grounding samples it.
-  float Sole(float heel, float toe) const { return std::max(Height(heel), Height(toe)); }
   // The highest ground over [a, b]: its ends and the samples between. It can miss what the
   // ground rises within a centimetre of a crest between two samples: millimetres on a slope,
   // which the swing's clearance covers (a riser's top is flat, and a sample lies on it).
   float Highest(float a, float b) const {
     if (b < a) std::swap(a, b);
-    float highest = std::max(Height(a), Height(b));
+    float highest = std::max(foot_.Height(a), foot_.Height(b));
     const float last = kStep * static_cast<float>(samples_.size() - 1);
     const auto lo = static_cast<std::size_t>(std::ceil(std::clamp(a - first_, 0.0f, last) / kStep));
     const auto hi = static_cast<std::size_t>(std::floor(std::clamp(b - first_, 0.0f, last) / kStep));
@@ -258,9 +256,7 @@ class PathProfile {
 
  private:
   static constexpr float kStep = 0.01f;
-  const RigInfo& info_;
-  const Terrain& terrain_;
-  glm::vec2 start_, dir_;
+  const GroundLine& foot_;
   float first_;  // along the path, metres, of samples_[0]
   std::vector<float> samples_;
 };
@@ -292,18 +288,19 @@ struct SwingPlan {
   }
 };
 
-SwingPlan PlanSwing(const PathProfile& path, float from, float to, float heel_back,
-                    float toe_ahead, float step_height, float scale) {
+SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from, float to,
+                    float heel_back, float toe_ahead, float step_height, float scale) {
   const auto w_at = [](int k) { return static_cast<float>(k) / static_cast<float>(kSwingSamples); };
+  SwingPlan plants;
+  plants.from = from;
+  plants.to = to;
+  plants.from_ground = foot.Sole(from - heel_back, from + toe_ahead);
+  plants.to_ground = foot.Sole(to - heel_back, to + toe_ahead);
   SwingPlan best;
   float best_speed = 0.0f;  // the largest move between samples
   for (const float lead : kLiftLeads) {
-    SwingPlan plan;
-    plan.from = from;
-    plan.to = to;
+    SwingPlan plan = plants;
     plan.lead = lead;
-    plan.from_ground = path.Sole(from - heel_back, from + toe_ahead);
-    plan.to_ground = path.Sole(to - heel_back, to + toe_ahead);
     float arc = step_height;
     for (int k = 1; k < kSwingSamples; ++k) {
       const float w = w_at(k);
@@ -358,7 +355,7 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   const glm::vec2 dir(cos_h, -sin_h);
   const glm::vec2 left(-sin_h, -cos_h);
   const glm::vec2 root_xz = walker.start_xz + dir * travelled;
-  const float floor_y = WalkFloor(info, terrain, root_xz, dir);
+  const float floor_y = WalkFloor({info, terrain, root_xz, dir});
 
   // The pelvis is lowest at double support, where the feet are a quarter stride ahead of and
   // behind the hips, and low enough there for the legs to reach them; it rises by the bob (as
@@ -382,27 +379,25 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
     LegFrame& foot = feet[l];
     foot.phase = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
     const glm::vec2 lateral = left * (leg.hip_x * s);
-    const float from = PlantOnTread(info, terrain, walker.start_xz, dir, lateral,
-                                    foot.phase.plant * stride, heel_back, toe_ahead);
+    const GroundLine line{info, terrain, walker.start_xz, dir, lateral};
+    const float from = PlantOnTread(line, foot.phase.plant * stride, heel_back, toe_ahead);
     float along = from;
     foot.height = 0.0f;
     foot.floor_y = floor_y;
     if (!foot.phase.stance) {
-      const float to = PlantOnTread(info, terrain, walker.start_xz, dir, lateral,
-                                    (foot.phase.plant + 1.0f) * stride, heel_back, toe_ahead);
-      const PathProfile path(info, terrain, walker.start_xz, dir, lateral, from - heel_back,
-                             to + toe_ahead);
+      const float to = PlantOnTread(line, (foot.phase.plant + 1.0f) * stride, heel_back, toe_ahead);
+      const PathProfile path(line, from - heel_back, to + toe_ahead);
       const SwingPlan plan =
-          PlanSwing(path, from, to, heel_back, toe_ahead, walker.step_height * s, s);
+          PlanSwing(line, path, from, to, heel_back, toe_ahead, walker.step_height * s, s);
       const float w = foot.phase.swing;
       along = plan.Along(w);
       const auto walk_floor = [&](float at_cycle) {
-        return WalkFloor(info, terrain, walker.start_xz + dir * ((at_cycle - walker.phase) * stride), dir);
+        return WalkFloor({info, terrain, walker.start_xz + dir * ((at_cycle - walker.phase) * stride), dir});
       };
       const float deficit_from = plan.from_ground - walk_floor(foot.phase.take_off);
       const float deficit_to = plan.to_ground - walk_floor(foot.phase.landing);
       const float deficit = deficit_from + (deficit_to - deficit_from) * Smoothstep(w);
-      foot.floor_y = path.Sole(along - heel_back, along + toe_ahead) - deficit;
+      foot.floor_y = line.Sole(along - heel_back, along + toe_ahead) - deficit;
       foot.height = plan.Sole(w) - deficit - floor_y;
     }
     foot.xz = walker.start_xz + dir * along + lateral;
