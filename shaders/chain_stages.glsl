@@ -3,8 +3,8 @@
 // humanoid's pose). Before including this file the includer declares the `limits` buffer and
 // `limit_count`, and defines the accessors of the current chain's input joints, i counted from
 // the chain's root:
-//   vec3 InputPosition(uint i); vec4 InputRotation(uint i); float InputOrientationWeight(uint i);
-//   uint LimitIndex(uint i);
+//   vec3 InputPosition(uint i); vec4 RawInputRotation(uint i) (as given, maybe not quite unit);
+//   float InputOrientationWeight(uint i); uint LimitIndex(uint i);
 // Same stage names and operations as cpu_reference/src/chain_solver.cpp.
 
 // AlignToPole's first bend, as a fraction of the chain's reach.
@@ -15,6 +15,7 @@ Chain chain;
 uint n, e;
 vec3 root, t;
 float reach;
+float inner;  // no pose puts the effector nearer the root (when positive)
 bool limited;
 bool direction_limits;  // some bone has a hinge or cone limit
 bool orientation_pull;  // the orientation target pulls some bone
@@ -42,6 +43,20 @@ bool UnitPair(float c, float s) {
   return abs(r) <= 1e-3;
 }
 
+float Cross2(float ax, float ay, float bx, float by) {
+  precise float r = ax * by - ay * bx;
+  return r;
+}
+
+// Equal hinge ends lock the joint; different but nearly equal ends are refused.
+bool AmbiguousHingeEnds(JointLimit l) {
+  float mx = l.hinge_min_cos, my = l.hinge_min_sin;
+  float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
+  if (mx == Mx && my == My) return false;
+  precise float along = mx * Mx + my * My;
+  return abs(Cross2(mx, my, Mx, My)) < 1e-6 && along > 0.0;
+}
+
 bool ValidLimit(JointLimit l) {
   const uint known = CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE | CROWDIK_LIMIT_TWIST;
   bool hinge = (l.type & CROWDIK_LIMIT_HINGE) != 0u;
@@ -56,7 +71,7 @@ bool ValidLimit(JointLimit l) {
   if ((hinge || cone) && !Unit(V3(l.axis_ls))) return false;
   if (hinge && (!Unit(V3(l.reference_ls)) || abs(Dot3(V3(l.axis_ls), V3(l.reference_ls))) > 1e-3 ||
                 !UnitPair(l.hinge_min_cos, l.hinge_min_sin) ||
-                !UnitPair(l.hinge_max_cos, l.hinge_max_sin)))
+                !UnitPair(l.hinge_max_cos, l.hinge_max_sin) || AmbiguousHingeEnds(l)))
     return false;
   if (cone && !UnitPair(l.cone_cos, l.cone_sin)) return false;
   if (twist && (!UnitPair(l.twist_min_half_cos, l.twist_min_half_sin) ||
@@ -68,7 +83,7 @@ bool ValidLimit(JointLimit l) {
 
 bool ValidateChain() {
   Chain c = chain;
-  if (c.joint_count < 2u || c.joint_count > CROWDIK_MAX_JOINTS) return false;
+  if (c.joint_count < 2u) return false;  // above CROWDIK_MAX_JOINTS: refused by the host
   if (c.effector < 1u || c.effector >= c.joint_count) return false;
   if (c.max_iterations > CROWDIK_MAX_ITERATIONS) return false;
   if (!Coordinate(V3(c.target_position_ws)) || !Coordinate(V3(c.pole_direction_ws)) ||
@@ -80,7 +95,7 @@ bool ValidateChain() {
   if (!Unit(Q4(c.target_rotation_ws)) || !Unit(Q4(c.root_parent_rotation_ws))) return false;
   if (c.pole_weight > 0.0 && !(Length3(V3(c.pole_direction_ws)) > 1e-6)) return false;
   for (uint i = 0u; i < c.joint_count; ++i) {
-    vec4 rotation = InputRotation(i);
+    vec4 rotation = RawInputRotation(i);
     uint limit = LimitIndex(i);
     if (!Coordinate(InputPosition(i)) || !Finite(rotation) || !Unit(rotation) ||
         !Weight(InputOrientationWeight(i)))
@@ -93,6 +108,9 @@ bool ValidateChain() {
 
 bool HasDirectionLimit(uint i);
 
+// Every rotation is used normalised (docs/ALGORITHM.md, "Validate").
+vec4 InputRotation(uint i) { return QuatNormalize(RawInputRotation(i)); }
+
 void Setup() {
   for (uint i = 0u; i + 1u < n; ++i) {
     precise vec3 bone = InputPosition(i + 1u) - InputPosition(i);
@@ -100,8 +118,15 @@ void Setup() {
     input_dir[i] = SafeNormalize(bone, vec3(0.0));
   }
   precise float sum = 0.0;
-  for (uint i = 0u; i < e; ++i) sum = sum + bone_length[i];
+  float longest = 0.0;
+  for (uint i = 0u; i < e; ++i) {
+    sum = sum + bone_length[i];
+    longest = Max(longest, bone_length[i]);
+  }
   reach = sum;
+  precise float others = sum - longest;
+  precise float nearest = longest - others;
+  inner = nearest;
   direction_limits = false;
   for (uint i = 0u; i < e; ++i) direction_limits = direction_limits || HasDirectionLimit(i);
   orientation_pull = chain.orientation_weight > 0.0;
@@ -112,15 +137,10 @@ void Setup() {
 }
 
 vec4 ParentFrame(uint i) {
-  if (i == 0u) return Q4(chain.root_parent_rotation_ws);
+  if (i == 0u) return QuatNormalize(Q4(chain.root_parent_rotation_ws));
   if (bone_length[i - 1u] > kTiny)
     return QuatMul(SwingBetween(input_dir[i - 1u], dir[i - 1u]), InputRotation(i - 1u));
   return InputRotation(i - 1u);
-}
-
-float Cross2(float ax, float ay, float bx, float by) {
-  precise float r = ax * by - ay * bx;
-  return r;
 }
 
 vec3 ApplyJointLimit(uint i, vec3 u) {
@@ -155,11 +175,11 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
       y = y / r;
       float mx = l.hinge_min_cos, my = l.hinge_min_sin;
       float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
-      bool full_turn = mx == Mx && my == My;
+      bool locked = mx == Mx && my == My;  // equal ends lock the joint
       bool after_min = Cross2(mx, my, x, y) >= 0.0;
       bool before_max = Cross2(x, y, Mx, My) >= 0.0;
-      bool inside = full_turn || (Cross2(mx, my, Mx, My) >= 0.0 ? (after_min && before_max)
-                                                                : (after_min || before_max));
+      bool inside = !locked && (Cross2(mx, my, Mx, My) >= 0.0 ? (after_min && before_max)
+                                                              : (after_min || before_max));
       if (!inside) {
         precise float to_min = mx * x + my * y;
         precise float to_max = Mx * x + My * y;
@@ -176,6 +196,7 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
   precise float c = Dot3(u, axis);
   if (c < l.cone_cos) {
     precise vec3 away = u - axis * c;
+    away = away - axis * Dot3(away, axis);  // across the axis twice: see the CPU reference
     vec3 perp = SafeNormalize(away, AnyPerpendicular(axis));
     limited = true;
     precise vec3 result = axis * l.cone_cos + perp * l.cone_sin;
@@ -309,7 +330,7 @@ void Rotations(vec4 orient) {
   }
   vec4 carried = QuatMul(QuatMul(q[e - 1u], QuatConjugate(InputRotation(e - 1u))),
                          InputRotation(e));
-  vec4 target = Q4(chain.target_rotation_ws);
+  vec4 target = QuatNormalize(Q4(chain.target_rotation_ws));
   precise float pull = chain.orientation_weight * InputOrientationWeight(e);
   q[e] = pull >= 1.0 ? target : pull > 0.0 ? QuatNlerp(carried, target, pull) : carried;
 }
@@ -329,14 +350,16 @@ void BlendWithInput() {
   if (w == 0.0) {
     for (uint i = 0u; i < n; ++i) {
       p[i] = InputPosition(i);
-      q[i] = InputRotation(i);
+      q[i] = RawInputRotation(i);
     }
     return;
   }
   if (w == 1.0) return;
   precise vec3 position = InputPosition(0u);
+  vec4 change = kIdentity;
   for (uint i = 0u; i < n; ++i) {
-    vec4 change = QuatNlerp(kIdentity, QuatMul(q[i], QuatConjugate(InputRotation(i))), w);
+    // The tail past the effector takes the effector's change: it moves as one body.
+    if (i <= e) change = QuatNlerp(kIdentity, QuatMul(q[i], QuatConjugate(InputRotation(i))), w);
     p[i] = position;
     q[i] = QuatMul(change, InputRotation(i));
     if (i + 1u < n) {
@@ -346,39 +369,73 @@ void BlendWithInput() {
   }
 }
 
-// Solves `chain` (set by the caller, with the accessors pointing at its joints): the result is
-// p[0 .. n), q[0 .. n) and the returned status (docs/ALGORITHM.md, every step). For an invalid
-// chain p and q are not written (its joint count may exceed them): the caller copies the input.
-ChainStatus SolveChain() {
+// The solve in three parts, so that a kernel may run the iteration loop over several dispatches
+// (chain_solver.comp does, to stay within llvmpipe's loop budget; see layout.h):
+// StartChain (Validate, Setup, the reachability test), IterateUntil (the Iterate loop from
+// `iterations` on), FinishChain (Rotations, CarryTail, Status, BlendWithInput).
+vec4 orient;            // carries the effector's input orientation onto the target
+float root_distance;    // root to target
+bool outside;           // the target lies outside the shell the effector can reach
+uint iterations;        // FABRIK iterations done
+
+// Validates and sets up `chain` (set by the caller, with the accessors pointing at its joints).
+// False for an invalid chain, whose p and q are then not written: the caller copies the input.
+bool StartChain() {
   n = chain.joint_count;
   e = chain.effector;
-  if (!ValidateChain()) return ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
+  if (!ValidateChain()) return false;
   Setup();
-  uint flags = 0u;
-  uint iterations = 0u;
+  iterations = 0u;
   precise vec3 to_target = t - root;
-  float root_distance = Length3(to_target);
-  vec4 orient = QuatMul(Q4(chain.target_rotation_ws), QuatConjugate(InputRotation(e)));
-  if (root_distance > reach) {
-    StretchToward(to_target, root_distance);
-    flags |= CROWDIK_STATUS_UNREACHABLE;
-  } else {
-    for (uint k = 0u; k < chain.max_iterations; ++k) {
-      if (Length3(p[e] - t) <= chain.tolerance) break;
-      if (chain.pole_weight > 0.0) {
-        precise float first_bend = kFirstBend * reach;
-        AlignToPole(k == 0u ? first_bend : 0.0);
-      }
-      BackwardReach(orient);
-      ForwardReach();
-      iterations = k + 1u;
+  root_distance = Length3(to_target);
+  orient = QuatMul(QuatNormalize(Q4(chain.target_rotation_ws)), QuatConjugate(InputRotation(e)));
+  outside = root_distance > reach || root_distance < inner;
+  return true;
+}
+
+// Reachability: a target beyond the reach stretches the chain toward it (no iteration).
+bool StretchIfBeyondReach() {
+  if (!(root_distance > reach)) return false;
+  precise vec3 to_target = t - root;
+  StretchToward(to_target, root_distance);
+  return true;
+}
+
+// Iterates from k = iterations up to k = end (exclusive) or the chain's cap. True when the loop
+// is over: the target is within tolerance or the cap is reached.
+bool IterateUntil(uint end) {
+  uint last = min(end, chain.max_iterations);
+  for (uint k = iterations; k < last; ++k) {
+    if (Length3(p[e] - t) <= chain.tolerance) return true;
+    if (chain.pole_weight > 0.0) {
+      precise float first_bend = kFirstBend * reach;
+      AlignToPole(k == 0u ? first_bend : 0.0);
     }
+    BackwardReach(orient);
+    ForwardReach();
+    iterations = k + 1u;
   }
+  return last == chain.max_iterations;
+}
+
+// The result: p[0 .. n), q[0 .. n) and the returned status.
+ChainStatus FinishChain() {
   Rotations(orient);
   CarryTail();
   float distance = Length3(p[e] - t);
-  if (distance <= chain.tolerance) flags |= CROWDIK_STATUS_REACHED;
+  uint flags = 0u;
+  if (distance <= chain.tolerance)
+    flags |= CROWDIK_STATUS_REACHED;
+  else if (outside)
+    flags |= CROWDIK_STATUS_UNREACHABLE;
   if (limited) flags |= CROWDIK_STATUS_LIMITED;
   BlendWithInput();
   return ChainStatus(iterations, flags, distance);
+}
+
+// The whole solve in one go (docs/ALGORITHM.md, every step).
+ChainStatus SolveChain() {
+  if (!StartChain()) return ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
+  if (!StretchIfBeyondReach()) IterateUntil(CROWDIK_MAX_ITERATIONS);
+  return FinishChain();
 }

@@ -38,7 +38,7 @@ vec4 chain_in_q[CROWDIK_MAX_RIG_CHAIN_JOINTS];
 uint chain_effector;
 uint chain_rig;  // index of the rig chain
 vec3 InputPosition(uint i) { return chain_in_p[i]; }
-vec4 InputRotation(uint i) { return chain_in_q[i]; }
+vec4 RawInputRotation(uint i) { return chain_in_q[i]; }
 float InputOrientationWeight(uint i) { return i == chain_effector ? 1.0 : 0.0; }
 uint LimitIndex(uint i) { return rig_chains[chain_rig].limit[i]; }
 
@@ -59,6 +59,9 @@ vec4 Local(uint j) {
   uint k = (humanoid * info.joint_count + j) * 4u;
   return vec4(locals[k], locals[k + 1u], locals[k + 2u], locals[k + 3u]);
 }
+// Rotations are used normalised (docs/ALGORITHM.md, "AnimatedPose").
+vec4 LocalRotation(uint j) { return QuatNormalize(Local(j)); }
+vec4 RootRotation() { return QuatNormalize(Q4(h.root_rotation_ws)); }
 HumanoidTarget Target(uint c) { return targets[humanoid * info.chain_count + c]; }
 
 bool UnitRotation(vec4 q) { return Finite(q) && abs(QuatDot(q, q) - 1.0) <= 1e-3; }
@@ -89,9 +92,9 @@ void AnimatedPose() {
     RigJoint joint = rig_joints[j];
     if (joint.parent == CROWDIK_NO_PARENT) {
       bp[j] = V3(h.root_position_ws);
-      bq[j] = QuatMul(Q4(h.root_rotation_ws), Local(j));
+      bq[j] = QuatMul(RootRotation(), LocalRotation(j));
     } else {
-      bq[j] = QuatMul(bq[joint.parent], Local(j));
+      bq[j] = QuatMul(bq[joint.parent], LocalRotation(j));
       precise vec3 offset = V3(joint.offset_ls) * h.scale;
       precise vec3 placed = bp[joint.parent] + QuatRotate(bq[joint.parent], offset);
       bp[j] = placed;
@@ -236,7 +239,7 @@ ChainStatus SolveRigChain(uint c, vec3 target, vec4 rotation, float orientation_
   chain.tolerance = tolerance;
   chain.target_rotation_ws = float[4](rotation.x, rotation.y, rotation.z, rotation.w);
   chain.orientation_weight = orientation_weight;
-  vec3 pole = QuatRotate(Q4(h.root_rotation_ws), V3(rc.pole_ms));
+  vec3 pole = QuatRotate(RootRotation(), V3(rc.pole_ms));
   chain.pole_direction_ws = float[3](pole.x, pole.y, pole.z);
   chain.pole_weight = rc.pole_weight;
   vec4 parent = bq[rig_joints[rc.joint[0]].parent];
@@ -281,7 +284,7 @@ void CarryUnsolved(bool arms_solved) {
     if (joint.chain != CROWDIK_NO_CHAIN &&
         (arms_solved || rig_chains[joint.chain].role != CROWDIK_ROLE_ARM))
       continue;
-    bq[j] = QuatMul(bq[joint.parent], Local(j));
+    bq[j] = QuatMul(bq[joint.parent], LocalRotation(j));
     precise vec3 offset = V3(joint.offset_ls) * h.scale;
     precise vec3 placed = bp[joint.parent] + QuatRotate(bq[joint.parent], offset);
     bp[j] = placed;
@@ -318,7 +321,7 @@ void main() {
     }
     HumanoidTarget target = Target(c);
     vec3 position = V3(target.position_ws);
-    vec4 rotation = Q4(target.rotation_ws);
+    vec4 rotation = QuatNormalize(Q4(target.rotation_ws));
     float orientation_weight = target.rotation_weight;
     float ik_weight = target.weight;
     if (role == CROWDIK_ROLE_LEG) {

@@ -21,6 +21,18 @@ namespace {
 // AlignToPole's first bend, as a fraction of the chain's reach.
 constexpr float kFirstBend = 0.05f;
 
+float Cross2(float ax, float ay, float bx, float by) { return ax * by - ay * bx; }
+
+// Hinge ends that are equal lock the joint; ends that are different but nearly equal could be a
+// tiny arc or nearly a full turn, depending on a rounding, and are refused (HingeLimit never
+// makes them).
+bool AmbiguousHingeEnds(const JointLimit& l) {
+  const float mx = l.hinge_min_cos, my = l.hinge_min_sin;
+  const float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
+  if (mx == Mx && my == My) return false;
+  return std::abs(Cross2(mx, my, Mx, My)) < 1e-6f && mx * Mx + my * My > 0.0f;
+}
+
 bool ValidLimit(const JointLimit& l) {
   const std::uint32_t known = CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE | CROWDIK_LIMIT_TWIST;
   const bool hinge = (l.type & CROWDIK_LIMIT_HINGE) != 0;
@@ -36,7 +48,7 @@ bool ValidLimit(const JointLimit& l) {
   if ((hinge || cone) && !Unit(l.axis_ls)) return false;
   if (hinge && (!Unit(l.reference_ls) || std::abs(Dot3(l.axis_ls, l.reference_ls)) > 1e-3f ||
                 !UnitPair(l.hinge_min_cos, l.hinge_min_sin) ||
-                !UnitPair(l.hinge_max_cos, l.hinge_max_sin)))
+                !UnitPair(l.hinge_max_cos, l.hinge_max_sin) || AmbiguousHingeEnds(l)))
     return false;
   if (cone && !UnitPair(l.cone_cos, l.cone_sin)) return false;
   if (twist && (!UnitPair(l.twist_min_half_cos, l.twist_min_half_sin) ||
@@ -58,6 +70,7 @@ struct ChainState {
   std::uint32_t n, e;
   Vec3 root{}, t{};
   float reach = 0.0f;
+  float inner = 0.0f;  // no pose puts the effector nearer the root (when positive)
   bool limited = false;
   bool direction_limits = false;  // some bone has a hinge or cone limit
   bool orientation_pull = false;  // the orientation target pulls some bone
@@ -68,7 +81,11 @@ struct ChainState {
   Quat q[CROWDIK_MAX_JOINTS];
 
   Vec3 InputPosition(std::uint32_t i) const { return joint[i].position_ws; }
-  Quat InputRotation(std::uint32_t i) const { return ToQuat(joint[i].rotation_ws); }
+  // Every rotation is used normalised (ALGORITHM.md, "Validate"): one accepted as unit within
+  // 1e-3 would otherwise scale the bones it turns.
+  Quat InputRotation(std::uint32_t i) const { return QuatNormalize(ToQuat(joint[i].rotation_ws)); }
+  Quat TargetRotation() const { return QuatNormalize(ToQuat(chain.target_rotation_ws)); }
+  Quat RootParentRotation() const { return QuatNormalize(ToQuat(chain.root_parent_rotation_ws)); }
   const JointLimit* Limit(std::uint32_t i) const {
     return joint[i].limit == CROWDIK_NO_LIMIT ? nullptr : &batch.limits[joint[i].limit];
   }
@@ -87,7 +104,12 @@ void Setup(ChainState& s) {
     s.input_dir[i] = SafeNormalize(bone, Vec3(0.0f));
   }
   s.reach = 0.0f;
-  for (std::uint32_t i = 0; i < s.e; ++i) s.reach = s.reach + s.bone_length[i];
+  float longest = 0.0f;
+  for (std::uint32_t i = 0; i < s.e; ++i) {
+    s.reach = s.reach + s.bone_length[i];
+    longest = Max(longest, s.bone_length[i]);
+  }
+  s.inner = longest - (s.reach - longest);
   s.direction_limits = false;
   for (std::uint32_t i = 0; i < s.e; ++i)
     s.direction_limits = s.direction_limits || HasDirectionLimit(s, i);
@@ -101,13 +123,11 @@ void Setup(ChainState& s) {
 // The frame a limit of joint i is expressed in: the parent's swing rotation (ALGORITHM.md,
 // "Joint limits").
 Quat ParentFrame(const ChainState& s, std::uint32_t i) {
-  if (i == 0) return ToQuat(s.chain.root_parent_rotation_ws);
+  if (i == 0) return s.RootParentRotation();
   if (s.bone_length[i - 1] > kTiny)
     return QuatMul(SwingBetween(s.input_dir[i - 1], s.dir[i - 1]), s.InputRotation(i - 1));
   return s.InputRotation(i - 1);
 }
-
-float Cross2(float ax, float ay, float bx, float by) { return ax * by - ay * bx; }
 
 Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
   const JointLimit& l = *s.Limit(i);
@@ -143,11 +163,12 @@ Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
       y = y / r;
       const float mx = l.hinge_min_cos, my = l.hinge_min_sin;
       const float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
-      const bool full_turn = mx == Mx && my == My;
+      // Equal ends lock the joint (HingeLimit stores a full turn as no hinge at all).
+      const bool locked = mx == Mx && my == My;
       const bool after_min = Cross2(mx, my, x, y) >= 0.0f;
       const bool before_max = Cross2(x, y, Mx, My) >= 0.0f;
-      const bool inside = full_turn || (Cross2(mx, my, Mx, My) >= 0.0f ? (after_min && before_max)
-                                                                       : (after_min || before_max));
+      const bool inside = !locked && (Cross2(mx, my, Mx, My) >= 0.0f ? (after_min && before_max)
+                                                                     : (after_min || before_max));
       if (!inside) {
         const bool nearer_min = mx * x + my * y >= Mx * x + My * y;
         x = nearer_min ? mx : Mx;
@@ -160,7 +181,11 @@ Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
   // Cone.
   const float c = Dot3(u, axis);
   if (c < l.cone_cos) {
-    const Vec3 perp = SafeNormalize(u - axis * c, AnyPerpendicular(axis));
+    // Across the axis twice: for u nearly opposite the axis the first difference is rounding
+    // noise that is not perpendicular to it, and the result would not be unit.
+    Vec3 away = u - axis * c;
+    away = away - axis * Dot3(away, axis);
+    const Vec3 perp = SafeNormalize(away, AnyPerpendicular(axis));
     s.limited = true;
     return axis * l.cone_cos + perp * l.cone_sin;
   }
@@ -277,7 +302,7 @@ void Rotations(ChainState& s, Quat orient) {
   const std::uint32_t e = s.e;
   const Quat carried = QuatMul(QuatMul(s.q[e - 1], QuatConjugate(s.InputRotation(e - 1))),
                                s.InputRotation(e));
-  const Quat target = ToQuat(s.chain.target_rotation_ws);
+  const Quat target = s.TargetRotation();
   const float pull = s.chain.orientation_weight * s.joint[e].orientation_weight;
   s.q[e] = pull >= 1.0f ? target : pull > 0.0f ? QuatNlerp(carried, target, pull) : carried;
 }
@@ -302,9 +327,10 @@ void BlendWithInput(const ChainState& s, JointPose* out) {
     return;
   }
   Vec3 position = s.InputPosition(0);
+  Quat change = kIdentity;
   for (std::uint32_t i = 0; i < s.n; ++i) {
-    const Quat change =
-        QuatNlerp(kIdentity, QuatMul(s.q[i], QuatConjugate(s.InputRotation(i))), w);
+    // The tail past the effector takes the effector's change: it moves as one body.
+    if (i <= s.e) change = QuatNlerp(kIdentity, QuatMul(s.q[i], QuatConjugate(s.InputRotation(i))), w);
     out[i] = {position, ToGlm(QuatMul(change, s.InputRotation(i)))};
     if (i + 1 < s.n)
       position = position + QuatRotate(change, s.InputPosition(i + 1) - s.InputPosition(i));
@@ -328,11 +354,10 @@ void SolveChain(const ChainBatch& batch, const ChainOutput& output, std::uint32_
   std::uint32_t iterations = 0u;
   const Vec3 to_target = s.t - s.root;
   const float root_distance = Length3(to_target);
-  const Quat orient =
-      QuatMul(ToQuat(chain.target_rotation_ws), QuatConjugate(s.InputRotation(s.e)));
+  const Quat orient = QuatMul(s.TargetRotation(), QuatConjugate(s.InputRotation(s.e)));
+  const bool outside = root_distance > s.reach || root_distance < s.inner;
   if (root_distance > s.reach) {
     StretchToward(s, to_target, root_distance);
-    flags |= CROWDIK_STATUS_UNREACHABLE;
   } else {
     for (std::uint32_t k = 0; k < chain.max_iterations; ++k) {
       if (Length3(s.p[s.e] - s.t) <= chain.tolerance) break;
@@ -346,7 +371,10 @@ void SolveChain(const ChainBatch& batch, const ChainOutput& output, std::uint32_
   Rotations(s, orient);
   CarryTail(s);
   const float distance = Length3(s.p[s.e] - s.t);
-  if (distance <= chain.tolerance) flags |= CROWDIK_STATUS_REACHED;
+  if (distance <= chain.tolerance)
+    flags |= CROWDIK_STATUS_REACHED;
+  else if (outside)
+    flags |= CROWDIK_STATUS_UNREACHABLE;
   if (s.limited) flags |= CROWDIK_STATUS_LIMITED;
   status = {iterations, flags, distance};
   BlendWithInput(s, out);
@@ -366,6 +394,9 @@ std::string ValidateBatch(const ChainBatch& batch, const ChainOutput& output) {
     const Chain& chain = batch.chains[c];
     const std::uint64_t begin = chain.joint_offset;
     const std::uint64_t end = begin + chain.joint_count;
+    if (chain.joint_count > CROWDIK_MAX_JOINTS)
+      return "chain " + std::to_string(c) + " has " + std::to_string(chain.joint_count) +
+             " joints, more than CROWDIK_MAX_JOINTS (" + std::to_string(CROWDIK_MAX_JOINTS) + ")";
     if (end > batch.joints.size())
       return "chain " + std::to_string(c) + ": joints [" + std::to_string(begin) + ", " +
              std::to_string(end) + ") pass the end of batch.joints (" +
@@ -381,7 +412,7 @@ std::string ValidateBatch(const ChainBatch& batch, const ChainOutput& output) {
 
 bool ValidateChain(const ChainBatch& batch, std::uint32_t index) {
   const Chain& c = batch.chains[index];
-  if (c.joint_count < 2 || c.joint_count > CROWDIK_MAX_JOINTS) return false;
+  if (c.joint_count < 2) return false;  // above CROWDIK_MAX_JOINTS: refused by ValidateBatch
   if (c.effector < 1 || c.effector >= c.joint_count) return false;
   if (c.max_iterations > CROWDIK_MAX_ITERATIONS) return false;
   if (!Coordinate(c.target_position_ws) || !Coordinate(c.pole_direction_ws) ||
@@ -424,19 +455,30 @@ std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned t
 
 }  // namespace cpu
 
+namespace {
+// Hinge ranges narrower than this (radians) are locked, ranges within this of a full turn free.
+constexpr float kHingeTinyWidth = 1e-5f;
+}  // namespace
+
 JointLimit HingeLimit(glm::vec3 axis_ls, glm::vec3 reference_ls, float min_angle,
                       float max_angle) {
   JointLimit l{};
   l.type = CROWDIK_LIMIT_HINGE;
   l.axis_ls = axis_ls;
   l.reference_ls = reference_ls;
-  l.hinge_min_cos = std::cos(min_angle);
-  l.hinge_min_sin = std::sin(min_angle);
-  // A full turn or more is stored as min == max exactly, which the solvers read as "no range":
-  // the rounded sines of min and min + 2 pi differ, and would make a tiny arc of it.
-  const bool full_turn = max_angle - min_angle >= 2.0f * std::numbers::pi_v<float> - 1e-6f;
-  l.hinge_max_cos = full_turn ? l.hinge_min_cos : std::cos(max_angle);
-  l.hinge_max_sin = full_turn ? l.hinge_min_sin : std::sin(max_angle);
+  const float width = max_angle - min_angle;
+  // A full turn or more constrains nothing: no hinge (the rounded sines of min and min + 2 pi
+  // differ, and would make a tiny arc of it).
+  if (width >= 2.0f * std::numbers::pi_v<float> - kHingeTinyWidth) l.type = 0;
+  // A range too narrow for the range test to tell from its complement locks the joint at its
+  // middle: the solvers read equal ends as a locked joint.
+  const bool locked = width < kHingeTinyWidth;
+  const float lo = locked ? 0.5f * (min_angle + max_angle) : min_angle;
+  const float hi = locked ? lo : max_angle;
+  l.hinge_min_cos = std::cos(lo);
+  l.hinge_min_sin = std::sin(lo);
+  l.hinge_max_cos = std::cos(hi);
+  l.hinge_max_sin = std::sin(hi);
   return l;
 }
 

@@ -110,6 +110,11 @@ struct Body {
       : batch(b), rig(*b.rig), info(b.rig->info), h(b.humanoids[index]),
         local(b.locals.data() + index * b.rig->joints.size()),
         target(b.targets.data() + index * b.rig->chains.size()), state_in(b.states[index]) {}
+
+  // Rotations are used normalised (ALGORITHM.md, "AnimatedPose"): validation accepts |q|^2
+  // within 1e-3 of 1, and an unnormalised rotation would scale the offsets it turns.
+  Quat Local(std::uint32_t j) const { return QuatNormalize(ToQuat(local[j])); }
+  Quat RootRotation() const { return QuatNormalize(ToQuat(h.root_rotation_ws)); }
 };
 
 bool ValidateHumanoid(const Body& s) {
@@ -139,9 +144,9 @@ void AnimatedPose(Body& s) {
     const RigJoint& joint = s.rig.joints[j];
     if (joint.parent == CROWDIK_NO_PARENT) {
       s.p[j] = s.h.root_position_ws;
-      s.q[j] = QuatMul(ToQuat(s.h.root_rotation_ws), ToQuat(s.local[j]));
+      s.q[j] = QuatMul(s.RootRotation(), s.Local(j));
     } else {
-      s.q[j] = QuatMul(s.q[joint.parent], ToQuat(s.local[j]));
+      s.q[j] = QuatMul(s.q[joint.parent], s.Local(j));
       s.p[j] = s.p[joint.parent] + QuatRotate(s.q[joint.parent], joint.offset_ls * s.h.scale);
     }
   }
@@ -244,7 +249,7 @@ ChainStatus SolveRigChain(Body& s, std::uint32_t c, Vec3 target, Quat rotation,
   chain.tolerance = rc.tolerance * s.h.scale;
   chain.target_rotation_ws = ToGlm(rotation);
   chain.orientation_weight = orientation_weight;
-  chain.pole_direction_ws = QuatRotate(ToQuat(s.h.root_rotation_ws), rc.pole_ms);
+  chain.pole_direction_ws = QuatRotate(s.RootRotation(), rc.pole_ms);
   chain.pole_weight = rc.pole_weight;
   chain.root_parent_rotation_ws = ToGlm(s.q[s.rig.joints[rc.joint[0]].parent]);
   chain.ik_weight = ik_weight;
@@ -290,7 +295,7 @@ void CarryUnsolved(Body& s, bool arms_solved) {
     if (joint.chain != CROWDIK_NO_CHAIN &&
         (arms_solved || s.rig.chains[joint.chain].role != CROWDIK_ROLE_ARM))
       continue;
-    s.q[j] = QuatMul(s.q[joint.parent], ToQuat(s.local[j]));
+    s.q[j] = QuatMul(s.q[joint.parent], s.Local(j));
     s.p[j] = s.p[joint.parent] + QuatRotate(s.q[joint.parent], joint.offset_ls * s.h.scale);
   }
 }
@@ -320,7 +325,7 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
     }
     const HumanoidTarget& target = s.target[c];
     Vec3 position = target.position_ws;
-    Quat rotation = ToQuat(target.rotation_ws);
+    Quat rotation = QuatNormalize(ToQuat(target.rotation_ws));
     float orientation_weight = target.rotation_weight;
     float ik_weight = target.weight;
     if (role == CROWDIK_ROLE_LEG) {
@@ -342,8 +347,39 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
 
 }  // namespace
 
+// The humanoid kernel's loops per invocation: ValidateHumanoid, AnimatedPose, DropPelvis, both
+// CarryUnsolved and the stores run over the joints (at most 6 loops), GroundFeet and the checks
+// over the legs, PullSubBase over the chains and the arm bones; each chain copies its joints in
+// and out and runs the chain solver: Validate, Setup, Rotations, CarryTail and BlendWithInput
+// over its joints (at most 10 loops) and, per iteration, 3 * joints + 4 trips (see
+// host/src/chain_solver_vk.cpp). Each loop is counted once more for its entry.
+std::uint64_t HumanoidLoopTrips(const Rig& rig) {
+  const std::uint64_t joints = rig.joints.size(), chains = rig.chains.size();
+  std::uint64_t trips = 6 * (joints + 1) + 3 * (CROWDIK_MAX_LEGS + 1) + chains * (CROWDIK_MAX_RIG_CHAIN_JOINTS + 2);
+  for (const RigChain& c : rig.chains)
+    trips += 12 * (std::uint64_t{c.joint_count} + 1) +
+             std::uint64_t{c.max_iterations} * (3 * std::uint64_t{c.joint_count} + 4);
+  return trips;
+}
+
+std::string CheckLoopTrips(const Rig& rig) {
+  const std::uint64_t trips = HumanoidLoopTrips(rig);
+  if (trips <= CROWDIK_LOOP_TRIP_BUDGET) return {};
+  std::string chains;
+  for (std::size_t c = 0; c < rig.chains.size(); ++c)
+    chains += (c == 0 ? "" : ", ") +
+              (c < rig.chain_names.size() ? "'" + rig.chain_names[c] + "'" : "chain " + std::to_string(c)) +
+              " " + std::to_string(rig.chains[c].max_iterations) + " x " +
+              std::to_string(rig.chains[c].joint_count) + " joints";
+  return "the rig's chains iterate too long for one kernel dispatch: up to " + std::to_string(trips) +
+         " loop trips per humanoid, more than " + std::to_string(CROWDIK_LOOP_TRIP_BUDGET) +
+         " (CROWDIK_LOOP_TRIP_BUDGET; about iterations x (3 x joints + 4) per chain); lower the "
+         "iterations of " + chains;
+}
+
 std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output) {
   if (batch.rig == nullptr || batch.terrain == nullptr) return "the batch needs a rig and a terrain";
+  if (std::string error = CheckLoopTrips(*batch.rig); !error.empty()) return error;
   if (std::string error = batch.terrain->Validate(); !error.empty()) return error;
   const RigInfo& info = batch.rig->info;
   if (info.terrain_samples_x != batch.terrain->samples_x ||

@@ -274,6 +274,7 @@ bool LoadRig(std::string_view text, Rig& rig, std::string& error) {
       throw RigError("chains must be an array of at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains");
     for (const json& c : chains) ParseChain(c, rig);
     CheckStructure(rig, doc);
+    if (std::string trips = CheckLoopTrips(rig); !trips.empty()) throw RigError(trips);
     Terrain{}.Apply(rig.info);
   } catch (const RigError& e) {
     error = e.what();

@@ -57,8 +57,8 @@ Degenerate DrawDegenerate(Rng& rng, bool enabled) {
 }
 
 std::uint32_t DrawJointCount(Rng& rng, const RandomChainsDesc& desc, Degenerate kind) {
-  if (kind == Degenerate::kBadJointCount)
-    return rng.Chance(0.5f) ? 1u : rng.Between(CROWDIK_MAX_JOINTS + 1, CROWDIK_MAX_JOINTS + 8);
+  // More than CROWDIK_MAX_JOINTS would make ValidateBatch refuse the whole batch.
+  if (kind == Degenerate::kBadJointCount) return 1u;
   return rng.Between(desc.min_joints, desc.max_joints);
 }
 

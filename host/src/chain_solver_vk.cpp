@@ -23,7 +23,18 @@ struct PushConstants {  // `Dispatch` in the kernel
   std::uint32_t chain_count;
   std::uint32_t joint_base;
   std::uint32_t limit_count;
+  std::uint32_t iteration_begin;
+  std::uint32_t iteration_end;
 };
+
+// Iterations one dispatch may run for chains of up to `joints` joints, so that no SIMD group
+// exceeds CROWDIK_LOOP_TRIP_BUDGET loop trips (layout.h). Per iteration the kernel's loops make
+// at most 3 * joints + 4 trips (AlignToPole, BackwardReach, ForwardReach, each entered once even
+// with every lane done, and the iteration loop itself); the rest of a solve (Validate, Setup,
+// Rotations, CarryTail, BlendWithInput, the stores) at most 16 * joints.
+std::uint32_t IterationsPerDispatch(std::uint32_t joints) {
+  return std::max(1u, (CROWDIK_LOOP_TRIP_BUDGET - 16u * joints) / (3u * joints + 4u));
+}
 
 }  // namespace
 
@@ -31,8 +42,9 @@ struct ChainSolver::Impl {
   Context::Impl& c;
   Kernel kernel;
   SolveTimings timings;
+  bool poison_outputs = false;
 
-  explicit Impl(Context::Impl& context) : c(context) {}
+  explicit Impl(Context::Impl& context, bool poison) : c(context), poison_outputs(poison) {}
   // At least one record: a binding of size 0 is not allowed.
   Error Reserve(Binding binding, std::uint64_t records) {
     return kernel.Reserve(binding, std::max<std::uint64_t>(records, 1) * kRecordSize[binding],
@@ -64,20 +76,11 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     while (last < batch.chains.size() && last - first < max_chains &&
            end_of(last) - joint_base <= max_joints)
       ++last;
-    if (last == first) {
-      const Chain& chain = batch.chains[first];
-      if (chain.joint_count <= CROWDIK_MAX_JOINTS)
-        return {"chain " + std::to_string(first) + " has " + std::to_string(chain.joint_count) +
-                " joints, more than one storage buffer of " + std::to_string(kernel.max_buffer_bytes) +
-                " bytes holds on " + c.info.name};
-      // Longer than any chain may be, so invalid: its input is copied through here, as the
-      // kernel does for an invalid chain that fits (and crowdik::cpu for any).
-      for (std::uint64_t j = chain.joint_offset; j < end_of(first); ++j)
-        output.poses[j] = {batch.joints[j].position_ws, batch.joints[j].rotation_ws};
-      output.statuses[first] = {0u, CROWDIK_STATUS_INVALID, 0.0f};
-      ++first;
-      continue;
-    }
+    if (last == first)
+      return {"chain " + std::to_string(first) + " has " +
+              std::to_string(batch.chains[first].joint_count) +
+              " joints, more than one storage buffer of " + std::to_string(kernel.max_buffer_bytes) +
+              " bytes holds on " + c.info.name};
     const std::uint64_t joint_count = end_of(last - 1) - joint_base;
     for (const auto& [binding, records] :
          {std::pair{kChains, last - first}, std::pair{kStatuses, last - first},
@@ -87,13 +90,33 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     auto start = std::chrono::steady_clock::now();
     std::memcpy(kernel.Mapped(kChains), batch.chains.data() + first, (last - first) * sizeof(Chain));
     std::memcpy(kernel.Mapped(kJoints), batch.joints.data() + joint_base, joint_count * sizeof(Joint));
+    if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
+      std::memset(kernel.Mapped(kPoses), 0xff, joint_count * sizeof(JointPose));
+      std::memset(kernel.Mapped(kStatuses), 0xff, (last - first) * sizeof(ChainStatus));
+    }
     timings.upload_ms += Milliseconds(start);
 
+    // The longest chain and the highest iteration cap of the chunk decide how many dispatches
+    // the solve takes: one, unless long chains iterate long.
+    std::uint32_t most_joints = 0, most_iterations = 0;
+    for (std::size_t k = first; k < last; ++k) {
+      most_joints = std::max(most_joints, batch.chains[k].joint_count);
+      most_iterations = std::max(most_iterations, std::min<std::uint32_t>(
+                                                      batch.chains[k].max_iterations,
+                                                      CROWDIK_MAX_ITERATIONS));
+    }
+    const std::uint32_t step = IterationsPerDispatch(most_joints);
     start = std::chrono::steady_clock::now();
-    const PushConstants push{static_cast<std::uint32_t>(last - first),
-                             static_cast<std::uint32_t>(joint_base),
-                             static_cast<std::uint32_t>(batch.limits.size())};
-    if (Error e = kernel.Run(push.chain_count, &push)) return e;
+    std::uint32_t begin = 0;
+    do {
+      const PushConstants push{static_cast<std::uint32_t>(last - first),
+                               static_cast<std::uint32_t>(joint_base),
+                               static_cast<std::uint32_t>(batch.limits.size()), begin,
+                               begin + step};
+      if (Error e = kernel.Run(push.chain_count, &push)) return e;
+      ++timings.dispatches;
+      begin += step;
+    } while (begin < most_iterations);
     timings.dispatch_ms += Milliseconds(start);
 
     // Poses come back only for joints a chain references: runs of adjacent chains are copied
@@ -124,7 +147,7 @@ ChainSolver::~ChainSolver() = default;
 std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSolverDesc& desc,
                                                  Error& error) {
   Context::Impl& c = context.impl();
-  auto impl = std::make_unique<Impl>(c);
+  auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
   error = impl->kernel.Create(c, {kChainSolverSpv, kBindingCount, sizeof(PushConstants),
                                   desc.local_size, desc.max_buffer_bytes});
   if (error) return nullptr;

@@ -37,8 +37,9 @@ struct HumanoidSolver::Impl {
   Context::Impl& c;
   Kernel kernel;
   SolveTimings timings;
+  bool poison_outputs = false;
 
-  explicit Impl(Context::Impl& context) : c(context) {}
+  explicit Impl(Context::Impl& context, bool poison) : c(context), poison_outputs(poison) {}
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
 };
 
@@ -92,11 +93,17 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     Copy(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints));
     Copy(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains));
     Copy(kernel.Mapped(kStatesIn), batch.states.subspan(first, n));
+    if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
+      std::memset(kernel.Mapped(kPoses), 0xff, n * joints * sizeof(JointPose));
+      std::memset(kernel.Mapped(kChainStatuses), 0xff, n * chains * sizeof(ChainStatus));
+      std::memset(kernel.Mapped(kStatuses), 0xff, n * sizeof(HumanoidStatus));
+    }
     timings.upload_ms += Milliseconds(start);
 
     start = std::chrono::steady_clock::now();
     const PushConstants push{static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(rig.limits.size())};
     if (Error e = kernel.Run(push.humanoid_count, &push)) return e;
+    ++timings.dispatches;
     timings.dispatch_ms += Milliseconds(start);
 
     start = std::chrono::steady_clock::now();
@@ -117,7 +124,7 @@ HumanoidSolver::~HumanoidSolver() = default;
 std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context,
                                                        const ChainSolverDesc& desc, Error& error) {
   Context::Impl& c = context.impl();
-  auto impl = std::make_unique<Impl>(c);
+  auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
   error = impl->kernel.Create(c, {kHumanoidSolverSpv, kBindingCount, sizeof(PushConstants),
                                   desc.local_size, desc.max_buffer_bytes});
   if (error) return nullptr;

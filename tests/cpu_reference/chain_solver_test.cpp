@@ -474,6 +474,15 @@ TEST_CASE("Plain chains reach reachable targets", "[properties]") {
                                 << double(f_reached) / double(f_attempts) << ")");
 }
 
+// The inner radius of docs/ALGORITHM.md "Setup": the longest bone less the others.
+float InnerRadius(const ChainSet& set, const Chain& c) {
+  const Joint* in = InputOf(set, c);
+  float longest = 0.0f;
+  for (std::uint32_t i = 0; i < c.effector; ++i)
+    longest = std::max(longest, glm::length(in[i + 1].position_ws - in[i].position_ws));
+  return longest - (InputReach(set, c) - longest);
+}
+
 TEST_CASE("Unreachable targets stretch the chain straight toward them", "[properties]") {
   for (const BatchKind kind : kBatchKinds) {
     INFO(Describe(kind));
@@ -488,7 +497,14 @@ TEST_CASE("Unreachable targets stretch the chain straight toward them", "[proper
       const JointPose* o = OutputOf(s.out, c);
       const glm::vec3 to_target = c.target_position_ws - in[0].position_ws;
       const bool unreachable = glm::length(to_target) > InputReach(s.set, c);
-      if (unreachable != IsFlagged(st, CROWDIK_STATUS_UNREACHABLE))
+      // Outside the reachable shell and not within tolerance of the target. Rounding may put
+      // a target within 1e-5 of either radius on the other side.
+      const float distance = glm::length(to_target);
+      const bool near_edge = std::abs(distance - InputReach(s.set, c)) <= 1e-5f * distance ||
+                             std::abs(distance - InnerRadius(s.set, c)) <= 1e-5f * distance;
+      const bool outside = distance > InputReach(s.set, c) || distance < InnerRadius(s.set, c);
+      const bool flag_expected = outside && !IsFlagged(st, CROWDIK_STATUS_REACHED);
+      if (!near_edge && flag_expected != IsFlagged(st, CROWDIK_STATUS_UNREACHABLE))
         flags.Add("chain ", ci, ": target at ", glm::length(to_target), ", reach ",
                   InputReach(s.set, c), ", flags ", st.flags);
       if (!unreachable || c.ik_weight != 1.0f) continue;
@@ -792,7 +808,9 @@ TEST_CASE("Orientation weight 1 gives the effector exactly the target rotation",
         c.ik_weight != 1.0f)
       continue;
     ++checked;
-    if (!SameBits(OutputOf(s.out, c)[c.effector].rotation_ws, c.target_rotation_ws))
+    // The target is used normalised: exactly that, up to the last bit of the normalisation.
+    const glm::quat want = glm::normalize(c.target_rotation_ws);
+    if (!(QuatDifference(OutputOf(s.out, c)[c.effector].rotation_ws, want) <= 3e-7f))
       violations.Add("chain ", ci, ": effector rotation is not the target rotation");
   }
   REQUIRE(checked > 100);
@@ -958,8 +976,8 @@ TEST_CASE("TargetAtFullReach", "[edge]") {
     const Output out = SolveSet(set);
     RequireSoundPose(set, out, 0);
     const float distance = glm::length(out.poses[c.effector].position_ws - c.target_position_ws);
-    // Rounding puts the target just past or just inside the reach.
-    if (IsFlagged(out.statuses[0], CROWDIK_STATUS_UNREACHABLE)) {
+    // Rounding puts the target just past (stretched, no iteration) or just inside the reach.
+    if (out.statuses[0].iterations == 0) {
       // Stretched straight at it: off by rounding of the world coordinates only.
       ++stretched;
       worst_stretched = std::max(worst_stretched, distance);
@@ -1172,7 +1190,6 @@ TEST_CASE("BadCounts", "[edge][invalid]") {
     empty.chains[0].effector = 0;
     cases.emplace_back("joint_count 0", empty);
     cases.emplace_back("joint_count 1", chain_of(1));
-    cases.emplace_back("joint_count 65", chain_of(CROWDIK_MAX_JOINTS + 1));
     for (const std::uint32_t effector : {0u, 4u, 5u, 1000u}) {
       ChainSet bad = chain_of(4);
       bad.chains[0].effector = effector;
@@ -1235,6 +1252,13 @@ TEST_CASE("ValidateBatchRejectsOverlap", "[edge][batch]") {
     bad.chains[2].joint_offset = 0;
     REQUIRE_THAT(message(bad, poses, statuses), Catch::Contains("chain 2"));
   }
+  SECTION("a chain longer than CROWDIK_MAX_JOINTS") {
+    ChainSet bad;
+    Append(bad, OneChain(BentPositions(rng, CROWDIK_MAX_JOINTS + 1, {}), {0.1f, 0.2f, 0.3f}));
+    std::vector<JointPose> p(bad.joints.size());
+    std::vector<ChainStatus> st(bad.chains.size());
+    REQUIRE_THAT(message(bad, p, st), Catch::Contains("chain 0 has 65 joints"));
+  }
   SECTION("a chain past the joint array") {
     ChainSet bad = set;
     bad.chains[2].joint_count = 5;
@@ -1271,4 +1295,201 @@ TEST_CASE("TwistLimitOfHalfTurn is a valid limit", "[edge][limits]") {
   const Output out = SolveSet(set);
   CHECK_FALSE(IsFlagged(out.statuses[0], CROWDIK_STATUS_INVALID));
   CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_REACHED));
+}
+
+// ---- Cases found from outside (issue "Wrong answers found from outside") ---------------------
+
+namespace {
+
+// The signed bend of bone direction u from the hinge's reference in the frame `frame`, as
+// CheckLimitedChains measures it.
+float HingeBend(const JointLimit& l, glm::quat frame, glm::vec3 u) {
+  const glm::vec3 axis = frame * l.axis_ls;
+  const glm::vec3 ref = frame * l.reference_ls;
+  const glm::vec3 across = u - ref * glm::dot(u, ref);
+  const float sign = glm::dot(across, glm::cross(axis, ref)) < 0.0f ? -1.0f : 1.0f;
+  return std::atan2(sign * glm::length(across), glm::dot(u, ref));
+}
+
+}  // namespace
+
+TEST_CASE("A zero-width or tiny hinge range locks the joint", "[edge][limits]") {
+  SECTION("a 3-joint chain at [90, 90] degrees and just wider") {
+    for (const float width : {0.0f, 1e-8f, 1e-6f, 1e-3f}) {
+      CAPTURE(width);
+      ChainSet set = OneChain({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {1.2f, 0.3f, 0.4f});
+      set.limits.push_back(crowdik::HingeLimit({0, 0, 1}, {1, 0, 0}, 90.0f * kDegree,
+                                               90.0f * kDegree + width));
+      set.joints[1].limit = 0;
+      const Output out = SolveSet(set);
+      const glm::vec3 u = glm::normalize(out.poses[2].position_ws - out.poses[1].position_ws);
+      const glm::quat frame = ParentFrame(set.chains[0], set.joints.data(), out.poses.data(), 1);
+      const float bend = HingeBend(set.limits[0], frame, u);
+      CHECK(bend >= 90.0f * kDegree - 1e-4f);
+      CHECK(bend <= 90.0f * kDegree + width + 1e-4f);
+      CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_LIMITED));
+      RequireSoundPose(set, out, 0);
+    }
+  }
+  SECTION("random chains with zero and tiny ranges") {
+    TestRng rng(111);
+    ChainSet set;
+    std::vector<std::pair<float, float>> ranges;
+    for (int k = 0; k < 2000; ++k) {
+      ChainSet one = OneChain(BentPositions(rng, 2 + k % 5, rng.Direction()), rng.Direction());
+      one.chains[0].root_parent_rotation_ws = rng.Rotation();
+      for (std::uint32_t i = 0; i + 1 < one.chains[0].joint_count; ++i) {
+        const glm::vec3 axis = rng.Direction();
+        const glm::vec3 reference = glm::normalize(glm::cross(axis, rng.Direction()));
+        const float lo = rng.Range(-170.0f, 170.0f) * kDegree;
+        const float widths[] = {0.0f, 1e-9f, 1e-7f, 1e-5f, 1e-3f};
+        const float hi = lo + widths[static_cast<int>(rng.Range(0.0f, 4.999f))];
+        one.joints[i].limit = static_cast<std::uint32_t>(one.limits.size());
+        one.limits.push_back(crowdik::HingeLimit(axis, reference, lo, hi));
+        ranges.emplace_back(lo, hi);
+      }
+      Append(set, one);
+    }
+    const Output out = SolveSet(set);
+    Violations violations;
+    std::size_t checked = 0;
+    for (std::size_t ci = 0; ci < set.chains.size(); ++ci) {
+      const Chain& c = set.chains[ci];
+      const ChainStatus& st = out.statuses[ci];
+      // Limits act in ForwardReach and StretchToward: an unsolved input pose need not obey them.
+      if (st.iterations == 0 && !IsFlagged(st, CROWDIK_STATUS_UNREACHABLE)) continue;
+      const Joint* in = InputOf(set, c);
+      const JointPose* o = OutputOf(out, c);
+      for (std::uint32_t i = 0; i < c.effector; ++i) {
+        const auto [lo, hi] = ranges[in[i].limit];
+        const glm::vec3 u = glm::normalize(o[i + 1].position_ws - o[i].position_ws);
+        const float bend = HingeBend(set.limits[in[i].limit], ParentFrame(c, in, o, i), u);
+        ++checked;
+        if (!(bend >= lo - 1e-4f && bend <= hi + 1e-4f))
+          violations.Add("chain ", ci, " joint ", i, ": bend ", bend / kDegree, " deg, range [",
+                         lo / kDegree, ", ", hi / kDegree, "]");
+      }
+    }
+    WARN("zero and tiny hinge ranges: " << checked << " joints checked");
+    REQUIRE_NONE(violations);
+  }
+}
+
+TEST_CASE("A target inside the inner radius is UNREACHABLE", "[edge]") {
+  // Bones of 2 m and 0.5 m: no pose puts the tip nearer than 1.5 m to the root.
+  ChainSet set = OneChain({{0, 0, 0}, {2, 0, 0}, {2, 0.5f, 0}}, {0.22f, 0.0f, 0.0f});
+  set.chains[0].max_iterations = 100;
+  const Output out = SolveSet(set);
+  CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_UNREACHABLE));
+  CHECK_FALSE(IsFlagged(out.statuses[0], CROWDIK_STATUS_REACHED));
+  CHECK(out.statuses[0].distance == Approx(1.5f - 0.22f).margin(1e-3));
+  RequireSoundPose(set, out, 0);
+  // Just outside the inner radius: reachable, and reached.
+  set.chains[0].target_position_ws = {1.0f, 1.2f, 0.0f};
+  const Output reachable = SolveSet(set);
+  CHECK(reachable.statuses[0].flags == CROWDIK_STATUS_REACHED);
+}
+
+TEST_CASE("A cone keeps the bone's length and angle for a direction opposite its axis",
+          "[edge][limits]") {
+  const glm::vec3 axis = glm::normalize(glm::vec3(1, 1, 1));
+  for (const float degrees : {10.0f, 38.0f, 100.0f, 170.0f}) {
+    CAPTURE(degrees);
+    // One 1 m bone along the axis; the target exactly opposite, inside the reach.
+    ChainSet set = OneChain({{0, 0, 0}, axis}, -axis * 0.5f);
+    set.limits.push_back(crowdik::ConeLimit(axis, degrees * kDegree));
+    set.joints[0].limit = 0;
+    const Output out = SolveSet(set);
+    const glm::vec3 bone = out.poses[1].position_ws - out.poses[0].position_ws;
+    CHECK(glm::length(bone) == Approx(1.0f).margin(1e-5));
+    CHECK(AngleBetween(bone, axis) <= degrees * kDegree + 1e-5f);
+    CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_LIMITED));
+  }
+}
+
+TEST_CASE("Joints past a mid-chain effector stay rigid at a partial IK weight", "[edge]") {
+  // Four joints 1 m apart, effector 1, an orientation target half a turn from the effector's
+  // rotation: the blend must turn the tail as one body, not each joint to its own hemisphere.
+  TestRng rng(121);
+  Violations violations;
+  for (int k = 0; k < 2000; ++k) {
+    ChainSet set = OneChain({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}, {0.5f, 0.5f, 0.0f});
+    const glm::quat r = rng.Rotation();
+    for (Joint& j : set.joints) j.rotation_ws = r;
+    Chain& c = set.chains[0];
+    c.effector = 1;
+    c.ik_weight = 0.5f;
+    c.orientation_weight = 1.0f;
+    set.joints[1].orientation_weight = 1.0f;
+    c.target_rotation_ws = glm::normalize(glm::angleAxis(std::numbers::pi_v<float>, rng.Direction()) * r);
+    const Output out = SolveSet(set);
+    const JointPose* o = out.poses.data();
+    const glm::quat move = o[1].rotation_ws * glm::conjugate(set.joints[1].rotation_ws);
+    for (std::uint32_t j = 2; j < 4; ++j) {
+      const glm::vec3 rigid = o[1].position_ws + move * (set.joints[j].position_ws - set.joints[1].position_ws);
+      const float off = glm::length(o[j].position_ws - rigid);
+      const float turn = QuatDifference(o[j].rotation_ws, move * set.joints[j].rotation_ws);
+      if (!(off <= 1e-4f) || !(turn <= 1e-4f))
+        violations.Add("case ", k, " joint ", j, ": ", off, " m from its rigid place, rotation off by ", turn);
+    }
+  }
+  REQUIRE_NONE(violations);
+}
+
+TEST_CASE("REACHED and UNREACHABLE exclude each other", "[edge]") {
+  // A resting straight chain, rotated: its float length can exceed the float sum of its bones
+  // by a rounding step, while its tip is on the target.
+  TestRng rng(131);
+  ChainSet set;
+  for (int k = 0; k < 3000; ++k) {
+    const glm::vec3 d = rng.Direction();
+    const glm::vec3 root = rng.Direction() * rng.Range(0.0f, 3.0f);
+    std::vector<glm::vec3> p{root};
+    for (int i = 0; i < 4; ++i) p.push_back(p.back() + d * rng.Range(0.05f, 0.4f));
+    ChainSet one = OneChain(p, p.back());
+    one.chains[0].tolerance = 1e-3f;
+    Append(set, one);
+  }
+  const Output out = SolveSet(set);
+  std::size_t both = 0, reached = 0;
+  for (const ChainStatus& s : out.statuses) {
+    both += IsFlagged(s, CROWDIK_STATUS_REACHED) && IsFlagged(s, CROWDIK_STATUS_UNREACHABLE);
+    reached += IsFlagged(s, CROWDIK_STATUS_REACHED);
+  }
+  CHECK(both == 0);
+  CHECK(reached == set.chains.size());
+  for (const BatchKind kind : kBatchKinds) {
+    const Solved s = SolveRandom(kind);
+    for (const ChainStatus& st : s.out.statuses)
+      REQUIRE_FALSE((IsFlagged(st, CROWDIK_STATUS_REACHED) && IsFlagged(st, CROWDIK_STATUS_UNREACHABLE)));
+  }
+}
+
+TEST_CASE("Rotations at the edge of the unit tolerance keep bone lengths", "[edge]") {
+  // |q|^2 = 1.0009 is accepted as unit (within 1e-3): the solvers normalise before use.
+  const float scale = std::sqrt(1.0009f);
+  crowdik::RandomChainsDesc desc;
+  desc.seed = 141;
+  desc.degenerate = false;
+  ChainSet set = crowdik::RandomChains(desc);
+  for (Joint& j : set.joints) j.rotation_ws = j.rotation_ws * scale;
+  for (Chain& c : set.chains) {
+    c.target_rotation_ws = c.target_rotation_ws * scale;
+    c.root_parent_rotation_ws = c.root_parent_rotation_ws * scale;
+  }
+  const Output out = SolveSet(set);
+  Violations violations;
+  for (std::size_t ci = 0; ci < set.chains.size(); ++ci) {
+    const Chain& c = set.chains[ci];
+    REQUIRE_FALSE(IsFlagged(out.statuses[ci], CROWDIK_STATUS_INVALID));
+    const Joint* in = InputOf(set, c);
+    const JointPose* o = OutputOf(out, c);
+    for (std::uint32_t i = 0; i + 1 < c.joint_count; ++i) {
+      const float want = glm::length(in[i + 1].position_ws - in[i].position_ws);
+      const float got = glm::length(o[i + 1].position_ws - o[i].position_ws);
+      if (!(std::abs(got - want) <= 1e-5f * std::max(1.0f, want)))
+        violations.Add("chain ", ci, " bone ", i, ": ", got, " m, input ", want, " m");
+    }
+  }
+  REQUIRE_NONE(violations);
 }

@@ -277,15 +277,13 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     REQUIRE(error);
     CHECK_THAT(error.message, Catch::Contains("chain 0 has 64 joints"));
   }
-  SECTION("a chain longer than a buffer and than any chain is flagged, not refused") {
-    vk::ChainSolverDesc solver_desc;
-    solver_desc.max_buffer_bytes = 4096;
-    auto solver = MakeSolver(*context, solver_desc);
+  SECTION("a chain longer than any chain may be refuses the batch, as on the CPU") {
+    auto solver = MakeSolver(*context);
     RandomChainsDesc long_desc = desc;
     long_desc.count = 3;
     long_desc.min_joints = long_desc.max_joints = 4;
     ChainSet three = RandomChains(long_desc);
-    // Make chain 1 claim 200 joints (more than CROWDIK_MAX_JOINTS and than 4096 bytes hold).
+    // Make chain 1 claim 200 joints (more than CROWDIK_MAX_JOINTS).
     const std::uint32_t extra = 200 - three.chains[1].joint_count;
     three.joints.insert(three.joints.begin() + three.chains[2].joint_offset, extra,
                         three.joints[three.chains[1].joint_offset]);
@@ -293,11 +291,9 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     three.chains[2].joint_offset += extra;
     Outputs gpu(three), cpu_out(three);
     const vk::Error error = solver->Solve(three.Batch(), gpu.View());
-    INFO(error.message);
-    REQUIRE_FALSE(error);
-    REQUIRE(cpu::Solve(three.Batch(), cpu_out.View()).empty());
-    CHECK(gpu.statuses[1].flags == CROWDIK_STATUS_INVALID);
-    CHECK(CompareOutputs(three.Batch(), cpu_out.View(), gpu.View()).BitIdentical());
+    REQUIRE(error);
+    CHECK_THAT(error.message, Catch::Contains("chain 1 has 200 joints"));
+    CHECK(cpu::Solve(three.Batch(), cpu_out.View()) == error.message);
   }
   SECTION("unsupported workgroup size") {
     vk::ChainSolverDesc solver_desc;

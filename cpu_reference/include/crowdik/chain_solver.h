@@ -57,7 +57,8 @@ std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned t
 // Hinge: the bone's bend from `reference` (perpendicular to `axis`) stays within min_angle ..
 // max_angle, positive toward the side that a turn about `axis` takes `reference` to; the plane
 // of the bend is free (the parent may twist), so a pole decides it. Requires min <= max; a range
-// of a full turn or more constrains nothing.
+// of a full turn or more constrains nothing (no hinge is stored), one narrower than 1e-5 rad
+// locks the joint at its middle (min == max: a locked joint).
 JointLimit HingeLimit(glm::vec3 axis_ls, glm::vec3 reference_ls, float min_angle, float max_angle);
 // Cone: the bone stays within half_angle (0..pi) of `axis`.
 JointLimit ConeLimit(glm::vec3 axis_ls, float half_angle);

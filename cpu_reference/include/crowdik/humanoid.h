@@ -30,6 +30,13 @@ struct Rig {
   int ChainIndex(std::string_view name) const;
 };
 
+// An upper bound on the loop trips one humanoid's solve makes in the kernel (all chains at
+// their iteration caps). LoadRig and ValidateHumanoidBatch refuse a rig above
+// CROWDIK_LOOP_TRIP_BUDGET (layout.h): llvmpipe would silently cut its loops short.
+std::uint64_t HumanoidLoopTrips(const Rig& rig);
+// Empty when the rig's solve fits CROWDIK_LOOP_TRIP_BUDGET, else a sentence naming the chains.
+std::string CheckLoopTrips(const Rig& rig);
+
 // Parses and checks a rig description. Returns false and a message naming the bad joint or
 // chain (cycle in parents, index or name out of range, chain not a parent path, zero-length
 // bone where a direction is needed, ...) when the rig is unusable.

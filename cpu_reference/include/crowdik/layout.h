@@ -33,6 +33,12 @@ namespace crowdik {
 #define CROWDIK_MAX_JOINTS 64
 // Largest iteration cap accepted in Chain::max_iterations.
 #define CROWDIK_MAX_ITERATIONS 1024
+// llvmpipe (Mesa's gallivm) ends every loop of a SIMD group of 8 invocations, silently, once
+// the group has run 65,535 loop trips in one dispatch (LP_MAX_TGSI_LOOP_ITERATIONS: one counter
+// for all the loops of a shader, not reset between them). Each kernel keeps a dispatch's trips
+// below this budget by construction: the chain kernel splits long solves over several
+// dispatches, and rigs whose humanoid solve could exceed it are refused (HumanoidLoopTrips).
+#define CROWDIK_LOOP_TRIP_BUDGET 49152u
 // Joint::limit value for "this joint has no limit".
 #define CROWDIK_NO_LIMIT 0xFFFFFFFFu
 
@@ -43,15 +49,20 @@ namespace crowdik {
 
 // ChainStatus::flags bits.
 #define CROWDIK_STATUS_REACHED 1u      // final distance to target <= tolerance
-#define CROWDIK_STATUS_UNREACHABLE 2u  // target beyond the chain's reach: stretched toward it
+#define CROWDIK_STATUS_UNREACHABLE 2u  // not REACHED, and the target lies outside the shell the
+                                       // effector can reach: farther from the root than the
+                                       // chain's reach (stretched toward it) or nearer than its
+                                       // longest bone less the others
 #define CROWDIK_STATUS_LIMITED 4u      // a joint limit clamped a bone in the final pass
 #define CROWDIK_STATUS_INVALID 8u      // input rejected: output is the input pose, untouched
+// Kernel-internal, never in a returned status: the chain's solve goes on in the next dispatch.
+#define CROWDIK_STATUS_IN_PROGRESS 0x80000000u
 
 // One chain to solve. Its joints are joints[joint_offset .. joint_offset + joint_count), root
 // first. All positions and directions in world space (_ws), metres by convention.
 struct Chain {
   CROWDIK_UINT joint_offset;    // first joint in the batch's joint array
-  CROWDIK_UINT joint_count;     // 2 .. CROWDIK_MAX_JOINTS
+  CROWDIK_UINT joint_count;     // 2 .. CROWDIK_MAX_JOINTS (more: the batch is refused)
   CROWDIK_UINT effector;        // 1 .. joint_count-1; joints past it move rigidly with it
   CROWDIK_UINT max_iterations;  // FABRIK iteration cap, 0 .. CROWDIK_MAX_ITERATIONS
   CROWDIK_VEC3(target_position_ws);

@@ -65,6 +65,13 @@ struct ChainSolverDesc {
   // Largest buffer the solver allocates (0 = the device's maxStorageBufferRange, at most
   // 256 MiB). Batches that need more are solved in chunks.
   std::uint64_t max_buffer_bytes = 0;
+  // Fill the output buffers with 0xff bytes (NaN) before each chunk, so that an output the
+  // kernel failed to write can never pass for a result. On by default in debug builds.
+#ifdef NDEBUG
+  bool poison_outputs = false;
+#else
+  bool poison_outputs = true;
+#endif
 };
 
 // Wall-clock milliseconds of the last Solve, summed over its chunks.
@@ -73,6 +80,7 @@ struct SolveTimings {
   double dispatch_ms = 0.0;  // submit + wait: the kernel alone
   double readback_ms = 0.0;  // results copied out
   std::uint32_t chunks = 0;
+  std::uint32_t dispatches = 0;  // more than chunks when long solves are split (layout.h)
 };
 
 // The FABRIK kernel (shaders/chain_solver.comp). Creates its pipeline once; buffers grow to the
