@@ -28,6 +28,7 @@ struct ChainsOptions {
   std::uint64_t seed = 1;
   std::uint32_t max_joints = CROWDIK_MAX_JOINTS;
   unsigned threads = 0;
+  bool wide = false;
   vk::ContextDesc device;
 };
 
@@ -61,6 +62,7 @@ int SolveChains(const ChainsOptions& o) {
   desc.count = o.count;
   desc.seed = o.seed;
   desc.max_joints = o.max_joints;
+  desc.wide = o.wide;
   const ChainSet set = RandomChains(desc);
   std::vector<JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
   std::vector<ChainStatus> cpu_statuses(set.chains.size()), gpu_statuses(set.chains.size());
@@ -84,14 +86,16 @@ int SolveChains(const ChainsOptions& o) {
   const unsigned threads = o.threads == 0 ? std::thread::hardware_concurrency() : o.threads;
   std::printf("device: %s (%s, %s)\n", context->device().name.c_str(),
               context->device().type.c_str(), context->driver().c_str());
-  std::printf("chains: %u (seed %llu, 2-%u joints, %zu joints in all)\n", o.count,
-              static_cast<unsigned long long>(o.seed), o.max_joints, set.joints.size());
+  std::printf("chains: %u (seed %llu, 2-%u joints, %zu joints in all%s)\n", o.count,
+              static_cast<unsigned long long>(o.seed), o.max_joints, set.joints.size(),
+              o.wide ? ", wide distributions" : "");
   std::printf("matched: %zu of %zu chains bit for bit (largest difference: position %.3g m, "
               "rotation %.3g)\n", d.chains - d.chains_differing, d.chains, d.max_position,
               d.max_rotation);
   std::printf("cpu reference (%u threads): %.0f chains/s\n", threads, o.count / cpu_s);
   std::printf("vulkan kernel: %.0f chains/s end to end, %.0f chains/s dispatch only "
-              "(%u chunks)\n", o.count / gpu_s, o.count / (t.dispatch_ms * 1e-3), t.chunks);
+              "(%u chunks, %u dispatches)\n", o.count / gpu_s, o.count / (t.dispatch_ms * 1e-3),
+              t.chunks, t.dispatches);
   return d.BitIdentical() || !context->is_lavapipe() ? 0 : 2;
 }
 
@@ -112,6 +116,9 @@ int main(int argc, char** argv) {
   chains_cmd->add_option("--device", chains.device.device_name, "Use the device whose name contains this");
   chains_cmd->add_option("--device-index", chains.device.device_index, "Use the device with this index");
   chains_cmd->add_flag("--validation", chains.device.validation, "Enable the Khronos validation layer");
+  chains_cmd->add_flag("--wide", chains.wide,
+                       "Draw from wide distributions: bones 1e-3 to 1e2 m, roots to 1e9 m, "
+                       "iteration caps to the maximum, locked hinges, rotations at the unit tolerance");
   std::string picture_path = "crowdik_chains.svg";
   CLI::App* picture = app.add_subcommand("picture", "Write an SVG of a few solved chains");
   picture->add_option("--out", picture_path, "Where to write the SVG");

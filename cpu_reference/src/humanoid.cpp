@@ -351,14 +351,15 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
 // CarryUnsolved and the stores run over the joints (at most 6 loops), GroundFeet and the checks
 // over the legs, PullSubBase over the chains and the arm bones; each chain copies its joints in
 // and out and runs the chain solver: Validate, Setup, Rotations, CarryTail and BlendWithInput
-// over its joints (at most 10 loops) and, per iteration, 3 * joints + 4 trips (see
-// host/src/chain_solver_vk.cpp). Each loop is counted once more for its entry.
+// over its joints (at most 10 loops) and, per iteration, AlignToPole, BackwardReach and
+// ForwardReach over the bones up to the effector and the iteration loop itself: 3 * effector + 4
+// trips. Each loop is counted once more for its entry.
 std::uint64_t HumanoidLoopTrips(const Rig& rig) {
   const std::uint64_t joints = rig.joints.size(), chains = rig.chains.size();
   std::uint64_t trips = 6 * (joints + 1) + 3 * (CROWDIK_MAX_LEGS + 1) + chains * (CROWDIK_MAX_RIG_CHAIN_JOINTS + 2);
   for (const RigChain& c : rig.chains)
     trips += 12 * (std::uint64_t{c.joint_count} + 1) +
-             std::uint64_t{c.max_iterations} * (3 * std::uint64_t{c.joint_count} + 4);
+             std::uint64_t{c.max_iterations} * (3 * std::uint64_t{c.effector} + 4);
   return trips;
 }
 
@@ -369,11 +370,11 @@ std::string CheckLoopTrips(const Rig& rig) {
   for (std::size_t c = 0; c < rig.chains.size(); ++c)
     chains += (c == 0 ? "" : ", ") +
               (c < rig.chain_names.size() ? "'" + rig.chain_names[c] + "'" : "chain " + std::to_string(c)) +
-              " " + std::to_string(rig.chains[c].max_iterations) + " x " +
-              std::to_string(rig.chains[c].joint_count) + " joints";
+              " " + std::to_string(rig.chains[c].max_iterations) + " x effector " +
+              std::to_string(rig.chains[c].effector);
   return "the rig's chains iterate too long for one kernel dispatch: up to " + std::to_string(trips) +
          " loop trips per humanoid, more than " + std::to_string(CROWDIK_LOOP_TRIP_BUDGET) +
-         " (CROWDIK_LOOP_TRIP_BUDGET; about iterations x (3 x joints + 4) per chain); lower the "
+         " (CROWDIK_LOOP_TRIP_BUDGET; about iterations x (3 x effector + 4) per chain); lower the "
          "iterations of " + chains;
 }
 

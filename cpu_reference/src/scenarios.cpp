@@ -24,6 +24,14 @@ constexpr glm::vec3 kUp{0.0f, 1.0f, 0.0f};
 using detail::Mix64;
 using detail::Rng;
 
+// Powers of ten as exact float literals: the generator uses no pow.
+constexpr float kDecades[] = {1e-3f, 1e-2f, 1e-1f, 1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f, 1e8f};
+
+// Log-uniform in [10^lo, 10^(hi+1)), decades counted from 1e-3 (0) to 1e8 (11).
+float Decades(Rng& rng, std::uint32_t lo, std::uint32_t hi) {
+  return kDecades[rng.Between(lo, hi)] * rng.Range(1.0f, 10.0f);
+}
+
 // One generator per chain, so that chain c is the same whatever desc.count is: a smaller batch
 // is a prefix of a larger one, and a failing chain can be rebuilt alone.
 Rng ChainRng(std::uint64_t seed, std::uint32_t c) { return Rng(Mix64(seed) ^ Mix64(c)); }
@@ -89,6 +97,12 @@ Limb StraightLimb(Rng& rng, std::uint32_t joint_count) {
     limb.direction.push_back(d);
   }
   return limb;
+}
+
+// Wide batches: every bone's length log-uniform from 1e-3 to 1e2 m.
+void WidenBones(Rng& rng, Limb& limb) {
+  for (float& length : limb.length)
+    if (length > 0.0f) length = Decades(rng, 0, 4);
 }
 
 // Appends the limb's joints: positions from the root along the bones, each rotation the arc
@@ -163,7 +177,7 @@ void MaybeAddPole(Rng& rng, Chain& c) {
 // A limit for a bone whose input direction in its parent's frame is `bone_ls`, centred on the
 // input pose (the input pose satisfies it): a hinge about an axis perpendicular to the bone
 // with the bone at angle 0 of an elbow-like range, or a cone about the bone; some with twist.
-JointLimit RandomLimit(Rng& rng, glm::vec3 bone_ls) {
+JointLimit RandomLimit(Rng& rng, glm::vec3 bone_ls, bool wide) {
   JointLimit limit{};
   if (rng.Chance(0.5f)) {
     glm::vec3 axis{};
@@ -172,7 +186,12 @@ JointLimit RandomLimit(Rng& rng, glm::vec3 bone_ls) {
       if (glm::dot(axis, axis) > 0.01f) break;
     }
     const float min_angle = -rng.Range(0.0f, 30.0f) * kDegree;
-    const float max_angle = rng.Range(60.0f, 150.0f) * kDegree;
+    float max_angle = rng.Range(60.0f, 150.0f) * kDegree;
+    // Zero-width, tiny (locked by HingeLimit) and just-wide-enough ranges.
+    if (wide && rng.Chance(0.2f)) {
+      const float width = rng.Range(0.0f, 2e-5f);
+      max_angle = min_angle + (rng.Chance(0.5f) ? width : 0.0f);
+    }
     limit = HingeLimit(glm::normalize(axis), bone_ls, min_angle, max_angle);
   } else {
     limit = ConeLimit(bone_ls, rng.Range(20.0f, 90.0f) * kDegree);
@@ -187,7 +206,7 @@ JointLimit RandomLimit(Rng& rng, glm::vec3 bone_ls) {
 
 // About half the joints before the effector get a limit. The parent frame of joint i is the
 // input rotation of joint i-1 (no swing yet), root_parent_rotation_ws for the root.
-void MaybeAddLimits(ChainSet& set, Rng& rng, const Chain& c) {
+void MaybeAddLimits(ChainSet& set, Rng& rng, const Chain& c, bool wide) {
   if (!rng.Chance(0.3f)) return;
   Joint* j = JointsOf(set, c);
   for (std::uint32_t i = 0; i < c.effector; ++i) {
@@ -196,7 +215,7 @@ void MaybeAddLimits(ChainSet& set, Rng& rng, const Chain& c) {
     const glm::quat frame = i == 0 ? c.root_parent_rotation_ws : j[i - 1].rotation_ws;
     const glm::vec3 bone_ls = glm::normalize(glm::conjugate(frame) * glm::normalize(bone));
     j[i].limit = static_cast<std::uint32_t>(set.limits.size());
-    set.limits.push_back(RandomLimit(rng, bone_ls));
+    set.limits.push_back(RandomLimit(rng, bone_ls, wide));
   }
 }
 
@@ -213,6 +232,26 @@ void MaybeAddOrientationTarget(ChainSet& set, Rng& rng, Chain& c) {
 void DrawIkWeight(Rng& rng, Chain& c) {
   const float pick = rng.Unit();
   c.ik_weight = pick < 0.2f ? rng.Range(0.05f, 0.95f) : pick < 0.25f ? 0.0f : 1.0f;
+}
+
+// Wide batches: iteration caps up to the maximum, 2 % at the maximum with tolerance 0 (they run
+// every iteration), tolerances relative to the chain's size, and 10 % of the chains with every
+// rotation scaled to |q|^2 = 1 +- 0.0009, inside the accepted 1e-3.
+void WidenSettings(ChainSet& set, Rng& rng, Chain& c) {
+  const float pick = rng.Unit();
+  if (pick < 0.02f) {
+    c.max_iterations = CROWDIK_MAX_ITERATIONS;
+    c.tolerance = 0.0f;
+  } else if (pick < 0.2f) {
+    c.max_iterations = rng.Between(0, CROWDIK_MAX_ITERATIONS);
+  }
+  c.tolerance = c.tolerance * Reach(set, c);
+  if (!rng.Chance(0.1f)) return;
+  const float scale = std::sqrt(rng.Chance(0.5f) ? 1.0009f : 0.9991f);
+  Joint* j = JointsOf(set, c);
+  for (std::uint32_t i = 0; i < c.joint_count; ++i) j[i].rotation_ws = j[i].rotation_ws * scale;
+  c.target_rotation_ws = c.target_rotation_ws * scale;
+  c.root_parent_rotation_ws = c.root_parent_rotation_ws * scale;
 }
 
 // Straight limbs (kStraightOnLine*): a target on their own line, inside reach.
@@ -324,17 +363,19 @@ void AddChain(ChainSet& set, Rng& rng, const RandomChainsDesc& desc) {
   Limb limb = straight ? StraightLimb(rng, joint_count) : BentLimb(rng, joint_count);
   if (kind == Degenerate::kZeroLengthBone) limb.length[rng.Between(0, joint_count - 2)] = 0.0f;
 
+  if (desc.wide) WidenBones(rng, limb);
   Chain c = PlainChain(rng, static_cast<std::uint32_t>(set.joints.size()), joint_count);
-  const glm::vec3 root = rng.InCube() * 5.0f;
+  const glm::vec3 root = rng.InCube() * (desc.wide ? Decades(rng, 3, 11) * 0.98f : 5.0f);
   AddJoints(set, rng, limb, root);
   if (desc.features) {
     MaybeMidChainEffector(rng, c);
     MaybeAddPole(rng, c);
-    MaybeAddLimits(set, rng, c);
+    MaybeAddLimits(set, rng, c, desc.wide);
     MaybeAddOrientationTarget(set, rng, c);
     DrawIkWeight(rng, c);
   }
   PlaceTarget(set, rng, c);
+  if (desc.wide) WidenSettings(set, rng, c);
   ApplyDegenerate(set, rng, c, kind);
   set.chains.push_back(c);
 }

@@ -259,6 +259,15 @@ TEST_CASE("The default humanoid rig has 22 joints and the 5 chains in solve orde
   CHECK(std::memcmp(loaded.chains.data(), rig.chains.data(), rig.chains.size() * sizeof(RigChain)) == 0);
 }
 
+TEST_CASE("LoadRig refuses a rig whose chains iterate past the kernels' loop budget",
+          "[humanoid][rig]") {
+  // The default rig with every chain at 1,024 iterations: up to ~80,000 loop trips per
+  // humanoid, which llvmpipe would cut short at 65,535 without a word.
+  json doc = json::parse(DefaultRigText());
+  for (json& c : doc["chains"]) c["iterations"] = CROWDIK_MAX_ITERATIONS;
+  RequireRefused(doc.dump(), {"loop trips", "'leg_l' 1024 x effector 2", "lower the iterations"});
+}
+
 TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
   json doc = DefaultRigJson();
   SECTION("a parent listed after its child (a cycle)") {

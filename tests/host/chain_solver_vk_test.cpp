@@ -122,6 +122,109 @@ TEST_CASE("Plain FABRIK chains of every length match, in chunks and odd workgrou
   RequireEquivalent(*context, set, cpu, gpu);
 }
 
+namespace {
+
+// A chain that iterates to its cap: a random bent limb whose target it cannot reach, a pole.
+ChainSet LongSolve(std::uint32_t joints, std::uint32_t iterations, std::uint64_t seed) {
+  RandomChainsDesc desc;
+  desc.count = 1;
+  desc.seed = seed;
+  desc.min_joints = desc.max_joints = joints;
+  desc.features = false;
+  desc.degenerate = false;
+  ChainSet set = RandomChains(desc);
+  Chain& c = set.chains[0];
+  c.max_iterations = iterations;
+  c.tolerance = 0.0f;
+  // A first bone of 50 m and the target 0.1 m from the root, well inside the inner radius:
+  // no iteration ever reaches it.
+  const glm::vec3 root = set.joints[0].position_ws;
+  const glm::vec3 along = glm::normalize(set.joints[1].position_ws - root) * 50.0f;
+  for (std::uint32_t i = 1; i < joints; ++i) set.joints[i].position_ws += along;
+  c.target_position_ws = root + glm::vec3(0.1f, 0.0f, 0.0f);
+  c.pole_direction_ws = {0.0f, 0.0f, 1.0f};
+  c.pole_weight = 1.0f;
+  return set;
+}
+
+void AppendChains(ChainSet& to, const ChainSet& from) {
+  const auto joint_base = static_cast<std::uint32_t>(to.joints.size());
+  const auto limit_base = static_cast<std::uint32_t>(to.limits.size());
+  for (Chain c : from.chains) {
+    c.joint_offset += joint_base;
+    to.chains.push_back(c);
+  }
+  for (Joint j : from.joints) {
+    if (j.limit != CROWDIK_NO_LIMIT) j.limit += limit_base;
+    to.joints.push_back(j);
+  }
+  to.limits.insert(to.limits.end(), from.limits.begin(), from.limits.end());
+}
+
+}  // namespace
+
+TEST_CASE("Long solves next to short chains in one SIMD group match, at every workgroup size",
+          "[equivalence]") {
+  // llvmpipe cuts every loop of a SIMD group short once the group has made 65,535 loop trips;
+  // a 64-joint chain at 1,024 iterations makes about 200,000. The host splits such solves over
+  // dispatches: the long chains and their 7 neighbours in the group must all come out as on the
+  // CPU, and nothing may be left unwritten (the outputs are poisoned first).
+  auto context = MakeContext();
+  ChainSet set;
+  RandomChainsDesc short_desc;
+  short_desc.count = 1;
+  short_desc.max_joints = 4;
+  for (std::uint32_t k = 0; k < 96; ++k) {
+    if (k % 8 == 3) {
+      const std::uint32_t joints = k % 16 == 3 ? CROWDIK_MAX_JOINTS : 32;
+      AppendChains(set, LongSolve(joints, CROWDIK_MAX_ITERATIONS, 500 + k));
+    } else {
+      short_desc.seed = 600 + k;
+      AppendChains(set, RandomChains(short_desc));
+    }
+  }
+  Outputs cpu_out(set);
+  REQUIRE(cpu::Solve(set.Batch(), cpu_out.View()).empty());
+  std::size_t at_cap = 0;
+  for (const ChainStatus& st : cpu_out.statuses) at_cap += st.iterations == CROWDIK_MAX_ITERATIONS;
+  REQUIRE(at_cap == 12);  // every long chain ran every iteration
+  for (const std::uint32_t local_size : {1u, 8u, 32u, 64u, 256u}) {
+    INFO("local_size " << local_size);
+    vk::ChainSolverDesc desc;
+    desc.local_size = local_size;
+    desc.poison_outputs = true;
+    auto solver = MakeSolver(*context, desc);
+    Outputs gpu(set);
+    const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+    INFO(error.message);
+    REQUIRE_FALSE(error);
+    CHECK(solver->last_timings().dispatches > 1);
+    RequireEquivalent(*context, set, cpu_out, gpu);
+  }
+}
+
+TEST_CASE("Chains drawn from wide distributions match on every output bit", "[equivalence]") {
+  // Bones 1e-3 to 1e2 m in one chain, roots to 1e9 m, caps to 1,024 iterations, locked hinges,
+  // rotations at the edge of the unit tolerance (crowdik chains --wide runs a million of them).
+  auto context = MakeContext();
+  vk::ChainSolverDesc desc;
+  desc.poison_outputs = true;
+  auto solver = MakeSolver(*context, desc);
+  for (const std::uint64_t seed : {71u, 72u}) {
+    RandomChainsDesc wide;
+    wide.count = 6000;
+    wide.seed = seed;
+    wide.wide = true;
+    const ChainSet set = RandomChains(wide);
+    Outputs cpu_out(set), gpu(set);
+    REQUIRE(cpu::Solve(set.Batch(), cpu_out.View(), 0).empty());
+    const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+    INFO(error.message);
+    REQUIRE_FALSE(error);
+    RequireEquivalent(*context, set, cpu_out, gpu);
+  }
+}
+
 TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "[validation]") {
   vk::ContextDesc context_desc;
   context_desc.validation = true;

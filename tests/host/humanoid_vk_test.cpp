@@ -219,6 +219,66 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
               cpu_ms, vk_ms, scenes.size() * kFrames);
 }
 
+TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it is refused",
+          "[humanoid-equivalence]") {
+  // Every chain at tolerance 0 runs to its cap: the caps raised together until the rig's bound
+  // on loop trips (HumanoidLoopTrips) sits just under CROWDIK_LOOP_TRIP_BUDGET.
+  Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
+  Rig rig = DefaultHumanoidRig();
+  terrain.Apply(rig.info);
+  for (RigChain& c : rig.chains) {
+    c.tolerance = 0.0f;
+    c.max_iterations = 0;
+  }
+  while (HumanoidLoopTrips(rig) <= CROWDIK_LOOP_TRIP_BUDGET)
+    for (RigChain& c : rig.chains) ++c.max_iterations;
+  for (RigChain& c : rig.chains) --c.max_iterations;
+  const std::uint64_t trips = HumanoidLoopTrips(rig);
+  std::printf("loop budget rig: chains at %u iterations, %llu loop trips (budget %u)\n",
+              rig.chains[0].max_iterations, static_cast<unsigned long long>(trips),
+              CROWDIK_LOOP_TRIP_BUDGET);
+  REQUIRE(trips > CROWDIK_LOOP_TRIP_BUDGET - 200);
+  REQUIRE(trips <= CROWDIK_LOOP_TRIP_BUDGET);
+
+  CrowdDesc crowd;
+  crowd.count = 200;
+  crowd.seed = 404;
+  crowd.area_min = {0.6f, -1.8f};
+  crowd.area_max = {3.6f, 1.8f};
+  const std::vector<Walker> walkers = MakeCrowd(crowd);
+  auto context = MakeHumanoidContext();
+  vk::ChainSolverDesc desc;
+  desc.poison_outputs = true;
+  vk::Error error;
+  auto solver = vk::HumanoidSolver::Create(*context, desc, error);
+  REQUIRE(solver);
+  Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
+  Animation a;
+  HumanoidDifference d;
+  std::size_t at_cap = 0;
+  for (int frame = 0; frame < 3; ++frame) {
+    AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
+                 a.humanoids, a.locals, a.targets);
+    SolveCpu(rig, terrain, a, cpu);
+    SolveVk(*solver, rig, terrain, a, gpu);
+    d.Add(cpu, gpu);
+    for (std::size_t k = 0; k < cpu.chains.size(); k += rig.chains.size())
+      at_cap += cpu.chains[k].iterations == rig.chains[0].max_iterations;
+    cpu.FeedBack();
+    gpu.FeedBack();
+  }
+  CHECK(at_cap > walkers.size());  // the legs did run to their caps
+  if (context->is_lavapipe()) REQUIRE(d.BitIdentical());
+
+  // One iteration more on each chain: over the budget, refused by both solvers with one message.
+  for (RigChain& c : rig.chains) ++c.max_iterations;
+  const HumanoidBatch batch{&rig, &terrain, a.humanoids, a.locals, a.targets, cpu.states};
+  const std::string refused = cpu::SolveHumanoids(batch, cpu.View());
+  CHECK_THAT(refused, Catch::Contains("loop trips"));
+  CHECK_THAT(refused, Catch::Contains("leg_l"));
+  CHECK(solver->Solve(batch, gpu.View()).message == refused);
+}
+
 TEST_CASE("The kernel flags the same invalid humanoids as the CPU reference, the others bit for bit",
           "[humanoid-equivalence]") {
   auto context = MakeHumanoidContext();

@@ -33,6 +33,11 @@ struct RandomChainsDesc {
   // exactly full reach, target on the line of a straight chain, pole parallel to the chain,
   // NaN or Inf in an input, bad counts, bad limit indices.
   bool degenerate = true;
+  // Wider than a rig ever is, to find what the suites above miss: bone lengths from 1e-3 to
+  // 1e2 m mixed in one chain, roots up to 1e9 m from the origin, iteration caps up to
+  // CROWDIK_MAX_ITERATIONS (some with tolerance 0, so that they run to the cap), zero-width and
+  // tiny hinge ranges, rotations at the edge of the unit tolerance.
+  bool wide = false;
 };
 
 // Builds `desc.count` chains with joint counts in [min_joints, max_joints], laid out one after
