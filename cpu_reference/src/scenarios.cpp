@@ -382,6 +382,20 @@ void AddChain(ChainSet& set, Rng& rng, const RandomChainsDesc& desc) {
 
 }  // namespace
 
+void ChainSet::Append(const ChainSet& other) {
+  const auto joint_base = static_cast<std::uint32_t>(joints.size());
+  const auto limit_base = static_cast<std::uint32_t>(limits.size());
+  for (Chain c : other.chains) {
+    c.joint_offset += joint_base;
+    chains.push_back(c);
+  }
+  for (Joint j : other.joints) {
+    if (j.limit < other.limits.size()) j.limit += limit_base;
+    joints.push_back(j);
+  }
+  limits.insert(limits.end(), other.limits.begin(), other.limits.end());
+}
+
 ChainSet RandomChains(const RandomChainsDesc& desc) {
   assert(2 <= desc.min_joints && desc.min_joints <= desc.max_joints &&
          desc.max_joints <= CROWDIK_MAX_JOINTS);

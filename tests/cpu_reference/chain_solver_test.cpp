@@ -252,21 +252,6 @@ std::vector<glm::vec3> BentPositions(TestRng& rng, std::size_t joint_count, glm:
   return p;
 }
 
-// Appends `from`'s chains, joints and limits to `to`, re-indexing them.
-void Append(ChainSet& to, const ChainSet& from) {
-  const auto joint_base = static_cast<std::uint32_t>(to.joints.size());
-  const auto limit_base = static_cast<std::uint32_t>(to.limits.size());
-  for (Chain c : from.chains) {
-    c.joint_offset += joint_base;
-    to.chains.push_back(c);
-  }
-  for (Joint j : from.joints) {
-    if (j.limit < from.limits.size()) j.limit += limit_base;
-    to.joints.push_back(j);
-  }
-  to.limits.insert(to.limits.end(), from.limits.begin(), from.limits.end());
-}
-
 // Checks for hand-built chains: finite output, bone lengths kept, root in place.
 void RequireSoundPose(const ChainSet& set, const Output& out, std::size_t chain) {
   const Chain& c = set.chains[chain];
@@ -567,7 +552,7 @@ ChainSet LimitedChains(bool hinges, std::vector<HingeRange>& ranges, std::vector
         cones.push_back(half_angle);
       }
     }
-    Append(set, one);
+    set.Append(one);
   }
   return set;
 }
@@ -721,7 +706,7 @@ TEST_CASE("The chain bends toward the pole", "[properties][pole]") {
     one.chains[0].max_iterations = 256;
     const glm::vec3 offset = mid - root;
     started_other_side += glm::dot(offset - axis * glm::dot(offset, axis), pole) < 0.0f;
-    Append(set, one);
+    set.Append(one);
   }
   const Output out = SolveSet(set);
   Violations violations;
@@ -1105,8 +1090,8 @@ namespace {
 ChainSet Sandwich(const ChainSet& middle) {
   TestRng rng(70);
   ChainSet set = OneChain(BentPositions(rng, 5, {1, 0, 0}), {1.2f, 0.5f, 0.3f});
-  Append(set, middle);
-  Append(set, OneChain(BentPositions(rng, 6, {-1, 0, 0}), {-1.3f, 0.2f, 0.4f}));
+  set.Append(middle);
+  set.Append(OneChain(BentPositions(rng, 6, {-1, 0, 0}), {-1.3f, 0.2f, 0.4f}));
   return set;
 }
 
@@ -1223,7 +1208,7 @@ TEST_CASE("BadCounts", "[edge][invalid]") {
 TEST_CASE("ValidateBatchRejectsOverlap", "[edge][batch]") {
   TestRng rng(73);
   ChainSet set;
-  for (int k = 0; k < 3; ++k) Append(set, OneChain(BentPositions(rng, 3, {}), {0.1f, 0.2f, 0.3f}));
+  for (int k = 0; k < 3; ++k) set.Append(OneChain(BentPositions(rng, 3, {}), {0.1f, 0.2f, 0.3f}));
   set.joints.push_back(set.joints.back());  // one joint no chain uses
   const JointPose sentinel{glm::vec3(7.0f), glm::quat(0.0f, 7.0f, 0.0f, 0.0f)};
   std::vector<JointPose> poses(set.joints.size(), sentinel);
@@ -1254,7 +1239,7 @@ TEST_CASE("ValidateBatchRejectsOverlap", "[edge][batch]") {
   }
   SECTION("a chain longer than CROWDIK_MAX_JOINTS") {
     ChainSet bad;
-    Append(bad, OneChain(BentPositions(rng, CROWDIK_MAX_JOINTS + 1, {}), {0.1f, 0.2f, 0.3f}));
+    bad.Append(OneChain(BentPositions(rng, CROWDIK_MAX_JOINTS + 1, {}), {0.1f, 0.2f, 0.3f}));
     std::vector<JointPose> p(bad.joints.size());
     std::vector<ChainStatus> st(bad.chains.size());
     REQUIRE_THAT(message(bad, p, st), Catch::Contains("chain 0 has 65 joints"));
@@ -1348,7 +1333,7 @@ TEST_CASE("A zero-width or tiny hinge range locks the joint", "[edge][limits]") 
         one.limits.push_back(crowdik::HingeLimit(axis, reference, lo, hi));
         ranges.emplace_back(lo, hi);
       }
-      Append(set, one);
+      set.Append(one);
     }
     const Output out = SolveSet(set);
     Violations violations;
@@ -1448,7 +1433,7 @@ TEST_CASE("REACHED and UNREACHABLE exclude each other", "[edge]") {
     for (int i = 0; i < 4; ++i) p.push_back(p.back() + d * rng.Range(0.05f, 0.4f));
     ChainSet one = OneChain(p, p.back());
     one.chains[0].tolerance = 1e-3f;
-    Append(set, one);
+    set.Append(one);
   }
   const Output out = SolveSet(set);
   std::size_t both = 0, reached = 0;

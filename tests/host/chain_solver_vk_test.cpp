@@ -147,20 +147,6 @@ ChainSet LongSolve(std::uint32_t joints, std::uint32_t iterations, std::uint64_t
   return set;
 }
 
-void AppendChains(ChainSet& to, const ChainSet& from) {
-  const auto joint_base = static_cast<std::uint32_t>(to.joints.size());
-  const auto limit_base = static_cast<std::uint32_t>(to.limits.size());
-  for (Chain c : from.chains) {
-    c.joint_offset += joint_base;
-    to.chains.push_back(c);
-  }
-  for (Joint j : from.joints) {
-    if (j.limit != CROWDIK_NO_LIMIT) j.limit += limit_base;
-    to.joints.push_back(j);
-  }
-  to.limits.insert(to.limits.end(), from.limits.begin(), from.limits.end());
-}
-
 }  // namespace
 
 TEST_CASE("Long solves next to short chains in one SIMD group match, at every workgroup size",
@@ -177,10 +163,10 @@ TEST_CASE("Long solves next to short chains in one SIMD group match, at every wo
   for (std::uint32_t k = 0; k < 96; ++k) {
     if (k % 8 == 3) {
       const std::uint32_t joints = k % 16 == 3 ? CROWDIK_MAX_JOINTS : 32;
-      AppendChains(set, LongSolve(joints, CROWDIK_MAX_ITERATIONS, 500 + k));
+      set.Append(LongSolve(joints, CROWDIK_MAX_ITERATIONS, 500 + k));
     } else {
       short_desc.seed = 600 + k;
-      AppendChains(set, RandomChains(short_desc));
+      set.Append(RandomChains(short_desc));
     }
   }
   Outputs cpu_out(set);

@@ -18,6 +18,8 @@ struct ChainSet {
   std::vector<JointLimit> limits;
 
   ChainBatch Batch() const { return {chains, joints, limits}; }
+  // Appends another set's chains, joints and limits after these, re-indexing them.
+  void Append(const ChainSet& other);
 };
 
 struct RandomChainsDesc {
