@@ -130,7 +130,10 @@ void Setup() {
   direction_limits = false;
   for (uint i = 0u; i < e; ++i) direction_limits = direction_limits || HasDirectionLimit(i);
   orientation_pull = chain.orientation_weight > 0.0;
-  for (uint i = 0u; i < n; ++i) p[i] = InputPosition(i);
+  for (uint i = 0u; i < n; ++i) {
+    p[i] = InputPosition(i);
+    q[i] = InputRotation(i);  // read by ParentFrame while iterating, overwritten by Rotations
+  }
   root = InputPosition(0u);
   t = V3(chain.target_position_ws);
   limited = false;
@@ -138,9 +141,11 @@ void Setup() {
 
 vec4 ParentFrame(uint i) {
   if (i == 0u) return QuatNormalize(Q4(chain.root_parent_rotation_ws));
+  // q holds the normalised input rotations until Rotations (Setup): the same values as
+  // InputRotation, without normalising again in every iteration.
   if (bone_length[i - 1u] > kTiny)
-    return QuatMul(SwingBetween(input_dir[i - 1u], dir[i - 1u]), InputRotation(i - 1u));
-  return InputRotation(i - 1u);
+    return QuatMul(SwingBetween(input_dir[i - 1u], dir[i - 1u]), q[i - 1u]);
+  return q[i - 1u];
 }
 
 vec3 ApplyJointLimit(uint i, vec3 u) {

@@ -79,11 +79,12 @@ struct ChainState {
   Vec3 dir[CROWDIK_MAX_JOINTS];  // bone directions as placed by the last ForwardReach
   Vec3 p[CROWDIK_MAX_JOINTS];
   Quat q[CROWDIK_MAX_JOINTS];
+  Quat q_in[CROWDIK_MAX_JOINTS];  // the input rotations, normalised once in Setup
 
   Vec3 InputPosition(std::uint32_t i) const { return joint[i].position_ws; }
   // Every rotation is used normalised (ALGORITHM.md, "Validate"): one accepted as unit within
   // 1e-3 would otherwise scale the bones it turns.
-  Quat InputRotation(std::uint32_t i) const { return QuatNormalize(ToQuat(joint[i].rotation_ws)); }
+  Quat InputRotation(std::uint32_t i) const { return q_in[i]; }
   Quat TargetRotation() const { return QuatNormalize(ToQuat(chain.target_rotation_ws)); }
   Quat RootParentRotation() const { return QuatNormalize(ToQuat(chain.root_parent_rotation_ws)); }
   const JointLimit* Limit(std::uint32_t i) const {
@@ -114,7 +115,10 @@ void Setup(ChainState& s) {
   for (std::uint32_t i = 0; i < s.e; ++i)
     s.direction_limits = s.direction_limits || HasDirectionLimit(s, i);
   s.orientation_pull = s.chain.orientation_weight > 0.0f;
-  for (std::uint32_t i = 0; i < s.n; ++i) s.p[i] = s.InputPosition(i);
+  for (std::uint32_t i = 0; i < s.n; ++i) {
+    s.p[i] = s.InputPosition(i);
+    s.q_in[i] = QuatNormalize(ToQuat(s.joint[i].rotation_ws));
+  }
   s.root = s.InputPosition(0);
   s.t = s.chain.target_position_ws;
   s.limited = false;
