@@ -16,6 +16,7 @@ uint n, e;
 vec3 root, t;
 float reach;
 float inner;  // no pose puts the effector nearer the root (when positive)
+vec4 target_rotation, root_parent;  // the chain's rotations, normalised once in Setup
 bool limited;
 bool direction_limits;  // some bone has a hinge or cone limit
 bool orientation_pull;  // the orientation target pulls some bone
@@ -134,13 +135,15 @@ void Setup() {
     p[i] = InputPosition(i);
     q[i] = InputRotation(i);  // read by ParentFrame while iterating, overwritten by Rotations
   }
+  target_rotation = QuatNormalize(Q4(chain.target_rotation_ws));
+  root_parent = QuatNormalize(Q4(chain.root_parent_rotation_ws));
   root = InputPosition(0u);
   t = V3(chain.target_position_ws);
   limited = false;
 }
 
 vec4 ParentFrame(uint i) {
-  if (i == 0u) return QuatNormalize(Q4(chain.root_parent_rotation_ws));
+  if (i == 0u) return root_parent;
   // q holds the normalised input rotations until Rotations (Setup): the same values as
   // InputRotation, without normalising again in every iteration.
   if (bone_length[i - 1u] > kTiny)
@@ -335,7 +338,7 @@ void Rotations(vec4 orient) {
   }
   vec4 carried = QuatMul(QuatMul(q[e - 1u], QuatConjugate(InputRotation(e - 1u))),
                          InputRotation(e));
-  vec4 target = QuatNormalize(Q4(chain.target_rotation_ws));
+  vec4 target = target_rotation;
   precise float pull = chain.orientation_weight * InputOrientationWeight(e);
   q[e] = pull >= 1.0 ? target : pull > 0.0 ? QuatNlerp(carried, target, pull) : carried;
 }
@@ -393,7 +396,7 @@ bool StartChain() {
   iterations = 0u;
   precise vec3 to_target = t - root;
   root_distance = Length3(to_target);
-  orient = QuatMul(QuatNormalize(Q4(chain.target_rotation_ws)), QuatConjugate(InputRotation(e)));
+  orient = QuatMul(target_rotation, QuatConjugate(InputRotation(e)));
   outside = root_distance > reach || root_distance < inner;
   return true;
 }

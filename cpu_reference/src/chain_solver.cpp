@@ -80,13 +80,12 @@ struct ChainState {
   Vec3 p[CROWDIK_MAX_JOINTS];
   Quat q[CROWDIK_MAX_JOINTS];
   Quat q_in[CROWDIK_MAX_JOINTS];  // the input rotations, normalised once in Setup
+  Quat target_rotation{}, root_parent{};  // the chain's rotations, normalised once in Setup
 
   Vec3 InputPosition(std::uint32_t i) const { return joint[i].position_ws; }
   // Every rotation is used normalised (ALGORITHM.md, "Validate"): one accepted as unit within
   // 1e-3 would otherwise scale the bones it turns.
   Quat InputRotation(std::uint32_t i) const { return q_in[i]; }
-  Quat TargetRotation() const { return QuatNormalize(ToQuat(chain.target_rotation_ws)); }
-  Quat RootParentRotation() const { return QuatNormalize(ToQuat(chain.root_parent_rotation_ws)); }
   const JointLimit* Limit(std::uint32_t i) const {
     return joint[i].limit == CROWDIK_NO_LIMIT ? nullptr : &batch.limits[joint[i].limit];
   }
@@ -119,6 +118,8 @@ void Setup(ChainState& s) {
     s.p[i] = s.InputPosition(i);
     s.q_in[i] = QuatNormalize(ToQuat(s.joint[i].rotation_ws));
   }
+  s.target_rotation = QuatNormalize(ToQuat(s.chain.target_rotation_ws));
+  s.root_parent = QuatNormalize(ToQuat(s.chain.root_parent_rotation_ws));
   s.root = s.InputPosition(0);
   s.t = s.chain.target_position_ws;
   s.limited = false;
@@ -127,7 +128,7 @@ void Setup(ChainState& s) {
 // The frame a limit of joint i is expressed in: the parent's swing rotation (ALGORITHM.md,
 // "Joint limits").
 Quat ParentFrame(const ChainState& s, std::uint32_t i) {
-  if (i == 0) return s.RootParentRotation();
+  if (i == 0) return s.root_parent;
   if (s.bone_length[i - 1] > kTiny)
     return QuatMul(SwingBetween(s.input_dir[i - 1], s.dir[i - 1]), s.InputRotation(i - 1));
   return s.InputRotation(i - 1);
@@ -306,7 +307,7 @@ void Rotations(ChainState& s, Quat orient) {
   const std::uint32_t e = s.e;
   const Quat carried = QuatMul(QuatMul(s.q[e - 1], QuatConjugate(s.InputRotation(e - 1))),
                                s.InputRotation(e));
-  const Quat target = s.TargetRotation();
+  const Quat target = s.target_rotation;
   const float pull = s.chain.orientation_weight * s.joint[e].orientation_weight;
   s.q[e] = pull >= 1.0f ? target : pull > 0.0f ? QuatNlerp(carried, target, pull) : carried;
 }
@@ -358,7 +359,7 @@ void SolveChain(const ChainBatch& batch, const ChainOutput& output, std::uint32_
   std::uint32_t iterations = 0u;
   const Vec3 to_target = s.t - s.root;
   const float root_distance = Length3(to_target);
-  const Quat orient = QuatMul(s.TargetRotation(), QuatConjugate(s.InputRotation(s.e)));
+  const Quat orient = QuatMul(s.target_rotation, QuatConjugate(s.InputRotation(s.e)));
   const bool outside = root_distance > s.reach || root_distance < s.inner;
   if (root_distance > s.reach) {
     StretchToward(s, to_target, root_distance);
