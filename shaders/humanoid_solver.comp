@@ -194,12 +194,9 @@ void GroundFeet() {
     precise float on_heel = Height(heel_x, heel_z) - heel.y;
     precise float on_toe = Height(toe_x, toe_z) - toe.y;
     precise float offset = Max(on_heel, on_toe) + lift - t.y;
-    precise float max_step = info.max_step * h.scale;
-    if (offset > max_step) {
-      offset = max_step;
-      flags_out |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
-    }
-    if (lift > 0.0) offset = LimitChange(offset, state_in.foot_offset[leg]);
+    float limited = LimitChange(offset, state_in.foot_offset[leg]);
+    if (lift == 0.0 && limited != offset) flags_out |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
+    offset = limited;
     state_out.foot_offset[leg] = offset;
     precise float y = t.y + offset;
     leg_target[leg] = vec3(t.x, y, t.z);
@@ -217,6 +214,17 @@ void DropPelvis() {
   for (uint j = 0u; j < info.joint_count; ++j) {
     precise float y = bp[j].y + drop;
     bp[j].y = y;
+  }
+}
+
+void ClampStep() {
+  precise float bound = state_out.pelvis_offset + info.max_step * h.scale;
+  for (uint leg = 0u; leg < info.leg_count; ++leg) {
+    if (!(state_out.foot_offset[leg] > bound)) continue;
+    flags_out |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
+    state_out.foot_offset[leg] = bound;
+    precise float y = Target(leg).position_ws[1] + bound;
+    leg_target[leg].y = y;
   }
 }
 
@@ -310,6 +318,7 @@ void main() {
   AnimatedPose();
   GroundFeet();
   DropPelvis();
+  ClampStep();
   // The chains in rig order, legs, spine, arms, through one call of the chain solver (a kernel
   // compiles each call site of it separately).
   bool arms_carried = false;

@@ -29,9 +29,10 @@ constexpr glm::quat kNoRotation{1.0f, 0.0f, 0.0f, 0.0f};
 
 // ---- Terrains ----
 
-// A terrain over x in [0, length], z in [-depth/2, depth/2] whose height depends on x only.
-template <class Profile>
-Terrain ProfileTerrain(float length, float depth, float cell, Profile height_at_x) {
+}  // namespace
+
+Terrain ProfileTerrain(float length, float depth, float cell,
+                       const std::function<float(float)>& height_at_x) {
   const auto samples = [cell](float extent) {
     return std::max(static_cast<std::uint32_t>(std::lround(extent / cell)) + 1u, 2u);
   };
@@ -47,6 +48,8 @@ Terrain ProfileTerrain(float length, float depth, float cell, Profile height_at_
   }
   return t;
 }
+
+namespace {
 
 // Step k (1..steps) rises at approach + (k - 1) * run; the last tread is the top. Half a cell of
 // slack puts a sample that lies on an edge, up to rounding, on the higher tread, so that every
@@ -175,12 +178,61 @@ float WalkFloor(const GroundLine& around) {
   return sum / static_cast<float>(2 * kFloorSamplesPerSide + 1);
 }
 
+// How far along its path a walker's root is, `u` cycles after its start. Cadence is constant
+// (the cycle runs at speed / stride per second), and the stride shortens on steep ground by
+// 1 / (1 + 1.5 g^2) for the walk floor's grade g (StrideOnGrade): on a 40-degree ramp to 49 %,
+// on the course's stairs to 73 %, so that both feet stay within the legs' reach of the pelvis
+// (the thigh's cone) and a swing foot covers less path than on level ground. The distance is
+// integrated from the start in fixed steps of the cycle, so every frame of a walker sees the
+// same route (and the same plants), at a cost that grows with the cycles walked: 2 height
+// samples per step.
+float StrideOnGrade(float grade) { return 1.0f / (1.0f + 1.5f * grade * grade); }
+
+class Route {
+ public:
+  static constexpr float kStep = 1.0f / 16.0f;  // cycles
+  static constexpr std::size_t kMaxSteps = std::size_t{1} << 16;
+
+  Route(const GroundLine& path, float stride) : path_(path), stride_(stride) {}
+
+  // Metres along the path at `u` cycles (u < 0: before the start, at the start's stride).
+  float At(float u) {
+    if (u <= 0.0f) return u * stride_ * Factor(0.0f);
+    const float steps = u / kStep;
+    if (steps >= static_cast<float>(kMaxSteps - 1)) {
+      // A walk this long (thousands of cycles) has left any terrain: level ground beyond.
+      const float last = At(static_cast<float>(kMaxSteps - 1) * kStep);
+      return last + (u - static_cast<float>(kMaxSteps - 1) * kStep) * StrideAt(last);
+    }
+    const auto k = static_cast<std::size_t>(steps);
+    while (distance_.size() < k + 2) {
+      const float d = distance_.back();
+      // Midpoint rule: the stride halfway through the step.
+      const float half = d + 0.5f * kStep * stride_ * Factor(d);
+      distance_.push_back(d + kStep * stride_ * Factor(half));
+    }
+    return distance_[k] + (distance_[k + 1] - distance_[k]) * (steps - static_cast<float>(k));
+  }
+  // The stride at `d` metres along the path.
+  float StrideAt(float d) const { return stride_ * Factor(d); }
+
+ private:
+  float Factor(float d) const {
+    return StrideOnGrade((path_.Height(d + kFloorHalfWindow) - path_.Height(d - kFloorHalfWindow)) /
+                         (2.0f * kFloorHalfWindow));
+  }
+
+  const GroundLine& path_;
+  float stride_;
+  std::vector<float> distance_{0.0f};
+};
+
 // One foot at leg phase `phi` (cycles): how far along the path it is, in strides from the
 // start, and where in its swing. Stance is the first half of each leg cycle, with the foot
 // planted where the root passes over it at mid-stance; swing is the second half, to the next
 // plant point one stride on.
 struct FootPhase {
-  float plant;     // strides from the walker's start to where this stance plants the foot
+  float plant;     // cycles from the walker's start to where this stance plants the foot (Route)
   float swing;     // 0..1 through the swing; 0 in stance
   float take_off;  // the walker's cycle at this swing's take-off and landing
   float landing;
@@ -263,60 +315,87 @@ class PathProfile {
 
 // A swing from one plant to the next, planned over the terrain, since the walk knows both
 // (grounding cannot: it sees one frame). Along the path the foot glides (Glide), after a
-// lift-off lead (it rises before it moves, as on stairs). Its sole rises on a smoothstep from
-// the take-off ground to the landing ground plus an arc sin(pi w) high enough that the sole
-// clears the ground under it, swept between samples, by kSwingClearance, at each of
-// kSwingSamples times. Of the leads in kLiftLeads, the swing takes the one whose path is the
-// slowest at its fastest: no lead on even ground, some before a riser, which would otherwise
-// ask for a very high arc.
+// lift-off lead (it rises before it moves, as on stairs). Its sole follows a smoothstep from
+// the take-off ground to the landing ground plus a sin(pi w) arc of the step height, raised
+// where the ground under it, swept between kSwingSamples samples, needs kSwingClearance more:
+// each such sample is an obstacle that the sole approaches and leaves at kSwingRise (metres per
+// swing at scale 1), so a riser or a platform edge makes the sole rise and fall at a bounded
+// speed, never jump. Near take-off and landing the sole rises from, and falls to, the ground
+// at that speed at most. Of the leads in kLiftLeads, the swing takes the one that clears the
+// most, and of those the slowest at its fastest: no lead on even ground, some before a riser.
 constexpr int kSwingSamples = 16;
 constexpr float kSwingClearance = 0.02f;  // metres at scale 1
+constexpr float kSwingRise = 1.0f;        // metres per swing at scale 1
 constexpr float kLiftLeads[] = {0.0f, 0.05f, 0.1f, 0.15f, 0.2f};  // of the swing
 static_assert(std::ranges::all_of(kLiftLeads, [](float lead) { return lead >= 0.0f && lead < 1.0f; }));
+
+float SwingSample(int k) { return static_cast<float>(k) / static_cast<float>(kSwingSamples); }
 
 struct SwingPlan {
   float from = 0.0f, to = 0.0f;  // plants along the path
   float lead = 0.0f;
   float from_ground = 0.0f, to_ground = 0.0f;  // under the sole at the plants
-  float arc = 0.0f;
+  float arc = 0.0f, rise = 0.0f;
+  // The sole height each sample needs (1 .. kSwingSamples-1), then the least height at each
+  // sample that approaches and leaves all of them at `rise` (the ends on the ground).
+  float clear[kSwingSamples + 1] = {};
+  float envelope[kSwingSamples + 1] = {};
 
   float Along(float w) const {
     return from + (to - from) * Glide(std::clamp((w - lead) / (1.0f - lead), 0.0f, 1.0f));
   }
+  void Envelope() {
+    envelope[0] = from_ground;
+    envelope[kSwingSamples] = to_ground;
+    for (int k = 1; k < kSwingSamples; ++k) {
+      envelope[k] = clear[k];
+      for (int j = 1; j < kSwingSamples; ++j)
+        envelope[k] = std::max(envelope[k], clear[j] - rise * std::abs(SwingSample(k) - SwingSample(j)));
+    }
+  }
   float Sole(float w) const {
-    return from_ground + (to_ground - from_ground) * Smoothstep(w) + arc * std::sin(kPi * w);
+    const float base = from_ground + (to_ground - from_ground) * Smoothstep(w) + arc * std::sin(kPi * w);
+    const float at = std::clamp(w, 0.0f, 1.0f) * static_cast<float>(kSwingSamples);
+    const int k = std::min(static_cast<int>(at), kSwingSamples - 1);
+    const float needed = envelope[k] + (envelope[k + 1] - envelope[k]) * (at - static_cast<float>(k));
+    // Near the ends the sole leaves and meets the ground at `rise` at most; where the plants
+    // lie further apart in height than that allows, on the straight line between them.
+    const float cap = std::max(std::min(from_ground + arc + rise * w, to_ground + arc + rise * (1.0f - w)),
+                               from_ground + (to_ground - from_ground) * w);
+    return std::min(std::max(base, needed), cap);
   }
 };
 
 SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from, float to,
                     float heel_back, float toe_ahead, float step_height, float scale) {
-  const auto w_at = [](int k) { return static_cast<float>(k) / static_cast<float>(kSwingSamples); };
   SwingPlan plants;
   plants.from = from;
   plants.to = to;
   plants.from_ground = foot.Sole(from - heel_back, from + toe_ahead);
   plants.to_ground = foot.Sole(to - heel_back, to + toe_ahead);
+  plants.arc = step_height;
+  plants.rise = kSwingRise * scale;
   SwingPlan best;
-  float best_speed = 0.0f;  // the largest move between samples
+  float best_speed = 0.0f, best_short = 0.0f;  // the largest move between samples, clearance missed
   for (const float lead : kLiftLeads) {
     SwingPlan plan = plants;
     plan.lead = lead;
-    float arc = step_height;
     for (int k = 1; k < kSwingSamples; ++k) {
-      const float w = w_at(k);
-      const float before = plan.Along(w_at(k - 1)), after = plan.Along(w_at(k + 1));
-      const float ground = path.Highest(before - heel_back, after + toe_ahead);
-      const float baseline = plan.Sole(w);  // arc still 0
-      arc = std::max(arc, (ground - baseline) / std::sin(kPi * w) + kSwingClearance * scale);
+      const float before = plan.Along(SwingSample(k - 1)), after = plan.Along(SwingSample(k + 1));
+      plan.clear[k] = path.Highest(before - heel_back, after + toe_ahead) + kSwingClearance * scale;
     }
-    plan.arc = arc;
-    float speed = 0.0f;
-    for (int k = 1; k <= kSwingSamples; ++k)
-      speed = std::max(speed, std::hypot(plan.Along(w_at(k)) - plan.Along(w_at(k - 1)),
-                                         plan.Sole(w_at(k)) - plan.Sole(w_at(k - 1))));
-    if (lead == kLiftLeads[0] || speed < best_speed) {
+    plan.Envelope();
+    float speed = 0.0f, short_by = 0.0f;
+    for (int k = 1; k <= kSwingSamples; ++k) {
+      const float w = SwingSample(k), v = SwingSample(k - 1);
+      speed = std::max(speed, std::hypot(plan.Along(w) - plan.Along(v), plan.Sole(w) - plan.Sole(v)));
+      if (k < kSwingSamples) short_by = std::max(short_by, plan.clear[k] - plan.Sole(w));
+    }
+    if (lead == kLiftLeads[0] || short_by < best_short - 1e-3f * scale ||
+        (short_by <= best_short + 1e-3f * scale && speed < best_speed)) {
       best = plan;
       best_speed = speed;
+      best_short = short_by;
     }
   }
   return best;
@@ -348,12 +427,14 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   const float s = walker.scale;
   const float stride = walker.stride * s;
   const float cycle = walker.phase + time * walker.speed / walker.stride;
-  const float travelled = (cycle - walker.phase) * stride;
   const float cos_h = std::cos(walker.heading), sin_h = std::sin(walker.heading);
   // Heading h turns +x about +y by h; model +z (forward) turns onto it by h + 90 degrees, and
   // model +x (left) onto `left`.
   const glm::vec2 dir(cos_h, -sin_h);
   const glm::vec2 left(-sin_h, -cos_h);
+  const GroundLine root_line{info, terrain, walker.start_xz, dir};
+  Route route(root_line, stride);
+  const float travelled = route.At(cycle - walker.phase);
   const glm::vec2 root_xz = walker.start_xz + dir * travelled;
   const float floor_y = WalkFloor({info, terrain, root_xz, dir});
 
@@ -361,7 +442,7 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   // behind the hips, and low enough there for the legs to reach them; it rises by the bob (as
   // far as the legs reach) toward mid-stance, twice a cycle.
   const float reach = kReach * walk.leg_length * s;
-  const float quarter = 0.25f * stride;
+  const float quarter = 0.25f * route.StrideAt(travelled);
   const float hip_low = std::sqrt(std::max(reach * reach - quarter * quarter, 0.0f));
   const float bob =
       std::min(kBob * s, reach - hip_low) * 0.5f * (1.0f - std::cos(4.0f * kPi * cycle));
@@ -380,19 +461,19 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
     foot.phase = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
     const glm::vec2 lateral = left * (leg.hip_x * s);
     const GroundLine line{info, terrain, walker.start_xz, dir, lateral};
-    const float from = PlantOnTread(line, foot.phase.plant * stride, heel_back, toe_ahead);
+    const float from = PlantOnTread(line, route.At(foot.phase.plant), heel_back, toe_ahead);
     float along = from;
     foot.height = 0.0f;
     foot.floor_y = floor_y;
     if (!foot.phase.stance) {
-      const float to = PlantOnTread(line, (foot.phase.plant + 1.0f) * stride, heel_back, toe_ahead);
+      const float to = PlantOnTread(line, route.At(foot.phase.plant + 1.0f), heel_back, toe_ahead);
       const PathProfile path(line, from - heel_back, to + toe_ahead);
       const SwingPlan plan =
           PlanSwing(line, path, from, to, heel_back, toe_ahead, walker.step_height * s, s);
       const float w = foot.phase.swing;
       along = plan.Along(w);
       const auto walk_floor = [&](float at_cycle) {
-        return WalkFloor({info, terrain, walker.start_xz + dir * ((at_cycle - walker.phase) * stride), dir});
+        return WalkFloor({info, terrain, walker.start_xz + dir * route.At(at_cycle - walker.phase), dir});
       };
       const float deficit_from = plan.from_ground - walk_floor(foot.phase.take_off);
       const float deficit_to = plan.to_ground - walk_floor(foot.phase.landing);

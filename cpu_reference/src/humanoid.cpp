@@ -1,5 +1,5 @@
 // The full-body humanoid solve of the CPU reference, following docs/ALGORITHM.md "Humanoids"
-// step by step: AnimatedPose, GroundFeet, DropPelvis, the legs, PullSubBase and the spine,
+// step by step: AnimatedPose, GroundFeet, DropPelvis, ClampStep, the legs, PullSubBase and the spine,
 // CarryUnsolved, the arms, CarryUnsolved again. Every chain is solved by the chain solver
 // (chain_solver.cpp). shaders/humanoid_solver.comp is the same, operation for operation.
 // Grounding after FinalIK's Grounder and Unreal's Foot Placement: feet to the ground with the
@@ -207,13 +207,10 @@ void GroundFeet(Body& s) {
     const float on_heel = Height(s, t.x + heel.x, t.z + heel.z) - heel.y;
     const float on_toe = Height(s, t.x + toe.x, t.z + toe.z) - toe.y;
     float offset = Max(on_heel, on_toe) + lift - t.y;
-    const float max_step = s.info.max_step * s.h.scale;
-    if (offset > max_step) {
-      offset = max_step;
-      s.flags |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
-    }
-    // Only a lifted foot is slowed: a planted one goes where the ground is.
-    if (lift > 0.0f) offset = LimitChange(s, offset, s.state_in.foot_offset[leg]);
+    // Every foot is slowed: a planted one whose ground jumped is flagged until it is there.
+    const float limited = LimitChange(s, offset, s.state_in.foot_offset[leg]);
+    if (lift == 0.0f && limited != offset) s.flags |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
+    offset = limited;
     s.state_out.foot_offset[leg] = offset;
     s.leg_target[leg] = Vec3(t.x, t.y + offset, t.z);
     s.leg_rotation[leg] = grounded;
@@ -228,6 +225,16 @@ void DropPelvis(Body& s) {
   drop = LimitChange(s, drop, s.state_in.pelvis_offset);
   s.state_out.pelvis_offset = drop;
   for (std::uint32_t j = 0; j < s.info.joint_count; ++j) s.p[j].y = s.p[j].y + drop;
+}
+
+void ClampStep(Body& s) {
+  const float bound = s.state_out.pelvis_offset + s.info.max_step * s.h.scale;
+  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg) {
+    if (!(s.state_out.foot_offset[leg] > bound)) continue;
+    s.flags |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
+    s.state_out.foot_offset[leg] = bound;
+    s.leg_target[leg].y = s.target[leg].position_ws.y + bound;
+  }
 }
 
 // Solves rig chain c of the body toward a target with the chain solver, and writes the
@@ -315,6 +322,7 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
   AnimatedPose(s);
   GroundFeet(s);
   DropPelvis(s);
+  ClampStep(s);
   // The chains in rig order: legs, spine, arms (whose roots the spine moved: carried first).
   bool arms_carried = false;
   for (std::uint32_t c = 0; c < chains; ++c) {
@@ -348,15 +356,15 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
 }  // namespace
 
 // The humanoid kernel's loops per invocation: ValidateHumanoid, AnimatedPose, DropPelvis, both
-// CarryUnsolved and the stores run over the joints (at most 6 loops), GroundFeet and the checks
-// over the legs, PullSubBase over the chains and the arm bones; each chain copies its joints in
+// CarryUnsolved and the stores run over the joints (at most 6 loops), GroundFeet, ClampStep and
+// the checks over the legs, PullSubBase over the chains and the arm bones; each chain copies its joints in
 // and out and runs the chain solver: Validate, Setup, Rotations, CarryTail and BlendWithInput
 // over its joints (at most 10 loops) and, per iteration, AlignToPole, BackwardReach and
 // ForwardReach over the bones up to the effector and the iteration loop itself: 3 * effector + 4
 // trips. Each loop is counted once more for its entry.
 std::uint64_t HumanoidLoopTrips(const Rig& rig) {
   const std::uint64_t joints = rig.joints.size(), chains = rig.chains.size();
-  std::uint64_t trips = 6 * (joints + 1) + 3 * (CROWDIK_MAX_LEGS + 1) + chains * (CROWDIK_MAX_RIG_CHAIN_JOINTS + 2);
+  std::uint64_t trips = 6 * (joints + 1) + 4 * (CROWDIK_MAX_LEGS + 1) + chains * (CROWDIK_MAX_RIG_CHAIN_JOINTS + 2);
   for (const RigChain& c : rig.chains)
     trips += 12 * (std::uint64_t{c.joint_count} + 1) +
              std::uint64_t{c.max_iterations} * (3 * std::uint64_t{c.effector} + 4);

@@ -843,7 +843,7 @@ TEST_CASE("Ground weight 0 leaves the pelvis where the animation has it", "[huma
     CHECK(unweighted.statuses[0].state.foot_offset[leg] == weighted.statuses[0].state.foot_offset[leg]);
 }
 
-TEST_CASE("The pelvis offset changes at most max_offset_speed * scale * dt per frame, planted feet at once",
+TEST_CASE("Foot and pelvis offsets change at most max_offset_speed * scale * dt per frame; a held planted foot is flagged",
           "[humanoid][grounding]") {
   const Terrain animated_on = PlaneTerrain(6.0f, 2.0f, 0.05f);
   const Terrain lower = PlaneTerrain(6.0f, 2.0f, 0.05f, -0.12f);
@@ -877,17 +877,24 @@ TEST_CASE("The pelvis offset changes at most max_offset_speed * scale * dt per f
         CHECK(o_out == o_free);
       }
     };
-    // The standing walker's feet are planted: they take the ground's offset at once (only a
-    // lifted foot is slowed, docs/ALGORITHM.md GroundFeet); the pelvis follows at the limit.
-    for (std::uint32_t leg = 0; leg < 2; ++leg) CHECK(out.foot_offset[leg] == free.foot_offset[leg]);
+    // The standing walker's feet are planted: they follow the ground 0.12 m down at the limit
+    // too (docs/ALGORITHM.md GroundFeet), flagged FOOT_OFF_GROUND until they are there; the
+    // pelvis follows at the limit.
+    bool held = false;
+    for (std::uint32_t leg = 0; leg < 2; ++leg) {
+      check(in.foot_offset[leg], out.foot_offset[leg], free.foot_offset[leg]);
+      held = held || out.foot_offset[leg] != free.foot_offset[leg];
+    }
+    CHECK(((s.statuses[0].flags & CROWDIK_HUMANOID_FOOT_OFF_GROUND) != 0) == held);
     check(in.pelvis_offset, out.pelvis_offset, free.pelvis_offset);
     states[0] = out;
   }
   std::printf("speed limit at scale %.2f: step %.6f m/frame, %d limited offsets, largest change beyond the step %.3g m\n",
               static_cast<double>(scale), static_cast<double>(step), limited_frames,
               static_cast<double>(worst_excess));
-  CHECK(limited_frames >= 4);  // 0.12 m at <= 0.025 m a frame: 4+ frames of the pelvis
+  CHECK(limited_frames >= 12);  // 0.12 m at <= 0.025 m a frame: 4+ frames of each offset
   CHECK(states[0].pelvis_offset == Approx(-0.12).margin(1e-4));
+  for (std::uint32_t leg = 0; leg < 2; ++leg) CHECK(states[0].foot_offset[leg] == Approx(-0.12).margin(1e-4));
 }
 
 TEST_CASE("Arms with target weight 0 keep the animation's forward kinematics",

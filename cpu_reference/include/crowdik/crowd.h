@@ -6,11 +6,16 @@
 #include <crowdik/humanoid.h>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace crowdik {
 
 // Built-in terrains, walked along +x. All of them span z in [-depth/2, depth/2].
+// Any terrain whose height depends on x only: `height_at_x` is sampled every `cell` over
+// [0, length].
+Terrain ProfileTerrain(float length, float depth, float cell,
+                       const std::function<float(float)>& height_at_x);
 Terrain PlaneTerrain(float length, float depth, float cell, float height = 0.0f);
 // Flat for `approach` metres, then `steps` steps of `rise` up and `run` deep, then flat.
 Terrain StairsTerrain(float length, float depth, float cell, float approach, std::uint32_t steps,
@@ -27,7 +32,8 @@ struct Walker {
   float phase = 0.0f;        // 0..1, where in its cycle it is at time 0
   float stride = 1.3f;       // metres covered per cycle (two steps) at scale 1
   float step_height = 0.12f; // swing foot lift at scale 1 (at least: higher where steps ask)
-  float speed = 1.0f;        // m/s at scale 1
+  float speed = 1.0f;        // m/s at scale 1 on level ground: the cadence is speed / stride,
+                             // and strides shorten on steep ground (AnimateCrowd)
   float scale = 1.0f;        // rig scale
 };
 
@@ -49,7 +55,9 @@ std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
 // the animation stands). The vectors are resized to fit. The walk's floor follows the terrain
 // smoothly, as a ramp over stairs. Legs: in stance the ankle target lies on that floor, on a
 // tread, and grounding puts it onto the ground; in swing it follows a path planned over the
-// terrain from this plant to the next, and the foot's floor (Humanoid::floor_y) says so.
+// terrain from this plant to the next, and the foot's floor (Humanoid::floor_y) says so. On
+// ground whose grade (rise over run of the walk's floor) is g, strides are 1 / (1 + 1.5 g^2) of
+// the walker's: a walker slows down on steep ramps and stairs, at its cadence.
 // Runs on all hardware threads; the result does not depend on how many. A walker the walk
 // cannot animate (a field not finite, stride or scale not above 0, speed or step height
 // below 0) gets a humanoid with a NaN root, which the solvers flag INVALID.

@@ -127,7 +127,9 @@ struct ChainStatus {
 // HumanoidStatus::flags bits.
 #define CROWDIK_HUMANOID_INVALID 1u      // input rejected: poses zeroed, chains flagged INVALID
 #define CROWDIK_HUMANOID_OFF_TERRAIN 2u  // a foot sampled outside the heightfield (edge height)
-#define CROWDIK_HUMANOID_STEP_TOO_HIGH 4u  // ground above a foot by more than max_step
+#define CROWDIK_HUMANOID_STEP_TOO_HIGH 4u  // a foot held max_step above the dropped pelvis, below its ground
+#define CROWDIK_HUMANOID_FOOT_OFF_GROUND 8u  // a planted foot held off the ground by the speed
+                                             // limit: the ground under it jumped
 
 // A joint of the rig. Rest rotations are the identity: a local rotation is the rotation from
 // the parent's frame, and the rest offset is in the parent's frame (model space at rest).
@@ -161,7 +163,8 @@ struct RigInfo {
   CROWDIK_UINT sub_base;          // the joint the spine chain ends at and the arms hang from
   CROWDIK_UINT leg_count;
   float max_ankle_cos, max_ankle_sin;  // the foot tilts toward the ground normal up to this
-  float max_step;                 // metres at scale 1: a foot climbs at most this much
+  float max_step;                 // metres at scale 1: a foot rises at most this much above
+                                  // the dropped pelvis's floor (ClampStep)
   float max_pelvis_drop;          // metres at scale 1
   float max_offset_speed;         // m/s at scale 1: how fast lifted feet and the pelvis move
   float tilt_fade_height;         // metres at scale 1, > 0: a lifted foot tilts to the ground
