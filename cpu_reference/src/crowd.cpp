@@ -184,7 +184,7 @@ float WalkFloor(const GroundLine& around) {
 // on the course's stairs to 73 %, so that both feet stay within the legs' reach of the pelvis
 // (the thigh's cone) and a swing foot covers less path than on level ground. The distance is
 // integrated from the start in fixed steps of the cycle, so every frame of a walker sees the
-// same route (and the same plants), at a cost that grows with the cycles walked: 2 height
+// same route (and the same plants), at a cost that grows with the cycles walked: 4 height
 // samples per step.
 float StrideOnGrade(float grade) { return 1.0f / (1.0f + 1.5f * grade * grade); }
 
@@ -336,15 +336,14 @@ struct SwingPlan {
   float lead = 0.0f;
   float from_ground = 0.0f, to_ground = 0.0f;  // under the sole at the plants
   float arc = 0.0f, rise = 0.0f;
-  // The sole height each sample needs (1 .. kSwingSamples-1), then the least height at each
-  // sample that approaches and leaves all of them at `rise` (the ends on the ground).
-  float clear[kSwingSamples + 1] = {};
+  // The least sole height at each sample that approaches and leaves what every sample needs
+  // (`clear`) at `rise`, the ends on the ground.
   float envelope[kSwingSamples + 1] = {};
 
   float Along(float w) const {
     return from + (to - from) * Glide(std::clamp((w - lead) / (1.0f - lead), 0.0f, 1.0f));
   }
-  void Envelope() {
+  void Envelope(const float (&clear)[kSwingSamples + 1]) {
     envelope[0] = from_ground;
     envelope[kSwingSamples] = to_ground;
     for (int k = 1; k < kSwingSamples; ++k) {
@@ -380,16 +379,17 @@ SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from,
   for (const float lead : kLiftLeads) {
     SwingPlan plan = plants;
     plan.lead = lead;
+    float clear[kSwingSamples + 1] = {};  // the sole height samples 1 .. kSwingSamples-1 need
     for (int k = 1; k < kSwingSamples; ++k) {
       const float before = plan.Along(SwingSample(k - 1)), after = plan.Along(SwingSample(k + 1));
-      plan.clear[k] = path.Highest(before - heel_back, after + toe_ahead) + kSwingClearance * scale;
+      clear[k] = path.Highest(before - heel_back, after + toe_ahead) + kSwingClearance * scale;
     }
-    plan.Envelope();
+    plan.Envelope(clear);
     float speed = 0.0f, short_by = 0.0f;
     for (int k = 1; k <= kSwingSamples; ++k) {
       const float w = SwingSample(k), v = SwingSample(k - 1);
       speed = std::max(speed, std::hypot(plan.Along(w) - plan.Along(v), plan.Sole(w) - plan.Sole(v)));
-      if (k < kSwingSamples) short_by = std::max(short_by, plan.clear[k] - plan.Sole(w));
+      if (k < kSwingSamples) short_by = std::max(short_by, clear[k] - plan.Sole(w));
     }
     if (lead == kLiftLeads[0] || short_by < best_short - 1e-3f * scale ||
         (short_by <= best_short + 1e-3f * scale && speed < best_speed)) {

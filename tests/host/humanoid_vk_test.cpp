@@ -653,7 +653,9 @@ float NarrowStairsHeight(float x) {
   return 0.0f;
 }
 
-Terrain RoughScene(float (*height)(float)) { return ProfileTerrain(14.0f, 4.0f, 0.01f, height); }
+Terrain RoughScene(const std::function<float(float)>& height) {
+  return ProfileTerrain(14.0f, 4.0f, 0.01f, height);
+}
 
 }  // namespace
 
@@ -692,7 +694,7 @@ TEST_CASE("Walkers into a step too high, a hole and a cliff: flagged, knees forw
   if (name == "cliff") height = [](float x) { return x >= 3.0f ? -2.0f : 0.0f; };
   INFO(name);
   std::printf("rough ground: %s\n", name.c_str());
-  const Walk walk = WalkOver(*context, ProfileTerrain(14.0f, 4.0f, 0.01f, height), 0.5f, 0.8f);
+  const Walk walk = WalkOver(*context, RoughScene(height), 0.5f, 0.8f);
   CHECK(walk.flagged > 0);
   RequireRoughGround(walk);
 }
