@@ -84,6 +84,11 @@ bool ValidateHumanoid() {
   if (!Finite(state_in.pelvis_offset) || abs(state_in.pelvis_offset) > 1e6) return false;
   for (uint k = 0u; k < CROWDIK_MAX_LEGS; ++k)
     if (!Finite(state_in.foot_offset[k]) || abs(state_in.foot_offset[k]) > 1e6) return false;
+  for (uint k = 0u; k < CROWDIK_MAX_LEGS; ++k) {
+    precise float tilt = state_in.foot_tilt_x[k] * state_in.foot_tilt_x[k] +
+                         state_in.foot_tilt_z[k] * state_in.foot_tilt_z[k];
+    if (!(tilt <= 1.0)) return false;
+  }
   return true;
 }
 
@@ -150,6 +155,29 @@ float LimitChange(float offset, float previous) {
   return Min(Max(offset, low), high);
 }
 
+// LimitTilt of cpu_reference/src/humanoid.cpp.
+vec3 LimitTilt(uint leg, vec3 normal, out bool held) {
+  held = false;
+  if (h.dt > 0.0) {
+    precise float step = info.max_tilt_speed * h.dt;
+    float px = state_in.foot_tilt_x[leg], pz = state_in.foot_tilt_z[leg];
+    precise float dx = normal.x - px;
+    precise float dz = normal.z - pz;
+    precise float len = sqrt(dx * dx + dz * dz);
+    if (len > step) {
+      precise float k = step / len;
+      precise float nx = px + dx * k;
+      precise float nz = pz + dz * k;
+      precise float ny = sqrt(Max(1.0 - (nx * nx + nz * nz), 0.0));
+      normal = vec3(nx, ny, nz);
+      held = true;
+    }
+  }
+  state_out.foot_tilt_x[leg] = normal.x;
+  state_out.foot_tilt_z[leg] = normal.z;
+  return normal;
+}
+
 void GroundFeet() {
   const vec3 up = vec3(0.0, 1.0, 0.0);
   for (uint leg = 0u; leg < info.leg_count; ++leg) {
@@ -181,9 +209,12 @@ void GroundFeet() {
     if (lift > 0.0) {
       precise float fade = info.tilt_fade_height * h.scale;
       precise float tilt = Max(1.0 - lift / fade, 0.0);
-      precise vec3 tilted = up + (normal - up) * tilt;
+      precise float tilted_y = 1.0 + (normal.y - 1.0) * tilt;
+      precise vec3 tilted = vec3(normal.x * tilt, tilted_y, normal.z * tilt);
       normal = SafeNormalize(tilted, up);
     }
+    bool tilt_held;
+    normal = LimitTilt(leg, normal, tilt_held);
     vec4 grounded = QuatMul(SwingBetween(up, normal), foot);
     vec3 heel = QuatRotate(grounded, heel_ls);
     vec3 toe = QuatRotate(grounded, toe_ls);
@@ -195,7 +226,7 @@ void GroundFeet() {
     precise float on_toe = Height(toe_x, toe_z) - toe.y;
     precise float offset = Max(on_heel, on_toe) + lift - t.y;
     float limited = LimitChange(offset, state_in.foot_offset[leg]);
-    if (lift == 0.0 && limited != offset) flags_out |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
+    if (lift == 0.0 && (limited != offset || tilt_held)) flags_out |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
     offset = limited;
     state_out.foot_offset[leg] = offset;
     precise float y = t.y + offset;
@@ -304,7 +335,8 @@ void main() {
   if (humanoid >= humanoid_count) return;
   h = humanoids[humanoid];
   state_in = states_in[humanoid];
-  state_out = GroundState(0.0, float[CROWDIK_MAX_LEGS](0.0, 0.0, 0.0, 0.0));
+  const float[CROWDIK_MAX_LEGS] zeros = float[CROWDIK_MAX_LEGS](0.0, 0.0, 0.0, 0.0);
+  state_out = GroundState(0.0, zeros, zeros, zeros);
   flags_out = 0u;
   uint joints = info.joint_count, chains = info.chain_count;
   if (!ValidateHumanoid()) {

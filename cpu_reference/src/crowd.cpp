@@ -315,25 +315,34 @@ class PathProfile {
 
 // A swing from one plant to the next, planned over the terrain, since the walk knows both
 // (grounding cannot: it sees one frame). Along the path the foot glides (Glide), after a
-// lift-off lead (it rises before it moves, as on stairs). Its sole follows a smoothstep from
-// the take-off ground to the landing ground plus a sin(pi w) arc of the step height, raised
-// where the ground under it, swept between kSwingSamples samples, needs kSwingClearance more:
-// each such sample is an obstacle that the sole approaches and leaves at kSwingRise (metres per
-// swing at scale 1), so a riser or a platform edge makes the sole rise and fall at a bounded
-// speed, never jump. Near take-off and landing the sole rises from, and falls to, the ground
-// at that speed at most. Of the leads in kLiftLeads, the swing takes the one that clears the
-// most, and of those the slowest at its fastest: no lead on even ground, some before a riser.
+// lift-off lead (it rises before it moves, as up stairs) or before a landing lag (it moves,
+// then sets down, as down stairs). Its sole follows a smoothstep from the take-off ground to
+// the landing ground plus a sin(pi w) arc of the step height, raised where the ground under
+// it, swept between kSwingSamples samples, needs kSwingClearance more: each such sample is an
+// obstacle that the sole approaches and leaves at kSwingRise (metres per swing at scale 1), so
+// a riser or a platform edge makes the sole rise and fall at a bounded speed, never jump. The
+// sole leaves the take-off ground and meets the landing ground at that speed at most (plus the
+// arc's). Of the timings in kSwingTimings, the swing takes the one that clears the most, and of
+// those the slowest at its fastest: neither lead nor lag on even ground, a lead before a riser
+// up, a lag before a riser down.
 constexpr int kSwingSamples = 16;
 constexpr float kSwingClearance = 0.02f;  // metres at scale 1
-constexpr float kSwingRise = 1.0f;        // metres per swing at scale 1
-constexpr float kLiftLeads[] = {0.0f, 0.05f, 0.1f, 0.15f, 0.2f};  // of the swing
-static_assert(std::ranges::all_of(kLiftLeads, [](float lead) { return lead >= 0.0f && lead < 1.0f; }));
+constexpr float kSwingRise = 0.8f;        // metres per swing at scale 1
+struct SwingTiming {
+  float lead, lag;  // of the swing: the foot rises before it moves, sets down after it stops
+};
+constexpr SwingTiming kSwingTimings[] = {{0.0f, 0.0f},  {0.05f, 0.0f}, {0.1f, 0.0f},
+                                         {0.15f, 0.0f}, {0.2f, 0.0f},  {0.0f, 0.05f},
+                                         {0.0f, 0.1f},  {0.0f, 0.15f}, {0.0f, 0.2f}};
+static_assert(std::ranges::all_of(kSwingTimings, [](SwingTiming t) {
+  return t.lead >= 0.0f && t.lag >= 0.0f && t.lead + t.lag < 1.0f;
+}));
 
 float SwingSample(int k) { return static_cast<float>(k) / static_cast<float>(kSwingSamples); }
 
 struct SwingPlan {
   float from = 0.0f, to = 0.0f;  // plants along the path
-  float lead = 0.0f;
+  SwingTiming timing{0.0f, 0.0f};
   float from_ground = 0.0f, to_ground = 0.0f;  // under the sole at the plants
   float arc = 0.0f, rise = 0.0f;
   // The least sole height at each sample that approaches and leaves what every sample needs
@@ -341,7 +350,8 @@ struct SwingPlan {
   float envelope[kSwingSamples + 1] = {};
 
   float Along(float w) const {
-    return from + (to - from) * Glide(std::clamp((w - lead) / (1.0f - lead), 0.0f, 1.0f));
+    const float moving = (w - timing.lead) / (1.0f - timing.lead - timing.lag);
+    return from + (to - from) * Glide(std::clamp(moving, 0.0f, 1.0f));
   }
   void Envelope(const float (&clear)[kSwingSamples + 1]) {
     envelope[0] = from_ground;
@@ -357,9 +367,11 @@ struct SwingPlan {
     const float at = std::clamp(w, 0.0f, 1.0f) * static_cast<float>(kSwingSamples);
     const int k = std::min(static_cast<int>(at), kSwingSamples - 1);
     const float needed = envelope[k] + (envelope[k + 1] - envelope[k]) * (at - static_cast<float>(k));
-    // Near the ends the sole leaves and meets the ground at `rise` at most; where the plants
-    // lie further apart in height than that allows, on the straight line between them.
-    const float cap = std::max(std::min(from_ground + arc + rise * w, to_ground + arc + rise * (1.0f - w)),
+    // Near the ends the sole leaves and meets the ground at `rise` (plus the arc's) at most;
+    // where the plants lie further apart in height than that allows, on the straight line
+    // between them.
+    const float cap = std::max(std::min(from_ground + rise * w, to_ground + rise * (1.0f - w)) +
+                                   arc * std::sin(kPi * w),
                                from_ground + (to_ground - from_ground) * w);
     return std::min(std::max(base, needed), cap);
   }
@@ -376,9 +388,9 @@ SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from,
   plants.rise = kSwingRise * scale;
   SwingPlan best;
   float best_speed = 0.0f, best_short = 0.0f;  // the largest move between samples, clearance missed
-  for (const float lead : kLiftLeads) {
+  for (const SwingTiming& timing : kSwingTimings) {
     SwingPlan plan = plants;
-    plan.lead = lead;
+    plan.timing = timing;
     float clear[kSwingSamples + 1] = {};  // the sole height samples 1 .. kSwingSamples-1 need
     for (int k = 1; k < kSwingSamples; ++k) {
       const float before = plan.Along(SwingSample(k - 1)), after = plan.Along(SwingSample(k + 1));
@@ -391,7 +403,7 @@ SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from,
       speed = std::max(speed, std::hypot(plan.Along(w) - plan.Along(v), plan.Sole(w) - plan.Sole(v)));
       if (k < kSwingSamples) short_by = std::max(short_by, clear[k] - plan.Sole(w));
     }
-    if (lead == kLiftLeads[0] || short_by < best_short - 1e-3f * scale ||
+    if (&timing == &kSwingTimings[0] || short_by < best_short - 1e-3f * scale ||
         (short_by <= best_short + 1e-3f * scale && speed < best_speed)) {
       best = plan;
       best_speed = speed;

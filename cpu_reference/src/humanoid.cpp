@@ -136,6 +136,10 @@ bool ValidateHumanoid(const Body& s) {
   if (!Finite(s.state_in.pelvis_offset) || std::abs(s.state_in.pelvis_offset) > 1e6f) return false;
   for (float o : s.state_in.foot_offset)
     if (!Finite(o) || std::abs(o) > 1e6f) return false;
+  for (std::uint32_t leg = 0; leg < CROWDIK_MAX_LEGS; ++leg) {
+    const float x = s.state_in.foot_tilt_x[leg], z = s.state_in.foot_tilt_z[leg];
+    if (!(x * x + z * z <= 1.0f)) return false;
+  }
   return true;
 }
 
@@ -164,6 +168,28 @@ float LimitChange(const Body& s, float offset, float previous) {
   if (!(s.h.dt > 0.0f)) return offset;
   const float step = s.info.max_offset_speed * s.h.scale * s.h.dt;
   return Min(Max(offset, previous - step), previous + step);
+}
+
+// The speed limit on a sole's tilt between frames: its (x, z) moves at most max_tilt_speed * dt
+// toward the wanted normal's. Returns the normal the sole takes and keeps its tilt in the new
+// state; `held` tells whether the limit changed it.
+Vec3 LimitTilt(Body& s, std::uint32_t leg, Vec3 normal, bool& held) {
+  held = false;
+  if (s.h.dt > 0.0f) {
+    const float step = s.info.max_tilt_speed * s.h.dt;
+    const float px = s.state_in.foot_tilt_x[leg], pz = s.state_in.foot_tilt_z[leg];
+    const float dx = normal.x - px, dz = normal.z - pz;
+    const float len = std::sqrt(dx * dx + dz * dz);
+    if (len > step) {
+      const float k = step / len;
+      const float nx = px + dx * k, nz = pz + dz * k;
+      normal = Vec3(nx, std::sqrt(Max(1.0f - (nx * nx + nz * nz), 0.0f)), nz);
+      held = true;
+    }
+  }
+  s.state_out.foot_tilt_x[leg] = normal.x;
+  s.state_out.foot_tilt_z[leg] = normal.z;
+  return normal;
 }
 
 void GroundFeet(Body& s) {
@@ -198,8 +224,13 @@ void GroundFeet(Body& s) {
     // would turn a swinging foot at once.
     if (lift > 0.0f) {
       const float tilt = Max(1.0f - lift / (s.info.tilt_fade_height * s.h.scale), 0.0f);
-      normal = SafeNormalize(up + (normal - up) * tilt, up);
+      // Written per component, the x and z without an added 0: 0 + (-0) would turn the sign of
+      // a level ground's -0, and a kernel compiler may fold the addition away (the new ground
+      // state keeps these bits).
+      normal = SafeNormalize(Vec3(normal.x * tilt, 1.0f + (normal.y - 1.0f) * tilt, normal.z * tilt), up);
     }
+    bool tilt_held = false;
+    normal = LimitTilt(s, leg, normal, tilt_held);
     const Quat grounded = QuatMul(SwingBetween(up, normal), foot);
     // The ankle as low as it can be with neither sole point below the ground, plus the lift.
     const Vec3 heel = QuatRotate(grounded, heel_ls);
@@ -207,9 +238,10 @@ void GroundFeet(Body& s) {
     const float on_heel = Height(s, t.x + heel.x, t.z + heel.z) - heel.y;
     const float on_toe = Height(s, t.x + toe.x, t.z + toe.z) - toe.y;
     float offset = Max(on_heel, on_toe) + lift - t.y;
-    // Every foot is slowed: a planted one whose ground jumped is flagged until it is there.
+    // Every foot is slowed: a planted one whose ground jumped or turned is flagged until it is
+    // there.
     const float limited = LimitChange(s, offset, s.state_in.foot_offset[leg]);
-    if (lift == 0.0f && limited != offset) s.flags |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
+    if (lift == 0.0f && (limited != offset || tilt_held)) s.flags |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
     offset = limited;
     s.state_out.foot_offset[leg] = offset;
     s.leg_target[leg] = Vec3(t.x, t.y + offset, t.z);

@@ -317,6 +317,10 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
     doc["grounding"]["tilt_fade_height"] = 0.0;
     RequireRefused(doc.dump(), {"tilt_fade_height"});
   }
+  SECTION("a tilt speed of 0") {
+    doc["grounding"]["max_tilt_speed"] = 0.0;
+    RequireRefused(doc.dump(), {"max_tilt_speed"});
+  }
   SECTION("bad JSON") {
     std::string text = DefaultRigText();
     text.resize(text.size() / 2);
@@ -616,7 +620,9 @@ TEST_CASE("A lifted foot tilts to the ground less the higher it is, not at all f
           "[humanoid][grounding]") {
   constexpr float kSlope = 20.0f;
   const Terrain t = SlopeTerrain(4.0f, 2.0f, 0.01f, 0.0f, kSlope);
-  const Rig rig = RigFor(t);
+  // The rule at a fade height of 5 cm: lifts up to twice that, which a standing leg reaches.
+  Rig rig = RigFor(t);
+  rig.info.tilt_fade_height = 0.05f;
   const float fade = rig.info.tilt_fade_height;
   const float lift = GENERATE_COPY(0.0f, 0.25f * fade, 0.5f * fade, fade, 2.0f * fade);
   // Animated on a level floor at the slope's height under the walker, so that both feet are
@@ -753,13 +759,15 @@ TEST_CASE("An invalid humanoid is flagged and leaves its neighbours bit for bit"
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   const std::size_t bad = 3;
   const std::string kind = GENERATE(as<std::string>{}, "NaN root", "non-unit local", "scale 0",
-                                    "NaN target", "NaN state", "negative dt", "NaN floor");
+                                    "NaN target", "NaN state", "tilt off the unit disc",
+                                    "negative dt", "NaN floor");
   Frame corrupt = f;
   if (kind == "NaN root") corrupt.humanoids[bad].root_position_ws.y = kNaN;
   if (kind == "non-unit local") corrupt.locals[bad * joints + JointId("calf_r")] = glm::quat(1.2f, 0, 0, 0);
   if (kind == "scale 0") corrupt.humanoids[bad].scale = 0.0f;
   if (kind == "NaN target") corrupt.targets[bad * chains + ChainOf("arm_r")].position_ws.z = kNaN;
   if (kind == "NaN state") corrupt.states[bad].foot_offset[1] = kNaN;
+  if (kind == "tilt off the unit disc") corrupt.states[bad].foot_tilt_x[0] = corrupt.states[bad].foot_tilt_z[0] = 0.75f;
   if (kind == "negative dt") corrupt.humanoids[bad].dt = -0.01f;
   if (kind == "NaN floor") corrupt.humanoids[bad].floor_y[ChainOf("leg_r")] = kNaN;
   INFO(kind);
@@ -895,6 +903,66 @@ TEST_CASE("Foot and pelvis offsets change at most max_offset_speed * scale * dt 
   CHECK(limited_frames >= 12);  // 0.12 m at <= 0.025 m a frame: 4+ frames of each offset
   CHECK(states[0].pelvis_offset == Approx(-0.12).margin(1e-4));
   for (std::uint32_t leg = 0; leg < 2; ++leg) CHECK(states[0].foot_offset[leg] == Approx(-0.12).margin(1e-4));
+}
+
+TEST_CASE("A sole turns to new ground at most max_tilt_speed * dt per frame; a held planted foot is flagged",
+          "[humanoid][grounding]") {
+  // Standing on level ground (tilt 0), then on a 20 degree slope through the same point: the
+  // wanted tilt jumps by sin 20 degrees, 3.4 steps of the limit at 60 fps.
+  constexpr float kSlope = 20.0f;
+  const float height = 1.5f * std::tan(kSlope * kDegree);
+  const Terrain level = PlaneTerrain(4.0f, 2.0f, 0.01f, height);
+  const Terrain slope = SlopeTerrain(4.0f, 2.0f, 0.01f, 0.0f, kSlope);
+  const Rig rig = RigFor(slope);
+  const float dt = 1.0f / 60.0f;
+  const float step = rig.info.max_tilt_speed * dt;
+  const Walker walker = StandingWalker({1.5f, 0.0f});
+  std::vector<GroundState> states = {Solve(RigFor(level), level, Animate(RigFor(level), level, {walker}, 0.0f, 0.0f))
+                                         .statuses[0].state};
+  int limited = 0;
+  Solved last;
+  for (int frame = 1; frame <= 12; ++frame) {
+    Frame f = Animate(RigFor(level), level, {walker}, 0.0f, dt);
+    f.states = states;
+    const Solved s = Solve(rig, slope, f);
+    Frame unlimited = f;
+    unlimited.humanoids[0].dt = 0.0f;
+    const GroundState free = Solve(rig, slope, unlimited).statuses[0].state;
+    const GroundState& in = states[0];
+    const GroundState& out = s.statuses[0].state;
+    bool held = false;
+    for (std::uint32_t leg = 0; leg < 2; ++leg) {
+      const float moved = std::hypot(out.foot_tilt_x[leg] - in.foot_tilt_x[leg], out.foot_tilt_z[leg] - in.foot_tilt_z[leg]);
+      const float wanted = std::hypot(free.foot_tilt_x[leg] - in.foot_tilt_x[leg], free.foot_tilt_z[leg] - in.foot_tilt_z[leg]);
+      INFO("frame " << frame << " leg " << leg << ": tilt moved " << moved << ", wanted " << wanted << ", step " << step);
+      CHECK(moved <= step * 1.0001f);
+      if (wanted > step) {
+        ++limited;
+        held = true;
+        CHECK(moved == Approx(step).epsilon(1e-4));
+      } else {
+        CHECK(out.foot_tilt_x[leg] == free.foot_tilt_x[leg]);
+        CHECK(out.foot_tilt_z[leg] == free.foot_tilt_z[leg]);
+      }
+    }
+    // The feet stand a quarter stride ahead of and behind the root, where the slope is 11 cm
+    // above and below the level ground: their offsets are held by max_offset_speed too.
+    bool offset_held = false;
+    for (std::uint32_t leg = 0; leg < 2; ++leg) offset_held = offset_held || out.foot_offset[leg] != free.foot_offset[leg];
+    CHECK(((s.statuses[0].flags & CROWDIK_HUMANOID_FOOT_OFF_GROUND) != 0) == (held || offset_held));
+    states[0] = out;
+    last = s;
+  }
+  std::printf("tilt limit: step %.4f a frame, %d limited foot-frames\n", static_cast<double>(step), limited);
+  CHECK(limited == 2 * 3);  // sin 20 deg = 0.342: three full steps, then there
+  const glm::vec3 n = TerrainNormal(rig.info, slope.heights, 1.5f, 0.0f);
+  // Both there: soles on the slope, nothing held.
+  CHECK(last.statuses[0].flags == 0u);
+  for (std::uint32_t leg = 0; leg < 2; ++leg) {
+    CHECK(states[0].foot_tilt_x[leg] == Approx(n.x).margin(1e-5));
+    CHECK(states[0].foot_tilt_z[leg] == Approx(n.z).margin(1e-5));
+    CHECK(SoleClearance(rig, slope, last, 0, leg, 1.0f) == Approx(0.0).margin(1e-3));
+  }
 }
 
 TEST_CASE("Arms with target weight 0 keep the animation's forward kinematics",

@@ -121,7 +121,9 @@ struct HumanoidDifference {
       humanoid_flag_mismatches += p.flags != q.flags;
       max_state = std::max(max_state, std::abs(p.state.pelvis_offset - q.state.pelvis_offset));
       for (int k = 0; k < CROWDIK_MAX_LEGS; ++k)
-        max_state = std::max(max_state, std::abs(p.state.foot_offset[k] - q.state.foot_offset[k]));
+        max_state = std::max({max_state, std::abs(p.state.foot_offset[k] - q.state.foot_offset[k]),
+                              std::abs(p.state.foot_tilt_x[k] - q.state.foot_tilt_x[k]),
+                              std::abs(p.state.foot_tilt_z[k] - q.state.foot_tilt_z[k])});
     }
   }
 };
@@ -196,7 +198,7 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
         "humanoid equivalence, %s on %s (%s): %zu humanoid solves (%zu joints, %zu chains) over %d "
         "frames; differing poses %zu, chain statuses %zu (flags %zu, iterations %zu), humanoid "
         "statuses %zu (flags %zu); largest differences: position %.9g m, rotation %.9g, chain "
-        "distance %.9g m, ground offset %.9g m. CPU flags: %zu off terrain, %zu step too high, "
+        "distance %.9g m, ground state %.9g. CPU flags: %zu off terrain, %zu step too high, "
         "%zu with a foot offset, %zu chains unreachable, %zu limited\n",
         scene.name, context->device().name.c_str(), context->driver().c_str(), d.humanoids,
         d.joints, d.chains, kFrames, d.poses_differing, d.chains_differing,
@@ -385,9 +387,16 @@ void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& s
       if (!flagged) {
         const glm::vec3 heel = foot.position_ws + Rotate(foot.rotation_ws, chain.heel_ls * hu.scale);
         const glm::vec3 toe = foot.position_ws + Rotate(foot.rotation_ws, chain.toe_ls * hu.scale);
-        bool outside = false;
-        const double heel_clear = heel.y - TerrainHeight(rig.info, t.heights, heel.x, heel.z, outside);
-        const double toe_clear = toe.y - TerrainHeight(rig.info, t.heights, toe.x, toe.z, outside);
+        // A sole point's distance from the ground: its height above the ground times the
+        // ground normal's y there (to the ground's tangent plane). On a tread's edge the 1 cm
+        // grid cell is a riser 6-10 times steeper than it is wide, where the leg's 0.2 mm
+        // tolerance alone would read as 1.6 mm of height.
+        const auto clearance = [&](glm::vec3 p) {
+          bool outside = false;
+          return (p.y - TerrainHeight(rig.info, t.heights, p.x, p.z, outside)) *
+                 static_cast<double>(TerrainNormal(rig.info, t.heights, p.x, p.z).y);
+        };
+        const double heel_clear = clearance(heel), toe_clear = clearance(toe);
         if (std::max(-heel_clear, -toe_clear) > m.below_max) {
           m.below_max = std::max(-heel_clear, -toe_clear);
           m.below_where = Where(rig, h, frame, c, foot.position_ws, states_in[h], side.statuses[h].state);
@@ -603,7 +612,9 @@ TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bo
   auto context = MakeHumanoidContext();
   const Walk walk = WalkOver(*context, CourseTerrain(), 0.5f, 0.62f);
   CHECK(walk.furthest > 7.0f);  // past the stairs and the landing, down the slope
-  CHECK(walk.flagged == 0);
+  // A foot that lands with its heel on the landing and its toe past the slope's kink turns to
+  // the slope at max_tilt_speed (LimitTilt) and is flagged for a frame: at most 2 of 38,400.
+  CHECK(walk.flagged <= 2);
   RequireMotion(*context, walk, 0.05);
 }
 
@@ -659,11 +670,10 @@ Terrain RoughScene(const std::function<float(float)>& height) {
 
 }  // namespace
 
-// What holds on rough ground today, on both solvers: knees never bend backwards, bones keep
-// their lengths, the pelvis drop is what the feet ask within its speed limit; where the ground
-// makes a target impossible the frame is flagged. Not yet met there (issue 11, item 7), and
-// printed: joints moving more than 5 cm in a frame, planted feet off the ground on the frames
-// not flagged.
+// What holds on the impossible scenes, on both solvers: knees never bend backwards, bones keep
+// their lengths, the pelvis drop is what the feet ask within its speed limit, and the frames
+// where the ground makes a target impossible are flagged. Not met there yet, and printed:
+// joints moving more than 5 cm in a frame where a leg straightens toward a foot out of reach.
 void RequireRoughGround(const Walk& walk) {
   for (const Motion* m : {&walk.cpu, &walk.gpu}) {
     CHECK(m->knee_flips == 0);
@@ -672,7 +682,7 @@ void RequireRoughGround(const Walk& walk) {
   }
 }
 
-TEST_CASE("Walkers over 40 degree ramps and narrow steep stairs, up and down: knees, bones, pelvis",
+TEST_CASE("Walkers over 40 degree ramps and narrow steep stairs, up and down: feet, soles, knees, bones, smoothness, pelvis",
           "[motion]") {
   auto context = MakeHumanoidContext();
   const bool ramps = GENERATE(true, false);
@@ -680,7 +690,9 @@ TEST_CASE("Walkers over 40 degree ramps and narrow steep stairs, up and down: kn
   std::printf("rough ground: %s\n", ramps ? "40 degree ramps" : "narrow steep stairs");
   const Walk walk = WalkOver(*context, RoughScene(ramps ? RampsHeight : NarrowStairsHeight), 0.5f, 0.8f);
   CHECK(walk.furthest > 5.0f);  // up, over the top and down again
-  RequireRoughGround(walk);
+  // On the ramps a foot that lands across a kink turns at max_tilt_speed, flagged while held.
+  CHECK(walk.flagged <= (ramps ? 40u : 0u));
+  RequireMotion(*context, walk, 0.05);
 }
 
 TEST_CASE("Walkers into a step too high, a hole and a cliff: flagged, knees forward, bones kept",

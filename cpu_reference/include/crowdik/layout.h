@@ -169,6 +169,8 @@ struct RigInfo {
   float max_offset_speed;         // m/s at scale 1: how fast lifted feet and the pelvis move
   float tilt_fade_height;         // metres at scale 1, > 0: a lifted foot tilts to the ground
                                   // less the higher it is, and not at all from this lift on
+  float max_tilt_speed;           // per second, > 0: how fast a sole's tilt (the x and z of its
+                                  // ground normal) changes (LimitTilt)
   CROWDIK_VEC3(terrain_origin_ws);  // world position of height sample (0, 0); its y is added
   float terrain_cell;             // metres between samples, in x and in z
   CROWDIK_UINT terrain_samples_x;  // >= 2; heights[z * samples_x + x]
@@ -200,6 +202,8 @@ struct HumanoidTarget {
 struct GroundState {
   float pelvis_offset;
   float foot_offset[CROWDIK_MAX_LEGS];
+  float foot_tilt_x[CROWDIK_MAX_LEGS];  // per foot, the ground normal its sole took: its x and
+  float foot_tilt_z[CROWDIK_MAX_LEGS];  // z (0, 0: level), x^2 + z^2 <= 1
 };
 
 struct HumanoidStatus {
@@ -210,11 +214,11 @@ struct HumanoidStatus {
 #ifdef __cplusplus
 static_assert(sizeof(RigJoint) == 20);
 static_assert(sizeof(RigChain) == 192);
-static_assert(sizeof(RigInfo) == 64);
+static_assert(sizeof(RigInfo) == 68);
 static_assert(sizeof(Humanoid) == 56);
 static_assert(sizeof(HumanoidTarget) == 36);
-static_assert(sizeof(GroundState) == 20);
-static_assert(sizeof(HumanoidStatus) == 24);
+static_assert(sizeof(GroundState) == 52);
+static_assert(sizeof(HumanoidStatus) == 56);
 static_assert(sizeof(glm::vec3) == 12 && alignof(glm::vec3) == 4);
 static_assert(sizeof(glm::quat) == 16 && alignof(glm::quat) == 4);
 static_assert(offsetof(glm::quat, x) == 0 && offsetof(glm::quat, w) == 12, "quat must be xyzw");
