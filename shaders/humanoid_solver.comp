@@ -226,7 +226,9 @@ void GroundFeet() {
     precise float on_toe = Height(toe_x, toe_z) - toe.y;
     precise float offset = Max(on_heel, on_toe) + lift - t.y;
     float limited = LimitChange(offset, state_in.foot_offset[leg]);
-    if (lift == 0.0 && (limited != offset || tilt_held)) flags_out |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
+    precise float on_ground = offset - lift;
+    if ((lift == 0.0 && (limited != offset || tilt_held)) || limited < on_ground)
+      flags_out |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
     offset = limited;
     state_out.foot_offset[leg] = offset;
     precise float y = t.y + offset;
@@ -256,6 +258,26 @@ void ClampStep() {
     state_out.foot_offset[leg] = bound;
     precise float y = Target(leg).position_ws[1] + bound;
     leg_target[leg].y = y;
+  }
+}
+
+void SoftenReach() {
+  for (uint leg = 0u; leg < info.leg_count; ++leg) {
+    RigChain chain = rig_chains[leg];
+    vec3 hip = bp[chain.joint[0]];
+    precise float reach = 0.0;
+    for (uint k = 0u; k < chain.effector; ++k)
+      reach = reach + Length3(bp[chain.joint[k + 1u]] - bp[chain.joint[k]]);
+    precise float start = info.soft_reach * reach;
+    precise vec3 to = leg_target[leg] - hip;
+    float d = Length3(to);
+    if (!(d > start) || !(start < reach)) continue;
+    precise float w = reach - start;
+    precise float u = d - start;
+    precise float soft = reach - w * w / (w + u);
+    precise vec3 softened = hip + to * (soft / d);
+    leg_target[leg] = softened;
+    flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
   }
 }
 
@@ -351,6 +373,7 @@ void main() {
   GroundFeet();
   DropPelvis();
   ClampStep();
+  SoftenReach();
   // The chains in rig order, legs, spine, arms, through one call of the chain solver (a kernel
   // compiles each call site of it separately).
   bool arms_carried = false;
@@ -375,8 +398,10 @@ void main() {
       orientation_weight = 0.0;
       ik_weight = 1.0;
     }
-    chain_statuses[humanoid * chains + c] =
-        SolveRigChain(c, position, rotation, orientation_weight, ik_weight);
+    ChainStatus status = SolveRigChain(c, position, rotation, orientation_weight, ik_weight);
+    chain_statuses[humanoid * chains + c] = status;
+    if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0 && (status.flags & CROWDIK_STATUS_REACHED) == 0u)
+      flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
   }
   CarryUnsolved(true);
   for (uint j = 0u; j < joints; ++j) {

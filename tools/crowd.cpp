@@ -141,7 +141,7 @@ int RunCrowd(const CrowdOptions& o) {
 
   double gpu_s = 0.0, dispatch_ms = 0.0, cpu_one_s = 0.0, cpu_all_s = 0.0;
   std::size_t checked = 0, mismatched = 0, full_checked = 0, one_mismatched = 0, all_mismatched = 0;
-  std::size_t off_terrain = 0, step_too_high = 0, invalid = 0;
+  std::size_t off_terrain = 0, step_too_high = 0, off_ground = 0, unreached = 0, invalid = 0;
   for (std::uint32_t f = 0; f < o.frames; ++f) {
     const float time = static_cast<float>(f) / kFps;
     const float dt = f == 0 ? 0.0f : 1.0f / kFps;
@@ -178,6 +178,8 @@ int RunCrowd(const CrowdOptions& o) {
     for (const HumanoidStatus& s : gpu.statuses) {
       off_terrain += (s.flags & CROWDIK_HUMANOID_OFF_TERRAIN) != 0;
       step_too_high += (s.flags & CROWDIK_HUMANOID_STEP_TOO_HIGH) != 0;
+      off_ground += (s.flags & CROWDIK_HUMANOID_FOOT_OFF_GROUND) != 0;
+      unreached += (s.flags & CROWDIK_HUMANOID_FOOT_UNREACHED) != 0;
       invalid += (s.flags & CROWDIK_HUMANOID_INVALID) != 0;
     }
     gpu.FeedBack();
@@ -196,8 +198,9 @@ int RunCrowd(const CrowdOptions& o) {
     std::printf("mismatching: %zu and %zu of %zu humanoid-frames of the whole crowd in frames 0-%u "
                 "(CPU on 1 thread and on %u)\n", one_mismatched, all_mismatched, full_checked,
                 cpu_frames - 1, cores);
-  std::printf("grounding: %zu humanoid-frames off the terrain, %zu with a step too high, %zu "
-              "invalid\n", off_terrain, step_too_high, invalid);
+  std::printf("grounding: %zu humanoid-frames off the terrain, %zu with a step too high, %zu with "
+              "a foot held off the ground, %zu with a foot unreached, %zu invalid\n",
+              off_terrain, step_too_high, off_ground, unreached, invalid);
   std::printf("vulkan kernel: %.0f humanoids/s end to end, %.0f humanoids/s dispatch only\n",
               solved / gpu_s, solved / (dispatch_ms * 1e-3));
   if (cpu_frames > 0) {

@@ -83,7 +83,7 @@ constexpr int kFloorSamplesPerSide = 40;
 
 // Motion amplitudes of the walk (radians, metres at scale 1).
 constexpr float kBob = 0.02f;                  // pelvis rise from double support to mid-stance
-constexpr float kReach = 0.98f;                // of the leg's length: the stretch of a planted leg
+constexpr float kReach = 0.96f;                // of the leg's length: the stretch of a planted leg
 constexpr float kPelvisYaw = 4.0f * kDegree;   // toward the forward leg
 constexpr float kPelvisRoll = 3.0f * kDegree;  // the swing side dips
 constexpr float kChestYaw = 3.0f * kDegree;    // counter to the pelvis

@@ -1,5 +1,5 @@
 // The full-body humanoid solve of the CPU reference, following docs/ALGORITHM.md "Humanoids"
-// step by step: AnimatedPose, GroundFeet, DropPelvis, ClampStep, the legs, PullSubBase and the spine,
+// step by step: AnimatedPose, GroundFeet, DropPelvis, ClampStep, SoftenReach, the legs, PullSubBase and the spine,
 // CarryUnsolved, the arms, CarryUnsolved again. Every chain is solved by the chain solver
 // (chain_solver.cpp). shaders/humanoid_solver.comp is the same, operation for operation.
 // Grounding after FinalIK's Grounder and Unreal's Foot Placement: feet to the ground with the
@@ -238,10 +238,11 @@ void GroundFeet(Body& s) {
     const float on_heel = Height(s, t.x + heel.x, t.z + heel.z) - heel.y;
     const float on_toe = Height(s, t.x + toe.x, t.z + toe.z) - toe.y;
     float offset = Max(on_heel, on_toe) + lift - t.y;
-    // Every foot is slowed: a planted one whose ground jumped or turned is flagged until it is
-    // there.
+    // Every foot is slowed: a planted one whose ground jumped or turned, and a lifted one held
+    // below its ground, are flagged until they are there.
     const float limited = LimitChange(s, offset, s.state_in.foot_offset[leg]);
-    if (lift == 0.0f && (limited != offset || tilt_held)) s.flags |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
+    if ((lift == 0.0f && (limited != offset || tilt_held)) || limited < offset - lift)
+      s.flags |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
     offset = limited;
     s.state_out.foot_offset[leg] = offset;
     s.leg_target[leg] = Vec3(t.x, t.y + offset, t.z);
@@ -266,6 +267,24 @@ void ClampStep(Body& s) {
     s.flags |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
     s.state_out.foot_offset[leg] = bound;
     s.leg_target[leg].y = s.target[leg].position_ws.y + bound;
+  }
+}
+
+void SoftenReach(Body& s) {
+  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg) {
+    const RigChain& chain = s.rig.chains[leg];
+    const Vec3 hip = s.p[chain.joint[0]];
+    float reach = 0.0f;
+    for (std::uint32_t k = 0; k < chain.effector; ++k)
+      reach = reach + Length3(s.p[chain.joint[k + 1]] - s.p[chain.joint[k]]);
+    const float start = s.info.soft_reach * reach;
+    const Vec3 to = s.leg_target[leg] - hip;
+    const float d = Length3(to);
+    if (!(d > start) || !(start < reach)) continue;
+    const float w = reach - start, u = d - start;
+    const float soft = reach - w * w / (w + u);
+    s.leg_target[leg] = hip + to * (soft / d);
+    s.flags |= CROWDIK_HUMANOID_FOOT_UNREACHED;
   }
 }
 
@@ -355,6 +374,7 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
   GroundFeet(s);
   DropPelvis(s);
   ClampStep(s);
+  SoftenReach(s);
   // The chains in rig order: legs, spine, arms (whose roots the spine moved: carried first).
   bool arms_carried = false;
   for (std::uint32_t c = 0; c < chains; ++c) {
@@ -379,6 +399,8 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
       ik_weight = 1.0f;
     }
     chain_status[c] = SolveRigChain(s, c, position, rotation, orientation_weight, ik_weight);
+    if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0f && (chain_status[c].flags & CROWDIK_STATUS_REACHED) == 0)
+      s.flags |= CROWDIK_HUMANOID_FOOT_UNREACHED;
   }
   CarryUnsolved(s, true);
   for (std::uint32_t j = 0; j < joints; ++j) poses[j] = {s.p[j], ToGlm(s.q[j])};
@@ -388,18 +410,20 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
 }  // namespace
 
 // The humanoid kernel's loops per invocation: ValidateHumanoid, AnimatedPose, DropPelvis, both
-// CarryUnsolved and the stores run over the joints (at most 6 loops), GroundFeet, ClampStep and
-// the checks over the legs, PullSubBase over the chains and the arm bones; each chain copies its joints in
+// CarryUnsolved and the stores run over the joints (at most 6 loops), GroundFeet, ClampStep,
+// SoftenReach and the checks over the legs, SoftenReach over the leg bones, PullSubBase over the
+// chains and the arm bones; each chain copies its joints in
 // and out and runs the chain solver: Validate, Setup, Rotations, CarryTail and BlendWithInput
 // over its joints (at most 10 loops) and, per iteration, AlignToPole, BackwardReach and
 // ForwardReach over the bones up to the effector and the iteration loop itself: 3 * effector + 4
 // trips. Each loop is counted once more for its entry.
 std::uint64_t HumanoidLoopTrips(const Rig& rig) {
   const std::uint64_t joints = rig.joints.size(), chains = rig.chains.size();
-  std::uint64_t trips = 6 * (joints + 1) + 4 * (CROWDIK_MAX_LEGS + 1) + chains * (CROWDIK_MAX_RIG_CHAIN_JOINTS + 2);
+  std::uint64_t trips = 6 * (joints + 1) + 5 * (CROWDIK_MAX_LEGS + 1) + chains * (CROWDIK_MAX_RIG_CHAIN_JOINTS + 2);
   for (const RigChain& c : rig.chains)
     trips += 12 * (std::uint64_t{c.joint_count} + 1) +
-             std::uint64_t{c.max_iterations} * (3 * std::uint64_t{c.effector} + 4);
+             std::uint64_t{c.max_iterations} * (3 * std::uint64_t{c.effector} + 4) +
+             (c.role == CROWDIK_ROLE_LEG ? std::uint64_t{c.effector} + 1 : 0);
   return trips;
 }
 

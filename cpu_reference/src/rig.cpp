@@ -243,10 +243,13 @@ void CheckStructure(Rig& rig, const json& doc) {
   rig.info.max_offset_speed = Number(grounding.value("max_offset_speed", json(1.5)), "grounding max_offset_speed");
   rig.info.tilt_fade_height = Number(grounding.value("tilt_fade_height", json(0.15)), "grounding tilt_fade_height");
   rig.info.max_tilt_speed = Number(grounding.value("max_tilt_speed", json(6.0)), "grounding max_tilt_speed");
+  rig.info.soft_reach = Number(grounding.value("soft_reach", json(0.97)), "grounding soft_reach");
   if (rig.info.max_step < 0.0f || rig.info.max_pelvis_drop < 0.0f || rig.info.max_offset_speed <= 0.0f ||
       rig.info.tilt_fade_height <= 0.0f || rig.info.max_tilt_speed <= 0.0f)
     throw RigError("grounding: max_step and max_pelvis_drop must be >= 0, max_offset_speed, "
                    "tilt_fade_height and max_tilt_speed > 0");
+  if (!(rig.info.soft_reach > 0.0f && rig.info.soft_reach <= 1.0f))
+    throw RigError("grounding: soft_reach must be in (0, 1]");
 }
 
 }  // namespace

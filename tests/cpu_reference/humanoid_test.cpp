@@ -317,6 +317,12 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
     doc["grounding"]["tilt_fade_height"] = 0.0;
     RequireRefused(doc.dump(), {"tilt_fade_height"});
   }
+  SECTION("a soft reach outside (0, 1]") {
+    for (const double soft_reach : {0.0, 1.5}) {
+      doc["grounding"]["soft_reach"] = soft_reach;
+      RequireRefused(doc.dump(), {"soft_reach"});
+    }
+  }
   SECTION("a tilt speed of 0") {
     doc["grounding"]["max_tilt_speed"] = 0.0;
     RequireRefused(doc.dump(), {"max_tilt_speed"});
@@ -644,7 +650,7 @@ TEST_CASE("A lifted foot tilts to the ground less the higher it is, not at all f
   CHECK(SoleClearance(rig, t, s, 0, leg_l, 1.0f) == Approx(lift).margin(1e-3));
 }
 
-TEST_CASE("A step down deeper than the leg: the leg stretches, the pelvis drops at most max_pelvis_drop",
+TEST_CASE("A step down deeper than the leg: the leg stretches, softened and flagged, the pelvis drops at most max_pelvis_drop",
           "[humanoid][grounding]") {
   const Rig& base = DefaultHumanoidRig();
   const Terrain flat = PlaneTerrain(4.0f, 2.0f, 0.01f);
@@ -676,16 +682,21 @@ TEST_CASE("A step down deeper than the leg: the leg stretches, the pelvis drops 
   CHECK(status.state.foot_offset[leg_l] == Approx(-depth).margin(1e-4));
   CHECK(status.state.pelvis_offset == -(base.info.max_pelvis_drop * scale));
   CHECK(PoseOf(s, 0, 0).position_ws.y == f.humanoids[0].root_position_ws.y + status.state.pelvis_offset);
-  CHECK((s.chains[leg_l].flags & CROWDIK_STATUS_UNREACHABLE) != 0);
-  CHECK(s.chains[leg_l].iterations == 0);
+  // SoftenReach pulls the target in to just short of the reach: flagged, solved toward it.
+  CHECK((status.flags & CROWDIK_HUMANOID_FOOT_UNREACHED) != 0);
+  const float start = rig.info.soft_reach * reach, w = reach - start;
+  const float soft = reach - w * w / (w + (glm::length(grounded - hip) - start));
+  INFO("softened hip-target distance " << soft << " m");
+  CHECK((s.chains[leg_l].flags & CROWDIK_STATUS_UNREACHABLE) == 0);
   // The stretched leg keeps its bones (the knee hinge's 3 degree minimum bends it slightly).
   const float shin = glm::length(ankle - PoseOf(s, 0, JointId("calf_l")).position_ws);
   const float rest_shin = glm::length(base.joints[JointId("foot_l")].offset_ls) * scale;
   INFO("shin " << shin << " m, rest " << rest_shin << " m");
   CHECK(shin == Approx(rest_shin).epsilon(1e-4));
-  // Straight: the knee hinge keeps its 3 degree minimum bend, so within cos(1.5 degrees).
-  CHECK(glm::length(ankle - hip) >= reach * std::cos(1.6f * kDegree));
-  CHECK(glm::length(ankle - hip) <= reach * 1.0001f);
+  // Nearly straight, toward the softened target: FABRIK closes in slowly on a leg this
+  // straight, within 0.5 % of its reach in the 32 iterations.
+  CHECK(glm::length(ankle - hip) >= reach * 0.995f);
+  CHECK(glm::length(ankle - hip) <= soft + rig.chains[leg_l].tolerance * scale);
   CHECK(off_line < 2.0f * kDegree);
   CHECK((s.chains[leg_r].flags & CROWDIK_STATUS_UNREACHABLE) == 0);
   CHECK((s.chains[leg_r].flags & CROWDIK_STATUS_REACHED) != 0);

@@ -339,6 +339,7 @@ struct Motion {
   double move_max = 0.0, move_sum = 0.0;            // joint displacement between frames
   std::size_t move_count = 0, move_joint = 0, move_walker = 0, move_frame = 0;
   std::size_t moves_over_5cm = 0;
+  std::size_t unflagged_moves_over_5cm = 0;          // in humanoid-frames not flagged
   double pelvis_max = 0.0;                          // |pelvis offset - expected|, unlimited
   double worst_tilt_ground = 0.0;                   // ground tilt at the worst sole tilt
   double worst_tilt_animated = 0.0;                 // the animation's own foot tilt there
@@ -466,6 +467,7 @@ void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& s
         m.move_sum += move;
         ++m.move_count;
         m.moves_over_5cm += move > 0.05;
+        m.unflagged_moves_over_5cm += move > 0.05 && !flagged;
         if (move > m.move_max) {
           m.move_max = move;
           m.move_joint = j;
@@ -505,14 +507,15 @@ void ReportMotion(const char* solver, const Rig& rig, const Motion& m) {
       "mean %.6f m [worst: %s]; sole normal vs ground normal on %zu planted feet: max %.4f deg "
       "(ground tilt there %.2f deg, the animated foot's own tilt %.2f deg), mean %.4f deg; deepest sole point below ground %.6f m [%s]; knees: %zu checks, "
       "%zu flips, smallest forward offset %.4f m; bone length error max %.3g; joint moves "
-      "between frames: max %.4f m (%s of walker %zu at frame %zu, %s), mean %.4f m, %zu over 5 cm; "
+      "between frames: max %.4f m (%s of walker %zu at frame %zu, %s), mean %.4f m, %zu over 5 cm "
+      "(%zu of them in frames not flagged); "
       "pelvis drop: %zu checked (max error %.3g m), %zu speed-limited, %zu mismatches\n",
       solver, m.frames, m.planted, m.planted_max, m.planted_sum / static_cast<double>(m.planted),
       m.planted_where.c_str(), m.tilt_checked, m.tilt_max, m.worst_tilt_ground,
       m.worst_tilt_animated, m.tilt_sum / static_cast<double>(m.tilt_checked), m.below_max,
       m.below_where.c_str(), m.knee_checks, m.knee_flips, m.knee_min, m.bone_max, m.move_max,
       rig.joint_names[m.move_joint].c_str(), m.move_walker, m.move_frame, m.move_where.c_str(),
-      m.move_sum / static_cast<double>(m.move_count), m.moves_over_5cm,
+      m.move_sum / static_cast<double>(m.move_count), m.moves_over_5cm, m.unflagged_moves_over_5cm,
       m.pelvis_checked, m.pelvis_max, m.pelvis_limited, m.pelvis_mismatches);
 }
 
@@ -618,17 +621,15 @@ TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bo
   RequireMotion(*context, walk, 0.05);
 }
 
-TEST_CASE("Walkers hurrying up the stairs-and-slopes course: everything but the speed of the feet holds",
+TEST_CASE("Walkers hurrying up the stairs-and-slopes course: feet, soles, knees, bones, smoothness, pelvis",
           "[motion]") {
-  // At 0.6-0.8 m/s (strides of up to 1.15 m at scale 1.15, shorter on the stairs) a swing knee
-  // climbing risers moves up to about 6.3 cm per frame: the walk's swing is as fast as its
-  // stride and cadence ask, and the figure is printed. The rest of the criteria hold at this
-  // pace too.
+  // At 0.6-0.8 m/s (strides of up to 1.15 m at scale 1.15, shorter on the stairs): the swings
+  // climb the risers with a lift-off lead and come down with a landing lag, at a bounded speed.
   auto context = MakeHumanoidContext();
   const Walk walk = WalkOver(*context, CourseTerrain(), 0.6f, 0.8f);
   CHECK(walk.furthest > 8.3f);  // past the stairs, the landing and the slope down
   CHECK(walk.flagged == 0);
-  RequireMotion(*context, walk, 0.065);
+  RequireMotion(*context, walk, 0.05);
 }
 
 
@@ -671,14 +672,19 @@ Terrain RoughScene(const std::function<float(float)>& height) {
 }  // namespace
 
 // What holds on the impossible scenes, on both solvers: knees never bend backwards, bones keep
-// their lengths, the pelvis drop is what the feet ask within its speed limit, and the frames
-// where the ground makes a target impossible are flagged. Not met there yet, and printed:
-// joints moving more than 5 cm in a frame where a leg straightens toward a foot out of reach.
-void RequireRoughGround(const Walk& walk) {
+// their lengths, the pelvis drop is what the feet ask within its speed limit, the frames where
+// the ground makes a target impossible are flagged, planted feet on the others are on the
+// ground, no sole goes into the ground unflagged, and no joint pops: none moves more than 8 cm in a frame. Not met there yet, and
+// printed: the 5 cm of walking ground, where a leg folds up toward a step the walk climbs but
+// cannot take (its hip limit holds it) or follows the walk's foot down a hole or a cliff.
+void RequireImpossibleGround(const Walk& walk) {
   for (const Motion* m : {&walk.cpu, &walk.gpu}) {
     CHECK(m->knee_flips == 0);
     CHECK(m->bone_max <= 1e-4);
     CHECK(m->pelvis_mismatches == 0);
+    CHECK(m->move_max <= 0.08);
+    CHECK(m->planted_max <= 1e-3);  // on the frames not flagged
+    CHECK(m->below_max <= 1e-3);
   }
 }
 
@@ -695,7 +701,7 @@ TEST_CASE("Walkers over 40 degree ramps and narrow steep stairs, up and down: fe
   RequireMotion(*context, walk, 0.05);
 }
 
-TEST_CASE("Walkers into a step too high, a hole and a cliff: flagged, knees forward, bones kept",
+TEST_CASE("Walkers into a step too high, a hole and a cliff: flagged, smooth, knees forward, bones kept",
           "[motion]") {
   auto context = MakeHumanoidContext();
   const float step = DefaultHumanoidRig().info.max_step + 0.15f;
@@ -708,5 +714,5 @@ TEST_CASE("Walkers into a step too high, a hole and a cliff: flagged, knees forw
   std::printf("rough ground: %s\n", name.c_str());
   const Walk walk = WalkOver(*context, RoughScene(height), 0.5f, 0.8f);
   CHECK(walk.flagged > 0);
-  RequireRoughGround(walk);
+  RequireImpossibleGround(walk);
 }

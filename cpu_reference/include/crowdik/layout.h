@@ -128,8 +128,12 @@ struct ChainStatus {
 #define CROWDIK_HUMANOID_INVALID 1u      // input rejected: poses zeroed, chains flagged INVALID
 #define CROWDIK_HUMANOID_OFF_TERRAIN 2u  // a foot sampled outside the heightfield (edge height)
 #define CROWDIK_HUMANOID_STEP_TOO_HIGH 4u  // a foot held max_step above the dropped pelvis, below its ground
-#define CROWDIK_HUMANOID_FOOT_OFF_GROUND 8u  // a planted foot held off the ground by the speed
-                                             // limit: the ground under it jumped
+#define CROWDIK_HUMANOID_FOOT_OFF_GROUND 8u  // a foot held off its ground by a speed limit (a
+                                             // planted one either way, a lifted one below it):
+                                             // the ground under it jumped or turned
+#define CROWDIK_HUMANOID_FOOT_UNREACHED 16u  // a foot missed its grounded target: beyond
+                                             // soft_reach of its leg (pulled in, SoftenReach),
+                                             // or its leg's solve ended short (not REACHED)
 
 // A joint of the rig. Rest rotations are the identity: a local rotation is the rotation from
 // the parent's frame, and the rest offset is in the parent's frame (model space at rest).
@@ -171,6 +175,8 @@ struct RigInfo {
                                   // less the higher it is, and not at all from this lift on
   float max_tilt_speed;           // per second, > 0: how fast a sole's tilt (the x and z of its
                                   // ground normal) changes (LimitTilt)
+  float soft_reach;               // 0..1, of a leg's reach: beyond it a foot target is pulled in
+                                  // smoothly (SoftenReach); 1: never
   CROWDIK_VEC3(terrain_origin_ws);  // world position of height sample (0, 0); its y is added
   float terrain_cell;             // metres between samples, in x and in z
   CROWDIK_UINT terrain_samples_x;  // >= 2; heights[z * samples_x + x]
@@ -214,7 +220,7 @@ struct HumanoidStatus {
 #ifdef __cplusplus
 static_assert(sizeof(RigJoint) == 20);
 static_assert(sizeof(RigChain) == 192);
-static_assert(sizeof(RigInfo) == 68);
+static_assert(sizeof(RigInfo) == 72);
 static_assert(sizeof(Humanoid) == 56);
 static_assert(sizeof(HumanoidTarget) == 36);
 static_assert(sizeof(GroundState) == 52);
