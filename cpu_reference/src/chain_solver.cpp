@@ -23,40 +23,6 @@ constexpr float kFirstBend = 0.05f;
 
 float Cross2(float ax, float ay, float bx, float by) { return ax * by - ay * bx; }
 
-// Hinge ends that are equal lock the joint; ends that are different but nearly equal could be a
-// tiny arc or nearly a full turn, depending on a rounding, and are refused (HingeLimit never
-// makes them).
-bool AmbiguousHingeEnds(const JointLimit& l) {
-  const float mx = l.hinge_min_cos, my = l.hinge_min_sin;
-  const float Mx = l.hinge_max_cos, My = l.hinge_max_sin;
-  if (mx == Mx && my == My) return false;
-  return std::abs(Cross2(mx, my, Mx, My)) < 1e-6f && mx * Mx + my * My > 0.0f;
-}
-
-bool ValidLimit(const JointLimit& l) {
-  const std::uint32_t known = CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE | CROWDIK_LIMIT_TWIST;
-  const bool hinge = (l.type & CROWDIK_LIMIT_HINGE) != 0;
-  const bool cone = (l.type & CROWDIK_LIMIT_CONE) != 0;
-  const bool twist = (l.type & CROWDIK_LIMIT_TWIST) != 0;
-  if ((l.type & ~known) != 0 || (hinge && cone)) return false;
-  const float all[] = {l.hinge_min_cos, l.hinge_min_sin, l.hinge_max_cos, l.hinge_max_sin,
-                       l.cone_cos, l.cone_sin, l.twist_min_half_cos, l.twist_min_half_sin,
-                       l.twist_max_half_cos, l.twist_max_half_sin};
-  if (!Finite(l.axis_ls) || !Finite(l.reference_ls) ||
-      !std::all_of(std::begin(all), std::end(all), [](float v) { return Finite(v); }))
-    return false;
-  if ((hinge || cone) && !Unit(l.axis_ls)) return false;
-  if (hinge && (!Unit(l.reference_ls) || std::abs(Dot3(l.axis_ls, l.reference_ls)) > 1e-3f ||
-                !UnitPair(l.hinge_min_cos, l.hinge_min_sin) ||
-                !UnitPair(l.hinge_max_cos, l.hinge_max_sin) || AmbiguousHingeEnds(l)))
-    return false;
-  if (cone && !UnitPair(l.cone_cos, l.cone_sin)) return false;
-  if (twist && (!UnitPair(l.twist_min_half_cos, l.twist_min_half_sin) ||
-                !UnitPair(l.twist_max_half_cos, l.twist_max_half_sin) ||
-                l.twist_min_half_cos < 0.0f || l.twist_max_half_cos < 0.0f))
-    return false;
-  return true;
-}
 
 // The per-chain working set of docs/ALGORITHM.md "Setup". The kernel keeps the same arrays as
 // private variables of one invocation.

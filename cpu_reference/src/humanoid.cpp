@@ -23,8 +23,13 @@ std::string Terrain::Validate() const {
     return "terrain heights has " + std::to_string(heights.size()) + " values, samples_x * samples_z is " +
            std::to_string(std::size_t{samples_x} * samples_z);
   if (!(cell > 0.0f) || !std::isfinite(cell)) return "terrain cell must be a positive number";
-  if (!std::isfinite(origin_ws.x) || !std::isfinite(origin_ws.y) || !std::isfinite(origin_ws.z))
-    return "terrain origin must be finite";
+  // Within the coordinate range the solvers accept (1e9 m), the far corner too: a ground at
+  // -1e30 would make every leg INVALID and feed -1e30 offsets to the next frame.
+  const auto within = [](double v) { return std::isfinite(v) && std::abs(v) <= 1e9; };
+  if (!within(origin_ws.x) || !within(origin_ws.y) || !within(origin_ws.z) ||
+      !within(origin_ws.x + static_cast<double>(cell) * (samples_x - 1)) ||
+      !within(origin_ws.z + static_cast<double>(cell) * (samples_z - 1)))
+    return "terrain origin and extent must be finite, within 1e9 m";
   for (std::size_t i = 0; i < heights.size(); ++i)
     if (!std::isfinite(heights[i]) || std::abs(heights[i]) > 1e6f)
       return "terrain height " + std::to_string(i) + " is not a finite number within 1e6 m";
@@ -444,7 +449,7 @@ std::string CheckLoopTrips(const Rig& rig) {
 
 std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output) {
   if (batch.rig == nullptr || batch.terrain == nullptr) return "the batch needs a rig and a terrain";
-  if (std::string error = CheckLoopTrips(*batch.rig); !error.empty()) return error;
+  if (std::string error = ValidateRig(*batch.rig); !error.empty()) return "rig: " + error;
   if (std::string error = batch.terrain->Validate(); !error.empty()) return error;
   const RigInfo& info = batch.rig->info;
   if (info.terrain_samples_x != batch.terrain->samples_x ||

@@ -5,11 +5,17 @@
 
 #include <default_rig.h>  // kDefaultHumanoidRigJson, generated from rigs/humanoid.json
 
+#include "validate.h"
+
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <set>
 #include <stdexcept>
+#include <utility>
 
 namespace crowdik {
 
@@ -24,11 +30,56 @@ struct RigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A rig file is read whole and parsed into a document: both are bounded before they are built
+// (a hostile or broken file must not exhaust memory or the stack).
+constexpr std::size_t kMaxRigBytes = std::size_t{16} << 20;
+constexpr int kMaxRigDepth = 32;  // the default rig nests 7 deep
+
+// Parses with the bounds above, refusing a key given twice in one object (nlohmann keeps the
+// last one silently).
+json Parse(std::string_view text) {
+  if (text.size() > kMaxRigBytes)
+    throw RigError("a rig file may have at most 16 MiB, this one has " + std::to_string(text.size()) + " bytes");
+  std::vector<std::set<std::string>> keys;  // of each object being parsed, innermost last
+  const json::parser_callback_t check = [&keys](int depth, json::parse_event_t event, json& parsed) {
+    if (depth > kMaxRigDepth)
+      throw RigError("rig JSON nests deeper than " + std::to_string(kMaxRigDepth) + " levels");
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    if (event == json::parse_event_t::object_end) keys.pop_back();
+    if (event == json::parse_event_t::key && !keys.back().insert(parsed.get<std::string>()).second)
+      throw RigError("key '" + parsed.get<std::string>() + "' appears twice in one object");
+    return true;
+  };
+  return json::parse(text, check);
+}
+
+// Refuses a key the reader does not know (a misspelt "pole_wieght" would otherwise silently
+// leave the default in place).
+void Keys(const json& j, const std::string& what, std::initializer_list<std::string_view> known) {
+  if (!j.is_object()) throw RigError(what + " must be an object");
+  for (const auto& item : j.items()) {
+    if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
+    std::string list;
+    for (const std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+    throw RigError(what + " has an unknown key '" + item.key() + "' (known: " + list + ")");
+  }
+}
+
 float Number(const json& j, const std::string& what) {
   if (!j.is_number()) throw RigError(what + " must be a number");
-  const float v = j.get<float>();
-  if (!std::isfinite(v)) throw RigError(what + " must be finite");
-  return v;
+  // Read as a double and range-checked before narrowing: a double beyond float's range does
+  // not convert.
+  const double v = j.get<double>();
+  if (!std::isfinite(v) || std::abs(v) > std::numeric_limits<float>::max())
+    throw RigError(what + " must be finite, within float's range");
+  return static_cast<float>(v);
+}
+
+// A whole number in [0, max].
+std::uint32_t Count(const json& j, const std::string& what, std::uint32_t max) {
+  const std::string range = " must be a whole number from 0 to " + std::to_string(max);
+  if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max) return static_cast<std::uint32_t>(j.get<std::uint64_t>());
+  throw RigError(what + range);
 }
 
 glm::vec3 Vec3(const json& j, const std::string& what) {
@@ -57,9 +108,12 @@ std::string Text(const json& j, const std::string& what) {
 }
 
 JointLimit ParseLimit(const json& j, const std::string& what) {
+  Keys(j, what + " limit", {"hinge", "cone", "twist"});
+  if (j.empty()) throw RigError(what + " limit must have a hinge, cone or twist");
   JointLimit limit{};
   if (j.contains("hinge")) {
     const json& h = j["hinge"];
+    Keys(h, what + " hinge", {"axis", "reference", "range"});
     const glm::vec3 axis = UnitVec3(h.at("axis"), what + " hinge axis");
     const glm::vec3 ref = UnitVec3(h.at("reference"), what + " hinge reference");
     if (std::abs(glm::dot(axis, ref)) > 1e-3f)
@@ -73,6 +127,7 @@ JointLimit ParseLimit(const json& j, const std::string& what) {
   if (j.contains("cone")) {
     if (j.contains("hinge")) throw RigError(what + " cannot have both a hinge and a cone");
     const json& c = j["cone"];
+    Keys(c, what + " cone", {"axis", "angle"});
     const float angle = Number(c.at("angle"), what + " cone angle");
     if (angle < 0.0f || angle > 180.0f) throw RigError(what + " cone angle must be in [0, 180]");
     limit = ConeLimit(UnitVec3(c.at("axis"), what + " cone axis"), angle * kDegree);
@@ -101,6 +156,7 @@ void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
     throw RigError("joints must be an array of 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) +
                    " joints");
   for (const json& j : joints) {
+    Keys(j, "a joint", {"name", "parent", "position"});
     const std::string name = Text(j.at("name"), "a joint's name");
     if (rig.JointIndex(name) >= 0) throw RigError("joint '" + name + "' is defined twice");
     rig.joint_names.push_back(name);
@@ -129,8 +185,11 @@ void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
 }
 
 void ParseChain(const json& c, Rig& rig) {
+  if (!c.is_object()) throw RigError("a chain must be an object");
   const std::string name = Text(c.at("name"), "a chain's name");
   const std::string what = "chain '" + name + "'";
+  Keys(c, what, {"name", "role", "joints", "effector", "pole", "pole_weight", "iterations",
+                 "tolerance", "weight", "heel", "toe", "limits"});
   if (rig.ChainIndex(name) >= 0) throw RigError(what + " is defined twice");
   RigChain chain{};
   chain.role = Role(Text(c.at("role"), what + " role"), what);
@@ -164,8 +223,7 @@ void ParseChain(const json& c, Rig& rig) {
     if (rig.joint_names[chain.joint[k]] == effector) chain.effector = k;
   if (chain.effector == CROWDIK_NO_LIMIT)
     throw RigError(what + " effector '" + effector + "' is not one of its joints after the first");
-  chain.max_iterations = static_cast<std::uint32_t>(Number(c.value("iterations", json(16)), what + " iterations"));
-  if (chain.max_iterations > CROWDIK_MAX_ITERATIONS) throw RigError(what + " has too many iterations");
+  chain.max_iterations = Count(c.value("iterations", json(16u)), what + " iterations", CROWDIK_MAX_ITERATIONS);
   chain.tolerance = Number(c.value("tolerance", json(0.001)), what + " tolerance");
   chain.weight = Number(c.value("weight", json(0.0)), what + " weight");
   chain.pole_weight = Number(c.value("pole_weight", json(0.0)), what + " pole_weight");
@@ -177,6 +235,7 @@ void ParseChain(const json& c, Rig& rig) {
     chain.toe_ls = RigVec3(c.at("toe"), what + " toe");
   }
   if (c.contains("limits")) {
+    if (!c["limits"].is_object()) throw RigError(what + " limits must be an object of joint names");
     for (const auto& [joint_name, limit] : c["limits"].items()) {
       std::uint32_t k = 0;
       while (k < chain.joint_count && rig.joint_names[chain.joint[k]] != joint_name) ++k;
@@ -234,6 +293,8 @@ void CheckStructure(Rig& rig, const json& doc) {
     }
   }
   const json grounding = doc.value("grounding", json::object());
+  Keys(grounding, "grounding", {"max_ankle_angle", "max_step", "max_pelvis_drop", "max_offset_speed",
+                                "tilt_fade_height", "max_tilt_speed", "soft_reach"});
   const float ankle = Number(grounding.value("max_ankle_angle", json(45.0)), "grounding max_ankle_angle");
   if (ankle < 0.0f || ankle > 90.0f) throw RigError("grounding max_ankle_angle must be in [0, 90]");
   rig.info.max_ankle_cos = std::cos(ankle * kDegree);
@@ -254,6 +315,94 @@ void CheckStructure(Rig& rig, const json& doc) {
 
 }  // namespace
 
+std::string ValidateRig(const Rig& rig) {
+  using detail::Finite;
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size(), limits = rig.limits.size();
+  const RigInfo& info = rig.info;
+  const auto joint_name = [&](std::size_t j) {
+    return j < rig.joint_names.size() ? "joint '" + rig.joint_names[j] + "'" : "joint " + std::to_string(j);
+  };
+  const auto chain_name = [&](std::size_t c) {
+    return c < rig.chain_names.size() ? "chain '" + rig.chain_names[c] + "'" : "chain " + std::to_string(c);
+  };
+  if (joints < 1 || joints > CROWDIK_MAX_RIG_JOINTS)
+    return "a rig has 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) + " joints, this one " + std::to_string(joints);
+  if (chains > CROWDIK_MAX_RIG_CHAINS)
+    return "a rig has at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains, this one " + std::to_string(chains);
+  if (info.joint_count != joints || info.chain_count != chains)
+    return "rig.info.joint_count and chain_count must be the sizes of rig.joints and rig.chains";
+  for (std::size_t j = 0; j < joints; ++j) {
+    const RigJoint& joint = rig.joints[j];
+    if ((j == 0) != (joint.parent == CROWDIK_NO_PARENT) || (j > 0 && joint.parent >= j))
+      return joint_name(j) + ": the root is joint 0 and every other joint's parent comes before it";
+    if (!Finite(joint.offset_ls) || std::abs(joint.offset_ls.x) > 2e3f || std::abs(joint.offset_ls.y) > 2e3f ||
+        std::abs(joint.offset_ls.z) > 2e3f)
+      return joint_name(j) + " offset must be finite, within 2000 m";
+    if (joint.chain != CROWDIK_NO_CHAIN && joint.chain >= chains) return joint_name(j) + " names a chain that does not exist";
+  }
+  std::uint32_t legs = 0, previous_role = CROWDIK_ROLE_LEG;
+  bool spine = false;
+  for (std::size_t c = 0; c < chains; ++c) {
+    const RigChain& chain = rig.chains[c];
+    const std::string what = chain_name(c);
+    if (chain.role > CROWDIK_ROLE_ARM || chain.role < previous_role)
+      return what + " role must be leg, spine or arm, legs first, then the spine, then arms";
+    previous_role = chain.role;
+    legs += chain.role == CROWDIK_ROLE_LEG;
+    if (chain.role == CROWDIK_ROLE_SPINE && std::exchange(spine, true)) return "a rig has at most one spine chain";
+    if (chain.joint_count < 2 || chain.joint_count > CROWDIK_MAX_RIG_CHAIN_JOINTS)
+      return what + " must have 2 to " + std::to_string(CROWDIK_MAX_RIG_CHAIN_JOINTS) + " joints";
+    if (chain.effector < 1 || chain.effector >= chain.joint_count)
+      return what + " effector must be one of its joints after the first";
+    for (std::uint32_t k = 0; k < chain.joint_count; ++k) {
+      const std::uint32_t j = chain.joint[k];
+      if (j == 0 || j >= joints) return what + " joint " + std::to_string(k) + " must be a joint of the rig other than the root";
+      if (rig.joints[j].chain != c) return what + ": " + joint_name(j) + " does not say it belongs to this chain";
+      if (k > 0 && rig.joints[j].parent != chain.joint[k - 1]) return what + " must be a parent path";
+      if (k > 0 && !(glm::dot(rig.joints[j].offset_ls, rig.joints[j].offset_ls) >= 1e-8f))
+        return what + ": the bone to " + joint_name(j) + " has zero length";
+      if (chain.limit[k] != CROWDIK_NO_LIMIT &&
+          (chain.limit[k] >= limits || !detail::ValidLimit(rig.limits[chain.limit[k]])))
+        return what + " limit of " + joint_name(j) + " must index a valid limit of rig.limits";
+    }
+    if (std::count_if(rig.joints.begin(), rig.joints.end(), [c](const RigJoint& j) { return j.chain == c; }) !=
+        static_cast<std::ptrdiff_t>(chain.joint_count))
+      return what + ": a joint outside it says it belongs to it";
+    if (chain.max_iterations > CROWDIK_MAX_ITERATIONS)
+      return what + " max_iterations must be at most " + std::to_string(CROWDIK_MAX_ITERATIONS);
+    if (!(Finite(chain.tolerance) && chain.tolerance >= 0.0f) || !(Finite(chain.weight) && chain.weight >= 0.0f) ||
+        !detail::Weight(chain.pole_weight))
+      return what + ": tolerance and weight must be finite and >= 0, pole_weight in [0, 1]";
+    if (!Finite(chain.pole_ms) || !detail::Unit(chain.pole_ms)) return what + " pole must be a unit direction";
+    if (!Finite(chain.heel_ls) || !Finite(chain.toe_ls)) return what + " heel and toe must be finite";
+  }
+  if (info.leg_count != legs || legs > CROWDIK_MAX_LEGS)
+    return "rig.info.leg_count must be the number of leg chains, at most " + std::to_string(CROWDIK_MAX_LEGS);
+  if (info.sub_base != CROWDIK_NO_PARENT && info.sub_base >= joints) return "rig.info.sub_base must be a joint or none";
+  for (std::size_t c = 0; c < chains; ++c) {
+    const RigChain& chain = rig.chains[c];
+    if (chain.role == CROWDIK_ROLE_SPINE && chain.joint[chain.effector] != info.sub_base)
+      return chain_name(c) + ": the spine's effector must be rig.info.sub_base";
+    if (chain.role == CROWDIK_ROLE_ARM) {
+      std::uint32_t j = rig.joints[chain.joint[0]].parent;
+      while (j != CROWDIK_NO_PARENT && j != info.sub_base && rig.joints[j].chain == CROWDIK_NO_CHAIN) j = rig.joints[j].parent;
+      if (info.sub_base == CROWDIK_NO_PARENT || j != info.sub_base)
+        return chain_name(c) + " must hang from rig.info.sub_base through joints outside chains";
+    }
+  }
+  const auto positive = [](float v) { return Finite(v) && v > 0.0f; };
+  const auto non_negative = [](float v) { return Finite(v) && v >= 0.0f; };
+  if (!detail::Weight(info.max_ankle_cos) || !detail::Weight(info.max_ankle_sin) ||
+      !detail::UnitPair(info.max_ankle_cos, info.max_ankle_sin) || !non_negative(info.max_step) ||
+      !non_negative(info.max_pelvis_drop) || !positive(info.max_offset_speed) ||
+      !positive(info.tilt_fade_height) || !positive(info.max_tilt_speed) ||
+      !(positive(info.soft_reach) && info.soft_reach <= 1.0f))
+    return "rig.info grounding fields out of range: max_ankle_cos/sin a unit pair in [0, 1], max_step "
+           "and max_pelvis_drop >= 0, max_offset_speed, tilt_fade_height, max_tilt_speed > 0, soft_reach in "
+           "(0, 1], all finite";
+  return CheckLoopTrips(rig);
+}
+
 int Rig::JointIndex(std::string_view name) const {
   for (std::size_t i = 0; i < joint_names.size(); ++i)
     if (joint_names[i] == name) return static_cast<int>(i);
@@ -269,8 +418,8 @@ int Rig::ChainIndex(std::string_view name) const {
 bool LoadRig(std::string_view text, Rig& rig, std::string& error) {
   rig = Rig{};
   try {
-    const json doc = json::parse(text);
-    if (!doc.is_object()) throw RigError("a rig must be a JSON object");
+    const json doc = Parse(text);
+    Keys(doc, "a rig", {"comment", "name", "sub_base", "grounding", "joints", "chains"});
     std::vector<glm::vec3> rest_ms;
     ParseJoints(doc, rig, rest_ms);
     const json& chains = doc.at("chains");
@@ -278,8 +427,8 @@ bool LoadRig(std::string_view text, Rig& rig, std::string& error) {
       throw RigError("chains must be an array of at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains");
     for (const json& c : chains) ParseChain(c, rig);
     CheckStructure(rig, doc);
-    if (std::string trips = CheckLoopTrips(rig); !trips.empty()) throw RigError(trips);
     Terrain{}.Apply(rig.info);
+    if (std::string invalid = ValidateRig(rig); !invalid.empty()) throw RigError(invalid);
   } catch (const RigError& e) {
     error = e.what();
     rig = Rig{};

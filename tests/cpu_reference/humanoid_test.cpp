@@ -336,12 +336,111 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
     ChainNamed(doc, "leg_l")["limits"]["calf_l"]["hinge"]["reference"] = json::array({1, 0.2, 0});
     RequireRefused(doc.dump(), {"leg_l", "calf_l", "perpendicular"});
   }
+  SECTION("a misspelt key") {
+    json& leg = ChainNamed(doc, "leg_l");
+    leg["pole_wieght"] = leg["pole_weight"];
+    leg.erase("pole_weight");
+    RequireRefused(doc.dump(), {"leg_l", "pole_wieght", "unknown"});
+  }
+  SECTION("a misspelt grounding or top-level key") {
+    doc["grounding"]["max_stpe"] = 0.3;
+    RequireRefused(doc.dump(), {"grounding", "max_stpe"});
+    doc["grounding"].erase("max_stpe");
+    doc["chians"] = json::array();
+    RequireRefused(doc.dump(), {"chians"});
+  }
+  SECTION("a key given twice in one object") {
+    std::string text = doc.dump();
+    const std::string once = "\"iterations\":32";
+    REQUIRE(text.find(once) != std::string::npos);
+    text.replace(text.find(once), once.size(), once + ",\"iterations\":4");
+    RequireRefused(text, {"iterations", "twice"});
+  }
+  SECTION("iterations that are no whole number in range") {
+    for (const json& bad : {json(4294967296ull), json(1e19), json(2.9), json(-1), json(1025), json("8")}) {
+      INFO("iterations " << bad.dump());
+      ChainNamed(doc, "leg_l")["iterations"] = bad;
+      RequireRefused(doc.dump(), {"leg_l", "iterations", "whole number"});
+    }
+  }
+  SECTION("a number beyond float's range") {
+    ChainNamed(doc, "arm_l")["tolerance"] = 1e300;
+    RequireRefused(doc.dump(), {"arm_l", "tolerance"});
+  }
+  SECTION("a misspelt limit kind, a limit that is no object, an empty limit") {
+    json& limits = ChainNamed(doc, "leg_l")["limits"];
+    limits["calf_l"] = {{"hnige", limits["calf_l"]["hinge"]}};
+    RequireRefused(doc.dump(), {"calf_l", "hnige"});
+    limits["calf_l"] = 90;
+    RequireRefused(doc.dump(), {"calf_l", "object"});
+    limits["calf_l"] = json::object();
+    RequireRefused(doc.dump(), {"calf_l", "hinge, cone or twist"});
+  }
+  SECTION("a document nested a million levels deep") {
+    std::string text = doc.dump();
+    text.insert(text.size() - 1, ",\"deep\":" + std::string(1000000, '[') + std::string(1000000, ']'));
+    RequireRefused(text, {"nests deeper"});
+  }
+  SECTION("a file of more than 16 MiB") {
+    std::string text = doc.dump();
+    text.append(std::size_t{17} << 20, ' ');
+    RequireRefused(text, {"16 MiB"});
+  }
   SECTION("the unedited document loads (the edits above are what breaks it)") {
     Rig rig;
     std::string error;
     CHECK(LoadRig(doc.dump(), rig, error));
     CHECK(rig.joints.size() == 22);
   }
+}
+
+TEST_CASE("A rig edited through the API is checked on every solve, the field named", "[humanoid][rig]") {
+  // Rig's fields are public: each edit below would reach an index out of range or a silently
+  // wrong solve if the solvers trusted the struct.
+  const Terrain flat = PlaneTerrain(4.0f, 2.0f, 0.05f);
+  const Frame f = Animate(RigFor(flat), flat, {StandingWalker({1.5f, 0.0f})}, 0.0f, 0.0f);
+  struct Edit {
+    const char* name;
+    std::function<void(Rig&)> apply;
+    const char* named;  // what the message must name
+  };
+  const std::uint32_t leg_l = ChainOf("leg_l");
+  const std::vector<Edit> edits = {
+      {"leg_count 5", [](Rig& r) { r.info.leg_count = 5; }, "leg_count"},
+      {"joint_count 40", [](Rig& r) { r.info.joint_count = 40; }, "joint_count"},
+      {"a parent of 1000", [](Rig& r) { r.joints[5].parent = 1000; }, "joint 'head'"},
+      {"a parent after its child", [](Rig& r) { r.joints[1].parent = 3; }, "joint 'spine_01'"},
+      {"sub_base no joint", [](Rig& r) { r.info.sub_base = 99; }, "sub_base"},
+      {"a chain joint of 200", [=](Rig& r) { r.chains[leg_l].joint[1] = 200; }, "chain 'leg_l'"},
+      {"a chain through the root", [=](Rig& r) { r.chains[leg_l].joint[0] = 0; }, "chain 'leg_l'"},
+      {"effector 0", [=](Rig& r) { r.chains[leg_l].effector = 0; }, "effector"},
+      {"17 chain joints", [=](Rig& r) { r.chains[leg_l].joint_count = 17; }, "chain 'leg_l'"},
+      {"a role of 7", [=](Rig& r) { r.chains[leg_l].role = 7; }, "role"},
+      {"a limit past the end", [=](Rig& r) { r.chains[leg_l].limit[1] = 50; }, "limit"},
+      {"a limit of unknown type", [](Rig& r) { r.limits[0].type = 64; }, "limit"},
+      {"2000 iterations", [=](Rig& r) { r.chains[leg_l].max_iterations = 2000; }, "max_iterations"},
+      {"a NaN tolerance", [=](Rig& r) { r.chains[leg_l].tolerance = kNaN; }, "tolerance"},
+      {"a NaN pole", [=](Rig& r) { r.chains[leg_l].pole_ms.x = kNaN; }, "pole"},
+      {"a joint claiming a chain", [](Rig& r) { r.joints[6].chain = 2; }, "chain 'spine'"},
+      {"a NaN max_offset_speed", [](Rig& r) { r.info.max_offset_speed = kNaN; }, "max_offset_speed"},
+      {"soft_reach 2", [](Rig& r) { r.info.soft_reach = 2.0f; }, "soft_reach"},
+      {"a NaN offset", [](Rig& r) { r.joints[3].offset_ls.y = kNaN; }, "joint 'chest'"},
+  };
+  for (const Edit& edit : edits) {
+    INFO(edit.name);
+    Rig rig = RigFor(flat);
+    edit.apply(rig);
+    const std::string checked = ValidateRig(rig);
+    INFO("ValidateRig said: " << checked);
+    CHECK_THAT(checked, Catch::Contains(edit.named));
+    std::vector<JointPose> poses(rig.joints.size());
+    std::vector<ChainStatus> chains(rig.chains.size());
+    std::vector<HumanoidStatus> statuses(1);
+    const HumanoidBatch batch{&rig, &flat, f.humanoids, f.locals, f.targets, f.states};
+    const std::string error = cpu::SolveHumanoids(batch, {poses, chains, statuses});
+    CHECK(error == "rig: " + checked);
+  }
+  CHECK(ValidateRig(RigFor(flat)).empty());
 }
 
 // ---- Terrain ----------------------------------------------------------------------------------
@@ -473,7 +572,7 @@ TEST_CASE("A terrain of one cell (2 x 2 samples) is bilinear", "[humanoid][terra
   }
 }
 
-TEST_CASE("Terrain::Validate rejects wrong sizes and non-finite values", "[humanoid][terrain]") {
+TEST_CASE("Terrain::Validate rejects wrong sizes, non-finite values and coordinates out of range", "[humanoid][terrain]") {
   Terrain good = PlaneTerrain(1.0f, 1.0f, 0.25f);
   REQUIRE(good.Validate().empty());
   SECTION("one sample along x") {
@@ -506,6 +605,14 @@ TEST_CASE("Terrain::Validate rejects wrong sizes and non-finite values", "[human
     t = good;
     t.origin_ws.y = kNaN;
     CHECK_FALSE(t.Validate().empty());
+  }
+  SECTION("an origin or a far corner beyond 1e9 m") {
+    Terrain t = good;
+    t.origin_ws.y = -1e30f;
+    CHECK_THAT(t.Validate(), Catch::Contains("origin"));
+    t = good;
+    t.origin_ws.x = 1e9f;  // on the range, the grid's far edge 1 m past it
+    CHECK_THAT(t.Validate(), Catch::Contains("extent"));
   }
   SECTION("SolveHumanoids refuses a batch on a bad terrain, solving nothing") {
     Terrain t = good;

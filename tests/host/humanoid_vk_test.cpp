@@ -222,7 +222,7 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
               cpu_ms, vk_ms, scenes.size() * kFrames);
 }
 
-TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it is refused",
+TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, or edited wrong, is refused",
           "[humanoid-equivalence]") {
   // Every chain at tolerance 0 runs to its cap: the caps raised together until the rig's bound
   // on loop trips (HumanoidLoopTrips) sits just under CROWDIK_LOOP_TRIP_BUDGET.
@@ -280,6 +280,13 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it is
   CHECK_THAT(refused, Catch::Contains("loop trips"));
   CHECK_THAT(refused, Catch::Contains("leg_l"));
   CHECK(solver->Solve(batch, gpu.View()).message == refused);
+
+  // A rig edited into an impossible one (5 legs in a 4-leg layout) is refused the same way.
+  for (RigChain& c : rig.chains) --c.max_iterations;
+  rig.info.leg_count = 5;
+  const std::string edited = cpu::SolveHumanoids(batch, cpu.View());
+  CHECK_THAT(edited, Catch::Contains("leg_count"));
+  CHECK(solver->Solve(batch, gpu.View()).message == edited);
 }
 
 TEST_CASE("The kernel flags the same invalid humanoids as the CPU reference, the others bit for bit",

@@ -37,6 +37,12 @@ std::uint64_t HumanoidLoopTrips(const Rig& rig);
 // Empty when the rig's solve fits CROWDIK_LOOP_TRIP_BUDGET, else a sentence naming the chains.
 std::string CheckLoopTrips(const Rig& rig);
 
+// Empty when every field of the rig is in range and consistent (counts, indices, parent paths,
+// roles in solve order, limits, grounding settings, the loop budget), else a sentence naming
+// the field. A Rig's fields are public: ValidateHumanoidBatch, and so both solvers, check it
+// on every call, so that an edited rig never reaches an index out of range.
+std::string ValidateRig(const Rig& rig);
+
 // Parses and checks a rig description. Returns false and a message naming the bad joint or
 // chain (cycle in parents, index or name out of range, chain not a parent path, zero-length
 // bone where a direction is needed, ...) when the rig is unusable.
