@@ -10,4 +10,5 @@ if(CROWDIK_BUILD_TESTS)
   set_tests_properties(cli_bad_device PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli_crowd COMMAND crowdik crowd --count 500 --frames 20
            --out-dir ${CMAKE_CURRENT_BINARY_DIR}/pictures)
+  add_test(NAME cli_out_of_memory COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/out_of_memory.sh $<TARGET_FILE:crowdik>)
 endif()

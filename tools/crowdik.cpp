@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <new>
 #include <thread>
 #include <vector>
 
@@ -135,12 +136,19 @@ int main(int argc, char** argv) {
   crowd_cmd->add_option("--device-index", crowd.device.device_index, "Use the device with this index");
   crowd_cmd->add_flag("--validation", crowd.device.validation, "Enable the Khronos validation layer");
   CLI11_PARSE(app, argc, argv);
-  if (devices->parsed()) return ListDevices();
-  if (crowd_cmd->parsed()) return RunCrowd(crowd);
-  if (picture->parsed()) {
-    if (WritePicture(picture_path)) return 0;
-    std::fprintf(stderr, "crowdik: cannot write %s\n", picture_path.c_str());
-    return 1;
+  // A batch larger than the process may allocate ends here with a sentence, not an abort.
+  try {
+    if (devices->parsed()) return ListDevices();
+    if (crowd_cmd->parsed()) return RunCrowd(crowd);
+    if (picture->parsed()) {
+      if (WritePicture(picture_path)) return 0;
+      std::fprintf(stderr, "crowdik: cannot write %s\n", picture_path.c_str());
+      return 1;
+    }
+    return SolveChains(chains);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "crowdik: out of memory: the batch does not fit in the memory this process "
+                         "may use; use a smaller --count\n");
+    return 3;
   }
-  return SolveChains(chains);
 }

@@ -423,13 +423,16 @@ struct LegFrame {
   float floor_y;  // the floor the animation has under this foot
 };
 
-// What the walk can animate (crowd.h): finite, stride and scale above 0, speed not below.
+// What the walk can animate (crowd.h). The upper bounds keep a swing's terrain profile (one
+// sample a centimetre over a stride) small: a 1e8 m stride would ask for 40 GB.
 bool ValidWalker(const Walker& w) {
   const float values[] = {w.start_xz.x, w.start_xz.y, w.heading, w.phase,
                           w.stride,      w.step_height, w.speed,  w.scale};
   for (const float v : values)
     if (!std::isfinite(v)) return false;
-  return w.stride > 0.0f && w.scale > 0.0f && w.speed >= 0.0f && w.step_height >= 0.0f;
+  return w.stride > 0.0f && w.stride <= 10.0f && w.scale > 0.0f && w.scale <= 100.0f &&
+         w.speed >= 0.0f && w.speed <= 20.0f && w.step_height >= 0.0f && w.step_height <= 2.0f &&
+         std::abs(w.start_xz.x) <= 1e6f && std::abs(w.start_xz.y) <= 1e6f;
 }
 
 // One walker's frame: its Humanoid, locals and targets.

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -20,8 +21,15 @@ void ParallelFor(std::size_t total, unsigned thread_count, const Work& work) {
   }
   const std::size_t per_thread = (total + thread_count - 1) / thread_count;
   std::vector<std::jthread> workers;
-  for (std::size_t first = 0; first < total; first += per_thread)
-    workers.emplace_back([&work, first, count = std::min(per_thread, total - first)] { work(first, count); });
+  workers.reserve(thread_count);
+  for (std::size_t first = 0; first < total; first += per_thread) {
+    const std::size_t count = std::min(per_thread, total - first);
+    try {
+      workers.emplace_back([&work, first, count] { work(first, count); });
+    } catch (const std::system_error&) {
+      work(first, count);  // no thread to be had (a process at its thread limit): this one works
+    }
+  }
 }
 
 }  // namespace crowdik::detail

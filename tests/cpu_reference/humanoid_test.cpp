@@ -928,7 +928,8 @@ TEST_CASE("A walker the walk cannot animate becomes an invalid humanoid; the oth
   const std::vector<Walker> walkers = MakeCrowd(desc);
   const Frame good = Animate(rig, t, walkers, 0.7f, 1.0f / 60.0f);
   const std::string kind = GENERATE(as<std::string>{}, "stride 0", "NaN heading", "scale -1",
-                                    "negative speed", "infinite start");
+                                    "negative speed", "infinite start", "stride 1e8",
+                                    "scale 1e4", "speed 1e3", "step height 5", "start 1e7");
   std::vector<Walker> bad_walkers = walkers;
   Walker& bad = bad_walkers[2];
   if (kind == "stride 0") bad.stride = 0.0f;
@@ -936,6 +937,12 @@ TEST_CASE("A walker the walk cannot animate becomes an invalid humanoid; the oth
   if (kind == "scale -1") bad.scale = -1.0f;
   if (kind == "negative speed") bad.speed = -0.5f;
   if (kind == "infinite start") bad.start_xz.x = std::numeric_limits<float>::infinity();
+  // Too large to animate: a 1e8 m stride would profile 40 GB of terrain samples per swing.
+  if (kind == "stride 1e8") bad.stride = 1e8f;
+  if (kind == "scale 1e4") bad.scale = 1e4f;
+  if (kind == "speed 1e3") bad.speed = 1e3f;
+  if (kind == "step height 5") bad.step_height = 5.0f;
+  if (kind == "start 1e7") bad.start_xz.y = 1e7f;
   INFO(kind);
   const Frame f = Animate(rig, t, bad_walkers, 0.7f, 1.0f / 60.0f);
   const Solved s = Solve(rig, t, f);

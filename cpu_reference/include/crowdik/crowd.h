@@ -59,8 +59,9 @@ std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
 // ground whose grade (rise over run of the walk's floor) is g, strides are 1 / (1 + 1.5 g^2) of
 // the walker's: a walker slows down on steep ramps and stairs, at its cadence.
 // Runs on all hardware threads; the result does not depend on how many. A walker the walk
-// cannot animate (a field not finite, stride or scale not above 0, speed or step height
-// below 0) gets a humanoid with a NaN root, which the solvers flag INVALID.
+// cannot animate (a field not finite, stride not in (0, 10] m, scale not in (0, 100], speed
+// not in [0, 20] m/s, step height not in [0, 2] m, a start beyond 1e6 m) gets a humanoid with
+// a NaN root, which the solvers flag INVALID.
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets);
