@@ -70,7 +70,14 @@ vec4 QuatNlerp(vec4 a, vec4 b, float s) {
 
 vec4 SwingBetween(vec3 a, vec3 b) {
   precise float c = Dot3(a, b);
-  if (c < -0.999999) return vec4(AnyPerpendicular(a), 0.0);
-  precise float w = 1.0 + c;
-  return QuatNormalize(vec4(Cross3(a, b), w));
+  if (c >= 0.0) {
+    precise float w = 1.0 + c;
+    return QuatNormalize(vec4(Cross3(a, b), w));
+  }
+  precise vec3 h = a + b;
+  precise vec3 v = Cross3(a, h);
+  precise float vv = Dot3(v, v);
+  if (vv <= 1e-20) return vec4(AnyPerpendicular(a), 0.0);
+  precise float w = vv / (1.0 - c);
+  return QuatNormalize(vec4(v, w));
 }

@@ -67,10 +67,15 @@ inline Quat QuatNlerp(Quat a, Quat b, float s) {
   return QuatNormalize(a * (1.0f - s) + near_b * s);
 }
 
+// Past a quarter turn (Cross3(a, b), 1 + c) cancels as b nears -a: the same quaternion is
+// built from a + b, exact there (docs/ALGORITHM.md, Helpers).
 inline Quat SwingBetween(Vec3 a, Vec3 b) {
   const float c = Dot3(a, b);
-  if (c < -0.999999f) return Quat(AnyPerpendicular(a), 0.0f);
-  return QuatNormalize(Quat(Cross3(a, b), 1.0f + c));
+  if (c >= 0.0f) return QuatNormalize(Quat(Cross3(a, b), 1.0f + c));
+  const Vec3 v = Cross3(a, a + b);
+  const float vv = Dot3(v, v);
+  if (vv <= 1e-20f) return Quat(AnyPerpendicular(a), 0.0f);
+  return QuatNormalize(Quat(v, vv / (1.0f - c)));
 }
 
 }  // namespace crowdik::detail

@@ -396,6 +396,27 @@ void ChainSet::Append(const ChainSet& other) {
   limits.insert(limits.end(), other.limits.begin(), other.limits.end());
 }
 
+ChainSet HalfTurnChains(std::uint32_t count, std::uint64_t seed) {
+  ChainSet set;
+  for (std::uint32_t k = 0; k < count; ++k) {
+    Rng rng = ChainRng(seed, k);
+    const glm::vec3 root = rng.InCube() * 5.0f;
+    const glm::vec3 d = rng.OnSphere();
+    const float length = rng.Range(0.2f, 2.0f);
+    // Off straight behind by atan(t), t up to tan 1 degree; every tenth exactly behind.
+    const glm::vec3 side = glm::normalize(glm::cross(d, rng.OnSphere()));
+    const float t = k % 10 == 0 ? 0.0f : rng.Range(0.0f, 0.017455065f);
+    const glm::vec3 toward = glm::normalize(-d + side * t);
+    const std::uint32_t first = static_cast<std::uint32_t>(set.joints.size());
+    set.joints.push_back({root, rng.Rotation(), 0.0f, CROWDIK_NO_LIMIT});
+    set.joints.push_back({root + d * length, rng.Rotation(), 0.0f, CROWDIK_NO_LIMIT});
+    Chain c = PlainChain(rng, first, 2);
+    c.target_position_ws = root + toward * length;
+    set.chains.push_back(c);
+  }
+  return set;
+}
+
 ChainSet RandomChains(const RandomChainsDesc& desc) {
   assert(2 <= desc.min_joints && desc.min_joints <= desc.max_joints &&
          desc.max_joints <= CROWDIK_MAX_JOINTS);

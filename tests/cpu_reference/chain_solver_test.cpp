@@ -848,6 +848,33 @@ TEST_CASE("Orientation weight 0 leaves each rotation swing times input", "[prope
   REQUIRE_NONE(violations);
 }
 
+TEST_CASE("Each bone's rotation carries its input direction onto its output one, half turns too",
+          "[properties]") {
+  // The bones turn by 179 to 180 degrees, where (a x b, 1 + a.b) cancels (SwingBetween,
+  // docs/ALGORITHM.md Helpers).
+  const ChainSet set = crowdik::HalfTurnChains(20000, 180);
+  const Output out = SolveSet(set);
+  double worst = 0.0;
+  std::size_t near_half_turn = 0;
+  Violations violations;
+  for (std::size_t ci = 0; ci < set.chains.size(); ++ci) {
+    const Chain& c = set.chains[ci];
+    const Joint* in = InputOf(set, c);
+    const JointPose* o = OutputOf(out, c);
+    const glm::dvec3 a = glm::normalize(glm::dvec3(in[1].position_ws - in[0].position_ws));
+    const glm::dvec3 b = glm::normalize(glm::dvec3(o[1].position_ws - o[0].position_ws));
+    const glm::dquat swing = glm::dquat(o[0].rotation_ws) * glm::conjugate(glm::dquat(in[0].rotation_ws));
+    const double error = glm::length(swing * a - b);
+    near_half_turn += glm::dot(a, b) < std::cos(179.0 * std::numbers::pi / 180.0);
+    worst = std::max(worst, error);
+    if (!(error <= 1e-5)) violations.Add("chain ", ci, ": swing carries the bone ", error, " off its new direction");
+  }
+  std::printf("half turns: %zu of %zu bones turned by 179-180 degrees, worst |swing(a) - b| %.3g\n",
+              near_half_turn, set.chains.size(), worst);
+  CHECK(near_half_turn > 19000);
+  REQUIRE_NONE(violations);
+}
+
 TEST_CASE("Invalid chains are flagged and leave their neighbours alone", "[properties][invalid]") {
   for (const BatchKind kind : {kBatchKinds[2], kBatchKinds[3]}) {
     INFO(Describe(kind));

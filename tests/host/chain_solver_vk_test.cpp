@@ -211,6 +211,21 @@ TEST_CASE("Chains drawn from wide distributions match on every output bit", "[eq
   }
 }
 
+TEST_CASE("Bones turned by 179 to 180 degrees match on every output bit", "[equivalence]") {
+  // SwingBetween's half-turn branch (docs/ALGORITHM.md, Helpers) on both sides.
+  auto context = MakeContext();
+  vk::ChainSolverDesc desc;
+  desc.poison_outputs = true;
+  auto solver = MakeSolver(*context, desc);
+  const ChainSet set = HalfTurnChains(20000, 181);
+  Outputs cpu_out(set), gpu(set);
+  REQUIRE(cpu::Solve(set.Batch(), cpu_out.View(), 0).empty());
+  const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  RequireEquivalent(*context, set, cpu_out, gpu);
+}
+
 TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "[validation]") {
   vk::ContextDesc context_desc;
   context_desc.validation = true;

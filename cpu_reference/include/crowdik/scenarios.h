@@ -46,4 +46,9 @@ struct RandomChainsDesc {
 // the other in the joint array.
 ChainSet RandomChains(const RandomChainsDesc& desc);
 
+// `count` one-bone chains, plain FABRIK, each target 0 to 1 degree off straight behind its root
+// (every tenth exactly behind): the bone turns by 179 to 180 degrees, where a swing's rotation
+// is hardest to compute (docs/ALGORITHM.md, SwingBetween).
+ChainSet HalfTurnChains(std::uint32_t count, std::uint64_t seed);
+
 }  // namespace crowdik
