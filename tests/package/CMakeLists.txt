@@ -5,3 +5,6 @@ set(CMAKE_CXX_STANDARD 20)
 find_package(crowdik REQUIRED)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE crowdik::vk)
+# The README's "API in ten lines", extracted by run.cmake.
+add_executable(readme_api ${README_API})
+target_link_libraries(readme_api PRIVATE crowdik::vk)
