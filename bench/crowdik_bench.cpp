@@ -7,6 +7,8 @@
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
 
+#include "../tools/write_whole.h"
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -232,7 +234,16 @@ int main(int argc, char** argv) {
                            {"kernel_dispatch_s", r.dispatch},
                            {"kernel_end_to_end_s", r.end_to_end},
                            {"bit_identical", r.matched}});
-  std::ofstream(json_path) << out.dump(2) << '\n';
+  const std::string written = WriteWhole(json_path, [&](const std::string& to) {
+    std::ofstream file(to);
+    file << out.dump(2) << '\n';
+    file.close();
+    return file ? std::string() : "cannot write " + to;
+  });
+  if (!written.empty()) {
+    std::fprintf(stderr, "crowdik_bench: %s\n", written.c_str());
+    return 1;
+  }
   std::printf("\nwrote %s\n", json_path.c_str());
   // On lavapipe the kernels must agree with the CPU reference bit for bit (docs/ALGORITHM.md).
   const bool all_matched = std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.matched; });

@@ -6,9 +6,10 @@ target_link_libraries(crowdik PRIVATE crowdik::vk CLI11::CLI11 PkgConfig::CAIRO 
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_chains COMMAND crowdik chains --count 5000)
-  add_test(NAME cli_bad_device COMMAND crowdik chains --device no-such-device)
-  set_tests_properties(cli_bad_device PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli_refusals COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/refusals.sh $<TARGET_FILE:crowdik>)
   add_test(NAME cli_crowd COMMAND crowdik crowd --count 500 --frames 20
            --out-dir ${CMAKE_CURRENT_BINARY_DIR}/pictures)
+  add_test(NAME cli_killed_write COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/killed_write.sh
+           $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/killed)
   add_test(NAME cli_out_of_memory COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/out_of_memory.sh $<TARGET_FILE:crowdik>)
 endif()

@@ -6,6 +6,7 @@
 // their right side faces the viewer and the left side is drawn lighter, behind); the front
 // view of the folded leg looks along -x, the humanoid's left on the picture's right.
 #include "crowd_pictures.h"
+#include "write_whole.h"
 
 #include <crowdik/crowd.h>
 
@@ -216,10 +217,11 @@ class Canvas {
   // Empty on success, else why the file could not be written.
   std::string Save(const std::string& path) const {
     cairo_surface_flush(surface_);
-    const cairo_status_t status = cairo_surface_write_to_png(surface_, path.c_str());
-    if (status != CAIRO_STATUS_SUCCESS)
-      return "cannot write " + path + ": " + cairo_status_to_string(status);
-    return {};
+    return WriteWhole(path, [&](const std::string& to) {
+      const cairo_status_t status = cairo_surface_write_to_png(surface_, to.c_str());
+      return status == CAIRO_STATUS_SUCCESS ? std::string()
+                                            : "cannot write " + path + ": " + cairo_status_to_string(status);
+    });
   }
 
  private:

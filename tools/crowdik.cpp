@@ -102,6 +102,11 @@ int SolveChains(const ChainsOptions& o) {
 
 }  // namespace
 
+// An unsigned option given "-1" would wrap to 2^64 - 1, an index -5 mean "the default".
+const CLI::Validator kNotNegative(
+    [](const std::string& value) { return value.starts_with('-') ? std::string("must not be negative") : std::string(); },
+    "NOT NEGATIVE");
+
 int main(int argc, char** argv) {
   CLI::App app{"crowdik: FABRIK inverse kinematics for crowds, on Vulkan and on the CPU"};
   app.require_subcommand(1);
@@ -110,12 +115,13 @@ int main(int argc, char** argv) {
   CLI::App* chains_cmd = app.add_subcommand(
       "chains", "Solve a seeded batch of random chains on the device and on the CPU reference");
   chains_cmd->add_option("--count", chains.count, "Chains in the batch")->check(CLI::Range(1u, 1u << 24));
-  chains_cmd->add_option("--seed", chains.seed, "Random seed");
+  chains_cmd->add_option("--seed", chains.seed, "Random seed")->check(kNotNegative);
   chains_cmd->add_option("--max-joints", chains.max_joints, "Longest chain")
       ->check(CLI::Range(2, CROWDIK_MAX_JOINTS));
   chains_cmd->add_option("--threads", chains.threads, "CPU reference threads (0 = all cores)");
   chains_cmd->add_option("--device", chains.device.device_name, "Use the device whose name contains this");
-  chains_cmd->add_option("--device-index", chains.device.device_index, "Use the device with this index");
+  chains_cmd->add_option("--device-index", chains.device.device_index, "Use the device with this index")
+      ->check(kNotNegative);
   chains_cmd->add_flag("--validation", chains.device.validation, "Enable the Khronos validation layer");
   chains_cmd->add_flag("--wide", chains.wide,
                        "Draw from wide distributions: bones 1e-3 to 1e2 m, roots to 1e9 m, "
@@ -129,12 +135,26 @@ int main(int argc, char** argv) {
                "reference every frame, and write PNG pictures");
   crowd_cmd->add_option("--count", crowd.count, "Humanoids in the crowd")->check(CLI::Range(1u, 1u << 22));
   crowd_cmd->add_option("--frames", crowd.frames, "Frames at 60 fps")->check(CLI::Range(1u, 1u << 20));
-  crowd_cmd->add_option("--seed", crowd.seed, "Random seed");
+  crowd_cmd->add_option("--seed", crowd.seed, "Random seed")->check(kNotNegative);
   crowd_cmd->add_option("--sample", crowd.sample, "Humanoids checked against the CPU reference each frame");
   crowd_cmd->add_option("--out-dir", crowd.out_dir, "Where to write the PNG pictures");
   crowd_cmd->add_option("--device", crowd.device.device_name, "Use the device whose name contains this");
-  crowd_cmd->add_option("--device-index", crowd.device.device_index, "Use the device with this index");
+  crowd_cmd->add_option("--device-index", crowd.device.device_index, "Use the device with this index")
+      ->check(kNotNegative);
   crowd_cmd->add_flag("--validation", crowd.device.validation, "Enable the Khronos validation layer");
+  // "crowdik foo" names the word, where CLI11 would say "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+      found = found || command->get_name() == argv[1];
+      known += (known.empty() ? "" : ", ") + command->get_name();
+    }
+    if (!found) {
+      std::fprintf(stderr, "crowdik: unknown command '%s' (commands: %s)\n", argv[1], known.c_str());
+      return 2;
+    }
+  }
   CLI11_PARSE(app, argc, argv);
   // A batch larger than the process may allocate ends here with a sentence, not an abort.
   try {

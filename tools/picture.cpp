@@ -2,6 +2,7 @@
 // pose (grey), the solved pose (blue, joints as dots, the effector ringed), the target (red) and
 // the pole direction (green arrow). SVG is plain text, so no drawing library is needed here.
 #include "picture.h"
+#include "write_whole.h"
 
 #include <crowdik/chain_solver.h>
 
@@ -75,13 +76,10 @@ std::vector<Panel> Panels() {
   return panels;
 }
 
-}  // namespace
-
-bool WritePicture(const std::string& path) {
+// The SVG of the panels, side by side.
+void DrawPanels(std::FILE* f) {
   const std::vector<Panel> panels = Panels();
   const float cell = 290.0f;
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) return false;
   std::fprintf(f,
                "<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' "
                "font-family='sans-serif' font-size='13'>\n<rect width='100%%' height='100%%' "
@@ -138,7 +136,18 @@ bool WritePicture(const std::string& path) {
     }
   }
   std::fprintf(f, "</svg>\n");
-  return std::fclose(f) == 0;
+}
+
+}  // namespace
+
+bool WritePicture(const std::string& path) {
+  return WriteWhole(path, [](const std::string& to) {
+    std::FILE* f = std::fopen(to.c_str(), "w");
+    if (f == nullptr) return std::string("cannot open ") + to;
+    DrawPanels(f);
+    const bool failed = std::ferror(f) != 0;
+    return std::fclose(f) == 0 && !failed ? std::string() : std::string("cannot write ") + to;
+  }).empty();
 }
 
 }  // namespace crowdik

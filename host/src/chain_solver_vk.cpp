@@ -15,6 +15,8 @@ namespace {
 
 // Buffer bindings of shaders/chain_solver.comp, in binding order.
 enum Binding : std::uint32_t { kChains, kJoints, kLimits, kPoses, kStatuses, kBindingCount };
+constexpr const char* kBindingNames[kBindingCount] = {"the chains", "the joints", "the joint limits",
+                                                      "the output poses", "the chain statuses"};
 constexpr std::uint64_t kRecordSize[kBindingCount] = {sizeof(Chain), sizeof(Joint),
                                                        sizeof(JointLimit), sizeof(JointPose),
                                                        sizeof(ChainStatus)};
@@ -148,7 +150,7 @@ std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSo
                                                  Error& error) {
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
-  error = impl->kernel.Create(c, {kChainSolverSpv, kBindingCount, sizeof(PushConstants),
+  error = impl->kernel.Create(c, {kChainSolverSpv, kBindingNames, sizeof(PushConstants),
                                   desc.local_size, desc.max_buffer_bytes});
   if (error) return nullptr;
   return std::unique_ptr<ChainSolver>(new ChainSolver(std::move(impl)));

@@ -17,6 +17,10 @@ enum Binding : std::uint32_t {
   kHumanoids, kLocals, kTargets, kStatesIn,
   kPoses, kChainStatuses, kStatuses, kBindingCount
 };
+constexpr const char* kBindingNames[kBindingCount] = {
+    "the rig's joints", "the rig's chains", "the rig's joint limits", "the rig info", "the terrain heights",
+    "the humanoids", "the local rotations", "the chain targets", "the input ground states",
+    "the output poses", "the chain statuses", "the humanoid statuses"};
 
 // Every binding gets a buffer, even for a rig without chains: a binding of size 0 is not allowed.
 constexpr std::uint64_t kMinBinding = 16;
@@ -125,7 +129,7 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context,
                                                        const ChainSolverDesc& desc, Error& error) {
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
-  error = impl->kernel.Create(c, {kHumanoidSolverSpv, kBindingCount, sizeof(PushConstants),
+  error = impl->kernel.Create(c, {kHumanoidSolverSpv, kBindingNames, sizeof(PushConstants),
                                   desc.local_size, desc.max_buffer_bytes});
   if (error) return nullptr;
   return std::unique_ptr<HumanoidSolver>(new HumanoidSolver(std::move(impl)));

@@ -36,7 +36,8 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
     return {"local_size " + std::to_string(desc.local_size) + " is not supported by " +
             context.info.name + " (max " + std::to_string(limits.maxComputeWorkGroupSize[0]) + ")"};
   c = &context;
-  binding_count = desc.binding_count;
+  binding_count = static_cast<std::uint32_t>(desc.bindings.size());
+  binding_names.assign(desc.bindings.begin(), desc.bindings.end());
   buffers.resize(binding_count);
   push_constant_bytes = desc.push_constant_bytes;
   local_size = desc.local_size;
@@ -118,8 +119,8 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
   Buffer& b = buffers[binding];
   if (b.size >= size) return {};
   if (size > max_buffer_bytes)
-    return {"the batch needs a " + std::to_string(size) + "-byte buffer (binding " +
-            std::to_string(binding) + "), more than the " + std::to_string(max_buffer_bytes) +
+    return {"the batch needs a " + std::to_string(size) + "-byte buffer for " + binding_names[binding] +
+            " (binding " + std::to_string(binding) + "), more than the " + std::to_string(max_buffer_bytes) +
             " bytes one storage buffer may hold on " + c->info.name};
   if (b.buffer != VK_NULL_HANDLE) {
     vkDestroyBuffer(c->device, b.buffer, nullptr);
@@ -130,7 +131,8 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
   info.size = size;
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   VkResult r = vkCreateBuffer(c->device, &info, nullptr, &b.buffer);
-  if (r != VK_SUCCESS) return VkError("vkCreateBuffer of " + std::to_string(size) + " bytes failed", r);
+  if (r != VK_SUCCESS)
+    return VkError("vkCreateBuffer of " + std::to_string(size) + " bytes for " + binding_names[binding] + " failed", r);
   VkMemoryRequirements needs;
   vkGetBufferMemoryRequirements(c->device, b.buffer, &needs);
   // Memory types in order of preference; a type whose heap is too small is skipped, and an
@@ -159,8 +161,8 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
   if (r != VK_SUCCESS) {
     vkDestroyBuffer(c->device, b.buffer, nullptr);
     b = {};
-    return VkError("out of memory: no host-visible coherent memory of " +
-                   std::to_string(needs.size) + " bytes on " + c->info.name, r);
+    return VkError("out of memory: no host-visible coherent memory of " + std::to_string(needs.size) +
+                   " bytes for " + binding_names[binding] + " on " + c->info.name, r);
   }
   r = vkBindBufferMemory(c->device, b.buffer, b.memory, 0);
   if (r == VK_SUCCESS) r = vkMapMemory(c->device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped);

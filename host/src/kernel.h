@@ -14,7 +14,8 @@ namespace crowdik::vk {
 
 struct KernelDesc {
   std::span<const std::uint32_t> spirv;
-  std::uint32_t binding_count = 0;   // storage buffers at bindings 0 .. binding_count-1
+  // What the storage buffer at each binding 0 .. holds, for messages ("the joint limits").
+  std::span<const char* const> bindings;
   std::uint32_t push_constant_bytes = 0;
   std::uint32_t local_size = 64;     // specialization constant 0
   std::uint64_t max_buffer_bytes = 0;  // 0: the device's maxStorageBufferRange, <= 256 MiB
@@ -52,6 +53,7 @@ class Kernel {
 
   Context::Impl* c = nullptr;
   std::uint32_t binding_count = 0, push_constant_bytes = 0, local_size = 0;
+  std::vector<const char*> binding_names;
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
   VkPipeline pipeline = VK_NULL_HANDLE;

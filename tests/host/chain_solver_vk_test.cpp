@@ -381,6 +381,16 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     REQUIRE(error);
     CHECK_THAT(error.message, Catch::Contains("chain 0 has 64 joints"));
   }
+  SECTION("joint limits larger than a buffer: named in the message") {
+    vk::ChainSolverDesc solver_desc;
+    solver_desc.max_buffer_bytes = 4096;  // the chains fit, 100 limits of 68 bytes do not
+    auto solver = MakeSolver(*context, solver_desc);
+    set.limits.assign(100, JointLimit{});
+    Outputs out(set);
+    const vk::Error error = solver->Solve(set.Batch(), out.View());
+    REQUIRE(error);
+    CHECK_THAT(error.message, Catch::Contains("6800-byte buffer for the joint limits"));
+  }
   SECTION("a chain longer than any chain may be refuses the batch, as on the CPU") {
     auto solver = MakeSolver(*context);
     RandomChainsDesc long_desc = desc;
