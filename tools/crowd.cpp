@@ -135,9 +135,15 @@ int RunCrowd(const CrowdOptions& o) {
 
   // The pictures first: a bad --out-dir fails early, and their small scenes compile the pipeline
   // (lavapipe compiles at the first dispatch) before the crowd is timed.
+  // Progress on stderr (the run takes a while, the first dispatch compiles the kernel): the
+  // report on stdout stays what it was.
+  const auto run_start = std::chrono::steady_clock::now();
+  std::fprintf(stderr, "crowdik crowd: %zu humanoids, %u frames; pictures first, with the kernel's compilation\n",
+               n, o.frames);
   PictureReport pictures;
   if (std::string message = WriteCrowdPictures(*solver, o.out_dir, pictures); !message.empty())
     return Fail(message);
+  const std::uint32_t progress_every = std::max(o.frames / 10u, 1u);
 
   double gpu_s = 0.0, dispatch_ms = 0.0, cpu_one_s = 0.0, cpu_all_s = 0.0;
   std::size_t checked = 0, mismatched = 0, full_checked = 0, one_mismatched = 0, all_mismatched = 0;
@@ -184,6 +190,9 @@ int RunCrowd(const CrowdOptions& o) {
     }
     gpu.FeedBack();
     cpu_sample.FeedBack();
+    if ((f + 1) % progress_every == 0 || f + 1 == o.frames)
+      std::fprintf(stderr, "crowdik crowd: frame %u of %u, %zu mismatching so far, %.1f s\n", f + 1, o.frames,
+                   mismatched + one_mismatched + all_mismatched, Seconds(run_start));
   }
 
   const double solved = static_cast<double>(n) * o.frames;
