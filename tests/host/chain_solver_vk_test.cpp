@@ -70,6 +70,16 @@ void RequireEquivalent(const vk::Context& context, const ChainSet& set, const Ou
   }
 }
 
+// Solves `set` on the CPU reference (all cores) and with `solver`, and requires them alike.
+void RequireSolvedAlike(const vk::Context& context, vk::ChainSolver& solver, const ChainSet& set) {
+  Outputs cpu_out(set), gpu(set);
+  REQUIRE(cpu::Solve(set.Batch(), cpu_out.View(), 0).empty());
+  const vk::Error error = solver.Solve(set.Batch(), gpu.View());
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  RequireEquivalent(context, set, cpu_out, gpu);
+}
+
 }  // namespace
 
 TEST_CASE("The kernel matches the CPU reference on every output of a mixed batch",
@@ -201,13 +211,7 @@ TEST_CASE("Chains drawn from wide distributions match on every output bit", "[eq
     wide.count = 6000;
     wide.seed = seed;
     wide.wide = true;
-    const ChainSet set = RandomChains(wide);
-    Outputs cpu_out(set), gpu(set);
-    REQUIRE(cpu::Solve(set.Batch(), cpu_out.View(), 0).empty());
-    const vk::Error error = solver->Solve(set.Batch(), gpu.View());
-    INFO(error.message);
-    REQUIRE_FALSE(error);
-    RequireEquivalent(*context, set, cpu_out, gpu);
+    RequireSolvedAlike(*context, *solver, RandomChains(wide));
   }
 }
 
@@ -217,13 +221,7 @@ TEST_CASE("Bones turned by 179 to 180 degrees match on every output bit", "[equi
   vk::ChainSolverDesc desc;
   desc.poison_outputs = true;
   auto solver = MakeSolver(*context, desc);
-  const ChainSet set = HalfTurnChains(20000, 181);
-  Outputs cpu_out(set), gpu(set);
-  REQUIRE(cpu::Solve(set.Batch(), cpu_out.View(), 0).empty());
-  const vk::Error error = solver->Solve(set.Batch(), gpu.View());
-  INFO(error.message);
-  REQUIRE_FALSE(error);
-  RequireEquivalent(*context, set, cpu_out, gpu);
+  RequireSolvedAlike(*context, *solver, HalfTurnChains(20000, 181));
 }
 
 TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "[validation]") {
