@@ -261,13 +261,19 @@ void ClampStep() {
   }
 }
 
+// Reach of cpu_reference/src/humanoid.cpp: the chain's bone lengths up to its effector.
+float Reach(RigChain chain) {
+  precise float reach = 0.0;
+  for (uint k = 0u; k < chain.effector; ++k)
+    reach = reach + Length3(bp[chain.joint[k + 1u]] - bp[chain.joint[k]]);
+  return reach;
+}
+
 void SoftenReach() {
   for (uint leg = 0u; leg < info.leg_count; ++leg) {
     RigChain chain = rig_chains[leg];
     vec3 hip = bp[chain.joint[0]];
-    precise float reach = 0.0;
-    for (uint k = 0u; k < chain.effector; ++k)
-      reach = reach + Length3(bp[chain.joint[k + 1u]] - bp[chain.joint[k]]);
+    float reach = Reach(chain);
     precise float start = info.soft_reach * reach;
     precise vec3 to = leg_target[leg] - hip;
     float d = Length3(to);
@@ -324,9 +330,7 @@ vec3 PullSubBase() {
     HumanoidTarget target = Target(c);
     precise float w = rc.weight * target.weight;
     if (rc.role != CROWDIK_ROLE_ARM || !(w > 0.0)) continue;
-    precise float arm_reach = 0.0;
-    for (uint k = 0u; k < rc.effector; ++k)
-      arm_reach = arm_reach + Length3(bp[rc.joint[k + 1u]] - bp[rc.joint[k]]);
+    float arm_reach = Reach(rc);
     precise vec3 to_target = V3(target.position_ws) - bp[rc.joint[0]];
     float distance = Length3(to_target);
     if (distance > arm_reach && distance > kTiny) {

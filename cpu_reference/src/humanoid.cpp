@@ -275,13 +275,19 @@ void ClampStep(Body& s) {
   }
 }
 
+// The sum of the chain's bone lengths up to its effector, in the body's pose.
+float Reach(const Body& s, const RigChain& chain) {
+  float reach = 0.0f;
+  for (std::uint32_t k = 0; k < chain.effector; ++k)
+    reach = reach + Length3(s.p[chain.joint[k + 1]] - s.p[chain.joint[k]]);
+  return reach;
+}
+
 void SoftenReach(Body& s) {
   for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg) {
     const RigChain& chain = s.rig.chains[leg];
     const Vec3 hip = s.p[chain.joint[0]];
-    float reach = 0.0f;
-    for (std::uint32_t k = 0; k < chain.effector; ++k)
-      reach = reach + Length3(s.p[chain.joint[k + 1]] - s.p[chain.joint[k]]);
+    const float reach = Reach(s, chain);
     const float start = s.info.soft_reach * reach;
     const Vec3 to = s.leg_target[leg] - hip;
     const float d = Length3(to);
@@ -338,9 +344,7 @@ Vec3 PullSubBase(const Body& s) {
     const RigChain& rc = s.rig.chains[c];
     const float w = rc.weight * s.target[c].weight;
     if (rc.role != CROWDIK_ROLE_ARM || !(w > 0.0f)) continue;
-    float reach = 0.0f;
-    for (std::uint32_t k = 0; k < rc.effector; ++k)
-      reach = reach + Length3(s.p[rc.joint[k + 1]] - s.p[rc.joint[k]]);
+    const float reach = Reach(s, rc);
     const Vec3 to_target = Vec3(s.target[c].position_ws) - s.p[rc.joint[0]];
     const float distance = Length3(to_target);
     if (distance > reach && distance > kTiny)

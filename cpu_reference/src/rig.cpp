@@ -249,48 +249,19 @@ void ParseChain(const json& c, Rig& rig) {
   rig.chains.push_back(chain);
 }
 
-// Legs first, then the spine, then arms: the solve order, and what the solvers assume.
-void CheckStructure(Rig& rig, const json& doc) {
-  std::uint32_t legs = 0, spines = 0;
-  std::uint32_t previous_role = CROWDIK_ROLE_LEG;
-  for (std::size_t c = 0; c < rig.chains.size(); ++c) {
-    const RigChain& chain = rig.chains[c];
-    if (chain.role < previous_role)
-      throw RigError("chain '" + rig.chain_names[c] + "' must come earlier: list legs, then the spine, then arms");
-    previous_role = chain.role;
-    legs += chain.role == CROWDIK_ROLE_LEG;
-    spines += chain.role == CROWDIK_ROLE_SPINE;
-  }
-  if (legs > CROWDIK_MAX_LEGS) throw RigError("a rig has at most " + std::to_string(CROWDIK_MAX_LEGS) + " legs");
-  if (spines > 1) throw RigError("a rig has at most one spine chain");
+// The rig-wide fields: counts, the sub-base, the grounding settings. Their ranges and the
+// structure (legs, then the spine, then arms, hanging from the sub-base) are ValidateRig's.
+void ParseRigInfo(Rig& rig, const json& doc) {
   rig.info.joint_count = static_cast<std::uint32_t>(rig.joints.size());
   rig.info.chain_count = static_cast<std::uint32_t>(rig.chains.size());
-  rig.info.leg_count = legs;
+  rig.info.leg_count = static_cast<std::uint32_t>(std::ranges::count_if(
+      rig.chains, [](const RigChain& c) { return c.role == CROWDIK_ROLE_LEG; }));
   rig.info.sub_base = CROWDIK_NO_PARENT;
   if (doc.contains("sub_base")) {
     const std::string sub_base = Text(doc["sub_base"], "sub_base");
     const int j = rig.JointIndex(sub_base);
     if (j < 0) throw RigError("sub_base '" + sub_base + "' is not a joint");
     rig.info.sub_base = static_cast<std::uint32_t>(j);
-  }
-  for (std::size_t c = 0; c < rig.chains.size(); ++c) {
-    const RigChain& chain = rig.chains[c];
-    if (chain.role == CROWDIK_ROLE_SPINE && chain.joint[chain.effector] != rig.info.sub_base)
-      throw RigError("spine chain '" + rig.chain_names[c] + "' must have the sub_base joint as its effector");
-    if (chain.role == CROWDIK_ROLE_ARM) {
-      // The arm must hang from the sub-base through joints outside every chain, so that
-      // forward kinematics can carry its root after the spine moved.
-      std::uint32_t j = rig.joints[chain.joint[0]].parent;
-      while (j != CROWDIK_NO_PARENT && j != rig.info.sub_base) {
-        if (rig.joints[j].chain != CROWDIK_NO_CHAIN)
-          throw RigError("arm chain '" + rig.chain_names[c] + "' hangs from joint '" +
-                         rig.joint_names[j] + "' of chain '" + rig.chain_names[rig.joints[j].chain] +
-                         "': an arm must hang from the sub_base through joints outside chains");
-        j = rig.joints[j].parent;
-      }
-      if (j == CROWDIK_NO_PARENT)
-        throw RigError("arm chain '" + rig.chain_names[c] + "' does not hang below the sub_base joint");
-    }
   }
   const json grounding = doc.value("grounding", json::object());
   Keys(grounding, "grounding", {"max_ankle_angle", "max_step", "max_pelvis_drop", "max_offset_speed",
@@ -305,12 +276,6 @@ void CheckStructure(Rig& rig, const json& doc) {
   rig.info.tilt_fade_height = Number(grounding.value("tilt_fade_height", json(0.15)), "grounding tilt_fade_height");
   rig.info.max_tilt_speed = Number(grounding.value("max_tilt_speed", json(6.0)), "grounding max_tilt_speed");
   rig.info.soft_reach = Number(grounding.value("soft_reach", json(0.97)), "grounding soft_reach");
-  if (rig.info.max_step < 0.0f || rig.info.max_pelvis_drop < 0.0f || rig.info.max_offset_speed <= 0.0f ||
-      rig.info.tilt_fade_height <= 0.0f || rig.info.max_tilt_speed <= 0.0f)
-    throw RigError("grounding: max_step and max_pelvis_drop must be >= 0, max_offset_speed, "
-                   "tilt_fade_height and max_tilt_speed > 0");
-  if (!(rig.info.soft_reach > 0.0f && rig.info.soft_reach <= 1.0f))
-    throw RigError("grounding: soft_reach must be in (0, 1]");
 }
 
 }  // namespace
@@ -345,8 +310,8 @@ std::string ValidateRig(const Rig& rig) {
   for (std::size_t c = 0; c < chains; ++c) {
     const RigChain& chain = rig.chains[c];
     const std::string what = chain_name(c);
-    if (chain.role > CROWDIK_ROLE_ARM || chain.role < previous_role)
-      return what + " role must be leg, spine or arm, legs first, then the spine, then arms";
+    if (chain.role > CROWDIK_ROLE_ARM) return what + " role must be leg, spine or arm";
+    if (chain.role < previous_role) return what + " must come earlier: list legs, then the spine, then arms";
     previous_role = chain.role;
     legs += chain.role == CROWDIK_ROLE_LEG;
     if (chain.role == CROWDIK_ROLE_SPINE && std::exchange(spine, true)) return "a rig has at most one spine chain";
@@ -376,18 +341,23 @@ std::string ValidateRig(const Rig& rig) {
     if (!Finite(chain.pole_ms) || !detail::Unit(chain.pole_ms)) return what + " pole must be a unit direction";
     if (!Finite(chain.heel_ls) || !Finite(chain.toe_ls)) return what + " heel and toe must be finite";
   }
-  if (info.leg_count != legs || legs > CROWDIK_MAX_LEGS)
-    return "rig.info.leg_count must be the number of leg chains, at most " + std::to_string(CROWDIK_MAX_LEGS);
+  if (legs > CROWDIK_MAX_LEGS) return "a rig has at most " + std::to_string(CROWDIK_MAX_LEGS) + " legs";
+  if (info.leg_count != legs) return "rig.info.leg_count must be the number of leg chains";
   if (info.sub_base != CROWDIK_NO_PARENT && info.sub_base >= joints) return "rig.info.sub_base must be a joint or none";
   for (std::size_t c = 0; c < chains; ++c) {
     const RigChain& chain = rig.chains[c];
     if (chain.role == CROWDIK_ROLE_SPINE && chain.joint[chain.effector] != info.sub_base)
-      return chain_name(c) + ": the spine's effector must be rig.info.sub_base";
+      return "spine " + chain_name(c) + " must have the sub_base joint as its effector";
     if (chain.role == CROWDIK_ROLE_ARM) {
+      // The arm must hang from the sub-base through joints outside every chain, so that
+      // forward kinematics can carry its root after the spine moved.
       std::uint32_t j = rig.joints[chain.joint[0]].parent;
-      while (j != CROWDIK_NO_PARENT && j != info.sub_base && rig.joints[j].chain == CROWDIK_NO_CHAIN) j = rig.joints[j].parent;
-      if (info.sub_base == CROWDIK_NO_PARENT || j != info.sub_base)
-        return chain_name(c) + " must hang from rig.info.sub_base through joints outside chains";
+      while (j != CROWDIK_NO_PARENT && j != info.sub_base && rig.joints[j].chain == CROWDIK_NO_CHAIN)
+        j = rig.joints[j].parent;
+      if (j == CROWDIK_NO_PARENT) return "arm " + chain_name(c) + " does not hang below the sub_base joint";
+      if (j != info.sub_base)
+        return "arm " + chain_name(c) + " hangs from " + joint_name(j) + " of " + chain_name(rig.joints[j].chain) +
+               ": an arm must hang from the sub_base through joints outside chains";
     }
   }
   const auto positive = [](float v) { return Finite(v) && v > 0.0f; };
@@ -397,9 +367,9 @@ std::string ValidateRig(const Rig& rig) {
       !non_negative(info.max_pelvis_drop) || !positive(info.max_offset_speed) ||
       !positive(info.tilt_fade_height) || !positive(info.max_tilt_speed) ||
       !(positive(info.soft_reach) && info.soft_reach <= 1.0f))
-    return "rig.info grounding fields out of range: max_ankle_cos/sin a unit pair in [0, 1], max_step "
-           "and max_pelvis_drop >= 0, max_offset_speed, tilt_fade_height, max_tilt_speed > 0, soft_reach in "
-           "(0, 1], all finite";
+    return "grounding: max_step and max_pelvis_drop must be >= 0, max_offset_speed, tilt_fade_height "
+           "and max_tilt_speed > 0, soft_reach in (0, 1], all finite, the ankle's cos and sin a unit pair "
+           "in [0, 1]";
   return CheckLoopTrips(rig);
 }
 
@@ -426,7 +396,7 @@ bool LoadRig(std::string_view text, Rig& rig, std::string& error) {
     if (!chains.is_array() || chains.size() > CROWDIK_MAX_RIG_CHAINS)
       throw RigError("chains must be an array of at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains");
     for (const json& c : chains) ParseChain(c, rig);
-    CheckStructure(rig, doc);
+    ParseRigInfo(rig, doc);
     Terrain{}.Apply(rig.info);
     if (std::string invalid = ValidateRig(rig); !invalid.empty()) throw RigError(invalid);
   } catch (const RigError& e) {
