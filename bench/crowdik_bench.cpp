@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<vk::ChainSolver> chain_solver;
   std::unique_ptr<vk::HumanoidSolver> humanoid_solver;
   if (!error) chain_solver = vk::ChainSolver::Create(*context, {}, error);
-  if (!error) humanoid_solver = vk::HumanoidSolver::Create(*context, {}, error);
+  if (!error) humanoid_solver = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), {}, error);
   if (!error) error = chain_solver->WarmUp();
   if (error) {
     std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());

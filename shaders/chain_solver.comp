@@ -37,6 +37,9 @@ vec3 InputPosition(uint i) { return V3(joints[first_joint + i].position_ws); }
 vec4 RawInputRotation(uint i) { return Q4(joints[first_joint + i].rotation_ws); }
 float InputOrientationWeight(uint i) { return joints[first_joint + i].orientation_weight; }
 uint LimitIndex(uint i) { return joints[first_joint + i].limit; }
+JointLimit LimitAt(uint index) { return limits[index]; }
+// The chain's shape comes from a buffer: no loop over its joints can be unrolled.
+#define CROWDIK_UNROLL
 
 #include "chain_stages.glsl"
 

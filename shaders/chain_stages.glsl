@@ -1,10 +1,13 @@
 // The stages of the chain solver (docs/ALGORITHM.md), shared by the kernels that solve chains:
 // chain_solver.comp (chains read from buffers) and humanoid_solver.comp (chains built from a
-// humanoid's pose). Before including this file the includer declares the `limits` buffer and
-// `limit_count`, and defines the accessors of the current chain's input joints, i counted from
-// the chain's root:
+// humanoid's pose). Before including this file the includer defines `limit_count`, the limit
+// records (JointLimit LimitAt(uint index), index < limit_count), and the accessors of the
+// current chain's input joints, i counted from the chain's root:
 //   vec3 InputPosition(uint i); vec4 RawInputRotation(uint i) (as given, maybe not quite unit);
 //   float InputOrientationWeight(uint i); uint LimitIndex(uint i);
+// and CROWDIK_UNROLL, the attribute of every loop over the chain's joints: `[[unroll]]` where
+// the chain's shape is constant (the humanoid kernel, specialised for its rig), so that every
+// index into the per-joint arrays is a constant; empty where it comes from a buffer.
 // Same stage names and operations as cpu_reference/src/chain_solver.cpp.
 
 // AlignToPole's first bend, as a fraction of the chain's reach.
@@ -95,16 +98,16 @@ bool ValidateChain() {
     return false;
   if (!Unit(Q4(c.target_rotation_ws)) || !Unit(Q4(c.root_parent_rotation_ws))) return false;
   if (c.pole_weight > 0.0 && !(Length3(V3(c.pole_direction_ws)) > 1e-6)) return false;
-  for (uint i = 0u; i < c.joint_count; ++i) {
+  // Every joint is checked (no early exit: a loop leaving early would not unroll).
+  bool valid = true;
+  CROWDIK_UNROLL for (uint i = 0u; i < c.joint_count; ++i) {
     vec4 rotation = RawInputRotation(i);
     uint limit = LimitIndex(i);
-    if (!Coordinate(InputPosition(i)) || !Finite(rotation) || !Unit(rotation) ||
-        !Weight(InputOrientationWeight(i)))
-      return false;
-    if (limit != CROWDIK_NO_LIMIT && (limit >= limit_count || !ValidLimit(limits[limit])))
-      return false;
+    valid = valid && Coordinate(InputPosition(i)) && Finite(rotation) && Unit(rotation) &&
+            Weight(InputOrientationWeight(i)) &&
+            (limit == CROWDIK_NO_LIMIT || (limit < limit_count && ValidLimit(LimitAt(limit))));
   }
-  return true;
+  return valid;
 }
 
 bool HasDirectionLimit(uint i);
@@ -113,14 +116,14 @@ bool HasDirectionLimit(uint i);
 vec4 InputRotation(uint i) { return QuatNormalize(RawInputRotation(i)); }
 
 void Setup() {
-  for (uint i = 0u; i + 1u < n; ++i) {
+  CROWDIK_UNROLL for (uint i = 0u; i < n - 1u; ++i) {
     precise vec3 bone = InputPosition(i + 1u) - InputPosition(i);
     bone_length[i] = Length3(bone);
     input_dir[i] = SafeNormalize(bone, vec3(0.0));
   }
   precise float sum = 0.0;
   float longest = 0.0;
-  for (uint i = 0u; i < e; ++i) {
+  CROWDIK_UNROLL for (uint i = 0u; i < e; ++i) {
     sum = sum + bone_length[i];
     longest = Max(longest, bone_length[i]);
   }
@@ -129,9 +132,9 @@ void Setup() {
   precise float nearest = longest - others;
   inner = nearest;
   direction_limits = false;
-  for (uint i = 0u; i < e; ++i) direction_limits = direction_limits || HasDirectionLimit(i);
+  CROWDIK_UNROLL for (uint i = 0u; i < e; ++i) direction_limits = direction_limits || HasDirectionLimit(i);
   orientation_pull = chain.orientation_weight > 0.0;
-  for (uint i = 0u; i < n; ++i) {
+  CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) {
     p[i] = InputPosition(i);
     q[i] = InputRotation(i);  // read by ParentFrame while iterating, overwritten by Rotations
   }
@@ -152,7 +155,7 @@ vec4 ParentFrame(uint i) {
 }
 
 vec3 ApplyJointLimit(uint i, vec3 u) {
-  JointLimit l = limits[LimitIndex(i)];
+  JointLimit l = LimitAt(LimitIndex(i));
   vec4 frame = ParentFrame(i);
   vec3 axis = QuatRotate(frame, V3(l.axis_ls));
   if ((l.type & CROWDIK_LIMIT_HINGE) != 0u) {
@@ -216,14 +219,14 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
 bool HasDirectionLimit(uint i) {
   uint index = LimitIndex(i);
   return index != CROWDIK_NO_LIMIT &&
-         (limits[index].type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0u &&
+         (LimitAt(index).type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0u &&
          bone_length[i] > kTiny;
 }
 
 void StretchToward(vec3 to_target, float root_distance) {
   precise vec3 toward = to_target / root_distance;
   limited = false;
-  for (uint i = 0u; i < e; ++i) {
+  CROWDIK_UNROLL for (uint i = 0u; i < e; ++i) {
     vec3 u = toward;
     if (direction_limits) {  // dir[] is the parent frame of the next joint's limit
       if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
@@ -246,7 +249,7 @@ void AlignToPole(float min_bend) {
   if (side_length <= parallel) return;
   side = side / side_length;
   float w = chain.pole_weight;
-  for (uint i = 1u; i < e; ++i) {
+  CROWDIK_UNROLL for (uint i = 1u; i < e; ++i) {
     precise vec3 offset = p[i] - root;
     float along = Dot3(offset, axis);
     precise vec3 perp = offset - axis * along;
@@ -267,7 +270,8 @@ void AlignToPole(float min_bend) {
 void BackwardReach(vec4 orient) {
   p[e] = t;
   vec3 next = t;  // p[i + 1], kept in registers
-  for (uint i = e; i-- > 0u;) {
+  CROWDIK_UNROLL for (uint k = 0u; k < e; ++k) {
+    uint i = e - 1u - k;  // from the effector's bone back to the root's
     precise vec3 d = SafeNormalize(p[i] - next, -input_dir[i]);
     if (orientation_pull) {
       precise float pull = chain.orientation_weight * InputOrientationWeight(i);
@@ -287,7 +291,7 @@ void ForwardReach() {
   p[0] = root;
   limited = false;
   vec3 previous = root;  // p[i], kept in registers
-  for (uint i = 0u; i < e; ++i) {
+  CROWDIK_UNROLL for (uint i = 0u; i < e; ++i) {
     vec3 u = SafeNormalize(p[i + 1u] - previous, input_dir[i]);
     if (direction_limits) {  // dir[] is the parent frame of the next joint's limit
       if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
@@ -324,13 +328,13 @@ void PullTwist(uint i, vec4 orient) {
   if (twist.w < 0.0) twist = -twist;
   twist = QuatNlerp(kIdentity, twist, pull);
   uint index = LimitIndex(i);
-  if (index != CROWDIK_NO_LIMIT && (limits[index].type & CROWDIK_LIMIT_TWIST) != 0u)
-    twist = ClampTwist(limits[index], twist, axis);
+  if (index != CROWDIK_NO_LIMIT && (LimitAt(index).type & CROWDIK_LIMIT_TWIST) != 0u)
+    twist = ClampTwist(LimitAt(index), twist, axis);
   q[i] = QuatMul(twist, q[i]);
 }
 
 void Rotations(vec4 orient) {
-  for (uint i = 0u; i < e; ++i) {
+  CROWDIK_UNROLL for (uint i = 0u; i < e; ++i) {
     dir[i] = SafeNormalize(p[i + 1u] - p[i], input_dir[i]);
     vec4 swing = bone_length[i] > kTiny ? SwingBetween(input_dir[i], dir[i]) : kIdentity;
     q[i] = QuatMul(swing, InputRotation(i));
@@ -345,7 +349,7 @@ void Rotations(vec4 orient) {
 
 void CarryTail() {
   vec4 move = QuatMul(q[e], QuatConjugate(InputRotation(e)));
-  for (uint j = e + 1u; j < n; ++j) {
+  CROWDIK_UNROLL for (uint j = e + 1u; j < n; ++j) {
     precise vec3 offset = InputPosition(j) - InputPosition(e);
     precise vec3 placed = p[e] + QuatRotate(move, offset);
     p[j] = placed;
@@ -356,7 +360,7 @@ void CarryTail() {
 void BlendWithInput() {
   float w = chain.ik_weight;
   if (w == 0.0) {
-    for (uint i = 0u; i < n; ++i) {
+    CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) {
       p[i] = InputPosition(i);
       q[i] = RawInputRotation(i);
     }
@@ -365,7 +369,7 @@ void BlendWithInput() {
   if (w == 1.0) return;
   precise vec3 position = InputPosition(0u);
   vec4 change = kIdentity;
-  for (uint i = 0u; i < n; ++i) {
+  CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) {
     // The tail past the effector takes the effector's change: it moves as one body.
     if (i <= e) change = QuatNlerp(kIdentity, QuatMul(q[i], QuatConjugate(InputRotation(i))), w);
     p[i] = position;

@@ -3,34 +3,108 @@
 // docs/ALGORITHM.md "Humanoids" with the stage names and float operations of
 // cpu_reference/src/humanoid.cpp. Each chain goes through the chain solver's stages
 // (chain_stages.glsl), fed from the body's pose through the accessors below.
+//
+// The kernel is specialised for one rig (layout.h, CROWDIK_SPEC_*): the rig arrives as
+// specialisation constants, so every loop over its joints, chains and legs has a constant trip
+// count and is unrolled ([[unroll]]), and every index into the per-joint arrays is a constant.
+// llvmpipe then keeps those arrays in registers; a run-time index would make each access a
+// gather over the SIMD lanes (../shared/docs/lavapipe-notes.md). The chains are solved through
+// one call site each (main), since a loop over chains holding the iteration loop cannot unroll.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 
 #include "crowdik/layout.h"
 #include "fabrik_math.glsl"
+#include "rig_constants.glsl"
 
 layout(local_size_x_id = 0) in;
 
-layout(std430, binding = 0) readonly buffer RigJoints { RigJoint rig_joints[]; };
-layout(std430, binding = 1) readonly buffer RigChains { RigChain rig_chains[]; };
-layout(std430, binding = 2) readonly buffer Limits { JointLimit limits[]; };
-layout(std430, binding = 3) readonly buffer RigInfos { RigInfo info; };
-layout(std430, binding = 4) readonly buffer Heights { float heights[]; };
-layout(std430, binding = 5) readonly buffer Humanoids { Humanoid humanoids[]; };
-layout(std430, binding = 6) readonly buffer Locals { float locals[]; };  // 4 per joint, xyzw
-layout(std430, binding = 7) readonly buffer Targets { HumanoidTarget targets[]; };
-layout(std430, binding = 8) readonly buffer StatesIn { GroundState states_in[]; };
-layout(std430, binding = 9) writeonly buffer Poses { JointPose poses[]; };
-layout(std430, binding = 10) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
-layout(std430, binding = 11) writeonly buffer Statuses { HumanoidStatus statuses[]; };
+layout(std430, binding = 0) readonly buffer Heights { float heights[]; };
+layout(std430, binding = 1) readonly buffer Humanoids { Humanoid humanoids[]; };
+layout(std430, binding = 2) readonly buffer Locals { float locals[]; };  // 4 per joint, xyzw
+layout(std430, binding = 3) readonly buffer Targets { HumanoidTarget targets[]; };
+layout(std430, binding = 4) readonly buffer StatesIn { GroundState states_in[]; };
+layout(std430, binding = 5) writeonly buffer Poses { JointPose poses[]; };
+layout(std430, binding = 6) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
+layout(std430, binding = 7) writeonly buffer Statuses { HumanoidStatus statuses[]; };
 
-// This dispatch solves humanoids[0 .. humanoid_count) of the buffers.
+// This dispatch solves humanoids[0 .. humanoid_count) of the buffers, on the terrain whose
+// grid (RigInfo's terrain fields) comes here rather than as constants: one pipeline per rig
+// serves every terrain.
 layout(push_constant) uniform Dispatch {
   uint humanoid_count;
-  uint limit_count;
+  float terrain_origin_x, terrain_origin_y, terrain_origin_z;
+  float terrain_cell;
+  uint terrain_samples_x, terrain_samples_z;
 };
+
+#define CROWDIK_UNROLL [[unroll]]
 
 vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
 vec4 Q4(float a[4]) { return vec4(a[0], a[1], a[2], a[3]); }
+
+// The rig, from the specialisation constants: the same records as the CPU reference's Rig.
+RigInfo info;
+RigJoint rig_joints[CROWDIK_MAX_RIG_JOINTS];
+RigChain rig_chains[CROWDIK_MAX_RIG_CHAINS];
+const uint limit_count = CROWDIK_MAX_RIG_LIMITS;  // the rig's own count is checked at creation
+JointLimit rig_limits[CROWDIK_MAX_RIG_LIMITS];
+
+float F(uint bits) { return uintBitsToFloat(bits); }
+
+void LoadRig() {
+  LoadRigWords();
+  uint w[CROWDIK_SPEC_RIG_INFO_WORDS] = rig_info_words;
+  info = RigInfo(w[0], w[1], w[2], w[3], F(w[4]), F(w[5]), F(w[6]), F(w[7]), F(w[8]), F(w[9]),
+                 F(w[10]), F(w[11]), float[3](F(w[12]), F(w[13]), F(w[14])), F(w[15]), w[16], w[17]);
+  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
+    uint k = j * 5u;
+    rig_joints[j].parent = rig_joints_words[k];
+    rig_joints[j].offset_ls = float[3](F(rig_joints_words[k + 1u]), F(rig_joints_words[k + 2u]),
+                                       F(rig_joints_words[k + 3u]));
+    rig_joints[j].chain = rig_joints_words[k + 4u];
+  }
+  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
+    uint k = c * 48u;
+    RigChain chain;
+    chain.role = rig_chains_words[k];
+    chain.joint_count = rig_chains_words[k + 1u];
+    chain.effector = rig_chains_words[k + 2u];
+    chain.max_iterations = rig_chains_words[k + 3u];
+    chain.tolerance = F(rig_chains_words[k + 4u]);
+    chain.weight = F(rig_chains_words[k + 5u]);
+    chain.pole_weight = F(rig_chains_words[k + 6u]);
+    CROWDIK_UNROLL for (uint a = 0u; a < 3u; ++a) {
+      chain.pole_ms[a] = F(rig_chains_words[k + 7u + a]);
+      chain.heel_ls[a] = F(rig_chains_words[k + 10u + a]);
+      chain.toe_ls[a] = F(rig_chains_words[k + 13u + a]);
+    }
+    CROWDIK_UNROLL for (uint i = 0u; i < CROWDIK_MAX_RIG_CHAIN_JOINTS; ++i) {
+      chain.joint[i] = rig_chains_words[k + 16u + i];
+      chain.limit[i] = rig_chains_words[k + 32u + i];
+    }
+    rig_chains[c] = chain;
+  }
+  // Only the limits that some chain joint refers to are used; the compiler drops the others.
+  CROWDIK_UNROLL for (uint l = 0u; l < CROWDIK_MAX_RIG_LIMITS; ++l) {
+    uint b = l * 17u;
+    rig_limits[l].type = rig_limits_words[b];
+    rig_limits[l].axis_ls = float[3](F(rig_limits_words[b + 1u]), F(rig_limits_words[b + 2u]),
+                                     F(rig_limits_words[b + 3u]));
+    rig_limits[l].reference_ls = float[3](F(rig_limits_words[b + 4u]), F(rig_limits_words[b + 5u]),
+                                          F(rig_limits_words[b + 6u]));
+    rig_limits[l].hinge_min_cos = F(rig_limits_words[b + 7u]);
+    rig_limits[l].hinge_min_sin = F(rig_limits_words[b + 8u]);
+    rig_limits[l].hinge_max_cos = F(rig_limits_words[b + 9u]);
+    rig_limits[l].hinge_max_sin = F(rig_limits_words[b + 10u]);
+    rig_limits[l].cone_cos = F(rig_limits_words[b + 11u]);
+    rig_limits[l].cone_sin = F(rig_limits_words[b + 12u]);
+    rig_limits[l].twist_min_half_cos = F(rig_limits_words[b + 13u]);
+    rig_limits[l].twist_min_half_sin = F(rig_limits_words[b + 14u]);
+    rig_limits[l].twist_max_half_cos = F(rig_limits_words[b + 15u]);
+    rig_limits[l].twist_max_half_sin = F(rig_limits_words[b + 16u]);
+  }
+}
 
 // The chain being solved: copied from the body's pose, since the solve overwrites p and q.
 vec3 chain_in_p[CROWDIK_MAX_RIG_CHAIN_JOINTS];
@@ -41,6 +115,7 @@ vec3 InputPosition(uint i) { return chain_in_p[i]; }
 vec4 RawInputRotation(uint i) { return chain_in_q[i]; }
 float InputOrientationWeight(uint i) { return i == chain_effector ? 1.0 : 0.0; }
 uint LimitIndex(uint i) { return rig_chains[chain_rig].limit[i]; }
+JointLimit LimitAt(uint index) { return rig_limits[index]; }
 
 #include "chain_stages.glsl"
 
@@ -66,34 +141,32 @@ HumanoidTarget Target(uint c) { return targets[humanoid * info.chain_count + c];
 
 bool UnitRotation(vec4 q) { return Finite(q) && abs(QuatDot(q, q) - 1.0) <= 1e-3; }
 
+// Every value is checked (no early exit: a loop leaving early would not unroll).
 bool ValidateHumanoid() {
-  if (!Coordinate(V3(h.root_position_ws)) || !UnitRotation(Q4(h.root_rotation_ws))) return false;
-  if (!Finite(h.scale) || !(h.scale > 0.0) || h.scale > 1e3) return false;
-  if (!Weight(h.ground_weight)) return false;
-  for (uint leg = 0u; leg < info.leg_count; ++leg)
-    if (!Finite(h.floor_y[leg]) || abs(h.floor_y[leg]) > 1e9) return false;
-  if (!Finite(h.dt) || h.dt < 0.0 || h.dt > 1.0) return false;
-  for (uint j = 0u; j < info.joint_count; ++j)
-    if (!UnitRotation(Local(j))) return false;
-  for (uint c = 0u; c < info.chain_count; ++c) {
+  bool valid = Coordinate(V3(h.root_position_ws)) && UnitRotation(Q4(h.root_rotation_ws)) &&
+               Finite(h.scale) && h.scale > 0.0 && h.scale <= 1e3 && Weight(h.ground_weight) &&
+               Finite(h.dt) && h.dt >= 0.0 && h.dt <= 1.0;
+  CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg)
+    valid = valid && Finite(h.floor_y[leg]) && abs(h.floor_y[leg]) <= 1e9;
+  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j)
+    valid = valid && UnitRotation(Local(j));
+  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
     HumanoidTarget t = Target(c);
-    if (!Coordinate(V3(t.position_ws)) || !Weight(t.weight) || !UnitRotation(Q4(t.rotation_ws)) ||
-        !Weight(t.rotation_weight))
-      return false;
+    valid = valid && Coordinate(V3(t.position_ws)) && Weight(t.weight) &&
+            UnitRotation(Q4(t.rotation_ws)) && Weight(t.rotation_weight);
   }
-  if (!Finite(state_in.pelvis_offset) || abs(state_in.pelvis_offset) > 1e6) return false;
-  for (uint k = 0u; k < CROWDIK_MAX_LEGS; ++k)
-    if (!Finite(state_in.foot_offset[k]) || abs(state_in.foot_offset[k]) > 1e6) return false;
-  for (uint k = 0u; k < CROWDIK_MAX_LEGS; ++k) {
+  valid = valid && Finite(state_in.pelvis_offset) && abs(state_in.pelvis_offset) <= 1e6;
+  CROWDIK_UNROLL for (uint k = 0u; k < CROWDIK_MAX_LEGS; ++k) {
     precise float tilt = state_in.foot_tilt_x[k] * state_in.foot_tilt_x[k] +
                          state_in.foot_tilt_z[k] * state_in.foot_tilt_z[k];
-    if (!(tilt <= 1.0)) return false;
+    valid = valid && Finite(state_in.foot_offset[k]) && abs(state_in.foot_offset[k]) <= 1e6 &&
+            tilt <= 1.0;
   }
-  return true;
+  return valid;
 }
 
 void AnimatedPose() {
-  for (uint j = 0u; j < info.joint_count; ++j) {
+  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
     RigJoint joint = rig_joints[j];
     if (joint.parent == CROWDIK_NO_PARENT) {
       bp[j] = V3(h.root_position_ws);
@@ -180,7 +253,7 @@ vec3 LimitTilt(uint leg, vec3 normal, out bool held) {
 
 void GroundFeet() {
   const vec3 up = vec3(0.0, 1.0, 0.0);
-  for (uint leg = 0u; leg < info.leg_count; ++leg) {
+  CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg) {
     RigChain chain = rig_chains[leg];
     vec3 t = V3(Target(leg).position_ws);
     vec4 foot = bq[chain.joint[chain.effector]];
@@ -239,12 +312,12 @@ void GroundFeet() {
 
 void DropPelvis() {
   float drop = 0.0;
-  for (uint leg = 0u; leg < info.leg_count; ++leg) drop = Min(drop, state_out.foot_offset[leg]);
+  CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg) drop = Min(drop, state_out.foot_offset[leg]);
   precise float floor_drop = -(info.max_pelvis_drop * h.scale);
   precise float weighted = Max(drop, floor_drop) * h.ground_weight;
   drop = LimitChange(weighted, state_in.pelvis_offset);
   state_out.pelvis_offset = drop;
-  for (uint j = 0u; j < info.joint_count; ++j) {
+  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
     precise float y = bp[j].y + drop;
     bp[j].y = y;
   }
@@ -252,38 +325,40 @@ void DropPelvis() {
 
 void ClampStep() {
   precise float bound = state_out.pelvis_offset + info.max_step * h.scale;
-  for (uint leg = 0u; leg < info.leg_count; ++leg) {
-    if (!(state_out.foot_offset[leg] > bound)) continue;
-    flags_out |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
-    state_out.foot_offset[leg] = bound;
-    precise float y = Target(leg).position_ws[1] + bound;
-    leg_target[leg].y = y;
+  CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg) {
+    if (state_out.foot_offset[leg] > bound) {
+      flags_out |= CROWDIK_HUMANOID_STEP_TOO_HIGH;
+      state_out.foot_offset[leg] = bound;
+      precise float y = Target(leg).position_ws[1] + bound;
+      leg_target[leg].y = y;
+    }
   }
 }
 
 // Reach of cpu_reference/src/humanoid.cpp: the chain's bone lengths up to its effector.
 float Reach(RigChain chain) {
   precise float reach = 0.0;
-  for (uint k = 0u; k < chain.effector; ++k)
+  CROWDIK_UNROLL for (uint k = 0u; k < chain.effector; ++k)
     reach = reach + Length3(bp[chain.joint[k + 1u]] - bp[chain.joint[k]]);
   return reach;
 }
 
 void SoftenReach() {
-  for (uint leg = 0u; leg < info.leg_count; ++leg) {
+  CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg) {
     RigChain chain = rig_chains[leg];
     vec3 hip = bp[chain.joint[0]];
     float reach = Reach(chain);
     precise float start = info.soft_reach * reach;
     precise vec3 to = leg_target[leg] - hip;
     float d = Length3(to);
-    if (!(d > start) || !(start < reach)) continue;
-    precise float w = reach - start;
-    precise float u = d - start;
-    precise float soft = reach - w * w / (w + u);
-    precise vec3 softened = hip + to * (soft / d);
-    leg_target[leg] = softened;
-    flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
+    if (d > start && start < reach) {
+      precise float w = reach - start;
+      precise float u = d - start;
+      precise float soft = reach - w * w / (w + u);
+      precise vec3 softened = hip + to * (soft / d);
+      leg_target[leg] = softened;
+      flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
+    }
   }
 }
 
@@ -291,7 +366,7 @@ ChainStatus SolveRigChain(uint c, vec3 target, vec4 rotation, float orientation_
                           float ik_weight) {
   RigChain rc = rig_chains[c];
   if (!(ik_weight > 0.0)) return ChainStatus(0u, 0u, Length3(bp[rc.joint[rc.effector]] - target));
-  for (uint k = 0u; k < rc.joint_count; ++k) {
+  CROWDIK_UNROLL for (uint k = 0u; k < rc.joint_count; ++k) {
     chain_in_p[k] = bp[rc.joint[k]];
     chain_in_q[k] = bq[rc.joint[k]];
   }
@@ -314,7 +389,7 @@ ChainStatus SolveRigChain(uint c, vec3 target, vec4 rotation, float orientation_
   chain.ik_weight = ik_weight;
   ChainStatus status = SolveChain();
   if ((status.flags & CROWDIK_STATUS_INVALID) == 0u)
-    for (uint k = 0u; k < rc.joint_count; ++k) {
+    CROWDIK_UNROLL for (uint k = 0u; k < rc.joint_count; ++k) {
       bp[rc.joint[k]] = p[k];
       bq[rc.joint[k]] = q[k];
     }
@@ -325,94 +400,113 @@ vec3 PullSubBase() {
   vec3 base = bp[info.sub_base];
   precise vec3 pull = vec3(0.0);
   precise float total = 1.0;
-  for (uint c = 0u; c < info.chain_count; ++c) {
+  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
     RigChain rc = rig_chains[c];
-    HumanoidTarget target = Target(c);
-    precise float w = rc.weight * target.weight;
-    if (rc.role != CROWDIK_ROLE_ARM || !(w > 0.0)) continue;
-    float arm_reach = Reach(rc);
-    precise vec3 to_target = V3(target.position_ws) - bp[rc.joint[0]];
-    float distance = Length3(to_target);
-    if (distance > arm_reach && distance > kTiny) {
-      precise float share = (distance - arm_reach) / distance * w;
-      pull = pull + to_target * share;
+    if (rc.role == CROWDIK_ROLE_ARM) {
+      HumanoidTarget target = Target(c);
+      precise float w = rc.weight * target.weight;
+      if (w > 0.0) {
+        float arm_reach = Reach(rc);
+        precise vec3 to_target = V3(target.position_ws) - bp[rc.joint[0]];
+        float distance = Length3(to_target);
+        if (distance > arm_reach && distance > kTiny) {
+          precise float share = (distance - arm_reach) / distance * w;
+          pull = pull + to_target * share;
+        }
+        total = total + w;
+      }
     }
-    total = total + w;
   }
   precise vec3 result = base + pull / total;
   return result;
 }
 
 void CarryUnsolved(bool arms_solved) {
-  for (uint j = 1u; j < info.joint_count; ++j) {
+  CROWDIK_UNROLL for (uint j = 1u; j < info.joint_count; ++j) {
     RigJoint joint = rig_joints[j];
-    if (joint.chain != CROWDIK_NO_CHAIN &&
-        (arms_solved || rig_chains[joint.chain].role != CROWDIK_ROLE_ARM))
-      continue;
-    bq[j] = QuatMul(bq[joint.parent], LocalRotation(j));
-    precise vec3 offset = V3(joint.offset_ls) * h.scale;
-    precise vec3 placed = bp[joint.parent] + QuatRotate(bq[joint.parent], offset);
-    bp[j] = placed;
+    if (joint.chain == CROWDIK_NO_CHAIN ||
+        (!arms_solved && rig_chains[joint.chain].role == CROWDIK_ROLE_ARM)) {
+      bq[j] = QuatMul(bq[joint.parent], LocalRotation(j));
+      precise vec3 offset = V3(joint.offset_ls) * h.scale;
+      precise vec3 placed = bp[joint.parent] + QuatRotate(bq[joint.parent], offset);
+      bp[j] = placed;
+    }
   }
+}
+
+// One chain of the rig, in rig order: legs, spine, arms (the arms' parents carried first).
+bool arms_carried;
+ChainStatus chain_status[CROWDIK_MAX_RIG_CHAINS];
+void SolveChainOfRig(uint c) {
+  uint role = rig_chains[c].role;
+  if (role == CROWDIK_ROLE_ARM && !arms_carried) {
+    CarryUnsolved(false);
+    arms_carried = true;
+  }
+  HumanoidTarget target = Target(c);
+  vec3 position = V3(target.position_ws);
+  vec4 rotation = QuatNormalize(Q4(target.rotation_ws));
+  float orientation_weight = target.rotation_weight;
+  float ik_weight = target.weight;
+  if (role == CROWDIK_ROLE_LEG) {
+    position = leg_target[c];
+    rotation = leg_rotation[c];
+    orientation_weight = 1.0;
+  } else if (role == CROWDIK_ROLE_SPINE) {
+    position = PullSubBase();
+    rotation = kIdentity;
+    orientation_weight = 0.0;
+    ik_weight = 1.0;
+  }
+  ChainStatus status = SolveRigChain(c, position, rotation, orientation_weight, ik_weight);
+  chain_status[c] = status;
+  if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0 && (status.flags & CROWDIK_STATUS_REACHED) == 0u)
+    flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
 }
 
 void main() {
   humanoid = gl_GlobalInvocationID.x;
   if (humanoid >= humanoid_count) return;
+  LoadRig();
+  info.terrain_origin_ws = float[3](terrain_origin_x, terrain_origin_y, terrain_origin_z);
+  info.terrain_cell = terrain_cell;
+  info.terrain_samples_x = terrain_samples_x;
+  info.terrain_samples_z = terrain_samples_z;
   h = humanoids[humanoid];
   state_in = states_in[humanoid];
   const float[CROWDIK_MAX_LEGS] zeros = float[CROWDIK_MAX_LEGS](0.0, 0.0, 0.0, 0.0);
   state_out = GroundState(0.0, zeros, zeros, zeros);
   flags_out = 0u;
+  bool valid = ValidateHumanoid();
+  if (valid) {
+    AnimatedPose();
+    GroundFeet();
+    DropPelvis();
+    ClampStep();
+    SoftenReach();
+    // One call site per chain: each is compiled for its own chain's constant shape.
+    arms_carried = false;
+    if (0u < info.chain_count) SolveChainOfRig(0u);
+    if (1u < info.chain_count) SolveChainOfRig(1u);
+    if (2u < info.chain_count) SolveChainOfRig(2u);
+    if (3u < info.chain_count) SolveChainOfRig(3u);
+    if (4u < info.chain_count) SolveChainOfRig(4u);
+    if (5u < info.chain_count) SolveChainOfRig(5u);
+    if (6u < info.chain_count) SolveChainOfRig(6u);
+    if (7u < info.chain_count) SolveChainOfRig(7u);
+    CarryUnsolved(true);
+  }
+  // Every output written once; an invalid humanoid's selected here, not on a path of its own.
   uint joints = info.joint_count, chains = info.chain_count;
-  if (!ValidateHumanoid()) {
-    for (uint j = 0u; j < joints; ++j)
-      poses[humanoid * joints + j] = JointPose(float[3](0.0, 0.0, 0.0), float[4](0.0, 0.0, 0.0, 1.0));
-    for (uint c = 0u; c < chains; ++c)
-      chain_statuses[humanoid * chains + c] = ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
-    statuses[humanoid] = HumanoidStatus(CROWDIK_HUMANOID_INVALID, state_in);
-    return;
-  }
-  AnimatedPose();
-  GroundFeet();
-  DropPelvis();
-  ClampStep();
-  SoftenReach();
-  // The chains in rig order, legs, spine, arms, through one call of the chain solver (a kernel
-  // compiles each call site of it separately).
-  bool arms_carried = false;
-  for (uint c = 0u; c < chains; ++c) {
-    uint role = rig_chains[c].role;
-    if (role == CROWDIK_ROLE_ARM && !arms_carried) {
-      CarryUnsolved(false);
-      arms_carried = true;
-    }
-    HumanoidTarget target = Target(c);
-    vec3 position = V3(target.position_ws);
-    vec4 rotation = QuatNormalize(Q4(target.rotation_ws));
-    float orientation_weight = target.rotation_weight;
-    float ik_weight = target.weight;
-    if (role == CROWDIK_ROLE_LEG) {
-      position = leg_target[c];
-      rotation = leg_rotation[c];
-      orientation_weight = 1.0;
-    } else if (role == CROWDIK_ROLE_SPINE) {
-      position = PullSubBase();
-      rotation = kIdentity;
-      orientation_weight = 0.0;
-      ik_weight = 1.0;
-    }
-    ChainStatus status = SolveRigChain(c, position, rotation, orientation_weight, ik_weight);
-    chain_statuses[humanoid * chains + c] = status;
-    if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0 && (status.flags & CROWDIK_STATUS_REACHED) == 0u)
-      flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
-  }
-  CarryUnsolved(true);
-  for (uint j = 0u; j < joints; ++j) {
-    vec3 position = bp[j];
-    vec4 rotation = bq[j];
+  CROWDIK_UNROLL for (uint j = 0u; j < joints; ++j) {
+    vec3 position = valid ? bp[j] : vec3(0.0);
+    vec4 rotation = valid ? bq[j] : kIdentity;
     poses[humanoid * joints + j] = JointPose(float[3](position.x, position.y, position.z),
                                           float[4](rotation.x, rotation.y, rotation.z, rotation.w));
   }
-  statuses[humanoid] = HumanoidStatus(flags_out, state_out);
+  CROWDIK_UNROLL for (uint c = 0u; c < chains; ++c)
+    chain_statuses[humanoid * chains + c] =
+        valid ? chain_status[c] : ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
+  statuses[humanoid] = valid ? HumanoidStatus(flags_out, state_out)
+                             : HumanoidStatus(CROWDIK_HUMANOID_INVALID, state_in);
 }

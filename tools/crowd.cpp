@@ -117,13 +117,13 @@ std::size_t Mismatches(const Solution& a, const Solution& b, std::size_t count, 
 int RunCrowd(const CrowdOptions& o) {
   vk::Error error;
   auto context = vk::Context::Create(o.device, error);
-  std::unique_ptr<vk::HumanoidSolver> solver;
-  if (!error) solver = vk::HumanoidSolver::Create(*context, {}, error);
-  if (error) return Fail(error.message);
-
   Rig rig = DefaultHumanoidRig();
   const Terrain course = CourseTerrain();
   course.Apply(rig.info);
+  std::unique_ptr<vk::HumanoidSolver> solver;
+  if (!error) solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
+  if (error) return Fail(error.message);
+  std::fprintf(stderr, "crowdik crowd: humanoid kernel built for the rig in %.0f ms\n", solver->creation_ms());
   const std::vector<Walker> walkers = MakeCrowd(CourseCrowd(o, course));
   const std::size_t n = walkers.size();
   const std::size_t sample = std::min<std::size_t>(o.sample, n);

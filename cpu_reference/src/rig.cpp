@@ -294,6 +294,8 @@ std::string ValidateRig(const Rig& rig) {
     return "a rig has 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) + " joints, this one " + std::to_string(joints);
   if (chains > CROWDIK_MAX_RIG_CHAINS)
     return "a rig has at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains, this one " + std::to_string(chains);
+  if (limits > CROWDIK_MAX_RIG_LIMITS)
+    return "a rig has at most " + std::to_string(CROWDIK_MAX_RIG_LIMITS) + " joint limits, this one " + std::to_string(limits);
   if (info.joint_count != joints || info.chain_count != chains)
     return "rig.info.joint_count and chain_count must be the sizes of rig.joints and rig.chains";
   for (std::size_t j = 0; j < joints; ++j) {

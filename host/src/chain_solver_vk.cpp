@@ -151,7 +151,7 @@ std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSo
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
   error = impl->kernel.Create(c, {kChainSolverSpv, kBindingNames, sizeof(PushConstants),
-                                  desc.local_size, desc.max_buffer_bytes});
+                                  desc.local_size, {}, desc.max_buffer_bytes});
   if (error) return nullptr;
   return std::unique_ptr<ChainSolver>(new ChainSolver(std::move(impl)));
 }

@@ -1,10 +1,12 @@
-// The humanoid solver on a Vulkan device: the rig, the terrain and one chunk of humanoids in
-// twelve storage buffers (layout.h), one dispatch of shaders/humanoid_solver.comp per chunk.
+// The humanoid solver on a Vulkan device: a pipeline of shaders/humanoid_solver.comp
+// specialised for one rig (its words as specialisation constants, layout.h CROWDIK_SPEC_*), the
+// terrain's heights and one chunk of humanoids in eight storage buffers, one dispatch per chunk.
 #include "kernel.h"
 
 #include <humanoid_solver.spv.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 
 namespace crowdik::vk {
@@ -13,22 +15,60 @@ namespace {
 
 // Buffer bindings of shaders/humanoid_solver.comp, in binding order.
 enum Binding : std::uint32_t {
-  kRigJoints, kRigChains, kLimits, kRigInfo, kHeights,
-  kHumanoids, kLocals, kTargets, kStatesIn,
+  kHeights, kHumanoids, kLocals, kTargets, kStatesIn,
   kPoses, kChainStatuses, kStatuses, kBindingCount
 };
 constexpr const char* kBindingNames[kBindingCount] = {
-    "the rig's joints", "the rig's chains", "the rig's joint limits", "the rig info", "the terrain heights",
-    "the humanoids", "the local rotations", "the chain targets", "the input ground states",
-    "the output poses", "the chain statuses", "the humanoid statuses"};
+    "the terrain heights", "the humanoids", "the local rotations", "the chain targets",
+    "the input ground states", "the output poses", "the chain statuses", "the humanoid statuses"};
 
 // Every binding gets a buffer, even for a rig without chains: a binding of size 0 is not allowed.
 constexpr std::uint64_t kMinBinding = 16;
 
-struct PushConstants {  // `Dispatch` in the kernel
+struct PushConstants {  // `Dispatch` in the kernel: the terrain's grid is not part of the pipeline
   std::uint32_t humanoid_count;
-  std::uint32_t limit_count;
+  float terrain_origin_x, terrain_origin_y, terrain_origin_z;
+  float terrain_cell;
+  std::uint32_t terrain_samples_x, terrain_samples_z;
 };
+
+// The rig's words in the order of the specialisation constant ids (layout.h), the terrain's
+// fields of RigInfo left zero (they travel as push constants, so one pipeline serves every
+// terrain). Two rigs that give the same words are solved by the same pipeline.
+constexpr std::size_t kRigWords = CROWDIK_SPEC_RIG_LIMITS + CROWDIK_SPEC_RIG_LIMITS_WORDS - CROWDIK_SPEC_RIG_INFO;
+using RigWords = std::array<std::uint32_t, kRigWords>;
+
+template <class T>
+void PutWords(RigWords& words, std::uint32_t spec_base, std::span<const T> records) {
+  if (!records.empty())
+    std::memcpy(words.data() + (spec_base - CROWDIK_SPEC_RIG_INFO), records.data(), records.size_bytes());
+}
+
+RigWords WordsOf(const Rig& rig) {
+  RigWords words{};
+  RigInfo info = rig.info;
+  info.terrain_origin_ws = glm::vec3(0.0f);
+  info.terrain_cell = 0.0f;
+  info.terrain_samples_x = info.terrain_samples_z = 0;
+  PutWords(words, CROWDIK_SPEC_RIG_INFO, std::span<const RigInfo>(&info, 1));
+  PutWords(words, CROWDIK_SPEC_RIG_JOINTS, std::span<const RigJoint>(rig.joints));
+  PutWords(words, CROWDIK_SPEC_RIG_CHAINS, std::span<const RigChain>(rig.chains));
+  PutWords(words, CROWDIK_SPEC_RIG_LIMITS, std::span<const JointLimit>(rig.limits));
+  return words;
+}
+
+// The specialisation constants of the words, unused ranges between the record arrays skipped.
+std::vector<SpecConstant> ConstantsOf(const RigWords& words) {
+  std::vector<SpecConstant> constants;
+  for (const auto& [base, count] :
+       {std::pair{CROWDIK_SPEC_RIG_INFO, CROWDIK_SPEC_RIG_INFO_WORDS},
+        std::pair{CROWDIK_SPEC_RIG_JOINTS, CROWDIK_SPEC_RIG_JOINTS_WORDS},
+        std::pair{CROWDIK_SPEC_RIG_CHAINS, CROWDIK_SPEC_RIG_CHAINS_WORDS},
+        std::pair{CROWDIK_SPEC_RIG_LIMITS, CROWDIK_SPEC_RIG_LIMITS_WORDS}})
+    for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(count); ++k)
+      constants.push_back({base + k, words[base - CROWDIK_SPEC_RIG_INFO + k]});
+  return constants;
+}
 
 template <class T>
 void Copy(void* to, std::span<const T> from) {
@@ -40,10 +80,13 @@ void Copy(void* to, std::span<const T> from) {
 struct HumanoidSolver::Impl {
   Context::Impl& c;
   Kernel kernel;
+  RigWords rig_words;
   SolveTimings timings;
+  double creation_ms = 0.0;
   bool poison_outputs = false;
 
-  explicit Impl(Context::Impl& context, bool poison) : c(context), poison_outputs(poison) {}
+  Impl(Context::Impl& context, const Rig& rig, bool poison)
+      : c(context), rig_words(WordsOf(rig)), poison_outputs(poison) {}
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
 };
 
@@ -51,25 +94,21 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
   timings = {};
   if (std::string message = ValidateHumanoidBatch(batch, output); !message.empty()) return {message};
   const Rig& rig = *batch.rig;
+  if (WordsOf(rig) != rig_words)
+    return {"batch.rig is not the rig this solver was created for: a HumanoidSolver runs a kernel "
+            "specialised for one rig (create one per rig)"};
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   const std::size_t total = batch.humanoids.size();
   if (total == 0) return {};
-  // The rig and terrain, whole (at least one record each: no binding may be empty).
-  const std::span<const RigInfo> info{&rig.info, 1};
   const std::span<const float> heights = batch.terrain->heights;
-  for (const auto& [binding, bytes] :
-       {std::pair{kRigJoints, std::span<const RigJoint>(rig.joints).size_bytes()},
-        std::pair{kRigChains, std::span<const RigChain>(rig.chains).size_bytes()},
-        std::pair{kLimits, std::span<const JointLimit>(rig.limits).size_bytes()},
-        std::pair{kRigInfo, info.size_bytes()}, std::pair{kHeights, heights.size_bytes()}})
-    if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), false)) return e;
+  if (Error e = kernel.Reserve(kHeights, std::max<std::uint64_t>(heights.size_bytes(), kMinBinding), false))
+    return e;
   auto start = std::chrono::steady_clock::now();
-  Copy(kernel.Mapped(kRigJoints), std::span<const RigJoint>(rig.joints));
-  Copy(kernel.Mapped(kRigChains), std::span<const RigChain>(rig.chains));
-  Copy(kernel.Mapped(kLimits), std::span<const JointLimit>(rig.limits));
-  Copy(kernel.Mapped(kRigInfo), info);
   Copy(kernel.Mapped(kHeights), heights);
   timings.upload_ms += Milliseconds(start);
+  const PushConstants grid{0, rig.info.terrain_origin_ws.x, rig.info.terrain_origin_ws.y,
+                           rig.info.terrain_origin_ws.z, rig.info.terrain_cell,
+                           rig.info.terrain_samples_x, rig.info.terrain_samples_z};
 
   // Chunks: as many humanoids as the largest per-humanoid buffer (poses) and a dispatch allow.
   const std::uint64_t per_humanoid =
@@ -105,7 +144,8 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     timings.upload_ms += Milliseconds(start);
 
     start = std::chrono::steady_clock::now();
-    const PushConstants push{static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(rig.limits.size())};
+    PushConstants push = grid;
+    push.humanoid_count = static_cast<std::uint32_t>(n);
     if (Error e = kernel.Run(push.humanoid_count, &push)) return e;
     ++timings.dispatches;
     timings.dispatch_ms += Milliseconds(start);
@@ -125,13 +165,26 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
 HumanoidSolver::HumanoidSolver(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 HumanoidSolver::~HumanoidSolver() = default;
 
-std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context,
+std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const Rig& rig,
                                                        const ChainSolverDesc& desc, Error& error) {
+  if (std::string message = ValidateRig(rig); !message.empty()) {
+    error = {"rig: " + message};
+    return nullptr;
+  }
+  const auto start = std::chrono::steady_clock::now();
   Context::Impl& c = context.impl();
-  auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
+  auto impl = std::make_unique<Impl>(c, rig, desc.poison_outputs);
+  const std::vector<SpecConstant> constants = ConstantsOf(impl->rig_words);
   error = impl->kernel.Create(c, {kHumanoidSolverSpv, kBindingNames, sizeof(PushConstants),
-                                  desc.local_size, desc.max_buffer_bytes});
+                                  desc.local_size, constants, desc.max_buffer_bytes});
+  // The driver compiles the pipeline at its first dispatch (lavapipe: seconds for an unrolled
+  // rig): run one here, for no humanoid, so that no Solve pays for it.
+  for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
+    error = impl->kernel.Reserve(binding, kMinBinding, binding >= kPoses);
+  const PushConstants none{};
+  if (!error) error = impl->kernel.Run(1, &none);
   if (error) return nullptr;
+  impl->creation_ms = Milliseconds(start);
   return std::unique_ptr<HumanoidSolver>(new HumanoidSolver(std::move(impl)));
 }
 
@@ -140,5 +193,7 @@ Error HumanoidSolver::Solve(const HumanoidBatch& batch, const HumanoidOutput& ou
 }
 
 const SolveTimings& HumanoidSolver::last_timings() const { return impl_->timings; }
+
+double HumanoidSolver::creation_ms() const { return impl_->creation_ms; }
 
 }  // namespace crowdik::vk

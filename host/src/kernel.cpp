@@ -71,8 +71,15 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   r = vkCreateShaderModule(c->device, &module_info, nullptr, &module);
   if (r != VK_SUCCESS) return VkError("vkCreateShaderModule failed", r);
 
-  const VkSpecializationMapEntry entry{0, 0, sizeof(std::uint32_t)};
-  const VkSpecializationInfo spec{1, &entry, sizeof(std::uint32_t), &local_size};
+  std::vector<VkSpecializationMapEntry> entries{{0, 0, sizeof(std::uint32_t)}};
+  std::vector<std::uint32_t> values{local_size};
+  for (const SpecConstant& constant : desc.constants) {
+    entries.push_back({constant.id, static_cast<std::uint32_t>(values.size() * sizeof(std::uint32_t)),
+                       sizeof(std::uint32_t)});
+    values.push_back(constant.value);
+  }
+  const VkSpecializationInfo spec{static_cast<std::uint32_t>(entries.size()), entries.data(),
+                                  values.size() * sizeof(std::uint32_t), values.data()};
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;

@@ -12,12 +12,19 @@
 
 namespace crowdik::vk {
 
+// A specialisation constant of the kernel: its constant_id and its 32 bits.
+struct SpecConstant {
+  std::uint32_t id = 0;
+  std::uint32_t value = 0;
+};
+
 struct KernelDesc {
   std::span<const std::uint32_t> spirv;
   // What the storage buffer at each binding 0 .. holds, for messages ("the joint limits").
   std::span<const char* const> bindings;
   std::uint32_t push_constant_bytes = 0;
   std::uint32_t local_size = 64;     // specialization constant 0
+  std::span<const SpecConstant> constants;  // the others
   std::uint64_t max_buffer_bytes = 0;  // 0: the device's maxStorageBufferRange, <= 256 MiB
 };
 

@@ -256,7 +256,7 @@ TEST_CASE("The validation layer reports nothing for chunked humanoid solves", "[
   vk::ChainSolverDesc solver_desc;
   solver_desc.max_buffer_bytes = 64 << 10;  // the terrain fits, the crowd needs chunks
   vk::Error error;
-  auto solver = vk::HumanoidSolver::Create(*context, solver_desc, error);
+  auto solver = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), solver_desc, error);
   INFO(error.message);
   REQUIRE(solver);
   Rig rig = DefaultHumanoidRig();
@@ -327,13 +327,13 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
   vk::Error error;
   vk::ChainSolverDesc small;
   small.max_buffer_bytes = 700;
-  auto solver = vk::HumanoidSolver::Create(*context, small, error);
+  auto solver = vk::HumanoidSolver::Create(*context, rig, small, error);
   REQUIRE(solver);
   error = solver->Solve(batch, output);
   REQUIRE(error);
   CHECK_THAT(error.message, Catch::Contains("one humanoid needs 840 bytes"));
   // With room, the chainless rig is just forward kinematics, the same on both solvers.
-  solver = vk::HumanoidSolver::Create(*context, {}, error);
+  solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
   REQUIRE(solver);
   error = solver->Solve(batch, output);
   INFO(error.message);

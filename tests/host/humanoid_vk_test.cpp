@@ -39,9 +39,10 @@ std::unique_ptr<vk::Context> MakeHumanoidContext() {
   return context;
 }
 
-std::unique_ptr<vk::HumanoidSolver> MakeHumanoidSolver(vk::Context& context) {
+std::unique_ptr<vk::HumanoidSolver> MakeHumanoidSolver(vk::Context& context,
+                                                      const Rig& rig = DefaultHumanoidRig()) {
   vk::Error error;
-  auto solver = vk::HumanoidSolver::Create(context, {}, error);
+  auto solver = vk::HumanoidSolver::Create(context, rig, {}, error);
   INFO(error.message);
   REQUIRE(solver);
   return solver;
@@ -253,7 +254,7 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, o
   vk::ChainSolverDesc desc;
   desc.poison_outputs = true;
   vk::Error error;
-  auto solver = vk::HumanoidSolver::Create(*context, desc, error);
+  auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
   REQUIRE(solver);
   Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
   Animation a;

@@ -116,6 +116,7 @@ struct ChainStatus {
 #define CROWDIK_MAX_RIG_CHAINS 8
 #define CROWDIK_MAX_RIG_CHAIN_JOINTS 16
 #define CROWDIK_MAX_LEGS 4
+#define CROWDIK_MAX_RIG_LIMITS 64  // JointLimit records of one rig
 #define CROWDIK_NO_PARENT 0xFFFFFFFFu
 #define CROWDIK_NO_CHAIN 0xFFFFFFFFu
 
@@ -217,6 +218,23 @@ struct HumanoidStatus {
   GroundState state;   // feed to the next frame
 };
 
+// ---- The humanoid kernel's specialisation constants ----
+// shaders/humanoid_solver.comp is specialised for one rig: every 32-bit word of the rig is a
+// specialisation constant (declared by shaders/CMakeLists.txt from the ids below), so that the
+// driver sees the rig's counts, topology and numbers as constants, unrolls every loop over
+// joints and chains and keeps the per-joint arrays in registers (docs/ALGORITHM.md, "Kernels").
+// Word k of a record array has id BASE + k: RigInfo whole, then CROWDIK_MAX_RIG_JOINTS RigJoint,
+// CROWDIK_MAX_RIG_CHAINS RigChain and CROWDIK_MAX_RIG_LIMITS JointLimit records (those past the
+// rig's counts zero). Id 0 is the workgroup size; glslang takes ids up to 2046.
+#define CROWDIK_SPEC_RIG_INFO 16
+#define CROWDIK_SPEC_RIG_INFO_WORDS 18
+#define CROWDIK_SPEC_RIG_JOINTS 64
+#define CROWDIK_SPEC_RIG_JOINTS_WORDS 320
+#define CROWDIK_SPEC_RIG_CHAINS 384
+#define CROWDIK_SPEC_RIG_CHAINS_WORDS 384
+#define CROWDIK_SPEC_RIG_LIMITS 768
+#define CROWDIK_SPEC_RIG_LIMITS_WORDS 1088
+
 #ifdef __cplusplus
 static_assert(sizeof(RigJoint) == 20);
 static_assert(sizeof(RigChain) == 192);
@@ -234,6 +252,14 @@ static_assert(sizeof(Joint) == 36 && offsetof(Joint, limit) == 32);
 static_assert(sizeof(JointLimit) == 68 && offsetof(JointLimit, hinge_min_cos) == 28);
 static_assert(sizeof(JointPose) == 28);
 static_assert(sizeof(ChainStatus) == 12);
+static_assert(CROWDIK_SPEC_RIG_INFO_WORDS * 4 == sizeof(RigInfo));
+static_assert(CROWDIK_SPEC_RIG_JOINTS_WORDS * 4 == CROWDIK_MAX_RIG_JOINTS * sizeof(RigJoint));
+static_assert(CROWDIK_SPEC_RIG_CHAINS_WORDS * 4 == CROWDIK_MAX_RIG_CHAINS * sizeof(RigChain));
+static_assert(CROWDIK_SPEC_RIG_LIMITS_WORDS * 4 == CROWDIK_MAX_RIG_LIMITS * sizeof(JointLimit));
+static_assert(CROWDIK_SPEC_RIG_INFO + CROWDIK_SPEC_RIG_INFO_WORDS <= CROWDIK_SPEC_RIG_JOINTS &&
+              CROWDIK_SPEC_RIG_JOINTS + CROWDIK_SPEC_RIG_JOINTS_WORDS <= CROWDIK_SPEC_RIG_CHAINS &&
+              CROWDIK_SPEC_RIG_CHAINS + CROWDIK_SPEC_RIG_CHAINS_WORDS <= CROWDIK_SPEC_RIG_LIMITS &&
+              CROWDIK_SPEC_RIG_LIMITS + CROWDIK_SPEC_RIG_LIMITS_WORDS <= 2047);
 }  // namespace crowdik
 #endif
 

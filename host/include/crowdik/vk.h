@@ -110,18 +110,24 @@ class ChainSolver {
 
 // The humanoid kernel (shaders/humanoid_solver.comp): one dispatch per chunk of humanoids
 // solves a frame of the whole crowd, with the same outputs as crowdik::cpu::SolveHumanoids.
-// Creates its pipeline once; buffers grow to the largest chunk seen. Not thread-safe.
+// A solver is built for one rig: its pipeline has the rig's counts, topology and numbers as
+// constants (every loop unrolled), compiled at creation (lavapipe: 1-4 s), so no Solve pays for
+// it. Any terrain works with it. Buffers grow to the largest chunk seen. Not thread-safe.
 class HumanoidSolver {
  public:
-  static std::unique_ptr<HumanoidSolver> Create(Context& context, const ChainSolverDesc& desc,
-                                                Error& error);
+  // Fails with "rig: ..." for a rig ValidateRig refuses, or with a Vulkan error.
+  static std::unique_ptr<HumanoidSolver> Create(Context& context, const Rig& rig,
+                                                const ChainSolverDesc& desc, Error& error);
   ~HumanoidSolver();
   HumanoidSolver(const HumanoidSolver&) = delete;
   HumanoidSolver& operator=(const HumanoidSolver&) = delete;
 
-  // Returns ValidateHumanoidBatch's message (nothing solved) or a Vulkan error.
+  // Returns ValidateHumanoidBatch's message (nothing solved), a refusal when batch.rig is not
+  // the solver's rig (its terrain fields aside), or a Vulkan error.
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
   const SolveTimings& last_timings() const;
+  // Wall-clock milliseconds Create took: pipeline built and compiled by a first dispatch.
+  double creation_ms() const;
 
   struct Impl;
 
