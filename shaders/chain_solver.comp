@@ -40,6 +40,7 @@ uint LimitIndex(uint i) { return joints[first_joint + i].limit; }
 JointLimit LimitAt(uint index) { return limits[index]; }
 // The chain's shape comes from a buffer: no loop over its joints can be unrolled.
 #define CROWDIK_UNROLL
+#define CROWDIK_CHAIN_CAPACITY CROWDIK_MAX_JOINTS
 
 #include "chain_stages.glsl"
 

@@ -7,7 +7,9 @@
 //   float InputOrientationWeight(uint i); uint LimitIndex(uint i);
 // and CROWDIK_UNROLL, the attribute of every loop over the chain's joints: `[[unroll]]` where
 // the chain's shape is constant (the humanoid kernel, specialised for its rig), so that every
-// index into the per-joint arrays is a constant; empty where it comes from a buffer.
+// index into the per-joint arrays is a constant; empty where it comes from a buffer; and
+// CROWDIK_CHAIN_CAPACITY, the most joints a chain of the kernel has (the per-joint arrays'
+// size: llvmpipe's compiler unrolls a loop whose bound is not yet known by this count first).
 // Same stage names and operations as cpu_reference/src/chain_solver.cpp.
 
 // AlignToPole's first bend, as a fraction of the chain's reach.
@@ -23,11 +25,11 @@ vec4 target_rotation, root_parent;  // the chain's rotations, normalised once in
 bool limited;
 bool direction_limits;  // some bone has a hinge or cone limit
 bool orientation_pull;  // the orientation target pulls some bone
-float bone_length[CROWDIK_MAX_JOINTS];
-vec3 input_dir[CROWDIK_MAX_JOINTS];
-vec3 dir[CROWDIK_MAX_JOINTS];
-vec3 p[CROWDIK_MAX_JOINTS];
-vec4 q[CROWDIK_MAX_JOINTS];
+float bone_length[CROWDIK_CHAIN_CAPACITY];
+vec3 input_dir[CROWDIK_CHAIN_CAPACITY];
+vec3 dir[CROWDIK_CHAIN_CAPACITY];
+vec3 p[CROWDIK_CHAIN_CAPACITY];
+vec4 q[CROWDIK_CHAIN_CAPACITY];
 
 
 // By the bits (exponent not all ones): isnan/isinf may be folded away by a driver that assumes

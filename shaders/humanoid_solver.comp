@@ -39,6 +39,7 @@ layout(push_constant) uniform Dispatch {
 };
 
 #define CROWDIK_UNROLL [[unroll]]
+#define CROWDIK_CHAIN_CAPACITY CROWDIK_MAX_RIG_CHAIN_JOINTS
 
 vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
 vec4 Q4(float a[4]) { return vec4(a[0], a[1], a[2], a[3]); }
@@ -130,14 +131,26 @@ vec4 bq[CROWDIK_MAX_RIG_JOINTS];
 vec3 leg_target[CROWDIK_MAX_LEGS];
 vec4 leg_rotation[CROWDIK_MAX_LEGS];
 
-vec4 Local(uint j) {
-  uint k = (humanoid * info.joint_count + j) * 4u;
-  return vec4(locals[k], locals[k + 1u], locals[k + 2u], locals[k + 3u]);
+// The humanoid's inputs, each read from its buffer once (every buffer access is a loop over
+// the SIMD lanes on llvmpipe) into arrays that the unrolled loops index by constants.
+vec4 local_in[CROWDIK_MAX_RIG_JOINTS];
+HumanoidTarget target_in[CROWDIK_MAX_RIG_CHAINS];
+void ReadInputs() {
+  h = humanoids[humanoid];
+  state_in = states_in[humanoid];
+  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
+    uint k = (humanoid * info.joint_count + j) * 4u;
+    local_in[j] = vec4(locals[k], locals[k + 1u], locals[k + 2u], locals[k + 3u]);
+  }
+  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c)
+    target_in[c] = targets[humanoid * info.chain_count + c];
 }
+
+vec4 Local(uint j) { return local_in[j]; }
 // Rotations are used normalised (docs/ALGORITHM.md, "AnimatedPose").
 vec4 LocalRotation(uint j) { return QuatNormalize(Local(j)); }
 vec4 RootRotation() { return QuatNormalize(Q4(h.root_rotation_ws)); }
-HumanoidTarget Target(uint c) { return targets[humanoid * info.chain_count + c]; }
+HumanoidTarget Target(uint c) { return target_in[c]; }
 
 bool UnitRotation(vec4 q) { return Finite(q) && abs(QuatDot(q, q) - 1.0) <= 1e-3; }
 
@@ -472,8 +485,7 @@ void main() {
   info.terrain_cell = terrain_cell;
   info.terrain_samples_x = terrain_samples_x;
   info.terrain_samples_z = terrain_samples_z;
-  h = humanoids[humanoid];
-  state_in = states_in[humanoid];
+  ReadInputs();
   const float[CROWDIK_MAX_LEGS] zeros = float[CROWDIK_MAX_LEGS](0.0, 0.0, 0.0, 0.0);
   state_out = GroundState(0.0, zeros, zeros, zeros);
   flags_out = 0u;
