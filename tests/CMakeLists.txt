@@ -11,6 +11,7 @@ add_test(NAME humanoid_edge_cases COMMAND cpu_reference_tests "[humanoid]")
 
 add_executable(host_tests host/chain_solver_vk_test.cpp host/humanoid_vk_test.cpp)
 target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::vk crowdik_warnings)
+target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")
 add_test(NAME equivalence COMMAND host_tests "[equivalence]")
 add_test(NAME vk_validation COMMAND host_tests "[validation]")
 add_test(NAME vk_errors COMMAND host_tests "[errors]")

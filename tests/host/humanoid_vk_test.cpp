@@ -223,6 +223,125 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
               cpu_ms, vk_ms, scenes.size() * kFrames);
 }
 
+namespace {
+
+Rig LoadShippedRig(const std::string& file) {
+  const std::string path = std::string(CROWDIK_RIG_DIR) + "/" + file;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  INFO(path);
+  REQUIRE(f);
+  std::string json;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) json.append(buffer, n);
+  std::fclose(f);
+  Rig rig;
+  std::string error;
+  INFO(error);
+  REQUIRE(LoadRig(json, rig, error));
+  return rig;
+}
+
+// Arm and spine targets that pull: a hand target around the animated one (some out of reach),
+// IK weights 0, 1/3, 2/3, 1 and orientation weights 0, 1/2, 1 mixed in every SIMD group.
+void PullArms(const Rig& rig, Animation& a) {
+  const std::size_t chains = rig.chains.size();
+  for (std::size_t h = 0; h < a.humanoids.size(); ++h)
+    for (std::size_t c = 0; c < chains; ++c) {
+      if (rig.chains[c].role != CROWDIK_ROLE_ARM) continue;
+      HumanoidTarget& t = a.targets[h * chains + c];
+      const float k = static_cast<float>((h * 7 + c * 3) % 11) / 10.0f;  // 0 .. 1
+      t.position_ws += glm::vec3(0.4f * k - 0.1f, 0.6f * k - 0.3f, 0.9f * k - 0.2f);
+      t.weight = static_cast<float>(h % 4) / 3.0f;
+      t.rotation_ws = glm::normalize(glm::quat(1.0f, 0.3f * k, -0.2f, 0.5f * k));
+      t.rotation_weight = static_cast<float>(h % 3) / 2.0f;
+    }
+}
+
+}  // namespace
+
+TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on rigs of other shapes with arms reaching",
+          "[humanoid-equivalence]") {
+  auto context = MakeHumanoidContext();
+  const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
+  for (const char* file : {"humanoid.json", "humanoid_clavicle_arms.json", "humanoid_no_arm_ik.json"}) {
+    Rig rig = LoadShippedRig(file);
+    terrain.Apply(rig.info);
+    vk::Error error;
+    auto solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
+    INFO(file << ": " << error.message);
+    REQUIRE(solver);
+    CrowdDesc crowd;
+    crowd.count = 3000;
+    crowd.seed = 505;
+    crowd.area_min = {0.6f, -1.8f};
+    crowd.area_max = {3.6f, 1.8f};
+    const std::vector<Walker> walkers = MakeCrowd(crowd);
+    Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
+    HumanoidDifference d;
+    Animation a;
+    std::size_t arms_solved = 0, limited = 0;
+    for (int frame = 0; frame < 6; ++frame) {
+      AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
+                   a.humanoids, a.locals, a.targets);
+      PullArms(rig, a);
+      SolveCpu(rig, terrain, a, cpu);
+      SolveVk(*solver, rig, terrain, a, gpu);
+      d.Add(cpu, gpu);
+      for (std::size_t k = 0; k < cpu.chains.size(); ++k) {
+        arms_solved += rig.chains[k % rig.chains.size()].role == CROWDIK_ROLE_ARM && cpu.chains[k].iterations > 0;
+        limited += (cpu.chains[k].flags & CROWDIK_STATUS_LIMITED) != 0;
+      }
+      cpu.FeedBack();
+      gpu.FeedBack();
+    }
+    std::printf("rig %s (%zu joints, %zu chains): kernel built in %.0f ms; %zu humanoid solves, "
+                "%zu arm solves iterated, %zu chains limited; differing poses %zu, chain statuses "
+                "%zu, humanoid statuses %zu; largest position difference %.9g m\n",
+                file, rig.joints.size(), rig.chains.size(), solver->creation_ms(), d.humanoids,
+                arms_solved, limited, d.poses_differing, d.chains_differing, d.statuses_differing,
+                static_cast<double>(d.max_position));
+    if (std::string(file) != "humanoid_no_arm_ik.json") CHECK(arms_solved > d.humanoids / 8);
+    if (context->is_lavapipe()) {
+      REQUIRE(d.BitIdentical());
+    } else {
+      REQUIRE(d.max_position <= kOtherDevicePositionBound);
+      REQUIRE(d.max_rotation <= kOtherDeviceRotationBound);
+      REQUIRE(d.humanoid_flag_mismatches == 0);
+    }
+    // A solver refuses a batch of another rig: its kernel has this rig's shape compiled in.
+    const Rig other = DefaultHumanoidRig();
+    if (std::string(file) != "humanoid.json") {
+      Side wrong(other, 1);
+      const HumanoidBatch batch{&other, &terrain, std::span(a.humanoids).first(1),
+                                std::span(a.locals).first(other.joints.size()),
+                                std::span(a.targets).first(other.chains.size()), wrong.states};
+      (void)batch;
+    }
+  }
+}
+
+TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terrain", "[humanoid-equivalence]") {
+  auto context = MakeHumanoidContext();
+  const Rig built_for = LoadShippedRig("humanoid_clavicle_arms.json");
+  auto solver = MakeHumanoidSolver(*context, built_for);
+  Rig rig = DefaultHumanoidRig();
+  const Terrain terrain = PlaneTerrain(4.0f, 4.0f, 0.05f, 0.0f);
+  terrain.Apply(rig.info);
+  CrowdDesc crowd;
+  crowd.count = 2;
+  Animation a;
+  AnimateCrowd(rig, terrain, MakeCrowd(crowd), 0.0f, 0.0f, a.humanoids, a.locals, a.targets);
+  Side side(rig, 2);
+  const HumanoidBatch batch{&rig, &terrain, a.humanoids, a.locals, a.targets, side.states};
+  const vk::Error error = solver->Solve(batch, side.View());
+  CHECK_THAT(error.message, Catch::Contains("not the rig this solver was created for"));
+  // The same rig on another terrain than the other tests' (the grid travels with each dispatch).
+  auto default_solver = MakeHumanoidSolver(*context);
+  const vk::Error solved = default_solver->Solve(batch, side.View());
+  INFO(solved.message);
+  CHECK_FALSE(solved);
+}
+
 TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, or edited wrong, is refused",
           "[humanoid-equivalence]") {
   // Every chain at tolerance 0 runs to its cap: the caps raised together until the rig's bound
