@@ -127,6 +127,8 @@ int main(int argc, char** argv) {
   std::printf("device: %s (%s, %s); CPU: %u hardware threads; median of %d runs\n",
               context->device().name.c_str(), context->device().type.c_str(),
               context->driver().c_str(), cores, runs);
+  // Its pipeline is built for the rig at creation, the compile included: no row pays for it.
+  std::printf("humanoid kernel built for the default rig in %.0f ms\n", humanoid_solver->creation_ms());
   auto runs_for = [&](std::uint32_t n) { return n > 100000 ? std::min(runs, 3) : runs; };
   std::vector<Row> rows;
 
@@ -173,7 +175,10 @@ int main(int argc, char** argv) {
   Rig rig = DefaultHumanoidRig();
   const Terrain terrain = CourseTerrain();
   terrain.Apply(rig.info);
-  bool warmed = false;
+  if (vk::Error e = humanoid_solver->SetTerrain(terrain)) {
+    std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
+    return 1;
+  }
   for (const std::uint32_t size : humanoid_sizes) {
     CrowdDesc crowd_desc;
     crowd_desc.count = size;
@@ -191,13 +196,6 @@ int main(int argc, char** argv) {
     std::vector<HumanoidStatus> cpu_status(size), gpu_status(size);
     const HumanoidOutput cpu_out{cpu_poses, cpu_chains, cpu_status};
     const HumanoidOutput gpu_out{gpu_poses, gpu_chains, gpu_status};
-    if (!warmed) {  // the humanoid kernel's first dispatch compiles it
-      if (vk::Error e = humanoid_solver->Solve(batch, gpu_out)) {
-        std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
-        return 1;
-      }
-      warmed = true;
-    }
     Timing t;
     if (!Measure(runs_for(size), cores, t,
                  [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
@@ -219,6 +217,7 @@ int main(int argc, char** argv) {
                    {"type", context->device().type},
                    {"driver", context->driver()}};
   out["cpu_threads"] = cores;
+  out["humanoid_kernel_creation_ms"] = humanoid_solver->creation_ms();
   out["runs"] = runs;
   out["unit"] = "items per second (median of runs), and seconds per batch";
   for (const Row& r : rows)

@@ -20,13 +20,18 @@
 layout(local_size_x_id = 0) in;
 
 layout(std430, binding = 0) readonly buffer Heights { float heights[]; };
-layout(std430, binding = 1) readonly buffer Humanoids { Humanoid humanoids[]; };
-layout(std430, binding = 2) readonly buffer Locals { float locals[]; };  // 4 per joint, xyzw
+// Records whose size is a multiple of 8 bytes are moved as 64-bit words: llvmpipe loops over
+// the SIMD lanes once per buffer access, so a 64-bit access costs what a 32-bit one does.
+// Humanoid and HumanoidStatus are 7 pairs of words, a local rotation 2; the poses of a
+// humanoid are 7 * joint_count words, moved in pairs when that is even.
+layout(std430, binding = 1) readonly buffer Humanoids { uvec2 humanoid_pairs[]; };
+layout(std430, binding = 2) readonly buffer Locals { uvec2 local_pairs[]; };  // xy, zw per joint
 layout(std430, binding = 3) readonly buffer Targets { HumanoidTarget targets[]; };
 layout(std430, binding = 4) readonly buffer StatesIn { GroundState states_in[]; };
 layout(std430, binding = 5) writeonly buffer Poses { JointPose poses[]; };
+layout(std430, binding = 5) writeonly buffer PosePairs { uvec2 pose_pairs[]; };
 layout(std430, binding = 6) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
-layout(std430, binding = 7) writeonly buffer Statuses { HumanoidStatus statuses[]; };
+layout(std430, binding = 7) writeonly buffer Statuses { uvec2 status_pairs[]; };
 
 // This dispatch solves humanoids[0 .. humanoid_count) of the buffers, on the terrain whose
 // grid (RigInfo's terrain fields) comes here rather than as constants: one pipeline per rig
@@ -136,11 +141,18 @@ vec4 leg_rotation[CROWDIK_MAX_LEGS];
 vec4 local_in[CROWDIK_MAX_RIG_JOINTS];
 HumanoidTarget target_in[CROWDIK_MAX_RIG_CHAINS];
 void ReadInputs() {
-  h = humanoids[humanoid];
+  float w[14];
+  CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k) {
+    uvec2 pair = humanoid_pairs[humanoid * 7u + k];
+    w[2u * k] = uintBitsToFloat(pair.x);
+    w[2u * k + 1u] = uintBitsToFloat(pair.y);
+  }
+  h = Humanoid(float[3](w[0], w[1], w[2]), w[3], float[4](w[4], w[5], w[6], w[7]),
+               float[4](w[8], w[9], w[10], w[11]), w[12], w[13]);
   state_in = states_in[humanoid];
   CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
-    uint k = (humanoid * info.joint_count + j) * 4u;
-    local_in[j] = vec4(locals[k], locals[k + 1u], locals[k + 2u], locals[k + 3u]);
+    uint k = (humanoid * info.joint_count + j) * 2u;
+    local_in[j] = uintBitsToFloat(uvec4(local_pairs[k], local_pairs[k + 1u]));
   }
   CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c)
     target_in[c] = targets[humanoid * info.chain_count + c];
@@ -447,6 +459,12 @@ void CarryUnsolved(bool arms_solved) {
   }
 }
 
+// Word f of the humanoid's poses: joint f / 7, its position then its rotation.
+float PoseWord(uint f) {
+  uint j = f / 7u, k = f % 7u;
+  return k < 3u ? bp[j][k] : bq[j][k - 3u];
+}
+
 // One chain of the rig, in rig order: legs, spine, arms (the arms' parents carried first).
 bool arms_carried;
 ChainStatus chain_status[CROWDIK_MAX_RIG_CHAINS];
@@ -511,14 +529,36 @@ void main() {
   // Every output written once; an invalid humanoid's selected here, not on a path of its own.
   uint joints = info.joint_count, chains = info.chain_count;
   CROWDIK_UNROLL for (uint j = 0u; j < joints; ++j) {
-    vec3 position = valid ? bp[j] : vec3(0.0);
-    vec4 rotation = valid ? bq[j] : kIdentity;
-    poses[humanoid * joints + j] = JointPose(float[3](position.x, position.y, position.z),
-                                          float[4](rotation.x, rotation.y, rotation.z, rotation.w));
+    if (!valid) {
+      bp[j] = vec3(0.0);
+      bq[j] = kIdentity;
+    }
+  }
+  if ((joints * 7u) % 2u == 0u) {
+    uint base = humanoid * (joints * 7u / 2u);
+    CROWDIK_UNROLL for (uint k = 0u; k < joints * 7u / 2u; ++k)
+      pose_pairs[base + k] = uvec2(floatBitsToUint(PoseWord(2u * k)), floatBitsToUint(PoseWord(2u * k + 1u)));
+  } else {
+    CROWDIK_UNROLL for (uint j = 0u; j < joints; ++j) {
+      vec3 position = bp[j];
+      vec4 rotation = bq[j];
+      poses[humanoid * joints + j] = JointPose(float[3](position.x, position.y, position.z),
+                                            float[4](rotation.x, rotation.y, rotation.z, rotation.w));
+    }
   }
   CROWDIK_UNROLL for (uint c = 0u; c < chains; ++c)
     chain_statuses[humanoid * chains + c] =
         valid ? chain_status[c] : ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
-  statuses[humanoid] = valid ? HumanoidStatus(flags_out, state_out)
-                             : HumanoidStatus(CROWDIK_HUMANOID_INVALID, state_in);
+  HumanoidStatus status = valid ? HumanoidStatus(flags_out, state_out)
+                                : HumanoidStatus(CROWDIK_HUMANOID_INVALID, state_in);
+  GroundState g = status.state;
+  uint sw[14] = uint[](status.flags, floatBitsToUint(g.pelvis_offset),
+                       floatBitsToUint(g.foot_offset[0]), floatBitsToUint(g.foot_offset[1]),
+                       floatBitsToUint(g.foot_offset[2]), floatBitsToUint(g.foot_offset[3]),
+                       floatBitsToUint(g.foot_tilt_x[0]), floatBitsToUint(g.foot_tilt_x[1]),
+                       floatBitsToUint(g.foot_tilt_x[2]), floatBitsToUint(g.foot_tilt_x[3]),
+                       floatBitsToUint(g.foot_tilt_z[0]), floatBitsToUint(g.foot_tilt_z[1]),
+                       floatBitsToUint(g.foot_tilt_z[2]), floatBitsToUint(g.foot_tilt_z[3]));
+  CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k)
+    status_pairs[humanoid * 7u + k] = uvec2(sw[2u * k], sw[2u * k + 1u]);
 }

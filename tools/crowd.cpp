@@ -133,16 +133,14 @@ int RunCrowd(const CrowdOptions& o) {
   Solution cpu_one(cpu_frames > 0 ? n : 0, rig), cpu_all(cpu_frames > 0 ? n : 0, rig);
   CrowdFrame frame;
 
-  // The pictures first: a bad --out-dir fails early, and their small scenes compile the pipeline
-  // (lavapipe compiles at the first dispatch) before the crowd is timed.
-  // Progress on stderr (the run takes a while, the first dispatch compiles the kernel): the
-  // report on stdout stays what it was.
+  // The pictures first, so that a bad --out-dir fails early. Progress on stderr (the run takes a
+  // while): the report on stdout stays what it was.
   const auto run_start = std::chrono::steady_clock::now();
-  std::fprintf(stderr, "crowdik crowd: %zu humanoids, %u frames; pictures first, with the kernel's compilation\n",
-               n, o.frames);
+  std::fprintf(stderr, "crowdik crowd: %zu humanoids, %u frames; pictures first\n", n, o.frames);
   PictureReport pictures;
   if (std::string message = WriteCrowdPictures(*solver, o.out_dir, pictures); !message.empty())
     return Fail(message);
+  if (vk::Error e = solver->SetTerrain(course)) return Fail(e.message);  // the pictures set theirs
   const std::uint32_t progress_every = std::max(o.frames / 10u, 1u);
 
   double gpu_s = 0.0, dispatch_ms = 0.0, cpu_one_s = 0.0, cpu_all_s = 0.0;

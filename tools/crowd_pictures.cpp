@@ -69,6 +69,8 @@ struct Scene {
     f.chain_statuses.resize(n * chains);
     f.statuses.resize(n);
     const HumanoidBatch batch{&rig, &terrain, f.humanoids, f.locals, f.targets, f.states};
+    // The scenes share the solver: each gives it its terrain (a few frames each, small grids).
+    if (vk::Error e = solver.SetTerrain(terrain)) return e.message;
     if (vk::Error e = solver.Solve(batch, {f.poses, f.chain_statuses, f.statuses})) return e.message;
     std::vector<JointPose> poses(f.poses.size());
     std::vector<ChainStatus> chain_statuses(f.chain_statuses.size());

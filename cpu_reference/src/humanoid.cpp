@@ -451,10 +451,16 @@ std::string CheckLoopTrips(const Rig& rig) {
          "iterations of " + chains;
 }
 
-std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output) {
+std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
+                                  TerrainHeights heights) {
   if (batch.rig == nullptr || batch.terrain == nullptr) return "the batch needs a rig and a terrain";
   if (std::string error = ValidateRig(*batch.rig); !error.empty()) return "rig: " + error;
-  if (std::string error = batch.terrain->Validate(); !error.empty()) return error;
+  if (heights == TerrainHeights::kCheck) {
+    if (std::string error = batch.terrain->Validate(); !error.empty()) return error;
+  } else if (batch.terrain->heights.size() != std::size_t{batch.terrain->samples_x} * batch.terrain->samples_z) {
+    return "terrain heights has " + std::to_string(batch.terrain->heights.size()) + " values, samples_x * samples_z is " +
+           std::to_string(std::size_t{batch.terrain->samples_x} * batch.terrain->samples_z);
+  }
   const RigInfo& info = batch.rig->info;
   if (info.terrain_samples_x != batch.terrain->samples_x ||
       info.terrain_samples_z != batch.terrain->samples_z || info.terrain_cell != batch.terrain->cell ||

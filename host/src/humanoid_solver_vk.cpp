@@ -81,18 +81,35 @@ struct HumanoidSolver::Impl {
   Context::Impl& c;
   Kernel kernel;
   RigWords rig_words;
+  const Terrain* terrain = nullptr;  // the one SetTerrain copied to the device
   SolveTimings timings;
   double creation_ms = 0.0;
   bool poison_outputs = false;
 
   Impl(Context::Impl& context, const Rig& rig, bool poison)
       : c(context), rig_words(WordsOf(rig)), poison_outputs(poison) {}
+  Error SetTerrain(const Terrain& t);
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
 };
 
+Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
+  terrain = nullptr;
+  if (std::string message = t.Validate(); !message.empty()) return {message};
+  const std::span<const float> heights = t.heights;
+  if (Error e = kernel.Reserve(kHeights, std::max<std::uint64_t>(heights.size_bytes(), kMinBinding), false))
+    return e;
+  Copy(kernel.Mapped(kHeights), heights);
+  terrain = &t;
+  return {};
+}
+
 Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
   timings = {};
-  if (std::string message = ValidateHumanoidBatch(batch, output); !message.empty()) return {message};
+  if (batch.terrain == nullptr || batch.terrain != terrain)
+    return {"batch.terrain is not the terrain given to SetTerrain: the solver keeps the heights on "
+            "the device (call SetTerrain(terrain) first, and again after changing them)"};
+  if (std::string message = ValidateHumanoidBatch(batch, output, TerrainHeights::kChecked); !message.empty())
+    return {message};
   const Rig& rig = *batch.rig;
   if (WordsOf(rig) != rig_words)
     return {"batch.rig is not the rig this solver was created for: a HumanoidSolver runs a kernel "
@@ -100,12 +117,6 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   const std::size_t total = batch.humanoids.size();
   if (total == 0) return {};
-  const std::span<const float> heights = batch.terrain->heights;
-  if (Error e = kernel.Reserve(kHeights, std::max<std::uint64_t>(heights.size_bytes(), kMinBinding), false))
-    return e;
-  auto start = std::chrono::steady_clock::now();
-  Copy(kernel.Mapped(kHeights), heights);
-  timings.upload_ms += Milliseconds(start);
   const PushConstants grid{0, rig.info.terrain_origin_ws.x, rig.info.terrain_origin_ws.y,
                            rig.info.terrain_origin_ws.z, rig.info.terrain_cell,
                            rig.info.terrain_samples_x, rig.info.terrain_samples_z};
@@ -131,7 +142,7 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
           std::tuple{kStatuses, n * sizeof(HumanoidStatus), true}})
       if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
         return e;
-    start = std::chrono::steady_clock::now();
+    auto start = std::chrono::steady_clock::now();
     Copy(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n));
     Copy(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints));
     Copy(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains));
@@ -166,7 +177,7 @@ HumanoidSolver::HumanoidSolver(std::unique_ptr<Impl> impl) : impl_(std::move(imp
 HumanoidSolver::~HumanoidSolver() = default;
 
 std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const Rig& rig,
-                                                       const ChainSolverDesc& desc, Error& error) {
+                                                       const HumanoidSolverDesc& desc, Error& error) {
   if (std::string message = ValidateRig(rig); !message.empty()) {
     error = {"rig: " + message};
     return nullptr;
@@ -187,6 +198,8 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const R
   impl->creation_ms = Milliseconds(start);
   return std::unique_ptr<HumanoidSolver>(new HumanoidSolver(std::move(impl)));
 }
+
+Error HumanoidSolver::SetTerrain(const Terrain& terrain) { return impl_->SetTerrain(terrain); }
 
 Error HumanoidSolver::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
   return impl_->Solve(batch, output);

@@ -253,7 +253,7 @@ TEST_CASE("The validation layer reports nothing for chunked humanoid solves", "[
   vk::ContextDesc context_desc;
   context_desc.validation = true;
   auto context = MakeContext(context_desc);
-  vk::ChainSolverDesc solver_desc;
+  vk::HumanoidSolverDesc solver_desc;
   solver_desc.max_buffer_bytes = 64 << 10;  // the terrain fits, the crowd needs chunks
   vk::Error error;
   auto solver = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), solver_desc, error);
@@ -262,6 +262,7 @@ TEST_CASE("The validation layer reports nothing for chunked humanoid solves", "[
   Rig rig = DefaultHumanoidRig();
   const Terrain terrain = StairsTerrain(6.0f, 2.0f, 0.05f, 1.0f, 4, 0.15f, 0.3f);
   terrain.Apply(rig.info);
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
   CrowdDesc crowd;
   crowd.count = 300;
   crowd.area_min = {0.2f, -0.5f};
@@ -325,16 +326,18 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
   const HumanoidOutput output{poses, {}, statuses};
   auto context = MakeContext();
   vk::Error error;
-  vk::ChainSolverDesc small;
+  vk::HumanoidSolverDesc small;
   small.max_buffer_bytes = 700;
   auto solver = vk::HumanoidSolver::Create(*context, rig, small, error);
   REQUIRE(solver);
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
   error = solver->Solve(batch, output);
   REQUIRE(error);
   CHECK_THAT(error.message, Catch::Contains("one humanoid needs 840 bytes"));
   // With room, the chainless rig is just forward kinematics, the same on both solvers.
   solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
   REQUIRE(solver);
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
   error = solver->Solve(batch, output);
   INFO(error.message);
   REQUIRE_FALSE(error);

@@ -166,6 +166,7 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
   for (const Scene& scene : scenes) {
     Rig rig = DefaultHumanoidRig();
     scene.terrain.Apply(rig.info);
+    REQUIRE_FALSE(solver->SetTerrain(scene.terrain));
     const std::vector<Walker> walkers = MakeCrowd(scene.crowd);
     Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
     HumanoidDifference d;
@@ -270,6 +271,7 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
     auto solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
     INFO(file << ": " << error.message);
     REQUIRE(solver);
+    REQUIRE_FALSE(solver->SetTerrain(terrain));
     CrowdDesc crowd;
     crowd.count = 3000;
     crowd.seed = 505;
@@ -333,10 +335,15 @@ TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terra
   AnimateCrowd(rig, terrain, MakeCrowd(crowd), 0.0f, 0.0f, a.humanoids, a.locals, a.targets);
   Side side(rig, 2);
   const HumanoidBatch batch{&rig, &terrain, a.humanoids, a.locals, a.targets, side.states};
-  const vk::Error error = solver->Solve(batch, side.View());
-  CHECK_THAT(error.message, Catch::Contains("not the rig this solver was created for"));
+  CHECK_THAT(solver->Solve(batch, side.View()).message, Catch::Contains("not the terrain given to SetTerrain"));
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
+  CHECK_THAT(solver->Solve(batch, side.View()).message, Catch::Contains("not the rig this solver was created for"));
+  Terrain broken = terrain;
+  broken.heights[5] = std::numeric_limits<float>::quiet_NaN();
+  CHECK_THAT(solver->SetTerrain(broken).message, Catch::Contains("terrain height 5"));
   // The same rig on another terrain than the other tests' (the grid travels with each dispatch).
   auto default_solver = MakeHumanoidSolver(*context);
+  REQUIRE_FALSE(default_solver->SetTerrain(terrain));
   const vk::Error solved = default_solver->Solve(batch, side.View());
   INFO(solved.message);
   CHECK_FALSE(solved);
@@ -370,11 +377,12 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, o
   crowd.area_max = {3.6f, 1.8f};
   const std::vector<Walker> walkers = MakeCrowd(crowd);
   auto context = MakeHumanoidContext();
-  vk::ChainSolverDesc desc;
+  vk::HumanoidSolverDesc desc;
   desc.poison_outputs = true;
   vk::Error error;
   auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
   REQUIRE(solver);
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
   Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
   Animation a;
   HumanoidDifference d;
@@ -414,6 +422,7 @@ TEST_CASE("The kernel flags the same invalid humanoids as the CPU reference, the
   auto context = MakeHumanoidContext();
   auto solver = MakeHumanoidSolver(*context);
   const Terrain t = CourseTerrain(0.02f);
+  REQUIRE_FALSE(solver->SetTerrain(t));
   Rig rig = DefaultHumanoidRig();
   t.Apply(rig.info);
   CrowdDesc crowd;
@@ -670,6 +679,7 @@ struct Walk {
 
 Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max_speed) {
   auto solver = MakeHumanoidSolver(context);
+  REQUIRE_FALSE(solver->SetTerrain(t));
   Rig rig = DefaultHumanoidRig();
   t.Apply(rig.info);
   CrowdDesc crowd;

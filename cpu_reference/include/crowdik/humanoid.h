@@ -84,7 +84,11 @@ struct HumanoidOutput {
 
 // Checks that the spans fit the rig and each other and that the terrain is valid. Empty when
 // usable, else the first problem.
-std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output);
+// `heights` kChecked: the terrain's heights are taken as checked (Terrain::Validate) and only
+// its size and grid are checked, for a solver that checked them once when the terrain was set.
+enum class TerrainHeights { kCheck, kChecked };
+std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
+                                  TerrainHeights heights = TerrainHeights::kCheck);
 
 namespace cpu {
 

@@ -108,22 +108,40 @@ class ChainSolver {
   std::unique_ptr<Impl> impl_;
 };
 
+struct HumanoidSolverDesc {
+  // Workgroup size. Every SIMD group of a workgroup runs the whole solve on llvmpipe, even when
+  // it has no humanoid left, so a small workgroup keeps a small crowd cheap; large crowds solve
+  // at the same speed from 8 to 256 (lavapipe-notes.md).
+  std::uint32_t local_size = 8;
+  std::uint64_t max_buffer_bytes = 0;  // as in ChainSolverDesc
+#ifdef NDEBUG
+  bool poison_outputs = false;  // as in ChainSolverDesc
+#else
+  bool poison_outputs = true;
+#endif
+};
+
 // The humanoid kernel (shaders/humanoid_solver.comp): one dispatch per chunk of humanoids
 // solves a frame of the whole crowd, with the same outputs as crowdik::cpu::SolveHumanoids.
 // A solver is built for one rig: its pipeline has the rig's counts, topology and numbers as
-// constants (every loop unrolled), compiled at creation (lavapipe: 1-4 s), so no Solve pays for
-// it. Any terrain works with it. Buffers grow to the largest chunk seen. Not thread-safe.
+// constants (every loop unrolled), compiled at creation (lavapipe: 7-25 s on a 2-core VM), so
+// no Solve pays for it. The terrain goes to the device once, with SetTerrain; any terrain works
+// with the same pipeline. Buffers grow to the largest chunk seen. Not thread-safe.
 class HumanoidSolver {
  public:
   // Fails with "rig: ..." for a rig ValidateRig refuses, or with a Vulkan error.
   static std::unique_ptr<HumanoidSolver> Create(Context& context, const Rig& rig,
-                                                const ChainSolverDesc& desc, Error& error);
+                                                const HumanoidSolverDesc& desc, Error& error);
+  // Checks the terrain (Terrain::Validate) and copies its heights to the device. Solve then
+  // takes batches on this terrain (the same object); call it again after changing its heights.
+  Error SetTerrain(const Terrain& terrain);
   ~HumanoidSolver();
   HumanoidSolver(const HumanoidSolver&) = delete;
   HumanoidSolver& operator=(const HumanoidSolver&) = delete;
 
   // Returns ValidateHumanoidBatch's message (nothing solved), a refusal when batch.rig is not
-  // the solver's rig (its terrain fields aside), or a Vulkan error.
+  // the solver's rig (its terrain fields aside) or batch.terrain not the one set, or a Vulkan
+  // error.
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
   const SolveTimings& last_timings() const;
   // Wall-clock milliseconds Create took: pipeline built and compiled by a first dispatch.
