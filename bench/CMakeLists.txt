@@ -1,10 +1,12 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_executable(crowdik_bench crowdik_bench.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_executable(crowdik_bench crowdik_bench.cpp plot.cpp)
 target_link_libraries(crowdik_bench PRIVATE crowdik::vk CLI11::CLI11 nlohmann_json::nlohmann_json
-  crowdik_warnings)
+  PkgConfig::CAIRO crowdik_warnings)
 if(CROWDIK_BUILD_TESTS)
   # Proves the benchmark runs and its kernel output matches; asserts nothing about time.
   add_test(NAME bench_smoke COMMAND crowdik_bench --sizes 1000 --joints 4 --humanoids 200 --runs 1
-           --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
+           --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json --plot ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.png)
 endif()

@@ -1,13 +1,15 @@
 // crowdik_bench: throughput of the CPU reference (1 thread, all cores) and of the Vulkan kernels
 // (dispatch only, and end to end with upload and readback), side by side in one process, for
 // chains and for whole humanoids. Each cell is the median of several runs after a warm-up
-// (lavapipe compiles a kernel at its first dispatch). Prints tables and writes JSON.
+// (lavapipe compiles a kernel at its first dispatch). Prints tables, writes JSON and a log-log
+// plot of humanoids per second against crowd size.
 #include <crowdik/compare.h>
 #include <crowdik/crowd.h>
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
 
 #include "../tools/write_whole.h"
+#include "plot.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> humanoid_sizes{1, 50, 100, 150, 200, 1000, 10000, 100000, 1000000};
   int runs = 5;
   std::string json_path = "crowdik_bench.json";
+  std::string plot_path = "crowdik_bench.png";
   vk::ContextDesc device;
   bool plain = false;
   app.add_flag("--plain", plain, "Plain FABRIK chains (no pole, limit, orientation target or weight)");
@@ -107,6 +110,7 @@ int main(int argc, char** argv) {
   app.add_option("--humanoids", humanoid_sizes, "Crowd sizes")->delimiter(',')->check(CLI::Range(1u, 100000000u));
   app.add_option("--runs", runs, "Runs per cell (the median is reported; 3 at most past 100k)")->check(CLI::Range(1, 101));
   app.add_option("--json", json_path, "Where to write the results");
+  app.add_option("--plot", plot_path, "Where to write the humanoid plot (PNG)");
   app.add_option("--device", device.device_name, "Use the device whose name contains this");
   CLI11_PARSE(app, argc, argv);
   if (no_chains) sizes.clear();
@@ -244,6 +248,26 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("\nwrote %s\n", json_path.c_str());
+  std::vector<bench::Series> series{{"CPU 1 thread", {}}, {"CPU " + std::to_string(cores) + " threads", {}},
+                                    {"kernel dispatch", {}}, {"kernel end to end", {}}};
+  for (const Row& r : rows) {
+    if (r.kind != "humanoids") continue;
+    const double n = r.count;
+    series[0].points.push_back({n, n / r.cpu_1});
+    series[1].points.push_back({n, n / r.cpu_all});
+    series[2].points.push_back({n, n / r.dispatch});
+    series[3].points.push_back({n, n / r.end_to_end});
+  }
+  if (!series[0].points.empty()) {
+    const std::string title = "Humanoids per second, full solve: " + context->device().name;
+    if (std::string e = bench::WriteLogLogPlot(plot_path, title, "humanoids in the frame",
+                                               "humanoids per second", series);
+        !e.empty()) {
+      std::fprintf(stderr, "crowdik_bench: %s\n", e.c_str());
+      return 1;
+    }
+    std::printf("wrote %s\n", plot_path.c_str());
+  }
   // On lavapipe the kernels must agree with the CPU reference bit for bit (docs/ALGORITHM.md).
   const bool all_matched = std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.matched; });
   return all_matched || !context->is_lavapipe() ? 0 : 2;
