@@ -130,6 +130,28 @@ struct HumanoidDifference {
 };
 
 
+// Bit for bit on lavapipe; elsewhere within the documented bound, with the same flags.
+void RequireAgreement(const vk::Context& context, const HumanoidDifference& d) {
+  if (context.is_lavapipe()) {
+    REQUIRE(d.BitIdentical());
+  } else {
+    REQUIRE(d.max_position <= kOtherDevicePositionBound);
+    REQUIRE(d.max_rotation <= kOtherDeviceRotationBound);
+    REQUIRE(d.humanoid_flag_mismatches == 0);
+  }
+}
+
+// Walkers spread over the stairs of StairsTerrain(6, 4, ...): on the approach, the steps and the
+// top, feet on and over the risers.
+std::vector<Walker> StairsWalkers(std::uint32_t count, std::uint32_t seed) {
+  CrowdDesc crowd;
+  crowd.count = count;
+  crowd.seed = seed;
+  crowd.area_min = {0.6f, -1.8f};
+  crowd.area_max = {3.6f, 1.8f};
+  return MakeCrowd(crowd);
+}
+
 struct Scene {
   const char* name;
   Terrain terrain;
@@ -212,13 +234,7 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
     // The scene must exercise the grounding it claims to: feet moved off the animation's floor.
     if (std::string(scene.name) != "plane") CHECK(feet_moved > d.humanoids / 4);
     CHECK(off_terrain == 0);
-    if (context->is_lavapipe()) {
-      REQUIRE(d.BitIdentical());
-    } else {
-      REQUIRE(d.max_position <= kOtherDevicePositionBound);
-      REQUIRE(d.max_rotation <= kOtherDeviceRotationBound);
-      REQUIRE(d.humanoid_flag_mismatches == 0);
-    }
+    RequireAgreement(*context, d);
   }
   std::printf("humanoid equivalence: CPU (all threads) %.1f ms, kernel %.1f ms for %zu frames\n",
               cpu_ms, vk_ms, scenes.size() * kFrames);
@@ -272,12 +288,7 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
     INFO(file << ": " << error.message);
     REQUIRE(solver);
     REQUIRE_FALSE(solver->SetTerrain(terrain));
-    CrowdDesc crowd;
-    crowd.count = 3000;
-    crowd.seed = 505;
-    crowd.area_min = {0.6f, -1.8f};
-    crowd.area_max = {3.6f, 1.8f};
-    const std::vector<Walker> walkers = MakeCrowd(crowd);
+    const std::vector<Walker> walkers = StairsWalkers(3000, 505);
     Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
     HumanoidDifference d;
     Animation a;
@@ -303,22 +314,7 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
                 arms_solved, limited, d.poses_differing, d.chains_differing, d.statuses_differing,
                 static_cast<double>(d.max_position));
     if (std::string(file) != "humanoid_no_arm_ik.json") CHECK(arms_solved > d.humanoids / 8);
-    if (context->is_lavapipe()) {
-      REQUIRE(d.BitIdentical());
-    } else {
-      REQUIRE(d.max_position <= kOtherDevicePositionBound);
-      REQUIRE(d.max_rotation <= kOtherDeviceRotationBound);
-      REQUIRE(d.humanoid_flag_mismatches == 0);
-    }
-    // A solver refuses a batch of another rig: its kernel has this rig's shape compiled in.
-    const Rig other = DefaultHumanoidRig();
-    if (std::string(file) != "humanoid.json") {
-      Side wrong(other, 1);
-      const HumanoidBatch batch{&other, &terrain, std::span(a.humanoids).first(1),
-                                std::span(a.locals).first(other.joints.size()),
-                                std::span(a.targets).first(other.chains.size()), wrong.states};
-      (void)batch;
-    }
+    RequireAgreement(*context, d);
   }
 }
 
@@ -370,12 +366,7 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, o
   REQUIRE(trips > CROWDIK_LOOP_TRIP_BUDGET - 200);
   REQUIRE(trips <= CROWDIK_LOOP_TRIP_BUDGET);
 
-  CrowdDesc crowd;
-  crowd.count = 200;
-  crowd.seed = 404;
-  crowd.area_min = {0.6f, -1.8f};
-  crowd.area_max = {3.6f, 1.8f};
-  const std::vector<Walker> walkers = MakeCrowd(crowd);
+  const std::vector<Walker> walkers = StairsWalkers(200, 404);
   auto context = MakeHumanoidContext();
   vk::HumanoidSolverDesc desc;
   desc.poison_outputs = true;
