@@ -23,11 +23,13 @@ layout(std430, binding = 0) readonly buffer Heights { float heights[]; };
 // Records whose size is a multiple of 8 bytes are moved as 64-bit words: llvmpipe loops over
 // the SIMD lanes once per buffer access, so a 64-bit access costs what a 32-bit one does.
 // Humanoid and HumanoidStatus are 7 pairs of words, a local rotation 2; the poses of a
-// humanoid are 7 * joint_count words, moved in pairs when that is even.
+// humanoid are 7 * joint_count words, moved in pairs when that is even. A humanoid's targets
+// (9 words each) and ground state (13) start on an odd word for every other humanoid: they are
+// read as the pairs that cover them, one word more, and the host pads those buffers by a word.
 layout(std430, binding = 1) readonly buffer Humanoids { uvec2 humanoid_pairs[]; };
 layout(std430, binding = 2) readonly buffer Locals { uvec2 local_pairs[]; };  // xy, zw per joint
-layout(std430, binding = 3) readonly buffer Targets { HumanoidTarget targets[]; };
-layout(std430, binding = 4) readonly buffer StatesIn { GroundState states_in[]; };
+layout(std430, binding = 3) readonly buffer Targets { uvec2 target_pairs[]; };
+layout(std430, binding = 4) readonly buffer StatesIn { uvec2 state_pairs[]; };
 layout(std430, binding = 5) writeonly buffer Poses { JointPose poses[]; };
 layout(std430, binding = 5) writeonly buffer PosePairs { uvec2 pose_pairs[]; };
 layout(std430, binding = 6) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
@@ -149,13 +151,36 @@ void ReadInputs() {
   }
   h = Humanoid(float[3](w[0], w[1], w[2]), w[3], float[4](w[4], w[5], w[6], w[7]),
                float[4](w[8], w[9], w[10], w[11]), w[12], w[13]);
-  state_in = states_in[humanoid];
+  uint first = humanoid * 13u;  // the ground state's first word
+  bool odd = (first & 1u) != 0u;
+  float s[14];
+  CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k) {
+    uvec2 pair = state_pairs[first / 2u + k];
+    s[2u * k] = uintBitsToFloat(pair.x);
+    s[2u * k + 1u] = uintBitsToFloat(pair.y);
+  }
+  CROWDIK_UNROLL for (uint k = 0u; k < 13u; ++k) s[k] = odd ? s[k + 1u] : s[k];
+  state_in = GroundState(s[0], float[4](s[1], s[2], s[3], s[4]), float[4](s[5], s[6], s[7], s[8]),
+                         float[4](s[9], s[10], s[11], s[12]));
   CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
     uint k = (humanoid * info.joint_count + j) * 2u;
     local_in[j] = uintBitsToFloat(uvec4(local_pairs[k], local_pairs[k + 1u]));
   }
-  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c)
-    target_in[c] = targets[humanoid * info.chain_count + c];
+  uint words = info.chain_count * 9u;
+  first = humanoid * words;
+  odd = (first & 1u) != 0u;
+  float t[CROWDIK_MAX_RIG_CHAINS * 9u + 2u];
+  CROWDIK_UNROLL for (uint k = 0u; k < (words + 2u) / 2u; ++k) {
+    uvec2 pair = target_pairs[first / 2u + k];
+    t[2u * k] = uintBitsToFloat(pair.x);
+    t[2u * k + 1u] = uintBitsToFloat(pair.y);
+  }
+  CROWDIK_UNROLL for (uint k = 0u; k < words; ++k) t[k] = odd ? t[k + 1u] : t[k];
+  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
+    uint b = c * 9u;
+    target_in[c] = HumanoidTarget(float[3](t[b], t[b + 1u], t[b + 2u]), t[b + 3u],
+                                  float[4](t[b + 4u], t[b + 5u], t[b + 6u], t[b + 7u]), t[b + 8u]);
+  }
 }
 
 vec4 Local(uint j) { return local_in[j]; }

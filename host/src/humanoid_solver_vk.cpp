@@ -126,7 +126,8 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
       std::max({joints * sizeof(JointPose), joints * sizeof(glm::quat), chains * sizeof(HumanoidTarget),
                 chains * sizeof(ChainStatus), sizeof(Humanoid), sizeof(HumanoidStatus)});
   const std::size_t chunk = static_cast<std::size_t>(
-      std::min<std::uint64_t>(kernel.max_buffer_bytes / per_humanoid, kernel.max_invocations));
+      std::min<std::uint64_t>(kernel.max_buffer_bytes > 8 ? (kernel.max_buffer_bytes - 8) / per_humanoid : 0,
+                              kernel.max_invocations));  // 8: the pair padding
   if (chunk == 0)
     return {"one humanoid needs " + std::to_string(per_humanoid) + " bytes in a buffer, more than the " +
             std::to_string(kernel.max_buffer_bytes) + " bytes one storage buffer may hold on " + c.info.name};
@@ -135,8 +136,9 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     for (const auto& [binding, bytes, readback] :
          {std::tuple{kHumanoids, n * sizeof(Humanoid), false},
           std::tuple{kLocals, n * joints * sizeof(glm::quat), false},
-          std::tuple{kTargets, n * chains * sizeof(HumanoidTarget), false},
-          std::tuple{kStatesIn, n * sizeof(GroundState), false},
+          // A word more: the kernel reads these in pairs of words (humanoid_solver.comp).
+          std::tuple{kTargets, n * chains * sizeof(HumanoidTarget) + 4, false},
+          std::tuple{kStatesIn, n * sizeof(GroundState) + 4, false},
           std::tuple{kPoses, n * joints * sizeof(JointPose), true},
           std::tuple{kChainStatuses, n * chains * sizeof(ChainStatus), true},
           std::tuple{kStatuses, n * sizeof(HumanoidStatus), true}})
