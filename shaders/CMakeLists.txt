@@ -33,27 +33,24 @@ string(APPEND rig_fill "}\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/include/rig_constants.glsl
      CONTENT "${rig_glsl}${rig_fill}" @ONLY)
 
+# One SPIR-V header per kernel variant: its name, its symbol, its source and its defines.
 set(spv_headers)
-foreach(kernel chain_solver humanoid_solver)
-  string(REPLACE "_" ";" words ${kernel})
-  set(symbol k)
-  foreach(word ${words})
-    string(SUBSTRING ${word} 0 1 first)
-    string(TOUPPER ${first} first)
-    string(SUBSTRING ${word} 1 -1 rest)
-    string(APPEND symbol ${first}${rest})
-  endforeach()
-  set(header ${CMAKE_CURRENT_BINARY_DIR}/include/${kernel}.spv.h)
+function(add_kernel name symbol source)
+  set(header ${CMAKE_CURRENT_BINARY_DIR}/include/${name}.spv.h)
   add_custom_command(
     OUTPUT ${header}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/include
-    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 --quiet
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 --quiet ${ARGN}
             -I${PROJECT_SOURCE_DIR}/cpu_reference/include -I${CMAKE_CURRENT_SOURCE_DIR}
             -I${CMAKE_CURRENT_BINARY_DIR}/include
-            --vn ${symbol}Spv -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${kernel}.comp
-    DEPENDS ${kernel}.comp ${shared_sources}
-    COMMENT "glslangValidator ${kernel}.comp"
+            --vn ${symbol} -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${source}
+    DEPENDS ${source} ${shared_sources}
+    COMMENT "glslangValidator ${name}"
     VERBATIM)
-  list(APPEND spv_headers ${header})
-endforeach()
+  set(spv_headers ${spv_headers} ${header} PARENT_SCOPE)
+endfunction()
+add_kernel(chain_solver kChainSolverSpv chain_solver.comp)
+# The humanoid kernel moves pairs of words as uint64_t where the device has shaderInt64.
+add_kernel(humanoid_solver kHumanoidSolverSpv humanoid_solver.comp -DCROWDIK_INT64=1)
+add_kernel(humanoid_solver_32 kHumanoidSolver32Spv humanoid_solver.comp -DCROWDIK_INT64=0)
 add_custom_target(crowdik_shaders DEPENDS ${spv_headers})

@@ -12,6 +12,19 @@
 // one call site each (main), since a loop over chains holding the iteration loop cannot unroll.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+// Built twice (shaders/CMakeLists.txt): with CROWDIK_INT64 1, a pair of 32-bit words is one
+// uint64_t, which llvmpipe moves in one loop over the lanes (it loops once per component:
+// a uvec2 costs two); with 0, for devices without shaderInt64, a uvec2.
+#if CROWDIK_INT64
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#define WordPair uint64_t
+uvec2 Unpair(uint64_t p) { return unpackUint2x32(p); }
+uint64_t Pair(uvec2 v) { return packUint2x32(v); }
+#else
+#define WordPair uvec2
+uvec2 Unpair(uvec2 p) { return p; }
+uvec2 Pair(uvec2 v) { return v; }
+#endif
 
 #include "crowdik/layout.h"
 #include "fabrik_math.glsl"
@@ -19,21 +32,23 @@
 
 layout(local_size_x_id = 0) in;
 
-layout(std430, binding = 0) readonly buffer Heights { float heights[]; };
-// Records whose size is a multiple of 8 bytes are moved as 64-bit words: llvmpipe loops over
-// the SIMD lanes once per buffer access, so a 64-bit access costs what a 32-bit one does.
+// Sample i of the terrain with its neighbour in x: (heights[i], heights[i + 1]), so that a
+// cell is two 64-bit reads rather than four (HumanoidSolver::SetTerrain writes them).
+layout(std430, binding = 0) readonly buffer HeightPairs { WordPair height_pairs[]; };
+// Records whose size is a multiple of 8 bytes are moved as pairs of words (WordPair): llvmpipe
+// loops over the SIMD lanes once per access, so a 64-bit access costs what a 32-bit one does.
 // Humanoid and HumanoidStatus are 7 pairs of words, a local rotation 2; the poses of a
 // humanoid are 7 * joint_count words, moved in pairs when that is even. A humanoid's targets
 // (9 words each) and ground state (13) start on an odd word for every other humanoid: they are
 // read as the pairs that cover them, one word more, and the host pads those buffers by a word.
-layout(std430, binding = 1) readonly buffer Humanoids { uvec2 humanoid_pairs[]; };
-layout(std430, binding = 2) readonly buffer Locals { uvec2 local_pairs[]; };  // xy, zw per joint
-layout(std430, binding = 3) readonly buffer Targets { uvec2 target_pairs[]; };
-layout(std430, binding = 4) readonly buffer StatesIn { uvec2 state_pairs[]; };
+layout(std430, binding = 1) readonly buffer Humanoids { WordPair humanoid_pairs[]; };
+layout(std430, binding = 2) readonly buffer Locals { WordPair local_pairs[]; };  // xy, zw per joint
+layout(std430, binding = 3) readonly buffer Targets { WordPair target_pairs[]; };
+layout(std430, binding = 4) readonly buffer StatesIn { WordPair state_pairs[]; };
 layout(std430, binding = 5) writeonly buffer Poses { JointPose poses[]; };
-layout(std430, binding = 5) writeonly buffer PosePairs { uvec2 pose_pairs[]; };
+layout(std430, binding = 5) writeonly buffer PosePairs { WordPair pose_pairs[]; };
 layout(std430, binding = 6) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
-layout(std430, binding = 7) writeonly buffer Statuses { uvec2 status_pairs[]; };
+layout(std430, binding = 7) writeonly buffer Statuses { WordPair status_pairs[]; };
 
 // This dispatch solves humanoids[0 .. humanoid_count) of the buffers, on the terrain whose
 // grid (RigInfo's terrain fields) comes here rather than as constants: one pipeline per rig
@@ -145,7 +160,7 @@ HumanoidTarget target_in[CROWDIK_MAX_RIG_CHAINS];
 void ReadInputs() {
   float w[14];
   CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k) {
-    uvec2 pair = humanoid_pairs[humanoid * 7u + k];
+    uvec2 pair = Unpair(humanoid_pairs[humanoid * 7u + k]);
     w[2u * k] = uintBitsToFloat(pair.x);
     w[2u * k + 1u] = uintBitsToFloat(pair.y);
   }
@@ -155,7 +170,7 @@ void ReadInputs() {
   bool odd = (first & 1u) != 0u;
   float s[14];
   CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k) {
-    uvec2 pair = state_pairs[first / 2u + k];
+    uvec2 pair = Unpair(state_pairs[first / 2u + k]);
     s[2u * k] = uintBitsToFloat(pair.x);
     s[2u * k + 1u] = uintBitsToFloat(pair.y);
   }
@@ -164,14 +179,14 @@ void ReadInputs() {
                          float[4](s[9], s[10], s[11], s[12]));
   CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
     uint k = (humanoid * info.joint_count + j) * 2u;
-    local_in[j] = uintBitsToFloat(uvec4(local_pairs[k], local_pairs[k + 1u]));
+    local_in[j] = uintBitsToFloat(uvec4(Unpair(local_pairs[k]), Unpair(local_pairs[k + 1u])));
   }
   uint words = info.chain_count * 9u;
   first = humanoid * words;
   odd = (first & 1u) != 0u;
   float t[CROWDIK_MAX_RIG_CHAINS * 9u + 2u];
   CROWDIK_UNROLL for (uint k = 0u; k < (words + 2u) / 2u; ++k) {
-    uvec2 pair = target_pairs[first / 2u + k];
+    uvec2 pair = Unpair(target_pairs[first / 2u + k]);
     t[2u * k] = uintBitsToFloat(pair.x);
     t[2u * k + 1u] = uintBitsToFloat(pair.y);
   }
@@ -248,10 +263,12 @@ bool TerrainCell(float x, float z) {
   c_fx = fx;
   c_fz = fz;
   uint row = iz * info.terrain_samples_x + ix;
-  c_h00 = heights[row];
-  c_h10 = heights[row + 1u];
-  c_h01 = heights[row + info.terrain_samples_x];
-  c_h11 = heights[row + info.terrain_samples_x + 1u];
+  vec2 near = uintBitsToFloat(Unpair(height_pairs[row]));
+  vec2 far = uintBitsToFloat(Unpair(height_pairs[row + info.terrain_samples_x]));
+  c_h00 = near.x;
+  c_h10 = near.y;
+  c_h01 = far.x;
+  c_h11 = far.y;
   return outside;
 }
 
@@ -562,7 +579,7 @@ void main() {
   if ((joints * 7u) % 2u == 0u) {
     uint base = humanoid * (joints * 7u / 2u);
     CROWDIK_UNROLL for (uint k = 0u; k < joints * 7u / 2u; ++k)
-      pose_pairs[base + k] = uvec2(floatBitsToUint(PoseWord(2u * k)), floatBitsToUint(PoseWord(2u * k + 1u)));
+      pose_pairs[base + k] = Pair(uvec2(floatBitsToUint(PoseWord(2u * k)), floatBitsToUint(PoseWord(2u * k + 1u))));
   } else {
     CROWDIK_UNROLL for (uint j = 0u; j < joints; ++j) {
       vec3 position = bp[j];
@@ -585,5 +602,5 @@ void main() {
                        floatBitsToUint(g.foot_tilt_z[0]), floatBitsToUint(g.foot_tilt_z[1]),
                        floatBitsToUint(g.foot_tilt_z[2]), floatBitsToUint(g.foot_tilt_z[3]));
   CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k)
-    status_pairs[humanoid * 7u + k] = uvec2(sw[2u * k], sw[2u * k + 1u]);
+    status_pairs[humanoid * 7u + k] = Pair(uvec2(sw[2u * k], sw[2u * k + 1u]));
 }

@@ -224,6 +224,12 @@ Error CreateDevice(Context::Impl& c) {
   VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   info.queueCreateInfoCount = 1;
   info.pQueueCreateInfos = &queue;
+  // 64-bit integers where the device has them: the humanoid kernel moves pairs of words as one.
+  VkPhysicalDeviceFeatures supported{}, features{};
+  vkGetPhysicalDeviceFeatures(c.physical_device, &supported);
+  features.shaderInt64 = supported.shaderInt64;
+  c.int64 = supported.shaderInt64 == VK_TRUE;
+  info.pEnabledFeatures = &features;
   const VkResult r = vkCreateDevice(c.physical_device, &info, nullptr, &c.device);
   if (r != VK_SUCCESS) return VkError("vkCreateDevice failed for " + c.info.name, r);
   vkGetDeviceQueue(c.device, c.queue_family, 0, &c.queue);

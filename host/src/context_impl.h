@@ -23,6 +23,7 @@ struct Context::Impl {
   PhysicalDeviceInfo info;
   std::string driver;
   bool lavapipe = false;
+  bool int64 = false;  // shaderInt64 enabled
   std::atomic<std::uint32_t> validation_messages{0};
 
   ~Impl();

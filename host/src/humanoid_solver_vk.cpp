@@ -4,6 +4,7 @@
 #include "kernel.h"
 
 #include <humanoid_solver.spv.h>
+#include <humanoid_solver_32.spv.h>
 
 #include <algorithm>
 #include <array>
@@ -19,7 +20,7 @@ enum Binding : std::uint32_t {
   kPoses, kChainStatuses, kStatuses, kBindingCount
 };
 constexpr const char* kBindingNames[kBindingCount] = {
-    "the terrain heights", "the humanoids", "the local rotations", "the chain targets",
+    "the terrain heights (in pairs)", "the humanoids", "the local rotations", "the chain targets",
     "the input ground states", "the output poses", "the chain statuses", "the humanoid statuses"};
 
 // Every binding gets a buffer, even for a rig without chains: a binding of size 0 is not allowed.
@@ -95,10 +96,15 @@ struct HumanoidSolver::Impl {
 Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
   terrain = nullptr;
   if (std::string message = t.Validate(); !message.empty()) return {message};
-  const std::span<const float> heights = t.heights;
-  if (Error e = kernel.Reserve(kHeights, std::max<std::uint64_t>(heights.size_bytes(), kMinBinding), false))
+  // Each sample with its neighbour in x (the last of a row: itself, never read as a neighbour).
+  const std::vector<float>& heights = t.heights;
+  if (Error e = kernel.Reserve(kHeights, std::max<std::uint64_t>(2 * heights.size() * sizeof(float), kMinBinding), false))
     return e;
-  Copy(kernel.Mapped(kHeights), heights);
+  float* pairs = static_cast<float*>(kernel.Mapped(kHeights));
+  for (std::size_t i = 0; i < heights.size(); ++i) {
+    pairs[2 * i] = heights[i];
+    pairs[2 * i + 1] = heights[(i + 1) % t.samples_x == 0 ? i : i + 1];
+  }
   terrain = &t;
   return {};
 }
@@ -188,8 +194,11 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const R
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, rig, desc.poison_outputs);
   const std::vector<SpecConstant> constants = ConstantsOf(impl->rig_words);
-  error = impl->kernel.Create(c, {kHumanoidSolverSpv, kBindingNames, sizeof(PushConstants),
-                                  desc.local_size, constants, desc.max_buffer_bytes});
+  const std::span<const std::uint32_t> spirv =
+      desc.int64_words && c.int64 ? std::span<const std::uint32_t>(kHumanoidSolverSpv)
+                                  : std::span<const std::uint32_t>(kHumanoidSolver32Spv);
+  error = impl->kernel.Create(c, {spirv, kBindingNames, sizeof(PushConstants), desc.local_size,
+                                  constants, desc.max_buffer_bytes});
   // The driver compiles the pipeline at its first dispatch (lavapipe: seconds for an unrolled
   // rig): run one here, for no humanoid, so that no Solve pays for it.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)

@@ -284,7 +284,11 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
     Rig rig = LoadShippedRig(file);
     terrain.Apply(rig.info);
     vk::Error error;
-    auto solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
+    // The clavicle rig runs on the kernel of 32-bit words, the others on 64-bit ones where the
+    // device has them: both variants must give the CPU's bits.
+    vk::HumanoidSolverDesc desc;
+    desc.int64_words = std::string(file) != "humanoid_clavicle_arms.json";
+    auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
     INFO(file << ": " << error.message);
     REQUIRE(solver);
     REQUIRE_FALSE(solver->SetTerrain(terrain));
@@ -307,10 +311,11 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
       cpu.FeedBack();
       gpu.FeedBack();
     }
-    std::printf("rig %s (%zu joints, %zu chains): kernel built in %.0f ms; %zu humanoid solves, "
+    std::printf("rig %s (%zu joints, %zu chains), %s words: kernel built in %.0f ms; %zu humanoid solves, "
                 "%zu arm solves iterated, %zu chains limited; differing poses %zu, chain statuses "
                 "%zu, humanoid statuses %zu; largest position difference %.9g m\n",
-                file, rig.joints.size(), rig.chains.size(), solver->creation_ms(), d.humanoids,
+                file, rig.joints.size(), rig.chains.size(), desc.int64_words ? "64-bit" : "32-bit",
+                solver->creation_ms(), d.humanoids,
                 arms_solved, limited, d.poses_differing, d.chains_differing, d.statuses_differing,
                 static_cast<double>(d.max_position));
     if (std::string(file) != "humanoid_no_arm_ik.json") CHECK(arms_solved > d.humanoids / 8);

@@ -114,6 +114,9 @@ struct HumanoidSolverDesc {
   // at the same speed from 8 to 256 (lavapipe-notes.md).
   std::uint32_t local_size = 8;
   std::uint64_t max_buffer_bytes = 0;  // as in ChainSolverDesc
+  // Move pairs of 32-bit words as one 64-bit word where the device has shaderInt64 (faster on
+  // llvmpipe); false: the 32-bit kernel everywhere. Both give the same results.
+  bool int64_words = true;
 #ifdef NDEBUG
   bool poison_outputs = false;  // as in ChainSolverDesc
 #else
