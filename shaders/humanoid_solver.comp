@@ -33,10 +33,9 @@ uvec2 Pair(uvec2 v) { return v; }
 layout(local_size_x_id = 0) in;
 
 // Sample i of the terrain with its neighbour in x: (heights[i], heights[i + 1]), so that a
-// cell is two 64-bit reads rather than four (HumanoidSolver::SetTerrain writes them).
+// cell is two reads of a pair rather than four (HumanoidSolver::SetTerrain writes them).
 layout(std430, binding = 0) readonly buffer HeightPairs { WordPair height_pairs[]; };
-// Records whose size is a multiple of 8 bytes are moved as pairs of words (WordPair): llvmpipe
-// loops over the SIMD lanes once per access, so a 64-bit access costs what a 32-bit one does.
+// Records whose size is a multiple of 8 bytes are moved as pairs of words (WordPair).
 // Humanoid and HumanoidStatus are 7 pairs of words, a local rotation 2; the poses of a
 // humanoid are 7 * joint_count words, moved in pairs when that is even. A humanoid's targets
 // (9 words each) and ground state (13) start on an odd word for every other humanoid: they are
