@@ -9,7 +9,7 @@
 // the chain's shape is constant (the humanoid kernel, specialised for its rig), so that every
 // index into the per-joint arrays is a constant; empty where it comes from a buffer; and
 // CROWDIK_CHAIN_CAPACITY, the most joints a chain of the kernel has (the per-joint arrays'
-// size: llvmpipe's compiler unrolls a loop whose bound is not yet known by this count first).
+// size).
 // Same stage names and operations as cpu_reference/src/chain_solver.cpp.
 
 // AlignToPole's first bend, as a fraction of the chain's reach.

@@ -73,6 +73,10 @@ const uint limit_count = CROWDIK_MAX_RIG_LIMITS;  // the rig's own count is chec
 JointLimit rig_limits[CROWDIK_MAX_RIG_LIMITS];
 
 float F(uint bits) { return uintBitsToFloat(bits); }
+// Words per record of the rig arrays (layout.h checks the totals against the C++ sizes).
+const uint kJointWords = CROWDIK_SPEC_RIG_JOINTS_WORDS / CROWDIK_MAX_RIG_JOINTS;
+const uint kChainWords = CROWDIK_SPEC_RIG_CHAINS_WORDS / CROWDIK_MAX_RIG_CHAINS;
+const uint kLimitWords = CROWDIK_SPEC_RIG_LIMITS_WORDS / CROWDIK_MAX_RIG_LIMITS;
 
 void LoadRig() {
   LoadRigWords();
@@ -80,14 +84,14 @@ void LoadRig() {
   info = RigInfo(w[0], w[1], w[2], w[3], F(w[4]), F(w[5]), F(w[6]), F(w[7]), F(w[8]), F(w[9]),
                  F(w[10]), F(w[11]), float[3](F(w[12]), F(w[13]), F(w[14])), F(w[15]), w[16], w[17]);
   CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
-    uint k = j * 5u;
+    uint k = j * kJointWords;
     rig_joints[j].parent = rig_joints_words[k];
     rig_joints[j].offset_ls = float[3](F(rig_joints_words[k + 1u]), F(rig_joints_words[k + 2u]),
                                        F(rig_joints_words[k + 3u]));
     rig_joints[j].chain = rig_joints_words[k + 4u];
   }
   CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
-    uint k = c * 48u;
+    uint k = c * kChainWords;
     RigChain chain;
     chain.role = rig_chains_words[k];
     chain.joint_count = rig_chains_words[k + 1u];
@@ -109,7 +113,7 @@ void LoadRig() {
   }
   // Only the limits that some chain joint refers to are used; the compiler drops the others.
   CROWDIK_UNROLL for (uint l = 0u; l < CROWDIK_MAX_RIG_LIMITS; ++l) {
-    uint b = l * 17u;
+    uint b = l * kLimitWords;
     rig_limits[l].type = rig_limits_words[b];
     rig_limits[l].axis_ls = float[3](F(rig_limits_words[b + 1u]), F(rig_limits_words[b + 2u]),
                                      F(rig_limits_words[b + 3u]));
