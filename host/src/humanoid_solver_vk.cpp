@@ -82,7 +82,8 @@ struct HumanoidSolver::Impl {
   Context::Impl& c;
   Kernel kernel;
   RigWords rig_words;
-  const Terrain* terrain = nullptr;  // the one SetTerrain copied to the device
+  const Terrain* terrain = nullptr;  // the one SetTerrain copied to the device, and its grid
+  std::uint32_t samples_x = 0, samples_z = 0;
   SolveTimings timings;
   double creation_ms = 0.0;
   bool poison_outputs = false;
@@ -106,12 +107,16 @@ Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
     pairs[2 * i + 1] = heights[(i + 1) % t.samples_x == 0 ? i : i + 1];
   }
   terrain = &t;
+  samples_x = t.samples_x;
+  samples_z = t.samples_z;
   return {};
 }
 
 Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
   timings = {};
-  if (batch.terrain == nullptr || batch.terrain != terrain)
+  // The same object with the grid it had: a grid resized in place would read past the heights.
+  if (batch.terrain == nullptr || batch.terrain != terrain || terrain->samples_x != samples_x ||
+      terrain->samples_z != samples_z)
     return {"batch.terrain is not the terrain given to SetTerrain: the solver keeps the heights on "
             "the device (call SetTerrain(terrain) first, and again after changing them)"};
   if (std::string message = ValidateHumanoidBatch(batch, output, TerrainHeights::kChecked); !message.empty())

@@ -323,6 +323,58 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
   }
 }
 
+TEST_CASE("Rigs of 63 and 23 joints (odd counts: poses moved a word at a time) match bit for bit on workgroups of 64 and 1",
+          "[humanoid-equivalence]") {
+  // The default rig with a tail of joints off the left hand, in no chain: forward kinematics of
+  // every one of them, the largest unrolled loops (63 joints, building in about a minute on
+  // lavapipe), and 7 * joints pose words, an odd count.
+  const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
+  const std::vector<Walker> walkers = StairsWalkers(1000, 606);
+  auto context = MakeHumanoidContext();
+  for (const auto& [joint_count, local_size] : {std::pair{63u, 64u}, std::pair{23u, 1u}}) {
+    Rig rig = DefaultHumanoidRig();
+    const int hand = rig.JointIndex("hand_l");
+    REQUIRE(hand >= 0);
+    const std::size_t first_tail = rig.joints.size();
+    for (std::uint32_t k = 0; rig.joints.size() < joint_count; ++k) {
+      const auto parent = static_cast<std::uint32_t>(k == 0 ? hand : rig.joints.size() - 1);
+      rig.joints.push_back({parent, glm::vec3(0.01f, 0.002f * static_cast<float>(k % 3), 0.0f), CROWDIK_NO_CHAIN});
+      rig.joint_names.push_back("tail_" + std::to_string(k));
+    }
+    rig.info.joint_count = joint_count;
+    terrain.Apply(rig.info);
+    REQUIRE(ValidateRig(rig).empty());
+    vk::HumanoidSolverDesc desc;
+    desc.local_size = local_size;
+    vk::Error error;
+    auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
+    INFO(error.message);
+    REQUIRE(solver);
+    REQUIRE_FALSE(solver->SetTerrain(terrain));
+    Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
+    HumanoidDifference d;
+    Animation a;
+    for (int frame = 0; frame < 3; ++frame) {
+      AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
+                   a.humanoids, a.locals, a.targets);
+      for (std::size_t h = 0; h < walkers.size(); ++h)  // the tail curls, differently per humanoid
+        for (std::size_t j = first_tail; j < rig.joints.size(); ++j)
+          a.locals[h * rig.joints.size() + j] =
+              glm::angleAxis(0.01f * static_cast<float>((h + j) % 7), glm::vec3(0.0f, 0.0f, 1.0f));
+      SolveCpu(rig, terrain, a, cpu);
+      SolveVk(*solver, rig, terrain, a, gpu);
+      d.Add(cpu, gpu);
+      cpu.FeedBack();
+      gpu.FeedBack();
+    }
+    std::printf("%u-joint rig, workgroups of %u: kernel built in %.0f ms; %zu humanoid solves, "
+                "differing poses %zu, chain statuses %zu, humanoid statuses %zu\n",
+                joint_count, local_size, solver->creation_ms(), d.humanoids, d.poses_differing,
+                d.chains_differing, d.statuses_differing);
+    RequireAgreement(*context, d);
+  }
+}
+
 TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terrain", "[humanoid-equivalence]") {
   auto context = MakeHumanoidContext();
   const Rig built_for = LoadShippedRig("humanoid_clavicle_arms.json");
@@ -348,6 +400,14 @@ TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terra
   const vk::Error solved = default_solver->Solve(batch, side.View());
   INFO(solved.message);
   CHECK_FALSE(solved);
+  // A terrain regridded in place after SetTerrain (rig fitted again) is refused, not read past.
+  Terrain regridded = terrain;
+  REQUIRE_FALSE(default_solver->SetTerrain(regridded));
+  regridded.samples_x *= 2;
+  regridded.heights.resize(regridded.heights.size() * 2, 0.0f);
+  regridded.Apply(rig.info);
+  CHECK_THAT(default_solver->Solve({&rig, &regridded, a.humanoids, a.locals, a.targets, side.states}, side.View()).message,
+             Catch::Contains("not the terrain given to SetTerrain"));
 }
 
 TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, or edited wrong, is refused",
