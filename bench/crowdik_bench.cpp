@@ -49,19 +49,21 @@ struct Row {
   std::uint32_t count, joints;
   double cpu_1, cpu_all, dispatch, end_to_end;  // seconds per batch (median)
   bool matched;
+  double generic_end_to_end = 0.0;  // chains: the generic chain kernel, end to end
 };
 
 void PrintRow(const Row& r) {
   const double n = r.count;
   if (r.kind == "chains")
-    std::printf("| %u | %u | %.3g | %.3g | %.3g | %.3g | %.2fx | %s |\n", r.count, r.joints,
-                n / r.cpu_1, n / r.cpu_all, n / r.dispatch, n / r.end_to_end,
-                r.cpu_1 / r.end_to_end, r.matched ? "yes" : "no");
+    std::printf("| %u | %u | %.3g | %.3g | %.3g | %.3g | %.3g | %.2fx | %.2fx | %s |\n", r.count,
+                r.joints, n / r.cpu_1, n / r.cpu_all, n / r.generic_end_to_end, n / r.dispatch,
+                n / r.end_to_end, r.cpu_1 / r.end_to_end, r.cpu_all / r.end_to_end,
+                r.matched ? "yes" : "no");
   else
-    std::printf("| %u | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.2fx | %s |\n",
+    std::printf("| %u | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.2fx | %.2fx | %s |\n",
                 r.count, n / r.cpu_1, r.cpu_1 * 1e3, n / r.cpu_all, r.cpu_all * 1e3,
                 n / r.dispatch, r.dispatch * 1e3, n / r.end_to_end, r.end_to_end * 1e3,
-                r.cpu_1 / r.end_to_end, r.matched ? "yes" : "no");
+                r.cpu_1 / r.end_to_end, r.cpu_all / r.end_to_end, r.matched ? "yes" : "no");
   std::fflush(stdout);
 }
 
@@ -118,11 +120,17 @@ int main(int argc, char** argv) {
 
   vk::Error error;
   auto context = vk::Context::Create(device, error);
-  std::unique_ptr<vk::ChainSolver> chain_solver;
+  // The chain rows run the kernels built for their shapes (every effector of each joint count
+  // up to CROWDIK_MAX_SHAPE_JOINTS), and the generic kernel beside them.
+  vk::ChainSolverDesc shaped_desc;
+  for (const std::uint32_t joints : sizes.empty() ? std::vector<std::uint32_t>{} : joint_counts)
+    for (std::uint32_t effector = 1; joints <= CROWDIK_MAX_SHAPE_JOINTS && effector < joints; ++effector)
+      shaped_desc.shapes.push_back({joints, effector});
+  std::unique_ptr<vk::ChainSolver> chain_solver, generic_chain_solver;
   std::unique_ptr<vk::HumanoidSolver> humanoid_solver;
-  if (!error) chain_solver = vk::ChainSolver::Create(*context, {}, error);
+  if (!error) chain_solver = vk::ChainSolver::Create(*context, shaped_desc, error);
+  if (!error) generic_chain_solver = vk::ChainSolver::Create(*context, {}, error);
   if (!error) humanoid_solver = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), {}, error);
-  if (!error) error = chain_solver->WarmUp();
   if (error) {
     std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
     return 1;
@@ -133,14 +141,16 @@ int main(int argc, char** argv) {
               context->driver().c_str(), cores, runs);
   // Its pipeline is built for the rig at creation, the compile included: no row pays for it.
   std::printf("humanoid kernel built for the default rig in %.0f ms\n", humanoid_solver->creation_ms());
+  std::printf("chain kernels built for %zu shapes in %.0f ms\n", shaped_desc.shapes.size(),
+              chain_solver->creation_ms());
   auto runs_for = [&](std::uint32_t n) { return n > 100000 ? std::min(runs, 3) : runs; };
   std::vector<Row> rows;
 
   if (!sizes.empty() && !joint_counts.empty()) {
     std::printf("\nChains per second (%s):\n\n", plain ? "plain FABRIK" : "full feature mix");
-    std::printf("| chains | joints | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | bit-identical |\n",
-                cores);
-    std::printf("|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
+    std::printf("| chains | joints | CPU 1 thread | CPU %u threads | generic kernel end to end | kernel dispatch | kernel end to end | end to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
+                cores, cores);
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
   }
   for (const std::uint32_t joints : sizes.empty() ? std::vector<std::uint32_t>{} : joint_counts)
     for (const std::uint32_t size : sizes) {
@@ -163,18 +173,29 @@ int main(int argc, char** argv) {
                      return e;
                    }))
         return 1;
+      const bool shaped_matched = CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical();
+      std::vector<double> generic;
+      for (int r = 0; r < runs_for(size); ++r) {
+        vk::Error e;
+        generic.push_back(SecondsOf([&] { e = generic_chain_solver->Solve(set.Batch(), gpu_out); }));
+        if (e) {
+          std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
+          return 1;
+        }
+      }
       rows.push_back({"chains", size, joints, Median(t.cpu_1), Median(t.cpu_all),
                       Median(t.dispatch), Median(t.end_to_end),
-                      CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical()});
+                      shaped_matched && CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical(),
+                      Median(generic)});
       PrintRow(rows.back());
     }
 
   if (!humanoid_sizes.empty()) {
     std::printf("\nHumanoids per second (and time per frame): one frame of a crowd walking the\n"
                 "stairs-and-slopes course, full solve (FK, grounding, 2 legs, spine, 2 arms):\n\n");
-    std::printf("| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | bit-identical |\n",
-                cores);
-    std::printf("|---:|---:|---:|---:|---:|---:|:---:|\n");
+    std::printf("| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
+                cores, cores);
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
   }
   Rig rig = DefaultHumanoidRig();
   const Terrain terrain = CourseTerrain();
@@ -222,9 +243,11 @@ int main(int argc, char** argv) {
                    {"driver", context->driver()}};
   out["cpu_threads"] = cores;
   out["humanoid_kernel_creation_ms"] = humanoid_solver->creation_ms();
+  out["chain_kernel_creation_ms"] = chain_solver->creation_ms();
+  out["chain_kernel_shapes"] = shaped_desc.shapes.size();
   out["runs"] = runs;
   out["unit"] = "items per second (median of runs), and seconds per batch";
-  for (const Row& r : rows)
+  for (const Row& r : rows) {
     out["rows"].push_back({{"kind", r.kind},
                            {"count", r.count},
                            {"joints", r.joints},
@@ -237,6 +260,9 @@ int main(int argc, char** argv) {
                            {"kernel_dispatch_s", r.dispatch},
                            {"kernel_end_to_end_s", r.end_to_end},
                            {"bit_identical", r.matched}});
+    if (r.kind == "chains")
+      out["rows"].back()["generic_kernel_end_to_end_per_s"] = r.count / r.generic_end_to_end;
+  }
   const std::string written = WriteWhole(json_path, [&](const std::string& to) {
     std::ofstream file(to);
     file << out.dump(2) << '\n';

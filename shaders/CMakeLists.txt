@@ -49,7 +49,9 @@ function(add_kernel name symbol source)
     VERBATIM)
   set(spv_headers ${spv_headers} ${header} PARENT_SCOPE)
 endfunction()
-add_kernel(chain_solver kChainSolverSpv chain_solver.comp)
+# The chain kernel for chains of any shape, and for one shape (specialisation constants).
+add_kernel(chain_solver kChainSolverSpv chain_solver.comp -DCROWDIK_SHAPED=0)
+add_kernel(chain_solver_shaped kChainSolverShapedSpv chain_solver.comp -DCROWDIK_SHAPED=1)
 # The humanoid kernel moves pairs of words as uint64_t where the device has shaderInt64.
 add_kernel(humanoid_solver kHumanoidSolverSpv humanoid_solver.comp -DCROWDIK_INT64=1)
 add_kernel(humanoid_solver_32 kHumanoidSolver32Spv humanoid_solver.comp -DCROWDIK_INT64=0)

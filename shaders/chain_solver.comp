@@ -2,7 +2,14 @@
 // The FABRIK chain solver kernel (Aristidou & Lasenby 2011): one invocation solves one chain.
 // It follows docs/ALGORITHM.md step by step, with the stage names and the floating-point
 // operations of cpu_reference/src/chain_solver.cpp; read the two side by side.
+//
+// Built twice (shaders/CMakeLists.txt). The generic build (CROWDIK_SHAPED 0) solves chains of
+// any shape read from the buffers. The shaped build (CROWDIK_SHAPED 1) is specialised for one
+// shape, a joint count and an effector given as specialisation constants: every loop over the
+// chain's joints is unrolled and every index into the per-joint arrays is a constant, which
+// llvmpipe keeps in registers rather than in per-lane memory (docs/ALGORITHM.md, "Kernels").
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 
 #include "crowdik/layout.h"
 #include "fabrik_math.glsl"
@@ -15,14 +22,18 @@ layout(std430, binding = 2) readonly buffer Limits { JointLimit limits[]; };
 // Outputs; between the dispatches of a long solve they also hold an unfinished chain's progress.
 layout(std430, binding = 3) buffer Poses { JointPose poses[]; };
 layout(std430, binding = 4) buffer Statuses { ChainStatus statuses[]; };
+// The chunk's chains by shape: the host sorts their indices so that each dispatch solves a run
+// of chains of one shape.
+layout(std430, binding = 5) readonly buffer Order { uint order[]; };
 
-// This dispatch solves chains[0 .. chain_count); chain joint_offset values are relative to the
-// whole batch, the joint buffers hold the batch's joints from joint_base on. It runs the
-// iteration loop up to iteration_end: a long solve takes several dispatches (layout.h,
-// CROWDIK_LOOP_TRIP_BUDGET), the first with iteration_begin 0, each next one resuming the
-// chains the previous one left unfinished.
+// This dispatch solves chains[order[order_first + x]] for x in [0, order_count); chain
+// joint_offset values are relative to the whole batch, the joint buffers hold the batch's
+// joints from joint_base on. It runs the iteration loop up to iteration_end: a long solve takes
+// several dispatches (layout.h, CROWDIK_LOOP_TRIP_BUDGET), the first with iteration_begin 0,
+// each next one resuming the chains the previous one left unfinished.
 layout(push_constant) uniform Dispatch {
-  uint chain_count;
+  uint order_first;
+  uint order_count;
   uint joint_base;
   uint limit_count;
   uint iteration_begin;
@@ -33,14 +44,37 @@ vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
 vec4 Q4(float a[4]) { return vec4(a[0], a[1], a[2], a[3]); }
 
 uint first_joint;  // this chain's root in the joint buffers
+#if CROWDIK_SHAPED
+layout(constant_id = 1) const uint kShapeJoints = 2u;
+layout(constant_id = 2) const uint kShapeEffector = 1u;
+#define CROWDIK_UNROLL [[unroll]]
+#define CROWDIK_CHAIN_CAPACITY CROWDIK_MAX_SHAPE_JOINTS
+// The chain's joints and their limits, each read from its buffer once (every buffer access is
+// a loop over the SIMD lanes on llvmpipe) into arrays that the unrolled loops index by constants.
+Joint joint_in[CROWDIK_CHAIN_CAPACITY];
+JointLimit limit_in[CROWDIK_CHAIN_CAPACITY];
+void ReadJoints() {
+  CROWDIK_UNROLL for (uint i = 0u; i < kShapeJoints; ++i) {
+    joint_in[i] = joints[first_joint + i];
+    uint limit = joint_in[i].limit;
+    if (limit < limit_count) limit_in[i] = limits[limit];
+  }
+}
+vec3 InputPosition(uint i) { return V3(joint_in[i].position_ws); }
+vec4 RawInputRotation(uint i) { return Q4(joint_in[i].rotation_ws); }
+float InputOrientationWeight(uint i) { return joint_in[i].orientation_weight; }
+uint LimitIndex(uint i) { return joint_in[i].limit; }
+JointLimit JointLimitOf(uint i) { return limit_in[i]; }
+#else
 vec3 InputPosition(uint i) { return V3(joints[first_joint + i].position_ws); }
 vec4 RawInputRotation(uint i) { return Q4(joints[first_joint + i].rotation_ws); }
 float InputOrientationWeight(uint i) { return joints[first_joint + i].orientation_weight; }
 uint LimitIndex(uint i) { return joints[first_joint + i].limit; }
-JointLimit LimitAt(uint index) { return limits[index]; }
+JointLimit JointLimitOf(uint i) { return limits[LimitIndex(i)]; }
 // The chain's shape comes from a buffer: no loop over its joints can be unrolled.
 #define CROWDIK_UNROLL
 #define CROWDIK_CHAIN_CAPACITY CROWDIK_MAX_JOINTS
+#endif
 
 #include "chain_stages.glsl"
 
@@ -56,40 +90,51 @@ void StorePose(uint i, vec3 position, vec4 rotation) {
 }
 
 // An unfinished chain's progress between two dispatches: its iteration count and `limited` in
-// its status (flagged IN_PROGRESS), its positions in its poses. Floats are stored exactly, so
-// the resumed solve computes the bits of one that never stopped.
-void SaveProgress() {
-  uint flags = CROWDIK_STATUS_IN_PROGRESS | (limited ? CROWDIK_STATUS_LIMITED : 0u);
-  for (uint i = 0u; i < n; ++i) StorePose(i, p[i], kIdentity);
-  statuses[gl_GlobalInvocationID.x] = ChainStatus(iterations, flags, 0.0);
-}
-
-void LoadProgress() {
-  ChainStatus progress = statuses[gl_GlobalInvocationID.x];
+// its status (flagged IN_PROGRESS), its positions in its poses (rotations left identity).
+// Floats are stored exactly, so the resumed solve computes the bits of one that never stopped.
+void LoadProgress(ChainStatus progress) {
   iterations = progress.iterations;
   limited = (progress.flags & CROWDIK_STATUS_LIMITED) != 0u;
-  for (uint i = 0u; i < n; ++i) p[i] = V3(poses[first_joint + i].position_ws);
+  CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) p[i] = V3(poses[first_joint + i].position_ws);
 }
 
 void main() {
-  uint index = gl_GlobalInvocationID.x;
-  if (index >= chain_count) return;
+  if (gl_GlobalInvocationID.x >= order_count) return;
+  uint index = order[order_first + gl_GlobalInvocationID.x];
   bool resume = iteration_begin > 0u;
-  // Finished by an earlier dispatch of this solve.
-  if (resume && (statuses[index].flags & CROWDIK_STATUS_IN_PROGRESS) == 0u) return;
+  ChainStatus progress = ChainStatus(0u, 0u, 0.0);
+  if (resume) {
+    progress = statuses[index];
+    // Finished by an earlier dispatch of this solve.
+    if ((progress.flags & CROWDIK_STATUS_IN_PROGRESS) == 0u) return;
+  }
   chain = chains[index];
   first_joint = chain.joint_offset - joint_base;
+#if CROWDIK_SHAPED
+  // The host puts only chains of this shape here.
+  chain.joint_count = kShapeJoints;
+  chain.effector = kShapeEffector;
+  ReadJoints();
+#endif
+  // Each output is written once, at the end, whichever way the solve went.
+  ChainStatus status;
   if (!StartChain()) {
-    statuses[index] = ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
-    for (uint i = 0u; i < n; ++i) StorePose(i, InputPosition(i), RawInputRotation(i));
-    return;
+    status = ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
+    CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) {
+      p[i] = InputPosition(i);
+      q[i] = RawInputRotation(i);
+    }
+  } else {
+    if (resume) LoadProgress(progress);
+    bool finished = (!resume && StretchIfBeyondReach()) || IterateUntil(iteration_end);
+    if (finished) {
+      status = FinishChain();
+    } else {
+      uint flags = CROWDIK_STATUS_IN_PROGRESS | (limited ? CROWDIK_STATUS_LIMITED : 0u);
+      status = ChainStatus(iterations, flags, 0.0);
+      CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) q[i] = kIdentity;
+    }
   }
-  if (resume) LoadProgress();
-  bool finished = (!resume && StretchIfBeyondReach()) || IterateUntil(iteration_end);
-  if (!finished) {
-    SaveProgress();
-    return;
-  }
-  statuses[index] = FinishChain();
-  for (uint i = 0u; i < n; ++i) StorePose(i, p[i], q[i]);
+  statuses[index] = status;
+  CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) StorePose(i, p[i], q[i]);
 }

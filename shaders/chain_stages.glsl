@@ -1,13 +1,15 @@
 // The stages of the chain solver (docs/ALGORITHM.md), shared by the kernels that solve chains:
 // chain_solver.comp (chains read from buffers) and humanoid_solver.comp (chains built from a
-// humanoid's pose). Before including this file the includer defines `limit_count`, the limit
-// records (JointLimit LimitAt(uint index), index < limit_count), and the accessors of the
-// current chain's input joints, i counted from the chain's root:
+// humanoid's pose). Before including this file the includer defines `limit_count` (how many
+// limit records there are) and the accessors of the current chain's input joints, i counted
+// from the chain's root:
 //   vec3 InputPosition(uint i); vec4 RawInputRotation(uint i) (as given, maybe not quite unit);
 //   float InputOrientationWeight(uint i); uint LimitIndex(uint i);
+//   JointLimit JointLimitOf(uint i) (the record LimitIndex(i) names, when below limit_count);
 // and CROWDIK_UNROLL, the attribute of every loop over the chain's joints: `[[unroll]]` where
-// the chain's shape is constant (the humanoid kernel, specialised for its rig), so that every
-// index into the per-joint arrays is a constant; empty where it comes from a buffer; and
+// the chain's shape is constant (the humanoid kernel, specialised for its rig, and the chain
+// kernel's shaped variant), so that every index into the per-joint arrays is a constant; empty
+// where it comes from a buffer; and
 // CROWDIK_CHAIN_CAPACITY, the most joints a chain of the kernel has (the per-joint arrays'
 // size).
 // Same stage names and operations as cpu_reference/src/chain_solver.cpp.
@@ -107,7 +109,7 @@ bool ValidateChain() {
     uint limit = LimitIndex(i);
     valid = valid && Coordinate(InputPosition(i)) && Finite(rotation) && Unit(rotation) &&
             Weight(InputOrientationWeight(i)) &&
-            (limit == CROWDIK_NO_LIMIT || (limit < limit_count && ValidLimit(LimitAt(limit))));
+            (limit == CROWDIK_NO_LIMIT || (limit < limit_count && ValidLimit(JointLimitOf(i))));
   }
   return valid;
 }
@@ -157,7 +159,7 @@ vec4 ParentFrame(uint i) {
 }
 
 vec3 ApplyJointLimit(uint i, vec3 u) {
-  JointLimit l = LimitAt(LimitIndex(i));
+  JointLimit l = JointLimitOf(i);
   vec4 frame = ParentFrame(i);
   vec3 axis = QuatRotate(frame, V3(l.axis_ls));
   if ((l.type & CROWDIK_LIMIT_HINGE) != 0u) {
@@ -221,7 +223,7 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
 bool HasDirectionLimit(uint i) {
   uint index = LimitIndex(i);
   return index != CROWDIK_NO_LIMIT &&
-         (LimitAt(index).type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0u &&
+         (JointLimitOf(i).type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0u &&
          bone_length[i] > kTiny;
 }
 
@@ -330,8 +332,8 @@ void PullTwist(uint i, vec4 orient) {
   if (twist.w < 0.0) twist = -twist;
   twist = QuatNlerp(kIdentity, twist, pull);
   uint index = LimitIndex(i);
-  if (index != CROWDIK_NO_LIMIT && (LimitAt(index).type & CROWDIK_LIMIT_TWIST) != 0u)
-    twist = ClampTwist(LimitAt(index), twist, axis);
+  if (index != CROWDIK_NO_LIMIT && (JointLimitOf(i).type & CROWDIK_LIMIT_TWIST) != 0u)
+    twist = ClampTwist(JointLimitOf(i), twist, axis);
   q[i] = QuatMul(twist, q[i]);
 }
 

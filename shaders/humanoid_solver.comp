@@ -141,7 +141,7 @@ vec3 InputPosition(uint i) { return chain_in_p[i]; }
 vec4 RawInputRotation(uint i) { return chain_in_q[i]; }
 float InputOrientationWeight(uint i) { return i == chain_effector ? 1.0 : 0.0; }
 uint LimitIndex(uint i) { return rig_chains[chain_rig].limit[i]; }
-JointLimit LimitAt(uint index) { return rig_limits[index]; }
+JointLimit JointLimitOf(uint i) { return rig_limits[LimitIndex(i)]; }
 
 #include "chain_stages.glsl"
 

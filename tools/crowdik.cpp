@@ -54,7 +54,6 @@ int SolveChains(const ChainsOptions& o) {
   auto context = vk::Context::Create(o.device, error);
   std::unique_ptr<vk::ChainSolver> solver;
   if (!error) solver = vk::ChainSolver::Create(*context, {}, error);
-  if (!error) error = solver->WarmUp();
   if (error) {
     std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
     return 1;

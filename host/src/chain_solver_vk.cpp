@@ -1,8 +1,10 @@
-// The chain solver on a Vulkan device: five storage buffers (layout.h) and the kernel
-// shaders/chain_solver.comp, one dispatch per chunk of chains.
+// The chain solver on a Vulkan device: six storage buffers (layout.h) and the kernel
+// shaders/chain_solver.comp, generic and built for each shape of ChainSolverDesc::shapes; per
+// chunk of chains, one dispatch per shape present (more for long solves), in one submission.
 #include "kernel.h"
 
 #include <chain_solver.spv.h>
+#include <chain_solver_shaped.spv.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,15 +16,17 @@ namespace crowdik::vk {
 namespace {
 
 // Buffer bindings of shaders/chain_solver.comp, in binding order.
-enum Binding : std::uint32_t { kChains, kJoints, kLimits, kPoses, kStatuses, kBindingCount };
+enum Binding : std::uint32_t { kChains, kJoints, kLimits, kPoses, kStatuses, kOrder, kBindingCount };
 constexpr const char* kBindingNames[kBindingCount] = {"the chains", "the joints", "the joint limits",
-                                                      "the output poses", "the chain statuses"};
+                                                      "the output poses", "the chain statuses",
+                                                      "the chain order"};
 constexpr std::uint64_t kRecordSize[kBindingCount] = {sizeof(Chain), sizeof(Joint),
                                                        sizeof(JointLimit), sizeof(JointPose),
-                                                       sizeof(ChainStatus)};
+                                                       sizeof(ChainStatus), sizeof(std::uint32_t)};
 
 struct PushConstants {  // `Dispatch` in the kernel
-  std::uint32_t chain_count;
+  std::uint32_t order_first;
+  std::uint32_t order_count;
   std::uint32_t joint_base;
   std::uint32_t limit_count;
   std::uint32_t iteration_begin;
@@ -38,15 +42,46 @@ std::uint32_t IterationsPerDispatch(std::uint32_t joints) {
   return std::max(1u, (CROWDIK_LOOP_TRIP_BUDGET - 16u * joints) / (3u * joints + 4u));
 }
 
+// Specialisation constant ids of the shaped build (shaders/chain_solver.comp).
+constexpr std::uint32_t kShapeJointsId = 1, kShapeEffectorId = 2;
+constexpr std::uint32_t kShapeSide = CROWDIK_MAX_SHAPE_JOINTS + 1;  // of the pipeline table
+
+std::string CheckShapes(std::span<const ChainShape> shapes) {
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    const ChainShape& s = shapes[k];
+    const std::string name = "shapes[" + std::to_string(k) + "]";
+    if (s.joint_count < 2 || s.joint_count > CROWDIK_MAX_SHAPE_JOINTS)
+      return name + ": joint_count " + std::to_string(s.joint_count) + " is outside 2 .. " +
+             std::to_string(CROWDIK_MAX_SHAPE_JOINTS) + " (CROWDIK_MAX_SHAPE_JOINTS)";
+    if (s.effector < 1 || s.effector >= s.joint_count)
+      return name + ": effector " + std::to_string(s.effector) + " is outside 1 .. joint_count - 1 (" +
+             std::to_string(s.joint_count - 1) + ")";
+    for (std::size_t j = 0; j < k; ++j)
+      if (shapes[j].joint_count == s.joint_count && shapes[j].effector == s.effector)
+        return name + " repeats shapes[" + std::to_string(j) + "]";
+  }
+  return {};
+}
+
 }  // namespace
 
 struct ChainSolver::Impl {
   Context::Impl& c;
   Kernel kernel;
+  // The pipeline of each shape, by joint_count * kShapeSide + effector; 0 (the generic
+  // kernel) for a shape without one.
+  std::vector<std::uint32_t> pipeline_of = std::vector<std::uint32_t>(kShapeSide * kShapeSide, 0);
+  std::uint32_t pipeline_count = 1;
   SolveTimings timings;
+  double creation_ms = 0.0;
   bool poison_outputs = false;
 
   explicit Impl(Context::Impl& context, bool poison) : c(context), poison_outputs(poison) {}
+  std::uint32_t PipelineOf(const Chain& chain) const {
+    return chain.joint_count < kShapeSide && chain.effector < kShapeSide
+               ? pipeline_of[chain.joint_count * kShapeSide + chain.effector]
+               : 0;
+  }
   // At least one record: a binding of size 0 is not allowed.
   Error Reserve(Binding binding, std::uint64_t records) {
     return kernel.Reserve(binding, std::max<std::uint64_t>(records, 1) * kRecordSize[binding],
@@ -86,6 +121,7 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     const std::uint64_t joint_count = end_of(last - 1) - joint_base;
     for (const auto& [binding, records] :
          {std::pair{kChains, last - first}, std::pair{kStatuses, last - first},
+          std::pair{kOrder, last - first},
           std::pair{kJoints, joint_count}, std::pair{kPoses, joint_count}})
       if (Error e = Reserve(binding, records)) return e;
 
@@ -98,27 +134,44 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     }
     timings.upload_ms += Milliseconds(start);
 
-    // The longest chain and the highest iteration cap of the chunk decide how many dispatches
-    // the solve takes: one, unless long chains iterate long.
-    std::uint32_t most_joints = 0, most_iterations = 0;
+    // The chunk's chains by pipeline (a counting sort of their indices into the order
+    // buffer). The longest chain and the highest iteration cap of each pipeline's run decide
+    // how many dispatches it takes: one, unless long chains iterate long.
+    std::vector<std::uint32_t> run_first(pipeline_count + 1, 0), most_joints(pipeline_count, 0),
+        most_iterations(pipeline_count, 0);
     for (std::size_t k = first; k < last; ++k) {
-      most_joints = std::max(most_joints, batch.chains[k].joint_count);
-      most_iterations = std::max(most_iterations, std::min<std::uint32_t>(
-                                                      batch.chains[k].max_iterations,
-                                                      CROWDIK_MAX_ITERATIONS));
+      const Chain& chain = batch.chains[k];
+      const std::uint32_t p = PipelineOf(chain);
+      ++run_first[p + 1];
+      most_joints[p] = std::max(most_joints[p], chain.joint_count);
+      most_iterations[p] = std::max(most_iterations[p],
+                                    std::min<std::uint32_t>(chain.max_iterations, CROWDIK_MAX_ITERATIONS));
     }
-    const std::uint32_t step = IterationsPerDispatch(most_joints);
+    for (std::uint32_t p = 0; p < pipeline_count; ++p) run_first[p + 1] += run_first[p];
+    auto* order = static_cast<std::uint32_t*>(kernel.Mapped(kOrder));
+    std::vector<std::uint32_t> next(run_first.begin(), run_first.end() - 1);
+    for (std::size_t k = first; k < last; ++k)
+      order[next[PipelineOf(batch.chains[k])]++] = static_cast<std::uint32_t>(k - first);
+    std::vector<PushConstants> pushes;
+    std::vector<std::uint32_t> pipeline_of_push;
+    for (std::uint32_t p = 0; p < pipeline_count; ++p) {
+      if (run_first[p + 1] == run_first[p]) continue;
+      const std::uint32_t step = IterationsPerDispatch(most_joints[p]);
+      std::uint32_t begin = 0;
+      do {
+        pushes.push_back({run_first[p], run_first[p + 1] - run_first[p],
+                          static_cast<std::uint32_t>(joint_base),
+                          static_cast<std::uint32_t>(batch.limits.size()), begin, begin + step});
+        pipeline_of_push.push_back(p);
+        begin += step;
+      } while (begin < most_iterations[p]);
+    }
+    std::vector<Kernel::Dispatch> dispatches;
+    for (std::size_t k = 0; k < pushes.size(); ++k)
+      dispatches.push_back({pipeline_of_push[k], pushes[k].order_count, &pushes[k]});
     start = std::chrono::steady_clock::now();
-    std::uint32_t begin = 0;
-    do {
-      const PushConstants push{static_cast<std::uint32_t>(last - first),
-                               static_cast<std::uint32_t>(joint_base),
-                               static_cast<std::uint32_t>(batch.limits.size()), begin,
-                               begin + step};
-      if (Error e = kernel.Run(push.chain_count, &push)) return e;
-      ++timings.dispatches;
-      begin += step;
-    } while (begin < most_iterations);
+    if (Error e = kernel.Run(dispatches)) return e;
+    timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
     timings.dispatch_ms += Milliseconds(start);
 
     // Poses come back only for joints a chain references: runs of adjacent chains are copied
@@ -148,11 +201,34 @@ ChainSolver::~ChainSolver() = default;
 
 std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSolverDesc& desc,
                                                  Error& error) {
+  if (std::string message = CheckShapes(desc.shapes); !message.empty()) {
+    error = {message};
+    return nullptr;
+  }
+  const auto start = std::chrono::steady_clock::now();
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
-  error = impl->kernel.Create(c, {kChainSolverSpv, kBindingNames, sizeof(PushConstants),
+  error = impl->kernel.Create(c, {kChainSolverSpv, kBindingNames, 0, sizeof(PushConstants),
                                   desc.local_size, {}, desc.max_buffer_bytes});
+  for (const ChainShape& shape : desc.shapes) {
+    if (error) return nullptr;
+    const SpecConstant constants[] = {{kShapeJointsId, shape.joint_count},
+                                      {kShapeEffectorId, shape.effector}};
+    std::uint32_t index = 0;
+    error = impl->kernel.AddPipeline(kChainSolverShapedSpv, constants, index);
+    impl->pipeline_of[shape.joint_count * kShapeSide + shape.effector] = index;
+  }
+  impl->pipeline_count = static_cast<std::uint32_t>(desc.shapes.size() + 1);
+  // The driver compiles a pipeline at its first dispatch (lavapipe: 0.1-0.6 s for the generic
+  // kernel, seconds for a shaped one): run each here, for no chain, so that no Solve pays.
+  for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
+    error = impl->Reserve(static_cast<Binding>(binding), 1);
+  const PushConstants none{};
+  std::vector<Kernel::Dispatch> warm_up;
+  for (std::uint32_t p = 0; p < impl->pipeline_count; ++p) warm_up.push_back({p, 1, &none});
+  if (!error) error = impl->kernel.Run(warm_up);
   if (error) return nullptr;
+  impl->creation_ms = Milliseconds(start);
   return std::unique_ptr<ChainSolver>(new ChainSolver(std::move(impl)));
 }
 
@@ -160,21 +236,7 @@ Error ChainSolver::Solve(const ChainBatch& batch, const ChainOutput& output) {
   return impl_->Solve(batch, output);
 }
 
-Error ChainSolver::WarmUp() {
-  Chain chain{};
-  chain.joint_count = 2;
-  chain.effector = 1;
-  chain.max_iterations = 1;
-  chain.target_position_ws = {1.0f, 1.0f, 0.0f};
-  chain.target_rotation_ws = glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
-  chain.root_parent_rotation_ws = glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
-  chain.ik_weight = 1.0f;
-  const Joint joints[2] = {{{0.0f, 0.0f, 0.0f}, glm::quat(1.0f, 0.0f, 0.0f, 0.0f), 0.0f, CROWDIK_NO_LIMIT},
-                           {{0.0f, 1.0f, 0.0f}, glm::quat(1.0f, 0.0f, 0.0f, 0.0f), 0.0f, CROWDIK_NO_LIMIT}};
-  JointPose poses[2];
-  ChainStatus status;
-  return Solve({{&chain, 1}, joints, {}}, {poses, {&status, 1}});
-}
+double ChainSolver::creation_ms() const { return impl_->creation_ms; }
 
 const SolveTimings& ChainSolver::last_timings() const { return impl_->timings; }
 

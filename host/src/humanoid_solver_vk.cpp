@@ -202,7 +202,7 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const R
   const std::span<const std::uint32_t> spirv =
       desc.int64_words && c.int64 ? std::span<const std::uint32_t>(kHumanoidSolverSpv)
                                   : std::span<const std::uint32_t>(kHumanoidSolver32Spv);
-  error = impl->kernel.Create(c, {spirv, kBindingNames, sizeof(PushConstants), desc.local_size,
+  error = impl->kernel.Create(c, {spirv, kBindingNames, 0, sizeof(PushConstants), desc.local_size,
                                   constants, desc.max_buffer_bytes});
   // The driver compiles the pipeline at its first dispatch (lavapipe: seconds for an unrolled
   // rig): run one here, for no humanoid, so that no Solve pays for it.

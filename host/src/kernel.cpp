@@ -6,6 +6,7 @@
 #include "kernel.h"
 
 #include <algorithm>
+#include <bit>
 
 namespace crowdik::vk {
 
@@ -18,13 +19,14 @@ Kernel::~Kernel() {
   if (c == nullptr || c->device == VK_NULL_HANDLE) return;
   vkDeviceWaitIdle(c->device);
   for (Buffer& b : buffers) {
+    if (b.texels != VK_NULL_HANDLE) vkDestroyBufferView(c->device, b.texels, nullptr);
     if (b.buffer != VK_NULL_HANDLE) vkDestroyBuffer(c->device, b.buffer, nullptr);
     if (b.memory != VK_NULL_HANDLE) vkFreeMemory(c->device, b.memory, nullptr);
   }
   vkDestroyFence(c->device, fence, nullptr);
   vkDestroyCommandPool(c->device, command_pool, nullptr);
   vkDestroyDescriptorPool(c->device, pool, nullptr);
-  vkDestroyPipeline(c->device, pipeline, nullptr);
+  for (VkPipeline pipeline : pipelines) vkDestroyPipeline(c->device, pipeline, nullptr);
   vkDestroyPipelineLayout(c->device, pipeline_layout, nullptr);
   vkDestroyDescriptorSetLayout(c->device, set_layout, nullptr);
 }
@@ -41,16 +43,23 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   buffers.resize(binding_count);
   push_constant_bytes = desc.push_constant_bytes;
   local_size = desc.local_size;
-  const std::uint64_t device_max = std::min<std::uint64_t>(
+  texel_bindings = desc.texel_bindings;
+  std::uint64_t device_max = std::min<std::uint64_t>(
       c->properties.limits.maxStorageBufferRange, std::uint64_t{256} << 20);
+  if (texel_bindings != 0)
+    device_max = std::min<std::uint64_t>(device_max, std::uint64_t{16} * limits.maxTexelBufferElements);
   max_buffer_bytes =
       desc.max_buffer_bytes == 0 ? device_max : std::min(desc.max_buffer_bytes, device_max);
   max_invocations = std::uint64_t{c->properties.limits.maxComputeWorkGroupCount[0]} * local_size;
-  std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
-  for (std::uint32_t i = 0; i < binding_count; ++i)
-    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  std::vector<VkDescriptorSetLayoutBinding> bindings;
+  for (std::uint32_t i = 0; i < binding_count; ++i) {
+    bindings.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    if ((texel_bindings >> i & 1u) != 0)
+      bindings.push_back({kTexelBinding + i, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1,
+                          VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+  }
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  set_info.bindingCount = binding_count;
+  set_info.bindingCount = static_cast<std::uint32_t>(bindings.size());
   set_info.pBindings = bindings.data();
   VkResult r = vkCreateDescriptorSetLayout(c->device, &set_info, nullptr, &set_layout);
   if (r != VK_SUCCESS) return VkError("vkCreateDescriptorSetLayout failed", r);
@@ -64,38 +73,16 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   r = vkCreatePipelineLayout(c->device, &layout_info, nullptr, &pipeline_layout);
   if (r != VK_SUCCESS) return VkError("vkCreatePipelineLayout failed", r);
 
-  VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  module_info.codeSize = desc.spirv.size_bytes();
-  module_info.pCode = desc.spirv.data();
-  VkShaderModule module = VK_NULL_HANDLE;
-  r = vkCreateShaderModule(c->device, &module_info, nullptr, &module);
-  if (r != VK_SUCCESS) return VkError("vkCreateShaderModule failed", r);
+  std::uint32_t first = 0;
+  if (Error e = AddPipeline(desc.spirv, desc.constants, first)) return e;
 
-  std::vector<VkSpecializationMapEntry> entries{{0, 0, sizeof(std::uint32_t)}};
-  std::vector<std::uint32_t> values{local_size};
-  for (const SpecConstant& constant : desc.constants) {
-    entries.push_back({constant.id, static_cast<std::uint32_t>(values.size() * sizeof(std::uint32_t)),
-                       sizeof(std::uint32_t)});
-    values.push_back(constant.value);
-  }
-  const VkSpecializationInfo spec{static_cast<std::uint32_t>(entries.size()), entries.data(),
-                                  values.size() * sizeof(std::uint32_t), values.data()};
-  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  info.stage.module = module;
-  info.stage.pName = "main";
-  info.stage.pSpecializationInfo = &spec;
-  info.layout = pipeline_layout;
-  r = vkCreateComputePipelines(c->device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
-  vkDestroyShaderModule(c->device, module, nullptr);
-  if (r != VK_SUCCESS) return VkError("vkCreateComputePipelines failed", r);
-
-  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, binding_count};
+  const std::uint32_t texel_count = static_cast<std::uint32_t>(std::popcount(texel_bindings));
+  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, binding_count},
+                                        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, texel_count}};
   VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pool_info.maxSets = 1;
-  pool_info.poolSizeCount = 1;
-  pool_info.pPoolSizes = &size;
+  pool_info.poolSizeCount = texel_count > 0 ? 2 : 1;
+  pool_info.pPoolSizes = sizes;
   r = vkCreateDescriptorPool(c->device, &pool_info, nullptr, &pool);
   if (r != VK_SUCCESS) return VkError("vkCreateDescriptorPool failed", r);
   VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -122,21 +109,60 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   return {};
 }
 
+Error Kernel::AddPipeline(std::span<const std::uint32_t> spirv,
+                         std::span<const SpecConstant> constants, std::uint32_t& index) {
+  VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  module_info.codeSize = spirv.size_bytes();
+  module_info.pCode = spirv.data();
+  VkShaderModule module = VK_NULL_HANDLE;
+  VkResult r = vkCreateShaderModule(c->device, &module_info, nullptr, &module);
+  if (r != VK_SUCCESS) return VkError("vkCreateShaderModule failed", r);
+
+  std::vector<VkSpecializationMapEntry> entries{{0, 0, sizeof(std::uint32_t)}};
+  std::vector<std::uint32_t> values{local_size};
+  for (const SpecConstant& constant : constants) {
+    entries.push_back({constant.id, static_cast<std::uint32_t>(values.size() * sizeof(std::uint32_t)),
+                       sizeof(std::uint32_t)});
+    values.push_back(constant.value);
+  }
+  const VkSpecializationInfo spec{static_cast<std::uint32_t>(entries.size()), entries.data(),
+                                  values.size() * sizeof(std::uint32_t), values.data()};
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  info.stage.pSpecializationInfo = &spec;
+  info.layout = pipeline_layout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  r = vkCreateComputePipelines(c->device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
+  vkDestroyShaderModule(c->device, module, nullptr);
+  if (r != VK_SUCCESS) return VkError("vkCreateComputePipelines failed", r);
+  index = static_cast<std::uint32_t>(pipelines.size());
+  pipelines.push_back(pipeline);
+  return {};
+
+}
+
 Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) {
   Buffer& b = buffers[binding];
+  const bool texels = (texel_bindings >> binding & 1u) != 0;
+  size = (size + 15) / 16 * 16;  // whole texels, for a texel view of the whole buffer
   if (b.size >= size) return {};
   if (size > max_buffer_bytes)
     return {"the batch needs a " + std::to_string(size) + "-byte buffer for " + binding_names[binding] +
             " (binding " + std::to_string(binding) + "), more than the " + std::to_string(max_buffer_bytes) +
             " bytes one storage buffer may hold on " + c->info.name};
   if (b.buffer != VK_NULL_HANDLE) {
+    if (b.texels != VK_NULL_HANDLE) vkDestroyBufferView(c->device, b.texels, nullptr);
     vkDestroyBuffer(c->device, b.buffer, nullptr);
     vkFreeMemory(c->device, b.memory, nullptr);
     b = {};
   }
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   info.size = size;
-  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+               (texels ? VkBufferUsageFlags{VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT} : VkBufferUsageFlags{0});
   VkResult r = vkCreateBuffer(c->device, &info, nullptr, &b.buffer);
   if (r != VK_SUCCESS)
     return VkError("vkCreateBuffer of " + std::to_string(size) + " bytes for " + binding_names[binding] + " failed", r);
@@ -183,21 +209,47 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
   write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   write.pBufferInfo = &buffer_info;
   vkUpdateDescriptorSets(c->device, 1, &write, 0, nullptr);
+  if (texels) {
+    VkBufferViewCreateInfo view{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    view.buffer = b.buffer;
+    view.format = VK_FORMAT_R32G32B32A32_UINT;
+    view.range = VK_WHOLE_SIZE;
+    r = vkCreateBufferView(c->device, &view, nullptr, &b.texels);
+    if (r != VK_SUCCESS) return VkError("vkCreateBufferView failed for " + std::string(binding_names[binding]), r);
+    VkWriteDescriptorSet texel_write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    texel_write.dstSet = set;
+    texel_write.dstBinding = kTexelBinding + binding;
+    texel_write.descriptorCount = 1;
+    texel_write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    texel_write.pTexelBufferView = &b.texels;
+    vkUpdateDescriptorSets(c->device, 1, &texel_write, 0, nullptr);
+  }
   return {};
 }
 
-Error Kernel::Run(std::uint32_t invocations, const void* push) {
+Error Kernel::Run(std::span<const Dispatch> dispatches) {
   if (!broken.empty()) return {broken};
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VkResult r = vkBeginCommandBuffer(command_buffer, &begin);
   if (r != VK_SUCCESS) return VkError("vkBeginCommandBuffer failed", r);
-  vkCmdBindPipeline(command_buffer, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
   vkCmdBindDescriptorSets(command_buffer, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout, 0, 1,
                           &set, 0, nullptr);
-  vkCmdPushConstants(command_buffer, pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
-                     push_constant_bytes, push);
-  vkCmdDispatch(command_buffer, (invocations + local_size - 1) / local_size, 1, 1);
+  for (std::size_t k = 0; k < dispatches.size(); ++k) {
+    const Dispatch& d = dispatches[k];
+    if (k > 0) {  // a dispatch may read what the one before wrote (a long solve resumed)
+      VkMemoryBarrier between{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+      between.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+      between.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+      vkCmdPipelineBarrier(command_buffer, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &between, 0, nullptr, 0,
+                           nullptr);
+    }
+    vkCmdBindPipeline(command_buffer, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines[d.pipeline]);
+    vkCmdPushConstants(command_buffer, pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                       push_constant_bytes, d.push);
+    vkCmdDispatch(command_buffer, (d.invocations + local_size - 1) / local_size, 1, 1);
+  }
   // The kernel's writes must be visible to the host's reads after the fence.
   VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;

@@ -18,10 +18,17 @@ struct SpecConstant {
   std::uint32_t value = 0;
 };
 
+// A binding b flagged in KernelDesc::texel_bindings is bound twice: as a storage buffer at b and
+// as a uniform texel buffer of 4-word texels (VK_FORMAT_R32G32B32A32_UINT) at kTexelBinding + b.
+// llvmpipe reads a texel buffer without branching, a whole texel per lane in one load; a
+// storage buffer it reads word by word, with a branch per lane and per word (~4x the cost).
+constexpr std::uint32_t kTexelBinding = 16;
+
 struct KernelDesc {
   std::span<const std::uint32_t> spirv;
   // What the storage buffer at each binding 0 .. holds, for messages ("the joint limits").
   std::span<const char* const> bindings;
+  std::uint32_t texel_bindings = 0;  // bit b: binding b is also a texel buffer (kTexelBinding)
   std::uint32_t push_constant_bytes = 0;
   std::uint32_t local_size = 64;     // specialization constant 0
   std::span<const SpecConstant> constants;  // the others
@@ -38,14 +45,30 @@ class Kernel {
   Kernel& operator=(const Kernel&) = delete;
   ~Kernel();
 
+  // Builds pipeline 0 from desc.spirv and desc.constants.
   Error Create(Context::Impl& context, const KernelDesc& desc);
-  // Makes `binding` hold at least `size` bytes (keeping a larger buffer from an earlier call);
-  // `readback` buffers prefer host-cached memory. Fails past max_buffer_bytes.
+  // Builds another pipeline on the same buffers and push constants (another build of the
+  // kernel, or other specialisation constants); `index` is its number for Dispatch.
+  Error AddPipeline(std::span<const std::uint32_t> spirv, std::span<const SpecConstant> constants,
+                    std::uint32_t& index);
+  // Makes `binding` hold at least `size` bytes (keeping a larger buffer from an earlier call),
+  // rounded up to a whole texel; `readback` buffers prefer host-cached memory. Fails past
+  // max_buffer_bytes.
   Error Reserve(std::uint32_t binding, std::uint64_t size, bool readback);
   void* Mapped(std::uint32_t binding) const { return buffers[binding].mapped; }
-  // Runs `invocations` invocations with these push constants and waits for them; the buffers
-  // are visible to the host afterwards.
-  Error Run(std::uint32_t invocations, const void* push);
+  // One dispatch: `invocations` invocations of a pipeline with these push constants.
+  struct Dispatch {
+    std::uint32_t pipeline = 0;
+    std::uint32_t invocations = 0;
+    const void* push = nullptr;
+  };
+  // Runs the dispatches in order, in one submission, each seeing the writes of those before
+  // it, and waits for them; the buffers are visible to the host afterwards.
+  Error Run(std::span<const Dispatch> dispatches);
+  Error Run(std::uint32_t invocations, const void* push) {
+    const Dispatch dispatch{0, invocations, push};
+    return Run({&dispatch, 1});
+  }
 
   std::uint64_t max_buffer_bytes = 0;
   std::uint64_t max_invocations = 0;  // per Run: maxComputeWorkGroupCount[0] * local_size
@@ -56,14 +79,15 @@ class Kernel {
     VkDeviceMemory memory = VK_NULL_HANDLE;
     std::uint64_t size = 0;
     void* mapped = nullptr;
+    VkBufferView texels = VK_NULL_HANDLE;  // for a binding of texel_bindings
   };
 
   Context::Impl* c = nullptr;
-  std::uint32_t binding_count = 0, push_constant_bytes = 0, local_size = 0;
+  std::uint32_t binding_count = 0, push_constant_bytes = 0, local_size = 0, texel_bindings = 0;
   std::vector<const char*> binding_names;
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
-  VkPipeline pipeline = VK_NULL_HANDLE;
+  std::vector<VkPipeline> pipelines;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkCommandPool command_pool = VK_NULL_HANDLE;

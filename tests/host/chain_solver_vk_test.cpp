@@ -215,6 +215,60 @@ TEST_CASE("Chains drawn from wide distributions match on every output bit", "[eq
   }
 }
 
+TEST_CASE("Chains solved by kernels built for their shape match on every output bit, beside the generic kernel",
+          "[equivalence]") {
+  // Shaped and generic chains share chunks, SIMD groups of a dispatch never: each shape runs
+  // from its own run of the order buffer. Long solves at the cap (tolerance 0) make the shaped
+  // 16-joint kernel resume over two dispatches.
+  auto context = MakeContext();
+  vk::ChainSolverDesc desc;
+  desc.poison_outputs = true;
+  desc.local_size = 7;                      // partial workgroups in every run
+  desc.max_buffer_bytes = 2 << 20;          // several chunks
+  desc.shapes = {{2, 1}, {3, 1}, {3, 2}, {4, 1}, {4, 3}, {8, 7}, {16, 9}};
+  auto solver = MakeSolver(*context, desc);
+  std::printf("chain solver with %zu shapes built in %.0f ms\n", desc.shapes.size(), solver->creation_ms());
+  auto shaped = [&](const Chain& c) {
+    for (const vk::ChainShape& shape : desc.shapes)
+      if (shape.joint_count == c.joint_count && shape.effector == c.effector) return true;
+    return false;
+  };
+  ChainSet set;
+  for (const std::uint32_t max_joints : {4u, 8u, 16u}) {
+    RandomChainsDesc mix;  // features and degenerate and invalid chains
+    mix.count = 8000;
+    mix.seed = 90 + max_joints;
+    mix.max_joints = max_joints;
+    set.Append(RandomChains(mix));
+    RandomChainsDesc wide = mix;
+    wide.count = 3000;
+    wide.wide = true;
+    set.Append(RandomChains(wide));
+  }
+  for (std::uint32_t k = 0; k < 8; ++k) {
+    ChainSet long_solve = LongSolve(16, CROWDIK_MAX_ITERATIONS, 700 + k);
+    long_solve.chains[0].effector = 9;
+    set.Append(long_solve);
+  }
+  std::size_t shaped_count = 0;
+  for (const Chain& c : set.chains) shaped_count += shaped(c);
+  INFO(shaped_count << " of " << set.chains.size() << " chains have a shaped kernel");
+  REQUIRE(shaped_count > set.chains.size() / 4);
+  REQUIRE(shaped_count < set.chains.size() - set.chains.size() / 4);
+  Outputs cpu_out(set), gpu(set);
+  REQUIRE(cpu::Solve(set.Batch(), cpu_out.View(), 0).empty());
+  std::size_t at_cap = 0;
+  for (std::size_t k = 0; k < set.chains.size(); ++k)
+    at_cap += shaped(set.chains[k]) && cpu_out.statuses[k].iterations == CROWDIK_MAX_ITERATIONS;
+  REQUIRE(at_cap >= 8);
+  const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  CHECK(solver->last_timings().chunks > 1);
+  CHECK(solver->last_timings().dispatches > solver->last_timings().chunks * desc.shapes.size());
+  RequireEquivalent(*context, set, cpu_out, gpu);
+}
+
 TEST_CASE("Bones turned by 179 to 180 degrees match on every output bit", "[equivalence]") {
   // SwingBetween's half-turn branch (docs/ALGORITHM.md, Helpers) on both sides.
   auto context = MakeContext();
@@ -237,7 +291,6 @@ TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "
   const ChainSet set = RandomChains(desc);
   Outputs cpu(set), gpu(set);
   REQUIRE(cpu::Solve(set.Batch(), cpu.View()).empty());
-  REQUIRE_FALSE(solver->WarmUp());
   for (int repeat = 0; repeat < 2; ++repeat) {
     const vk::Error error = solver->Solve(set.Batch(), gpu.View());
     INFO(error.message);
@@ -297,7 +350,6 @@ TEST_CASE("Contexts with and without validation coexist", "[validation]") {
   REQUIRE_FALSE(vk::Context::ListDevices(error).empty());
   auto second = MakeContext();
   auto solver = MakeSolver(*second);
-  REQUIRE_FALSE(solver->WarmUp());
   solver.reset();
   first.reset();  // destroys its debug messenger after another instance was created
   second.reset();
@@ -409,6 +461,20 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     REQUIRE(error);
     CHECK_THAT(error.message, Catch::Contains("chain 1 has 200 joints"));
     CHECK(cpu::Solve(three.Batch(), cpu_out.View()) == error.message);
+  }
+  SECTION("chain shapes outside what a shaped kernel is built for") {
+    for (const auto& [shape, words] :
+         {std::pair{vk::ChainShape{1, 0}, "shapes[1]: joint_count 1 is outside 2 .. 16 (CROWDIK_MAX_SHAPE_JOINTS)"},
+          std::pair{vk::ChainShape{17, 16}, "shapes[1]: joint_count 17 is outside 2 .. 16 (CROWDIK_MAX_SHAPE_JOINTS)"},
+          std::pair{vk::ChainShape{4, 0}, "shapes[1]: effector 0 is outside 1 .. joint_count - 1 (3)"},
+          std::pair{vk::ChainShape{4, 4}, "shapes[1]: effector 4 is outside 1 .. joint_count - 1 (3)"},
+          std::pair{vk::ChainShape{4, 3}, "shapes[1] repeats shapes[0]"}}) {
+      vk::ChainSolverDesc solver_desc;
+      solver_desc.shapes = {{4, 3}, shape};
+      vk::Error error;
+      REQUIRE_FALSE(vk::ChainSolver::Create(*context, solver_desc, error));
+      CHECK(error.message == words);
+    }
   }
   SECTION("unsupported workgroup size") {
     vk::ChainSolverDesc solver_desc;

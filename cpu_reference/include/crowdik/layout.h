@@ -31,6 +31,9 @@ namespace crowdik {
 
 // Longest chain both solvers accept (joints, root and tail included).
 #define CROWDIK_MAX_JOINTS 64
+// Longest chain shape the chain kernel's shaped variant is built for (ChainSolverDesc::shapes):
+// its loops are unrolled, so a longer shape would cost more to compile than it saves.
+#define CROWDIK_MAX_SHAPE_JOINTS 16
 // Largest iteration cap accepted in Chain::max_iterations.
 #define CROWDIK_MAX_ITERATIONS 1024
 // llvmpipe (Mesa's gallivm) ends every loop of a SIMD group of 8 invocations, silently, once

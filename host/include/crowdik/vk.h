@@ -60,8 +60,19 @@ class Context {
   std::unique_ptr<Impl> impl_;
 };
 
+// A chain shape: its joint count and its effector (Chain::joint_count, Chain::effector).
+struct ChainShape {
+  std::uint32_t joint_count = 0;  // 2 .. CROWDIK_MAX_SHAPE_JOINTS
+  std::uint32_t effector = 0;     // 1 .. joint_count - 1
+};
+
 struct ChainSolverDesc {
   std::uint32_t local_size = 64;  // workgroup size (a specialization constant)
+  // Shapes to build a kernel of their own for, at creation. Chains of such a shape are solved
+  // by it, with every loop over their joints unrolled (lavapipe: ~3-4x faster than the generic
+  // kernel); the others by the generic kernel. Both give the same bits. Each shape costs a
+  // pipeline compile at creation (lavapipe: about a second; creation_ms() reports the total).
+  std::vector<ChainShape> shapes;
   // Largest buffer the solver allocates (0 = the device's maxStorageBufferRange, at most
   // 256 MiB). Batches that need more are solved in chunks.
   std::uint64_t max_buffer_bytes = 0;
@@ -83,8 +94,9 @@ struct SolveTimings {
   std::uint32_t dispatches = 0;  // more than chunks when long solves are split (layout.h)
 };
 
-// The FABRIK kernel (shaders/chain_solver.comp). Creates its pipeline once; buffers grow to the
-// largest chunk seen and are reused across calls. Not thread-safe; one Solve at a time.
+// The FABRIK kernel (shaders/chain_solver.comp). Creates and compiles its pipelines once, at
+// creation (no Solve pays for a compile); buffers grow to the largest chunk seen and are reused
+// across calls. Not thread-safe; one Solve at a time.
 class ChainSolver {
  public:
   static std::unique_ptr<ChainSolver> Create(Context& context, const ChainSolverDesc& desc,
@@ -96,10 +108,9 @@ class ChainSolver {
   // Solves the batch on the device, writing the same outputs as crowdik::cpu::Solve. Returns
   // ValidateBatch's message (nothing solved) or a Vulkan error.
   Error Solve(const ChainBatch& batch, const ChainOutput& output);
-  // Runs the kernel once on a tiny batch so that the driver compiles it (lavapipe compiles at
-  // the first dispatch, 120-640 ms cold).
-  Error WarmUp();
   const SolveTimings& last_timings() const;
+  // Wall-clock milliseconds Create took: pipelines built and compiled by a first dispatch.
+  double creation_ms() const;
 
   struct Impl;
 
