@@ -67,10 +67,12 @@ void PrintRow(const Row& r) {
   std::fflush(stdout);
 }
 
-// Runs `runs` rounds of the four ways; returns false (with the message printed) on a Vulkan error.
-template <class Cpu, class Gpu>
-bool Measure(int runs, unsigned cores, Timing& t, const Cpu& cpu, const Gpu& gpu) {
+// Runs `runs` rounds of the four ways, each on the batch prepare(round) makes (untimed);
+// returns false (with the message printed) on a Vulkan error.
+template <class Prepare, class Cpu, class Gpu>
+bool Measure(int runs, unsigned cores, Timing& t, const Prepare& prepare, const Cpu& cpu, const Gpu& gpu) {
   for (int r = 0; r < runs; ++r) {
+    prepare(r);
     t.cpu_1.push_back(SecondsOf([&] { cpu(1u); }));
     t.cpu_all.push_back(SecondsOf([&] { cpu(cores); }));
     vk::Error error;
@@ -165,7 +167,7 @@ int main(int argc, char** argv) {
       std::vector<ChainStatus> cpu_statuses(size), gpu_statuses(size);
       const ChainOutput cpu_out{cpu_poses, cpu_statuses}, gpu_out{gpu_poses, gpu_statuses};
       Timing t;
-      if (!Measure(runs_for(size), cores, t,
+      if (!Measure(runs_for(size), cores, t, [](int) {},
                    [&](unsigned threads) { cpu::Solve(set.Batch(), cpu_out, threads); },
                    [&](double& dispatch_s) {
                      vk::Error e = chain_solver->Solve(set.Batch(), gpu_out);
@@ -212,8 +214,8 @@ int main(int argc, char** argv) {
     std::vector<Humanoid> humanoids;
     std::vector<glm::quat> locals;
     std::vector<HumanoidTarget> targets;
-    AnimateCrowd(rig, terrain, walkers, 1.0f, 1.0f / 60.0f, humanoids, locals, targets);
     const std::vector<GroundState> states(size, GroundState{});
+    AnimateCrowd(rig, terrain, walkers, 1.0f, 1.0f / 60.0f, humanoids, locals, targets);
     const HumanoidBatch batch{&rig, &terrain, humanoids, locals, targets, states};
     const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
     std::vector<JointPose> cpu_poses(size * joints), gpu_poses(size * joints);
@@ -222,7 +224,13 @@ int main(int argc, char** argv) {
     const HumanoidOutput cpu_out{cpu_poses, cpu_chains, cpu_status};
     const HumanoidOutput gpu_out{gpu_poses, gpu_chains, gpu_status};
     Timing t;
-    if (!Measure(runs_for(size), cores, t,
+    // Round r solves frame 60 + r of the walk: the humanoid solver orders each frame by the one
+    // before (HumanoidSolver), so a round must not repeat the frame it last solved.
+    const auto frame = [&](int r) {  // resizes nothing after the first call: `batch` stays valid
+      AnimateCrowd(rig, terrain, walkers, 1.0f + static_cast<float>(r) / 60.0f, 1.0f / 60.0f,
+                   humanoids, locals, targets);
+    };
+    if (!Measure(runs_for(size), cores, t, frame,
                  [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
                  [&](double& dispatch_s) {
                    vk::Error e = humanoid_solver->Solve(batch, gpu_out);

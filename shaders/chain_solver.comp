@@ -49,15 +49,36 @@ layout(constant_id = 1) const uint kShapeJoints = 2u;
 layout(constant_id = 2) const uint kShapeEffector = 1u;
 #define CROWDIK_UNROLL [[unroll]]
 #define CROWDIK_CHAIN_CAPACITY CROWDIK_MAX_SHAPE_JOINTS
-// The chain's joints and their limits, each read from its buffer once (every buffer access is
-// a loop over the SIMD lanes on llvmpipe) into arrays that the unrolled loops index by constants.
+#define CROWDIK_MAX_READ_WORDS (CROWDIK_MAX_SHAPE_JOINTS * 9u)  // a chain's joints
+#include "texel_words.glsl"
+// The chain, its joints and their limits, each read once, as texels (texel_words.glsl), into
+// records that the unrolled loops index by constants.
+layout(binding = CROWDIK_TEXEL_BINDING + 0) uniform usamplerBuffer chain_texels;
+layout(binding = CROWDIK_TEXEL_BINDING + 1) uniform usamplerBuffer joint_texels;
+layout(binding = CROWDIK_TEXEL_BINDING + 2) uniform usamplerBuffer limit_texels;
 Joint joint_in[CROWDIK_CHAIN_CAPACITY];
 JointLimit limit_in[CROWDIK_CHAIN_CAPACITY];
+float F(uint bits) { return uintBitsToFloat(bits); }
 void ReadJoints() {
+  ReadWords(joint_texels, first_joint * 9u, kShapeJoints * 9u);
+  uint w[CROWDIK_MAX_READ_WORDS];
+  CROWDIK_UNROLL for (uint k = 0u; k < kShapeJoints * 9u; ++k) w[k] = read_words[k];
   CROWDIK_UNROLL for (uint i = 0u; i < kShapeJoints; ++i) {
-    joint_in[i] = joints[first_joint + i];
-    uint limit = joint_in[i].limit;
-    if (limit < limit_count) limit_in[i] = limits[limit];
+    uint b = 9u * i;
+    joint_in[i] = Joint(float[3](F(w[b]), F(w[b + 1u]), F(w[b + 2u])),
+                        float[4](F(w[b + 3u]), F(w[b + 4u]), F(w[b + 5u]), F(w[b + 6u])),
+                        F(w[b + 7u]), w[b + 8u]);
+  }
+  // Every joint's limit record is read; a joint without one reads record 0 (the buffer holds
+  // at least one), which is never used.
+  CROWDIK_UNROLL for (uint i = 0u; i < kShapeJoints; ++i) {
+    uint limit = joint_in[i].limit < limit_count ? joint_in[i].limit : 0u;
+    ReadWords(limit_texels, limit * 17u, 17u);
+    uint l[17];
+    CROWDIK_UNROLL for (uint k = 0u; k < 17u; ++k) l[k] = read_words[k];
+    limit_in[i] = JointLimit(l[0], float[3](F(l[1]), F(l[2]), F(l[3])),
+                             float[3](F(l[4]), F(l[5]), F(l[6])), F(l[7]), F(l[8]), F(l[9]),
+                             F(l[10]), F(l[11]), F(l[12]), F(l[13]), F(l[14]), F(l[15]), F(l[16]));
   }
 }
 vec3 InputPosition(uint i) { return V3(joint_in[i].position_ws); }
@@ -77,6 +98,18 @@ JointLimit JointLimitOf(uint i) { return limits[LimitIndex(i)]; }
 #endif
 
 #include "chain_stages.glsl"
+
+#if CROWDIK_SHAPED
+void ReadChain(uint index) {
+  ReadWords(chain_texels, index * 22u, 22u);
+  uint w[22];
+  CROWDIK_UNROLL for (uint k = 0u; k < 22u; ++k) w[k] = read_words[k];
+  chain = Chain(w[0], w[1], w[2], w[3], float[3](F(w[4]), F(w[5]), F(w[6])), F(w[7]),
+                float[4](F(w[8]), F(w[9]), F(w[10]), F(w[11])), F(w[12]),
+                float[3](F(w[13]), F(w[14]), F(w[15])), F(w[16]),
+                float[4](F(w[17]), F(w[18]), F(w[19]), F(w[20])), F(w[21]));
+}
+#endif
 
 void StorePose(uint i, vec3 position, vec4 rotation) {
   uint k = first_joint + i;
@@ -108,13 +141,16 @@ void main() {
     // Finished by an earlier dispatch of this solve.
     if ((progress.flags & CROWDIK_STATUS_IN_PROGRESS) == 0u) return;
   }
-  chain = chains[index];
-  first_joint = chain.joint_offset - joint_base;
 #if CROWDIK_SHAPED
+  ReadChain(index);
+  first_joint = chain.joint_offset - joint_base;
   // The host puts only chains of this shape here.
   chain.joint_count = kShapeJoints;
   chain.effector = kShapeEffector;
   ReadJoints();
+#else
+  chain = chains[index];
+  first_joint = chain.joint_offset - joint_base;
 #endif
   // Each output is written once, at the end, whichever way the solve went.
   ChainStatus status;

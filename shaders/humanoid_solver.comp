@@ -13,16 +13,14 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 // Built twice (shaders/CMakeLists.txt): with CROWDIK_INT64 1, a pair of 32-bit words is one
-// uint64_t, which llvmpipe moves in one loop over the lanes (it loops once per component:
+// uint64_t, which llvmpipe stores in one loop over the lanes (it loops once per component:
 // a uvec2 costs two); with 0, for devices without shaderInt64, a uvec2.
 #if CROWDIK_INT64
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #define WordPair uint64_t
-uvec2 Unpair(uint64_t p) { return unpackUint2x32(p); }
 uint64_t Pair(uvec2 v) { return packUint2x32(v); }
 #else
 #define WordPair uvec2
-uvec2 Unpair(uvec2 p) { return p; }
 uvec2 Pair(uvec2 v) { return v; }
 #endif
 
@@ -32,18 +30,26 @@ uvec2 Pair(uvec2 v) { return v; }
 
 layout(local_size_x_id = 0) in;
 
-// Sample i of the terrain with its neighbour in x: (heights[i], heights[i + 1]), so that a
-// cell is two reads of a pair rather than four (HumanoidSolver::SetTerrain writes them).
-layout(std430, binding = 0) readonly buffer HeightPairs { WordPair height_pairs[]; };
-// Records whose size is a multiple of 8 bytes are moved as pairs of words (WordPair).
-// Humanoid and HumanoidStatus are 7 pairs of words, a local rotation 2; the poses of a
-// humanoid are 7 * joint_count words, moved in pairs when that is even. A humanoid's targets
-// (9 words each) and ground state (13) start on an odd word for every other humanoid: they are
-// read as the pairs that cover them, one word more, and the host pads those buffers by a word.
-layout(std430, binding = 1) readonly buffer Humanoids { WordPair humanoid_pairs[]; };
-layout(std430, binding = 2) readonly buffer Locals { WordPair local_pairs[]; };  // xy, zw per joint
-layout(std430, binding = 3) readonly buffer Targets { WordPair target_pairs[]; };
-layout(std430, binding = 4) readonly buffer StatesIn { WordPair state_pairs[]; };
+#define CROWDIK_UNROLL [[unroll]]
+#define CROWDIK_MAX_READ_WORDS (CROWDIK_MAX_RIG_CHAINS * 9u)  // a humanoid's targets
+#include "texel_words.glsl"
+
+// The inputs, read as texels (texel_words.glsl). Terrain sample i is stored with its neighbour
+// in x, (h[i], h[i + 1]), two samples to a texel, so that a cell is two reads
+// (HumanoidSolver::SetTerrain writes them). A local rotation is one texel; the humanoid, its
+// targets and its ground state are read by ReadWords.
+layout(binding = CROWDIK_TEXEL_BINDING + 0) uniform usamplerBuffer height_pair_texels;
+layout(binding = CROWDIK_TEXEL_BINDING + 1) uniform usamplerBuffer humanoid_texels;
+layout(binding = CROWDIK_TEXEL_BINDING + 2) uniform usamplerBuffer local_texels;
+layout(binding = CROWDIK_TEXEL_BINDING + 3) uniform usamplerBuffer target_texels;
+layout(binding = CROWDIK_TEXEL_BINDING + 4) uniform usamplerBuffer state_texels;
+// The order of the humanoids, four indices to a texel: invocation x solves humanoid order[x]
+// (HumanoidSolver sorts them by their last frame's iterations, so that the 8 humanoids of a
+// SIMD group, which runs each chain until its slowest lane is done, tend to finish together).
+layout(binding = CROWDIK_TEXEL_BINDING + 8) uniform usamplerBuffer order_texels;
+// Outputs whose size is a multiple of 8 bytes are written as pairs of words (WordPair):
+// HumanoidStatus is 7 pairs, the poses of a humanoid 7 * joint_count words, written in pairs
+// when that is even.
 layout(std430, binding = 5) writeonly buffer Poses { JointPose poses[]; };
 layout(std430, binding = 5) writeonly buffer PosePairs { WordPair pose_pairs[]; };
 layout(std430, binding = 6) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
@@ -59,7 +65,6 @@ layout(push_constant) uniform Dispatch {
   uint terrain_samples_x, terrain_samples_z;
 };
 
-#define CROWDIK_UNROLL [[unroll]]
 #define CROWDIK_CHAIN_CAPACITY CROWDIK_MAX_RIG_CHAIN_JOINTS
 
 vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
@@ -161,39 +166,22 @@ vec4 leg_rotation[CROWDIK_MAX_LEGS];
 vec4 local_in[CROWDIK_MAX_RIG_JOINTS];
 HumanoidTarget target_in[CROWDIK_MAX_RIG_CHAINS];
 void ReadInputs() {
+  ReadWords(humanoid_texels, humanoid * 14u, 14u);
   float w[14];
-  CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k) {
-    uvec2 pair = Unpair(humanoid_pairs[humanoid * 7u + k]);
-    w[2u * k] = uintBitsToFloat(pair.x);
-    w[2u * k + 1u] = uintBitsToFloat(pair.y);
-  }
+  CROWDIK_UNROLL for (uint k = 0u; k < 14u; ++k) w[k] = uintBitsToFloat(read_words[k]);
   h = Humanoid(float[3](w[0], w[1], w[2]), w[3], float[4](w[4], w[5], w[6], w[7]),
                float[4](w[8], w[9], w[10], w[11]), w[12], w[13]);
-  uint first = humanoid * 13u;  // the ground state's first word
-  bool odd = (first & 1u) != 0u;
-  float s[14];
-  CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k) {
-    uvec2 pair = Unpair(state_pairs[first / 2u + k]);
-    s[2u * k] = uintBitsToFloat(pair.x);
-    s[2u * k + 1u] = uintBitsToFloat(pair.y);
-  }
-  CROWDIK_UNROLL for (uint k = 0u; k < 13u; ++k) s[k] = odd ? s[k + 1u] : s[k];
+  ReadWords(state_texels, humanoid * 13u, 13u);
+  float s[13];
+  CROWDIK_UNROLL for (uint k = 0u; k < 13u; ++k) s[k] = uintBitsToFloat(read_words[k]);
   state_in = GroundState(s[0], float[4](s[1], s[2], s[3], s[4]), float[4](s[5], s[6], s[7], s[8]),
                          float[4](s[9], s[10], s[11], s[12]));
-  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
-    uint k = (humanoid * info.joint_count + j) * 2u;
-    local_in[j] = uintBitsToFloat(uvec4(Unpair(local_pairs[k]), Unpair(local_pairs[k + 1u])));
-  }
+  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j)
+    local_in[j] = uintBitsToFloat(texelFetch(local_texels, int(humanoid * info.joint_count + j)));
   uint words = info.chain_count * 9u;
-  first = humanoid * words;
-  odd = (first & 1u) != 0u;
-  float t[CROWDIK_MAX_RIG_CHAINS * 9u + 2u];
-  CROWDIK_UNROLL for (uint k = 0u; k < (words + 2u) / 2u; ++k) {
-    uvec2 pair = Unpair(target_pairs[first / 2u + k]);
-    t[2u * k] = uintBitsToFloat(pair.x);
-    t[2u * k + 1u] = uintBitsToFloat(pair.y);
-  }
-  CROWDIK_UNROLL for (uint k = 0u; k < words; ++k) t[k] = odd ? t[k + 1u] : t[k];
+  ReadWords(target_texels, humanoid * words, words);
+  float t[CROWDIK_MAX_READ_WORDS];
+  CROWDIK_UNROLL for (uint k = 0u; k < words; ++k) t[k] = uintBitsToFloat(read_words[k]);
   CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
     uint b = c * 9u;
     target_in[c] = HumanoidTarget(float[3](t[b], t[b + 1u], t[b + 2u]), t[b + 3u],
@@ -265,13 +253,15 @@ bool TerrainCell(float x, float z) {
   precise float fz = gz - float(iz);
   c_fx = fx;
   c_fz = fz;
-  uint row = iz * info.terrain_samples_x + ix;
-  vec2 near = uintBitsToFloat(Unpair(height_pairs[row]));
-  vec2 far = uintBitsToFloat(Unpair(height_pairs[row + info.terrain_samples_x]));
-  c_h00 = near.x;
-  c_h10 = near.y;
-  c_h01 = far.x;
-  c_h11 = far.y;
+  uint row = iz * info.terrain_samples_x + ix, far_row = row + info.terrain_samples_x;
+  vec4 near = uintBitsToFloat(texelFetch(height_pair_texels, int(row >> 1u)));
+  vec4 far = uintBitsToFloat(texelFetch(height_pair_texels, int(far_row >> 1u)));
+  vec2 near_pair = (row & 1u) == 0u ? near.xy : near.zw;
+  vec2 far_pair = (far_row & 1u) == 0u ? far.xy : far.zw;
+  c_h00 = near_pair.x;
+  c_h10 = near_pair.y;
+  c_h01 = far_pair.x;
+  c_h11 = far_pair.y;
   return outside;
 }
 
@@ -541,8 +531,9 @@ void SolveChainOfRig(uint c) {
 }
 
 void main() {
-  humanoid = gl_GlobalInvocationID.x;
-  if (humanoid >= humanoid_count) return;
+  uint x = gl_GlobalInvocationID.x;
+  if (x >= humanoid_count) return;
+  humanoid = texelFetch(order_texels, int(x >> 2u))[x & 3u];
   LoadRig();
   info.terrain_origin_ws = float[3](terrain_origin_x, terrain_origin_y, terrain_origin_z);
   info.terrain_cell = terrain_cell;

@@ -7,6 +7,8 @@
 #include <chain_solver_shaped.spv.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <vector>
@@ -23,6 +25,10 @@ constexpr const char* kBindingNames[kBindingCount] = {"the chains", "the joints"
 constexpr std::uint64_t kRecordSize[kBindingCount] = {sizeof(Chain), sizeof(Joint),
                                                        sizeof(JointLimit), sizeof(JointPose),
                                                        sizeof(ChainStatus), sizeof(std::uint32_t)};
+
+// The inputs the shaped kernel reads as texel buffers (kernel.h).
+constexpr std::uint32_t kTexelInputs = 1u << kChains | 1u << kJoints | 1u << kLimits;
+constexpr std::uint64_t kTexelPadding = 16;  // one texel
 
 struct PushConstants {  // `Dispatch` in the kernel
   std::uint32_t order_first;
@@ -45,6 +51,26 @@ std::uint32_t IterationsPerDispatch(std::uint32_t joints) {
 // Specialisation constant ids of the shaped build (shaders/chain_solver.comp).
 constexpr std::uint32_t kShapeJointsId = 1, kShapeEffectorId = 2;
 constexpr std::uint32_t kShapeSide = CROWDIK_MAX_SHAPE_JOINTS + 1;  // of the pipeline table
+
+// Within a pipeline's run the chains are ordered by how they are likely to iterate, so that the
+// 8 chains of a SIMD group, which runs until its slowest chain is done, tend to finish together:
+// first the chains whose target lies beyond their reach (they stretch without iterating), then
+// by iteration cap. Only the speed depends on this order, never a result. Measured on the
+// bench's feature mix (4 joints): a group runs 11.7 iterations instead of 18.5.
+constexpr std::uint32_t kIterationClasses = 12;
+constexpr std::size_t kOrderWindow = 256;
+std::uint32_t IterationClass(std::span<const Joint> joints, const Chain& chain) {
+  if (chain.joint_count >= 2) {  // ValidateBatch kept the chain's joints inside the batch
+    const Joint* joint = joints.data() + chain.joint_offset;
+    const std::uint32_t effector = std::min(chain.effector, chain.joint_count - 1);
+    float reach = 0.0f;
+    for (std::uint32_t k = 0; k < effector; ++k)
+      reach += glm::length(joint[k + 1].position_ws - joint[k].position_ws);
+    if (glm::length(chain.target_position_ws - joint[0].position_ws) > reach) return 0;
+  }
+  return 1 + static_cast<std::uint32_t>(std::bit_width(std::min<std::uint32_t>(
+                 chain.max_iterations, CROWDIK_MAX_ITERATIONS)));  // 1 .. 11
+}
 
 std::string CheckShapes(std::span<const ChainShape> shapes) {
   for (std::size_t k = 0; k < shapes.size(); ++k) {
@@ -82,9 +108,12 @@ struct ChainSolver::Impl {
                ? pipeline_of[chain.joint_count * kShapeSide + chain.effector]
                : 0;
   }
-  // At least one record: a binding of size 0 is not allowed.
+  // At least one record: a binding of size 0 is not allowed. The shaped kernel reads the
+  // inputs as the texels that cover each record, one past the last record's at most
+  // (texel_words.glsl).
   Error Reserve(Binding binding, std::uint64_t records) {
-    return kernel.Reserve(binding, std::max<std::uint64_t>(records, 1) * kRecordSize[binding],
+    const std::uint64_t padding = (kTexelInputs >> binding & 1u) != 0 ? kTexelPadding : 0;
+    return kernel.Reserve(binding, std::max<std::uint64_t>(records, 1) * kRecordSize[binding] + padding,
                           binding == kPoses || binding == kStatuses);
   }
   Error Solve(const ChainBatch& batch, const ChainOutput& output);
@@ -98,11 +127,12 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
   if (!batch.limits.empty())
     std::memcpy(kernel.Mapped(kLimits), batch.limits.data(), batch.limits.size_bytes());
 
-  // Chunks: as many chains as fit the buffer limit and one dispatch's workgroup count.
-  const std::uint64_t max_chains = std::min(kernel.max_buffer_bytes / std::max(sizeof(Chain),
-                                                                         sizeof(ChainStatus)),
-                                            kernel.max_invocations);
-  const std::uint64_t max_joints = kernel.max_buffer_bytes / std::max(sizeof(Joint), sizeof(JointPose));
+  // Chunks: as many chains as fit the buffer limit (less the texel padding) and one dispatch's
+  // workgroup count.
+  const std::uint64_t room = kernel.max_buffer_bytes - std::min<std::uint64_t>(kernel.max_buffer_bytes, kTexelPadding);
+  const std::uint64_t max_chains =
+      std::min(room / std::max(sizeof(Chain), sizeof(ChainStatus)), kernel.max_invocations);
+  const std::uint64_t max_joints = room / std::max(sizeof(Joint), sizeof(JointPose));
   auto end_of = [&](std::size_t chain) {  // one past the chain's last joint, without overflow
     return std::uint64_t{batch.chains[chain].joint_offset} + batch.chains[chain].joint_count;
   };
@@ -134,9 +164,10 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     }
     timings.upload_ms += Milliseconds(start);
 
-    // The chunk's chains by pipeline (a counting sort of their indices into the order
-    // buffer). The longest chain and the highest iteration cap of each pipeline's run decide
-    // how many dispatches it takes: one, unless long chains iterate long.
+    // The chunk's chains by pipeline (a counting sort of their indices into the order buffer),
+    // then by iteration class within windows of each pipeline's run. The longest chain and the
+    // highest iteration cap of each pipeline's run decide how many dispatches it takes: one,
+    // unless long chains iterate long.
     std::vector<std::uint32_t> run_first(pipeline_count + 1, 0), most_joints(pipeline_count, 0),
         most_iterations(pipeline_count, 0);
     for (std::size_t k = first; k < last; ++k) {
@@ -148,10 +179,25 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
                                     std::min<std::uint32_t>(chain.max_iterations, CROWDIK_MAX_ITERATIONS));
     }
     for (std::uint32_t p = 0; p < pipeline_count; ++p) run_first[p + 1] += run_first[p];
-    auto* order = static_cast<std::uint32_t*>(kernel.Mapped(kOrder));
+    std::vector<std::uint32_t> by_pipeline(last - first);
     std::vector<std::uint32_t> next(run_first.begin(), run_first.end() - 1);
     for (std::size_t k = first; k < last; ++k)
-      order[next[PipelineOf(batch.chains[k])]++] = static_cast<std::uint32_t>(k - first);
+      by_pipeline[next[PipelineOf(batch.chains[k])]++] = static_cast<std::uint32_t>(k - first);
+    auto* order = static_cast<std::uint32_t*>(kernel.Mapped(kOrder));
+    for (std::uint32_t p = 0; p < pipeline_count; ++p)
+      for (std::size_t window = run_first[p]; window < run_first[p + 1]; window += kOrderWindow) {
+        const std::size_t end = std::min<std::size_t>(run_first[p + 1], window + kOrderWindow);
+        std::array<std::uint32_t, kIterationClasses + 1> place{};
+        std::array<std::uint8_t, kOrderWindow> classes;
+        for (std::size_t k = window; k < end; ++k) {
+          classes[k - window] = static_cast<std::uint8_t>(
+              IterationClass(batch.joints, batch.chains[first + by_pipeline[k]]));
+          ++place[classes[k - window] + 1u];
+        }
+        for (std::uint32_t i = 0; i < kIterationClasses; ++i) place[i + 1] += place[i];
+        for (std::size_t k = window; k < end; ++k)
+          order[window + place[classes[k - window]]++] = by_pipeline[k];
+      }
     std::vector<PushConstants> pushes;
     std::vector<std::uint32_t> pipeline_of_push;
     for (std::uint32_t p = 0; p < pipeline_count; ++p) {
@@ -208,7 +254,7 @@ std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSo
   const auto start = std::chrono::steady_clock::now();
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
-  error = impl->kernel.Create(c, {kChainSolverSpv, kBindingNames, 0, sizeof(PushConstants),
+  error = impl->kernel.Create(c, {kChainSolverSpv, kBindingNames, kTexelInputs, sizeof(PushConstants),
                                   desc.local_size, {}, desc.max_buffer_bytes});
   for (const ChainShape& shape : desc.shapes) {
     if (error) return nullptr;

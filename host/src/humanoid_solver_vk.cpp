@@ -1,6 +1,7 @@
 // The humanoid solver on a Vulkan device: a pipeline of shaders/humanoid_solver.comp
 // specialised for one rig (its words as specialisation constants, layout.h CROWDIK_SPEC_*), the
-// terrain's heights and one chunk of humanoids in eight storage buffers, one dispatch per chunk.
+// terrain's heights and one chunk of humanoids in eight storage buffers (the five inputs read as
+// texel buffers), one dispatch per chunk.
 #include "kernel.h"
 
 #include <humanoid_solver.spv.h>
@@ -17,14 +18,21 @@ namespace {
 // Buffer bindings of shaders/humanoid_solver.comp, in binding order.
 enum Binding : std::uint32_t {
   kHeights, kHumanoids, kLocals, kTargets, kStatesIn,
-  kPoses, kChainStatuses, kStatuses, kBindingCount
+  kPoses, kChainStatuses, kStatuses, kOrder, kBindingCount
 };
 constexpr const char* kBindingNames[kBindingCount] = {
     "the terrain heights (in pairs)", "the humanoids", "the local rotations", "the chain targets",
-    "the input ground states", "the output poses", "the chain statuses", "the humanoid statuses"};
+    "the input ground states", "the output poses", "the chain statuses", "the humanoid statuses",
+    "the humanoid order"};
 
+// The inputs, read by the kernel as texel buffers (kernel.h).
+constexpr std::uint32_t kTexelInputs = 1u << kHeights | 1u << kHumanoids | 1u << kLocals |
+                                       1u << kTargets | 1u << kStatesIn | 1u << kOrder;
 // Every binding gets a buffer, even for a rig without chains: a binding of size 0 is not allowed.
 constexpr std::uint64_t kMinBinding = 16;
+// A record may start anywhere in a texel: the kernel reads the texels that cover it, one past
+// the last record's texel at most (texel_words.glsl).
+constexpr std::uint64_t kTexelPadding = 16;
 
 struct PushConstants {  // `Dispatch` in the kernel: the terrain's grid is not part of the pipeline
   std::uint32_t humanoid_count;
@@ -71,10 +79,32 @@ std::vector<SpecConstant> ConstantsOf(const RigWords& words) {
   return constants;
 }
 
+// The order the kernel solves a chunk in (`order` in humanoid_solver.comp): within windows of
+// kOrderWindow humanoids, by their iterations in the last frame (a counting sort), so that the
+// humanoids of a SIMD group, which runs each chain until its slowest lane is done, tend to
+// finish together. Windows keep neighbours near each other in memory; a sort over the whole
+// crowd was measured to lose that and gain nothing. Only the speed depends on this order: a
+// humanoid's results never do. Measured on the bench's course walk (100,000 humanoids): a SIMD
+// group runs 32.3 chain iterations per frame instead of 37.6.
+constexpr std::size_t kOrderWindow = 256;
+constexpr std::uint32_t kMaxCost = 63;
+
+void OrderByCost(std::span<const std::uint8_t> cost, std::uint32_t* order) {
+  for (std::size_t window = 0; window < cost.size(); window += kOrderWindow) {
+    const std::size_t end = std::min(cost.size(), window + kOrderWindow);
+    std::array<std::uint32_t, kMaxCost + 2> next{};
+    for (std::size_t k = window; k < end; ++k) ++next[cost[k] + 1u];
+    for (std::uint32_t c = 0; c <= kMaxCost; ++c) next[c + 1] += next[c];
+    for (std::size_t k = window; k < end; ++k)
+      order[window + next[cost[k]]++] = static_cast<std::uint32_t>(k);
+  }
+}
+
 template <class T>
 void Copy(void* to, std::span<const T> from) {
   if (!from.empty()) std::memcpy(to, from.data(), from.size_bytes());
 }
+
 
 }  // namespace
 
@@ -87,6 +117,9 @@ struct HumanoidSolver::Impl {
   SolveTimings timings;
   double creation_ms = 0.0;
   bool poison_outputs = false;
+  // Each humanoid's FABRIK iterations (all chains, at most kMaxCost) in the last Solve, to
+  // order the next one: empty when there is none of the same size.
+  std::vector<std::uint8_t> last_cost;
 
   Impl(Context::Impl& context, const Rig& rig, bool poison)
       : c(context), rig_words(WordsOf(rig)), poison_outputs(poison) {}
@@ -137,22 +170,24 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
       std::max({joints * sizeof(JointPose), joints * sizeof(glm::quat), chains * sizeof(HumanoidTarget),
                 chains * sizeof(ChainStatus), sizeof(Humanoid), sizeof(HumanoidStatus)});
   const std::size_t chunk = static_cast<std::size_t>(
-      std::min<std::uint64_t>(kernel.max_buffer_bytes > 8 ? (kernel.max_buffer_bytes - 8) / per_humanoid : 0,
-                              kernel.max_invocations));  // 8: the pair padding
+      std::min<std::uint64_t>(kernel.max_buffer_bytes > kTexelPadding
+                                  ? (kernel.max_buffer_bytes - kTexelPadding) / per_humanoid
+                                  : 0,
+                              kernel.max_invocations));
   if (chunk == 0)
     return {"one humanoid needs " + std::to_string(per_humanoid) + " bytes in a buffer, more than the " +
             std::to_string(kernel.max_buffer_bytes) + " bytes one storage buffer may hold on " + c.info.name};
   for (std::size_t first = 0; first < total; first += chunk) {
     const std::size_t n = std::min(chunk, total - first);
     for (const auto& [binding, bytes, readback] :
-         {std::tuple{kHumanoids, n * sizeof(Humanoid), false},
+         {std::tuple{kHumanoids, n * sizeof(Humanoid) + kTexelPadding, false},
           std::tuple{kLocals, n * joints * sizeof(glm::quat), false},
-          // A word more: the kernel reads these in pairs of words (humanoid_solver.comp).
-          std::tuple{kTargets, n * chains * sizeof(HumanoidTarget) + 4, false},
-          std::tuple{kStatesIn, n * sizeof(GroundState) + 4, false},
+          std::tuple{kTargets, n * chains * sizeof(HumanoidTarget) + kTexelPadding, false},
+          std::tuple{kStatesIn, n * sizeof(GroundState) + kTexelPadding, false},
           std::tuple{kPoses, n * joints * sizeof(JointPose), true},
           std::tuple{kChainStatuses, n * chains * sizeof(ChainStatus), true},
-          std::tuple{kStatuses, n * sizeof(HumanoidStatus), true}})
+          std::tuple{kStatuses, n * sizeof(HumanoidStatus), true},
+          std::tuple{kOrder, n * sizeof(std::uint32_t) + kTexelPadding, false}})
       if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
         return e;
     auto start = std::chrono::steady_clock::now();
@@ -160,6 +195,12 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     Copy(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints));
     Copy(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains));
     Copy(kernel.Mapped(kStatesIn), batch.states.subspan(first, n));
+    auto* order = static_cast<std::uint32_t*>(kernel.Mapped(kOrder));
+    if (last_cost.size() == total) {
+      OrderByCost(std::span<const std::uint8_t>(last_cost).subspan(first, n), order);
+    } else {
+      for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
+    }
     if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
       std::memset(kernel.Mapped(kPoses), 0xff, n * joints * sizeof(JointPose));
       std::memset(kernel.Mapped(kChainStatuses), 0xff, n * chains * sizeof(ChainStatus));
@@ -183,6 +224,15 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     timings.readback_ms += Milliseconds(start);
     ++timings.chunks;
   }
+  // This frame's iterations, to order the next one (OrderByCost).
+  const auto start = std::chrono::steady_clock::now();
+  last_cost.resize(total);
+  for (std::size_t h = 0; h < total; ++h) {
+    std::uint32_t sum = 0;
+    for (std::size_t k = 0; k < chains; ++k) sum += output.chain_statuses[h * chains + k].iterations;
+    last_cost[h] = static_cast<std::uint8_t>(std::min(sum, kMaxCost));
+  }
+  timings.readback_ms += Milliseconds(start);
   return {};
 }
 
@@ -202,12 +252,12 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const R
   const std::span<const std::uint32_t> spirv =
       desc.int64_words && c.int64 ? std::span<const std::uint32_t>(kHumanoidSolverSpv)
                                   : std::span<const std::uint32_t>(kHumanoidSolver32Spv);
-  error = impl->kernel.Create(c, {spirv, kBindingNames, 0, sizeof(PushConstants), desc.local_size,
+  error = impl->kernel.Create(c, {spirv, kBindingNames, kTexelInputs, sizeof(PushConstants), desc.local_size,
                                   constants, desc.max_buffer_bytes});
   // The driver compiles the pipeline at its first dispatch (lavapipe: seconds for an unrolled
   // rig): run one here, for no humanoid, so that no Solve pays for it.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
-    error = impl->kernel.Reserve(binding, kMinBinding, binding >= kPoses);
+    error = impl->kernel.Reserve(binding, kMinBinding, binding >= kPoses && binding <= kStatuses);
   const PushConstants none{};
   if (!error) error = impl->kernel.Run(1, &none);
   if (error) return nullptr;

@@ -19,10 +19,11 @@ struct SpecConstant {
 };
 
 // A binding b flagged in KernelDesc::texel_bindings is bound twice: as a storage buffer at b and
-// as a uniform texel buffer of 4-word texels (VK_FORMAT_R32G32B32A32_UINT) at kTexelBinding + b.
-// llvmpipe reads a texel buffer without branching, a whole texel per lane in one load; a
-// storage buffer it reads word by word, with a branch per lane and per word (~4x the cost).
-constexpr std::uint32_t kTexelBinding = 16;
+// as a uniform texel buffer of 4-word texels (VK_FORMAT_R32G32B32A32_UINT) at
+// CROWDIK_TEXEL_BINDING + b (layout.h). llvmpipe reads a texel buffer without branching, a whole
+// texel per lane in one load; a storage buffer it reads word by word, with a branch per lane
+// and per word (~4x the cost).
+constexpr std::uint32_t kTexelBinding = CROWDIK_TEXEL_BINDING;
 
 struct KernelDesc {
   std::span<const std::uint32_t> spirv;

@@ -442,7 +442,7 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     Outputs out(set);
     const vk::Error error = solver->Solve(set.Batch(), out.View());
     REQUIRE(error);
-    CHECK_THAT(error.message, Catch::Contains("6800-byte buffer for the joint limits"));
+    CHECK_THAT(error.message, Catch::Contains("6816-byte buffer for the joint limits"));  // a texel of padding
   }
   SECTION("a chain longer than any chain may be refuses the batch, as on the CPU") {
     auto solver = MakeSolver(*context);

@@ -375,6 +375,41 @@ TEST_CASE("Rigs of 63 and 23 joints (odd counts: poses moved a word at a time) m
   }
 }
 
+TEST_CASE("The order a solver takes from the last frame changes no bit, even when the crowd changes between frames",
+          "[humanoid-equivalence]") {
+  // HumanoidSolver solves each frame in the order of the last one's iterations (within windows
+  // of 256). Here frame 2 is another crowd of the same size, in reverse, so that the order is
+  // stale; frame 3 is the first crowd again, with chunks of 700 humanoids (windows cut short).
+  auto context = MakeHumanoidContext();
+  const Rig rig_for = DefaultHumanoidRig();
+  vk::HumanoidSolverDesc desc;
+  desc.max_buffer_bytes = 700 * rig_for.joints.size() * sizeof(JointPose) + 16;
+  vk::Error error;
+  auto solver = vk::HumanoidSolver::Create(*context, rig_for, desc, error);
+  INFO(error.message);
+  REQUIRE(solver);
+  Rig rig = DefaultHumanoidRig();
+  const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.05f, 1.0f, 5, 0.15f, 0.3f);
+  terrain.Apply(rig.info);
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
+  std::vector<Walker> first = StairsWalkers(3000, 31), other = StairsWalkers(3000, 32);
+  std::reverse(other.begin(), other.end());
+  Side cpu_side(rig, first.size()), gpu_side(rig, first.size());
+  HumanoidDifference d;
+  for (int frame = 0; frame < 3; ++frame) {
+    Animation a;
+    AnimateCrowd(rig, terrain, frame == 1 ? other : first, 0.5f + static_cast<float>(frame) / 60.0f, 1.0f / 60.0f,
+                 a.humanoids, a.locals, a.targets);
+    SolveCpu(rig, terrain, a, cpu_side);
+    SolveVk(*solver, rig, terrain, a, gpu_side);
+    CHECK(solver->last_timings().chunks > 1);
+    d.Add(cpu_side, gpu_side);
+  }
+  std::printf("stale order: %zu humanoids, %zu poses differing, %zu chains, %zu statuses\n", d.humanoids,
+              d.poses_differing, d.chains_differing, d.statuses_differing);
+  RequireAgreement(*context, d);
+}
+
 TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terrain", "[humanoid-equivalence]") {
   auto context = MakeHumanoidContext();
   const Rig built_for = LoadShippedRig("humanoid_clavicle_arms.json");

@@ -42,6 +42,9 @@ namespace crowdik {
 // below this budget by construction: the chain kernel splits long solves over several
 // dispatches, and rigs whose humanoid solve could exceed it are refused (HumanoidLoopTrips).
 #define CROWDIK_LOOP_TRIP_BUDGET 49152u
+// The kernels read their inputs through uniform texel buffers too: storage buffer binding b is
+// also bound, as a texel buffer of 4-word texels, at CROWDIK_TEXEL_BINDING + b.
+#define CROWDIK_TEXEL_BINDING 16
 // Joint::limit value for "this joint has no limit".
 #define CROWDIK_NO_LIMIT 0xFFFFFFFFu
 

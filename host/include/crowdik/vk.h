@@ -69,9 +69,10 @@ struct ChainShape {
 struct ChainSolverDesc {
   std::uint32_t local_size = 64;  // workgroup size (a specialization constant)
   // Shapes to build a kernel of their own for, at creation. Chains of such a shape are solved
-  // by it, with every loop over their joints unrolled (lavapipe: ~3-4x faster than the generic
-  // kernel); the others by the generic kernel. Both give the same bits. Each shape costs a
-  // pipeline compile at creation (lavapipe: about a second; creation_ms() reports the total).
+  // by it, with every loop over their joints unrolled and their inputs read as texels
+  // (lavapipe: ~5x faster than the generic kernel); the others by the generic kernel. Both give
+  // the same bits. Each shape costs a pipeline compile at creation (lavapipe: 0.4-1 s for 4
+  // joints, ~3.5 s for 8, cold; creation_ms() reports the total).
   std::vector<ChainShape> shapes;
   // Largest buffer the solver allocates (0 = the device's maxStorageBufferRange, at most
   // 256 MiB). Batches that need more are solved in chunks.
@@ -140,7 +141,10 @@ struct HumanoidSolverDesc {
 // A solver is built for one rig: its pipeline has the rig's counts, topology and numbers as
 // constants (every loop unrolled), compiled at creation (lavapipe: 7-25 s on a 2-core VM), so
 // no Solve pays for it. The terrain goes to the device once, with SetTerrain; any terrain works
-// with the same pipeline. Buffers grow to the largest chunk seen. Not thread-safe.
+// with the same pipeline. Buffers grow to the largest chunk seen. Each Solve remembers every
+// humanoid's iteration count and solves the next batch of the same size in that order (so that
+// the humanoids of a SIMD group finish together): only the speed depends on it, never a
+// result. Not thread-safe.
 class HumanoidSolver {
  public:
   // Fails with "rig: ..." for a rig ValidateRig refuses, or with a Vulkan error.
