@@ -1,7 +1,11 @@
 find_package(VulkanHeaders REQUIRED)
 
-# volk (Debian ships its source, no library): compiled here, outside the warnings target.
-add_library(crowdik_volk OBJECT /usr/include/volk.c)
+# volk: Debian's libvulkan-volk-dev ships its source (volk.h, volk.c) with no CMake config or
+# pkg-config file, so the source is found on the include path and compiled here, outside the
+# warnings target.
+find_file(CROWDIK_VOLK_SOURCE volk.c PATH_SUFFIXES volk REQUIRED
+          DOC "volk.c of libvulkan-volk-dev (or any volk source tree)")
+add_library(crowdik_volk OBJECT ${CROWDIK_VOLK_SOURCE})
 set_target_properties(crowdik_volk PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(crowdik_volk PUBLIC VK_NO_PROTOTYPES)
 target_link_libraries(crowdik_volk PUBLIC Vulkan::Headers)

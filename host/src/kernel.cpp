@@ -50,6 +50,7 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
     device_max = std::min<std::uint64_t>(device_max, std::uint64_t{16} * limits.maxTexelBufferElements);
   max_buffer_bytes =
       desc.max_buffer_bytes == 0 ? device_max : std::min(desc.max_buffer_bytes, device_max);
+  device_max_bytes = device_max;
   max_invocations = std::uint64_t{c->properties.limits.maxComputeWorkGroupCount[0]} * local_size;
   std::vector<VkDescriptorSetLayoutBinding> bindings;
   for (std::uint32_t i = 0; i < binding_count; ++i) {
@@ -148,11 +149,23 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
   Buffer& b = buffers[binding];
   const bool texels = (texel_bindings >> binding & 1u) != 0;
   size = (size + 15) / 16 * 16;  // whole texels, for a texel view of the whole buffer
-  if (b.size >= size) return {};
   if (size > max_buffer_bytes)
     return {"the batch needs a " + std::to_string(size) + "-byte buffer for " + binding_names[binding] +
             " (binding " + std::to_string(binding) + "), more than the " + std::to_string(max_buffer_bytes) +
             " bytes one storage buffer may hold on " + c->info.name};
+  if (b.size >= size) return {};
+  // llvmpipe compiles a variant of the kernel for each "static state" of its texel buffers, and
+  // that state depends on the buffer's byte size: whether it is a power of two (pot_width) and
+  // whether its bits 8-15 are zero (lavapipe's buffer view size read as a texture's last_level).
+  // Measured: a crowd of 3 after one of 2 paid an 8 s compile inside Solve. A texel buffer is
+  // therefore a multiple of 64 KiB that is not a power of two, so that every size has the state
+  // of the warm-up dispatch at creation (up to the device's maximum).
+  if (texels) {
+    constexpr std::uint64_t kStep = 64 << 10;
+    std::uint64_t steps = std::max<std::uint64_t>((size + kStep - 1) / kStep, 3);
+    if (std::has_single_bit(steps)) ++steps;
+    if (steps * kStep <= device_max_bytes) size = steps * kStep;
+  }
   if (b.buffer != VK_NULL_HANDLE) {
     if (b.texels != VK_NULL_HANDLE) vkDestroyBufferView(c->device, b.texels, nullptr);
     vkDestroyBuffer(c->device, b.buffer, nullptr);

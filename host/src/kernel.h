@@ -73,6 +73,7 @@ class Kernel {
 
   std::uint64_t max_buffer_bytes = 0;
   std::uint64_t max_invocations = 0;  // per Run: maxComputeWorkGroupCount[0] * local_size
+  std::uint64_t device_max_bytes = 0;  // the device's limit (max_buffer_bytes: the caller's)
 
  private:
   struct Buffer {

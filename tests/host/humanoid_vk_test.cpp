@@ -40,9 +40,10 @@ std::unique_ptr<vk::Context> MakeHumanoidContext() {
 }
 
 std::unique_ptr<vk::HumanoidSolver> MakeHumanoidSolver(vk::Context& context,
-                                                      const Rig& rig = DefaultHumanoidRig()) {
+                                                      const Rig& rig = DefaultHumanoidRig(),
+                                                      const vk::HumanoidSolverDesc& desc = {}) {
   vk::Error error;
-  auto solver = vk::HumanoidSolver::Create(context, rig, {}, error);
+  auto solver = vk::HumanoidSolver::Create(context, rig, desc, error);
   INFO(error.message);
   REQUIRE(solver);
   return solver;
@@ -381,14 +382,10 @@ TEST_CASE("The order a solver takes from the last frame changes no bit, even whe
   // of 256). Here frame 2 is another crowd of the same size, in reverse, so that the order is
   // stale; frame 3 is the first crowd again, with chunks of 700 humanoids (windows cut short).
   auto context = MakeHumanoidContext();
-  const Rig rig_for = DefaultHumanoidRig();
-  vk::HumanoidSolverDesc desc;
-  desc.max_buffer_bytes = 700 * rig_for.joints.size() * sizeof(JointPose) + 16;
-  vk::Error error;
-  auto solver = vk::HumanoidSolver::Create(*context, rig_for, desc, error);
-  INFO(error.message);
-  REQUIRE(solver);
   Rig rig = DefaultHumanoidRig();
+  vk::HumanoidSolverDesc desc;
+  desc.max_buffer_bytes = 700 * rig.joints.size() * sizeof(JointPose) + 16;
+  auto solver = MakeHumanoidSolver(*context, rig, desc);
   const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.05f, 1.0f, 5, 0.15f, 0.3f);
   terrain.Apply(rig.info);
   REQUIRE_FALSE(solver->SetTerrain(terrain));
