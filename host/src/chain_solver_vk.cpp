@@ -28,7 +28,6 @@ constexpr std::uint64_t kRecordSize[kBindingCount] = {sizeof(Chain), sizeof(Join
 
 // The inputs the shaped kernel reads as texel buffers (kernel.h).
 constexpr std::uint32_t kTexelInputs = 1u << kChains | 1u << kJoints | 1u << kLimits;
-constexpr std::uint64_t kTexelPadding = 16;  // one texel
 
 struct PushConstants {  // `Dispatch` in the kernel
   std::uint32_t order_first;
@@ -108,12 +107,9 @@ struct ChainSolver::Impl {
                ? pipeline_of[chain.joint_count * kShapeSide + chain.effector]
                : 0;
   }
-  // At least one record: a binding of size 0 is not allowed. The shaped kernel reads the
-  // inputs as the texels that cover each record, one past the last record's at most
-  // (texel_words.glsl).
+  // At least one record: a binding of size 0 is not allowed.
   Error Reserve(Binding binding, std::uint64_t records) {
-    const std::uint64_t padding = (kTexelInputs >> binding & 1u) != 0 ? kTexelPadding : 0;
-    return kernel.Reserve(binding, std::max<std::uint64_t>(records, 1) * kRecordSize[binding] + padding,
+    return kernel.Reserve(binding, std::max<std::uint64_t>(records, 1) * kRecordSize[binding],
                           binding == kPoses || binding == kStatuses);
   }
   Error Solve(const ChainBatch& batch, const ChainOutput& output);
@@ -199,7 +195,7 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
           order[window + place[classes[k - window]]++] = by_pipeline[k];
       }
     std::vector<PushConstants> pushes;
-    std::vector<std::uint32_t> pipeline_of_push;
+    std::vector<Kernel::Dispatch> dispatches;  // their push constants pointed at once all are made
     for (std::uint32_t p = 0; p < pipeline_count; ++p) {
       if (run_first[p + 1] == run_first[p]) continue;
       const std::uint32_t step = IterationsPerDispatch(most_joints[p]);
@@ -208,13 +204,11 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
         pushes.push_back({run_first[p], run_first[p + 1] - run_first[p],
                           static_cast<std::uint32_t>(joint_base),
                           static_cast<std::uint32_t>(batch.limits.size()), begin, begin + step});
-        pipeline_of_push.push_back(p);
+        dispatches.push_back({p, pushes.back().order_count, nullptr});
         begin += step;
       } while (begin < most_iterations[p]);
     }
-    std::vector<Kernel::Dispatch> dispatches;
-    for (std::size_t k = 0; k < pushes.size(); ++k)
-      dispatches.push_back({pipeline_of_push[k], pushes[k].order_count, &pushes[k]});
+    for (std::size_t k = 0; k < pushes.size(); ++k) dispatches[k].push = &pushes[k];
     start = std::chrono::steady_clock::now();
     if (Error e = kernel.Run(dispatches)) return e;
     timings.dispatches += static_cast<std::uint32_t>(dispatches.size());

@@ -30,9 +30,6 @@ constexpr std::uint32_t kTexelInputs = 1u << kHeights | 1u << kHumanoids | 1u <<
                                        1u << kTargets | 1u << kStatesIn | 1u << kOrder;
 // Every binding gets a buffer, even for a rig without chains: a binding of size 0 is not allowed.
 constexpr std::uint64_t kMinBinding = 16;
-// A record may start anywhere in a texel: the kernel reads the texels that cover it, one past
-// the last record's texel at most (texel_words.glsl).
-constexpr std::uint64_t kTexelPadding = 16;
 
 struct PushConstants {  // `Dispatch` in the kernel: the terrain's grid is not part of the pipeline
   std::uint32_t humanoid_count;
@@ -180,14 +177,14 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
   for (std::size_t first = 0; first < total; first += chunk) {
     const std::size_t n = std::min(chunk, total - first);
     for (const auto& [binding, bytes, readback] :
-         {std::tuple{kHumanoids, n * sizeof(Humanoid) + kTexelPadding, false},
+         {std::tuple{kHumanoids, n * sizeof(Humanoid), false},
           std::tuple{kLocals, n * joints * sizeof(glm::quat), false},
-          std::tuple{kTargets, n * chains * sizeof(HumanoidTarget) + kTexelPadding, false},
-          std::tuple{kStatesIn, n * sizeof(GroundState) + kTexelPadding, false},
+          std::tuple{kTargets, n * chains * sizeof(HumanoidTarget), false},
+          std::tuple{kStatesIn, n * sizeof(GroundState), false},
           std::tuple{kPoses, n * joints * sizeof(JointPose), true},
           std::tuple{kChainStatuses, n * chains * sizeof(ChainStatus), true},
           std::tuple{kStatuses, n * sizeof(HumanoidStatus), true},
-          std::tuple{kOrder, n * sizeof(std::uint32_t) + kTexelPadding, false}})
+          std::tuple{kOrder, n * sizeof(std::uint32_t), false}})
       if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
         return e;
     auto start = std::chrono::steady_clock::now();

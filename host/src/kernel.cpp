@@ -148,6 +148,7 @@ Error Kernel::AddPipeline(std::span<const std::uint32_t> spirv,
 Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) {
   Buffer& b = buffers[binding];
   const bool texels = (texel_bindings >> binding & 1u) != 0;
+  if (texels) size += kTexelPadding;
   size = (size + 15) / 16 * 16;  // whole texels, for a texel view of the whole buffer
   if (size > max_buffer_bytes)
     return {"the batch needs a " + std::to_string(size) + "-byte buffer for " + binding_names[binding] +

@@ -24,6 +24,10 @@ struct SpecConstant {
 // texel per lane in one load; a storage buffer it reads word by word, with a branch per lane
 // and per word (~4x the cost).
 constexpr std::uint32_t kTexelBinding = CROWDIK_TEXEL_BINDING;
+// A record may start anywhere in a texel, and the kernels read the texels that cover it, one
+// past the last record's texel at most (shaders/texel_words.glsl): Reserve gives every texel
+// binding this much more than asked for. Chunks must leave room for it.
+constexpr std::uint64_t kTexelPadding = 16;
 
 struct KernelDesc {
   std::span<const std::uint32_t> spirv;
@@ -53,8 +57,8 @@ class Kernel {
   Error AddPipeline(std::span<const std::uint32_t> spirv, std::span<const SpecConstant> constants,
                     std::uint32_t& index);
   // Makes `binding` hold at least `size` bytes (keeping a larger buffer from an earlier call),
-  // rounded up to a whole texel; `readback` buffers prefer host-cached memory. Fails past
-  // max_buffer_bytes.
+  // plus kTexelPadding for a texel binding, rounded up to a whole texel; `readback` buffers
+  // prefer host-cached memory. Fails past max_buffer_bytes.
   Error Reserve(std::uint32_t binding, std::uint64_t size, bool readback);
   void* Mapped(std::uint32_t binding) const { return buffers[binding].mapped; }
   // One dispatch: `invocations` invocations of a pipeline with these push constants.
