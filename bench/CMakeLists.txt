@@ -7,6 +7,6 @@ target_link_libraries(crowdik_bench PRIVATE crowdik::vk CLI11::CLI11 nlohmann_js
   PkgConfig::CAIRO crowdik_warnings)
 if(CROWDIK_BUILD_TESTS)
   # Proves the benchmark runs and its kernel output matches; asserts nothing about time.
-  add_test(NAME bench_smoke COMMAND crowdik_bench --sizes 1000 --joints 4 --humanoids 200 --runs 1
+  add_test(NAME bench_smoke COMMAND crowdik_bench --sizes 1000 --joints 4 --humanoids 200 --reaching 200 --runs 1
            --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json --plot ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.png)
 endif()

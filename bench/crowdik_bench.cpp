@@ -92,6 +92,60 @@ bool SameBytes(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
+// Both hands of every humanoid reach for a target 0.3 m above where the walk puts them, IK
+// weight 1: the humanoid solver then runs its full pipeline, the arms' FABRIK included (a walk
+// whose arms weigh 0 runs the pipeline without it: vk::HumanoidSolver).
+void ReachWithArms(const Rig& rig, std::vector<HumanoidTarget>& targets) {
+  const std::size_t chains = rig.chains.size();
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    if (rig.chains[k % chains].role == CROWDIK_ROLE_ARM) {
+      targets[k].position_ws.y += 0.3f;
+      targets[k].weight = 1.0f;
+    }
+}
+
+// One humanoid row: `size` walkers on the course, round r solving frame 60 + r of the walk (the
+// humanoid solver orders each frame by the one before, so a round must not repeat the frame it
+// last solved). Returns false (with the message printed) on a Vulkan error.
+bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terrain, std::uint32_t size,
+                 bool reaching, int runs, unsigned cores, Row& row) {
+  CrowdDesc crowd_desc;
+  crowd_desc.count = size;
+  crowd_desc.seed = 7;
+  const std::vector<Walker> walkers = MakeCrowd(crowd_desc);
+  std::vector<Humanoid> humanoids;
+  std::vector<glm::quat> locals;
+  std::vector<HumanoidTarget> targets;
+  const std::vector<GroundState> states(size, GroundState{});
+  const auto frame = [&](int r) {  // resizes nothing after the first call: `batch` stays valid
+    AnimateCrowd(rig, terrain, walkers, 1.0f + static_cast<float>(r) / 60.0f, 1.0f / 60.0f,
+                 humanoids, locals, targets);
+    if (reaching) ReachWithArms(rig, targets);
+  };
+  frame(0);
+  const HumanoidBatch batch{&rig, &terrain, humanoids, locals, targets, states};
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  std::vector<JointPose> cpu_poses(size * joints), gpu_poses(size * joints);
+  std::vector<ChainStatus> cpu_chains(size * chains), gpu_chains(size * chains);
+  std::vector<HumanoidStatus> cpu_status(size), gpu_status(size);
+  const HumanoidOutput cpu_out{cpu_poses, cpu_chains, cpu_status};
+  const HumanoidOutput gpu_out{gpu_poses, gpu_chains, gpu_status};
+  Timing t;
+  if (!Measure(runs, cores, t, frame,
+               [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
+               [&](double& dispatch_s) {
+                 vk::Error e = solver.Solve(batch, gpu_out);
+                 dispatch_s = solver.last_timings().dispatch_ms * 1e-3;
+                 return e;
+               }))
+    return false;
+  const bool matched = SameBytes(cpu_poses, gpu_poses) && SameBytes(cpu_chains, gpu_chains) &&
+                       SameBytes(cpu_status, gpu_status);
+  row = {reaching ? "humanoids reaching" : "humanoids", size, static_cast<std::uint32_t>(joints), Median(t.cpu_1),
+         Median(t.cpu_all), Median(t.dispatch), Median(t.end_to_end), matched};
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -100,6 +154,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> joint_counts{4, 8};
   // The seed paper's crowd sizes, then crowds.
   std::vector<std::uint32_t> humanoid_sizes{1, 50, 100, 150, 200, 1000, 10000, 100000, 1000000};
+  std::vector<std::uint32_t> reaching_sizes{10000, 100000};
   int runs = 5;
   std::string json_path = "crowdik_bench.json";
   std::string plot_path = "crowdik_bench.png";
@@ -112,13 +167,15 @@ int main(int argc, char** argv) {
   app.add_flag("--no-humanoids", no_humanoids, "Skip the humanoid rows");
   app.add_option("--joints", joint_counts, "Joints per chain")->delimiter(',')->check(CLI::Range(2, CROWDIK_MAX_JOINTS));
   app.add_option("--humanoids", humanoid_sizes, "Crowd sizes")->delimiter(',')->check(CLI::Range(1u, 100000000u));
+  app.add_option("--reaching", reaching_sizes, "Crowd sizes with both hands reaching for a target")
+      ->delimiter(',')->check(CLI::Range(1u, 100000000u));
   app.add_option("--runs", runs, "Runs per cell (the median is reported; 3 at most past 100k)")->check(CLI::Range(1, 101));
   app.add_option("--json", json_path, "Where to write the results");
   app.add_option("--plot", plot_path, "Where to write the humanoid plot (PNG)");
   app.add_option("--device", device.device_name, "Use the device whose name contains this");
   CLI11_PARSE(app, argc, argv);
   if (no_chains) sizes.clear();
-  if (no_humanoids) humanoid_sizes.clear();
+  if (no_humanoids) humanoid_sizes.clear(), reaching_sizes.clear();
 
   vk::Error error;
   auto context = vk::Context::Create(device, error);
@@ -192,13 +249,6 @@ int main(int argc, char** argv) {
       PrintRow(rows.back());
     }
 
-  if (!humanoid_sizes.empty()) {
-    std::printf("\nHumanoids per second (and time per frame): one frame of a crowd walking the\n"
-                "stairs-and-slopes course, full solve (FK, grounding, 2 legs, spine, 2 arms):\n\n");
-    std::printf("| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
-                cores, cores);
-    std::printf("|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
-  }
   Rig rig = DefaultHumanoidRig();
   const Terrain terrain = CourseTerrain();
   terrain.Apply(rig.info);
@@ -206,43 +256,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
     return 1;
   }
-  for (const std::uint32_t size : humanoid_sizes) {
-    CrowdDesc crowd_desc;
-    crowd_desc.count = size;
-    crowd_desc.seed = 7;
-    const std::vector<Walker> walkers = MakeCrowd(crowd_desc);
-    std::vector<Humanoid> humanoids;
-    std::vector<glm::quat> locals;
-    std::vector<HumanoidTarget> targets;
-    const std::vector<GroundState> states(size, GroundState{});
-    AnimateCrowd(rig, terrain, walkers, 1.0f, 1.0f / 60.0f, humanoids, locals, targets);
-    const HumanoidBatch batch{&rig, &terrain, humanoids, locals, targets, states};
-    const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
-    std::vector<JointPose> cpu_poses(size * joints), gpu_poses(size * joints);
-    std::vector<ChainStatus> cpu_chains(size * chains), gpu_chains(size * chains);
-    std::vector<HumanoidStatus> cpu_status(size), gpu_status(size);
-    const HumanoidOutput cpu_out{cpu_poses, cpu_chains, cpu_status};
-    const HumanoidOutput gpu_out{gpu_poses, gpu_chains, gpu_status};
-    Timing t;
-    // Round r solves frame 60 + r of the walk: the humanoid solver orders each frame by the one
-    // before (HumanoidSolver), so a round must not repeat the frame it last solved.
-    const auto frame = [&](int r) {  // resizes nothing after the first call: `batch` stays valid
-      AnimateCrowd(rig, terrain, walkers, 1.0f + static_cast<float>(r) / 60.0f, 1.0f / 60.0f,
-                   humanoids, locals, targets);
-    };
-    if (!Measure(runs_for(size), cores, t, frame,
-                 [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
-                 [&](double& dispatch_s) {
-                   vk::Error e = humanoid_solver->Solve(batch, gpu_out);
-                   dispatch_s = humanoid_solver->last_timings().dispatch_ms * 1e-3;
-                   return e;
-                 }))
-      return 1;
-    const bool matched = SameBytes(cpu_poses, gpu_poses) && SameBytes(cpu_chains, gpu_chains) &&
-                         SameBytes(cpu_status, gpu_status);
-    rows.push_back({"humanoids", size, static_cast<std::uint32_t>(joints), Median(t.cpu_1),
-                    Median(t.cpu_all), Median(t.dispatch), Median(t.end_to_end), matched});
-    PrintRow(rows.back());
+  for (const bool reaching : {false, true}) {
+    const std::vector<std::uint32_t>& crowd_sizes = reaching ? reaching_sizes : humanoid_sizes;
+    if (crowd_sizes.empty()) continue;
+    std::printf(reaching ? "\nThe same with both hands reaching for a target 0.3 m above the walk's, IK\n"
+                           "weight 1 (every humanoid on the full pipeline, both arms solved):\n\n"
+                         : "\nHumanoids per second (and time per frame): one frame of a crowd walking the\n"
+                           "stairs-and-slopes course, full solve (FK, grounding, 2 legs, spine; the arms\n"
+                           "where the walk swings them, IK weight 0):\n\n");
+    std::printf("| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
+                cores, cores);
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
+    for (const std::uint32_t size : crowd_sizes) {
+      rows.push_back({});
+      if (!HumanoidRow(*humanoid_solver, rig, terrain, size, reaching, runs_for(size), cores, rows.back()))
+        return 1;
+      PrintRow(rows.back());
+    }
   }
 
   nlohmann::json out;

@@ -29,6 +29,12 @@ uvec2 Pair(uvec2 v) { return v; }
 #include "rig_constants.glsl"
 
 layout(local_size_x_id = 0) in;
+// false: the pipeline for humanoids whose arm targets all have IK weight 0 (the host sends no
+// other here). Their arms are not solved either way (SolveRigChain, PullSubBase), but llvmpipe
+// runs the code of an `if` under a mask even when no lane takes it, so the arms' FABRIK cost a
+// group as much as a solve; here it is compiled out. Measured: the course walk's 100,000
+// humanoids 255 -> 115 ms per dispatch, the same bits.
+layout(constant_id = CROWDIK_SPEC_ARM_IK) const bool kArmIk = true;
 
 #define CROWDIK_UNROLL [[unroll]]
 #define CROWDIK_MAX_READ_WORDS (CROWDIK_MAX_RIG_CHAINS * 9u)  // a humanoid's targets
@@ -43,9 +49,10 @@ layout(binding = CROWDIK_TEXEL_BINDING + 1) uniform usamplerBuffer humanoid_texe
 layout(binding = CROWDIK_TEXEL_BINDING + 2) uniform usamplerBuffer local_texels;
 layout(binding = CROWDIK_TEXEL_BINDING + 3) uniform usamplerBuffer target_texels;
 layout(binding = CROWDIK_TEXEL_BINDING + 4) uniform usamplerBuffer state_texels;
-// The order of the humanoids, four indices to a texel: invocation x solves humanoid order[x]
-// (HumanoidSolver sorts them by their last frame's iterations, so that the 8 humanoids of a
-// SIMD group, which runs each chain until its slowest lane is done, tend to finish together).
+// The order of the humanoids, four indices to a texel: invocation x solves humanoid
+// order[order_first + x] (HumanoidSolver puts those for each pipeline together and sorts them
+// by their last frame's iterations, so that the 8 humanoids of a SIMD group, which runs each
+// chain until its slowest lane is done, tend to finish together).
 layout(binding = CROWDIK_TEXEL_BINDING + 8) uniform usamplerBuffer order_texels;
 // Outputs whose size is a multiple of 8 bytes are written as pairs of words (WordPair):
 // HumanoidStatus is 7 pairs, the poses of a humanoid 7 * joint_count words, written in pairs
@@ -55,11 +62,11 @@ layout(std430, binding = 5) writeonly buffer PosePairs { WordPair pose_pairs[]; 
 layout(std430, binding = 6) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
 layout(std430, binding = 7) writeonly buffer Statuses { WordPair status_pairs[]; };
 
-// This dispatch solves humanoids[0 .. humanoid_count) of the buffers, on the terrain whose
-// grid (RigInfo's terrain fields) comes here rather than as constants: one pipeline per rig
-// serves every terrain.
+// This dispatch solves the humanoids order[order_first .. order_first + order_count) of the
+// buffers, on the terrain whose grid (RigInfo's terrain fields) comes here rather than as
+// constants: one pipeline per rig serves every terrain.
 layout(push_constant) uniform Dispatch {
-  uint humanoid_count;
+  uint order_first, order_count;
   float terrain_origin_x, terrain_origin_y, terrain_origin_z;
   float terrain_cell;
   uint terrain_samples_x, terrain_samples_z;
@@ -464,7 +471,7 @@ vec3 PullSubBase() {
     RigChain rc = rig_chains[c];
     if (rc.role == CROWDIK_ROLE_ARM) {
       HumanoidTarget target = Target(c);
-      precise float w = rc.weight * target.weight;
+      precise float w = kArmIk ? rc.weight * target.weight : 0.0;
       if (w > 0.0) {
         float arm_reach = Reach(rc);
         precise vec3 to_target = V3(target.position_ws) - bp[rc.joint[0]];
@@ -513,7 +520,7 @@ void SolveChainOfRig(uint c) {
   vec3 position = V3(target.position_ws);
   vec4 rotation = QuatNormalize(Q4(target.rotation_ws));
   float orientation_weight = target.rotation_weight;
-  float ik_weight = target.weight;
+  float ik_weight = role == CROWDIK_ROLE_ARM && !kArmIk ? 0.0 : target.weight;
   if (role == CROWDIK_ROLE_LEG) {
     position = leg_target[c];
     rotation = leg_rotation[c];
@@ -532,7 +539,8 @@ void SolveChainOfRig(uint c) {
 
 void main() {
   uint x = gl_GlobalInvocationID.x;
-  if (x >= humanoid_count) return;
+  if (x >= order_count) return;
+  x += order_first;
   humanoid = texelFetch(order_texels, int(x >> 2u))[x & 3u];
   LoadRig();
   info.terrain_origin_ws = float[3](terrain_origin_x, terrain_origin_y, terrain_origin_z);

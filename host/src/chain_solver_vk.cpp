@@ -248,17 +248,19 @@ std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSo
   const auto start = std::chrono::steady_clock::now();
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
-  error = impl->kernel.Create(c, {kChainSolverSpv, kBindingNames, kTexelInputs, sizeof(PushConstants),
-                                  desc.local_size, {}, desc.max_buffer_bytes});
-  for (const ChainShape& shape : desc.shapes) {
-    if (error) return nullptr;
-    const SpecConstant constants[] = {{kShapeJointsId, shape.joint_count},
-                                      {kShapeEffectorId, shape.effector}};
-    std::uint32_t index = 0;
-    error = impl->kernel.AddPipeline(kChainSolverShapedSpv, constants, index);
-    impl->pipeline_of[shape.joint_count * kShapeSide + shape.effector] = index;
+  // Pipeline 0: the generic kernel; 1 + s: shape s.
+  std::vector<std::array<SpecConstant, 2>> constants;
+  std::vector<PipelineDesc> pipelines{{kChainSolverSpv, {}}};
+  for (const ChainShape& shape : desc.shapes)
+    constants.push_back({SpecConstant{kShapeJointsId, shape.joint_count}, SpecConstant{kShapeEffectorId, shape.effector}});
+  for (std::size_t s = 0; s < desc.shapes.size(); ++s) {
+    pipelines.push_back({kChainSolverShapedSpv, constants[s]});
+    impl->pipeline_of[desc.shapes[s].joint_count * kShapeSide + desc.shapes[s].effector] =
+        static_cast<std::uint32_t>(s + 1);
   }
-  impl->pipeline_count = static_cast<std::uint32_t>(desc.shapes.size() + 1);
+  error = impl->kernel.Create(c, {pipelines, kBindingNames, kTexelInputs, sizeof(PushConstants),
+                                  desc.local_size, desc.max_buffer_bytes});
+  impl->pipeline_count = static_cast<std::uint32_t>(pipelines.size());
   // The driver compiles a pipeline at its first dispatch (lavapipe: 0.1-0.6 s for the generic
   // kernel, seconds for a shaped one): run each here, for no chain, so that no Solve pays.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)

@@ -1,7 +1,7 @@
-// The humanoid solver on a Vulkan device: a pipeline of shaders/humanoid_solver.comp
-// specialised for one rig (its words as specialisation constants, layout.h CROWDIK_SPEC_*), the
-// terrain's heights and one chunk of humanoids in eight storage buffers (the five inputs read as
-// texel buffers), one dispatch per chunk.
+// The humanoid solver on a Vulkan device: pipelines of shaders/humanoid_solver.comp specialised
+// for one rig (its words as specialisation constants, layout.h CROWDIK_SPEC_*; one with the arms'
+// solve, one without), the terrain's heights and one chunk of humanoids in nine buffers (the
+// inputs and the order read as texel buffers), one dispatch per chunk and pipeline.
 #include "kernel.h"
 
 #include <humanoid_solver.spv.h>
@@ -32,7 +32,7 @@ constexpr std::uint32_t kTexelInputs = 1u << kHeights | 1u << kHumanoids | 1u <<
 constexpr std::uint64_t kMinBinding = 16;
 
 struct PushConstants {  // `Dispatch` in the kernel: the terrain's grid is not part of the pipeline
-  std::uint32_t humanoid_count;
+  std::uint32_t order_first, order_count;
   float terrain_origin_x, terrain_origin_y, terrain_origin_z;
   float terrain_cell;
   std::uint32_t terrain_samples_x, terrain_samples_z;
@@ -97,6 +97,18 @@ void OrderByCost(std::span<const std::uint8_t> cost, std::uint32_t* order) {
   }
 }
 
+// The two pipelines of a rig with arms (CROWDIK_SPEC_ARM_IK): the full solve, and the one for
+// humanoids whose arms are idle (no arm target weight above 0), which gives them the same bits
+// without running the arms' FABRIK under a mask.
+enum Pipeline : std::uint32_t { kFullPipeline, kIdleArmsPipeline };
+
+std::vector<std::uint32_t> ArmChains(const Rig& rig) {
+  std::vector<std::uint32_t> arms;
+  for (std::uint32_t c = 0; c < rig.chains.size(); ++c)
+    if (rig.chains[c].role == CROWDIK_ROLE_ARM) arms.push_back(c);
+  return arms;
+}
+
 template <class T>
 void Copy(void* to, std::span<const T> from) {
   if (!from.empty()) std::memcpy(to, from.data(), from.size_bytes());
@@ -114,13 +126,19 @@ struct HumanoidSolver::Impl {
   SolveTimings timings;
   double creation_ms = 0.0;
   bool poison_outputs = false;
+  // The rig's arm chains when kIdleArmsPipeline exists (asked for, and the rig has arms).
+  std::vector<std::uint32_t> arm_chains;
   // Each humanoid's FABRIK iterations (all chains, at most kMaxCost) in the last Solve, to
   // order the next one: empty when there is none of the same size.
   std::vector<std::uint8_t> last_cost;
+  std::vector<std::uint32_t> by_cost;  // a chunk's order before the pipelines' parts are made
+  std::vector<std::uint8_t> arms_idle;  // per humanoid of a chunk: no arm target weighs above 0
 
-  Impl(Context::Impl& context, const Rig& rig, bool poison)
-      : c(context), rig_words(WordsOf(rig)), poison_outputs(poison) {}
+  Impl(Context::Impl& context, const Rig& rig, const HumanoidSolverDesc& desc)
+      : c(context), rig_words(WordsOf(rig)), poison_outputs(desc.poison_outputs),
+        arm_chains(desc.idle_arms_pipeline ? ArmChains(rig) : std::vector<std::uint32_t>{}) {}
   Error SetTerrain(const Terrain& t);
+  std::uint32_t Order(const HumanoidBatch& batch, std::size_t first, std::size_t n);
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
 };
 
@@ -142,6 +160,36 @@ Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
   return {};
 }
 
+// Writes the order of the chunk batch[first, first + n) into the order buffer: the humanoids
+// whose arms are idle first (when there is a pipeline for them), then the others, each part by its last
+// frame's cost (OrderByCost) where there is one. Returns the size of the first part.
+std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_t first, std::size_t n) {
+  by_cost.resize(n);
+  if (last_cost.size() == batch.humanoids.size()) {
+    OrderByCost(std::span<const std::uint8_t>(last_cost).subspan(first, n), by_cost.data());
+  } else {
+    for (std::size_t k = 0; k < n; ++k) by_cost[k] = static_cast<std::uint32_t>(k);
+  }
+  auto* order = static_cast<std::uint32_t*>(kernel.Mapped(kOrder));
+  if (arm_chains.empty()) {
+    std::copy(by_cost.begin(), by_cost.end(), order);
+    return 0;
+  }
+  const std::size_t chains = batch.rig->chains.size();
+  const HumanoidTarget* targets = batch.targets.data() + first * chains;
+  arms_idle.resize(n);
+  for (std::size_t h = 0; h < n; ++h)
+    arms_idle[h] = std::none_of(arm_chains.begin(), arm_chains.end(),
+                                [t = targets + h * chains](std::uint32_t arm) { return t[arm].weight > 0.0f; });
+  std::uint32_t idle = 0;
+  for (std::uint32_t h : by_cost)
+    if (arms_idle[h]) order[idle++] = h;
+  std::uint32_t busy = idle;
+  for (std::uint32_t h : by_cost)
+    if (!arms_idle[h]) order[busy++] = h;
+  return idle;
+}
+
 Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
   timings = {};
   // The same object with the grid it had: a grid resized in place would read past the heights.
@@ -158,7 +206,7 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   const std::size_t total = batch.humanoids.size();
   if (total == 0) return {};
-  const PushConstants grid{0, rig.info.terrain_origin_ws.x, rig.info.terrain_origin_ws.y,
+  const PushConstants grid{0, 0, rig.info.terrain_origin_ws.x, rig.info.terrain_origin_ws.y,
                            rig.info.terrain_origin_ws.z, rig.info.terrain_cell,
                            rig.info.terrain_samples_x, rig.info.terrain_samples_z};
 
@@ -192,12 +240,7 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     Copy(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints));
     Copy(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains));
     Copy(kernel.Mapped(kStatesIn), batch.states.subspan(first, n));
-    auto* order = static_cast<std::uint32_t*>(kernel.Mapped(kOrder));
-    if (last_cost.size() == total) {
-      OrderByCost(std::span<const std::uint8_t>(last_cost).subspan(first, n), order);
-    } else {
-      for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
-    }
+    const std::uint32_t idle = Order(batch, first, n);
     if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
       std::memset(kernel.Mapped(kPoses), 0xff, n * joints * sizeof(JointPose));
       std::memset(kernel.Mapped(kChainStatuses), 0xff, n * chains * sizeof(ChainStatus));
@@ -206,10 +249,16 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     timings.upload_ms += Milliseconds(start);
 
     start = std::chrono::steady_clock::now();
-    PushConstants push = grid;
-    push.humanoid_count = static_cast<std::uint32_t>(n);
-    if (Error e = kernel.Run(push.humanoid_count, &push)) return e;
-    ++timings.dispatches;
+    const std::uint32_t count = static_cast<std::uint32_t>(n);
+    PushConstants idle_push = grid, full_push = grid;
+    idle_push.order_count = idle;
+    full_push.order_first = idle;
+    full_push.order_count = count - idle;
+    std::vector<Kernel::Dispatch> dispatches;
+    if (idle > 0) dispatches.push_back({kIdleArmsPipeline, idle, &idle_push});
+    if (idle < count) dispatches.push_back({kFullPipeline, count - idle, &full_push});
+    if (Error e = kernel.Run(dispatches)) return e;
+    timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
     timings.dispatch_ms += Milliseconds(start);
 
     start = std::chrono::steady_clock::now();
@@ -244,19 +293,25 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const R
   }
   const auto start = std::chrono::steady_clock::now();
   Context::Impl& c = context.impl();
-  auto impl = std::make_unique<Impl>(c, rig, desc.poison_outputs);
-  const std::vector<SpecConstant> constants = ConstantsOf(impl->rig_words);
+  auto impl = std::make_unique<Impl>(c, rig, desc);
+  std::vector<SpecConstant> full_constants = ConstantsOf(impl->rig_words);
+  std::vector<SpecConstant> idle_constants = full_constants;
+  full_constants.push_back({CROWDIK_SPEC_ARM_IK, 1});
+  idle_constants.push_back({CROWDIK_SPEC_ARM_IK, 0});
   const std::span<const std::uint32_t> spirv =
       desc.int64_words && c.int64 ? std::span<const std::uint32_t>(kHumanoidSolverSpv)
                                   : std::span<const std::uint32_t>(kHumanoidSolver32Spv);
-  error = impl->kernel.Create(c, {spirv, kBindingNames, kTexelInputs, sizeof(PushConstants), desc.local_size,
-                                  constants, desc.max_buffer_bytes});
-  // The driver compiles the pipeline at its first dispatch (lavapipe: seconds for an unrolled
-  // rig): run one here, for no humanoid, so that no Solve pays for it.
+  const PipelineDesc pipelines[] = {{spirv, full_constants}, {spirv, idle_constants}};  // kFullPipeline, kIdleArmsPipeline
+  const std::uint32_t pipeline_count = impl->arm_chains.empty() ? 1 : 2;
+  error = impl->kernel.Create(c, {std::span(pipelines, pipeline_count), kBindingNames, kTexelInputs,
+                                  sizeof(PushConstants), desc.local_size, desc.max_buffer_bytes});
+  // The driver compiles a pipeline at its first dispatch (lavapipe: seconds for an unrolled
+  // rig): run each here, for no humanoid, so that no Solve pays for it.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
     error = impl->kernel.Reserve(binding, kMinBinding, binding >= kPoses && binding <= kStatuses);
   const PushConstants none{};
-  if (!error) error = impl->kernel.Run(1, &none);
+  const Kernel::Dispatch warm_up[] = {{kFullPipeline, 1, &none}, {kIdleArmsPipeline, 1, &none}};
+  if (!error) error = impl->kernel.Run(std::span(warm_up, pipeline_count));
   if (error) return nullptr;
   impl->creation_ms = Milliseconds(start);
   return std::unique_ptr<HumanoidSolver>(new HumanoidSolver(std::move(impl)));

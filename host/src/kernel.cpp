@@ -6,7 +6,10 @@
 #include "kernel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
+#include <system_error>
+#include <thread>
 
 namespace crowdik::vk {
 
@@ -74,8 +77,7 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   r = vkCreatePipelineLayout(c->device, &layout_info, nullptr, &pipeline_layout);
   if (r != VK_SUCCESS) return VkError("vkCreatePipelineLayout failed", r);
 
-  std::uint32_t first = 0;
-  if (Error e = AddPipeline(desc.spirv, desc.constants, first)) return e;
+  if (Error e = BuildPipelines(desc.pipelines)) return e;
 
   const std::uint32_t texel_count = static_cast<std::uint32_t>(std::popcount(texel_bindings));
   const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, binding_count},
@@ -110,18 +112,45 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   return {};
 }
 
-Error Kernel::AddPipeline(std::span<const std::uint32_t> spirv,
-                         std::span<const SpecConstant> constants, std::uint32_t& index) {
+// lavapipe runs its NIR passes (the unrolling of a kernel specialised for a rig or a shape)
+// inside vkCreateComputePipelines, on the calling thread: measured 15-23 s per humanoid
+// pipeline on the 2-core VM, all but nothing of it in LLVM (its code is cached on disk). Vulkan
+// lets several threads create pipelines at once, so each core takes the next pipeline to build.
+Error Kernel::BuildPipelines(std::span<const PipelineDesc> descs) {
+  pipelines.assign(descs.size(), VK_NULL_HANDLE);
+  std::vector<Error> errors(descs.size());
+  std::atomic<std::size_t> next{0};
+  const auto build = [&] {
+    for (std::size_t i; (i = next++) < descs.size();) errors[i] = BuildPipeline(descs[i], pipelines[i]);
+  };
+  const std::size_t threads = std::min<std::size_t>(descs.size(), std::max(1u, std::thread::hardware_concurrency()));
+  {
+    std::vector<std::jthread> helpers;
+    for (std::size_t t = 1; t < threads; ++t) {
+      try {
+        helpers.emplace_back(build);
+      } catch (const std::system_error&) {
+        break;  // no thread to be had (a process at its thread limit): fewer build
+      }
+    }
+    build();
+  }
+  for (const Error& e : errors)
+    if (e) return e;
+  return {};
+}
+
+Error Kernel::BuildPipeline(const PipelineDesc& desc, VkPipeline& pipeline) const {
   VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  module_info.codeSize = spirv.size_bytes();
-  module_info.pCode = spirv.data();
+  module_info.codeSize = desc.spirv.size_bytes();
+  module_info.pCode = desc.spirv.data();
   VkShaderModule module = VK_NULL_HANDLE;
   VkResult r = vkCreateShaderModule(c->device, &module_info, nullptr, &module);
   if (r != VK_SUCCESS) return VkError("vkCreateShaderModule failed", r);
 
   std::vector<VkSpecializationMapEntry> entries{{0, 0, sizeof(std::uint32_t)}};
   std::vector<std::uint32_t> values{local_size};
-  for (const SpecConstant& constant : constants) {
+  for (const SpecConstant& constant : desc.constants) {
     entries.push_back({constant.id, static_cast<std::uint32_t>(values.size() * sizeof(std::uint32_t)),
                        sizeof(std::uint32_t)});
     values.push_back(constant.value);
@@ -135,14 +164,10 @@ Error Kernel::AddPipeline(std::span<const std::uint32_t> spirv,
   info.stage.pName = "main";
   info.stage.pSpecializationInfo = &spec;
   info.layout = pipeline_layout;
-  VkPipeline pipeline = VK_NULL_HANDLE;
   r = vkCreateComputePipelines(c->device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
   vkDestroyShaderModule(c->device, module, nullptr);
   if (r != VK_SUCCESS) return VkError("vkCreateComputePipelines failed", r);
-  index = static_cast<std::uint32_t>(pipelines.size());
-  pipelines.push_back(pipeline);
   return {};
-
 }
 
 Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) {

@@ -29,14 +29,21 @@ constexpr std::uint32_t kTexelBinding = CROWDIK_TEXEL_BINDING;
 // binding this much more than asked for. Chunks must leave room for it.
 constexpr std::uint64_t kTexelPadding = 16;
 
-struct KernelDesc {
+// One pipeline of a kernel: a build of its shader and the specialisation constants (besides
+// the workgroup size) that pick one variant of it.
+struct PipelineDesc {
   std::span<const std::uint32_t> spirv;
+  std::span<const SpecConstant> constants;
+};
+
+struct KernelDesc {
+  // Pipeline i of Dispatch: all on the same buffers and push constants.
+  std::span<const PipelineDesc> pipelines;
   // What the storage buffer at each binding 0 .. holds, for messages ("the joint limits").
   std::span<const char* const> bindings;
   std::uint32_t texel_bindings = 0;  // bit b: binding b is also a texel buffer (kTexelBinding)
   std::uint32_t push_constant_bytes = 0;
   std::uint32_t local_size = 64;     // specialization constant 0
-  std::span<const SpecConstant> constants;  // the others
   std::uint64_t max_buffer_bytes = 0;  // 0: the device's maxStorageBufferRange, <= 256 MiB
 };
 
@@ -50,12 +57,8 @@ class Kernel {
   Kernel& operator=(const Kernel&) = delete;
   ~Kernel();
 
-  // Builds pipeline 0 from desc.spirv and desc.constants.
+  // Builds the pipelines of desc, several at once (BuildPipelines in kernel.cpp).
   Error Create(Context::Impl& context, const KernelDesc& desc);
-  // Builds another pipeline on the same buffers and push constants (another build of the
-  // kernel, or other specialisation constants); `index` is its number for Dispatch.
-  Error AddPipeline(std::span<const std::uint32_t> spirv, std::span<const SpecConstant> constants,
-                    std::uint32_t& index);
   // Makes `binding` hold at least `size` bytes (keeping a larger buffer from an earlier call),
   // plus kTexelPadding for a texel binding, rounded up to a whole texel; `readback` buffers
   // prefer host-cached memory. Fails past max_buffer_bytes.
@@ -91,6 +94,8 @@ class Kernel {
   Context::Impl* c = nullptr;
   std::uint32_t binding_count = 0, push_constant_bytes = 0, local_size = 0, texel_bindings = 0;
   std::vector<const char*> binding_names;
+  Error BuildPipelines(std::span<const PipelineDesc> descs);
+  Error BuildPipeline(const PipelineDesc& desc, VkPipeline& pipeline) const;
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
   std::vector<VkPipeline> pipelines;

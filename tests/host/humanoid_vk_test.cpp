@@ -260,7 +260,9 @@ Rig LoadShippedRig(const std::string& file) {
 }
 
 // Arm and spine targets that pull: a hand target around the animated one (some out of reach),
-// IK weights 0, 1/3, 2/3, 1 and orientation weights 0, 1/2, 1 mixed in every SIMD group.
+// IK weights 0, 1/3, 2/3, 1 and orientation weights 0, 1/2, 1 mixed in every SIMD group. Every
+// third humanoid has arms of different weights (one of them 0 in some): a humanoid goes to the
+// pipeline with the arms compiled out only when both arms weigh 0.
 void PullArms(const Rig& rig, Animation& a) {
   const std::size_t chains = rig.chains.size();
   for (std::size_t h = 0; h < a.humanoids.size(); ++h)
@@ -269,7 +271,7 @@ void PullArms(const Rig& rig, Animation& a) {
       HumanoidTarget& t = a.targets[h * chains + c];
       const float k = static_cast<float>((h * 7 + c * 3) % 11) / 10.0f;  // 0 .. 1
       t.position_ws += glm::vec3(0.4f * k - 0.1f, 0.6f * k - 0.3f, 0.9f * k - 0.2f);
-      t.weight = static_cast<float>(h % 4) / 3.0f;
+      t.weight = static_cast<float>((h + (h % 3 == 0 ? c : 0)) % 4) / 3.0f;
       t.rotation_ws = glm::normalize(glm::quat(1.0f, 0.3f * k, -0.2f, 0.5f * k));
       t.rotation_weight = static_cast<float>(h % 3) / 2.0f;
     }
@@ -297,7 +299,7 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
     Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
     HumanoidDifference d;
     Animation a;
-    std::size_t arms_solved = 0, limited = 0;
+    std::size_t arms_solved = 0, limited = 0, arms_idle = 0;
     for (int frame = 0; frame < 6; ++frame) {
       AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
                    a.humanoids, a.locals, a.targets);
@@ -305,6 +307,20 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
       SolveCpu(rig, terrain, a, cpu);
       SolveVk(*solver, rig, terrain, a, gpu);
       d.Add(cpu, gpu);
+      // Humanoids whose arms all weigh 0 beside ones whose arms pull: both pipelines ran.
+      std::size_t idle = 0;
+      for (std::size_t h = 0; h < walkers.size(); ++h) {
+        bool pulled = false;
+        for (std::size_t c = 0; c < rig.chains.size(); ++c)
+          pulled = pulled || (rig.chains[c].role == CROWDIK_ROLE_ARM && a.targets[h * rig.chains.size() + c].weight > 0.0f);
+        idle += !pulled;
+      }
+      arms_idle += idle;
+      if (std::string(file) != "humanoid_no_arm_ik.json") {
+        CHECK(idle > 0);
+        CHECK(idle < walkers.size());
+        CHECK(solver->last_timings().dispatches == 2);
+      }
       for (std::size_t k = 0; k < cpu.chains.size(); ++k) {
         arms_solved += rig.chains[k % rig.chains.size()].role == CROWDIK_ROLE_ARM && cpu.chains[k].iterations > 0;
         limited += (cpu.chains[k].flags & CROWDIK_STATUS_LIMITED) != 0;
@@ -313,11 +329,11 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
       gpu.FeedBack();
     }
     std::printf("rig %s (%zu joints, %zu chains), %s words: kernel built in %.0f ms; %zu humanoid solves, "
-                "%zu arm solves iterated, %zu chains limited; differing poses %zu, chain statuses "
-                "%zu, humanoid statuses %zu; largest position difference %.9g m\n",
+                "%zu arm solves iterated, %zu with both arms at weight 0, %zu chains limited; differing "
+                "poses %zu, chain statuses %zu, humanoid statuses %zu; largest position difference %.9g m\n",
                 file, rig.joints.size(), rig.chains.size(), desc.int64_words ? "64-bit" : "32-bit",
                 solver->creation_ms(), d.humanoids,
-                arms_solved, limited, d.poses_differing, d.chains_differing, d.statuses_differing,
+                arms_solved, arms_idle, limited, d.poses_differing, d.chains_differing, d.statuses_differing,
                 static_cast<double>(d.max_position));
     if (std::string(file) != "humanoid_no_arm_ik.json") CHECK(arms_solved > d.humanoids / 8);
     RequireAgreement(*context, d);
@@ -347,6 +363,9 @@ TEST_CASE("Rigs of 63 and 23 joints (odd counts: poses moved a word at a time) m
     REQUIRE(ValidateRig(rig).empty());
     vk::HumanoidSolverDesc desc;
     desc.local_size = local_size;
+    // The full pipeline only (the walk's arms, at weight 0, run through it): a 63-joint rig takes
+    // about a minute per pipeline to build.
+    desc.idle_arms_pipeline = false;
     vk::Error error;
     auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
     INFO(error.message);
@@ -478,6 +497,7 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, o
   for (int frame = 0; frame < 3; ++frame) {
     AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
                  a.humanoids, a.locals, a.targets);
+    PullArms(rig, a);  // arms that iterate to their caps too, on the full pipeline
     SolveCpu(rig, terrain, a, cpu);
     SolveVk(*solver, rig, terrain, a, gpu);
     d.Add(cpu, gpu);

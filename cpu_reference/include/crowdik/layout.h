@@ -232,6 +232,10 @@ struct HumanoidStatus {
 // Word k of a record array has id BASE + k: RigInfo whole, then CROWDIK_MAX_RIG_JOINTS RigJoint,
 // CROWDIK_MAX_RIG_CHAINS RigChain and CROWDIK_MAX_RIG_LIMITS JointLimit records (those past the
 // rig's counts zero). Id 0 is the workgroup size; glslang takes ids up to 2046.
+// Id 1 is CROWDIK_SPEC_ARM_IK: 1 for the pipeline that solves arm chains, 0 for the one that
+// serves humanoids whose arm targets all have IK weight 0 (none above 0), which their arms'
+// solve would leave as they are: the arms' FABRIK is compiled out (HumanoidSolver).
+#define CROWDIK_SPEC_ARM_IK 1
 #define CROWDIK_SPEC_RIG_INFO 16
 #define CROWDIK_SPEC_RIG_INFO_WORDS 18
 #define CROWDIK_SPEC_RIG_JOINTS 64

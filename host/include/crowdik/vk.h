@@ -129,6 +129,10 @@ struct HumanoidSolverDesc {
   // Move pairs of 32-bit words as one 64-bit word where the device has shaderInt64 (faster on
   // llvmpipe); false: the 32-bit kernel everywhere. Both give the same results.
   bool int64_words = true;
+  // For a rig with arms, also build the pipeline for humanoids whose arm targets all have IK
+  // weight 0 (an arm solve compiled out, the same results; 2x faster on the built-in walk on
+  // lavapipe). false halves the creation time, for crowds whose arms always reach.
+  bool idle_arms_pipeline = true;
 #ifdef NDEBUG
   bool poison_outputs = false;  // as in ChainSolverDesc
 #else
@@ -136,11 +140,12 @@ struct HumanoidSolverDesc {
 #endif
 };
 
-// The humanoid kernel (shaders/humanoid_solver.comp): one dispatch per chunk of humanoids
+// The humanoid kernel (shaders/humanoid_solver.comp): a dispatch or two per chunk of humanoids
 // solves a frame of the whole crowd, with the same outputs as crowdik::cpu::SolveHumanoids.
-// A solver is built for one rig: its pipeline has the rig's counts, topology and numbers as
-// constants (every loop unrolled), compiled at creation (lavapipe: 7-25 s on a 2-core VM), so
-// no Solve pays for it. The terrain goes to the device once, with SetTerrain; any terrain works
+// A solver is built for one rig: its pipelines have the rig's counts, topology and numbers as
+// constants (every loop unrolled), compiled at creation (lavapipe: 7-25 s each on a 2-core VM,
+// two side by side for a rig with arms: HumanoidSolverDesc::idle_arms_pipeline), so no Solve
+// pays for it. The terrain goes to the device once, with SetTerrain; any terrain works
 // with the same pipeline. Buffers grow to the largest chunk seen. Each Solve remembers every
 // humanoid's iteration count and solves the next batch of the same size in that order (so that
 // the humanoids of a SIMD group finish together): only the speed depends on it, never a
