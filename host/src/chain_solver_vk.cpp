@@ -50,6 +50,8 @@ std::uint32_t IterationsPerDispatch(std::uint32_t joints) {
 // Specialisation constant ids of the shaped build (shaders/chain_solver.comp).
 constexpr std::uint32_t kShapeJointsId = 1, kShapeEffectorId = 2;
 constexpr std::uint32_t kShapeSide = CROWDIK_MAX_SHAPE_JOINTS + 1;  // of the pipeline table
+static_assert(CROWDIK_MAX_SHAPE_JOINTS * (CROWDIK_MAX_SHAPE_JOINTS - 1) / 2 + 1 <= 255,
+              "every pipeline's index fits a byte (Impl::pipeline_of_chain)");
 
 // Within a pipeline's run the chains are ordered by how they are likely to iterate, so that the
 // 8 chains of a SIMD group, which runs until its slowest chain is done, tend to finish together:
@@ -97,6 +99,9 @@ struct ChainSolver::Impl {
   // kernel) for a shape without one.
   std::vector<std::uint32_t> pipeline_of = std::vector<std::uint32_t>(kShapeSide * kShapeSide, 0);
   std::uint32_t pipeline_count = 1;
+  // A chunk's chains: each one's pipeline and iteration class, and their indices by pipeline.
+  std::vector<std::uint8_t> pipeline_of_chain, class_of_chain;
+  std::vector<std::uint32_t> by_pipeline;
   SolveTimings timings;
   double creation_ms = 0.0;
   bool poison_outputs = false;
@@ -164,35 +169,38 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     // then by iteration class within windows of each pipeline's run. The longest chain and the
     // highest iteration cap of each pipeline's run decide how many dispatches it takes: one,
     // unless long chains iterate long.
+    // Each chain's pipeline and iteration class are found in one pass in batch order, the
+    // chains and their joints read once, front to back. Found in pipeline order instead (every
+    // 7th chain for 7 shapes), the host's part of a Solve besides the copies took twice as long:
+    // at 100,000 chains 18 -> 9 ms (8 joints), 12 -> 6 ms (4 joints).
     std::vector<std::uint32_t> run_first(pipeline_count + 1, 0), most_joints(pipeline_count, 0),
         most_iterations(pipeline_count, 0);
+    pipeline_of_chain.resize(last - first);
+    class_of_chain.resize(last - first);
     for (std::size_t k = first; k < last; ++k) {
       const Chain& chain = batch.chains[k];
       const std::uint32_t p = PipelineOf(chain);
+      pipeline_of_chain[k - first] = static_cast<std::uint8_t>(p);
+      class_of_chain[k - first] = static_cast<std::uint8_t>(IterationClass(batch.joints, chain));
       ++run_first[p + 1];
       most_joints[p] = std::max(most_joints[p], chain.joint_count);
       most_iterations[p] = std::max(most_iterations[p],
                                     std::min<std::uint32_t>(chain.max_iterations, CROWDIK_MAX_ITERATIONS));
     }
     for (std::uint32_t p = 0; p < pipeline_count; ++p) run_first[p + 1] += run_first[p];
-    std::vector<std::uint32_t> by_pipeline(last - first);
+    by_pipeline.resize(last - first);
     std::vector<std::uint32_t> next(run_first.begin(), run_first.end() - 1);
-    for (std::size_t k = first; k < last; ++k)
-      by_pipeline[next[PipelineOf(batch.chains[k])]++] = static_cast<std::uint32_t>(k - first);
+    for (std::size_t k = 0; k < last - first; ++k)
+      by_pipeline[next[pipeline_of_chain[k]]++] = static_cast<std::uint32_t>(k);
     auto* order = static_cast<std::uint32_t*>(kernel.Mapped(kOrder));
     for (std::uint32_t p = 0; p < pipeline_count; ++p)
       for (std::size_t window = run_first[p]; window < run_first[p + 1]; window += kOrderWindow) {
         const std::size_t end = std::min<std::size_t>(run_first[p + 1], window + kOrderWindow);
         std::array<std::uint32_t, kIterationClasses + 1> place{};
-        std::array<std::uint8_t, kOrderWindow> classes;
-        for (std::size_t k = window; k < end; ++k) {
-          classes[k - window] = static_cast<std::uint8_t>(
-              IterationClass(batch.joints, batch.chains[first + by_pipeline[k]]));
-          ++place[classes[k - window] + 1u];
-        }
+        for (std::size_t k = window; k < end; ++k) ++place[class_of_chain[by_pipeline[k]] + 1u];
         for (std::uint32_t i = 0; i < kIterationClasses; ++i) place[i + 1] += place[i];
         for (std::size_t k = window; k < end; ++k)
-          order[window + place[classes[k - window]]++] = by_pipeline[k];
+          order[window + place[class_of_chain[by_pipeline[k]]]++] = by_pipeline[k];
       }
     std::vector<PushConstants> pushes;
     std::vector<Kernel::Dispatch> dispatches;  // their push constants pointed at once all are made
