@@ -102,6 +102,7 @@ struct ChainSolver::Impl {
   // A chunk's chains: each one's pipeline and iteration class, and their indices by pipeline.
   std::vector<std::uint8_t> pipeline_of_chain, class_of_chain;
   std::vector<std::uint32_t> by_pipeline;
+  std::vector<CopyJob> readbacks;  // a chunk's statuses and its runs of adjacent chains' poses
   SolveTimings timings;
   double creation_ms = 0.0;
   bool poison_outputs = false;
@@ -157,8 +158,9 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
       if (Error e = Reserve(binding, records)) return e;
 
     auto start = std::chrono::steady_clock::now();
-    std::memcpy(kernel.Mapped(kChains), batch.chains.data() + first, (last - first) * sizeof(Chain));
-    std::memcpy(kernel.Mapped(kJoints), batch.joints.data() + joint_base, joint_count * sizeof(Joint));
+    const CopyJob uploads[] = {{kernel.Mapped(kChains), batch.chains.data() + first, (last - first) * sizeof(Chain)},
+                               {kernel.Mapped(kJoints), batch.joints.data() + joint_base, joint_count * sizeof(Joint)}};
+    CopyOnAllCores(uploads);
     if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
       std::memset(kernel.Mapped(kPoses), 0xff, joint_count * sizeof(JointPose));
       std::memset(kernel.Mapped(kStatuses), 0xff, (last - first) * sizeof(ChainStatus));
@@ -225,18 +227,18 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     // Poses come back only for joints a chain references: runs of adjacent chains are copied
     // in one go, and joints between chains keep what the caller had there.
     start = std::chrono::steady_clock::now();
-    std::memcpy(output.statuses.data() + first, kernel.Mapped(kStatuses),
-                (last - first) * sizeof(ChainStatus));
+    readbacks.assign(1, {output.statuses.data() + first, kernel.Mapped(kStatuses), (last - first) * sizeof(ChainStatus)});
     const auto* poses = static_cast<const JointPose*>(kernel.Mapped(kPoses));
     for (std::size_t run = first; run < last;) {
       std::size_t end = run + 1;
       while (end < last && batch.chains[end].joint_offset == end_of(end - 1)) ++end;
       const std::uint64_t begin_joint = batch.chains[run].joint_offset;
       const std::uint64_t end_joint = end_of(end - 1);
-      std::memcpy(output.poses.data() + begin_joint, poses + (begin_joint - joint_base),
-                  (end_joint - begin_joint) * sizeof(JointPose));
+      readbacks.push_back({output.poses.data() + begin_joint, poses + (begin_joint - joint_base),
+                           (end_joint - begin_joint) * sizeof(JointPose)});
       run = end;
     }
+    CopyOnAllCores(readbacks);
     timings.readback_ms += Milliseconds(start);
     ++timings.chunks;
     first = last;

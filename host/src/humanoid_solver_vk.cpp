@@ -110,8 +110,8 @@ std::vector<std::uint32_t> ArmChains(const Rig& rig) {
 }
 
 template <class T>
-void Copy(void* to, std::span<const T> from) {
-  if (!from.empty()) std::memcpy(to, from.data(), from.size_bytes());
+CopyJob Upload(void* to, std::span<const T> from) {
+  return {to, from.data(), from.size_bytes()};
 }
 
 
@@ -236,10 +236,11 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
       if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
         return e;
     auto start = std::chrono::steady_clock::now();
-    Copy(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n));
-    Copy(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints));
-    Copy(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains));
-    Copy(kernel.Mapped(kStatesIn), batch.states.subspan(first, n));
+    const CopyJob uploads[] = {Upload(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n)),
+                               Upload(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints)),
+                               Upload(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains)),
+                               Upload(kernel.Mapped(kStatesIn), batch.states.subspan(first, n))};
+    CopyOnAllCores(uploads);
     const std::uint32_t idle = Order(batch, first, n);
     if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
       std::memset(kernel.Mapped(kPoses), 0xff, n * joints * sizeof(JointPose));
@@ -262,11 +263,11 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     timings.dispatch_ms += Milliseconds(start);
 
     start = std::chrono::steady_clock::now();
-    std::memcpy(output.poses.data() + first * joints, kernel.Mapped(kPoses), n * joints * sizeof(JointPose));
-    if (chains > 0)
-      std::memcpy(output.chain_statuses.data() + first * chains, kernel.Mapped(kChainStatuses),
-                  n * chains * sizeof(ChainStatus));
-    std::memcpy(output.statuses.data() + first, kernel.Mapped(kStatuses), n * sizeof(HumanoidStatus));
+    const CopyJob readbacks[] = {
+        {output.poses.data() + first * joints, kernel.Mapped(kPoses), n * joints * sizeof(JointPose)},
+        {output.chain_statuses.data() + first * chains, kernel.Mapped(kChainStatuses), n * chains * sizeof(ChainStatus)},
+        {output.statuses.data() + first, kernel.Mapped(kStatuses), n * sizeof(HumanoidStatus)}};
+    CopyOnAllCores(readbacks);
     timings.readback_ms += Milliseconds(start);
     ++timings.chunks;
   }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cstring>
 #include <system_error>
 #include <thread>
 
@@ -16,6 +17,36 @@ namespace crowdik::vk {
 double Milliseconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
       .count();
+}
+
+void CopyOnAllCores(std::span<const CopyJob> jobs) {
+  std::size_t total = 0;
+  for (const CopyJob& job : jobs) total += job.bytes;
+  // Copies bytes [begin, end) of the jobs laid end to end.
+  const auto copy = [jobs](std::size_t begin, std::size_t end) {
+    std::size_t at = 0;
+    for (const CopyJob& job : jobs) {
+      const std::size_t from = std::max(begin, at), to = std::min(end, at + job.bytes);
+      if (from < to)
+        std::memcpy(static_cast<char*>(job.to) + (from - at), static_cast<const char*>(job.from) + (from - at),
+                    to - from);
+      at += job.bytes;
+    }
+  };
+  constexpr std::size_t kSplitAbove = std::size_t{4} << 20;  // a thread's start is ~50 us
+  const std::size_t threads = total > kSplitAbove ? std::max(1u, std::thread::hardware_concurrency()) : 1;
+  const std::size_t share = (total + threads - 1) / threads;
+  std::vector<std::jthread> helpers;
+  std::size_t begin = share;  // the calling thread copies [0, share)
+  for (; begin < total; begin += share) {
+    try {
+      helpers.emplace_back(copy, begin, std::min(total, begin + share));
+    } catch (const std::system_error&) {
+      break;  // no thread to be had: the calling thread copies the rest
+    }
+  }
+  copy(0, std::min(total, share));
+  if (begin < total) copy(begin, total);
 }
 
 Kernel::~Kernel() {

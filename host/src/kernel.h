@@ -50,6 +50,17 @@ struct KernelDesc {
 // Wall-clock milliseconds since `since`, for the solvers' timings.
 double Milliseconds(std::chrono::steady_clock::time_point since);
 
+// One copy between a caller's array and a mapped buffer.
+struct CopyJob {
+  void* to;
+  const void* from;
+  std::size_t bytes;
+};
+// Makes the copies, split over every core when they are large: the device is idle while the
+// host copies a batch in or its results out, and on the 2-vCPU VM one thread copied 6.5 GB/s,
+// two 9 GB/s. Below a few MiB, on the calling thread alone.
+void CopyOnAllCores(std::span<const CopyJob> jobs);
+
 class Kernel {
  public:
   Kernel() = default;
