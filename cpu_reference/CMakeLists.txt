@@ -14,5 +14,6 @@ set_target_properties(crowdik_cpu PROPERTIES EXPORT_NAME cpu POSITION_INDEPENDEN
 target_include_directories(crowdik_cpu PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(crowdik_cpu PUBLIC glm::glm Threads::Threads crowdik_fp
-  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:crowdik_warnings>)
+target_link_libraries(crowdik_cpu PUBLIC glm::glm Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:crowdik_fp> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+          $<BUILD_INTERFACE:crowdik_warnings>)

@@ -5,12 +5,12 @@ target_link_libraries(crowdik_test_main PUBLIC Catch2::Catch2)
 
 # Tests mirror the sources: tests/cpu_reference for cpu_reference/, tests/host for host/.
 add_executable(cpu_reference_tests cpu_reference/chain_solver_test.cpp cpu_reference/humanoid_test.cpp)
-target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik::cpu crowdik_warnings)
+target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik::cpu crowdik_fp crowdik_warnings)
 add_test(NAME cpu_properties COMMAND cpu_reference_tests "~[humanoid]")
 add_test(NAME humanoid_edge_cases COMMAND cpu_reference_tests "[humanoid]")
 
 add_executable(host_tests host/chain_solver_vk_test.cpp host/humanoid_vk_test.cpp)
-target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::vk crowdik_warnings)
+target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::vk crowdik_fp crowdik_warnings)
 target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")
 add_test(NAME equivalence COMMAND host_tests "[equivalence]")
 add_test(NAME vk_validation COMMAND host_tests "[validation]")
