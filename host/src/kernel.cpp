@@ -5,6 +5,8 @@
 // mapped buffers: on lavapipe a staging copy measured 2-3.6x slower than that.
 #include "kernel.h"
 
+#include <parallel.h>
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -34,19 +36,8 @@ void CopyOnAllCores(std::span<const CopyJob> jobs) {
     }
   };
   constexpr std::size_t kSplitAbove = std::size_t{4} << 20;  // a thread's start is ~50 us
-  const std::size_t threads = total > kSplitAbove ? std::max(1u, std::thread::hardware_concurrency()) : 1;
-  const std::size_t share = (total + threads - 1) / threads;
-  std::vector<std::jthread> helpers;
-  std::size_t begin = share;  // the calling thread copies [0, share)
-  for (; begin < total; begin += share) {
-    try {
-      helpers.emplace_back(copy, begin, std::min(total, begin + share));
-    } catch (const std::system_error&) {
-      break;  // no thread to be had: the calling thread copies the rest
-    }
-  }
-  copy(0, std::min(total, share));
-  if (begin < total) copy(begin, total);
+  detail::ParallelFor(total, total > kSplitAbove ? 0u : 1u,
+                      [&copy](std::size_t first, std::size_t count) { copy(first, first + count); });
 }
 
 Kernel::~Kernel() {
@@ -146,7 +137,8 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
 // lavapipe runs its NIR passes (the unrolling of a kernel specialised for a rig or a shape)
 // inside vkCreateComputePipelines, on the calling thread: measured 15-23 s per humanoid
 // pipeline on the 2-core VM, all but nothing of it in LLVM (its code is cached on disk). Vulkan
-// lets several threads create pipelines at once, so each core takes the next pipeline to build.
+// lets several threads create pipelines at once, so each core takes the next pipeline to build
+// (not ParallelFor's fixed ranges: a 16-joint shape costs ten times a 2-joint one).
 Error Kernel::BuildPipelines(std::span<const PipelineDesc> descs) {
   pipelines.assign(descs.size(), VK_NULL_HANDLE);
   std::vector<Error> errors(descs.size());

@@ -363,9 +363,10 @@ TEST_CASE("Rigs of 63 and 23 joints (odd counts: poses moved a word at a time) m
     REQUIRE(ValidateRig(rig).empty());
     vk::HumanoidSolverDesc desc;
     desc.local_size = local_size;
-    // The full pipeline only (the walk's arms, at weight 0, run through it): a 63-joint rig takes
-    // about a minute per pipeline to build.
-    desc.idle_arms_pipeline = false;
+    // The 63-joint rig on the full pipeline only (the walk's arms, at weight 0, run through it):
+    // it takes about a minute per pipeline to build. The 23-joint one on workgroups of 1 runs
+    // the pipeline for idle arms.
+    desc.idle_arms_pipeline = joint_count != 63u;
     vk::Error error;
     auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
     INFO(error.message);
