@@ -50,8 +50,11 @@ function(add_kernel name symbol source)
   set(spv_headers ${spv_headers} ${header} PARENT_SCOPE)
 endfunction()
 # The chain kernel for chains of any shape, and for one shape (specialisation constants).
-add_kernel(chain_solver kChainSolverSpv chain_solver.comp -DCROWDIK_SHAPED=0)
-add_kernel(chain_solver_shaped kChainSolverShapedSpv chain_solver.comp -DCROWDIK_SHAPED=1)
+# The shaped one stores its records 8 words at a time as uint64_t where the device has
+# shaderInt64, 4 otherwise.
+add_kernel(chain_solver kChainSolverSpv chain_solver.comp -DCROWDIK_SHAPED=0 -DCROWDIK_INT64=0)
+add_kernel(chain_solver_shaped kChainSolverShapedSpv chain_solver.comp -DCROWDIK_SHAPED=1 -DCROWDIK_INT64=1)
+add_kernel(chain_solver_shaped_32 kChainSolverShaped32Spv chain_solver.comp -DCROWDIK_SHAPED=1 -DCROWDIK_INT64=0)
 # The humanoid kernel moves pairs of words as uint64_t where the device has shaderInt64.
 add_kernel(humanoid_solver kHumanoidSolverSpv humanoid_solver.comp -DCROWDIK_INT64=1)
 add_kernel(humanoid_solver_32 kHumanoidSolver32Spv humanoid_solver.comp -DCROWDIK_INT64=0)

@@ -10,6 +10,9 @@
 // llvmpipe keeps in registers rather than in per-lane memory (docs/ALGORITHM.md, "Kernels").
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+#if CROWDIK_INT64
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#endif
 
 #include "crowdik/layout.h"
 #include "fabrik_math.glsl"
@@ -19,7 +22,8 @@ layout(local_size_x_id = 0) in;
 layout(std430, binding = 0) readonly buffer Chains { Chain chains[]; };
 layout(std430, binding = 1) readonly buffer Joints { Joint joints[]; };
 layout(std430, binding = 2) readonly buffer Limits { JointLimit limits[]; };
-// Outputs; between the dispatches of a long solve they also hold an unfinished chain's progress.
+// Outputs of the generic build; between the dispatches of a long solve they also hold an
+// unfinished chain's progress.
 layout(std430, binding = 3) buffer Poses { JointPose poses[]; };
 layout(std430, binding = 4) buffer Statuses { ChainStatus statuses[]; };
 // The chunk's chains by shape: the host sorts their indices so that each dispatch solves a run
@@ -38,6 +42,7 @@ layout(push_constant) uniform Dispatch {
   uint limit_count;
   uint iteration_begin;
   uint iteration_end;
+  uint record_first;  // the shaped build: this run's first record, in blocks
 };
 
 vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
@@ -56,6 +61,28 @@ layout(constant_id = 2) const uint kShapeEffector = 1u;
 layout(binding = CROWDIK_TEXEL_BINDING + 0) uniform usamplerBuffer chain_texels;
 layout(binding = CROWDIK_TEXEL_BINDING + 1) uniform usamplerBuffer joint_texels;
 layout(binding = CROWDIK_TEXEL_BINDING + 2) uniform usamplerBuffer limit_texels;
+// The shaped build's outputs: the chain at position x of this dispatch's run has one record,
+// CROWDIK_CHAIN_RECORD_WORDS(kShapeJoints) words at block record_first + x * kRecordBlocks (its
+// poses, 7 words each, then its ChainStatus, padded to whole blocks), which ChainSolver::Solve
+// copies out; between the dispatches of a long solve it holds the chain's progress. llvmpipe
+// stores a vector in one loop over the SIMD lanes whatever its component count, so a block is
+// 8 words (4 with 32-bit words only): 4 store loops for a chain of 4 joints, not 31 (7 words a
+// joint and 3 a status, one loop each).
+#if CROWDIK_INT64
+layout(std430, binding = 6) buffer Records { u64vec4 record_blocks[]; };
+#define CROWDIK_BLOCK_WORDS 8u
+uint RecordBlockWord(uint block, uint w) {
+  uvec2 pair = unpackUint2x32(record_blocks[block][w / 2u]);
+  return pair[w % 2u];
+}
+#else
+layout(std430, binding = 6) buffer Records { uvec4 record_blocks[]; };
+#define CROWDIK_BLOCK_WORDS 4u
+uint RecordBlockWord(uint block, uint w) { return record_blocks[block][w]; }
+#endif
+const uint kRecordBlocks = CROWDIK_CHAIN_RECORD_WORDS(kShapeJoints) / CROWDIK_BLOCK_WORDS;
+uint record;  // this chain's first block
+uint RecordWordIn(uint f) { return RecordBlockWord(record + f / CROWDIK_BLOCK_WORDS, f % CROWDIK_BLOCK_WORDS); }
 Joint joint_in[CROWDIK_CHAIN_CAPACITY];
 JointLimit limit_in[CROWDIK_CHAIN_CAPACITY];
 float F(uint bits) { return uintBitsToFloat(bits); }
@@ -111,16 +138,57 @@ void ReadChain(uint index) {
 }
 #endif
 
-void StorePose(uint i, vec3 position, vec4 rotation) {
-  uint k = first_joint + i;
-  poses[k].position_ws[0] = position.x;
-  poses[k].position_ws[1] = position.y;
-  poses[k].position_ws[2] = position.z;
-  poses[k].rotation_ws[0] = rotation.x;
-  poses[k].rotation_ws[1] = rotation.y;
-  poses[k].rotation_ws[2] = rotation.z;
-  poses[k].rotation_ws[3] = rotation.w;
+#if CROWDIK_SHAPED
+// Word f of the chain's record: joint f / 7's position then rotation, then the status. f is a
+// constant once the loop that asks is unrolled: no run-time index into p or q.
+uint RecordWord(uint f, ChainStatus status) {
+  if (f < 7u * kShapeJoints) {
+    uint i = f / 7u, k = f % 7u;
+    return floatBitsToUint(k < 3u ? p[i][k] : q[i][k - 3u]);
+  }
+  f -= 7u * kShapeJoints;
+  return f == 0u ? status.iterations : f == 1u ? status.flags : f == 2u ? floatBitsToUint(status.distance) : 0u;
 }
+ChainStatus Progress(uint index) {
+  uint f = 7u * kShapeJoints;
+  return ChainStatus(RecordWordIn(f), RecordWordIn(f + 1u), uintBitsToFloat(RecordWordIn(f + 2u)));
+}
+vec3 ProgressPosition(uint i) {
+  return vec3(uintBitsToFloat(RecordWordIn(7u * i)), uintBitsToFloat(RecordWordIn(7u * i + 1u)),
+              uintBitsToFloat(RecordWordIn(7u * i + 2u)));
+}
+void StoreOutputs(uint index, ChainStatus status) {
+  CROWDIK_UNROLL for (uint b = 0u; b < kRecordBlocks; ++b) {
+    uint f = b * CROWDIK_BLOCK_WORDS;
+#if CROWDIK_INT64
+    record_blocks[record + b] =
+        u64vec4(packUint2x32(uvec2(RecordWord(f, status), RecordWord(f + 1u, status))),
+                packUint2x32(uvec2(RecordWord(f + 2u, status), RecordWord(f + 3u, status))),
+                packUint2x32(uvec2(RecordWord(f + 4u, status), RecordWord(f + 5u, status))),
+                packUint2x32(uvec2(RecordWord(f + 6u, status), RecordWord(f + 7u, status))));
+#else
+    record_blocks[record + b] = uvec4(RecordWord(f, status), RecordWord(f + 1u, status),
+                                      RecordWord(f + 2u, status), RecordWord(f + 3u, status));
+#endif
+  }
+}
+#else
+ChainStatus Progress(uint index) { return statuses[index]; }
+vec3 ProgressPosition(uint i) { return V3(poses[first_joint + i].position_ws); }
+void StoreOutputs(uint index, ChainStatus status) {
+  statuses[index] = status;
+  for (uint i = 0u; i < n; ++i) {
+    uint k = first_joint + i;
+    poses[k].position_ws[0] = p[i].x;
+    poses[k].position_ws[1] = p[i].y;
+    poses[k].position_ws[2] = p[i].z;
+    poses[k].rotation_ws[0] = q[i].x;
+    poses[k].rotation_ws[1] = q[i].y;
+    poses[k].rotation_ws[2] = q[i].z;
+    poses[k].rotation_ws[3] = q[i].w;
+  }
+}
+#endif
 
 // An unfinished chain's progress between two dispatches: its iteration count and `limited` in
 // its status (flagged IN_PROGRESS), its positions in its poses (rotations left identity).
@@ -128,16 +196,19 @@ void StorePose(uint i, vec3 position, vec4 rotation) {
 void LoadProgress(ChainStatus progress) {
   iterations = progress.iterations;
   limited = (progress.flags & CROWDIK_STATUS_LIMITED) != 0u;
-  CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) p[i] = V3(poses[first_joint + i].position_ws);
+  CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) p[i] = ProgressPosition(i);
 }
 
 void main() {
   if (gl_GlobalInvocationID.x >= order_count) return;
   uint index = order[order_first + gl_GlobalInvocationID.x];
+#if CROWDIK_SHAPED
+  record = record_first + gl_GlobalInvocationID.x * kRecordBlocks;
+#endif
   bool resume = iteration_begin > 0u;
   ChainStatus progress = ChainStatus(0u, 0u, 0.0);
   if (resume) {
-    progress = statuses[index];
+    progress = Progress(index);
     // Finished by an earlier dispatch of this solve.
     if ((progress.flags & CROWDIK_STATUS_IN_PROGRESS) == 0u) return;
   }
@@ -171,6 +242,5 @@ void main() {
       CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) q[i] = kIdentity;
     }
   }
-  statuses[index] = status;
-  CROWDIK_UNROLL for (uint i = 0u; i < n; ++i) StorePose(i, p[i], q[i]);
+  StoreOutputs(index, status);
 }

@@ -12,16 +12,10 @@
 // one call site each (main), since a loop over chains holding the iteration loop cannot unroll.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-// Built twice (shaders/CMakeLists.txt): with CROWDIK_INT64 1, a pair of 32-bit words is one
-// uint64_t, which llvmpipe stores in one loop over the lanes (it loops once per component:
-// a uvec2 costs two); with 0, for devices without shaderInt64, a uvec2.
+// Built twice (shaders/CMakeLists.txt): with CROWDIK_INT64 1, the outputs are stored 8 words at a
+// time as a u64vec4 (Records below); with 0, for devices without shaderInt64, 4 as a uvec4.
 #if CROWDIK_INT64
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
-#define WordPair uint64_t
-uint64_t Pair(uvec2 v) { return packUint2x32(v); }
-#else
-#define WordPair uvec2
-uvec2 Pair(uvec2 v) { return v; }
 #endif
 
 #include "crowdik/layout.h"
@@ -53,14 +47,20 @@ layout(binding = CROWDIK_TEXEL_BINDING + 4) uniform usamplerBuffer state_texels;
 // order[order_first + x] (HumanoidSolver puts those for each pipeline together and sorts them
 // by their last frame's iterations, so that the 8 humanoids of a SIMD group, which runs each
 // chain until its slowest lane is done, tend to finish together).
-layout(binding = CROWDIK_TEXEL_BINDING + 8) uniform usamplerBuffer order_texels;
-// Outputs whose size is a multiple of 8 bytes are written as pairs of words (WordPair):
-// HumanoidStatus is 7 pairs, the poses of a humanoid 7 * joint_count words, written in pairs
-// when that is even.
-layout(std430, binding = 5) writeonly buffer Poses { JointPose poses[]; };
-layout(std430, binding = 5) writeonly buffer PosePairs { WordPair pose_pairs[]; };
-layout(std430, binding = 6) writeonly buffer ChainStatuses { ChainStatus chain_statuses[]; };
-layout(std430, binding = 7) writeonly buffer Statuses { WordPair status_pairs[]; };
+layout(binding = CROWDIK_TEXEL_BINDING + 6) uniform usamplerBuffer order_texels;
+// The outputs of humanoid h, one record (CROWDIK_HUMANOID_RECORD_WORDS, layout.h) at record h:
+// its poses, its chain statuses and its status, word after word, padded to a whole number of
+// 8 words, which HumanoidSolver::Solve copies out into the caller's three arrays. llvmpipe
+// stores a vector in one loop over the SIMD lanes, whatever its component count, so the record
+// is written 8 words to a store (4 with 32-bit words only): for the 22-joint rig 24 store loops
+// instead of the 99 that 8-byte pairs into three arrays took (15 % of the dispatch, measured).
+#if CROWDIK_INT64
+layout(std430, binding = 5) writeonly buffer Records { u64vec4 record_blocks[]; };
+#define CROWDIK_BLOCK_WORDS 8u
+#else
+layout(std430, binding = 5) writeonly buffer Records { uvec4 record_blocks[]; };
+#define CROWDIK_BLOCK_WORDS 4u
+#endif
 
 // This dispatch solves the humanoids order[order_first .. order_first + order_count) of the
 // buffers, on the terrain whose grid (RigInfo's terrain fields) comes here rather than as
@@ -501,12 +501,6 @@ void CarryUnsolved(bool arms_solved) {
   }
 }
 
-// Word f of the humanoid's poses: joint f / 7, its position then its rotation.
-float PoseWord(uint f) {
-  uint j = f / 7u, k = f % 7u;
-  return k < 3u ? bp[j][k] : bq[j][k - 3u];
-}
-
 // One chain of the rig, in rig order: legs, spine, arms (the arms' parents carried first).
 bool arms_carried;
 ChainStatus chain_status[CROWDIK_MAX_RIG_CHAINS];
@@ -535,6 +529,30 @@ void SolveChainOfRig(uint c) {
   chain_status[c] = status;
   if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0 && (status.flags & CROWDIK_STATUS_REACHED) == 0u)
     flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
+}
+
+// Word f of the humanoid's record (CROWDIK_HUMANOID_RECORD_WORDS): 7 per joint (position, then
+// rotation), 3 per chain (ChainStatus), 14 for the HumanoidStatus, then zeros. f is a constant
+// once the loop that asks is unrolled, so this picks one value without a run-time index.
+uint RecordWord(uint f) {
+  uint poses = 7u * info.joint_count, chains = 3u * info.chain_count;
+  if (f < poses) {
+    uint j = f / 7u, k = f % 7u;
+    return floatBitsToUint(k < 3u ? bp[j][k] : bq[j][k - 3u]);
+  }
+  f -= poses;
+  if (f < chains) {
+    ChainStatus status = chain_status[f / 3u];
+    uint k = f % 3u;
+    return k == 0u ? status.iterations : k == 1u ? status.flags : floatBitsToUint(status.distance);
+  }
+  f -= chains;
+  if (f == 0u) return flags_out;
+  if (f == 1u) return floatBitsToUint(state_out.pelvis_offset);
+  if (f < 2u + CROWDIK_MAX_LEGS) return floatBitsToUint(state_out.foot_offset[f - 2u]);
+  if (f < 2u + 2u * CROWDIK_MAX_LEGS) return floatBitsToUint(state_out.foot_tilt_x[f - 2u - CROWDIK_MAX_LEGS]);
+  if (f < 2u + 3u * CROWDIK_MAX_LEGS) return floatBitsToUint(state_out.foot_tilt_z[f - 2u - 2u * CROWDIK_MAX_LEGS]);
+  return 0u;
 }
 
 void main() {
@@ -571,38 +589,28 @@ void main() {
     CarryUnsolved(true);
   }
   // Every output written once; an invalid humanoid's selected here, not on a path of its own.
-  uint joints = info.joint_count, chains = info.chain_count;
-  CROWDIK_UNROLL for (uint j = 0u; j < joints; ++j) {
+  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
     if (!valid) {
       bp[j] = vec3(0.0);
       bq[j] = kIdentity;
     }
   }
-  if ((joints * 7u) % 2u == 0u) {
-    uint base = humanoid * (joints * 7u / 2u);
-    CROWDIK_UNROLL for (uint k = 0u; k < joints * 7u / 2u; ++k)
-      pose_pairs[base + k] = Pair(uvec2(floatBitsToUint(PoseWord(2u * k)), floatBitsToUint(PoseWord(2u * k + 1u))));
-  } else {
-    CROWDIK_UNROLL for (uint j = 0u; j < joints; ++j) {
-      vec3 position = bp[j];
-      vec4 rotation = bq[j];
-      poses[humanoid * joints + j] = JointPose(float[3](position.x, position.y, position.z),
-                                            float[4](rotation.x, rotation.y, rotation.z, rotation.w));
-    }
+  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
+    if (!valid) chain_status[c] = ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
   }
-  CROWDIK_UNROLL for (uint c = 0u; c < chains; ++c)
-    chain_statuses[humanoid * chains + c] =
-        valid ? chain_status[c] : ChainStatus(0u, CROWDIK_STATUS_INVALID, 0.0);
-  HumanoidStatus status = valid ? HumanoidStatus(flags_out, state_out)
-                                : HumanoidStatus(CROWDIK_HUMANOID_INVALID, state_in);
-  GroundState g = status.state;
-  uint sw[14] = uint[](status.flags, floatBitsToUint(g.pelvis_offset),
-                       floatBitsToUint(g.foot_offset[0]), floatBitsToUint(g.foot_offset[1]),
-                       floatBitsToUint(g.foot_offset[2]), floatBitsToUint(g.foot_offset[3]),
-                       floatBitsToUint(g.foot_tilt_x[0]), floatBitsToUint(g.foot_tilt_x[1]),
-                       floatBitsToUint(g.foot_tilt_x[2]), floatBitsToUint(g.foot_tilt_x[3]),
-                       floatBitsToUint(g.foot_tilt_z[0]), floatBitsToUint(g.foot_tilt_z[1]),
-                       floatBitsToUint(g.foot_tilt_z[2]), floatBitsToUint(g.foot_tilt_z[3]));
-  CROWDIK_UNROLL for (uint k = 0u; k < 7u; ++k)
-    status_pairs[humanoid * 7u + k] = Pair(uvec2(sw[2u * k], sw[2u * k + 1u]));
+  if (!valid) {
+    flags_out = CROWDIK_HUMANOID_INVALID;
+    state_out = state_in;
+  }
+  uint blocks = CROWDIK_HUMANOID_RECORD_WORDS(info.joint_count, info.chain_count) / CROWDIK_BLOCK_WORDS;
+  CROWDIK_UNROLL for (uint b = 0u; b < blocks; ++b) {
+    uint f = b * CROWDIK_BLOCK_WORDS;
+#if CROWDIK_INT64
+    record_blocks[humanoid * blocks + b] =
+        u64vec4(packUint2x32(uvec2(RecordWord(f), RecordWord(f + 1u))), packUint2x32(uvec2(RecordWord(f + 2u), RecordWord(f + 3u))),
+                packUint2x32(uvec2(RecordWord(f + 4u), RecordWord(f + 5u))), packUint2x32(uvec2(RecordWord(f + 6u), RecordWord(f + 7u))));
+#else
+    record_blocks[humanoid * blocks + b] = uvec4(RecordWord(f), RecordWord(f + 1u), RecordWord(f + 2u), RecordWord(f + 3u));
+#endif
+  }
 }

@@ -1,10 +1,12 @@
-// The chain solver on a Vulkan device: six storage buffers (layout.h) and the kernel
+// The chain solver on a Vulkan device: seven storage buffers (layout.h) and the kernel
 // shaders/chain_solver.comp, generic and built for each shape of ChainSolverDesc::shapes; per
 // chunk of chains, one dispatch per shape present (more for long solves), in one submission.
 #include "kernel.h"
 
 #include <chain_solver.spv.h>
 #include <chain_solver_shaped.spv.h>
+#include <chain_solver_shaped_32.spv.h>
+#include <parallel.h>
 
 #include <algorithm>
 #include <array>
@@ -18,13 +20,15 @@ namespace crowdik::vk {
 namespace {
 
 // Buffer bindings of shaders/chain_solver.comp, in binding order.
-enum Binding : std::uint32_t { kChains, kJoints, kLimits, kPoses, kStatuses, kOrder, kBindingCount };
+// kPoses and kStatuses are the generic kernel's outputs, kRecords the shaped kernels'
+// (CROWDIK_CHAIN_RECORD_WORDS, layout.h).
+enum Binding : std::uint32_t { kChains, kJoints, kLimits, kPoses, kStatuses, kOrder, kRecords, kBindingCount };
 constexpr const char* kBindingNames[kBindingCount] = {"the chains", "the joints", "the joint limits",
                                                       "the output poses", "the chain statuses",
-                                                      "the chain order"};
+                                                      "the chain order", "the shaped chains' output records"};
 constexpr std::uint64_t kRecordSize[kBindingCount] = {sizeof(Chain), sizeof(Joint),
                                                        sizeof(JointLimit), sizeof(JointPose),
-                                                       sizeof(ChainStatus), sizeof(std::uint32_t)};
+                                                       sizeof(ChainStatus), sizeof(std::uint32_t), 1};
 
 // The inputs the shaped kernel reads as texel buffers (kernel.h).
 constexpr std::uint32_t kTexelInputs = 1u << kChains | 1u << kJoints | 1u << kLimits;
@@ -36,6 +40,7 @@ struct PushConstants {  // `Dispatch` in the kernel
   std::uint32_t limit_count;
   std::uint32_t iteration_begin;
   std::uint32_t iteration_end;
+  std::uint32_t record_first;  // in blocks of block_words
 };
 
 // Iterations one dispatch may run for chains of up to `joints` joints, so that no SIMD group
@@ -99,10 +104,13 @@ struct ChainSolver::Impl {
   // kernel) for a shape without one.
   std::vector<std::uint32_t> pipeline_of = std::vector<std::uint32_t>(kShapeSide * kShapeSide, 0);
   std::uint32_t pipeline_count = 1;
+  std::vector<std::uint32_t> shape_joints = {0};  // of each pipeline; 0: the generic kernel
+  std::uint32_t block_words = 8;                  // the shaped kernels' store (CROWDIK_INT64)
+  std::uint64_t most_record_bytes = 0;            // of the shapes
   // A chunk's chains: each one's pipeline and iteration class, and their indices by pipeline.
   std::vector<std::uint8_t> pipeline_of_chain, class_of_chain;
-  std::vector<std::uint32_t> by_pipeline;
-  std::vector<CopyJob> readbacks;  // a chunk's statuses and its runs of adjacent chains' poses
+  std::vector<std::uint32_t> by_pipeline, order, place_of_chain;  // place_of_chain: in order
+  std::vector<CopyJob> readbacks;  // a chunk's runs of adjacent generic chains' statuses and poses
   SolveTimings timings;
   double creation_ms = 0.0;
   bool poison_outputs = false;
@@ -116,7 +124,7 @@ struct ChainSolver::Impl {
   // At least one record: a binding of size 0 is not allowed.
   Error Reserve(Binding binding, std::uint64_t records) {
     return kernel.Reserve(binding, std::max<std::uint64_t>(records, 1) * kRecordSize[binding],
-                          binding == kPoses || binding == kStatuses);
+                          binding == kPoses || binding == kStatuses || binding == kRecords);
   }
   Error Solve(const ChainBatch& batch, const ChainOutput& output);
 };
@@ -133,7 +141,7 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
   // workgroup count.
   const std::uint64_t room = kernel.max_buffer_bytes - std::min<std::uint64_t>(kernel.max_buffer_bytes, kTexelPadding);
   const std::uint64_t max_chains =
-      std::min(room / std::max(sizeof(Chain), sizeof(ChainStatus)), kernel.max_invocations);
+      std::min(room / std::max<std::uint64_t>(sizeof(Chain), most_record_bytes), kernel.max_invocations);
   const std::uint64_t max_joints = room / std::max(sizeof(Joint), sizeof(JointPose));
   auto end_of = [&](std::size_t chain) {  // one past the chain's last joint, without overflow
     return std::uint64_t{batch.chains[chain].joint_offset} + batch.chains[chain].joint_count;
@@ -161,10 +169,6 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     const CopyJob uploads[] = {{kernel.Mapped(kChains), batch.chains.data() + first, (last - first) * sizeof(Chain)},
                                {kernel.Mapped(kJoints), batch.joints.data() + joint_base, joint_count * sizeof(Joint)}};
     CopyOnAllCores(uploads);
-    if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
-      std::memset(kernel.Mapped(kPoses), 0xff, joint_count * sizeof(JointPose));
-      std::memset(kernel.Mapped(kStatuses), 0xff, (last - first) * sizeof(ChainStatus));
-    }
     timings.upload_ms += Milliseconds(start);
 
     // The chunk's chains by pipeline (a counting sort of their indices into the order buffer),
@@ -194,16 +198,33 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     std::vector<std::uint32_t> next(run_first.begin(), run_first.end() - 1);
     for (std::size_t k = 0; k < last - first; ++k)
       by_pipeline[next[pipeline_of_chain[k]]++] = static_cast<std::uint32_t>(k);
-    auto* order = static_cast<std::uint32_t*>(kernel.Mapped(kOrder));
+    order.resize(last - first);
+    place_of_chain.resize(last - first);
     for (std::uint32_t p = 0; p < pipeline_count; ++p)
       for (std::size_t window = run_first[p]; window < run_first[p + 1]; window += kOrderWindow) {
         const std::size_t end = std::min<std::size_t>(run_first[p + 1], window + kOrderWindow);
         std::array<std::uint32_t, kIterationClasses + 1> place{};
         for (std::size_t k = window; k < end; ++k) ++place[class_of_chain[by_pipeline[k]] + 1u];
         for (std::uint32_t i = 0; i < kIterationClasses; ++i) place[i + 1] += place[i];
-        for (std::size_t k = window; k < end; ++k)
-          order[window + place[class_of_chain[by_pipeline[k]]]++] = by_pipeline[k];
+        for (std::size_t k = window; k < end; ++k) {
+          const std::size_t at = window + place[class_of_chain[by_pipeline[k]]]++;
+          order[at] = by_pipeline[k];
+          place_of_chain[by_pipeline[k]] = static_cast<std::uint32_t>(at);
+        }
       }
+    std::memcpy(kernel.Mapped(kOrder), order.data(), order.size() * sizeof(std::uint32_t));
+    // Each shaped pipeline's run of records, one after the other (in blocks).
+    std::vector<std::uint32_t> record_first(pipeline_count + 1, 0);
+    for (std::uint32_t p = 1; p < pipeline_count; ++p)
+      record_first[p + 1] = record_first[p] + (run_first[p + 1] - run_first[p]) *
+                                                  (CROWDIK_CHAIN_RECORD_WORDS(shape_joints[p]) / block_words);
+    const std::uint64_t record_bytes = std::uint64_t{record_first[pipeline_count]} * block_words * sizeof(std::uint32_t);
+    if (Error e = Reserve(kRecords, record_bytes)) return e;
+    if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
+      std::memset(kernel.Mapped(kPoses), 0xff, joint_count * sizeof(JointPose));
+      std::memset(kernel.Mapped(kStatuses), 0xff, (last - first) * sizeof(ChainStatus));
+      std::memset(kernel.Mapped(kRecords), 0xff, record_bytes);
+    }
     std::vector<PushConstants> pushes;
     std::vector<Kernel::Dispatch> dispatches;  // their push constants pointed at once all are made
     for (std::uint32_t p = 0; p < pipeline_count; ++p) {
@@ -213,7 +234,8 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
       do {
         pushes.push_back({run_first[p], run_first[p + 1] - run_first[p],
                           static_cast<std::uint32_t>(joint_base),
-                          static_cast<std::uint32_t>(batch.limits.size()), begin, begin + step});
+                          static_cast<std::uint32_t>(batch.limits.size()), begin, begin + step,
+                          record_first[p]});
         dispatches.push_back({p, pushes.back().order_count, nullptr});
         begin += step;
       } while (begin < most_iterations[p]);
@@ -224,21 +246,45 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
     timings.dispatch_ms += Milliseconds(start);
 
-    // Poses come back only for joints a chain references: runs of adjacent chains are copied
-    // in one go, and joints between chains keep what the caller had there.
+    // Poses come back only for joints a chain references: runs of adjacent chains of the generic
+    // kernel are copied in one go, and joints between chains keep what the caller had there.
     start = std::chrono::steady_clock::now();
-    readbacks.assign(1, {output.statuses.data() + first, kernel.Mapped(kStatuses), (last - first) * sizeof(ChainStatus)});
+    readbacks.clear();
     const auto* poses = static_cast<const JointPose*>(kernel.Mapped(kPoses));
+    const auto* statuses = static_cast<const ChainStatus*>(kernel.Mapped(kStatuses));
     for (std::size_t run = first; run < last;) {
       std::size_t end = run + 1;
-      while (end < last && batch.chains[end].joint_offset == end_of(end - 1)) ++end;
-      const std::uint64_t begin_joint = batch.chains[run].joint_offset;
-      const std::uint64_t end_joint = end_of(end - 1);
-      readbacks.push_back({output.poses.data() + begin_joint, poses + (begin_joint - joint_base),
-                           (end_joint - begin_joint) * sizeof(JointPose)});
+      if (pipeline_of_chain[run - first] == 0) {
+        while (end < last && pipeline_of_chain[end - first] == 0 && batch.chains[end].joint_offset == end_of(end - 1))
+          ++end;
+        const std::uint64_t begin_joint = batch.chains[run].joint_offset;
+        readbacks.push_back({output.poses.data() + begin_joint, poses + (begin_joint - joint_base),
+                             (end_of(end - 1) - begin_joint) * sizeof(JointPose)});
+        readbacks.push_back({output.statuses.data() + run, statuses + (run - first), (end - run) * sizeof(ChainStatus)});
+      }
       run = end;
     }
     CopyOnAllCores(readbacks);
+    // The shaped chains' records (CROWDIK_CHAIN_RECORD_WORDS), in batch order: the caller's
+    // arrays are written front to back (in the order of the order buffer, 3x slower).
+    std::vector<const char*> run_records(pipeline_count);
+    std::vector<std::size_t> run_record_bytes(pipeline_count);
+    for (std::uint32_t p = 1; p < pipeline_count; ++p) {
+      run_record_bytes[p] = CROWDIK_CHAIN_RECORD_WORDS(shape_joints[p]) * sizeof(std::uint32_t);
+      run_records[p] = static_cast<const char*>(kernel.Mapped(kRecords)) +
+                       std::size_t{record_first[p]} * block_words * sizeof(std::uint32_t);
+    }
+    const auto copy_records = [&](std::size_t begin, std::size_t count) {
+      for (std::size_t k = begin; k < begin + count; ++k) {
+        const std::uint32_t p = pipeline_of_chain[k];
+        if (p == 0) continue;
+        const char* record = run_records[p] + (place_of_chain[k] - run_first[p]) * run_record_bytes[p];
+        const std::size_t pose_bytes = shape_joints[p] * sizeof(JointPose);
+        std::memcpy(output.poses.data() + batch.chains[first + k].joint_offset, record, pose_bytes);
+        std::memcpy(output.statuses.data() + first + k, record + pose_bytes, sizeof(ChainStatus));
+      }
+    };
+    detail::ParallelFor(last - first, record_bytes > kCopySplitAbove ? 0u : 1u, copy_records);
     timings.readback_ms += Milliseconds(start);
     ++timings.chunks;
     first = last;
@@ -261,10 +307,18 @@ std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSo
   // Pipeline 0: the generic kernel; 1 + s: shape s.
   std::vector<std::array<SpecConstant, 2>> constants;
   std::vector<PipelineDesc> pipelines{{kChainSolverSpv, {}}};
-  for (const ChainShape& shape : desc.shapes)
+  const bool int64 = desc.int64_words && c.int64;
+  const std::span<const std::uint32_t> shaped =
+      int64 ? std::span<const std::uint32_t>(kChainSolverShapedSpv) : std::span<const std::uint32_t>(kChainSolverShaped32Spv);
+  impl->block_words = int64 ? 8 : 4;
+  for (const ChainShape& shape : desc.shapes) {
     constants.push_back({SpecConstant{kShapeJointsId, shape.joint_count}, SpecConstant{kShapeEffectorId, shape.effector}});
+    impl->shape_joints.push_back(shape.joint_count);
+    impl->most_record_bytes = std::max<std::uint64_t>(impl->most_record_bytes,
+                                                      CROWDIK_CHAIN_RECORD_WORDS(shape.joint_count) * sizeof(std::uint32_t));
+  }
   for (std::size_t s = 0; s < desc.shapes.size(); ++s) {
-    pipelines.push_back({kChainSolverShapedSpv, constants[s]});
+    pipelines.push_back({shaped, constants[s]});
     impl->pipeline_of[desc.shapes[s].joint_count * kShapeSide + desc.shapes[s].effector] =
         static_cast<std::uint32_t>(s + 1);
   }

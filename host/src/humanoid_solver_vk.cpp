@@ -1,6 +1,6 @@
 // The humanoid solver on a Vulkan device: pipelines of shaders/humanoid_solver.comp specialised
 // for one rig (its words as specialisation constants, layout.h CROWDIK_SPEC_*; one with the arms'
-// solve, one without), the terrain's heights and one chunk of humanoids in nine buffers (the
+// solve, one without), the terrain's heights and one chunk of humanoids in seven buffers (the
 // inputs and the order read as texel buffers), one dispatch per chunk and pipeline.
 #include "kernel.h"
 
@@ -17,12 +17,11 @@ namespace {
 
 // Buffer bindings of shaders/humanoid_solver.comp, in binding order.
 enum Binding : std::uint32_t {
-  kHeights, kHumanoids, kLocals, kTargets, kStatesIn,
-  kPoses, kChainStatuses, kStatuses, kOrder, kBindingCount
+  kHeights, kHumanoids, kLocals, kTargets, kStatesIn, kRecords, kOrder, kBindingCount
 };
 constexpr const char* kBindingNames[kBindingCount] = {
     "the terrain heights (in pairs)", "the humanoids", "the local rotations", "the chain targets",
-    "the input ground states", "the output poses", "the chain statuses", "the humanoid statuses",
+    "the input ground states", "the output records (poses, chain and humanoid statuses)",
     "the humanoid order"};
 
 // The inputs, read by the kernel as texel buffers (kernel.h).
@@ -210,10 +209,10 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
                            rig.info.terrain_origin_ws.z, rig.info.terrain_cell,
                            rig.info.terrain_samples_x, rig.info.terrain_samples_z};
 
-  // Chunks: as many humanoids as the largest per-humanoid buffer (poses) and a dispatch allow.
-  const std::uint64_t per_humanoid =
-      std::max({joints * sizeof(JointPose), joints * sizeof(glm::quat), chains * sizeof(HumanoidTarget),
-                chains * sizeof(ChainStatus), sizeof(Humanoid), sizeof(HumanoidStatus)});
+  // Chunks: as many humanoids as the largest per-humanoid buffer (the records) and a dispatch allow.
+  const std::size_t record_bytes = CROWDIK_HUMANOID_RECORD_WORDS(joints, chains) * sizeof(std::uint32_t);
+  const std::uint64_t per_humanoid = std::max({record_bytes, joints * sizeof(glm::quat),
+                                               chains * sizeof(HumanoidTarget), sizeof(Humanoid)});
   const std::size_t chunk = static_cast<std::size_t>(
       std::min<std::uint64_t>(kernel.max_buffer_bytes > kTexelPadding
                                   ? (kernel.max_buffer_bytes - kTexelPadding) / per_humanoid
@@ -229,9 +228,7 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
           std::tuple{kLocals, n * joints * sizeof(glm::quat), false},
           std::tuple{kTargets, n * chains * sizeof(HumanoidTarget), false},
           std::tuple{kStatesIn, n * sizeof(GroundState), false},
-          std::tuple{kPoses, n * joints * sizeof(JointPose), true},
-          std::tuple{kChainStatuses, n * chains * sizeof(ChainStatus), true},
-          std::tuple{kStatuses, n * sizeof(HumanoidStatus), true},
+          std::tuple{kRecords, n * record_bytes, true},
           std::tuple{kOrder, n * sizeof(std::uint32_t), false}})
       if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
         return e;
@@ -243,9 +240,7 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     CopyOnAllCores(uploads);
     const std::uint32_t idle = Order(batch, first, n);
     if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
-      std::memset(kernel.Mapped(kPoses), 0xff, n * joints * sizeof(JointPose));
-      std::memset(kernel.Mapped(kChainStatuses), 0xff, n * chains * sizeof(ChainStatus));
-      std::memset(kernel.Mapped(kStatuses), 0xff, n * sizeof(HumanoidStatus));
+      std::memset(kernel.Mapped(kRecords), 0xff, n * record_bytes);
     }
     timings.upload_ms += Milliseconds(start);
 
@@ -263,10 +258,14 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     timings.dispatch_ms += Milliseconds(start);
 
     start = std::chrono::steady_clock::now();
+    // Each record's three parts into the caller's three arrays (layout.h, CROWDIK_HUMANOID_RECORD_WORDS).
+    const char* records = static_cast<const char*>(kernel.Mapped(kRecords));
+    const std::size_t pose_bytes = joints * sizeof(JointPose), chain_bytes = chains * sizeof(ChainStatus);
     const CopyJob readbacks[] = {
-        {output.poses.data() + first * joints, kernel.Mapped(kPoses), n * joints * sizeof(JointPose)},
-        {output.chain_statuses.data() + first * chains, kernel.Mapped(kChainStatuses), n * chains * sizeof(ChainStatus)},
-        {output.statuses.data() + first, kernel.Mapped(kStatuses), n * sizeof(HumanoidStatus)}};
+        {output.poses.data() + first * joints, records, pose_bytes, n, pose_bytes, record_bytes},
+        {output.chain_statuses.data() + first * chains, records + pose_bytes, chain_bytes, n, chain_bytes, record_bytes},
+        {output.statuses.data() + first, records + pose_bytes + chain_bytes, sizeof(HumanoidStatus), n,
+         sizeof(HumanoidStatus), record_bytes}};
     CopyOnAllCores(readbacks);
     timings.readback_ms += Milliseconds(start);
     ++timings.chunks;
@@ -309,7 +308,7 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const R
   // The driver compiles a pipeline at its first dispatch (lavapipe: seconds for an unrolled
   // rig): run each here, for no humanoid, so that no Solve pays for it.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
-    error = impl->kernel.Reserve(binding, kMinBinding, binding >= kPoses && binding <= kStatuses);
+    error = impl->kernel.Reserve(binding, kMinBinding, binding == kRecords);
   const PushConstants none{};
   const Kernel::Dispatch warm_up[] = {{kFullPipeline, 1, &none}, {kIdleArmsPipeline, 1, &none}};
   if (!error) error = impl->kernel.Run(std::span(warm_up, pipeline_count));

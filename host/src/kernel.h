@@ -50,16 +50,22 @@ struct KernelDesc {
 // Wall-clock milliseconds since `since`, for the solvers' timings.
 double Milliseconds(std::chrono::steady_clock::time_point since);
 
-// One copy between a caller's array and a mapped buffer.
+// One copy between a caller's array and a mapped buffer: `rows` runs of `bytes`, run r from
+// from + r * from_stride to to + r * to_stride (one run: the strides do not matter).
 struct CopyJob {
   void* to;
   const void* from;
   std::size_t bytes;
+  std::size_t rows = 1;
+  std::size_t to_stride = 0, from_stride = 0;
 };
 // Makes the copies, split over every core when they are large: the device is idle while the
 // host copies a batch in or its results out, and on the 2-vCPU VM one thread copied 6.5 GB/s,
 // two 9 GB/s. Below a few MiB, on the calling thread alone.
 void CopyOnAllCores(std::span<const CopyJob> jobs);
+// The size above which CopyOnAllCores splits (a thread's start is ~50 us), for copies of the
+// same kind made another way.
+constexpr std::size_t kCopySplitAbove = std::size_t{4} << 20;
 
 class Kernel {
  public:

@@ -267,6 +267,17 @@ TEST_CASE("Chains solved by kernels built for their shape match on every output 
   CHECK(solver->last_timings().chunks > 1);
   CHECK(solver->last_timings().dispatches > solver->last_timings().chunks * desc.shapes.size());
   RequireEquivalent(*context, set, cpu_out, gpu);
+  // The shaped kernels' 32-bit build (devices without shaderInt64) on the same batch: records
+  // stored 4 words at a time, padded (4 and 16 joints) or not (3), the 16-joint ones resumed.
+  vk::ChainSolverDesc words32 = desc;
+  words32.int64_words = false;
+  words32.shapes = {{3, 2}, {4, 3}, {16, 9}};
+  auto solver32 = MakeSolver(*context, words32);
+  Outputs gpu32(set);
+  const vk::Error error32 = solver32->Solve(set.Batch(), gpu32.View());
+  INFO(error32.message);
+  REQUIRE_FALSE(error32);
+  RequireEquivalent(*context, set, cpu_out, gpu32);
 }
 
 TEST_CASE("Bones turned by 179 to 180 degrees match on every output bit", "[equivalence]") {
@@ -357,8 +368,9 @@ TEST_CASE("Contexts with and without validation coexist", "[validation]") {
 
 TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves chainless rigs",
           "[errors]") {
-  // 30 joints in a line, no chains: the rig's buffers fit 700 bytes, one humanoid's poses
-  // (30 * 28 bytes) do not.
+  // 30 joints in a line, no chains: the rig's buffers fit 700 bytes, one humanoid's output
+  // record (layout.h CROWDIK_HUMANOID_RECORD_WORDS: 30 poses of 7 words and a status of 14,
+  // 224 words) does not.
   std::string json = R"({"joints": [{"name": "j0", "parent": null, "position": [0, 0, 0]})";
   for (int j = 1; j < 30; ++j)
     json += ", {\"name\": \"j" + std::to_string(j) + "\", \"parent\": \"j" + std::to_string(j - 1) +
@@ -385,7 +397,7 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
   REQUIRE_FALSE(solver->SetTerrain(terrain));
   error = solver->Solve(batch, output);
   REQUIRE(error);
-  CHECK_THAT(error.message, Catch::Contains("one humanoid needs 840 bytes"));
+  CHECK_THAT(error.message, Catch::Contains("one humanoid needs 896 bytes"));
   // With room, the chainless rig is just forward kinematics, the same on both solvers.
   solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
   REQUIRE(solver);

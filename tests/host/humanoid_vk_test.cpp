@@ -340,11 +340,11 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
   }
 }
 
-TEST_CASE("Rigs of 63 and 23 joints (odd counts: poses moved a word at a time) match bit for bit on workgroups of 64 and 1",
+TEST_CASE("Rigs of 63 and 23 joints (odd pose word counts, records padded) match bit for bit on workgroups of 64 and 1",
           "[humanoid-equivalence]") {
   // The default rig with a tail of joints off the left hand, in no chain: forward kinematics of
   // every one of them, the largest unrolled loops (63 joints, building in about a minute on
-  // lavapipe), and 7 * joints pose words, an odd count.
+  // lavapipe), and 7 * joints pose words, an odd count, in a record padded to whole blocks.
   const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
   const std::vector<Walker> walkers = StairsWalkers(1000, 606);
   auto context = MakeHumanoidContext();

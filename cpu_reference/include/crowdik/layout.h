@@ -34,6 +34,11 @@ namespace crowdik {
 // Longest chain shape the chain kernel's shaped variant is built for (ChainSolverDesc::shapes):
 // its loops are unrolled, so a longer shape would cost more to compile than it saves.
 #define CROWDIK_MAX_SHAPE_JOINTS 16
+// The shaped chain kernel's output for one chain of `joints` joints, in the device's buffer (not
+// an API type): its JointPoses (7 words each) and its ChainStatus (3 words), word after word,
+// padded to a multiple of 8 words so that the kernel stores it 8 words at a time
+// (shaders/chain_solver.comp, Records). The host copies the two parts out.
+#define CROWDIK_CHAIN_RECORD_WORDS(joints) ((7u * (joints) + 3u + 7u) / 8u * 8u)
 // Largest iteration cap accepted in Chain::max_iterations.
 #define CROWDIK_MAX_ITERATIONS 1024
 // llvmpipe (Mesa's gallivm) ends every loop of a SIMD group of 8 invocations, silently, once
@@ -223,6 +228,12 @@ struct HumanoidStatus {
   CROWDIK_UINT flags;  // CROWDIK_HUMANOID_*
   GroundState state;   // feed to the next frame
 };
+
+// The humanoid kernel's output for one humanoid, in the device's buffer (not an API type): its
+// JointPoses (7 words each), ChainStatuses (3 words each) and HumanoidStatus (14 words), word
+// after word, padded to a multiple of 8 words so that the kernel stores it 8 words at a time
+// (shaders/humanoid_solver.comp, Records). The host copies the three parts out.
+#define CROWDIK_HUMANOID_RECORD_WORDS(joints, chains) ((7u * (joints) + 3u * (chains) + 14u + 7u) / 8u * 8u)
 
 // ---- The humanoid kernel's specialisation constants ----
 // shaders/humanoid_solver.comp is specialised for one rig: every 32-bit word of the rig is a

@@ -77,6 +77,9 @@ struct ChainSolverDesc {
   // Largest buffer the solver allocates (0 = the device's maxStorageBufferRange, at most
   // 256 MiB). Batches that need more are solved in chunks.
   std::uint64_t max_buffer_bytes = 0;
+  // The shaped kernels store their outputs as 64-bit words where the device has shaderInt64
+  // (faster on llvmpipe); false: as 32-bit words everywhere. Both give the same results.
+  bool int64_words = true;
   // Fill the output buffers with 0xff bytes (NaN) before each chunk, so that an output the
   // kernel failed to write can never pass for a result. On by default in debug builds.
 #ifdef NDEBUG
@@ -126,8 +129,8 @@ struct HumanoidSolverDesc {
   // at the same speed from 8 to 256 (lavapipe-notes.md).
   std::uint32_t local_size = 8;
   std::uint64_t max_buffer_bytes = 0;  // as in ChainSolverDesc
-  // Move pairs of 32-bit words as one 64-bit word where the device has shaderInt64 (faster on
-  // llvmpipe); false: the 32-bit kernel everywhere. Both give the same results.
+  // Store the outputs as 64-bit words where the device has shaderInt64 (faster on llvmpipe);
+  // false: as 32-bit words everywhere. Both give the same results.
   bool int64_words = true;
   // For a rig with arms, also build the pipeline for humanoids whose arm targets all have IK
   // weight 0 (an arm solve compiled out, the same results; 2x faster on the built-in walk on
