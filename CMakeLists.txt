@@ -6,6 +6,7 @@ option(CROWDIK_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(CROWDIK_BUILD_BENCH "Build the benchmark" ${PROJECT_IS_TOP_LEVEL})
 option(CROWDIK_BUILD_TOOLS "Build the crowdik command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(CROWDIK_WARNINGS_AS_ERRORS "Turn warnings into errors" OFF)
+option(CROWDIK_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/dev.sh fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -47,6 +48,9 @@ if(CROWDIK_BUILD_BENCH)
 endif()
 if(CROWDIK_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(CROWDIK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # find_package(crowdik) for users: crowdik::cpu and crowdik::vk.

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # crowdik's one entry point on a fresh Debian 12 machine:
 #   scripts/dev.sh run    install what is missing, build, run the main job (crowdik crowd)
-#   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest)
+#   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest), then
+#                         each fuzz target for CROWDIK_FUZZ_SECONDS (default 60)
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
+#   scripts/dev.sh fuzz [seconds]  build the fuzz targets, run each (default 600 s)
 # Idempotent: packages already installed are not fetched again, the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +14,7 @@ packages=(
   mesa-vulkan-drivers libvulkan-dev libvulkan-volk-dev vulkan-tools vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
   libglm-dev catch2 libcli11-dev nlohmann-json3-dev libcairo2-dev
+  clang libclang-rt-14-dev
 )
 
 install_missing() {
@@ -35,6 +38,32 @@ build() {
   cmake --build build -j "$(nproc)"
 }
 
+build_fuzz() {
+  # tests/fuzz, and the whole project under it, built with clang under AddressSanitizer and
+  # UndefinedBehaviorSanitizer (any report stops the run), in a tree of its own.
+  cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCROWDIK_FUZZ=ON -DCROWDIK_BUILD_TESTS=OFF \
+    -DCROWDIK_BUILD_BENCH=OFF -DCROWDIK_BUILD_TOOLS=OFF \
+    "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link" \
+    >/dev/null
+  cmake --build build-fuzz -j "$(nproc)"
+}
+
+# Each fuzz target for $1 seconds (its start included), from the committed seeds
+# (tests/fuzz/corpus, read only) and what earlier runs found (build-fuzz/corpus). Fails on a
+# crash, a hang, a leak outside the Vulkan driver (tests/fuzz/lsan.supp), a sanitizer report or
+# a CPU/kernel difference; the input that did it is left in build-fuzz/crashes.
+run_fuzz() {
+  mkdir -p build-fuzz/crashes
+  for target in rig chains humanoids; do
+    mkdir -p "build-fuzz/corpus/$target"
+    echo "fuzz_$target: $1 s"
+    LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp "build-fuzz/tests/fuzz/fuzz_$target" \
+      -max_total_time="$1" -timeout=60 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \
+      "build-fuzz/corpus/$target" "tests/fuzz/corpus/$target"
+  done
+}
+
 case "${1:-}" in
   run)
     install_missing && build
@@ -44,6 +73,12 @@ case "${1:-}" in
   test)
     install_missing && build
     ctest --test-dir build --output-on-failure
+    build_fuzz
+    run_fuzz "${CROWDIK_FUZZ_SECONDS:-60}"
+    ;;
+  fuzz)
+    install_missing && build_fuzz
+    run_fuzz "${2:-600}"
     ;;
   bench)
     install_missing && build
@@ -51,7 +86,7 @@ case "${1:-}" in
     build/bench/crowdik_bench "$@"
     ;;
   *)
-    echo "usage: scripts/dev.sh run|test|bench [args]" >&2
+    echo "usage: scripts/dev.sh run|test|bench|fuzz [args]" >&2
     exit 2
     ;;
 esac

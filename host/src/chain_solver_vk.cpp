@@ -55,6 +55,7 @@ std::uint32_t IterationsPerDispatch(std::uint32_t joints) {
 // Specialisation constant ids of the shaped build (shaders/chain_solver.comp).
 constexpr std::uint32_t kShapeJointsId = 1, kShapeEffectorId = 2;
 constexpr std::uint32_t kShapeSide = CROWDIK_MAX_SHAPE_JOINTS + 1;  // of the pipeline table
+static_assert(CROWDIK_MAX_ITERATIONS == 1024, "kIterationClasses counts the classes of caps up to 1024");
 static_assert(CROWDIK_MAX_SHAPE_JOINTS * (CROWDIK_MAX_SHAPE_JOINTS - 1) / 2 + 1 <= 255,
               "every pipeline's index fits a byte (Impl::pipeline_of_chain)");
 
@@ -63,7 +64,7 @@ static_assert(CROWDIK_MAX_SHAPE_JOINTS * (CROWDIK_MAX_SHAPE_JOINTS - 1) / 2 + 1 
 // first the chains whose target lies beyond their reach (they stretch without iterating), then
 // by iteration cap. Only the speed depends on this order, never a result. Measured on the
 // bench's feature mix (4 joints): a group runs 11.7 iterations instead of 18.5.
-constexpr std::uint32_t kIterationClasses = 12;
+constexpr std::uint32_t kIterationClasses = 13;  // 0, and 1 + bit_width(cap) for caps 0 .. 1024
 constexpr std::size_t kOrderWindow = 256;
 std::uint32_t IterationClass(std::span<const Joint> joints, const Chain& chain) {
   if (chain.joint_count >= 2) {  // ValidateBatch kept the chain's joints inside the batch
@@ -75,7 +76,7 @@ std::uint32_t IterationClass(std::span<const Joint> joints, const Chain& chain) 
     if (glm::length(chain.target_position_ws - joint[0].position_ws) > reach) return 0;
   }
   return 1 + static_cast<std::uint32_t>(std::bit_width(std::min<std::uint32_t>(
-                 chain.max_iterations, CROWDIK_MAX_ITERATIONS)));  // 1 .. 11
+                 chain.max_iterations, CROWDIK_MAX_ITERATIONS)));  // 1 .. 12
 }
 
 std::string CheckShapes(std::span<const ChainShape> shapes) {

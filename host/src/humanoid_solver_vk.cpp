@@ -259,14 +259,11 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
 
     start = std::chrono::steady_clock::now();
     // Each record's three parts into the caller's three arrays (layout.h, CROWDIK_HUMANOID_RECORD_WORDS).
-    const char* records = static_cast<const char*>(kernel.Mapped(kRecords));
     const std::size_t pose_bytes = joints * sizeof(JointPose), chain_bytes = chains * sizeof(ChainStatus);
-    const CopyJob readbacks[] = {
-        {output.poses.data() + first * joints, records, pose_bytes, n, pose_bytes, record_bytes},
-        {output.chain_statuses.data() + first * chains, records + pose_bytes, chain_bytes, n, chain_bytes, record_bytes},
-        {output.statuses.data() + first, records + pose_bytes + chain_bytes, sizeof(HumanoidStatus), n,
-         sizeof(HumanoidStatus), record_bytes}};
-    CopyOnAllCores(readbacks);
+    const RecordPart parts[] = {{output.poses.data() + first * joints, 0, pose_bytes},
+                                {output.chain_statuses.data() + first * chains, pose_bytes, chain_bytes},
+                                {output.statuses.data() + first, pose_bytes + chain_bytes, sizeof(HumanoidStatus)}};
+    ScatterRecords(kernel.Mapped(kRecords), record_bytes, n, parts);
     timings.readback_ms += Milliseconds(start);
     ++timings.chunks;
   }

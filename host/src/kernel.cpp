@@ -23,24 +23,32 @@ double Milliseconds(std::chrono::steady_clock::time_point since) {
 
 void CopyOnAllCores(std::span<const CopyJob> jobs) {
   std::size_t total = 0;
-  for (const CopyJob& job : jobs) total += job.bytes * job.rows;
-  // Copies bytes [begin, end) of the jobs' runs laid end to end, a run (or part of one) at a time.
+  for (const CopyJob& job : jobs) total += job.bytes;
+  // Copies bytes [begin, end) of the jobs laid end to end.
   const auto copy = [jobs](std::size_t begin, std::size_t end) {
-    std::size_t at = 0;  // where the job starts, end to end
+    std::size_t at = 0;
     for (const CopyJob& job : jobs) {
-      const std::size_t size = job.bytes * job.rows;
-      for (std::size_t b = std::max(begin, at); b < std::min(end, at + size);) {
-        const std::size_t row = (b - at) / job.bytes, in_row = (b - at) % job.bytes;
-        const std::size_t n = std::min(job.bytes - in_row, std::min(end, at + size) - b);
-        std::memcpy(static_cast<char*>(job.to) + row * job.to_stride + in_row,
-                    static_cast<const char*>(job.from) + row * job.from_stride + in_row, n);
-        b += n;
-      }
-      at += size;
+      const std::size_t from = std::max(begin, at), to = std::min(end, at + job.bytes);
+      if (from < to)
+        std::memcpy(static_cast<char*>(job.to) + (from - at), static_cast<const char*>(job.from) + (from - at),
+                    to - from);
+      at += job.bytes;
     }
   };
   detail::ParallelFor(total, total > kCopySplitAbove ? 0u : 1u,
                       [&copy](std::size_t first, std::size_t count) { copy(first, first + count); });
+}
+
+void ScatterRecords(const void* from, std::size_t record_bytes, std::size_t count,
+                    std::span<const RecordPart> parts) {
+  const auto copy = [&](std::size_t first, std::size_t n) {
+    for (std::size_t r = first; r < first + n; ++r) {
+      const char* record = static_cast<const char*>(from) + r * record_bytes;
+      for (const RecordPart& part : parts)
+        std::memcpy(static_cast<char*>(part.to) + r * part.bytes, record + part.offset, part.bytes);
+    }
+  };
+  detail::ParallelFor(count, count * record_bytes > kCopySplitAbove ? 0u : 1u, copy);
 }
 
 Kernel::~Kernel() {

@@ -50,22 +50,30 @@ struct KernelDesc {
 // Wall-clock milliseconds since `since`, for the solvers' timings.
 double Milliseconds(std::chrono::steady_clock::time_point since);
 
-// One copy between a caller's array and a mapped buffer: `rows` runs of `bytes`, run r from
-// from + r * from_stride to to + r * to_stride (one run: the strides do not matter).
+// One copy between a caller's array and a mapped buffer.
 struct CopyJob {
   void* to;
   const void* from;
   std::size_t bytes;
-  std::size_t rows = 1;
-  std::size_t to_stride = 0, from_stride = 0;
 };
 // Makes the copies, split over every core when they are large: the device is idle while the
 // host copies a batch in or its results out, and on the 2-vCPU VM one thread copied 6.5 GB/s,
 // two 9 GB/s. Below a few MiB, on the calling thread alone.
 void CopyOnAllCores(std::span<const CopyJob> jobs);
-// The size above which CopyOnAllCores splits (a thread's start is ~50 us), for copies of the
-// same kind made another way.
+// The size above which copies are split over the cores (a thread's start is ~50 us).
 constexpr std::size_t kCopySplitAbove = std::size_t{4} << 20;
+// One part of every record of a mapped buffer: bytes [offset, offset + bytes) of record r go to
+// to + r * bytes.
+struct RecordPart {
+  void* to;
+  std::size_t offset, bytes;
+};
+// Copies `count` records of `record_bytes` each, from `from`, into their parts, record after
+// record, split over every core when they are large. Copying part after part instead (a pass
+// over the records for each) took twice as long: 100,000 humanoid records of 768 bytes in three
+// parts, 16-18 -> 7-9 ms on the 2-vCPU VM, as fast as one flat copy of the same bytes.
+void ScatterRecords(const void* from, std::size_t record_bytes, std::size_t count,
+                    std::span<const RecordPart> parts);
 
 class Kernel {
  public:

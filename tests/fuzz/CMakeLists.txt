@@ -1,0 +1,16 @@
+# Fuzz targets (clang's libFuzzer), built by `scripts/dev.sh fuzz` in a tree of their own
+# (build-fuzz) where the whole project is compiled with AddressSanitizer and
+# UndefinedBehaviorSanitizer: CROWDIK_FUZZ needs clang.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "CROWDIK_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+add_executable(fuzz_rig fuzz_rig.cpp)
+target_link_libraries(fuzz_rig PRIVATE crowdik_cpu)
+add_executable(fuzz_chains fuzz_chains.cpp)
+add_executable(fuzz_humanoids fuzz_humanoids.cpp)
+foreach(target fuzz_chains fuzz_humanoids)
+  target_link_libraries(${target} PRIVATE crowdik_vk crowdik_cpu)
+endforeach()
+foreach(target fuzz_rig fuzz_chains fuzz_humanoids)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

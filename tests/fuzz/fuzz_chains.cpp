@@ -1,0 +1,77 @@
+// Fuzz target: chain batches fed to the CPU reference and the kernel (generic and shaped), every
+// output bit compared. A batch either is refused by both with the same sentence, or is solved
+// by both to the same bits (INVALID flags on the bad chains included). Any difference, crash or
+// sanitizer report stops the fuzzer.
+#include "fuzz_input.h"
+
+#include <crowdik/compare.h>
+#include <crowdik/scenarios.h>
+#include <crowdik/vk.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+using namespace crowdik;
+
+namespace {
+// Never destroyed: destroying the context at exit unloads the Vulkan driver before
+// LeakSanitizer's exit check, which then cannot name the driver's allocations (lsan.supp).
+vk::Context* context = nullptr;
+vk::ChainSolver* solver = nullptr;
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  vk::Error error;
+  context = vk::Context::Create({}, error).release();
+  if (context) {
+    vk::ChainSolverDesc desc;
+    desc.local_size = 8;
+    desc.poison_outputs = true;  // an output the kernel missed shows as NaN bits
+    desc.shapes = {{3, 2}, {4, 3}, {5, 4}};
+    solver = vk::ChainSolver::Create(*context, desc, error).release();
+  }
+  if (!solver) {
+    std::fprintf(stderr, "fuzz_chains: no Vulkan chain solver: %s\n", error.message.c_str());
+    std::abort();
+  }
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz::Input in(data, size);
+  RandomChainsDesc desc;
+  desc.count = 1 + in.Take<std::uint8_t>() % 40;
+  desc.seed = in.Take<std::uint32_t>();
+  const auto shape = in.Take<std::uint8_t>();
+  desc.min_joints = 2 + shape % 4;
+  desc.max_joints = desc.min_joints + (shape >> 4) % 8;
+  desc.features = (shape & 0x40) != 0;
+  desc.degenerate = (shape & 0x80) != 0;
+  desc.wide = (in.Take<std::uint8_t>() & 1) != 0;
+  ChainSet set = RandomChains(desc);
+  if (set.limits.empty()) set.limits.push_back(JointLimit{});
+  in.Damage(std::span(set.chains), 8);
+  in.Damage(std::span(set.joints), 8);
+  in.Damage(std::span(set.limits), 8);
+
+  std::vector<JointPose> cpu_poses(set.joints.size()), vk_poses(set.joints.size());
+  std::vector<ChainStatus> cpu_statuses(set.chains.size()), vk_statuses(set.chains.size());
+  const std::string cpu_error = cpu::Solve(set.Batch(), {cpu_poses, cpu_statuses}, 1);
+  const vk::Error vk_error = solver->Solve(set.Batch(), {vk_poses, vk_statuses});
+  if (!cpu_error.empty() || vk_error) {
+    // Refused: by both, with the batch's sentence.
+    if (cpu_error.empty() || !vk_error || vk_error.message != cpu_error) {
+      std::fprintf(stderr, "refusals differ: CPU \"%s\", kernel \"%s\"\n", cpu_error.c_str(), vk_error.message.c_str());
+      std::abort();
+    }
+    return 0;
+  }
+  const OutputDifference diff = CompareOutputs(set.Batch(), {cpu_poses, cpu_statuses}, {vk_poses, vk_statuses});
+  if (!diff.BitIdentical()) {
+    std::fprintf(stderr, "%zu of %zu chains differ (chain %zu by %g m)\n", diff.chains_differing, diff.chains,
+                 diff.worst_chain, static_cast<double>(diff.max_position));
+    std::abort();
+  }
+  return 0;
+}
