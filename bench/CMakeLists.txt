@@ -3,7 +3,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_executable(crowdik_bench crowdik_bench.cpp plot.cpp)
-target_link_libraries(crowdik_bench PRIVATE crowdik::vk CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(crowdik_bench PRIVATE crowdik::vk crowdik::motion crowdik_test_support CLI11::CLI11 nlohmann_json::nlohmann_json
   PkgConfig::CAIRO crowdik_warnings)
 if(CROWDIK_BUILD_TESTS)
   # Proves the benchmark runs and its kernel output matches; asserts nothing about time.

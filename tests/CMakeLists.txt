@@ -5,12 +5,14 @@ target_link_libraries(crowdik_test_main PUBLIC Catch2::Catch2)
 
 # Tests mirror the sources: tests/cpu_reference for cpu_reference/, tests/host for host/.
 add_executable(cpu_reference_tests cpu_reference/chain_solver_test.cpp cpu_reference/humanoid_test.cpp)
-target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik::cpu crowdik_fp crowdik_warnings)
+target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik::cpu crowdik::motion
+  crowdik_test_support crowdik_fp crowdik_warnings)
 add_test(NAME cpu_properties COMMAND cpu_reference_tests "~[humanoid]")
 add_test(NAME humanoid_edge_cases COMMAND cpu_reference_tests "[humanoid]")
 
 add_executable(host_tests host/chain_solver_vk_test.cpp host/humanoid_vk_test.cpp)
-target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::vk crowdik_fp crowdik_warnings)
+target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::vk crowdik::motion crowdik_test_support
+  crowdik_fp crowdik_warnings)
 target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")
 add_test(NAME equivalence COMMAND host_tests "[equivalence]")
 add_test(NAME vk_validation COMMAND host_tests "[validation]")
@@ -22,5 +24,6 @@ set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PAT
 
 # find_package(crowdik) from an installed tree, as a user's project does.
 add_test(NAME find_package COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-         -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
+         -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+         -DTEST_SUPPORT=$<TARGET_FILE:crowdik_test_support> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)

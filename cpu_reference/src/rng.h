@@ -1,4 +1,5 @@
-// Seeded random numbers shared by the input generators (scenarios.cpp, crowd.cpp).
+// Seeded random numbers shared by the input generators (tests/support/scenarios.cpp,
+// tools/motion/crowd.cpp).
 //
 // Every number comes from splitmix64 and becomes a float by exact integer steps, so that the
 // same seed gives the same numbers on every machine and compiler.

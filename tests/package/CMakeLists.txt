@@ -1,10 +1,14 @@
-# A user's project: finds the installed crowdik and solves a batch with it.
+# A user's project: finds the installed crowdik and solves batches with it.
 cmake_minimum_required(VERSION 3.25)
 project(crowdik_consumer CXX)
 set(CMAKE_CXX_STANDARD 20)
 find_package(crowdik REQUIRED)
+# Each library alone: the CPU reference without Vulkan, the Vulkan solvers without the motion
+# library.
+add_executable(consumer_cpu consumer_cpu.cpp)
+target_link_libraries(consumer_cpu PRIVATE crowdik::cpu)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE crowdik::vk)
 # The README's "API in ten lines", extracted by run.cmake.
 add_executable(readme_api ${README_API})
-target_link_libraries(readme_api PRIVATE crowdik::vk)
+target_link_libraries(readme_api PRIVATE crowdik::vk crowdik::motion)

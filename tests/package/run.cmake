@@ -1,6 +1,9 @@
-# ctest's find_package check: install the build tree into a scratch prefix, then configure,
-# build and run tests/package against it, as a user would: its consumer and the README's "API
-# in ten lines", taken from the README as written.
+# ctest's find_package check: install the build tree into a scratch prefix, check that the
+# solver libraries hold none of the motion library's or the test support's code
+# (docs/ARCHITECTURE.md), then configure, build and run tests/package against it, as a user
+# would: a consumer of crowdik::cpu alone, one of crowdik::vk alone, and the README's "API in
+# ten lines", taken from the README as written.
+cmake_minimum_required(VERSION 3.25)  # policies for the script (IN_LIST)
 function(run)
   execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
   if(NOT rc EQUAL 0)
@@ -16,8 +19,44 @@ if(NOT found)
 endif()
 file(WRITE ${WORK}/readme_api.cpp "${CMAKE_MATCH_1}\n")
 run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${WORK}/prefix)
+
+# The strong code symbols of crowdik a static library defines, mangled.
+function(defined_symbols library out)
+  execute_process(COMMAND nm --defined-only -g --format=posix ${library} RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE listing ERROR_VARIABLE error)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "nm ${library} failed: ${error}")
+  endif()
+  string(REGEX MATCHALL "[^\n]*crowdik[^ \n]* T " lines "${listing}")
+  list(TRANSFORM lines REPLACE " T $" "")
+  set(${out} ${lines} PARENT_SCOPE)
+endfunction()
+set(lib ${WORK}/prefix/${LIBDIR})
+defined_symbols(${lib}/libcrowdik_motion.a motion)
+defined_symbols(${TEST_SUPPORT} support)
+list(LENGTH motion motion_count)
+list(LENGTH support support_count)
+if(motion_count EQUAL 0 OR support_count EQUAL 0)
+  message(FATAL_ERROR "nm found no crowdik symbol in the motion library or the test support")
+endif()
+foreach(solver cpu vk)
+  defined_symbols(${lib}/libcrowdik_${solver}.a solver_symbols)
+  foreach(symbol IN LISTS motion support)
+    if(symbol IN_LIST solver_symbols)
+      message(FATAL_ERROR "libcrowdik_${solver}.a defines ${symbol}, which belongs to crowdik::motion or the test support")
+    endif()
+  endforeach()
+  message("libcrowdik_${solver}.a: none of the ${motion_count} motion and ${support_count} test-support symbols")
+endforeach()
+foreach(header scenarios.h compare.h)
+  if(EXISTS ${WORK}/prefix/include/crowdik/${header})
+    message(FATAL_ERROR "crowdik/${header} (test support) was installed")
+  endif()
+endforeach()
+
 run(${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/build -DCMAKE_PREFIX_PATH=${WORK}/prefix
     -DCMAKE_BUILD_TYPE=Release -DREADME_API=${WORK}/readme_api.cpp)
 run(${CMAKE_COMMAND} --build ${WORK}/build)
+run(${WORK}/build/consumer_cpu)
 run(${WORK}/build/consumer)
 run(${WORK}/build/readme_api)
