@@ -75,7 +75,7 @@ bool Measure(int runs, unsigned cores, Timing& t, const Prepare& prepare, const 
     prepare(r);
     t.cpu_1.push_back(SecondsOf([&] { cpu(1u); }));
     t.cpu_all.push_back(SecondsOf([&] { cpu(cores); }));
-    vk::Error error;
+    Error error;
     double dispatch_s = 0.0;
     t.end_to_end.push_back(SecondsOf([&] { error = gpu(dispatch_s); }));
     if (error) {
@@ -134,7 +134,7 @@ bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terr
   if (!Measure(runs, cores, t, frame,
                [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
                [&](double& dispatch_s) {
-                 vk::Error e = solver.Solve(batch, gpu_out);
+                 Error e = solver.Solve(batch, gpu_out);
                  dispatch_s = solver.last_timings().dispatch_ms * 1e-3;
                  return e;
                }))
@@ -177,8 +177,8 @@ int main(int argc, char** argv) {
   if (no_chains) sizes.clear();
   if (no_humanoids) humanoid_sizes.clear(), reaching_sizes.clear();
 
-  vk::Error error;
-  auto context = vk::Context::Create(device, error);
+  std::unique_ptr<vk::Context> context;
+  Error error = vk::Context::Create(device, context);
   // The chain rows run the kernels built for their shapes (every effector of each joint count
   // up to CROWDIK_MAX_SHAPE_JOINTS), and the generic kernel beside them.
   vk::ChainSolverDesc shaped_desc;
@@ -187,9 +187,9 @@ int main(int argc, char** argv) {
       shaped_desc.shapes.push_back({joints, effector});
   std::unique_ptr<vk::ChainSolver> chain_solver, generic_chain_solver;
   std::unique_ptr<vk::HumanoidSolver> humanoid_solver;
-  if (!error) chain_solver = vk::ChainSolver::Create(*context, shaped_desc, error);
-  if (!error) generic_chain_solver = vk::ChainSolver::Create(*context, {}, error);
-  if (!error) humanoid_solver = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), {}, error);
+  if (!error) error = vk::ChainSolver::Create(*context, shaped_desc, chain_solver);
+  if (!error) error = vk::ChainSolver::Create(*context, {}, generic_chain_solver);
+  if (!error) error = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), {}, humanoid_solver);
   if (error) {
     std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
     return 1;
@@ -227,7 +227,7 @@ int main(int argc, char** argv) {
       if (!Measure(runs_for(size), cores, t, [](int) {},
                    [&](unsigned threads) { cpu::Solve(set.Batch(), cpu_out, threads); },
                    [&](double& dispatch_s) {
-                     vk::Error e = chain_solver->Solve(set.Batch(), gpu_out);
+                     Error e = chain_solver->Solve(set.Batch(), gpu_out);
                      dispatch_s = chain_solver->last_timings().dispatch_ms * 1e-3;
                      return e;
                    }))
@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
       const bool shaped_matched = CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical();
       std::vector<double> generic;
       for (int r = 0; r < runs_for(size); ++r) {
-        vk::Error e;
+        Error e;
         generic.push_back(SecondsOf([&] { e = generic_chain_solver->Solve(set.Batch(), gpu_out); }));
         if (e) {
           std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
   Rig rig = DefaultHumanoidRig();
   const Terrain terrain = CourseTerrain();
   terrain.Apply(rig.info);
-  if (vk::Error e = humanoid_solver->SetTerrain(terrain)) {
+  if (Error e = humanoid_solver->SetTerrain(terrain)) {
     std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
     return 1;
   }

@@ -124,7 +124,7 @@ JointLimit JointLimitOf(uint i) { return limits[LimitIndex(i)]; }
 #define CROWDIK_CHAIN_CAPACITY CROWDIK_MAX_JOINTS
 #endif
 
-#include "chain_stages.glsl"
+#include "chain_solver.glsl"
 
 #if CROWDIK_SHAPED
 void ReadChain(uint index) {

@@ -16,6 +16,12 @@ float Dot3(vec3 a, vec3 b) {
   return r;
 }
 
+// The z of the cross product of 2D vectors (a hinge's angles are 2D: cosine, sine).
+float Cross2(float ax, float ay, float bx, float by) {
+  precise float r = ax * by - ay * bx;
+  return r;
+}
+
 vec3 Cross3(vec3 a, vec3 b) {
   precise vec3 r = vec3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
   return r;

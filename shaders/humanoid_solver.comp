@@ -1,8 +1,8 @@
 #version 450
 // The full-body humanoid solve: one invocation solves one humanoid for one frame, following
 // docs/ALGORITHM.md "Humanoids" with the stage names and float operations of
-// cpu_reference/src/humanoid.cpp. Each chain goes through the chain solver's stages
-// (chain_stages.glsl), fed from the body's pose through the accessors below.
+// cpu_reference/src/humanoid_solver.cpp. Each chain goes through the chain solver's stages
+// (chain_solver.glsl), fed from the body's pose through the accessors below.
 //
 // The kernel is specialised for one rig (layout.h, CROWDIK_SPEC_*): the rig arrives as
 // specialisation constants, so every loop over its joints, chains and legs has a constant trip
@@ -155,7 +155,7 @@ float InputOrientationWeight(uint i) { return i == chain_effector ? 1.0 : 0.0; }
 uint LimitIndex(uint i) { return rig_chains[chain_rig].limit[i]; }
 JointLimit JointLimitOf(uint i) { return rig_limits[LimitIndex(i)]; }
 
-#include "chain_stages.glsl"
+#include "chain_solver.glsl"
 
 // The body: one humanoid's working set (Body in the CPU reference).
 uint humanoid;  // its index in this dispatch
@@ -202,21 +202,21 @@ vec4 LocalRotation(uint j) { return QuatNormalize(Local(j)); }
 vec4 RootRotation() { return QuatNormalize(Q4(h.root_rotation_ws)); }
 HumanoidTarget Target(uint c) { return target_in[c]; }
 
-bool UnitRotation(vec4 q) { return Finite(q) && abs(QuatDot(q, q) - 1.0) <= 1e-3; }
+bool FiniteUnit(vec4 q) { return Finite(q) && Unit(q); }
 
 // Every value is checked (no early exit: a loop leaving early would not unroll).
 bool ValidateHumanoid() {
-  bool valid = Coordinate(V3(h.root_position_ws)) && UnitRotation(Q4(h.root_rotation_ws)) &&
+  bool valid = Coordinate(V3(h.root_position_ws)) && FiniteUnit(Q4(h.root_rotation_ws)) &&
                Finite(h.scale) && h.scale > 0.0 && h.scale <= 1e3 && Weight(h.ground_weight) &&
                Finite(h.dt) && h.dt >= 0.0 && h.dt <= 1.0;
   CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg)
     valid = valid && Finite(h.floor_y[leg]) && abs(h.floor_y[leg]) <= 1e9;
   CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j)
-    valid = valid && UnitRotation(Local(j));
+    valid = valid && FiniteUnit(Local(j));
   CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
     HumanoidTarget t = Target(c);
     valid = valid && Coordinate(V3(t.position_ws)) && Weight(t.weight) &&
-            UnitRotation(Q4(t.rotation_ws)) && Weight(t.rotation_weight);
+            FiniteUnit(Q4(t.rotation_ws)) && Weight(t.rotation_weight);
   }
   valid = valid && Finite(state_in.pelvis_offset) && abs(state_in.pelvis_offset) <= 1e6;
   CROWDIK_UNROLL for (uint k = 0u; k < CROWDIK_MAX_LEGS; ++k) {
@@ -295,7 +295,7 @@ float LimitChange(float offset, float previous) {
   return Min(Max(offset, low), high);
 }
 
-// LimitTilt of cpu_reference/src/humanoid.cpp.
+// LimitTilt of cpu_reference/src/humanoid_solver.cpp.
 vec3 LimitTilt(uint leg, vec3 normal, out bool held) {
   held = false;
   if (h.dt > 0.0) {
@@ -402,7 +402,7 @@ void ClampStep() {
   }
 }
 
-// Reach of cpu_reference/src/humanoid.cpp: the chain's bone lengths up to its effector.
+// Reach of cpu_reference/src/humanoid_solver.cpp: the chain's bone lengths up to its effector.
 float Reach(RigChain chain) {
   precise float reach = 0.0;
   CROWDIK_UNROLL for (uint k = 0u; k < chain.effector; ++k)

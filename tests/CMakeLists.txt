@@ -22,6 +22,10 @@ add_test(NAME humanoid_motion COMMAND host_tests "[motion]")
 # The validation run must not pick up a user's layer settings file.
 set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PATH=/nonexistent")
 
+# The kernels' GLSL and the CPU reference's C++ define the same helper and stage names.
+add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/mirror_names.cmake)
+
 # find_package(crowdik) from an installed tree, as a user's project does.
 add_test(NAME find_package COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DREADME=${PROJECT_SOURCE_DIR}/README.md
          -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package -DLIBDIR=${CMAKE_INSTALL_LIBDIR}

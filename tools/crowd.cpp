@@ -115,13 +115,13 @@ std::size_t Mismatches(const Solution& a, const Solution& b, std::size_t count, 
 }  // namespace
 
 int RunCrowd(const CrowdOptions& o) {
-  vk::Error error;
-  auto context = vk::Context::Create(o.device, error);
+  std::unique_ptr<vk::Context> context;
+  Error error = vk::Context::Create(o.device, context);
   Rig rig = DefaultHumanoidRig();
   const Terrain course = CourseTerrain();
   course.Apply(rig.info);
   std::unique_ptr<vk::HumanoidSolver> solver;
-  if (!error) solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
+  if (!error) error = vk::HumanoidSolver::Create(*context, rig, {}, solver);
   if (error) return Fail(error.message);
   std::fprintf(stderr, "crowdik crowd: humanoid kernel built for the rig in %.0f ms\n", solver->creation_ms());
   const std::vector<Walker> walkers = MakeCrowd(CourseCrowd(o, course));
@@ -140,7 +140,7 @@ int RunCrowd(const CrowdOptions& o) {
   PictureReport pictures;
   if (std::string message = WriteCrowdPictures(*solver, o.out_dir, pictures); !message.empty())
     return Fail(message);
-  if (vk::Error e = solver->SetTerrain(course)) return Fail(e.message);  // the pictures set theirs
+  if (Error e = solver->SetTerrain(course)) return Fail(e.message);  // the pictures set theirs
   const std::uint32_t progress_every = std::max(o.frames / 10u, 1u);
 
   double gpu_s = 0.0, dispatch_ms = 0.0, cpu_one_s = 0.0, cpu_all_s = 0.0;
@@ -157,21 +157,20 @@ int RunCrowd(const CrowdOptions& o) {
     if (error) return Fail(error.message);
     dispatch_ms += solver->last_timings().dispatch_ms;
 
-    std::string message =
-        cpu::SolveHumanoids(frame.Batch(rig, course, cpu_sample.states, sample), cpu_sample.Output(), 0);
-    if (!message.empty()) return Fail(message);
+    error = cpu::SolveHumanoids(frame.Batch(rig, course, cpu_sample.states, sample), cpu_sample.Output(), 0);
+    if (error) return Fail(error.message);
     checked += sample;
     mismatched += Mismatches(cpu_sample, gpu, sample, rig);
 
     if (f < cpu_frames) {
       start = std::chrono::steady_clock::now();
-      message = cpu::SolveHumanoids(frame.Batch(rig, course, cpu_one.states, n), cpu_one.Output(), 1);
+      error = cpu::SolveHumanoids(frame.Batch(rig, course, cpu_one.states, n), cpu_one.Output(), 1);
       cpu_one_s += Seconds(start);
-      if (!message.empty()) return Fail(message);
+      if (error) return Fail(error.message);
       start = std::chrono::steady_clock::now();
-      message = cpu::SolveHumanoids(frame.Batch(rig, course, cpu_all.states, n), cpu_all.Output(), 0);
+      error = cpu::SolveHumanoids(frame.Batch(rig, course, cpu_all.states, n), cpu_all.Output(), 0);
       cpu_all_s += Seconds(start);
-      if (!message.empty()) return Fail(message);
+      if (error) return Fail(error.message);
       full_checked += n;
       one_mismatched += Mismatches(cpu_one, gpu, n, rig);
       all_mismatched += Mismatches(cpu_all, gpu, n, rig);

@@ -70,13 +70,12 @@ struct Scene {
     f.statuses.resize(n);
     const HumanoidBatch batch{&rig, &terrain, f.humanoids, f.locals, f.targets, f.states};
     // The scenes share the solver: each gives it its terrain (a few frames each, small grids).
-    if (vk::Error e = solver.SetTerrain(terrain)) return e.message;
-    if (vk::Error e = solver.Solve(batch, {f.poses, f.chain_statuses, f.statuses})) return e.message;
+    if (Error e = solver.SetTerrain(terrain)) return e.message;
+    if (Error e = solver.Solve(batch, {f.poses, f.chain_statuses, f.statuses})) return e.message;
     std::vector<JointPose> poses(f.poses.size());
     std::vector<ChainStatus> chain_statuses(f.chain_statuses.size());
     std::vector<HumanoidStatus> statuses(n);
-    if (std::string e = cpu::SolveHumanoids(batch, {poses, chain_statuses, statuses}); !e.empty())
-      return e;
+    if (Error e = cpu::SolveHumanoids(batch, {poses, chain_statuses, statuses})) return e.message;
     for (std::size_t i = 0; i < n; ++i) {
       const bool same =
           std::memcmp(&poses[i * joints], &f.poses[i * joints], joints * sizeof(JointPose)) == 0 &&

@@ -34,9 +34,8 @@ struct ChainsOptions {
 };
 
 int ListDevices() {
-  vk::Error error;
-  const std::vector<vk::PhysicalDeviceInfo> devices = vk::Context::ListDevices(error);
-  if (error) {
+  std::vector<vk::PhysicalDeviceInfo> devices;
+  if (const Error error = vk::Context::ListDevices(devices)) {
     std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
     return 1;
   }
@@ -50,10 +49,10 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 }
 
 int SolveChains(const ChainsOptions& o) {
-  vk::Error error;
-  auto context = vk::Context::Create(o.device, error);
+  std::unique_ptr<vk::Context> context;
+  Error error = vk::Context::Create(o.device, context);
   std::unique_ptr<vk::ChainSolver> solver;
-  if (!error) solver = vk::ChainSolver::Create(*context, {}, error);
+  if (!error) error = vk::ChainSolver::Create(*context, {}, solver);
   if (error) {
     std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
     return 1;
@@ -69,8 +68,8 @@ int SolveChains(const ChainsOptions& o) {
   const ChainOutput cpu_out{cpu_poses, cpu_statuses}, gpu_out{gpu_poses, gpu_statuses};
 
   auto start = std::chrono::steady_clock::now();
-  if (std::string message = cpu::Solve(set.Batch(), cpu_out, o.threads); !message.empty()) {
-    std::fprintf(stderr, "crowdik: %s\n", message.c_str());
+  if (const Error cpu_error = cpu::Solve(set.Batch(), cpu_out, o.threads)) {
+    std::fprintf(stderr, "crowdik: %s\n", cpu_error.message.c_str());
     return 1;
   }
   const double cpu_s = Seconds(start);

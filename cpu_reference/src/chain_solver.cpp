@@ -21,8 +21,6 @@ namespace {
 // AlignToPole's first bend, as a fraction of the chain's reach.
 constexpr float kFirstBend = 0.05f;
 
-float Cross2(float ax, float ay, float bx, float by) { return ax * by - ay * bx; }
-
 
 // The per-chain working set of docs/ALGORITHM.md "Setup". The kernel keeps the same arrays as
 // private variables of one invocation.
@@ -52,13 +50,13 @@ struct ChainState {
   // Every rotation is used normalised (ALGORITHM.md, "Validate"): one accepted as unit within
   // 1e-3 would otherwise scale the bones it turns.
   Quat InputRotation(std::uint32_t i) const { return q_in[i]; }
-  const JointLimit* Limit(std::uint32_t i) const {
+  const JointLimit* JointLimitOf(std::uint32_t i) const {
     return joint[i].limit == CROWDIK_NO_LIMIT ? nullptr : &batch.limits[joint[i].limit];
   }
 };
 
 bool HasDirectionLimit(const ChainState& s, std::uint32_t i) {
-  const JointLimit* l = s.Limit(i);
+  const JointLimit* l = s.JointLimitOf(i);
   return l != nullptr && (l->type & (CROWDIK_LIMIT_HINGE | CROWDIK_LIMIT_CONE)) != 0 &&
          s.bone_length[i] > kTiny;
 }
@@ -101,7 +99,7 @@ Quat ParentFrame(const ChainState& s, std::uint32_t i) {
 }
 
 Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
-  const JointLimit& l = *s.Limit(i);
+  const JointLimit& l = *s.JointLimitOf(i);
   const Quat frame = ParentFrame(s, i);
   const Vec3 axis = QuatRotate(frame, l.axis_ls);
   if ((l.type & CROWDIK_LIMIT_HINGE) != 0) {
@@ -257,7 +255,7 @@ void PullTwist(ChainState& s, std::uint32_t i, Quat orient) {
   Quat twist = QuatNormalize(Quat(axis * Dot3(Xyz(delta), axis), delta.w));
   if (twist.w < 0.0f) twist = -twist;
   twist = QuatNlerp(kIdentity, twist, pull);
-  const JointLimit* l = s.Limit(i);
+  const JointLimit* l = s.JointLimitOf(i);
   if (l != nullptr && (l->type & CROWDIK_LIMIT_TWIST) != 0) twist = ClampTwist(s, *l, twist, axis);
   s.q[i] = QuatMul(twist, s.q[i]);
 }
@@ -353,7 +351,8 @@ void SolveChain(const ChainBatch& batch, const ChainOutput& output, std::uint32_
 
 }  // namespace
 
-std::string ValidateBatch(const ChainBatch& batch, const ChainOutput& output) {
+// ValidateBatch's sentence, empty when the batch is usable.
+std::string BatchProblem(const ChainBatch& batch, const ChainOutput& output) {
   if (output.poses.size() != batch.joints.size())
     return "output.poses has " + std::to_string(output.poses.size()) + " entries, batch.joints " +
            std::to_string(batch.joints.size());
@@ -379,6 +378,10 @@ std::string ValidateBatch(const ChainBatch& batch, const ChainOutput& output) {
     previous_end = end;
   }
   return {};
+}
+
+Error ValidateBatch(const ChainBatch& batch, const ChainOutput& output) {
+  return InvalidInput(BatchProblem(batch, output));
 }
 
 bool ValidateChain(const ChainBatch& batch, std::uint32_t index) {
@@ -410,14 +413,13 @@ namespace cpu {
 
 void SolveChains(const ChainBatch& batch, const ChainOutput& output, std::size_t first,
                  std::size_t count) {
-  assert(ValidateBatch(batch, output).empty());
+  assert(!ValidateBatch(batch, output));
   for (std::size_t c = first; c < first + count; ++c)
     SolveChain(batch, output, static_cast<std::uint32_t>(c));
 }
 
-std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_count) {
-  std::string error = ValidateBatch(batch, output);
-  if (!error.empty()) return error;
+Error Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_count) {
+  if (Error error = ValidateBatch(batch, output)) return error;
   ParallelFor(batch.chains.size(), thread_count, [&](std::size_t first, std::size_t count) {
     SolveChains(batch, output, first, count);
   });

@@ -27,6 +27,9 @@ inline float Max(float a, float b) { return a < b ? b : a; }
 
 inline float Dot3(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
+// The z of the cross product of 2D vectors (a hinge's angles are 2D: cosine, sine).
+inline float Cross2(float ax, float ay, float bx, float by) { return ax * by - ay * bx; }
+
 inline Vec3 Cross3(Vec3 a, Vec3 b) {
   return Vec3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }

@@ -280,7 +280,10 @@ void ParseRigInfo(Rig& rig, const json& doc) {
 
 }  // namespace
 
-std::string ValidateRig(const Rig& rig) {
+namespace {
+
+// ValidateRig's sentence, empty when the rig is usable.
+std::string RigProblem(const Rig& rig) {
   using detail::Finite;
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size(), limits = rig.limits.size();
   const RigInfo& info = rig.info;
@@ -372,8 +375,12 @@ std::string ValidateRig(const Rig& rig) {
     return "grounding: max_step and max_pelvis_drop must be >= 0, max_offset_speed, tilt_fade_height "
            "and max_tilt_speed > 0, soft_reach in (0, 1], all finite, the ankle's cos and sin a unit pair "
            "in [0, 1]";
-  return CheckLoopTrips(rig);
+  return CheckLoopTrips(rig).message;
 }
+
+}  // namespace
+
+Error ValidateRig(const Rig& rig) { return InvalidInput(RigProblem(rig)); }
 
 int Rig::JointIndex(std::string_view name) const {
   for (std::size_t i = 0; i < joint_names.size(); ++i)
@@ -387,7 +394,7 @@ int Rig::ChainIndex(std::string_view name) const {
   return -1;
 }
 
-bool LoadRig(std::string_view text, Rig& rig, std::string& error) {
+Error LoadRig(std::string_view text, Rig& rig) {
   rig = Rig{};
   try {
     const json doc = Parse(text);
@@ -400,25 +407,22 @@ bool LoadRig(std::string_view text, Rig& rig, std::string& error) {
     for (const json& c : chains) ParseChain(c, rig);
     ParseRigInfo(rig, doc);
     Terrain{}.Apply(rig.info);
-    if (std::string invalid = ValidateRig(rig); !invalid.empty()) throw RigError(invalid);
+    if (Error invalid = ValidateRig(rig)) throw RigError(invalid.message);
   } catch (const RigError& e) {
-    error = e.what();
     rig = Rig{};
-    return false;
+    return InvalidInput(e.what());
   } catch (const json::exception& e) {
-    error = std::string("rig JSON: ") + e.what();
     rig = Rig{};
-    return false;
+    return InvalidInput(std::string("rig JSON: ") + e.what());
   }
-  return true;
+  return {};
 }
 
 const Rig& DefaultHumanoidRig() {
   static const Rig rig = [] {
     Rig r;
-    std::string error;
-    if (!LoadRig(kDefaultHumanoidRigJson, r, error))
-      throw std::logic_error("the built-in humanoid rig is invalid: " + error);
+    if (Error error = LoadRig(kDefaultHumanoidRigJson, r))
+      throw std::logic_error("the built-in humanoid rig is invalid: " + error.message);
     return r;
   }();
   return rig;

@@ -1,5 +1,6 @@
 // The input checks both CPU solvers share (docs/ALGORITHM.md, "Validate" and
-// "ValidateHumanoid"). The kernels have the same ones in chain_stages.glsl.
+// "ValidateHumanoid"). The kernels have the same ones in
+// shaders/validate.glsl, its twin.
 #pragma once
 
 #include "fabrik_math.h"

@@ -132,7 +132,7 @@ struct ChainSolver::Impl {
 
 Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& output) {
   timings = {};
-  if (std::string message = ValidateBatch(batch, output); !message.empty()) return {message};
+  if (Error error = ValidateBatch(batch, output)) return error;
   if (batch.chains.empty()) return {};
   if (Error e = Reserve(kLimits, batch.limits.size())) return e;
   if (!batch.limits.empty())
@@ -155,7 +155,7 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
            end_of(last) - joint_base <= max_joints)
       ++last;
     if (last == first)
-      return {"chain " + std::to_string(first) + " has " +
+      return {ErrorCode::kUnsupported, "chain " + std::to_string(first) + " has " +
               std::to_string(batch.chains[first].joint_count) +
               " joints, more than one storage buffer of " + std::to_string(kernel.max_buffer_bytes) +
               " bytes holds on " + c.info.name};
@@ -296,12 +296,9 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
 ChainSolver::ChainSolver(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 ChainSolver::~ChainSolver() = default;
 
-std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSolverDesc& desc,
-                                                 Error& error) {
-  if (std::string message = CheckShapes(desc.shapes); !message.empty()) {
-    error = {message};
-    return nullptr;
-  }
+Error ChainSolver::Create(Context& context, const ChainSolverDesc& desc,
+                          std::unique_ptr<ChainSolver>& solver) {
+  if (Error error = InvalidInput(CheckShapes(desc.shapes))) return error;
   const auto start = std::chrono::steady_clock::now();
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, desc.poison_outputs);
@@ -323,8 +320,8 @@ std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSo
     impl->pipeline_of[desc.shapes[s].joint_count * kShapeSide + desc.shapes[s].effector] =
         static_cast<std::uint32_t>(s + 1);
   }
-  error = impl->kernel.Create(c, {pipelines, kBindingNames, kTexelInputs, sizeof(PushConstants),
-                                  desc.local_size, desc.max_buffer_bytes});
+  Error error = impl->kernel.Create(c, {pipelines, kBindingNames, kTexelInputs, sizeof(PushConstants),
+                                        desc.local_size, desc.max_buffer_bytes});
   impl->pipeline_count = static_cast<std::uint32_t>(pipelines.size());
   // The driver compiles a pipeline at its first dispatch (lavapipe: 0.1-0.6 s for the generic
   // kernel, seconds for a shaped one): run each here, for no chain, so that no Solve pays.
@@ -334,9 +331,10 @@ std::unique_ptr<ChainSolver> ChainSolver::Create(Context& context, const ChainSo
   std::vector<Kernel::Dispatch> warm_up;
   for (std::uint32_t p = 0; p < impl->pipeline_count; ++p) warm_up.push_back({p, 1, &none});
   if (!error) error = impl->kernel.Run(warm_up);
-  if (error) return nullptr;
+  if (error) return error;
   impl->creation_ms = Milliseconds(start);
-  return std::unique_ptr<ChainSolver>(new ChainSolver(std::move(impl)));
+  solver.reset(new ChainSolver(std::move(impl)));
+  return {};
 }
 
 Error ChainSolver::Solve(const ChainBatch& batch, const ChainOutput& output) {

@@ -33,7 +33,12 @@ std::string ResultName(VkResult result) {
 }
 
 Error VkError(const std::string& what, VkResult result) {
-  return {what + " (" + ResultName(result) + ")"};
+  const bool memory = result == VK_ERROR_OUT_OF_HOST_MEMORY || result == VK_ERROR_OUT_OF_DEVICE_MEMORY;
+  return VkError(memory ? ErrorCode::kOutOfMemory : ErrorCode::kVulkan, what, result);
+}
+
+Error VkError(ErrorCode code, const std::string& what, VkResult result) {
+  return {code, what + " (" + ResultName(result) + ")"};
 }
 
 Context::Impl::~Impl() {
@@ -78,7 +83,8 @@ int TypeRank(VkPhysicalDeviceType type) {
 Error LoadLoader() {
   static const VkResult loaded = volkInitialize();
   if (loaded != VK_SUCCESS)
-    return VkError("no Vulkan loader found (libvulkan.so.1): install libvulkan1 and a driver, "
+    return VkError(ErrorCode::kNoDevice,
+                   "no Vulkan loader found (libvulkan.so.1): install libvulkan1 and a driver, "
                    "e.g. Debian's mesa-vulkan-drivers", loaded);
   return {};
 }
@@ -101,7 +107,8 @@ Error CreateInstance(Context::Impl& c, bool validation) {
   const char* layer = "VK_LAYER_KHRONOS_validation";
   const char* extension = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
   if (validation && !HasLayer(layer))
-    return {"validation requested but VK_LAYER_KHRONOS_validation is not installed "
+    return {ErrorCode::kUnsupported,
+            "validation requested but VK_LAYER_KHRONOS_validation is not installed "
             "(Debian: vulkan-validationlayers)"};
   // Synchronization validation on top of the default checks: the host's one barrier matters.
   const VkValidationFeatureEnableEXT enables[] = {
@@ -120,7 +127,8 @@ Error CreateInstance(Context::Impl& c, bool validation) {
   }
   const VkResult r = vkCreateInstance(&info, nullptr, &c.instance);
   if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
-    return VkError("no Vulkan driver found: install one (Debian: mesa-vulkan-drivers for "
+    return VkError(ErrorCode::kNoDevice,
+                   "no Vulkan driver found: install one (Debian: mesa-vulkan-drivers for "
                    "lavapipe)", r);
   if (r != VK_SUCCESS) return VkError("vkCreateInstance failed", r);
   // volk's function pointers are process-wide, and the next instance reloads them: device
@@ -151,7 +159,8 @@ std::vector<VkPhysicalDevice> PhysicalDevices(VkInstance instance, Error& error)
   if (r == VK_SUCCESS) r = vkEnumeratePhysicalDevices(instance, &count, devices.data());
   if (r != VK_SUCCESS && r != VK_INCOMPLETE) error = VkError("vkEnumeratePhysicalDevices failed", r);
   else if (devices.empty())
-    error = {"no Vulkan device found: install a driver (Debian: mesa-vulkan-drivers for lavapipe)"};
+    error = {ErrorCode::kNoDevice,
+             "no Vulkan device found: install a driver (Debian: mesa-vulkan-drivers for lavapipe)"};
   return devices;
 }
 
@@ -192,7 +201,8 @@ Error PickDevice(Context::Impl& c, const ContextDesc& desc) {
     }
   }
   if (chosen < 0)
-    return {"no Vulkan device with a compute queue matches " +
+    return {ErrorCode::kNoDevice,
+            "no Vulkan device with a compute queue matches " +
             (desc.device_index >= 0 ? "index " + std::to_string(desc.device_index)
                                     : "name '" + desc.device_name + "'") +
             "; devices: " + names};
@@ -241,31 +251,29 @@ Error CreateDevice(Context::Impl& c) {
 Context::Context(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Context::~Context() = default;
 
-std::unique_ptr<Context> Context::Create(const ContextDesc& desc, Error& error) {
-  error = LoadLoader();
-  if (error) return nullptr;
+Error Context::Create(const ContextDesc& desc, std::unique_ptr<Context>& context) {
+  if (Error error = LoadLoader()) return error;
   auto impl = std::make_unique<Impl>();
-  error = CreateInstance(*impl, desc.validation);
+  Error error = CreateInstance(*impl, desc.validation);
   if (!error) error = PickDevice(*impl, desc);
   if (!error) error = CreateDevice(*impl);
-  if (error) return nullptr;
-  return std::unique_ptr<Context>(new Context(std::move(impl)));
+  if (!error) context.reset(new Context(std::move(impl)));
+  return error;
 }
 
-std::vector<PhysicalDeviceInfo> Context::ListDevices(Error& error) {
-  error = LoadLoader();
-  if (error) return {};
+Error Context::ListDevices(std::vector<PhysicalDeviceInfo>& list) {
+  list.clear();
+  if (Error error = LoadLoader()) return error;
   Impl c;
-  error = CreateInstance(c, false);
-  if (error) return {};
-  std::vector<PhysicalDeviceInfo> list;
+  if (Error error = CreateInstance(c, false)) return error;
+  Error error;
   const std::vector<VkPhysicalDevice> devices = PhysicalDevices(c.instance, error);
   for (std::size_t i = 0; i < devices.size(); ++i) {
     VkPhysicalDeviceProperties p;
     vkGetPhysicalDeviceProperties(devices[i], &p);
     list.push_back({static_cast<std::uint32_t>(i), p.deviceName, TypeName(p.deviceType)});
   }
-  return list;
+  return error;
 }
 
 const PhysicalDeviceInfo& Context::device() const { return impl_->info; }

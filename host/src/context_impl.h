@@ -31,7 +31,9 @@ struct Context::Impl {
 
 // "VK_ERROR_OUT_OF_DEVICE_MEMORY" for the codes a compute host can meet, else the number.
 std::string ResultName(VkResult result);
-// An Error "what: VK_..." (the sentence first, then the code).
+// An Error "what (VK_...)" (the sentence first, then the VkResult): kOutOfMemory for the
+// out-of-memory results, else kVulkan; or of the code given.
 Error VkError(const std::string& what, VkResult result);
+Error VkError(ErrorCode code, const std::string& what, VkResult result);
 
 }  // namespace crowdik::vk

@@ -143,7 +143,7 @@ struct HumanoidSolver::Impl {
 
 Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
   terrain = nullptr;
-  if (std::string message = t.Validate(); !message.empty()) return {message};
+  if (Error error = t.Validate()) return error;
   // Each sample with its neighbour in x (the last of a row: itself, never read as a neighbour).
   const std::vector<float>& heights = t.heights;
   if (Error e = kernel.Reserve(kHeights, std::max<std::uint64_t>(2 * heights.size() * sizeof(float), kMinBinding), false))
@@ -194,13 +194,14 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
   // The same object with the grid it had: a grid resized in place would read past the heights.
   if (batch.terrain == nullptr || batch.terrain != terrain || terrain->samples_x != samples_x ||
       terrain->samples_z != samples_z)
-    return {"batch.terrain is not the terrain given to SetTerrain: the solver keeps the heights on "
+    return {ErrorCode::kInvalidInput,
+            "batch.terrain is not the terrain given to SetTerrain: the solver keeps the heights on "
             "the device (call SetTerrain(terrain) first, and again after changing them)"};
-  if (std::string message = ValidateHumanoidBatch(batch, output, TerrainHeights::kChecked); !message.empty())
-    return {message};
+  if (Error error = ValidateHumanoidBatch(batch, output, TerrainHeights::kChecked)) return error;
   const Rig& rig = *batch.rig;
   if (WordsOf(rig) != rig_words)
-    return {"batch.rig is not the rig this solver was created for: a HumanoidSolver runs a kernel "
+    return {ErrorCode::kInvalidInput,
+            "batch.rig is not the rig this solver was created for: a HumanoidSolver runs a kernel "
             "specialised for one rig (create one per rig)"};
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   const std::size_t total = batch.humanoids.size();
@@ -219,7 +220,7 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
                                   : 0,
                               kernel.max_invocations));
   if (chunk == 0)
-    return {"one humanoid needs " + std::to_string(per_humanoid) + " bytes in a buffer, more than the " +
+    return {ErrorCode::kUnsupported, "one humanoid needs " + std::to_string(per_humanoid) + " bytes in a buffer, more than the " +
             std::to_string(kernel.max_buffer_bytes) + " bytes one storage buffer may hold on " + c.info.name};
   for (std::size_t first = 0; first < total; first += chunk) {
     const std::size_t n = std::min(chunk, total - first);
@@ -282,12 +283,9 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
 HumanoidSolver::HumanoidSolver(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 HumanoidSolver::~HumanoidSolver() = default;
 
-std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const Rig& rig,
-                                                       const HumanoidSolverDesc& desc, Error& error) {
-  if (std::string message = ValidateRig(rig); !message.empty()) {
-    error = {"rig: " + message};
-    return nullptr;
-  }
+Error HumanoidSolver::Create(Context& context, const Rig& rig, const HumanoidSolverDesc& desc,
+                             std::unique_ptr<HumanoidSolver>& solver) {
+  if (Error error = ValidateRig(rig)) return {error.code, "rig: " + error.message};
   const auto start = std::chrono::steady_clock::now();
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, rig, desc);
@@ -300,8 +298,8 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const R
                                   : std::span<const std::uint32_t>(kHumanoidSolver32Spv);
   const PipelineDesc pipelines[] = {{spirv, full_constants}, {spirv, idle_constants}};  // kFullPipeline, kIdleArmsPipeline
   const std::uint32_t pipeline_count = impl->arm_chains.empty() ? 1 : 2;
-  error = impl->kernel.Create(c, {std::span(pipelines, pipeline_count), kBindingNames, kTexelInputs,
-                                  sizeof(PushConstants), desc.local_size, desc.max_buffer_bytes});
+  Error error = impl->kernel.Create(c, {std::span(pipelines, pipeline_count), kBindingNames, kTexelInputs,
+                                        sizeof(PushConstants), desc.local_size, desc.max_buffer_bytes});
   // The driver compiles a pipeline at its first dispatch (lavapipe: seconds for an unrolled
   // rig): run each here, for no humanoid, so that no Solve pays for it.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
@@ -309,9 +307,10 @@ std::unique_ptr<HumanoidSolver> HumanoidSolver::Create(Context& context, const R
   const PushConstants none{};
   const Kernel::Dispatch warm_up[] = {{kFullPipeline, 1, &none}, {kIdleArmsPipeline, 1, &none}};
   if (!error) error = impl->kernel.Run(std::span(warm_up, pipeline_count));
-  if (error) return nullptr;
+  if (error) return error;
   impl->creation_ms = Milliseconds(start);
-  return std::unique_ptr<HumanoidSolver>(new HumanoidSolver(std::move(impl)));
+  solver.reset(new HumanoidSolver(std::move(impl)));
+  return {};
 }
 
 Error HumanoidSolver::SetTerrain(const Terrain& terrain) { return impl_->SetTerrain(terrain); }

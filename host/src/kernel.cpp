@@ -71,7 +71,7 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   const VkPhysicalDeviceLimits& limits = context.properties.limits;
   if (desc.local_size == 0 || desc.local_size > limits.maxComputeWorkGroupSize[0] ||
       desc.local_size > limits.maxComputeWorkGroupInvocations)
-    return {"local_size " + std::to_string(desc.local_size) + " is not supported by " +
+    return {ErrorCode::kUnsupported, "local_size " + std::to_string(desc.local_size) + " is not supported by " +
             context.info.name + " (max " + std::to_string(limits.maxComputeWorkGroupSize[0]) + ")"};
   c = &context;
   binding_count = static_cast<std::uint32_t>(desc.bindings.size());
@@ -210,7 +210,7 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
   if (texels) size += kTexelPadding;
   size = (size + 15) / 16 * 16;  // whole texels, for a texel view of the whole buffer
   if (size > max_buffer_bytes)
-    return {"the batch needs a " + std::to_string(size) + "-byte buffer for " + binding_names[binding] +
+    return {ErrorCode::kUnsupported, "the batch needs a " + std::to_string(size) + "-byte buffer for " + binding_names[binding] +
             " (binding " + std::to_string(binding) + "), more than the " + std::to_string(max_buffer_bytes) +
             " bytes one storage buffer may hold on " + c->info.name};
   if (b.size >= size) return {};
@@ -301,7 +301,7 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
 }
 
 Error Kernel::Run(std::span<const Dispatch> dispatches) {
-  if (!broken.empty()) return {broken};
+  if (!broken.empty()) return {ErrorCode::kVulkan, broken};
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VkResult r = vkBeginCommandBuffer(command_buffer, &begin);
@@ -340,7 +340,7 @@ Error Kernel::Run(std::span<const Dispatch> dispatches) {
   if (r == VK_SUCCESS) r = vkResetFences(c->device, 1, &fence);
   if (r != VK_SUCCESS) {
     broken = VkError("waiting for the kernel failed; the solver cannot be used again", r).message;
-    return {broken};
+    return {ErrorCode::kVulkan, broken};
   }
   return {};
 }

@@ -47,9 +47,9 @@ struct Output {
 Output SolveSet(const ChainSet& set, unsigned thread_count = 1) {
   Output out{std::vector<JointPose>(set.joints.size()),
              std::vector<ChainStatus>(set.chains.size())};
-  const std::string error =
+  const crowdik::Error error =
       crowdik::cpu::Solve(set.Batch(), {out.poses, out.statuses}, thread_count);
-  REQUIRE(error.empty());
+  REQUIRE_FALSE(error);
   return out;
 }
 
@@ -326,7 +326,7 @@ TEST_CASE("RandomChains is deterministic and well formed", "[scenarios]") {
 
   std::vector<JointPose> poses(a.joints.size());
   std::vector<ChainStatus> statuses(a.chains.size());
-  REQUIRE(crowdik::ValidateBatch(a.Batch(), {poses, statuses}).empty());
+  REQUIRE_FALSE(crowdik::ValidateBatch(a.Batch(), {poses, statuses}));
   const Output out = SolveSet(a);
   for (std::size_t c = 0; c < a.chains.size(); ++c) {
     INFO("chain " << c);
@@ -1241,14 +1241,18 @@ TEST_CASE("ValidateBatchRejectsOverlap", "[edge][batch]") {
   std::vector<JointPose> poses(set.joints.size(), sentinel);
   std::vector<ChainStatus> statuses(set.chains.size(), ChainStatus{7, 7, 7.0f});
 
-  REQUIRE(crowdik::cpu::Solve(set.Batch(), {poses, statuses}).empty());
+  REQUIRE_FALSE(crowdik::cpu::Solve(set.Batch(), {poses, statuses}));
   REQUIRE(SamePose(poses.back(), sentinel));  // unreferenced joints are left untouched
 
   const auto message = [&](const ChainSet& bad, std::vector<JointPose>& p,
                            std::vector<ChainStatus>& s) {
     std::fill(p.begin(), p.end(), sentinel);
-    const std::string text = crowdik::ValidateBatch(bad.Batch(), {p, s});
-    REQUIRE(crowdik::cpu::Solve(bad.Batch(), {p, s}) == text);
+    const crowdik::Error refused = crowdik::ValidateBatch(bad.Batch(), {p, s});
+    REQUIRE(refused.code == crowdik::ErrorCode::kInvalidInput);
+    const crowdik::Error solved = crowdik::cpu::Solve(bad.Batch(), {p, s});
+    REQUIRE(solved.code == refused.code);
+    REQUIRE(solved.message == refused.message);
+    const std::string text = refused.message;
     // Nothing solved.
     REQUIRE(
         std::all_of(p.begin(), p.end(), [&](const JointPose& j) { return SamePose(j, sentinel); }));

@@ -69,11 +69,10 @@ json& ChainNamed(json& doc, const std::string& name) {
 // Loads the edited rig: it must be refused, with a message containing every one of `names`.
 void RequireRefused(const std::string& text, const std::vector<std::string>& names) {
   Rig rig;
-  std::string error;
-  const bool ok = LoadRig(text, rig, error);
-  INFO("LoadRig said: " << error);
-  REQUIRE_FALSE(ok);
-  for (const std::string& name : names) CHECK_THAT(error, Catch::Contains(name));
+  const Error error = LoadRig(text, rig);
+  INFO("LoadRig said: " << error.message);
+  REQUIRE(error.code == ErrorCode::kInvalidInput);
+  for (const std::string& name : names) CHECK_THAT(error.message, Catch::Contains(name));
   CHECK(rig.joints.empty());
   CHECK(rig.chains.empty());
 }
@@ -113,9 +112,9 @@ Solved Solve(const Rig& rig, const Terrain& terrain, const Frame& f, unsigned th
   Solved s{std::vector<JointPose>(n * rig.joints.size()),
            std::vector<ChainStatus>(n * rig.chains.size()), std::vector<HumanoidStatus>(n)};
   const HumanoidBatch batch{&rig, &terrain, f.humanoids, f.locals, f.targets, f.states};
-  const std::string error = cpu::SolveHumanoids(batch, {s.poses, s.chains, s.statuses}, threads);
-  INFO(error);
-  REQUIRE(error.empty());
+  const Error error = cpu::SolveHumanoids(batch, {s.poses, s.chains, s.statuses}, threads);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
   return s;
 }
 
@@ -252,9 +251,7 @@ TEST_CASE("The default humanoid rig has 22 joints and the 5 chains in solve orde
   }
   // Loading the source file gives the built-in rig.
   Rig loaded;
-  std::string error;
-  REQUIRE(LoadRig(DefaultRigText(), loaded, error));
-  CHECK(error.empty());
+  REQUIRE_FALSE(LoadRig(DefaultRigText(), loaded));
   CHECK(loaded.joints.size() == rig.joints.size());
   CHECK(std::memcmp(loaded.chains.data(), rig.chains.data(), rig.chains.size() * sizeof(RigChain)) == 0);
 }
@@ -388,8 +385,7 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
   }
   SECTION("the unedited document loads (the edits above are what breaks it)") {
     Rig rig;
-    std::string error;
-    CHECK(LoadRig(doc.dump(), rig, error));
+    CHECK_FALSE(LoadRig(doc.dump(), rig));
     CHECK(rig.joints.size() == 22);
   }
 }
@@ -430,17 +426,19 @@ TEST_CASE("A rig edited through the API is checked on every solve, the field nam
     INFO(edit.name);
     Rig rig = RigFor(flat);
     edit.apply(rig);
-    const std::string checked = ValidateRig(rig);
-    INFO("ValidateRig said: " << checked);
-    CHECK_THAT(checked, Catch::Contains(edit.named));
+    const Error checked = ValidateRig(rig);
+    INFO("ValidateRig said: " << checked.message);
+    CHECK(checked.code == ErrorCode::kInvalidInput);
+    CHECK_THAT(checked.message, Catch::Contains(edit.named));
     std::vector<JointPose> poses(rig.joints.size());
     std::vector<ChainStatus> chains(rig.chains.size());
     std::vector<HumanoidStatus> statuses(1);
     const HumanoidBatch batch{&rig, &flat, f.humanoids, f.locals, f.targets, f.states};
-    const std::string error = cpu::SolveHumanoids(batch, {poses, chains, statuses});
-    CHECK(error == "rig: " + checked);
+    const Error error = cpu::SolveHumanoids(batch, {poses, chains, statuses});
+    CHECK(error.code == ErrorCode::kInvalidInput);
+    CHECK(error.message == "rig: " + checked.message);
   }
-  CHECK(ValidateRig(RigFor(flat)).empty());
+  CHECK_FALSE(ValidateRig(RigFor(flat)));
 }
 
 // ---- Terrain ----------------------------------------------------------------------------------
@@ -455,7 +453,7 @@ TEST_CASE("TerrainHeight is bilinear in the grid", "[humanoid][terrain]") {
   t.samples_z = 5;
   t.heights.resize(35);
   for (float& h : t.heights) h = height(rng);
-  REQUIRE(t.Validate().empty());
+  REQUIRE_FALSE(t.Validate());
   RigInfo info{};
   t.Apply(info);
   std::uniform_real_distribution<float> x(t.origin_ws.x, t.origin_ws.x + 6 * t.cell);
@@ -549,7 +547,7 @@ TEST_CASE("A terrain of one cell (2 x 2 samples) is bilinear", "[humanoid][terra
   t.origin_ws = glm::vec3(0.0f, -0.5f, 0.0f);
   t.cell = 2.0f;
   t.heights = {0.0f, 1.0f, 2.0f, 4.0f};
-  REQUIRE(t.Validate().empty());
+  REQUIRE_FALSE(t.Validate());
   RigInfo info{};
   t.Apply(info);
   bool outside = true;
@@ -574,45 +572,45 @@ TEST_CASE("A terrain of one cell (2 x 2 samples) is bilinear", "[humanoid][terra
 
 TEST_CASE("Terrain::Validate rejects wrong sizes, non-finite values and coordinates out of range", "[humanoid][terrain]") {
   Terrain good = PlaneTerrain(1.0f, 1.0f, 0.25f);
-  REQUIRE(good.Validate().empty());
+  REQUIRE_FALSE(good.Validate());
   SECTION("one sample along x") {
     Terrain t = good;
     t.samples_x = 1;
     t.heights.resize(t.samples_z);
-    CHECK_FALSE(t.Validate().empty());
+    CHECK(t.Validate().code == ErrorCode::kInvalidInput);
   }
   SECTION("heights of the wrong size") {
     Terrain t = good;
     t.heights.pop_back();
-    CHECK_THAT(t.Validate(), Catch::Contains(std::to_string(t.heights.size())));
+    CHECK_THAT(t.Validate().message, Catch::Contains(std::to_string(t.heights.size())));
   }
   SECTION("a NaN height") {
     Terrain t = good;
     t.heights[7] = kNaN;
-    CHECK_THAT(t.Validate(), Catch::Contains("7"));
+    CHECK_THAT(t.Validate().message, Catch::Contains("7"));
   }
   SECTION("an infinite height") {
     Terrain t = good;
     t.heights[3] = std::numeric_limits<float>::infinity();
-    CHECK_FALSE(t.Validate().empty());
+    CHECK(t.Validate().code == ErrorCode::kInvalidInput);
   }
   SECTION("a zero or NaN cell, a NaN origin") {
     Terrain t = good;
     t.cell = 0.0f;
-    CHECK_FALSE(t.Validate().empty());
+    CHECK(t.Validate().code == ErrorCode::kInvalidInput);
     t.cell = kNaN;
-    CHECK_FALSE(t.Validate().empty());
+    CHECK(t.Validate().code == ErrorCode::kInvalidInput);
     t = good;
     t.origin_ws.y = kNaN;
-    CHECK_FALSE(t.Validate().empty());
+    CHECK(t.Validate().code == ErrorCode::kInvalidInput);
   }
   SECTION("an origin or a far corner beyond 1e9 m") {
     Terrain t = good;
     t.origin_ws.y = -1e30f;
-    CHECK_THAT(t.Validate(), Catch::Contains("origin"));
+    CHECK_THAT(t.Validate().message, Catch::Contains("origin"));
     t = good;
     t.origin_ws.x = 1e9f;  // on the range, the grid's far edge 1 m past it
-    CHECK_THAT(t.Validate(), Catch::Contains("extent"));
+    CHECK_THAT(t.Validate().message, Catch::Contains("extent"));
   }
   SECTION("SolveHumanoids refuses a batch on a bad terrain, solving nothing") {
     Terrain t = good;
@@ -623,7 +621,7 @@ TEST_CASE("Terrain::Validate rejects wrong sizes, non-finite values and coordina
     std::vector<ChainStatus> chains(rig.chains.size());
     std::vector<HumanoidStatus> statuses(1);
     const HumanoidBatch batch{&rig, &t, f.humanoids, f.locals, f.targets, f.states};
-    CHECK_FALSE(cpu::SolveHumanoids(batch, {poses, chains, statuses}).empty());
+    CHECK(cpu::SolveHumanoids(batch, {poses, chains, statuses}).code == ErrorCode::kInvalidInput);
     CHECK(poses[3].position_ws == glm::vec3(7.0f));
   }
 }

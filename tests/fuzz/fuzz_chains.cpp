@@ -22,14 +22,17 @@ vk::ChainSolver* solver = nullptr;
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  vk::Error error;
-  context = vk::Context::Create({}, error).release();
+  std::unique_ptr<vk::Context> owned_context;
+  Error error = vk::Context::Create({}, owned_context);
+  context = owned_context.release();
   if (context) {
     vk::ChainSolverDesc desc;
     desc.local_size = 8;
     desc.poison_outputs = true;  // an output the kernel missed shows as NaN bits
     desc.shapes = {{3, 2}, {4, 3}, {5, 4}};
-    solver = vk::ChainSolver::Create(*context, desc, error).release();
+    std::unique_ptr<vk::ChainSolver> owned_solver;
+    error = vk::ChainSolver::Create(*context, desc, owned_solver);
+    solver = owned_solver.release();
   }
   if (!solver) {
     std::fprintf(stderr, "fuzz_chains: no Vulkan chain solver: %s\n", error.message.c_str());
@@ -57,12 +60,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   std::vector<JointPose> cpu_poses(set.joints.size()), vk_poses(set.joints.size());
   std::vector<ChainStatus> cpu_statuses(set.chains.size()), vk_statuses(set.chains.size());
-  const std::string cpu_error = cpu::Solve(set.Batch(), {cpu_poses, cpu_statuses}, 1);
-  const vk::Error vk_error = solver->Solve(set.Batch(), {vk_poses, vk_statuses});
-  if (!cpu_error.empty() || vk_error) {
+  const Error cpu_error = cpu::Solve(set.Batch(), {cpu_poses, cpu_statuses}, 1);
+  const Error vk_error = solver->Solve(set.Batch(), {vk_poses, vk_statuses});
+  if (cpu_error || vk_error) {
     // Refused: by both, with the batch's sentence.
-    if (cpu_error.empty() || !vk_error || vk_error.message != cpu_error) {
-      std::fprintf(stderr, "refusals differ: CPU \"%s\", kernel \"%s\"\n", cpu_error.c_str(), vk_error.message.c_str());
+    if (!cpu_error || !vk_error || vk_error.code != cpu_error.code || vk_error.message != cpu_error.message) {
+      std::fprintf(stderr, "refusals differ: CPU \"%s\", kernel \"%s\"\n", cpu_error.message.c_str(),
+                   vk_error.message.c_str());
       std::abort();
     }
     return 0;

@@ -30,12 +30,15 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   rig = DefaultHumanoidRig();
   terrain = StairsTerrain(6.0f, 4.0f, 0.05f, 1.0f, 6, 0.15f, 0.3f);
   terrain.Apply(rig.info);
-  vk::Error error;
-  context = vk::Context::Create({}, error).release();
+  std::unique_ptr<vk::Context> owned_context;
+  Error error = vk::Context::Create({}, owned_context);
+  context = owned_context.release();
   if (context) {
     vk::HumanoidSolverDesc desc;
     desc.poison_outputs = true;  // an output the kernel missed shows as NaN bits
-    solver = vk::HumanoidSolver::Create(*context, rig, desc, error).release();
+    std::unique_ptr<vk::HumanoidSolver> owned_solver;
+    error = vk::HumanoidSolver::Create(*context, rig, desc, owned_solver);
+    solver = owned_solver.release();
   }
   if (solver) error = solver->SetTerrain(terrain);
   if (!solver || error) {
@@ -72,11 +75,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<ChainStatus> cpu_chains(n * rig.chains.size()), vk_chains(cpu_chains.size());
   std::vector<HumanoidStatus> cpu_statuses(n), vk_statuses(n);
   const HumanoidBatch batch{&rig, &terrain, humanoids, locals, targets, states};
-  const std::string cpu_error = cpu::SolveHumanoids(batch, {cpu_poses, cpu_chains, cpu_statuses}, 1);
-  const vk::Error vk_error = solver->Solve(batch, {vk_poses, vk_chains, vk_statuses});
-  if (!cpu_error.empty() || vk_error) {
-    if (cpu_error.empty() || !vk_error || vk_error.message != cpu_error) {
-      std::fprintf(stderr, "refusals differ: CPU \"%s\", kernel \"%s\"\n", cpu_error.c_str(), vk_error.message.c_str());
+  const Error cpu_error = cpu::SolveHumanoids(batch, {cpu_poses, cpu_chains, cpu_statuses}, 1);
+  const Error vk_error = solver->Solve(batch, {vk_poses, vk_chains, vk_statuses});
+  if (cpu_error || vk_error) {
+    if (!cpu_error || !vk_error || vk_error.code != cpu_error.code || vk_error.message != cpu_error.message) {
+      std::fprintf(stderr, "refusals differ: CPU \"%s\", kernel \"%s\"\n", cpu_error.message.c_str(),
+                   vk_error.message.c_str());
       std::abort();
     }
     return 0;

@@ -14,16 +14,15 @@ using namespace crowdik;
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view json(reinterpret_cast<const char*>(data), size);
   Rig rig;
-  std::string error;
-  if (!LoadRig(json, rig, error)) {
-    if (error.empty()) {
-      std::fprintf(stderr, "LoadRig refused a rig without a message\n");
+  if (const Error error = LoadRig(json, rig)) {
+    if (error.message.empty() || error.code != ErrorCode::kInvalidInput) {
+      std::fprintf(stderr, "LoadRig refused a rig without a message or with another code than kInvalidInput\n");
       std::abort();
     }
     return 0;
   }
-  if (std::string problem = ValidateRig(rig); !problem.empty()) {
-    std::fprintf(stderr, "LoadRig accepted a rig ValidateRig refuses: %s\n", problem.c_str());
+  if (const Error problem = ValidateRig(rig)) {
+    std::fprintf(stderr, "LoadRig accepted a rig ValidateRig refuses: %s\n", problem.message.c_str());
     std::abort();
   }
   const Terrain terrain;
@@ -36,10 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<JointPose> poses(rig.joints.size());
   std::vector<ChainStatus> chains(rig.chains.size());
   std::vector<HumanoidStatus> statuses(1);
-  if (std::string problem = cpu::SolveHumanoids({&rig, &terrain, humanoids, locals, targets, states},
-                                                {poses, chains, statuses}, 1);
-      !problem.empty()) {
-    std::fprintf(stderr, "a loaded rig's humanoid was refused: %s\n", problem.c_str());
+  if (const Error problem = cpu::SolveHumanoids({&rig, &terrain, humanoids, locals, targets, states},
+                                                 {poses, chains, statuses}, 1)) {
+    std::fprintf(stderr, "a loaded rig's humanoid was refused: %s\n", problem.message.c_str());
     std::abort();
   }
   return 0;

@@ -28,8 +28,8 @@ struct Outputs {
 };
 
 std::unique_ptr<vk::Context> MakeContext(const vk::ContextDesc& desc = {}) {
-  vk::Error error;
-  auto context = vk::Context::Create(desc, error);
+  std::unique_ptr<vk::Context> context;
+  const Error error = vk::Context::Create(desc, context);
   INFO(error.message);
   REQUIRE(context);
   return context;
@@ -37,8 +37,8 @@ std::unique_ptr<vk::Context> MakeContext(const vk::ContextDesc& desc = {}) {
 
 std::unique_ptr<vk::ChainSolver> MakeSolver(vk::Context& context,
                                             const vk::ChainSolverDesc& desc = {}) {
-  vk::Error error;
-  auto solver = vk::ChainSolver::Create(context, desc, error);
+  std::unique_ptr<vk::ChainSolver> solver;
+  const Error error = vk::ChainSolver::Create(context, desc, solver);
   INFO(error.message);
   REQUIRE(solver);
   return solver;
@@ -73,8 +73,8 @@ void RequireEquivalent(const vk::Context& context, const ChainSet& set, const Ou
 // Solves `set` on the CPU reference (all cores) and with `solver`, and requires them alike.
 void RequireSolvedAlike(const vk::Context& context, vk::ChainSolver& solver, const ChainSet& set) {
   Outputs cpu_out(set), gpu(set);
-  REQUIRE(cpu::Solve(set.Batch(), cpu_out.View(), 0).empty());
-  const vk::Error error = solver.Solve(set.Batch(), gpu.View());
+  REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu_out.View(), 0));
+  const Error error = solver.Solve(set.Batch(), gpu.View());
   INFO(error.message);
   REQUIRE_FALSE(error);
   RequireEquivalent(context, set, cpu_out, gpu);
@@ -91,8 +91,8 @@ TEST_CASE("The kernel matches the CPU reference on every output of a mixed batch
   desc.seed = 20261212;
   const ChainSet set = RandomChains(desc);
   Outputs cpu(set), gpu(set);
-  REQUIRE(cpu::Solve(set.Batch(), cpu.View(), 0).empty());
-  const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+  REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu.View(), 0));
+  const Error error = solver->Solve(set.Batch(), gpu.View());
   INFO(error.message);
   REQUIRE_FALSE(error);
 
@@ -124,8 +124,8 @@ TEST_CASE("Plain FABRIK chains of every length match, in chunks and odd workgrou
   desc.degenerate = false;
   const ChainSet set = RandomChains(desc);
   Outputs cpu(set), gpu(set);
-  REQUIRE(cpu::Solve(set.Batch(), cpu.View(), 0).empty());
-  const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+  REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu.View(), 0));
+  const Error error = solver->Solve(set.Batch(), gpu.View());
   INFO(error.message);
   REQUIRE_FALSE(error);
   CHECK(solver->last_timings().chunks > 10);
@@ -180,7 +180,7 @@ TEST_CASE("Long solves next to short chains in one SIMD group match, at every wo
     }
   }
   Outputs cpu_out(set);
-  REQUIRE(cpu::Solve(set.Batch(), cpu_out.View()).empty());
+  REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu_out.View()));
   std::size_t at_cap = 0;
   for (const ChainStatus& st : cpu_out.statuses) at_cap += st.iterations == CROWDIK_MAX_ITERATIONS;
   REQUIRE(at_cap == 12);  // every long chain ran every iteration
@@ -191,7 +191,7 @@ TEST_CASE("Long solves next to short chains in one SIMD group match, at every wo
     desc.poison_outputs = true;
     auto solver = MakeSolver(*context, desc);
     Outputs gpu(set);
-    const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+    const Error error = solver->Solve(set.Batch(), gpu.View());
     INFO(error.message);
     REQUIRE_FALSE(error);
     CHECK(solver->last_timings().dispatches > 1);
@@ -256,12 +256,12 @@ TEST_CASE("Chains solved by kernels built for their shape match on every output 
   REQUIRE(shaped_count > set.chains.size() / 4);
   REQUIRE(shaped_count < set.chains.size() - set.chains.size() / 4);
   Outputs cpu_out(set), gpu(set);
-  REQUIRE(cpu::Solve(set.Batch(), cpu_out.View(), 0).empty());
+  REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu_out.View(), 0));
   std::size_t at_cap = 0;
   for (std::size_t k = 0; k < set.chains.size(); ++k)
     at_cap += shaped(set.chains[k]) && cpu_out.statuses[k].iterations == CROWDIK_MAX_ITERATIONS;
   REQUIRE(at_cap >= 8);
-  const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+  const Error error = solver->Solve(set.Batch(), gpu.View());
   INFO(error.message);
   REQUIRE_FALSE(error);
   CHECK(solver->last_timings().chunks > 1);
@@ -274,7 +274,7 @@ TEST_CASE("Chains solved by kernels built for their shape match on every output 
   words32.shapes = {{3, 2}, {4, 3}, {16, 9}};
   auto solver32 = MakeSolver(*context, words32);
   Outputs gpu32(set);
-  const vk::Error error32 = solver32->Solve(set.Batch(), gpu32.View());
+  const Error error32 = solver32->Solve(set.Batch(), gpu32.View());
   INFO(error32.message);
   REQUIRE_FALSE(error32);
   RequireEquivalent(*context, set, cpu_out, gpu32);
@@ -301,9 +301,9 @@ TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "
   desc.seed = 99;
   const ChainSet set = RandomChains(desc);
   Outputs cpu(set), gpu(set);
-  REQUIRE(cpu::Solve(set.Batch(), cpu.View()).empty());
+  REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu.View()));
   for (int repeat = 0; repeat < 2; ++repeat) {
-    const vk::Error error = solver->Solve(set.Batch(), gpu.View());
+    const Error error = solver->Solve(set.Batch(), gpu.View());
     INFO(error.message);
     REQUIRE_FALSE(error);
   }
@@ -319,8 +319,8 @@ TEST_CASE("The validation layer reports nothing for chunked humanoid solves", "[
   auto context = MakeContext(context_desc);
   vk::HumanoidSolverDesc solver_desc;
   solver_desc.max_buffer_bytes = 64 << 10;  // the terrain fits, the crowd needs chunks
-  vk::Error error;
-  auto solver = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), solver_desc, error);
+  std::unique_ptr<vk::HumanoidSolver> solver;
+  Error error = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), solver_desc, solver);
   INFO(error.message);
   REQUIRE(solver);
   Rig rig = DefaultHumanoidRig();
@@ -357,8 +357,9 @@ TEST_CASE("Contexts with and without validation coexist", "[validation]") {
   vk::ContextDesc with_validation;
   with_validation.validation = true;
   auto first = MakeContext(with_validation);
-  vk::Error error;
-  REQUIRE_FALSE(vk::Context::ListDevices(error).empty());
+  std::vector<vk::PhysicalDeviceInfo> devices;
+  REQUIRE_FALSE(vk::Context::ListDevices(devices));
+  REQUIRE_FALSE(devices.empty());
   auto second = MakeContext();
   auto solver = MakeSolver(*second);
   solver.reset();
@@ -377,8 +378,7 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
             "\", \"position\": [0, " + std::to_string(0.1 * j) + ", 0]}";
   json += R"(], "chains": []})";
   Rig rig;
-  std::string rig_error;
-  REQUIRE(LoadRig(json, rig, rig_error));
+  REQUIRE_FALSE(LoadRig(json, rig));
   const Terrain terrain;  // one cell
   terrain.Apply(rig.info);
   const std::vector<Humanoid> humanoids(3, Humanoid{{0.0f, 1.0f, 0.0f}, 1.0f, glm::quat(1, 0, 0, 0), 0.0f, 1.0f, 0.0f});
@@ -389,17 +389,18 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
   const HumanoidBatch batch{&rig, &terrain, humanoids, locals, {}, states};
   const HumanoidOutput output{poses, {}, statuses};
   auto context = MakeContext();
-  vk::Error error;
   vk::HumanoidSolverDesc small;
   small.max_buffer_bytes = 700;
-  auto solver = vk::HumanoidSolver::Create(*context, rig, small, error);
+  std::unique_ptr<vk::HumanoidSolver> solver;
+  Error error = vk::HumanoidSolver::Create(*context, rig, small, solver);
   REQUIRE(solver);
   REQUIRE_FALSE(solver->SetTerrain(terrain));
   error = solver->Solve(batch, output);
   REQUIRE(error);
+  CHECK(error.code == ErrorCode::kUnsupported);
   CHECK_THAT(error.message, Catch::Contains("one humanoid needs 896 bytes"));
   // With room, the chainless rig is just forward kinematics, the same on both solvers.
-  solver = vk::HumanoidSolver::Create(*context, rig, {}, error);
+  REQUIRE_FALSE(vk::HumanoidSolver::Create(*context, rig, {}, solver));
   REQUIRE(solver);
   REQUIRE_FALSE(solver->SetTerrain(terrain));
   error = solver->Solve(batch, output);
@@ -407,7 +408,7 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
   REQUIRE_FALSE(error);
   std::vector<JointPose> cpu_poses(poses.size());
   std::vector<HumanoidStatus> cpu_statuses(3);
-  REQUIRE(cpu::SolveHumanoids(batch, {cpu_poses, {}, cpu_statuses}).empty());
+  REQUIRE_FALSE(cpu::SolveHumanoids(batch, {cpu_poses, {}, cpu_statuses}));
   CHECK(std::memcmp(cpu_poses.data(), poses.data(), poses.size() * sizeof(JointPose)) == 0);
   CHECK(poses[29].position_ws.y == Approx(3.9f));
 }
@@ -425,15 +426,16 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     auto solver = MakeSolver(*context);
     Outputs out(set);
     out.poses.pop_back();
-    const vk::Error error = solver->Solve(set.Batch(), out.View());
+    const Error error = solver->Solve(set.Batch(), out.View());
     REQUIRE(error);
+    CHECK(error.code == ErrorCode::kInvalidInput);
     CHECK_THAT(error.message, Catch::Contains("output.poses"));
   }
   SECTION("overlapping chains") {
     auto solver = MakeSolver(*context);
     set.chains[3].joint_offset = set.chains[2].joint_offset + 1;
     Outputs out(set);
-    const vk::Error error = solver->Solve(set.Batch(), out.View());
+    const Error error = solver->Solve(set.Batch(), out.View());
     REQUIRE(error);
     CHECK_THAT(error.message, Catch::Contains("chain 3"));
   }
@@ -442,8 +444,9 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     solver_desc.max_buffer_bytes = 1024;
     auto solver = MakeSolver(*context, solver_desc);
     Outputs out(set);
-    const vk::Error error = solver->Solve(set.Batch(), out.View());
+    const Error error = solver->Solve(set.Batch(), out.View());
     REQUIRE(error);
+    CHECK(error.code == ErrorCode::kUnsupported);
     CHECK_THAT(error.message, Catch::Contains("chain 0 has 64 joints"));
   }
   SECTION("joint limits larger than a buffer: named in the message") {
@@ -452,8 +455,9 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     auto solver = MakeSolver(*context, solver_desc);
     set.limits.assign(100, JointLimit{});
     Outputs out(set);
-    const vk::Error error = solver->Solve(set.Batch(), out.View());
+    const Error error = solver->Solve(set.Batch(), out.View());
     REQUIRE(error);
+    CHECK(error.code == ErrorCode::kUnsupported);
     CHECK_THAT(error.message, Catch::Contains("6816-byte buffer for the joint limits"));  // a texel of padding
   }
   SECTION("a chain longer than any chain may be refuses the batch, as on the CPU") {
@@ -469,10 +473,10 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     three.chains[1].joint_count = 200;
     three.chains[2].joint_offset += extra;
     Outputs gpu(three), cpu_out(three);
-    const vk::Error error = solver->Solve(three.Batch(), gpu.View());
+    const Error error = solver->Solve(three.Batch(), gpu.View());
     REQUIRE(error);
     CHECK_THAT(error.message, Catch::Contains("chain 1 has 200 joints"));
-    CHECK(cpu::Solve(three.Batch(), cpu_out.View()) == error.message);
+    CHECK(cpu::Solve(three.Batch(), cpu_out.View()).message == error.message);
   }
   SECTION("chain shapes outside what a shaped kernel is built for") {
     for (const auto& [shape, words] :
@@ -483,23 +487,29 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
           std::pair{vk::ChainShape{4, 3}, "shapes[1] repeats shapes[0]"}}) {
       vk::ChainSolverDesc solver_desc;
       solver_desc.shapes = {{4, 3}, shape};
-      vk::Error error;
-      REQUIRE_FALSE(vk::ChainSolver::Create(*context, solver_desc, error));
+      std::unique_ptr<vk::ChainSolver> solver;
+      const Error error = vk::ChainSolver::Create(*context, solver_desc, solver);
+      REQUIRE_FALSE(solver);
+      CHECK(error.code == ErrorCode::kInvalidInput);
       CHECK(error.message == words);
     }
   }
   SECTION("unsupported workgroup size") {
     vk::ChainSolverDesc solver_desc;
     solver_desc.local_size = 0;
-    vk::Error error;
-    REQUIRE_FALSE(vk::ChainSolver::Create(*context, solver_desc, error));
+    std::unique_ptr<vk::ChainSolver> solver;
+    const Error error = vk::ChainSolver::Create(*context, solver_desc, solver);
+    REQUIRE_FALSE(solver);
+    CHECK(error.code == ErrorCode::kUnsupported);
     CHECK_THAT(error.message, Catch::Contains("local_size 0"));
   }
   SECTION("no such device") {
     vk::ContextDesc context_desc;
     context_desc.device_name = "no-such-device";
-    vk::Error error;
-    REQUIRE_FALSE(vk::Context::Create(context_desc, error));
+    std::unique_ptr<vk::Context> none;
+    const Error error = vk::Context::Create(context_desc, none);
+    REQUIRE_FALSE(none);
+    CHECK(error.code == ErrorCode::kNoDevice);
     CHECK_THAT(error.message, Catch::Contains("no-such-device"));
     CHECK_THAT(error.message, Catch::Contains(context->device().name));
   }

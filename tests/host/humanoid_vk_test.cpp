@@ -32,8 +32,8 @@ constexpr float kDt = 1.0f / 60.0f;
 constexpr double kDegrees = 180.0 / std::numbers::pi;
 
 std::unique_ptr<vk::Context> MakeHumanoidContext() {
-  vk::Error error;
-  auto context = vk::Context::Create({}, error);
+  std::unique_ptr<vk::Context> context;
+  const Error error = vk::Context::Create({}, context);
   INFO(error.message);
   REQUIRE(context);
   return context;
@@ -42,8 +42,8 @@ std::unique_ptr<vk::Context> MakeHumanoidContext() {
 std::unique_ptr<vk::HumanoidSolver> MakeHumanoidSolver(vk::Context& context,
                                                       const Rig& rig = DefaultHumanoidRig(),
                                                       const vk::HumanoidSolverDesc& desc = {}) {
-  vk::Error error;
-  auto solver = vk::HumanoidSolver::Create(context, rig, desc, error);
+  std::unique_ptr<vk::HumanoidSolver> solver;
+  const Error error = vk::HumanoidSolver::Create(context, rig, desc, solver);
   INFO(error.message);
   REQUIRE(solver);
   return solver;
@@ -72,15 +72,15 @@ struct Animation {
 
 void SolveCpu(const Rig& rig, const Terrain& t, const Animation& a, Side& side) {
   const HumanoidBatch batch{&rig, &t, a.humanoids, a.locals, a.targets, side.states};
-  const std::string error = cpu::SolveHumanoids(batch, side.View(), 0);
-  INFO(error);
-  REQUIRE(error.empty());
+  const Error error = cpu::SolveHumanoids(batch, side.View(), 0);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
 }
 
 void SolveVk(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& t, const Animation& a,
              Side& side) {
   const HumanoidBatch batch{&rig, &t, a.humanoids, a.locals, a.targets, side.states};
-  const vk::Error error = solver.Solve(batch, side.View());
+  const Error error = solver.Solve(batch, side.View());
   INFO(error.message);
   REQUIRE_FALSE(error);
 }
@@ -253,9 +253,9 @@ Rig LoadShippedRig(const std::string& file) {
   for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) json.append(buffer, n);
   std::fclose(f);
   Rig rig;
-  std::string error;
-  INFO(error);
-  REQUIRE(LoadRig(json, rig, error));
+  const Error error = LoadRig(json, rig);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
   return rig;
 }
 
@@ -286,12 +286,12 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
   for (const char* file : {"humanoid.json", "humanoid_clavicle_arms.json", "humanoid_no_arm_ik.json"}) {
     Rig rig = LoadShippedRig(file);
     terrain.Apply(rig.info);
-    vk::Error error;
     // The clavicle rig runs on the kernel of 32-bit words, the others on 64-bit ones where the
     // device has them: both variants must give the CPU's bits.
     vk::HumanoidSolverDesc desc;
     desc.int64_words = std::string(file) != "humanoid_clavicle_arms.json";
-    auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
+    std::unique_ptr<vk::HumanoidSolver> solver;
+    const Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
     INFO(file << ": " << error.message);
     REQUIRE(solver);
     REQUIRE_FALSE(solver->SetTerrain(terrain));
@@ -360,15 +360,15 @@ TEST_CASE("Rigs of 63 and 23 joints (odd pose word counts, records padded) match
     }
     rig.info.joint_count = joint_count;
     terrain.Apply(rig.info);
-    REQUIRE(ValidateRig(rig).empty());
+    REQUIRE_FALSE(ValidateRig(rig));
     vk::HumanoidSolverDesc desc;
     desc.local_size = local_size;
     // The 63-joint rig on the full pipeline only (the walk's arms, at weight 0, run through it):
     // it takes about a minute per pipeline to build. The 23-joint one on workgroups of 1 runs
     // the pipeline for idle arms.
     desc.idle_arms_pipeline = joint_count != 63u;
-    vk::Error error;
-    auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
+    std::unique_ptr<vk::HumanoidSolver> solver;
+    const Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
     INFO(error.message);
     REQUIRE(solver);
     REQUIRE_FALSE(solver->SetTerrain(terrain));
@@ -449,7 +449,7 @@ TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terra
   // The same rig on another terrain than the other tests' (the grid travels with each dispatch).
   auto default_solver = MakeHumanoidSolver(*context);
   REQUIRE_FALSE(default_solver->SetTerrain(terrain));
-  const vk::Error solved = default_solver->Solve(batch, side.View());
+  const Error solved = default_solver->Solve(batch, side.View());
   INFO(solved.message);
   CHECK_FALSE(solved);
   // A terrain regridded in place after SetTerrain (rig fitted again) is refused, not read past.
@@ -487,8 +487,8 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, o
   auto context = MakeHumanoidContext();
   vk::HumanoidSolverDesc desc;
   desc.poison_outputs = true;
-  vk::Error error;
-  auto solver = vk::HumanoidSolver::Create(*context, rig, desc, error);
+  std::unique_ptr<vk::HumanoidSolver> solver;
+  Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
   REQUIRE(solver);
   REQUIRE_FALSE(solver->SetTerrain(terrain));
   Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
@@ -513,17 +513,19 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, o
   // One iteration more on each chain: over the budget, refused by both solvers with one message.
   for (RigChain& c : rig.chains) ++c.max_iterations;
   const HumanoidBatch batch{&rig, &terrain, a.humanoids, a.locals, a.targets, cpu.states};
-  const std::string refused = cpu::SolveHumanoids(batch, cpu.View());
-  CHECK_THAT(refused, Catch::Contains("loop trips"));
-  CHECK_THAT(refused, Catch::Contains("leg_l"));
-  CHECK(solver->Solve(batch, gpu.View()).message == refused);
+  const Error refused = cpu::SolveHumanoids(batch, cpu.View());
+  CHECK(refused.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(refused.message, Catch::Contains("loop trips"));
+  CHECK_THAT(refused.message, Catch::Contains("leg_l"));
+  CHECK(solver->Solve(batch, gpu.View()).message == refused.message);
 
   // A rig edited into an impossible one (5 legs in a 4-leg layout) is refused the same way.
   for (RigChain& c : rig.chains) --c.max_iterations;
   rig.info.leg_count = 5;
-  const std::string edited = cpu::SolveHumanoids(batch, cpu.View());
-  CHECK_THAT(edited, Catch::Contains("leg_count"));
-  CHECK(solver->Solve(batch, gpu.View()).message == edited);
+  const Error edited = cpu::SolveHumanoids(batch, cpu.View());
+  CHECK(edited.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(edited.message, Catch::Contains("leg_count"));
+  CHECK(solver->Solve(batch, gpu.View()).message == edited.message);
 }
 
 TEST_CASE("The kernel flags the same invalid humanoids as the CPU reference, the others bit for bit",

@@ -11,10 +11,10 @@ int main() {
   const HandMadeChains set = MakeChains(100);
   std::vector<crowdik::JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
   std::vector<crowdik::ChainStatus> cpu_statuses(set.chains.size()), gpu_statuses(set.chains.size());
-  crowdik::vk::Error error;
-  auto context = crowdik::vk::Context::Create({}, error);
+  std::unique_ptr<crowdik::vk::Context> context;
   std::unique_ptr<crowdik::vk::ChainSolver> solver;
-  if (!error) solver = crowdik::vk::ChainSolver::Create(*context, {}, error);
+  crowdik::Error error = crowdik::vk::Context::Create({}, context);
+  if (!error) error = crowdik::vk::ChainSolver::Create(*context, {}, solver);
   if (!error) error = solver->Solve(set.Batch(), {gpu_poses, gpu_statuses});
   if (error) {
     std::fprintf(stderr, "consumer: %s\n", error.message.c_str());

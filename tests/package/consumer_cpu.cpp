@@ -8,8 +8,8 @@ int main() {
   const HandMadeChains set = MakeChains(100);
   std::vector<crowdik::JointPose> poses(set.joints.size());
   std::vector<crowdik::ChainStatus> statuses(set.chains.size());
-  if (const std::string error = crowdik::cpu::Solve(set.Batch(), {poses, statuses}); !error.empty()) {
-    std::fprintf(stderr, "consumer_cpu: %s\n", error.c_str());
+  if (const crowdik::Error error = crowdik::cpu::Solve(set.Batch(), {poses, statuses})) {
+    std::fprintf(stderr, "consumer_cpu: %s\n", error.message.c_str());
     return 1;
   }
   unsigned reached = 0;

@@ -7,10 +7,10 @@
 // The caller owns all memory. A batch is a set of spans; the solver allocates nothing.
 #pragma once
 
+#include <crowdik/error.h>
 #include <crowdik/layout.h>
 
 #include <span>
-#include <string>
 
 namespace crowdik {
 
@@ -31,9 +31,9 @@ struct ChainOutput {
 // Checks the batch's structure (not each chain's contents, which the solvers flag per chain):
 // output spans sized to the batch, and each chain's joint range inside the joint array, in
 // ascending order without overlap (so that chunks of chains map to contiguous joint ranges and
-// no two chains write the same pose). Returns an empty string when usable, else a sentence that
-// names the first bad chain.
-std::string ValidateBatch(const ChainBatch& batch, const ChainOutput& output);
+// no two chains write the same pose). Returns no error when usable, else kInvalidInput with a
+// sentence that names the first bad chain.
+Error ValidateBatch(const ChainBatch& batch, const ChainOutput& output);
 
 // Returns true when chain `index` of the batch is solvable (docs/ALGORITHM.md, "Validate").
 // A chain that is not is flagged CROWDIK_STATUS_INVALID and its input pose copied to the output.
@@ -43,13 +43,13 @@ bool ValidateChain(const ChainBatch& batch, std::uint32_t index);
 namespace cpu {
 
 // Solves chains [first, first + count) of the batch. Requires ValidateBatch(batch, output) to
-// be empty (asserted in debug builds).
+// accept the batch (asserted in debug builds).
 void SolveChains(const ChainBatch& batch, const ChainOutput& output, std::size_t first,
                  std::size_t count);
 
 // Solves the whole batch on `thread_count` threads (0 = all hardware threads). Returns
-// ValidateBatch's message and solves nothing when the batch is malformed.
-std::string Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_count = 1);
+// ValidateBatch's error and solves nothing when the batch is malformed.
+Error Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_count = 1);
 
 }  // namespace cpu
 

@@ -34,19 +34,21 @@ struct Rig {
 // their iteration caps). LoadRig and ValidateHumanoidBatch refuse a rig above
 // CROWDIK_LOOP_TRIP_BUDGET (layout.h): llvmpipe would silently cut its loops short.
 std::uint64_t HumanoidLoopTrips(const Rig& rig);
-// Empty when the rig's solve fits CROWDIK_LOOP_TRIP_BUDGET, else a sentence naming the chains.
-std::string CheckLoopTrips(const Rig& rig);
+// No error when the rig's solve fits CROWDIK_LOOP_TRIP_BUDGET, else kInvalidInput naming the
+// chains.
+Error CheckLoopTrips(const Rig& rig);
 
-// Empty when every field of the rig is in range and consistent (counts, indices, parent paths,
-// roles in solve order, limits, grounding settings, the loop budget), else a sentence naming
-// the field. A Rig's fields are public: ValidateHumanoidBatch, and so both solvers, check it
+// No error when every field of the rig is in range and consistent (counts, indices, parent
+// paths, roles in solve order, limits, grounding settings, the loop budget), else kInvalidInput
+// naming the field. A Rig's fields are public: ValidateHumanoidBatch, and so both solvers, check it
 // on every call, so that an edited rig never reaches an index out of range.
-std::string ValidateRig(const Rig& rig);
+Error ValidateRig(const Rig& rig);
 
-// Parses and checks a rig description. Returns false and a message naming the bad joint or
-// chain (cycle in parents, index or name out of range, chain not a parent path, zero-length
-// bone where a direction is needed, ...) when the rig is unusable.
-bool LoadRig(std::string_view json, Rig& rig, std::string& error);
+// Parses and checks a rig description into `rig`. Returns kInvalidInput naming the bad key,
+// joint or chain (cycle in parents, index or name out of range, chain not a parent path,
+// zero-length bone where a direction is needed, ...), with `rig` left empty, when the rig is
+// unusable.
+Error LoadRig(std::string_view json, Rig& rig);
 
 // The humanoid shipped with crowdik: 22 joints, legs, arms and spine (rigs/humanoid.json).
 const Rig& DefaultHumanoidRig();
@@ -58,8 +60,9 @@ struct Terrain {
   std::uint32_t samples_x = 2, samples_z = 2;
   std::vector<float> heights = std::vector<float>(4, 0.0f);
 
-  // Empty when usable, else what is wrong (too few samples, size mismatch, non-finite height).
-  std::string Validate() const;
+  // No error when usable, else kInvalidInput saying what is wrong (too few samples, size
+  // mismatch, non-finite height, origin out of range).
+  Error Validate() const;
   // Copies the grid description into the rig info the solvers read.
   void Apply(RigInfo& info) const;
 };
@@ -82,20 +85,20 @@ struct HumanoidOutput {
   std::span<HumanoidStatus> statuses;      // humanoids.size()
 };
 
-// Checks that the spans fit the rig and each other and that the terrain is valid. Empty when
-// usable, else the first problem.
+// Checks that the spans fit the rig and each other and that the terrain is valid. No error
+// when usable, else kInvalidInput naming the first problem.
 // `heights` kChecked: the terrain's heights are taken as checked (Terrain::Validate) and only
 // its size and grid are checked, for a solver that checked them once when the terrain was set.
 enum class TerrainHeights { kCheck, kChecked };
-std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
-                                  TerrainHeights heights = TerrainHeights::kCheck);
+Error ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
+                            TerrainHeights heights = TerrainHeights::kCheck);
 
 namespace cpu {
 
 // Solves every humanoid of the batch on `thread_count` threads (0 = all). Returns
-// ValidateHumanoidBatch's message, solving nothing, when the batch is malformed.
-std::string SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
-                           unsigned thread_count = 1);
+// ValidateHumanoidBatch's error, solving nothing, when the batch is malformed.
+Error SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
+                     unsigned thread_count = 1);
 
 }  // namespace cpu
 

@@ -1,8 +1,10 @@
 // crowdik/vk.h: the Vulkan host: a device context and the chain solver kernel on it.
 //
 // Vulkan is loaded at run time through volk; this header exposes no Vulkan type. Every call that
-// can fail because of the environment (no loader, no device, out of memory) returns an Error
-// with the VkResult's name and a sentence; programmer errors are asserted.
+// can fail returns a crowdik::Error (crowdik/error.h): kInvalidInput for a bad batch, rig or
+// terrain, kNoDevice, kUnsupported, kOutOfMemory or kVulkan for what the environment did, with
+// a sentence that names the VkResult; programmer errors are asserted. Objects are created the
+// same way: `Error X::Create(..., std::unique_ptr<X>& x)` sets x only on success.
 #pragma once
 
 #include <crowdik/chain_solver.h>
@@ -14,12 +16,6 @@
 #include <vector>
 
 namespace crowdik::vk {
-
-// Empty when the call succeeded.
-struct Error {
-  std::string message;
-  explicit operator bool() const { return !message.empty(); }
-};
 
 struct PhysicalDeviceInfo {
   std::uint32_t index = 0;
@@ -39,9 +35,9 @@ struct ContextDesc {
 class Context {
  public:
   // Creates the instance, picks the device, creates a device with one compute queue.
-  static std::unique_ptr<Context> Create(const ContextDesc& desc, Error& error);
+  static Error Create(const ContextDesc& desc, std::unique_ptr<Context>& context);
   // Lists the physical devices the loader sees.
-  static std::vector<PhysicalDeviceInfo> ListDevices(Error& error);
+  static Error ListDevices(std::vector<PhysicalDeviceInfo>& devices);
   ~Context();
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
@@ -103,14 +99,14 @@ struct SolveTimings {
 // across calls. Not thread-safe; one Solve at a time.
 class ChainSolver {
  public:
-  static std::unique_ptr<ChainSolver> Create(Context& context, const ChainSolverDesc& desc,
-                                             Error& error);
+  static Error Create(Context& context, const ChainSolverDesc& desc,
+                      std::unique_ptr<ChainSolver>& solver);
   ~ChainSolver();
   ChainSolver(const ChainSolver&) = delete;
   ChainSolver& operator=(const ChainSolver&) = delete;
 
   // Solves the batch on the device, writing the same outputs as crowdik::cpu::Solve. Returns
-  // ValidateBatch's message (nothing solved) or a Vulkan error.
+  // ValidateBatch's error (nothing solved) or a Vulkan error.
   Error Solve(const ChainBatch& batch, const ChainOutput& output);
   const SolveTimings& last_timings() const;
   // Wall-clock milliseconds Create took: pipelines built and compiled by a first dispatch.
@@ -155,9 +151,9 @@ struct HumanoidSolverDesc {
 // result. Not thread-safe.
 class HumanoidSolver {
  public:
-  // Fails with "rig: ..." for a rig ValidateRig refuses, or with a Vulkan error.
-  static std::unique_ptr<HumanoidSolver> Create(Context& context, const Rig& rig,
-                                                const HumanoidSolverDesc& desc, Error& error);
+  // Fails with kInvalidInput "rig: ..." for a rig ValidateRig refuses, or with a Vulkan error.
+  static Error Create(Context& context, const Rig& rig, const HumanoidSolverDesc& desc,
+                      std::unique_ptr<HumanoidSolver>& solver);
   // Checks the terrain (Terrain::Validate) and copies its heights to the device. Solve then
   // takes batches on this terrain (the same object); call it again after changing its heights.
   Error SetTerrain(const Terrain& terrain);
@@ -165,9 +161,9 @@ class HumanoidSolver {
   HumanoidSolver(const HumanoidSolver&) = delete;
   HumanoidSolver& operator=(const HumanoidSolver&) = delete;
 
-  // Returns ValidateHumanoidBatch's message (nothing solved), a refusal when batch.rig is not
-  // the solver's rig (its terrain fields aside) or batch.terrain not the one set, or a Vulkan
-  // error.
+  // Returns ValidateHumanoidBatch's error (nothing solved), a kInvalidInput refusal when
+  // batch.rig is not the solver's rig (its terrain fields aside) or batch.terrain not the one
+  // set, or a Vulkan error.
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
   const SolveTimings& last_timings() const;
   // Wall-clock milliseconds Create took: pipeline built and compiled by a first dispatch.

@@ -17,7 +17,11 @@ namespace crowdik {
 
 using namespace detail;
 
-std::string Terrain::Validate() const {
+namespace {
+
+// Terrain::Validate's sentence, empty when the terrain is usable.
+std::string TerrainProblem(const Terrain& t) {
+  const auto& [origin_ws, cell, samples_x, samples_z, heights] = t;
   if (samples_x < 2 || samples_z < 2) return "a terrain needs at least 2 x 2 height samples";
   if (heights.size() != std::size_t{samples_x} * samples_z)
     return "terrain heights has " + std::to_string(heights.size()) + " values, samples_x * samples_z is " +
@@ -35,6 +39,10 @@ std::string Terrain::Validate() const {
       return "terrain height " + std::to_string(i) + " is not a finite number within 1e6 m";
   return {};
 }
+
+}  // namespace
+
+Error Terrain::Validate() const { return InvalidInput(TerrainProblem(*this)); }
 
 void Terrain::Apply(RigInfo& info) const {
   info.terrain_origin_ws = origin_ws;
@@ -436,7 +444,7 @@ std::uint64_t HumanoidLoopTrips(const Rig& rig) {
   return trips;
 }
 
-std::string CheckLoopTrips(const Rig& rig) {
+Error CheckLoopTrips(const Rig& rig) {
   const std::uint64_t trips = HumanoidLoopTrips(rig);
   if (trips <= CROWDIK_LOOP_TRIP_BUDGET) return {};
   std::string chains;
@@ -445,18 +453,21 @@ std::string CheckLoopTrips(const Rig& rig) {
               (c < rig.chain_names.size() ? "'" + rig.chain_names[c] + "'" : "chain " + std::to_string(c)) +
               " " + std::to_string(rig.chains[c].max_iterations) + " x effector " +
               std::to_string(rig.chains[c].effector);
-  return "the rig's chains iterate too long for one kernel dispatch: up to " + std::to_string(trips) +
+  return InvalidInput("the rig's chains iterate too long for one kernel dispatch: up to " + std::to_string(trips) +
          " loop trips per humanoid, more than " + std::to_string(CROWDIK_LOOP_TRIP_BUDGET) +
          " (CROWDIK_LOOP_TRIP_BUDGET; about iterations x (3 x effector + 4) per chain); lower the "
-         "iterations of " + chains;
+         "iterations of " + chains);
 }
 
-std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
-                                  TerrainHeights heights) {
+namespace {
+
+// ValidateHumanoidBatch's sentence, empty when the batch is usable.
+std::string HumanoidBatchProblem(const HumanoidBatch& batch, const HumanoidOutput& output,
+                                 TerrainHeights heights) {
   if (batch.rig == nullptr || batch.terrain == nullptr) return "the batch needs a rig and a terrain";
-  if (std::string error = ValidateRig(*batch.rig); !error.empty()) return "rig: " + error;
+  if (Error error = ValidateRig(*batch.rig)) return "rig: " + error.message;
   if (heights == TerrainHeights::kCheck) {
-    if (std::string error = batch.terrain->Validate(); !error.empty()) return error;
+    if (Error error = batch.terrain->Validate()) return error.message;
   } else if (batch.terrain->heights.size() != std::size_t{batch.terrain->samples_x} * batch.terrain->samples_z) {
     return "terrain heights has " + std::to_string(batch.terrain->heights.size()) + " values, samples_x * samples_z is " +
            std::to_string(std::size_t{batch.terrain->samples_x} * batch.terrain->samples_z);
@@ -482,12 +493,18 @@ std::string ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutp
   return {};
 }
 
+}  // namespace
+
+Error ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
+                            TerrainHeights heights) {
+  return InvalidInput(HumanoidBatchProblem(batch, output, heights));
+}
+
 namespace cpu {
 
-std::string SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
-                           unsigned thread_count) {
-  std::string error = ValidateHumanoidBatch(batch, output);
-  if (!error.empty()) return error;
+Error SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
+                     unsigned thread_count) {
+  if (Error error = ValidateHumanoidBatch(batch, output)) return error;
   ParallelFor(batch.humanoids.size(), thread_count, [&](std::size_t first, std::size_t count) {
     for (std::size_t i = first; i < first + count; ++i) SolveHumanoid(batch, output, i);
   });
