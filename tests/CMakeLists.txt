@@ -4,13 +4,31 @@ add_library(crowdik_test_main OBJECT test_main.cpp)
 target_link_libraries(crowdik_test_main PUBLIC Catch2::Catch2)
 
 # Tests mirror the sources: tests/cpu_reference for cpu_reference/, tests/host for host/.
-add_executable(cpu_reference_tests cpu_reference/chain_solver_test.cpp cpu_reference/humanoid_test.cpp)
+add_executable(cpu_reference_tests
+  cpu_reference/chain_solver_properties_test.cpp
+  cpu_reference/chain_solver_orientation_pole_test.cpp
+  cpu_reference/chain_solver_joint_limits_test.cpp
+  cpu_reference/chain_solver_batch_validation_test.cpp
+  cpu_reference/chain_solver_edge_cases_test.cpp
+  cpu_reference/humanoid_rig_loading_test.cpp
+  cpu_reference/humanoid_terrain_test.cpp
+  cpu_reference/humanoid_grounding_test.cpp
+  cpu_reference/humanoid_ground_state_test.cpp
+  cpu_reference/humanoid_invalid_test.cpp
+  cpu_reference/humanoid_arms_test.cpp
+  cpu_reference/humanoid_bones_test.cpp)
 target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik::cpu crowdik::motion
   crowdik_test_support crowdik_fp crowdik_warnings)
 add_test(NAME cpu_properties COMMAND cpu_reference_tests "~[humanoid]")
 add_test(NAME humanoid_edge_cases COMMAND cpu_reference_tests "[humanoid]")
 
-add_executable(host_tests host/chain_solver_vk_test.cpp host/humanoid_vk_test.cpp)
+add_executable(host_tests
+  host/chain_solver_vk_equivalence_test.cpp
+  host/vk_validation_layer_test.cpp
+  host/vk_errors_test.cpp
+  host/humanoid_vk_equivalence_test.cpp
+  host/humanoid_vk_invalid_input_test.cpp
+  host/humanoid_vk_motion_test.cpp)
 target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::vk crowdik::motion crowdik_test_support
   crowdik_fp crowdik_warnings)
 target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")

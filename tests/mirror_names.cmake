@@ -108,7 +108,7 @@ mirror(NAME humanoid_solver
     # The API: batch and terrain checks, the thread split, the loop budget, the terrain
     # sampled for callers, a rig given the terrain's grid.
     SolveHumanoids SolveHumanoid ValidateHumanoidBatch HumanoidBatchProblem Validate TerrainProblem
-    CheckLoopTrips HumanoidLoopTrips TerrainHeight Apply)
+    CheckLoopTrips HumanoidLoopTrips TerrainHeight Apply ForwardKinematics)
 
 if(failures)
   list(JOIN failures "\n  " text)

@@ -1,7 +1,8 @@
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-add_executable(crowdik crowdik.cpp picture.cpp crowd.cpp crowd_pictures.cpp)
+add_executable(crowdik crowdik.cpp picture.cpp crowd.cpp crowd_pictures.cpp figure_walk.cpp figure_foot.cpp
+               figure_folded_leg.cpp)
 target_link_libraries(crowdik PRIVATE crowdik::vk crowdik::motion crowdik_test_support CLI11::CLI11 PkgConfig::CAIRO crowdik_warnings)
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)

@@ -11,6 +11,7 @@
 #include "validate.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace crowdik {
@@ -124,8 +125,9 @@ struct Body {
         local(b.locals.data() + index * b.rig->joints.size()),
         target(b.targets.data() + index * b.rig->chains.size()), state_in(b.states[index]) {}
 
-  // Rotations are used normalised (ALGORITHM.md, "AnimatedPose"): validation accepts |q|^2
-  // within 1e-3 of 1, and an unnormalised rotation would scale the offsets it turns.
+  // Rotations are used normalised (ALGORITHM.md, "AnimatedPose", and AnimatedPose below):
+  // validation accepts |q|^2 within 1e-3 of 1, and an unnormalised rotation would scale the
+  // offsets it turns.
   Quat Local(std::uint32_t j) const { return QuatNormalize(ToQuat(local[j])); }
   Quat RootRotation() const { return QuatNormalize(ToQuat(h.root_rotation_ws)); }
 };
@@ -156,18 +158,36 @@ bool ValidateHumanoid(const Body& s) {
   return true;
 }
 
-void AnimatedPose(Body& s) {
-  for (std::uint32_t j = 0; j < s.info.joint_count; ++j) {
-    const RigJoint& joint = s.rig.joints[j];
+// The one forward kinematics of crowdik (ForwardKinematics, the figures, the walk call it).
+void AnimatedPose(const Rig& rig, const Humanoid& h, const glm::quat* local, Vec3* p, Quat* q) {
+  for (std::uint32_t j = 0; j < rig.info.joint_count; ++j) {
+    const RigJoint& joint = rig.joints[j];
+    const Quat local_j = QuatNormalize(ToQuat(local[j]));
     if (joint.parent == CROWDIK_NO_PARENT) {
-      s.p[j] = s.h.root_position_ws;
-      s.q[j] = QuatMul(s.RootRotation(), s.Local(j));
+      p[j] = h.root_position_ws;
+      q[j] = QuatMul(QuatNormalize(ToQuat(h.root_rotation_ws)), local_j);
     } else {
-      s.q[j] = QuatMul(s.q[joint.parent], s.Local(j));
-      s.p[j] = s.p[joint.parent] + QuatRotate(s.q[joint.parent], joint.offset_ls * s.h.scale);
+      q[j] = QuatMul(q[joint.parent], local_j);
+      p[j] = p[joint.parent] + QuatRotate(q[joint.parent], joint.offset_ls * h.scale);
     }
   }
 }
+
+void AnimatedPose(Body& s) { AnimatedPose(s.rig, s.h, s.local, s.p, s.q); }
+
+}  // namespace
+
+void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::quat> locals,
+                       std::span<JointPose> pose) {
+  assert(rig.info.joint_count == rig.joints.size() && rig.joints.size() <= CROWDIK_MAX_RIG_JOINTS &&
+         locals.size() == rig.joints.size() && pose.size() == rig.joints.size());
+  Vec3 p[CROWDIK_MAX_RIG_JOINTS];
+  Quat q[CROWDIK_MAX_RIG_JOINTS];
+  AnimatedPose(rig, h, locals.data(), p, q);
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) pose[j] = {p[j], ToGlm(q[j])};
+}
+
+namespace {
 
 float Height(Body& s, float x, float z) {
   bool outside = false;

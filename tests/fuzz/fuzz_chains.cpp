@@ -34,10 +34,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     error = vk::ChainSolver::Create(*context, desc, owned_solver);
     solver = owned_solver.release();
   }
-  if (!solver) {
-    std::fprintf(stderr, "fuzz_chains: no Vulkan chain solver: %s\n", error.message.c_str());
-    std::abort();
-  }
+  fuzz::RequireSolver(solver != nullptr, "fuzz_chains", error);
   return 0;
 }
 
@@ -62,15 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<ChainStatus> cpu_statuses(set.chains.size()), vk_statuses(set.chains.size());
   const Error cpu_error = cpu::Solve(set.Batch(), {cpu_poses, cpu_statuses}, 1);
   const Error vk_error = solver->Solve(set.Batch(), {vk_poses, vk_statuses});
-  if (cpu_error || vk_error) {
-    // Refused: by both, with the batch's sentence.
-    if (!cpu_error || !vk_error || vk_error.code != cpu_error.code || vk_error.message != cpu_error.message) {
-      std::fprintf(stderr, "refusals differ: CPU \"%s\", kernel \"%s\"\n", cpu_error.message.c_str(),
-                   vk_error.message.c_str());
-      std::abort();
-    }
-    return 0;
-  }
+  if (fuzz::BothRefused(cpu_error, vk_error)) return 0;  // with the batch's sentence
   const OutputDifference diff = CompareOutputs(set.Batch(), {cpu_poses, cpu_statuses}, {vk_poses, vk_statuses});
   if (!diff.BitIdentical()) {
     std::fprintf(stderr, "%zu of %zu chains differ (chain %zu by %g m)\n", diff.chains_differing, diff.chains,

@@ -41,10 +41,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     solver = owned_solver.release();
   }
   if (solver) error = solver->SetTerrain(terrain);
-  if (!solver || error) {
-    std::fprintf(stderr, "fuzz_humanoids: no Vulkan humanoid solver: %s\n", error.message.c_str());
-    std::abort();
-  }
+  fuzz::RequireSolver(solver != nullptr, "fuzz_humanoids", error);
   return 0;
 }
 
@@ -77,14 +74,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const HumanoidBatch batch{&rig, &terrain, humanoids, locals, targets, states};
   const Error cpu_error = cpu::SolveHumanoids(batch, {cpu_poses, cpu_chains, cpu_statuses}, 1);
   const Error vk_error = solver->Solve(batch, {vk_poses, vk_chains, vk_statuses});
-  if (cpu_error || vk_error) {
-    if (!cpu_error || !vk_error || vk_error.code != cpu_error.code || vk_error.message != cpu_error.message) {
-      std::fprintf(stderr, "refusals differ: CPU \"%s\", kernel \"%s\"\n", cpu_error.message.c_str(),
-                   vk_error.message.c_str());
-      std::abort();
-    }
-    return 0;
-  }
+  if (fuzz::BothRefused(cpu_error, vk_error)) return 0;  // with the batch's sentence
   if (!SameBits(cpu_poses, vk_poses) || !SameBits(cpu_chains, vk_chains) || !SameBits(cpu_statuses, vk_statuses)) {
     std::fprintf(stderr, "CPU and kernel outputs differ for %zu humanoids\n", n);
     std::abort();

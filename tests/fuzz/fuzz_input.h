@@ -4,8 +4,12 @@
 // indices past the end, next to valid items in the same SIMD group.
 #pragma once
 
+#include <crowdik/error.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <span>
 
@@ -42,5 +46,24 @@ class Input {
   const std::uint8_t* data_;
   std::size_t size_, at_ = 0;
 };
+
+// A target's set-up failed: no fuzzing without both solvers.
+inline void RequireSolver(bool made, const char* target, const Error& error) {
+  if (made && !error) return;
+  std::fprintf(stderr, "%s: no Vulkan solver: %s\n", target, error.message.c_str());
+  std::abort();
+}
+
+// True when both solvers refused the batch, with the same code and sentence; false when both
+// solved it. Aborts (a finding) when only one refused or the refusals differ.
+inline bool BothRefused(const Error& cpu, const Error& kernel) {
+  if (!cpu && !kernel) return false;
+  if (!cpu || !kernel || cpu.code != kernel.code || cpu.message != kernel.message) {
+    std::fprintf(stderr, "refusals differ: CPU \"%s\", kernel \"%s\"\n", cpu.message.c_str(),
+                 kernel.message.c_str());
+    std::abort();
+  }
+  return true;
+}
 
 }  // namespace crowdik::fuzz

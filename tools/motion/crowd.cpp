@@ -1,4 +1,4 @@
-// Built-in terrains, seeded crowds and the procedural walk cycle (crowdik/crowd.h).
+// Seeded crowds and the procedural walk cycle of crowdik/crowd.h (the terrains: terrains.cpp).
 //
 // This is input generation, not part of the solve: it only has to be deterministic and
 // plausible. The walk plants each ankle target still on the animation's floor for half a cycle
@@ -9,6 +9,7 @@
 
 #include "parallel.h"
 #include "rng.h"
+#include "swing.h"
 
 #include <algorithm>
 #include <cassert>
@@ -20,55 +21,13 @@ namespace crowdik {
 
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
+using namespace walk;
+
 constexpr float kDegree = kPi / 180.0f;
 constexpr glm::vec3 kAxisX{1.0f, 0.0f, 0.0f};
 constexpr glm::vec3 kAxisY{0.0f, 1.0f, 0.0f};
 constexpr glm::vec3 kAxisZ{0.0f, 0.0f, 1.0f};
 constexpr glm::quat kNoRotation{1.0f, 0.0f, 0.0f, 0.0f};
-
-// ---- Terrains ----
-
-}  // namespace
-
-Terrain ProfileTerrain(float length, float depth, float cell,
-                       const std::function<float(float)>& height_at_x) {
-  const auto samples = [cell](float extent) {
-    return std::max(static_cast<std::uint32_t>(std::lround(extent / cell)) + 1u, 2u);
-  };
-  Terrain t;
-  t.origin_ws = glm::vec3(0.0f, 0.0f, -0.5f * depth);
-  t.cell = cell;
-  t.samples_x = samples(length);
-  t.samples_z = samples(depth);
-  t.heights.resize(std::size_t{t.samples_x} * t.samples_z);
-  for (std::uint32_t x = 0; x < t.samples_x; ++x) {
-    const float h = height_at_x(static_cast<float>(x) * cell);
-    for (std::uint32_t z = 0; z < t.samples_z; ++z) t.heights[std::size_t{z} * t.samples_x + x] = h;
-  }
-  return t;
-}
-
-namespace {
-
-// Step k (1..steps) rises at approach + (k - 1) * run; the last tread is the top. Half a cell of
-// slack puts a sample that lies on an edge, up to rounding, on the higher tread, so that every
-// tread is the same number of samples deep whatever the rounding of x * cell.
-float StairsHeight(float x, float cell, float approach, std::uint32_t steps, float rise,
-                   float run) {
-  const float climbed = std::floor((x - approach + 0.5f * cell) / run) + 1.0f;
-  return rise * std::min(std::max(climbed, 0.0f), static_cast<float>(steps));
-}
-
-// The demo course, section by section along +x (metres, degrees).
-constexpr float kCourseLength = 16.0f, kCourseDepth = 4.0f;
-constexpr float kCourseApproach = 2.0f;
-constexpr std::uint32_t kCourseSteps = 6;
-constexpr float kCourseRise = 0.15f, kCourseRun = 0.30f;
-constexpr float kCourseLanding = 1.5f;
-constexpr float kCourseDownAngle = 12.0f, kCourseDownLength = 3.0f;
-constexpr float kCourseFlat = 2.0f;
-constexpr float kCourseUpAngle = 10.0f;
 
 // ---- The walk ----
 
@@ -153,22 +112,6 @@ WalkRig FindWalkRig(const Rig& rig) {
   }
   return walk;
 }
-
-// The ground along a line on the terrain, `lateral` beside the one from `origin` along `dir`
-// (a walker's path, or one of its feet's), sampled with the solvers' own TerrainHeight.
-struct GroundLine {
-  const RigInfo& info;
-  const Terrain& terrain;
-  glm::vec2 origin, dir, lateral{0.0f};
-
-  float Height(float along) const {
-    const glm::vec2 xz = origin + dir * along + lateral;
-    bool outside = false;
-    return TerrainHeight(info, terrain.heights, xz.x, xz.y, outside);
-  }
-  // The ground a level sole from `heel` to `toe` stands on, as grounding samples it.
-  float Sole(float heel, float toe) const { return std::max(Height(heel), Height(toe)); }
-};
 
 // The walk's floor (see kFloorHalfWindow) around the line's origin, a root's position.
 float WalkFloor(const GroundLine& around) {
@@ -271,149 +214,7 @@ float PlantOnTread(const GroundLine& foot, float along, float heel_back, float t
   return along;
 }
 
-float Smoothstep(float w) { return w * w * (3.0f - 2.0f * w); }
 
-// 0..1 at a speed that ramps up over the first quarter, stays, and ramps down over the last: a
-// smooth start and stop whose top speed, 4/3, is below a smoothstep's 3/2.
-float Glide(float u) {
-  constexpr float kRamp = 0.25f, kScale = 1.0f / (2.0f * kRamp * (1.0f - kRamp));
-  if (u < kRamp) return u * u * kScale;
-  if (u > 1.0f - kRamp) return 1.0f - (1.0f - u) * (1.0f - u) * kScale;
-  return (u - 0.5f * kRamp) / (1.0f - kRamp);
-}
-
-// The ground along one foot's line with one sample per centimetre between `a` and `b` kept:
-// what a swing must clear.
-class PathProfile {
- public:
-  PathProfile(const GroundLine& foot, float a, float b)
-      : foot_(foot), first_(std::floor(std::min(a, b) / kStep) * kStep) {
-    samples_.resize(static_cast<std::size_t>(std::ceil((std::max(a, b) - first_) / kStep)) + 1);
-    for (std::size_t i = 0; i < samples_.size(); ++i)
-      samples_[i] = foot_.Height(first_ + kStep * static_cast<float>(i));
-  }
-
-  // The highest ground over [a, b]: its ends and the samples between. It can miss what the
-  // ground rises within a centimetre of a crest between two samples: millimetres on a slope,
-  // which the swing's clearance covers (a riser's top is flat, and a sample lies on it).
-  float Highest(float a, float b) const {
-    if (b < a) std::swap(a, b);
-    float highest = std::max(foot_.Height(a), foot_.Height(b));
-    const float last = kStep * static_cast<float>(samples_.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::ceil(std::clamp(a - first_, 0.0f, last) / kStep));
-    const auto hi = static_cast<std::size_t>(std::floor(std::clamp(b - first_, 0.0f, last) / kStep));
-    for (std::size_t i = lo; i <= hi && i < samples_.size(); ++i) highest = std::max(highest, samples_[i]);
-    return highest;
-  }
-
- private:
-  static constexpr float kStep = 0.01f;
-  const GroundLine& foot_;
-  float first_;  // along the path, metres, of samples_[0]
-  std::vector<float> samples_;
-};
-
-// A swing from one plant to the next, planned over the terrain, since the walk knows both
-// (grounding cannot: it sees one frame). Along the path the foot glides (Glide), after a
-// lift-off lead (it rises before it moves, as up stairs) or before a landing lag (it moves,
-// then sets down, as down stairs). Its sole follows a smoothstep from the take-off ground to
-// the landing ground plus a sin(pi w) arc of the step height, raised where the ground under
-// it, swept between kSwingSamples samples, needs kSwingClearance more: each such sample is an
-// obstacle that the sole approaches and leaves at kSwingRise (metres per swing at scale 1), so
-// a riser or a platform edge makes the sole rise and fall at a bounded speed, never jump. The
-// sole leaves the take-off ground and meets the landing ground at that speed at most (plus the
-// arc's). Of the timings in kSwingTimings, the swing takes the one that clears the most, and of
-// those the slowest at its fastest: neither lead nor lag on even ground, a lead before a riser
-// up, a lag before a riser down.
-constexpr int kSwingSamples = 16;
-constexpr float kSwingClearance = 0.02f;  // metres at scale 1
-constexpr float kSwingRise = 0.8f;        // metres per swing at scale 1
-struct SwingTiming {
-  float lead, lag;  // of the swing: the foot rises before it moves, sets down after it stops
-};
-constexpr SwingTiming kSwingTimings[] = {{0.0f, 0.0f},  {0.05f, 0.0f}, {0.1f, 0.0f},
-                                         {0.15f, 0.0f}, {0.2f, 0.0f},  {0.0f, 0.05f},
-                                         {0.0f, 0.1f},  {0.0f, 0.15f}, {0.0f, 0.2f}};
-static_assert(std::ranges::all_of(kSwingTimings, [](SwingTiming t) {
-  return t.lead >= 0.0f && t.lag >= 0.0f && t.lead + t.lag < 1.0f;
-}));
-
-float SwingSample(int k) { return static_cast<float>(k) / static_cast<float>(kSwingSamples); }
-
-struct SwingPlan {
-  float from = 0.0f, to = 0.0f;  // plants along the path
-  SwingTiming timing{0.0f, 0.0f};
-  float from_ground = 0.0f, to_ground = 0.0f;  // under the sole at the plants
-  float arc = 0.0f, rise = 0.0f;
-  // The least sole height at each sample that approaches and leaves what every sample needs
-  // (`clear`) at `rise`, the ends on the ground.
-  float envelope[kSwingSamples + 1] = {};
-
-  float Along(float w) const {
-    const float moving = (w - timing.lead) / (1.0f - timing.lead - timing.lag);
-    return from + (to - from) * Glide(std::clamp(moving, 0.0f, 1.0f));
-  }
-  void Envelope(const float (&clear)[kSwingSamples + 1]) {
-    envelope[0] = from_ground;
-    envelope[kSwingSamples] = to_ground;
-    for (int k = 1; k < kSwingSamples; ++k) {
-      envelope[k] = clear[k];
-      for (int j = 1; j < kSwingSamples; ++j)
-        envelope[k] = std::max(envelope[k], clear[j] - rise * std::abs(SwingSample(k) - SwingSample(j)));
-    }
-  }
-  float Sole(float w) const {
-    const float base = from_ground + (to_ground - from_ground) * Smoothstep(w) + arc * std::sin(kPi * w);
-    const float at = std::clamp(w, 0.0f, 1.0f) * static_cast<float>(kSwingSamples);
-    const int k = std::min(static_cast<int>(at), kSwingSamples - 1);
-    const float needed = envelope[k] + (envelope[k + 1] - envelope[k]) * (at - static_cast<float>(k));
-    // Near the ends the sole leaves and meets the ground at `rise` (plus the arc's) at most;
-    // where the plants lie further apart in height than that allows, on the straight line
-    // between them.
-    const float cap = std::max(std::min(from_ground + rise * w, to_ground + rise * (1.0f - w)) +
-                                   arc * std::sin(kPi * w),
-                               from_ground + (to_ground - from_ground) * w);
-    return std::min(std::max(base, needed), cap);
-  }
-};
-
-SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from, float to,
-                    float heel_back, float toe_ahead, float step_height, float scale) {
-  SwingPlan plants;
-  plants.from = from;
-  plants.to = to;
-  plants.from_ground = foot.Sole(from - heel_back, from + toe_ahead);
-  plants.to_ground = foot.Sole(to - heel_back, to + toe_ahead);
-  plants.arc = step_height;
-  plants.rise = kSwingRise * scale;
-  SwingPlan best;
-  float best_speed = 0.0f, best_short = 0.0f;  // the largest move between samples, clearance missed
-  for (const SwingTiming& timing : kSwingTimings) {
-    SwingPlan plan = plants;
-    plan.timing = timing;
-    float clear[kSwingSamples + 1] = {};  // the sole height samples 1 .. kSwingSamples-1 need
-    for (int k = 1; k < kSwingSamples; ++k) {
-      const float before = plan.Along(SwingSample(k - 1)), after = plan.Along(SwingSample(k + 1));
-      clear[k] = path.Highest(before - heel_back, after + toe_ahead) + kSwingClearance * scale;
-    }
-    plan.Envelope(clear);
-    float speed = 0.0f, short_by = 0.0f;
-    for (int k = 1; k <= kSwingSamples; ++k) {
-      const float w = SwingSample(k), v = SwingSample(k - 1);
-      speed = std::max(speed, std::hypot(plan.Along(w) - plan.Along(v), plan.Sole(w) - plan.Sole(v)));
-      if (k < kSwingSamples) short_by = std::max(short_by, clear[k] - plan.Sole(w));
-    }
-    if (&timing == &kSwingTimings[0] || short_by < best_short - 1e-3f * scale ||
-        (short_by <= best_short + 1e-3f * scale && speed < best_speed)) {
-      best = plan;
-      best_speed = speed;
-      best_short = short_by;
-    }
-  }
-  return best;
-}
-
-// One leg's foot in one frame of the walk: its target in the animation's frame (on the walk's
 // floor, which grounding maps onto the ground), and the floor it has under it.
 struct LegFrame {
   FootPhase phase;
@@ -558,60 +359,18 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
   }
 
   // Spine and arm targets: where the animation puts their effectors, weight 0 (the animation
-  // stands). Forward kinematics of the animated pose gives them.
+  // stands). Forward kinematics of the animated pose (the solvers' own) gives them.
   assert(rig.joints.size() <= CROWDIK_MAX_RIG_JOINTS);
-  glm::vec3 position[CROWDIK_MAX_RIG_JOINTS];
-  glm::quat rotation[CROWDIK_MAX_RIG_JOINTS];
-  position[0] = humanoid.root_position_ws;
-  rotation[0] = humanoid.root_rotation_ws * locals[0];
-  for (std::size_t j = 1; j < rig.joints.size(); ++j) {
-    const std::uint32_t p = rig.joints[j].parent;
-    position[j] = position[p] + rotation[p] * (rig.joints[j].offset_ls * s);
-    rotation[j] = rotation[p] * locals[j];
-  }
+  JointPose pose[CROWDIK_MAX_RIG_JOINTS];
+  ForwardKinematics(rig, humanoid, std::span(locals, rig.joints.size()), std::span(pose, rig.joints.size()));
   for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
     const RigChain& chain = rig.chains[c];
     if (chain.role == CROWDIK_ROLE_LEG) continue;
-    targets[c] = {position[chain.joint[chain.effector]], 0.0f, kNoRotation, 0.0f};
+    targets[c] = {pose[chain.joint[chain.effector]].position_ws, 0.0f, kNoRotation, 0.0f};
   }
 }
 
 }  // namespace
-
-Terrain PlaneTerrain(float length, float depth, float cell, float height) {
-  return ProfileTerrain(length, depth, cell, [height](float) { return height; });
-}
-
-Terrain StairsTerrain(float length, float depth, float cell, float approach, std::uint32_t steps,
-                      float rise, float run) {
-  return ProfileTerrain(length, depth, cell,
-                        [=](float x) { return StairsHeight(x, cell, approach, steps, rise, run); });
-}
-
-Terrain SlopeTerrain(float length, float depth, float cell, float approach, float angle_degrees) {
-  const float tangent = std::tan(angle_degrees * kDegree);
-  return ProfileTerrain(length, depth, cell,
-                        [=](float x) { return std::max(x - approach, 0.0f) * tangent; });
-}
-
-Terrain CourseTerrain(float cell) {
-  const float stairs_end = kCourseApproach + static_cast<float>(kCourseSteps) * kCourseRun;
-  const float landing_end = stairs_end + kCourseLanding;
-  const float down_end = landing_end + kCourseDownLength;
-  const float flat_end = down_end + kCourseFlat;
-  const float top = static_cast<float>(kCourseSteps) * kCourseRise;
-  const float down = std::tan(kCourseDownAngle * kDegree);
-  const float up = std::tan(kCourseUpAngle * kDegree);
-  const float bottom = top - kCourseDownLength * down;
-  return ProfileTerrain(kCourseLength, kCourseDepth, cell, [=](float x) {
-    if (x < stairs_end)
-      return StairsHeight(x, cell, kCourseApproach, kCourseSteps, kCourseRise, kCourseRun);
-    if (x < landing_end) return top;
-    if (x < down_end) return top - (x - landing_end) * down;
-    if (x < flat_end) return bottom;
-    return bottom + (x - flat_end) * up;
-  });
-}
 
 std::vector<Walker> MakeCrowd(const CrowdDesc& desc) {
   std::vector<Walker> walkers(desc.count);

@@ -102,6 +102,13 @@ Error SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
 
 }  // namespace cpu
 
+// The animated pose (docs/ALGORITHM.md, "AnimatedPose"): every joint's world position and
+// rotation from the humanoid's root, its local rotations (used normalised) and the rig's offsets
+// times h.scale, the pose both solvers start from, by the CPU reference's own forward
+// kinematics. Requires a rig ValidateRig accepts; `locals` and `pose` hold one entry per joint.
+void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::quat> locals,
+                       std::span<JointPose> pose);
+
 // Bilinear height and the ground normal of the terrain at (x, z) (docs/ALGORITHM.md,
 // "Terrain"). `outside` is set when (x, z) lies beyond the grid, where the edge is extended.
 float TerrainHeight(const RigInfo& info, std::span<const float> heights, float x, float z,

@@ -1,0 +1,259 @@
+// The humanoid kernel (vk::HumanoidSolver) against the CPU reference (cpu::SolveHumanoids), frame
+// after frame of walking crowds: plane, stairs and slope, rigs of other shapes, stale orders.
+#include "humanoid_vk_support.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace {
+
+// Bit for bit on lavapipe; elsewhere within the documented bound, with the same flags.
+void RequireAgreement(const vk::Context& context, const HumanoidDifference& d) {
+  if (context.is_lavapipe()) {
+    REQUIRE(d.BitIdentical());
+  } else {
+    REQUIRE(d.max_position <= kOtherDevicePositionBound);
+    REQUIRE(d.max_rotation <= kOtherDeviceRotationBound);
+    REQUIRE(d.humanoid_flag_mismatches == 0);
+  }
+}
+
+struct Scene {
+  const char* name;
+  Terrain terrain;
+  CrowdDesc crowd;
+};
+
+}  // namespace
+
+TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on plane, stairs and slope",
+          "[humanoid-equivalence]") {
+  auto context = MakeHumanoidContext();
+  auto solver = MakeHumanoidSolver(*context);
+  constexpr std::uint32_t kHumanoids = 10000;
+  constexpr int kFrames = 10;
+  std::vector<Scene> scenes;
+  {
+    CrowdDesc crowd;
+    crowd.count = kHumanoids;
+    crowd.seed = 101;
+    crowd.area_min = {0.5f, -2.5f};
+    crowd.area_max = {6.0f, 2.5f};
+    scenes.push_back({"plane", PlaneTerrain(8.0f, 6.0f, 0.05f, 0.25f), crowd});
+    // Walkers start on the approach, the steps and the top: feet on and over the risers.
+    crowd.seed = 202;
+    crowd.area_min = {0.6f, -1.8f};
+    crowd.area_max = {3.6f, 1.8f};
+    scenes.push_back({"stairs", StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f), crowd});
+    crowd.seed = 303;
+    crowd.area_min = {0.6f, -1.8f};
+    crowd.area_max = {4.5f, 1.8f};
+    scenes.push_back({"slope", SlopeTerrain(6.0f, 4.0f, 0.02f, 1.5f, 15.0f), crowd});
+  }
+  double cpu_ms = 0.0, vk_ms = 0.0;
+  for (const Scene& scene : scenes) {
+    Rig rig = DefaultHumanoidRig();
+    scene.terrain.Apply(rig.info);
+    REQUIRE_FALSE(solver->SetTerrain(scene.terrain));
+    const std::vector<Walker> walkers = MakeCrowd(scene.crowd);
+    Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
+    HumanoidDifference d;
+    Animation a;
+    std::size_t off_terrain = 0, step_too_high = 0, unreachable = 0, limited = 0, feet_moved = 0;
+    for (int frame = 0; frame < kFrames; ++frame) {
+      AnimateCrowd(rig, scene.terrain, walkers, static_cast<float>(frame) * kDt,
+                   frame == 0 ? 0.0f : kDt, a.humanoids, a.locals, a.targets);
+      const auto t0 = std::chrono::steady_clock::now();
+      SolveCpu(rig, scene.terrain, a, cpu);
+      const auto t1 = std::chrono::steady_clock::now();
+      SolveVk(*solver, rig, scene.terrain, a, gpu);
+      const auto t2 = std::chrono::steady_clock::now();
+      cpu_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      vk_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      d.Add(cpu, gpu);
+      for (const HumanoidStatus& s : cpu.statuses) {
+        off_terrain += (s.flags & CROWDIK_HUMANOID_OFF_TERRAIN) != 0;
+        step_too_high += (s.flags & CROWDIK_HUMANOID_STEP_TOO_HIGH) != 0;
+        feet_moved += s.state.foot_offset[0] != 0.0f || s.state.foot_offset[1] != 0.0f;
+      }
+      for (const ChainStatus& s : cpu.chains) {
+        unreachable += (s.flags & CROWDIK_STATUS_UNREACHABLE) != 0;
+        limited += (s.flags & CROWDIK_STATUS_LIMITED) != 0;
+      }
+      // Each solver is fed its own states.
+      cpu.FeedBack();
+      gpu.FeedBack();
+    }
+    std::printf(
+        "humanoid equivalence, %s on %s (%s): %zu humanoid solves (%zu joints, %zu chains) over %d "
+        "frames; differing poses %zu, chain statuses %zu (flags %zu, iterations %zu), humanoid "
+        "statuses %zu (flags %zu); largest differences: position %.9g m, rotation %.9g, chain "
+        "distance %.9g m, ground state %.9g. CPU flags: %zu off terrain, %zu step too high, "
+        "%zu with a foot offset, %zu chains unreachable, %zu limited\n",
+        scene.name, context->device().name.c_str(), context->driver().c_str(), d.humanoids,
+        d.joints, d.chains, kFrames, d.poses_differing, d.chains_differing,
+        d.chain_flag_mismatches, d.iteration_mismatches, d.statuses_differing,
+        d.humanoid_flag_mismatches, static_cast<double>(d.max_position),
+        static_cast<double>(d.max_rotation), static_cast<double>(d.max_distance),
+        static_cast<double>(d.max_state), off_terrain, step_too_high, feet_moved, unreachable,
+        limited);
+    // The scene must exercise the grounding it claims to: feet moved off the animation's floor.
+    if (std::string(scene.name) != "plane") CHECK(feet_moved > d.humanoids / 4);
+    CHECK(off_terrain == 0);
+    RequireAgreement(*context, d);
+  }
+  std::printf("humanoid equivalence: CPU (all threads) %.1f ms, kernel %.1f ms for %zu frames\n",
+              cpu_ms, vk_ms, scenes.size() * kFrames);
+}
+
+TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on rigs of other shapes with arms reaching",
+          "[humanoid-equivalence]") {
+  auto context = MakeHumanoidContext();
+  const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
+  for (const char* file : {"humanoid.json", "humanoid_clavicle_arms.json", "humanoid_no_arm_ik.json"}) {
+    Rig rig = LoadShippedRig(file);
+    terrain.Apply(rig.info);
+    // The clavicle rig runs on the kernel of 32-bit words, the others on 64-bit ones where the
+    // device has them: both variants must give the CPU's bits.
+    vk::HumanoidSolverDesc desc;
+    desc.int64_words = std::string(file) != "humanoid_clavicle_arms.json";
+    std::unique_ptr<vk::HumanoidSolver> solver;
+    const Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
+    INFO(file << ": " << error.message);
+    REQUIRE(solver);
+    REQUIRE_FALSE(solver->SetTerrain(terrain));
+    const std::vector<Walker> walkers = StairsWalkers(3000, 505);
+    Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
+    HumanoidDifference d;
+    Animation a;
+    std::size_t arms_solved = 0, limited = 0, arms_idle = 0;
+    for (int frame = 0; frame < 6; ++frame) {
+      AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
+                   a.humanoids, a.locals, a.targets);
+      PullArms(rig, a);
+      SolveCpu(rig, terrain, a, cpu);
+      SolveVk(*solver, rig, terrain, a, gpu);
+      d.Add(cpu, gpu);
+      // Humanoids whose arms all weigh 0 beside ones whose arms pull: both pipelines ran.
+      std::size_t idle = 0;
+      for (std::size_t h = 0; h < walkers.size(); ++h) {
+        bool pulled = false;
+        for (std::size_t c = 0; c < rig.chains.size(); ++c)
+          pulled = pulled || (rig.chains[c].role == CROWDIK_ROLE_ARM && a.targets[h * rig.chains.size() + c].weight > 0.0f);
+        idle += !pulled;
+      }
+      arms_idle += idle;
+      if (std::string(file) != "humanoid_no_arm_ik.json") {
+        CHECK(idle > 0);
+        CHECK(idle < walkers.size());
+        CHECK(solver->last_timings().dispatches == 2);
+      }
+      for (std::size_t k = 0; k < cpu.chains.size(); ++k) {
+        arms_solved += rig.chains[k % rig.chains.size()].role == CROWDIK_ROLE_ARM && cpu.chains[k].iterations > 0;
+        limited += (cpu.chains[k].flags & CROWDIK_STATUS_LIMITED) != 0;
+      }
+      cpu.FeedBack();
+      gpu.FeedBack();
+    }
+    std::printf("rig %s (%zu joints, %zu chains), %s words: kernel built in %.0f ms; %zu humanoid solves, "
+                "%zu arm solves iterated, %zu with both arms at weight 0, %zu chains limited; differing "
+                "poses %zu, chain statuses %zu, humanoid statuses %zu; largest position difference %.9g m\n",
+                file, rig.joints.size(), rig.chains.size(), desc.int64_words ? "64-bit" : "32-bit",
+                solver->creation_ms(), d.humanoids,
+                arms_solved, arms_idle, limited, d.poses_differing, d.chains_differing, d.statuses_differing,
+                static_cast<double>(d.max_position));
+    if (std::string(file) != "humanoid_no_arm_ik.json") CHECK(arms_solved > d.humanoids / 8);
+    RequireAgreement(*context, d);
+  }
+}
+
+TEST_CASE("Rigs of 63 and 23 joints (odd pose word counts, records padded) match bit for bit on workgroups of 64 and 1",
+          "[humanoid-equivalence]") {
+  // The default rig with a tail of joints off the left hand, in no chain: forward kinematics of
+  // every one of them, the largest unrolled loops (63 joints, building in about a minute on
+  // lavapipe), and 7 * joints pose words, an odd count, in a record padded to whole blocks.
+  const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
+  const std::vector<Walker> walkers = StairsWalkers(1000, 606);
+  auto context = MakeHumanoidContext();
+  for (const auto& [joint_count, local_size] : {std::pair{63u, 64u}, std::pair{23u, 1u}}) {
+    Rig rig = DefaultHumanoidRig();
+    const int hand = rig.JointIndex("hand_l");
+    REQUIRE(hand >= 0);
+    const std::size_t first_tail = rig.joints.size();
+    for (std::uint32_t k = 0; rig.joints.size() < joint_count; ++k) {
+      const auto parent = static_cast<std::uint32_t>(k == 0 ? hand : rig.joints.size() - 1);
+      rig.joints.push_back({parent, glm::vec3(0.01f, 0.002f * static_cast<float>(k % 3), 0.0f), CROWDIK_NO_CHAIN});
+      rig.joint_names.push_back("tail_" + std::to_string(k));
+    }
+    rig.info.joint_count = joint_count;
+    terrain.Apply(rig.info);
+    REQUIRE_FALSE(ValidateRig(rig));
+    vk::HumanoidSolverDesc desc;
+    desc.local_size = local_size;
+    // The 63-joint rig on the full pipeline only (the walk's arms, at weight 0, run through it):
+    // it takes about a minute per pipeline to build. The 23-joint one on workgroups of 1 runs
+    // the pipeline for idle arms.
+    desc.idle_arms_pipeline = joint_count != 63u;
+    std::unique_ptr<vk::HumanoidSolver> solver;
+    const Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
+    INFO(error.message);
+    REQUIRE(solver);
+    REQUIRE_FALSE(solver->SetTerrain(terrain));
+    Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
+    HumanoidDifference d;
+    Animation a;
+    for (int frame = 0; frame < 3; ++frame) {
+      AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
+                   a.humanoids, a.locals, a.targets);
+      for (std::size_t h = 0; h < walkers.size(); ++h)  // the tail curls, differently per humanoid
+        for (std::size_t j = first_tail; j < rig.joints.size(); ++j)
+          a.locals[h * rig.joints.size() + j] =
+              glm::angleAxis(0.01f * static_cast<float>((h + j) % 7), glm::vec3(0.0f, 0.0f, 1.0f));
+      SolveCpu(rig, terrain, a, cpu);
+      SolveVk(*solver, rig, terrain, a, gpu);
+      d.Add(cpu, gpu);
+      cpu.FeedBack();
+      gpu.FeedBack();
+    }
+    std::printf("%u-joint rig, workgroups of %u: kernel built in %.0f ms; %zu humanoid solves, "
+                "differing poses %zu, chain statuses %zu, humanoid statuses %zu\n",
+                joint_count, local_size, solver->creation_ms(), d.humanoids, d.poses_differing,
+                d.chains_differing, d.statuses_differing);
+    RequireAgreement(*context, d);
+  }
+}
+
+TEST_CASE("The order a solver takes from the last frame changes no bit, even when the crowd changes between frames",
+          "[humanoid-equivalence]") {
+  // HumanoidSolver solves each frame in the order of the last one's iterations (within windows
+  // of 256). Here frame 2 is another crowd of the same size, in reverse, so that the order is
+  // stale; frame 3 is the first crowd again, with chunks of 700 humanoids (windows cut short).
+  auto context = MakeHumanoidContext();
+  Rig rig = DefaultHumanoidRig();
+  vk::HumanoidSolverDesc desc;
+  desc.max_buffer_bytes = 700 * rig.joints.size() * sizeof(JointPose) + 16;
+  auto solver = MakeHumanoidSolver(*context, rig, desc);
+  const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.05f, 1.0f, 5, 0.15f, 0.3f);
+  terrain.Apply(rig.info);
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
+  std::vector<Walker> first = StairsWalkers(3000, 31), other = StairsWalkers(3000, 32);
+  std::reverse(other.begin(), other.end());
+  Side cpu_side(rig, first.size()), gpu_side(rig, first.size());
+  HumanoidDifference d;
+  for (int frame = 0; frame < 3; ++frame) {
+    Animation a;
+    AnimateCrowd(rig, terrain, frame == 1 ? other : first, 0.5f + static_cast<float>(frame) / 60.0f, 1.0f / 60.0f,
+                 a.humanoids, a.locals, a.targets);
+    SolveCpu(rig, terrain, a, cpu_side);
+    SolveVk(*solver, rig, terrain, a, gpu_side);
+    CHECK(solver->last_timings().chunks > 1);
+    d.Add(cpu_side, gpu_side);
+  }
+  std::printf("stale order: %zu humanoids, %zu poses differing, %zu chains, %zu statuses\n", d.humanoids,
+              d.poses_differing, d.chains_differing, d.statuses_differing);
+  RequireAgreement(*context, d);
+}

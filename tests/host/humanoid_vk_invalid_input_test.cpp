@@ -1,0 +1,153 @@
+// The humanoid kernel against the CPU reference on input refused or flagged: another rig or
+// terrain, a rig at and over the loop budget or edited wrong, invalid humanoids.
+#include "humanoid_vk_support.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terrain", "[humanoid-equivalence]") {
+  auto context = MakeHumanoidContext();
+  const Rig built_for = LoadShippedRig("humanoid_clavicle_arms.json");
+  auto solver = MakeHumanoidSolver(*context, built_for);
+  Rig rig = DefaultHumanoidRig();
+  const Terrain terrain = PlaneTerrain(4.0f, 4.0f, 0.05f, 0.0f);
+  terrain.Apply(rig.info);
+  CrowdDesc crowd;
+  crowd.count = 2;
+  Animation a;
+  AnimateCrowd(rig, terrain, MakeCrowd(crowd), 0.0f, 0.0f, a.humanoids, a.locals, a.targets);
+  Side side(rig, 2);
+  const HumanoidBatch batch{&rig, &terrain, a.humanoids, a.locals, a.targets, side.states};
+  CHECK_THAT(solver->Solve(batch, side.View()).message, Catch::Contains("not the terrain given to SetTerrain"));
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
+  CHECK_THAT(solver->Solve(batch, side.View()).message, Catch::Contains("not the rig this solver was created for"));
+  Terrain broken = terrain;
+  broken.heights[5] = std::numeric_limits<float>::quiet_NaN();
+  CHECK_THAT(solver->SetTerrain(broken).message, Catch::Contains("terrain height 5"));
+  // The same rig on another terrain than the other tests' (the grid travels with each dispatch).
+  auto default_solver = MakeHumanoidSolver(*context);
+  REQUIRE_FALSE(default_solver->SetTerrain(terrain));
+  const Error solved = default_solver->Solve(batch, side.View());
+  INFO(solved.message);
+  CHECK_FALSE(solved);
+  // A terrain regridded in place after SetTerrain (rig fitted again) is refused, not read past.
+  Terrain regridded = terrain;
+  REQUIRE_FALSE(default_solver->SetTerrain(regridded));
+  regridded.samples_x *= 2;
+  regridded.heights.resize(regridded.heights.size() * 2, 0.0f);
+  regridded.Apply(rig.info);
+  CHECK_THAT(default_solver->Solve({&rig, &regridded, a.humanoids, a.locals, a.targets, side.states}, side.View()).message,
+             Catch::Contains("not the terrain given to SetTerrain"));
+}
+
+TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, or edited wrong, is refused",
+          "[humanoid-equivalence]") {
+  // Every chain at tolerance 0 runs to its cap: the caps raised together until the rig's bound
+  // on loop trips (HumanoidLoopTrips) sits just under CROWDIK_LOOP_TRIP_BUDGET.
+  Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
+  Rig rig = DefaultHumanoidRig();
+  terrain.Apply(rig.info);
+  for (RigChain& c : rig.chains) {
+    c.tolerance = 0.0f;
+    c.max_iterations = 0;
+  }
+  while (HumanoidLoopTrips(rig) <= CROWDIK_LOOP_TRIP_BUDGET)
+    for (RigChain& c : rig.chains) ++c.max_iterations;
+  for (RigChain& c : rig.chains) --c.max_iterations;
+  const std::uint64_t trips = HumanoidLoopTrips(rig);
+  std::printf("loop budget rig: chains at %u iterations, %llu loop trips (budget %u)\n",
+              rig.chains[0].max_iterations, static_cast<unsigned long long>(trips),
+              CROWDIK_LOOP_TRIP_BUDGET);
+  REQUIRE(trips > CROWDIK_LOOP_TRIP_BUDGET - 200);
+  REQUIRE(trips <= CROWDIK_LOOP_TRIP_BUDGET);
+
+  const std::vector<Walker> walkers = StairsWalkers(200, 404);
+  auto context = MakeHumanoidContext();
+  vk::HumanoidSolverDesc desc;
+  desc.poison_outputs = true;
+  std::unique_ptr<vk::HumanoidSolver> solver;
+  Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
+  REQUIRE(solver);
+  REQUIRE_FALSE(solver->SetTerrain(terrain));
+  Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
+  Animation a;
+  HumanoidDifference d;
+  std::size_t at_cap = 0;
+  for (int frame = 0; frame < 3; ++frame) {
+    AnimateCrowd(rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
+                 a.humanoids, a.locals, a.targets);
+    PullArms(rig, a);  // arms that iterate to their caps too, on the full pipeline
+    SolveCpu(rig, terrain, a, cpu);
+    SolveVk(*solver, rig, terrain, a, gpu);
+    d.Add(cpu, gpu);
+    for (std::size_t k = 0; k < cpu.chains.size(); k += rig.chains.size())
+      at_cap += cpu.chains[k].iterations == rig.chains[0].max_iterations;
+    cpu.FeedBack();
+    gpu.FeedBack();
+  }
+  CHECK(at_cap > walkers.size());  // the legs did run to their caps
+  if (context->is_lavapipe()) REQUIRE(d.BitIdentical());
+
+  // One iteration more on each chain: over the budget, refused by both solvers with one message.
+  for (RigChain& c : rig.chains) ++c.max_iterations;
+  const HumanoidBatch batch{&rig, &terrain, a.humanoids, a.locals, a.targets, cpu.states};
+  const Error refused = cpu::SolveHumanoids(batch, cpu.View());
+  CHECK(refused.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(refused.message, Catch::Contains("loop trips"));
+  CHECK_THAT(refused.message, Catch::Contains("leg_l"));
+  CHECK(solver->Solve(batch, gpu.View()).message == refused.message);
+
+  // A rig edited into an impossible one (5 legs in a 4-leg layout) is refused the same way.
+  for (RigChain& c : rig.chains) --c.max_iterations;
+  rig.info.leg_count = 5;
+  const Error edited = cpu::SolveHumanoids(batch, cpu.View());
+  CHECK(edited.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(edited.message, Catch::Contains("leg_count"));
+  CHECK(solver->Solve(batch, gpu.View()).message == edited.message);
+}
+
+TEST_CASE("The kernel flags the same invalid humanoids as the CPU reference, the others bit for bit",
+          "[humanoid-equivalence]") {
+  auto context = MakeHumanoidContext();
+  auto solver = MakeHumanoidSolver(*context);
+  const Terrain t = CourseTerrain(0.02f);
+  REQUIRE_FALSE(solver->SetTerrain(t));
+  Rig rig = DefaultHumanoidRig();
+  t.Apply(rig.info);
+  CrowdDesc crowd;
+  crowd.count = 24;
+  crowd.seed = 5150;
+  Animation a;
+  AnimateCrowd(rig, t, MakeCrowd(crowd), 1.3f, kDt, a.humanoids, a.locals, a.targets);
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  // One bad input per humanoid 1, 3, 5, ...: every check of ValidateHumanoid.
+  a.humanoids[1].root_position_ws.y = kNaN;
+  a.locals[3 * joints + 5] = glm::quat(1.2f, 0.0f, 0.0f, 0.0f);
+  a.humanoids[5].scale = 0.0f;
+  a.targets[7 * chains + 3].position_ws.z = kNaN;
+  a.humanoids[9].dt = -0.01f;
+  a.humanoids[11].floor_y[0] = kNaN;
+  a.humanoids[13].floor_y[1] = 2e9f;
+  a.humanoids[15].ground_weight = 1.5f;
+  const std::vector<std::size_t> bad{1, 3, 5, 7, 9, 11, 13, 15};
+  Side cpu(rig, crowd.count), gpu(rig, crowd.count);
+  SolveCpu(rig, t, a, cpu);
+  SolveVk(*solver, rig, t, a, gpu);
+  for (std::size_t h = 0; h < crowd.count; ++h) {
+    INFO("humanoid " << h);
+    const bool invalid = std::find(bad.begin(), bad.end(), h) != bad.end();
+    CHECK(((cpu.statuses[h].flags & CROWDIK_HUMANOID_INVALID) != 0) == invalid);
+    CHECK(gpu.statuses[h].flags == cpu.statuses[h].flags);
+  }
+  HumanoidDifference d;
+  d.Add(cpu, gpu);
+  if (context->is_lavapipe()) {
+    CHECK(d.BitIdentical());
+  } else {
+    CHECK(d.max_position <= kOtherDevicePositionBound);
+    CHECK(d.max_rotation <= kOtherDeviceRotationBound);
+  }
+}

@@ -1,0 +1,144 @@
+// The swing of a foot in the walk cycle (crowd.cpp): the ground along the foot's path and the
+// planned arc of its sole from one plant to the next, clear of every step between. Internal to
+// crowdik::motion.
+#pragma once
+
+#include <crowdik/humanoid.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace crowdik::walk {
+
+inline constexpr float kPi = std::numbers::pi_v<float>;
+
+// The ground along a line on the terrain, `lateral` beside the one from `origin` along `dir`
+// (a walker's path, or one of its feet's), sampled with the solvers' own TerrainHeight.
+struct GroundLine {
+  const RigInfo& info;
+  const Terrain& terrain;
+  glm::vec2 origin, dir, lateral{0.0f};
+
+  float Height(float along) const {
+    const glm::vec2 xz = origin + dir * along + lateral;
+    bool outside = false;
+    return TerrainHeight(info, terrain.heights, xz.x, xz.y, outside);
+  }
+  // The ground a level sole from `heel` to `toe` stands on, as grounding samples it.
+  float Sole(float heel, float toe) const { return std::max(Height(heel), Height(toe)); }
+};
+
+inline float Smoothstep(float w) { return w * w * (3.0f - 2.0f * w); }
+
+// 0..1 at a speed that ramps up over the first quarter, stays, and ramps down over the last: a
+// smooth start and stop whose top speed, 4/3, is below a smoothstep's 3/2.
+inline float Glide(float u) {
+  constexpr float kRamp = 0.25f, kScale = 1.0f / (2.0f * kRamp * (1.0f - kRamp));
+  if (u < kRamp) return u * u * kScale;
+  if (u > 1.0f - kRamp) return 1.0f - (1.0f - u) * (1.0f - u) * kScale;
+  return (u - 0.5f * kRamp) / (1.0f - kRamp);
+}
+
+// The ground along one foot's line with one sample per centimetre between `a` and `b` kept:
+// what a swing must clear.
+class PathProfile {
+ public:
+  PathProfile(const GroundLine& foot, float a, float b)
+      : foot_(foot), first_(std::floor(std::min(a, b) / kStep) * kStep) {
+    samples_.resize(static_cast<std::size_t>(std::ceil((std::max(a, b) - first_) / kStep)) + 1);
+    for (std::size_t i = 0; i < samples_.size(); ++i)
+      samples_[i] = foot_.Height(first_ + kStep * static_cast<float>(i));
+  }
+
+  // The highest ground over [a, b]: its ends and the samples between. It can miss what the
+  // ground rises within a centimetre of a crest between two samples: millimetres on a slope,
+  // which the swing's clearance covers (a riser's top is flat, and a sample lies on it).
+  float Highest(float a, float b) const {
+    if (b < a) std::swap(a, b);
+    float highest = std::max(foot_.Height(a), foot_.Height(b));
+    const float last = kStep * static_cast<float>(samples_.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::ceil(std::clamp(a - first_, 0.0f, last) / kStep));
+    const auto hi = static_cast<std::size_t>(std::floor(std::clamp(b - first_, 0.0f, last) / kStep));
+    for (std::size_t i = lo; i <= hi && i < samples_.size(); ++i) highest = std::max(highest, samples_[i]);
+    return highest;
+  }
+
+ private:
+  static constexpr float kStep = 0.01f;
+  const GroundLine& foot_;
+  float first_;  // along the path, metres, of samples_[0]
+  std::vector<float> samples_;
+};
+
+// A swing from one plant to the next, planned over the terrain, since the walk knows both
+// (grounding cannot: it sees one frame). Along the path the foot glides (Glide), after a
+// lift-off lead (it rises before it moves, as up stairs) or before a landing lag (it moves,
+// then sets down, as down stairs). Its sole follows a smoothstep from the take-off ground to
+// the landing ground plus a sin(pi w) arc of the step height, raised where the ground under
+// it, swept between kSwingSamples samples, needs kSwingClearance more: each such sample is an
+// obstacle that the sole approaches and leaves at kSwingRise (metres per swing at scale 1), so
+// a riser or a platform edge makes the sole rise and fall at a bounded speed, never jump. The
+// sole leaves the take-off ground and meets the landing ground at that speed at most (plus the
+// arc's). Of the timings in kSwingTimings, the swing takes the one that clears the most, and of
+// those the slowest at its fastest: neither lead nor lag on even ground, a lead before a riser
+// up, a lag before a riser down.
+constexpr int kSwingSamples = 16;
+constexpr float kSwingClearance = 0.02f;  // metres at scale 1
+constexpr float kSwingRise = 0.8f;        // metres per swing at scale 1
+struct SwingTiming {
+  float lead, lag;  // of the swing: the foot rises before it moves, sets down after it stops
+};
+constexpr SwingTiming kSwingTimings[] = {{0.0f, 0.0f},  {0.05f, 0.0f}, {0.1f, 0.0f},
+                                         {0.15f, 0.0f}, {0.2f, 0.0f},  {0.0f, 0.05f},
+                                         {0.0f, 0.1f},  {0.0f, 0.15f}, {0.0f, 0.2f}};
+static_assert(std::ranges::all_of(kSwingTimings, [](SwingTiming t) {
+  return t.lead >= 0.0f && t.lag >= 0.0f && t.lead + t.lag < 1.0f;
+}));
+
+inline float SwingSample(int k) { return static_cast<float>(k) / static_cast<float>(kSwingSamples); }
+
+struct SwingPlan {
+  float from = 0.0f, to = 0.0f;  // plants along the path
+  SwingTiming timing{0.0f, 0.0f};
+  float from_ground = 0.0f, to_ground = 0.0f;  // under the sole at the plants
+  float arc = 0.0f, rise = 0.0f;
+  // The least sole height at each sample that approaches and leaves what every sample needs
+  // (`clear`) at `rise`, the ends on the ground.
+  float envelope[kSwingSamples + 1] = {};
+
+  float Along(float w) const {
+    const float moving = (w - timing.lead) / (1.0f - timing.lead - timing.lag);
+    return from + (to - from) * Glide(std::clamp(moving, 0.0f, 1.0f));
+  }
+  void Envelope(const float (&clear)[kSwingSamples + 1]) {
+    envelope[0] = from_ground;
+    envelope[kSwingSamples] = to_ground;
+    for (int k = 1; k < kSwingSamples; ++k) {
+      envelope[k] = clear[k];
+      for (int j = 1; j < kSwingSamples; ++j)
+        envelope[k] = std::max(envelope[k], clear[j] - rise * std::abs(SwingSample(k) - SwingSample(j)));
+    }
+  }
+  float Sole(float w) const {
+    const float base = from_ground + (to_ground - from_ground) * Smoothstep(w) + arc * std::sin(kPi * w);
+    const float at = std::clamp(w, 0.0f, 1.0f) * static_cast<float>(kSwingSamples);
+    const int k = std::min(static_cast<int>(at), kSwingSamples - 1);
+    const float needed = envelope[k] + (envelope[k + 1] - envelope[k]) * (at - static_cast<float>(k));
+    // Near the ends the sole leaves and meets the ground at `rise` (plus the arc's) at most;
+    // where the plants lie further apart in height than that allows, on the straight line
+    // between them.
+    const float cap = std::max(std::min(from_ground + rise * w, to_ground + rise * (1.0f - w)) +
+                                   arc * std::sin(kPi * w),
+                               from_ground + (to_ground - from_ground) * w);
+    return std::min(std::max(base, needed), cap);
+  }
+};
+
+// The swing from the plant at `from` to the one at `to` (along the foot's path) whose sole
+// clears `path` best, then moves slowest: the first of kSwingTimings that does.
+SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from, float to,
+                    float heel_back, float toe_ahead, float step_height, float scale);
+
+}  // namespace crowdik::walk
