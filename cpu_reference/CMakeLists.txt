@@ -8,7 +8,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/default_rig.h
      @ONLY)
 
 # The rig model and its loader, the terrain, validation and the two CPU reference solvers.
-add_library(crowdik_cpu src/chain_solver.cpp src/humanoid_solver.cpp src/rig.cpp)
+add_library(crowdik_cpu src/chain_solver.cpp src/humanoid_solver.cpp src/rig.cpp src/terrain.cpp)
 add_library(crowdik::cpu ALIAS crowdik_cpu)
 set_target_properties(crowdik_cpu PROPERTIES EXPORT_NAME cpu POSITION_INDEPENDENT_CODE ON)
 target_include_directories(crowdik_cpu PUBLIC

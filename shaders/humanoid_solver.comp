@@ -77,72 +77,7 @@ layout(push_constant) uniform Dispatch {
 vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
 vec4 Q4(float a[4]) { return vec4(a[0], a[1], a[2], a[3]); }
 
-// The rig, from the specialisation constants: the same records as the CPU reference's Rig.
-RigInfo info;
-RigJoint rig_joints[CROWDIK_MAX_RIG_JOINTS];
-RigChain rig_chains[CROWDIK_MAX_RIG_CHAINS];
-const uint limit_count = CROWDIK_MAX_RIG_LIMITS;  // the rig's own count is checked at creation
-JointLimit rig_limits[CROWDIK_MAX_RIG_LIMITS];
-
-float F(uint bits) { return uintBitsToFloat(bits); }
-// Words per record of the rig arrays (layout.h checks the totals against the C++ sizes).
-const uint kJointWords = CROWDIK_SPEC_RIG_JOINTS_WORDS / CROWDIK_MAX_RIG_JOINTS;
-const uint kChainWords = CROWDIK_SPEC_RIG_CHAINS_WORDS / CROWDIK_MAX_RIG_CHAINS;
-const uint kLimitWords = CROWDIK_SPEC_RIG_LIMITS_WORDS / CROWDIK_MAX_RIG_LIMITS;
-
-void LoadRig() {
-  LoadRigWords();
-  uint w[CROWDIK_SPEC_RIG_INFO_WORDS] = rig_info_words;
-  info = RigInfo(w[0], w[1], w[2], w[3], F(w[4]), F(w[5]), F(w[6]), F(w[7]), F(w[8]), F(w[9]),
-                 F(w[10]), F(w[11]), float[3](F(w[12]), F(w[13]), F(w[14])), F(w[15]), w[16], w[17]);
-  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
-    uint k = j * kJointWords;
-    rig_joints[j].parent = rig_joints_words[k];
-    rig_joints[j].offset_ls = float[3](F(rig_joints_words[k + 1u]), F(rig_joints_words[k + 2u]),
-                                       F(rig_joints_words[k + 3u]));
-    rig_joints[j].chain = rig_joints_words[k + 4u];
-  }
-  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
-    uint k = c * kChainWords;
-    RigChain chain;
-    chain.role = rig_chains_words[k];
-    chain.joint_count = rig_chains_words[k + 1u];
-    chain.effector = rig_chains_words[k + 2u];
-    chain.max_iterations = rig_chains_words[k + 3u];
-    chain.tolerance = F(rig_chains_words[k + 4u]);
-    chain.weight = F(rig_chains_words[k + 5u]);
-    chain.pole_weight = F(rig_chains_words[k + 6u]);
-    CROWDIK_UNROLL for (uint a = 0u; a < 3u; ++a) {
-      chain.pole_ms[a] = F(rig_chains_words[k + 7u + a]);
-      chain.heel_ls[a] = F(rig_chains_words[k + 10u + a]);
-      chain.toe_ls[a] = F(rig_chains_words[k + 13u + a]);
-    }
-    CROWDIK_UNROLL for (uint i = 0u; i < CROWDIK_MAX_RIG_CHAIN_JOINTS; ++i) {
-      chain.joint[i] = rig_chains_words[k + 16u + i];
-      chain.limit[i] = rig_chains_words[k + 32u + i];
-    }
-    rig_chains[c] = chain;
-  }
-  // Only the limits that some chain joint refers to are used; the compiler drops the others.
-  CROWDIK_UNROLL for (uint l = 0u; l < CROWDIK_MAX_RIG_LIMITS; ++l) {
-    uint b = l * kLimitWords;
-    rig_limits[l].type = rig_limits_words[b];
-    rig_limits[l].axis_ls = float[3](F(rig_limits_words[b + 1u]), F(rig_limits_words[b + 2u]),
-                                     F(rig_limits_words[b + 3u]));
-    rig_limits[l].reference_ls = float[3](F(rig_limits_words[b + 4u]), F(rig_limits_words[b + 5u]),
-                                          F(rig_limits_words[b + 6u]));
-    rig_limits[l].hinge_min_cos = F(rig_limits_words[b + 7u]);
-    rig_limits[l].hinge_min_sin = F(rig_limits_words[b + 8u]);
-    rig_limits[l].hinge_max_cos = F(rig_limits_words[b + 9u]);
-    rig_limits[l].hinge_max_sin = F(rig_limits_words[b + 10u]);
-    rig_limits[l].cone_cos = F(rig_limits_words[b + 11u]);
-    rig_limits[l].cone_sin = F(rig_limits_words[b + 12u]);
-    rig_limits[l].twist_min_half_cos = F(rig_limits_words[b + 13u]);
-    rig_limits[l].twist_min_half_sin = F(rig_limits_words[b + 14u]);
-    rig_limits[l].twist_max_half_cos = F(rig_limits_words[b + 15u]);
-    rig_limits[l].twist_max_half_sin = F(rig_limits_words[b + 16u]);
-  }
-}
+#include "humanoid_rig.glsl"
 
 // The chain being solved: copied from the body's pose, since the solve overwrites p and q.
 vec3 chain_in_p[CROWDIK_MAX_RIG_CHAIN_JOINTS];
@@ -243,34 +178,7 @@ void AnimatedPose() {
   }
 }
 
-// docs/ALGORITHM.md, "Terrain": the grid cell under (x, z) and the position inside it.
-float c_h00, c_h10, c_h01, c_h11, c_fx, c_fz;
-bool TerrainCell(float x, float z) {
-  vec3 origin = V3(info.terrain_origin_ws);
-  precise float gx = (x - origin.x) / info.terrain_cell;
-  precise float gz = (z - origin.z) / info.terrain_cell;
-  float max_x = float(info.terrain_samples_x - 1u);
-  float max_z = float(info.terrain_samples_z - 1u);
-  bool outside = gx < 0.0 || gz < 0.0 || gx > max_x || gz > max_z;
-  gx = Min(Max(gx, 0.0), max_x);
-  gz = Min(Max(gz, 0.0), max_z);
-  uint ix = min(uint(floor(gx)), info.terrain_samples_x - 2u);
-  uint iz = min(uint(floor(gz)), info.terrain_samples_z - 2u);
-  precise float fx = gx - float(ix);
-  precise float fz = gz - float(iz);
-  c_fx = fx;
-  c_fz = fz;
-  uint row = iz * info.terrain_samples_x + ix, far_row = row + info.terrain_samples_x;
-  vec4 near = uintBitsToFloat(texelFetch(height_pair_texels, int(row >> 1u)));
-  vec4 far = uintBitsToFloat(texelFetch(height_pair_texels, int(far_row >> 1u)));
-  vec2 near_pair = (row & 1u) == 0u ? near.xy : near.zw;
-  vec2 far_pair = (far_row & 1u) == 0u ? far.xy : far.zw;
-  c_h00 = near_pair.x;
-  c_h10 = near_pair.y;
-  c_h01 = far_pair.x;
-  c_h11 = far_pair.y;
-  return outside;
-}
+#include "terrain.glsl"
 
 float Height(float x, float z) {
   if (TerrainCell(x, z)) flags_out |= CROWDIK_HUMANOID_OFF_TERRAIN;
@@ -278,13 +186,6 @@ float Height(float x, float z) {
   precise float h1 = c_h01 * (1.0 - c_fx) + c_h11 * c_fx;
   precise float y = info.terrain_origin_ws[1] + (h0 * (1.0 - c_fz) + h1 * c_fz);
   return y;
-}
-
-vec3 TerrainNormal(float x, float z) {
-  TerrainCell(x, z);
-  precise float dhdx = ((c_h10 - c_h00) * (1.0 - c_fz) + (c_h11 - c_h01) * c_fz) / info.terrain_cell;
-  precise float dhdz = ((c_h01 - c_h00) * (1.0 - c_fx) + (c_h11 - c_h10) * c_fx) / info.terrain_cell;
-  return SafeNormalize(vec3(-dhdx, 1.0, -dhdz), vec3(0.0, 1.0, 0.0));
 }
 
 float LimitChange(float offset, float previous) {
@@ -531,29 +432,7 @@ void SolveChainOfRig(uint c) {
     flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
 }
 
-// Word f of the humanoid's record (CROWDIK_HUMANOID_RECORD_WORDS): 7 per joint (position, then
-// rotation), 3 per chain (ChainStatus), 14 for the HumanoidStatus, then zeros. f is a constant
-// once the loop that asks is unrolled, so this picks one value without a run-time index.
-uint RecordWord(uint f) {
-  uint poses = 7u * info.joint_count, chains = 3u * info.chain_count;
-  if (f < poses) {
-    uint j = f / 7u, k = f % 7u;
-    return floatBitsToUint(k < 3u ? bp[j][k] : bq[j][k - 3u]);
-  }
-  f -= poses;
-  if (f < chains) {
-    ChainStatus status = chain_status[f / 3u];
-    uint k = f % 3u;
-    return k == 0u ? status.iterations : k == 1u ? status.flags : floatBitsToUint(status.distance);
-  }
-  f -= chains;
-  if (f == 0u) return flags_out;
-  if (f == 1u) return floatBitsToUint(state_out.pelvis_offset);
-  if (f < 2u + CROWDIK_MAX_LEGS) return floatBitsToUint(state_out.foot_offset[f - 2u]);
-  if (f < 2u + 2u * CROWDIK_MAX_LEGS) return floatBitsToUint(state_out.foot_tilt_x[f - 2u - CROWDIK_MAX_LEGS]);
-  if (f < 2u + 3u * CROWDIK_MAX_LEGS) return floatBitsToUint(state_out.foot_tilt_z[f - 2u - 2u * CROWDIK_MAX_LEGS]);
-  return 0u;
-}
+#include "humanoid_record.glsl"
 
 void main() {
   uint x = gl_GlobalInvocationID.x;

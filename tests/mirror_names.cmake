@@ -91,8 +91,13 @@ mirror(NAME chain_solver
     # on the host, so that no solver evaluates a trigonometric function).
     Solve SolveChains ValidateBatch BatchProblem HingeLimit ConeLimit TwistLimit)
 
+mirror(NAME terrain GLSL shaders/terrain.glsl CPP cpu_reference/src/terrain.cpp
+  # The API: the terrain's checks, the height for callers (the kernel's Height, in
+  # humanoid_solver.comp, samples the cell itself, as the CPU's Height calls TerrainHeight).
+  CPP_ONLY TerrainProblem Validate Apply TerrainHeight)
+
 mirror(NAME humanoid_solver
-  GLSL shaders/humanoid_solver.comp
+  GLSL shaders/humanoid_solver.comp shaders/humanoid_rig.glsl shaders/humanoid_record.glsl
   CPP cpu_reference/src/humanoid_solver.cpp
   GLSL_ONLY
     # Records read from buffers and texels as words, the rig from specialisation constants, the
@@ -107,8 +112,8 @@ mirror(NAME humanoid_solver
   CPP_ONLY
     # The API: batch and terrain checks, the thread split, the loop budget, the terrain
     # sampled for callers, a rig given the terrain's grid.
-    SolveHumanoids SolveHumanoid ValidateHumanoidBatch HumanoidBatchProblem Validate TerrainProblem
-    CheckLoopTrips HumanoidLoopTrips TerrainHeight Apply ForwardKinematics)
+    SolveHumanoids SolveHumanoid ValidateHumanoidBatch HumanoidBatchProblem CheckLoopTrips
+    HumanoidLoopTrips ForwardKinematics)
 
 if(failures)
   list(JOIN failures "\n  " text)
