@@ -10,6 +10,28 @@
 
 // ---- Named edge cases -------------------------------------------------------------------------
 
+TEST_CASE("DefaultChainIsValid", "[edge]") {
+  // A Chain and Joints made with {} are a valid job: two joints from joint 0, the tip as
+  // effector, unit rotations, full IK weight; only the bone and the target need setting.
+  std::vector<crowdik::Joint> joints(3);
+  joints[1].position_ws = glm::vec3(1.0f, 0.0f, 0.0f);
+  joints[2].position_ws = glm::vec3(2.0f, 0.0f, 0.0f);
+  crowdik::Chain chain;
+  chain.joint_count = 3;
+  chain.effector = 2;
+  chain.target_position_ws = glm::vec3(1.0f, 1.0f, 0.0f);
+  const std::vector<crowdik::Chain> chains{chain, crowdik::Chain{}};
+  // The second chain, all defaults, is valid too (it overlaps the first, so alone).
+  CHECK(crowdik::ValidateChain({{&chains[1], 1}, joints, {}}, 0));
+  std::vector<crowdik::JointPose> poses(joints.size());
+  std::vector<crowdik::ChainStatus> statuses(1);
+  REQUIRE_FALSE(crowdik::cpu::Solve({{chains.data(), 1}, joints, {}}, {poses, statuses}));
+  CHECK(statuses[0].flags == CROWDIK_STATUS_REACHED);
+  CHECK(glm::length(poses[2].position_ws - chain.target_position_ws) <= chain.tolerance);
+  CHECK(glm::length(poses[1].position_ws - poses[0].position_ws) == Approx(1.0f).epsilon(1e-5));
+  CHECK(poses[0].position_ws == joints[0].position_ws);
+}
+
 TEST_CASE("ZeroLengthBone", "[edge]") {
   for (std::size_t zero : {0u, 1u, 2u}) {
     for (const bool pole : {false, true}) {

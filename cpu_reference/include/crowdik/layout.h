@@ -22,11 +22,15 @@
 #define CROWDIK_VEC3(name) glm::vec3 name
 #define CROWDIK_QUAT(name) glm::quat name
 #define CROWDIK_UINT std::uint32_t
+// A field's default in C++ (a job struct made with {} works as documented); GLSL has none.
+#define CROWDIK_DEFAULT(value) = value
+#define CROWDIK_UNIT_QUAT glm::quat(1.0f, 0.0f, 0.0f, 0.0f)
 namespace crowdik {
 #else
 #define CROWDIK_VEC3(name) float name[3]
 #define CROWDIK_QUAT(name) float name[4]
 #define CROWDIK_UINT uint
+#define CROWDIK_DEFAULT(value)
 #endif
 
 // Longest chain both solvers accept (joints, root and tail included).
@@ -70,28 +74,38 @@ namespace crowdik {
 #define CROWDIK_STATUS_IN_PROGRESS 0x80000000u
 
 // One chain to solve. Its joints are joints[joint_offset .. joint_offset + joint_count), root
-// first. All positions and directions in world space (_ws), metres by convention.
+// first. All positions and directions in world space (_ws), metres by convention. In C++ a
+// default Chain is valid: two joints from joint 0, the tip as effector, 16 iterations to a
+// 0.1 mm tolerance, unit rotations, no orientation target or pole, full IK weight.
 struct Chain {
-  CROWDIK_UINT joint_offset;    // first joint in the batch's joint array
-  CROWDIK_UINT joint_count;     // 2 .. CROWDIK_MAX_JOINTS (more: the batch is refused)
-  CROWDIK_UINT effector;        // 1 .. joint_count-1; joints past it move rigidly with it
-  CROWDIK_UINT max_iterations;  // FABRIK iteration cap, 0 .. CROWDIK_MAX_ITERATIONS
-  CROWDIK_VEC3(target_position_ws);
-  float tolerance;               // distance to target that counts as reached, >= 0
-  CROWDIK_QUAT(target_rotation_ws);  // effector orientation target, unit
-  float orientation_weight;          // 0..1, scales every joint's orientation_weight
-  CROWDIK_VEC3(pole_direction_ws);   // chain direction: the side the chain bends toward
-  float pole_weight;                 // 0..1; 0 = no pole
-  CROWDIK_QUAT(root_parent_rotation_ws);  // frame of the root joint's limit, unit
-  float ik_weight;                        // 0..1: 0 = input pose, 1 = solved pose
+  CROWDIK_UINT joint_offset CROWDIK_DEFAULT(0u);  // first joint in the batch's joint array
+  CROWDIK_UINT joint_count CROWDIK_DEFAULT(2u);   // 2 .. CROWDIK_MAX_JOINTS (more: refused)
+  // 1 .. joint_count-1; joints past it move rigidly with it
+  CROWDIK_UINT effector CROWDIK_DEFAULT(1u);
+  // FABRIK iteration cap, 0 .. CROWDIK_MAX_ITERATIONS
+  CROWDIK_UINT max_iterations CROWDIK_DEFAULT(16u);
+  CROWDIK_VEC3(target_position_ws) CROWDIK_DEFAULT(glm::vec3(0.0f));
+  float tolerance CROWDIK_DEFAULT(1e-4f);  // distance to target that counts as reached, >= 0
+  // effector orientation target, unit
+  CROWDIK_QUAT(target_rotation_ws) CROWDIK_DEFAULT(CROWDIK_UNIT_QUAT);
+  float orientation_weight CROWDIK_DEFAULT(0.0f);  // 0..1, scales every joint's orientation_weight
+  // chain direction: the side the chain bends toward
+  CROWDIK_VEC3(pole_direction_ws) CROWDIK_DEFAULT(glm::vec3(0.0f));
+  float pole_weight CROWDIK_DEFAULT(0.0f);  // 0..1; 0 = no pole
+  // frame of the root joint's limit, unit
+  CROWDIK_QUAT(root_parent_rotation_ws) CROWDIK_DEFAULT(CROWDIK_UNIT_QUAT);
+  float ik_weight CROWDIK_DEFAULT(1.0f);  // 0..1: 0 = input pose, 1 = solved pose
 };
 
-// One joint of a chain: its input (animated) pose and its solver settings.
+// One joint of a chain: its input (animated) pose and its solver settings. In C++ a default
+// Joint is at the origin, unrotated, without orientation pull or limit.
 struct Joint {
-  CROWDIK_VEC3(position_ws);
-  CROWDIK_QUAT(rotation_ws);  // unit
-  float orientation_weight;   // 0..1: "degree of dependency" on the orientation target
-  CROWDIK_UINT limit;         // index into the batch's limit array, or CROWDIK_NO_LIMIT
+  CROWDIK_VEC3(position_ws) CROWDIK_DEFAULT(glm::vec3(0.0f));
+  CROWDIK_QUAT(rotation_ws) CROWDIK_DEFAULT(CROWDIK_UNIT_QUAT);  // unit
+  // 0..1: "degree of dependency" on the orientation target
+  float orientation_weight CROWDIK_DEFAULT(0.0f);
+  // index into the batch's limit array, or CROWDIK_NO_LIMIT
+  CROWDIK_UINT limit CROWDIK_DEFAULT(CROWDIK_NO_LIMIT);
 };
 
 // A joint limit, in the frame of the joint's parent (see docs/ALGORITHM.md, "Joint limits").
