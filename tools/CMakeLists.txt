@@ -7,6 +7,7 @@ target_link_libraries(crowdik PRIVATE crowdik::vk crowdik::motion crowdik_test_s
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_chains COMMAND crowdik chains --count 5000)
+  add_test(NAME cli_picture COMMAND crowdik picture --out ${CMAKE_CURRENT_BINARY_DIR}/chains.svg)
   add_test(NAME cli_refusals COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/refusals.sh $<TARGET_FILE:crowdik>)
   add_test(NAME cli_crowd COMMAND crowdik crowd --count 500 --frames 20
            --out-dir ${CMAKE_CURRENT_BINARY_DIR}/pictures)

@@ -1,6 +1,6 @@
-// The drawing helpers of the pictures of `crowdik crowd` (crowd_pictures.h): colours, an
-// orthographic view of the world, cairo's image surface written as PNG, lines, dots, arrows and
-// labels.
+// The drawing helpers of crowdik's pictures (`crowdik crowd`, crowd_pictures.h, and `crowdik
+// picture`): colours, an orthographic view of the world, one cairo canvas written as PNG or
+// SVG, lines, dots, arrows and labels.
 #pragma once
 
 #include "write_whole.h"
@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
@@ -95,11 +96,16 @@ inline View Fit(const Bounds& b, double margin, int axis, double sign, double le
   return v;
 }
 
-// A white ARGB image; Save writes it as PNG.
+// A white page of width x height pixels; Save writes it as PNG (an ARGB image) or as SVG
+// (cairo's vector surface, kept in memory until Save).
+enum class CanvasFormat { kPng, kSvg };
 class Canvas {
  public:
-  Canvas(int width, int height)
-      : surface_(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height)),
+  Canvas(int width, int height, CanvasFormat format = CanvasFormat::kPng)
+      : format_(format),
+        surface_(format == CanvasFormat::kPng
+                     ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height)
+                     : cairo_svg_surface_create_for_stream(AppendSvg, &svg_, width, height)),
         cr_(cairo_create(surface_)) {
     cairo_set_source_rgb(cr_, 1.0, 1.0, 1.0);
     cairo_paint(cr_);
@@ -115,10 +121,20 @@ class Canvas {
   Canvas& operator=(const Canvas&) = delete;
 
   cairo_t* cr() const { return cr_; }
-  // Empty on success, else why the file could not be written.
-  std::string Save(const std::string& path) const {
+  // Empty on success, else why the file could not be written. An SVG canvas is finished by it:
+  // save it once.
+  std::string Save(const std::string& path) {
+    if (format_ == CanvasFormat::kSvg) cairo_surface_finish(surface_);
     cairo_surface_flush(surface_);
+    const cairo_status_t drawn = cairo_surface_status(surface_);
+    if (drawn != CAIRO_STATUS_SUCCESS) return "cannot draw " + path + ": " + cairo_status_to_string(drawn);
     return WriteWhole(path, [&](const std::string& to) {
+      if (format_ == CanvasFormat::kSvg) {
+        std::FILE* f = std::fopen(to.c_str(), "wb");
+        if (f == nullptr) return "cannot open " + to;
+        const bool written = std::fwrite(svg_.data(), 1, svg_.size(), f) == svg_.size();
+        return std::fclose(f) == 0 && written ? std::string() : "cannot write " + to;
+      }
       const cairo_status_t status = cairo_surface_write_to_png(surface_, to.c_str());
       return status == CAIRO_STATUS_SUCCESS ? std::string()
                                             : "cannot write " + path + ": " + cairo_status_to_string(status);
@@ -126,6 +142,13 @@ class Canvas {
   }
 
  private:
+  static cairo_status_t AppendSvg(void* svg, const unsigned char* data, unsigned int length) {
+    static_cast<std::string*>(svg)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+  }
+
+  CanvasFormat format_;
+  std::string svg_;  // the SVG surface's output, until Save
   cairo_surface_t* surface_;
   cairo_t* cr_;
 };

@@ -1,13 +1,15 @@
 // `crowdik picture`: an SVG of a few chains solved by the CPU reference, side by side: the input
-// pose (grey), the solved pose (blue, joints as dots, the effector ringed), the target (red) and
-// the pole direction (green arrow). SVG is plain text, so no drawing library is needed here.
+// pose (grey, dashed), the solved pose (blue, joints as dots, the effector ringed), the target
+// (red) and the pole direction (green), drawn on the pictures' cairo canvas (figure_canvas.h).
 #include "picture.h"
-#include "write_whole.h"
+
+#include "figure_canvas.h"
 
 #include <crowdik/chain_solver.h>
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -76,15 +78,15 @@ std::vector<Panel> Panels() {
   return panels;
 }
 
-// The SVG of the panels, side by side.
-void DrawPanels(std::FILE* f) {
-  const std::vector<Panel> panels = Panels();
-  const float cell = 290.0f;
-  std::fprintf(f,
-               "<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' "
-               "font-family='sans-serif' font-size='13'>\n<rect width='100%%' height='100%%' "
-               "fill='white'/>\n",
-               cell * static_cast<float>(panels.size()), cell);
+// Colours of the panels: the input pose, the solved pose, the target, the pole, the caption.
+constexpr figures::Colour kInput{0.67, 0.67, 0.67}, kSolved{0.12, 0.37, 0.75};
+constexpr figures::Colour kTargetMark{0.87, 0.2, 0.2}, kPole{0.16, 0.67, 0.16};
+constexpr figures::Colour kCaption{0.4, 0.4, 0.4};
+
+// The panels side by side, one cell each.
+void DrawPanels(cairo_t* cr, const std::vector<Panel>& panels, double cell) {
+  using figures::Label;
+  using figures::SetColour;
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const Panel& p = panels[k];
     std::vector<JointPose> out(p.joints.size());
@@ -97,57 +99,75 @@ void DrawPanels(std::FILE* f) {
       lo = glm::min(lo, glm::min(glm::vec2(out[i].position_ws), glm::vec2(p.joints[i].position_ws)));
       hi = glm::max(hi, glm::max(glm::vec2(out[i].position_ws), glm::vec2(p.joints[i].position_ws)));
     }
-    const float scale = (cell - 90.0f) / std::max(hi.x - lo.x, hi.y - lo.y);
+    const double scale = (cell - 90.0) / std::max(hi.x - lo.x, hi.y - lo.y);
     const glm::vec2 mid = 0.5f * (lo + hi);
-    const float left = cell * static_cast<float>(k);
-    auto X = [&](glm::vec3 v) { return left + 0.5f * cell + (v.x - mid.x) * scale; };
-    auto Y = [&](glm::vec3 v) { return 0.5f * cell + 5.0f - (v.y - mid.y) * scale; };
-    std::fprintf(f, "<text x='%.1f' y='20'>%s</text>\n", left + 12.0f, p.title.c_str());
+    const double left = cell * static_cast<double>(k);
+    const auto at = [&](glm::vec3 v) {
+      return figures::Px{left + 0.5 * cell + (v.x - mid.x) * scale, 0.5 * cell + 5.0 - (v.y - mid.y) * scale};
+    };
+    Label(cr, {left + 12.0, 20.0}, p.title, 13.0);
     const char* outcome = (status.flags & CROWDIK_STATUS_REACHED) != 0       ? "reached"
                           : (status.flags & CROWDIK_STATUS_UNREACHABLE) != 0 ? "unreachable"
                                                                              : "not reached";
-    std::fprintf(f, "<text x='%.1f' y='%.1f' fill='#666'>%u iter., %s%s, %.1f mm off</text>\n",
-                 left + 12.0f, cell - 12.0f, status.iterations, outcome,
-                 (status.flags & CROWDIK_STATUS_LIMITED) != 0 ? ", limited" : "",
-                 status.distance * 1000.0f);
-    auto polyline = [&](auto position, const char* style) {
-      std::fprintf(f, "<polyline fill='none' %s points='", style);
-      for (std::size_t i = 0; i < p.joints.size(); ++i)
-        std::fprintf(f, "%.1f,%.1f ", X(position(i)), Y(position(i)));
-      std::fprintf(f, "'/>\n");
+    char caption[128];
+    std::snprintf(caption, sizeof caption, "%u iter., %s%s, %.1f mm off", status.iterations, outcome,
+                  (status.flags & CROWDIK_STATUS_LIMITED) != 0 ? ", limited" : "",
+                  static_cast<double>(status.distance) * 1000.0);
+    Label(cr, {left + 12.0, cell - 12.0}, caption, 13.0, kCaption);
+    const auto polyline = [&](auto position, figures::Colour c, double width, bool dashed) {
+      for (std::size_t i = 0; i < p.joints.size(); ++i) {
+        const figures::Px q = at(position(i));
+        i == 0 ? cairo_move_to(cr, q.x, q.y) : cairo_line_to(cr, q.x, q.y);
+      }
+      SetColour(cr, c);
+      cairo_set_line_width(cr, width);
+      figures::Dashed(cr, dashed);
+      cairo_stroke(cr);
+      figures::Dashed(cr, false);
     };
-    polyline([&](std::size_t i) { return p.joints[i].position_ws; },
-             "stroke='#aaa' stroke-width='2' stroke-dasharray='5,4'");
-    polyline([&](std::size_t i) { return out[i].position_ws; }, "stroke='#1f5fbf' stroke-width='3'");
-    for (std::size_t i = 0; i < out.size(); ++i)
-      std::fprintf(f, "<circle cx='%.1f' cy='%.1f' r='%s' fill='#1f5fbf'/>\n",
-                   X(out[i].position_ws), Y(out[i].position_ws), i == 0 ? "5" : "3.5");
-    const glm::vec3 e = out[p.chain.effector].position_ws;
-    std::fprintf(f, "<circle cx='%.1f' cy='%.1f' r='7' fill='none' stroke='#1f5fbf'/>\n", X(e), Y(e));
-    const glm::vec3 t = p.chain.target_position_ws;
-    std::fprintf(f, "<path d='M%.1f %.1fl10 10m0 -10l-10 10' stroke='#d33' stroke-width='2'/>\n",
-                 X(t) - 5.0f, Y(t) - 5.0f);
+    polyline([&](std::size_t i) { return p.joints[i].position_ws; }, kInput, 2.0, true);
+    polyline([&](std::size_t i) { return out[i].position_ws; }, kSolved, 3.0, false);
+    const auto circle = [&](figures::Px q, double radius) {
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, q.x, q.y, radius, 0.0, 2.0 * std::numbers::pi);
+    };
+    SetColour(cr, kSolved);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      circle(at(out[i].position_ws), i == 0 ? 5.0 : 3.5);
+      cairo_fill(cr);
+    }
+    circle(at(out[p.chain.effector].position_ws), 7.0);
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+    const figures::Px t = at(p.chain.target_position_ws);
+    cairo_move_to(cr, t.x - 5.0, t.y - 5.0);
+    cairo_line_to(cr, t.x + 5.0, t.y + 5.0);
+    cairo_move_to(cr, t.x + 5.0, t.y - 5.0);
+    cairo_line_to(cr, t.x - 5.0, t.y + 5.0);
+    SetColour(cr, kTargetMark);
+    cairo_set_line_width(cr, 2.0);
+    cairo_stroke(cr);
     if (p.chain.pole_weight > 0.0f) {
       const glm::vec3 d = p.chain.pole_direction_ws;
-      const float mx = X(out[1].position_ws), my = Y(out[1].position_ws);
-      std::fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#2a2' "
-                   "stroke-width='2'/><text x='%.1f' y='%.1f' fill='#2a2'>pole</text>\n",
-                   mx, my, mx + d.x * 40.0f, my - d.y * 40.0f, mx + d.x * 44.0f - 12.0f, my - 8.0f);
+      const figures::Px m = at(out[1].position_ws);
+      cairo_move_to(cr, m.x, m.y);
+      cairo_line_to(cr, m.x + d.x * 40.0, m.y - d.y * 40.0);
+      SetColour(cr, kPole);
+      cairo_stroke(cr);
+      Label(cr, {m.x + d.x * 44.0 - 12.0, m.y - 8.0}, "pole", 13.0, kPole);
     }
   }
-  std::fprintf(f, "</svg>\n");
 }
 
 }  // namespace
 
 bool WritePicture(const std::string& path) {
-  return WriteWhole(path, [](const std::string& to) {
-    std::FILE* f = std::fopen(to.c_str(), "w");
-    if (f == nullptr) return std::string("cannot open ") + to;
-    DrawPanels(f);
-    const bool failed = std::ferror(f) != 0;
-    return std::fclose(f) == 0 && !failed ? std::string() : std::string("cannot write ") + to;
-  }).empty();
+  const std::vector<Panel> panels = Panels();
+  constexpr double kCell = 290.0;
+  figures::Canvas canvas(static_cast<int>(kCell) * static_cast<int>(panels.size()), static_cast<int>(kCell),
+                         figures::CanvasFormat::kSvg);
+  DrawPanels(canvas.cr(), panels, kCell);
+  return canvas.Save(path).empty();
 }
 
 }  // namespace crowdik
