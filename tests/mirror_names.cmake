@@ -91,10 +91,11 @@ mirror(NAME chain_solver
     # on the host, so that no solver evaluates a trigonometric function).
     Solve SolveChains ValidateBatch BatchProblem HingeLimit ConeLimit TwistLimit)
 
-mirror(NAME terrain GLSL shaders/terrain.glsl CPP cpu_reference/src/terrain.cpp
-  # The API: the terrain's checks, the height for callers (the kernel's Height, in
-  # humanoid_solver.comp, samples the cell itself, as the CPU's Height calls TerrainHeight).
-  CPP_ONLY TerrainProblem Validate Apply TerrainHeight)
+mirror(NAME terrain GLSL shaders/terrain.glsl CPP cpu_reference/src/terrain.h cpu_reference/src/terrain.cpp
+  # The API: the terrain's checks, the height and normal for callers; CellHeight and CellNormal
+  # are the kernel's Height (humanoid_solver.comp) and TerrainNormal bodies, shared by the
+  # CPU's solver and API.
+  CPP_ONLY TerrainProblem Validate Apply TerrainHeight CellHeight CellNormal)
 
 mirror(NAME humanoid_solver
   GLSL shaders/humanoid_solver.comp shaders/humanoid_rig.glsl shaders/humanoid_record.glsl

@@ -8,6 +8,7 @@
 
 #include "fabrik_math.h"
 #include "parallel.h"
+#include "terrain.h"
 #include "validate.h"
 
 #include <algorithm>
@@ -108,10 +109,9 @@ void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::q
 namespace {
 
 float Height(Body& s, float x, float z) {
-  bool outside = false;
-  const float y = TerrainHeight(s.info, s.batch.terrain->heights, x, z, outside);
-  if (outside) s.flags |= CROWDIK_HUMANOID_OFF_TERRAIN;
-  return y;
+  const Cell c = TerrainCell(s.info, s.batch.terrain->heights, x, z);
+  if (c.outside) s.flags |= CROWDIK_HUMANOID_OFF_TERRAIN;
+  return CellHeight(s.info, c);
 }
 
 // The speed limit on an offset between frames (none on the first frame, dt == 0).
@@ -161,9 +161,11 @@ void GroundFeet(Body& s) {
     // flattest of the ground under heel, ankle and toe (a foot at a step edge stands on a tread,
     // not on the riser between).
     const std::span<const float> heights = s.batch.terrain->heights;
-    Vec3 normal = TerrainNormal(s.info, heights, t.x, t.z);
-    const Vec3 under_heel = TerrainNormal(s.info, heights, t.x + heel_animated.x, t.z + heel_animated.z);
-    const Vec3 under_toe = TerrainNormal(s.info, heights, t.x + toe_animated.x, t.z + toe_animated.z);
+    Vec3 normal = CellNormal(s.info, TerrainCell(s.info, heights, t.x, t.z));
+    const Vec3 under_heel =
+        CellNormal(s.info, TerrainCell(s.info, heights, t.x + heel_animated.x, t.z + heel_animated.z));
+    const Vec3 under_toe =
+        CellNormal(s.info, TerrainCell(s.info, heights, t.x + toe_animated.x, t.z + toe_animated.z));
     if (under_heel.y > normal.y) normal = under_heel;
     if (under_toe.y > normal.y) normal = under_toe;
     if (normal.y < s.info.max_ankle_cos) {

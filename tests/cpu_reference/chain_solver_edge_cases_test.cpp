@@ -11,11 +11,12 @@
 // ---- Named edge cases -------------------------------------------------------------------------
 
 TEST_CASE("DefaultChainIsValid", "[edge]") {
-  // A Chain and Joints made with {} are a valid job: two joints from joint 0, the tip as
-  // effector, unit rotations, full IK weight; only the bone and the target need setting.
-  std::vector<crowdik::Joint> joints(3);
-  joints[1].position_ws = glm::vec3(1.0f, 0.0f, 0.0f);
-  joints[2].position_ws = glm::vec3(2.0f, 0.0f, 0.0f);
+  // A Chain made with {} is a valid job: two joints from joint 0, the tip as effector, unit
+  // rotations, full IK weight; only the joints and the target need setting.
+  const glm::quat unit(1.0f, 0.0f, 0.0f, 0.0f);
+  const std::vector<crowdik::Joint> joints{{glm::vec3(0.0f), unit, 0.0f, CROWDIK_NO_LIMIT},
+                                           {glm::vec3(1.0f, 0.0f, 0.0f), unit, 0.0f, CROWDIK_NO_LIMIT},
+                                           {glm::vec3(2.0f, 0.0f, 0.0f), unit, 0.0f, CROWDIK_NO_LIMIT}};
   crowdik::Chain chain;
   chain.joint_count = 3;
   chain.effector = 2;

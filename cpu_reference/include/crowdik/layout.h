@@ -97,15 +97,15 @@ struct Chain {
   float ik_weight CROWDIK_DEFAULT(1.0f);  // 0..1: 0 = input pose, 1 = solved pose
 };
 
-// One joint of a chain: its input (animated) pose and its solver settings. In C++ a default
-// Joint is at the origin, unrotated, without orientation pull or limit.
+// One joint of a chain: its input (animated) pose and its solver settings. No defaults, unlike
+// Chain: the CPU reference keeps an array of a chain's joints on the stack for every chain it
+// solves, and default member initializers would write all of its slots each time (measured:
+// 1 % of a humanoid solve). Write each joint whole: {position, rotation, weight, limit}.
 struct Joint {
-  CROWDIK_VEC3(position_ws) CROWDIK_DEFAULT(glm::vec3(0.0f));
-  CROWDIK_QUAT(rotation_ws) CROWDIK_DEFAULT(CROWDIK_UNIT_QUAT);  // unit
-  // 0..1: "degree of dependency" on the orientation target
-  float orientation_weight CROWDIK_DEFAULT(0.0f);
-  // index into the batch's limit array, or CROWDIK_NO_LIMIT
-  CROWDIK_UINT limit CROWDIK_DEFAULT(CROWDIK_NO_LIMIT);
+  CROWDIK_VEC3(position_ws);
+  CROWDIK_QUAT(rotation_ws);  // unit
+  float orientation_weight;   // 0..1: "degree of dependency" on the orientation target
+  CROWDIK_UINT limit;         // index into the batch's limit array, or CROWDIK_NO_LIMIT
 };
 
 // A joint limit, in the frame of the joint's parent (see docs/ALGORITHM.md, "Joint limits").
