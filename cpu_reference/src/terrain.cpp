@@ -15,21 +15,20 @@ namespace {
 
 // Terrain::Validate's sentence, empty when the terrain is usable.
 std::string TerrainProblem(const Terrain& t) {
-  const auto& [origin_ws, cell, samples_x, samples_z, heights] = t;
-  if (samples_x < 2 || samples_z < 2) return "a terrain needs at least 2 x 2 height samples";
-  if (heights.size() != std::size_t{samples_x} * samples_z)
-    return "terrain heights has " + std::to_string(heights.size()) + " values, samples_x * samples_z is " +
-           std::to_string(std::size_t{samples_x} * samples_z);
-  if (!(cell > 0.0f) || !std::isfinite(cell)) return "terrain cell must be a positive number";
+  if (t.samples_x < 2 || t.samples_z < 2) return "a terrain needs at least 2 x 2 height samples";
+  if (t.heights.size() != std::size_t{t.samples_x} * t.samples_z)
+    return "terrain heights has " + std::to_string(t.heights.size()) +
+           " values, samples_x * samples_z is " + std::to_string(std::size_t{t.samples_x} * t.samples_z);
+  if (!(t.cell > 0.0f) || !std::isfinite(t.cell)) return "terrain cell must be a positive number";
   // Within the coordinate range the solvers accept (1e9 m), the far corner too: a ground at
   // -1e30 would make every leg INVALID and feed -1e30 offsets to the next frame.
   const auto within = [](double v) { return std::isfinite(v) && std::abs(v) <= 1e9; };
-  if (!within(origin_ws.x) || !within(origin_ws.y) || !within(origin_ws.z) ||
-      !within(origin_ws.x + static_cast<double>(cell) * (samples_x - 1)) ||
-      !within(origin_ws.z + static_cast<double>(cell) * (samples_z - 1)))
+  if (!within(t.origin_ws.x) || !within(t.origin_ws.y) || !within(t.origin_ws.z) ||
+      !within(t.origin_ws.x + static_cast<double>(t.cell) * (t.samples_x - 1)) ||
+      !within(t.origin_ws.z + static_cast<double>(t.cell) * (t.samples_z - 1)))
     return "terrain origin and extent must be finite, within 1e9 m";
-  for (std::size_t i = 0; i < heights.size(); ++i)
-    if (!std::isfinite(heights[i]) || std::abs(heights[i]) > 1e6f)
+  for (std::size_t i = 0; i < t.heights.size(); ++i)
+    if (!std::isfinite(t.heights[i]) || std::abs(t.heights[i]) > 1e6f)
       return "terrain height " + std::to_string(i) + " is not a finite number within 1e6 m";
   return {};
 }
