@@ -29,7 +29,7 @@ target_compile_options(crowdik_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 # CPU/GPU equivalence: lavapipe never fuses a*b+c into an FMA, so the C++ must not either.
 # GCC contracts by default as soon as the target has FMA (-march=native on AVX2/AVX-512 hosts);
 # -ffp-contract=off keeps every multiply and add separately rounded, as in the kernel. It is
-# private to the targets whose arithmetic must match the kernel's (crowdik::cpu, the tests): no
+# private to the targets whose arithmetic must match the kernel's (crowdik::core, crowdik::cpu, the tests): no
 # installed header holds float code, so a user's build keeps its own flags.
 add_library(crowdik_fp INTERFACE)
 target_compile_options(crowdik_fp INTERFACE -ffp-contract=off)
@@ -57,10 +57,10 @@ if(CROWDIK_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# find_package(crowdik) for users: crowdik::cpu, crowdik::vk and crowdik::motion.
+# find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk and crowdik::motion.
 include(CMakePackageConfigHelpers)
-install(TARGETS crowdik_cpu crowdik_vk crowdik_motion EXPORT crowdikTargets)
-install(DIRECTORY cpu_reference/include/ host/include/ tools/motion/include/ TYPE INCLUDE)
+install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion EXPORT crowdikTargets)
+install(DIRECTORY cpu_reference/core/include/ cpu_reference/include/ host/include/ tools/motion/include/ TYPE INCLUDE)
 install(EXPORT crowdikTargets NAMESPACE crowdik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake [=[
 include(CMakeFindDependencyMacro)

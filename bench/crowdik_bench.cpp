@@ -5,9 +5,11 @@
 // plot of humanoids per second against crowd size.
 #include <crowdik/compare.h>
 #include <crowdik/crowd.h>
+#include <crowdik/humanoid_solver.h>
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
 
+#include "../tools/font_caches.h"
 #include "../tools/write_whole.h"
 #include "plot.h"
 
@@ -60,17 +62,20 @@ void PrintRow(const Row& r) {
                 n / r.end_to_end, r.cpu_1 / r.end_to_end, r.cpu_all / r.end_to_end,
                 r.matched ? "yes" : "no");
   else
-    std::printf("| %u | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.2fx | %.2fx | %s |\n",
-                r.count, n / r.cpu_1, r.cpu_1 * 1e3, n / r.cpu_all, r.cpu_all * 1e3,
-                n / r.dispatch, r.dispatch * 1e3, n / r.end_to_end, r.end_to_end * 1e3,
-                r.cpu_1 / r.end_to_end, r.cpu_all / r.end_to_end, r.matched ? "yes" : "no");
+    std::printf(
+        "| %u | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.2fx | %.2fx "
+        "| %s |\n",
+        r.count, n / r.cpu_1, r.cpu_1 * 1e3, n / r.cpu_all, r.cpu_all * 1e3, n / r.dispatch,
+        r.dispatch * 1e3, n / r.end_to_end, r.end_to_end * 1e3, r.cpu_1 / r.end_to_end,
+        r.cpu_all / r.end_to_end, r.matched ? "yes" : "no");
   std::fflush(stdout);
 }
 
 // Runs `runs` rounds of the four ways, each on the batch prepare(round) makes (untimed);
 // returns false (with the message printed) on a Vulkan error.
 template <class Prepare, class Cpu, class Gpu>
-bool Measure(int runs, unsigned cores, Timing& t, const Prepare& prepare, const Cpu& cpu, const Gpu& gpu) {
+bool Measure(int runs, unsigned cores, Timing& t, const Prepare& prepare, const Cpu& cpu,
+             const Gpu& gpu) {
   for (int r = 0; r < runs; ++r) {
     prepare(r);
     t.cpu_1.push_back(SecondsOf([&] { cpu(1u); }));
@@ -85,11 +90,6 @@ bool Measure(int runs, unsigned cores, Timing& t, const Prepare& prepare, const 
     t.dispatch.push_back(dispatch_s);
   }
   return true;
-}
-
-template <class T>
-bool SameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
 // Both hands of every humanoid reach for a target 0.3 m above where the walk puts them, IK
@@ -107,8 +107,8 @@ void ReachWithArms(const Rig& rig, std::vector<HumanoidTarget>& targets) {
 // One humanoid row: `size` walkers on the course, round r solving frame 60 + r of the walk (the
 // humanoid solver orders each frame by the one before, so a round must not repeat the frame it
 // last solved). Returns false (with the message printed) on a Vulkan error.
-bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terrain, std::uint32_t size,
-                 bool reaching, int runs, unsigned cores, Row& row) {
+bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terrain,
+                 std::uint32_t size, bool reaching, int runs, unsigned cores, Row& row) {
   CrowdDesc crowd_desc;
   crowd_desc.count = size;
   crowd_desc.seed = 7;
@@ -131,25 +131,28 @@ bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terr
   const HumanoidOutput cpu_out{cpu_poses, cpu_chains, cpu_status};
   const HumanoidOutput gpu_out{gpu_poses, gpu_chains, gpu_status};
   Timing t;
-  if (!Measure(runs, cores, t, frame,
-               [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
-               [&](double& dispatch_s) {
-                 Error e = solver.Solve(batch, gpu_out);
-                 dispatch_s = solver.last_timings().dispatch_ms * 1e-3;
-                 return e;
-               }))
+  if (!Measure(
+          runs, cores, t, frame,
+          [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
+          [&](double& dispatch_s) {
+            Error e = solver.Solve(batch, gpu_out);
+            dispatch_s = solver.last_timings().dispatch_ms * 1e-3;
+            return e;
+          }))
     return false;
-  const bool matched = SameBytes(cpu_poses, gpu_poses) && SameBytes(cpu_chains, gpu_chains) &&
-                       SameBytes(cpu_status, gpu_status);
-  row = {reaching ? "humanoids reaching" : "humanoids", size, static_cast<std::uint32_t>(joints), Median(t.cpu_1),
-         Median(t.cpu_all), Median(t.dispatch), Median(t.end_to_end), matched};
+  const bool matched = HumanoidsDiffering(rig, cpu_out, gpu_out, size) == 0;
+  row = {reaching ? "humanoids reaching" : "humanoids",
+         size,
+         static_cast<std::uint32_t>(joints),
+         Median(t.cpu_1),
+         Median(t.cpu_all),
+         Median(t.dispatch),
+         Median(t.end_to_end),
+         matched};
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"crowdik_bench: chains and humanoids per second, CPU reference vs Vulkan kernel"};
+struct Options {
   std::vector<std::uint32_t> sizes{1000, 10000, 100000, 1000000};
   std::vector<std::uint32_t> joint_counts{4, 8};
   // The seed paper's crowd sizes, then crowds.
@@ -160,129 +163,173 @@ int main(int argc, char** argv) {
   std::string plot_path = "crowdik_bench.png";
   vk::ContextDesc device;
   bool plain = false;
-  app.add_flag("--plain", plain, "Plain FABRIK chains (no pole, limit, orientation target or weight)");
   bool no_chains = false, no_humanoids = false;
-  app.add_option("--sizes", sizes, "Chain batch sizes")->delimiter(',')->check(CLI::Range(1u, 100000000u));
-  app.add_flag("--no-chains", no_chains, "Skip the chain rows");
-  app.add_flag("--no-humanoids", no_humanoids, "Skip the humanoid rows");
-  app.add_option("--joints", joint_counts, "Joints per chain")->delimiter(',')->check(CLI::Range(2, CROWDIK_MAX_JOINTS));
-  app.add_option("--humanoids", humanoid_sizes, "Crowd sizes")->delimiter(',')->check(CLI::Range(1u, 100000000u));
-  app.add_option("--reaching", reaching_sizes, "Crowd sizes with both hands reaching for a target")
-      ->delimiter(',')->check(CLI::Range(1u, 100000000u));
-  app.add_option("--runs", runs, "Runs per cell (the median is reported; 3 at most past 100k)")->check(CLI::Range(1, 101));
-  app.add_option("--json", json_path, "Where to write the results");
-  app.add_option("--plot", plot_path, "Where to write the humanoid plot (PNG)");
-  app.add_option("--device", device.device_name, "Use the device whose name contains this");
-  CLI11_PARSE(app, argc, argv);
-  if (no_chains) sizes.clear();
-  if (no_humanoids) humanoid_sizes.clear(), reaching_sizes.clear();
 
+  // Runs per cell for a batch of n: 3 at most past 100k.
+  int RunsFor(std::uint32_t n) const { return n > 100000 ? std::min(runs, 3) : runs; }
+};
+
+void AddOptions(CLI::App& app, Options& o) {
+  app.add_flag("--plain", o.plain,
+               "Plain FABRIK chains (no pole, limit, orientation target or weight)");
+  app.add_option("--sizes", o.sizes, "Chain batch sizes")
+      ->delimiter(',')
+      ->check(CLI::Range(1u, 100000000u));
+  app.add_flag("--no-chains", o.no_chains, "Skip the chain rows");
+  app.add_flag("--no-humanoids", o.no_humanoids, "Skip the humanoid rows");
+  app.add_option("--joints", o.joint_counts, "Joints per chain")
+      ->delimiter(',')
+      ->check(CLI::Range(2, CROWDIK_MAX_JOINTS));
+  app.add_option("--humanoids", o.humanoid_sizes, "Crowd sizes")
+      ->delimiter(',')
+      ->check(CLI::Range(1u, 100000000u));
+  app.add_option("--reaching", o.reaching_sizes,
+                 "Crowd sizes with both hands reaching for a target")
+      ->delimiter(',')
+      ->check(CLI::Range(1u, 100000000u));
+  app.add_option("--runs", o.runs, "Runs per cell (the median is reported; 3 at most past 100k)")
+      ->check(CLI::Range(1, 101));
+  app.add_option("--json", o.json_path, "Where to write the results");
+  app.add_option("--plot", o.plot_path, "Where to write the humanoid plot (PNG)");
+  app.add_option("--device", o.device.device_name, "Use the device whose name contains this");
+}
+
+// The device and the kernels the rows run.
+struct Solvers {
   std::unique_ptr<vk::Context> context;
-  Error error = vk::Context::Create(device, context);
+  vk::ChainSolverDesc shaped_desc;
+  std::unique_ptr<vk::ChainSolver> chain, generic_chain;
+  std::unique_ptr<vk::HumanoidSolver> humanoid;
+};
+
+Error CreateSolvers(const Options& o, const Rig& rig, const Terrain& terrain, Solvers& s) {
+  Error error = vk::Context::Create(o.device, s.context);
   // The chain rows run the kernels built for their shapes (every effector of each joint count
   // up to CROWDIK_MAX_SHAPE_JOINTS), and the generic kernel beside them.
-  vk::ChainSolverDesc shaped_desc;
-  for (const std::uint32_t joints : sizes.empty() ? std::vector<std::uint32_t>{} : joint_counts)
-    for (std::uint32_t effector = 1; joints <= CROWDIK_MAX_SHAPE_JOINTS && effector < joints; ++effector)
-      shaped_desc.shapes.push_back({joints, effector});
-  std::unique_ptr<vk::ChainSolver> chain_solver, generic_chain_solver;
-  std::unique_ptr<vk::HumanoidSolver> humanoid_solver;
-  if (!error) error = vk::ChainSolver::Create(*context, shaped_desc, chain_solver);
-  if (!error) error = vk::ChainSolver::Create(*context, {}, generic_chain_solver);
-  if (!error) error = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), {}, humanoid_solver);
-  if (error) {
-    std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
-    return 1;
-  }
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  std::printf("device: %s (%s, %s); CPU: %u hardware threads; median of %d runs\n",
-              context->device().name.c_str(), context->device().type.c_str(),
-              context->driver().c_str(), cores, runs);
-  // Its pipeline is built for the rig at creation, the compile included: no row pays for it.
-  std::printf("humanoid kernel built for the default rig in %.0f ms\n", humanoid_solver->creation_ms());
-  std::printf("chain kernels built for %zu shapes in %.0f ms\n", shaped_desc.shapes.size(),
-              chain_solver->creation_ms());
-  auto runs_for = [&](std::uint32_t n) { return n > 100000 ? std::min(runs, 3) : runs; };
-  std::vector<Row> rows;
+  for (const std::uint32_t joints : o.sizes.empty() ? std::vector<std::uint32_t>{} : o.joint_counts)
+    for (std::uint32_t effector = 1; joints <= CROWDIK_MAX_SHAPE_JOINTS && effector < joints;
+         ++effector)
+      s.shaped_desc.shapes.push_back({joints, effector});
+  if (!error) error = vk::ChainSolver::Create(*s.context, s.shaped_desc, s.chain);
+  if (!error) error = vk::ChainSolver::Create(*s.context, {}, s.generic_chain);
+  if (!error) error = vk::HumanoidSolver::Create(*s.context, rig, terrain, {}, s.humanoid);
+  return error;
+}
 
-  if (!sizes.empty() && !joint_counts.empty()) {
-    std::printf("\nChains per second (%s):\n\n", plain ? "plain FABRIK" : "full feature mix");
-    std::printf("| chains | joints | CPU 1 thread | CPU %u threads | generic kernel end to end | kernel dispatch | kernel end to end | end to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
-                cores, cores);
-    std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
+void PrintHeader(const Solvers& s, unsigned cores, int runs) {
+  std::printf("device: %s (%s, %s); CPU: %u hardware threads; median of %d runs\n",
+              s.context->device().name.c_str(), s.context->device().type.c_str(),
+              s.context->driver().c_str(), cores, runs);
+  // Its pipeline is built for the rig at creation, the compile included: no row pays for it.
+  std::printf("humanoid kernel built for the default rig in %.0f ms\n", s.humanoid->creation_ms());
+  std::printf("chain kernels built for %zu shapes in %.0f ms\n", s.shaped_desc.shapes.size(),
+              s.chain->creation_ms());
+}
+
+// One chain row: `size` random chains of `joints` joints, timed on the kernels built for their
+// shape, the generic kernel timed end to end beside them; both must match the CPU reference.
+// Returns false (with the message printed) on a Vulkan error.
+bool ChainRow(const Solvers& s, bool plain, std::uint32_t size, std::uint32_t joints, int runs,
+              unsigned cores, Row& row) {
+  RandomChainsDesc desc;
+  desc.count = size;
+  desc.seed = 2026u + size + joints;
+  desc.min_joints = desc.max_joints = joints;
+  desc.degenerate = false;
+  desc.features = !plain;
+  const ChainSet set = RandomChains(desc);
+  std::vector<JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
+  std::vector<ChainStatus> cpu_statuses(size), gpu_statuses(size);
+  const ChainOutput cpu_out{cpu_poses, cpu_statuses}, gpu_out{gpu_poses, gpu_statuses};
+  Timing t;
+  if (!Measure(
+          runs, cores, t, [](int) {},
+          [&](unsigned threads) { cpu::Solve(set.Batch(), cpu_out, threads); },
+          [&](double& dispatch_s) {
+            Error e = s.chain->Solve(set.Batch(), gpu_out);
+            dispatch_s = s.chain->last_timings().dispatch_ms * 1e-3;
+            return e;
+          }))
+    return false;
+  const bool shaped_matched = CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical();
+  std::vector<double> generic;
+  for (int r = 0; r < runs; ++r) {
+    Error e;
+    generic.push_back(SecondsOf([&] { e = s.generic_chain->Solve(set.Batch(), gpu_out); }));
+    if (e) {
+      std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
+      return false;
+    }
   }
-  for (const std::uint32_t joints : sizes.empty() ? std::vector<std::uint32_t>{} : joint_counts)
-    for (const std::uint32_t size : sizes) {
-      RandomChainsDesc desc;
-      desc.count = size;
-      desc.seed = 2026u + size + joints;
-      desc.min_joints = desc.max_joints = joints;
-      desc.degenerate = false;
-      desc.features = !plain;
-      const ChainSet set = RandomChains(desc);
-      std::vector<JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
-      std::vector<ChainStatus> cpu_statuses(size), gpu_statuses(size);
-      const ChainOutput cpu_out{cpu_poses, cpu_statuses}, gpu_out{gpu_poses, gpu_statuses};
-      Timing t;
-      if (!Measure(runs_for(size), cores, t, [](int) {},
-                   [&](unsigned threads) { cpu::Solve(set.Batch(), cpu_out, threads); },
-                   [&](double& dispatch_s) {
-                     Error e = chain_solver->Solve(set.Batch(), gpu_out);
-                     dispatch_s = chain_solver->last_timings().dispatch_ms * 1e-3;
-                     return e;
-                   }))
-        return 1;
-      const bool shaped_matched = CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical();
-      std::vector<double> generic;
-      for (int r = 0; r < runs_for(size); ++r) {
-        Error e;
-        generic.push_back(SecondsOf([&] { e = generic_chain_solver->Solve(set.Batch(), gpu_out); }));
-        if (e) {
-          std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
-          return 1;
-        }
-      }
-      rows.push_back({"chains", size, joints, Median(t.cpu_1), Median(t.cpu_all),
-                      Median(t.dispatch), Median(t.end_to_end),
-                      shaped_matched && CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical(),
-                      Median(generic)});
+  row = {"chains",
+         size,
+         joints,
+         Median(t.cpu_1),
+         Median(t.cpu_all),
+         Median(t.dispatch),
+         Median(t.end_to_end),
+         shaped_matched && CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical(),
+         Median(generic)};
+  return true;
+}
+
+// The chain table: a row per joint count and batch size. Returns false on a Vulkan error.
+bool ChainRows(const Options& o, const Solvers& s, unsigned cores, std::vector<Row>& rows) {
+  if (o.sizes.empty() || o.joint_counts.empty()) return true;
+  std::printf("\nChains per second (%s):\n\n", o.plain ? "plain FABRIK" : "full feature mix");
+  std::printf(
+      "| chains | joints | CPU 1 thread | CPU %u threads | generic kernel end to end | kernel "
+      "dispatch | kernel end to end | end to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
+      cores, cores);
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
+  for (const std::uint32_t joints : o.joint_counts)
+    for (const std::uint32_t size : o.sizes) {
+      rows.push_back({});
+      if (!ChainRow(s, o.plain, size, joints, o.RunsFor(size), cores, rows.back())) return false;
       PrintRow(rows.back());
     }
+  return true;
+}
 
-  Rig rig = DefaultHumanoidRig();
-  const Terrain terrain = CourseTerrain();
-  terrain.Apply(rig.info);
-  if (Error e = humanoid_solver->SetTerrain(terrain)) {
-    std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
-    return 1;
-  }
+// The two humanoid tables: the walk, then the walk with both hands reaching. Returns false on a
+// Vulkan error.
+bool HumanoidRows(const Options& o, const Solvers& s, const Rig& rig, const Terrain& terrain,
+                  unsigned cores, std::vector<Row>& rows) {
   for (const bool reaching : {false, true}) {
-    const std::vector<std::uint32_t>& crowd_sizes = reaching ? reaching_sizes : humanoid_sizes;
+    const std::vector<std::uint32_t>& crowd_sizes = reaching ? o.reaching_sizes : o.humanoid_sizes;
     if (crowd_sizes.empty()) continue;
-    std::printf(reaching ? "\nThe same with both hands reaching for a target 0.3 m above the walk's, IK\n"
-                           "weight 1 (every humanoid on the full pipeline, both arms solved):\n\n"
-                         : "\nHumanoids per second (and time per frame): one frame of a crowd walking the\n"
-                           "stairs-and-slopes course, full solve (FK, grounding, 2 legs, spine; the arms\n"
-                           "where the walk swings them, IK weight 0):\n\n");
-    std::printf("| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
-                cores, cores);
+    std::printf(
+        reaching ? "\nThe same with both hands reaching for a target 0.3 m above the walk's, IK\n"
+                   "weight 1 (every humanoid on the full pipeline, both arms solved):\n\n"
+                 : "\nHumanoids per second (and time per frame): one frame of a crowd walking the\n"
+                   "stairs-and-slopes course, full solve (FK, grounding, 2 legs, spine; the arms\n"
+                   "where the walk swings them, IK weight 0):\n\n");
+    std::printf(
+        "| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end "
+        "to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
+        cores, cores);
     std::printf("|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
     for (const std::uint32_t size : crowd_sizes) {
       rows.push_back({});
-      if (!HumanoidRow(*humanoid_solver, rig, terrain, size, reaching, runs_for(size), cores, rows.back()))
-        return 1;
+      if (!HumanoidRow(*s.humanoid, rig, terrain, size, reaching, o.RunsFor(size), cores,
+                       rows.back()))
+        return false;
       PrintRow(rows.back());
     }
   }
+  return true;
+}
 
+nlohmann::json ResultsJson(const Solvers& s, unsigned cores, int runs,
+                           const std::vector<Row>& rows) {
   nlohmann::json out;
-  out["device"] = {{"name", context->device().name},
-                   {"type", context->device().type},
-                   {"driver", context->driver()}};
+  out["device"] = {{"name", s.context->device().name},
+                   {"type", s.context->device().type},
+                   {"driver", s.context->driver()}};
   out["cpu_threads"] = cores;
-  out["humanoid_kernel_creation_ms"] = humanoid_solver->creation_ms();
-  out["chain_kernel_creation_ms"] = chain_solver->creation_ms();
-  out["chain_kernel_shapes"] = shaped_desc.shapes.size();
+  out["humanoid_kernel_creation_ms"] = s.humanoid->creation_ms();
+  out["chain_kernel_creation_ms"] = s.chain->creation_ms();
+  out["chain_kernel_shapes"] = s.shaped_desc.shapes.size();
   out["runs"] = runs;
   out["unit"] = "items per second (median of runs), and seconds per batch";
   for (const Row& r : rows) {
@@ -301,7 +348,12 @@ int main(int argc, char** argv) {
     if (r.kind == "chains")
       out["rows"].back()["generic_kernel_end_to_end_per_s"] = r.count / r.generic_end_to_end;
   }
-  const std::string written = WriteWhole(json_path, [&](const std::string& to) {
+  return out;
+}
+
+// Writes the results as JSON to `path`. Returns false (with the message printed) when it cannot.
+bool WriteJson(const std::string& path, const nlohmann::json& out) {
+  const std::string written = WriteWhole(path, [&](const std::string& to) {
     std::ofstream file(to);
     file << out.dump(2) << '\n';
     file.close();
@@ -309,11 +361,20 @@ int main(int argc, char** argv) {
   });
   if (!written.empty()) {
     std::fprintf(stderr, "crowdik_bench: %s\n", written.c_str());
-    return 1;
+    return false;
   }
-  std::printf("\nwrote %s\n", json_path.c_str());
-  std::vector<bench::Series> series{{"CPU 1 thread", {}}, {"CPU " + std::to_string(cores) + " threads", {}},
-                                    {"kernel dispatch", {}}, {"kernel end to end", {}}};
+  std::printf("\nwrote %s\n", path.c_str());
+  return true;
+}
+
+// Plots the walk's rows (humanoids per second against crowd size), when there are any. Returns
+// false (with the message printed) when the plot cannot be written.
+bool WritePlot(const std::string& path, const std::string& device_name, unsigned cores,
+               const std::vector<Row>& rows) {
+  std::vector<bench::Series> series{{"CPU 1 thread", {}},
+                                    {"CPU " + std::to_string(cores) + " threads", {}},
+                                    {"kernel dispatch", {}},
+                                    {"kernel end to end", {}}};
   for (const Row& r : rows) {
     if (r.kind != "humanoids") continue;
     const double n = r.count;
@@ -322,17 +383,46 @@ int main(int argc, char** argv) {
     series[2].points.push_back({n, n / r.dispatch});
     series[3].points.push_back({n, n / r.end_to_end});
   }
-  if (!series[0].points.empty()) {
-    const std::string title = "Humanoids per second, full solve: " + context->device().name;
-    if (std::string e = bench::WriteLogLogPlot(plot_path, title, "humanoids in the frame",
-                                               "humanoids per second", series);
-        !e.empty()) {
-      std::fprintf(stderr, "crowdik_bench: %s\n", e.c_str());
-      return 1;
-    }
-    std::printf("wrote %s\n", plot_path.c_str());
+  if (series[0].points.empty()) return true;
+  const std::string title = "Humanoids per second, full solve: " + device_name;
+  if (std::string e = bench::WriteLogLogPlot(path, title, "humanoids in the frame",
+                                             "humanoids per second", series);
+      !e.empty()) {
+    std::fprintf(stderr, "crowdik_bench: %s\n", e.c_str());
+    return false;
   }
+  std::printf("wrote %s\n", path.c_str());
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const FontCaches font_caches;
+  CLI::App app{"crowdik_bench: chains and humanoids per second, CPU reference vs Vulkan kernel"};
+  Options o;
+  AddOptions(app, o);
+  CLI11_PARSE(app, argc, argv);
+  if (o.no_chains) o.sizes.clear();
+  if (o.no_humanoids) o.humanoid_sizes.clear(), o.reaching_sizes.clear();
+
+  // Declared before the solvers, to outlive them: the humanoid solver takes batches on this
+  // terrain object (vk::HumanoidSolver::SetTerrain).
+  const Rig& rig = DefaultHumanoidRig();
+  const Terrain terrain = CourseTerrain();
+  Solvers s;
+  if (const Error error = CreateSolvers(o, rig, terrain, s)) {
+    std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
+    return 1;
+  }
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  PrintHeader(s, cores, o.runs);
+  std::vector<Row> rows;
+  if (!ChainRows(o, s, cores, rows) || !HumanoidRows(o, s, rig, terrain, cores, rows)) return 1;
+  if (!WriteJson(o.json_path, ResultsJson(s, cores, o.runs, rows))) return 1;
+  if (!WritePlot(o.plot_path, s.context->device().name, cores, rows)) return 1;
   // On lavapipe the kernels must agree with the CPU reference bit for bit (docs/ALGORITHM.md).
-  const bool all_matched = std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.matched; });
-  return all_matched || !context->is_lavapipe() ? 0 : 2;
+  const bool all_matched =
+      std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.matched; });
+  return all_matched || !s.context->is_lavapipe() ? 0 : 2;
 }

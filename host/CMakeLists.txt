@@ -17,8 +17,8 @@ add_dependencies(crowdik_vk crowdik_shaders)
 set_target_properties(crowdik_vk PROPERTIES EXPORT_NAME vk POSITION_INDEPENDENT_CODE ON)
 target_include_directories(crowdik_vk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  # parallel.h of the CPU reference: the host splits its large copies the same way.
-  PRIVATE ${CROWDIK_SHADER_DIR} ${PROJECT_SOURCE_DIR}/cpu_reference/src)
+  PRIVATE ${CROWDIK_SHADER_DIR})
 target_compile_definitions(crowdik_vk PRIVATE VK_NO_PROTOTYPES)
-target_link_libraries(crowdik_vk PUBLIC crowdik_cpu ${CMAKE_DL_LIBS}
-  PRIVATE $<BUILD_INTERFACE:Vulkan::Headers> $<BUILD_INTERFACE:crowdik_warnings>)
+target_link_libraries(crowdik_vk PUBLIC crowdik_core ${CMAKE_DL_LIBS}
+  # parallel.h of the model: the host splits its large copies the same way.
+  PRIVATE $<BUILD_INTERFACE:crowdik_core_internal> $<BUILD_INTERFACE:Vulkan::Headers> $<BUILD_INTERFACE:crowdik_warnings>)

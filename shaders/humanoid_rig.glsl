@@ -19,7 +19,7 @@ void LoadRig() {
   LoadRigWords();
   uint w[CROWDIK_SPEC_RIG_INFO_WORDS] = rig_info_words;
   info = RigInfo(w[0], w[1], w[2], w[3], F(w[4]), F(w[5]), F(w[6]), F(w[7]), F(w[8]), F(w[9]),
-                 F(w[10]), F(w[11]), float[3](F(w[12]), F(w[13]), F(w[14])), F(w[15]), w[16], w[17]);
+                 F(w[10]), F(w[11]));
   CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
     uint k = j * kJointWords;
     rig_joints[j].parent = rig_joints_words[k];

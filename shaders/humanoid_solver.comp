@@ -63,8 +63,8 @@ layout(std430, binding = 5) writeonly buffer Records { uvec4 record_blocks[]; };
 #endif
 
 // This dispatch solves the humanoids order[order_first .. order_first + order_count) of the
-// buffers, on the terrain whose grid (RigInfo's terrain fields) comes here rather than as
-// constants: one pipeline per rig serves every terrain.
+// buffers, on the terrain whose grid (TerrainGrid) comes here rather than as constants: one
+// pipeline per rig serves every terrain.
 layout(push_constant) uniform Dispatch {
   uint order_first, order_count;
   float terrain_origin_x, terrain_origin_y, terrain_origin_z;
@@ -178,13 +178,16 @@ void AnimatedPose() {
   }
 }
 
+// The terrain's grid, from the push constants (main).
+TerrainGrid grid;
+
 #include "terrain.glsl"
 
 float Height(float x, float z) {
   if (TerrainCell(x, z)) flags_out |= CROWDIK_HUMANOID_OFF_TERRAIN;
   precise float h0 = c_h00 * (1.0 - c_fx) + c_h10 * c_fx;
   precise float h1 = c_h01 * (1.0 - c_fx) + c_h11 * c_fx;
-  precise float y = info.terrain_origin_ws[1] + (h0 * (1.0 - c_fz) + h1 * c_fz);
+  precise float y = grid.origin_ws[1] + (h0 * (1.0 - c_fz) + h1 * c_fz);
   return y;
 }
 
@@ -440,10 +443,8 @@ void main() {
   x += order_first;
   humanoid = texelFetch(order_texels, int(x >> 2u))[x & 3u];
   LoadRig();
-  info.terrain_origin_ws = float[3](terrain_origin_x, terrain_origin_y, terrain_origin_z);
-  info.terrain_cell = terrain_cell;
-  info.terrain_samples_x = terrain_samples_x;
-  info.terrain_samples_z = terrain_samples_z;
+  grid = TerrainGrid(float[3](terrain_origin_x, terrain_origin_y, terrain_origin_z), terrain_cell,
+                     terrain_samples_x, terrain_samples_z);
   ReadInputs();
   const float[CROWDIK_MAX_LEGS] zeros = float[CROWDIK_MAX_LEGS](0.0, 0.0, 0.0, 0.0);
   state_out = GroundState(0.0, zeros, zeros, zeros);

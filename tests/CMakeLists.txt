@@ -29,7 +29,7 @@ add_executable(host_tests
   host/humanoid_vk_equivalence_test.cpp
   host/humanoid_vk_invalid_input_test.cpp
   host/humanoid_vk_motion_test.cpp)
-target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::vk crowdik::motion crowdik_test_support
+target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support
   crowdik_fp crowdik_warnings)
 target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")
 add_test(NAME equivalence COMMAND host_tests "[equivalence]")
@@ -37,6 +37,9 @@ add_test(NAME vk_validation COMMAND host_tests "[validation]")
 add_test(NAME vk_errors COMMAND host_tests "[errors]")
 add_test(NAME humanoid_equivalence COMMAND host_tests "[humanoid-equivalence]")
 add_test(NAME humanoid_motion COMMAND host_tests "[motion]")
+# Tests that build a humanoid kernel (the label as in tools/CMakeLists.txt).
+set_tests_properties(vk_validation vk_errors humanoid_equivalence humanoid_motion PROPERTIES
+                     LABELS humanoid_kernel)
 # The validation run must not pick up a user's layer settings file.
 set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PATH=/nonexistent")
 
@@ -44,8 +47,18 @@ set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PAT
 add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/mirror_names.cmake)
 
+# The C++ sources as clang-format writes them (.clang-format at the top).
+find_program(CROWDIK_CLANG_FORMAT clang-format REQUIRED)
+add_test(NAME format COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${CROWDIK_CLANG_FORMAT}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/format.cmake)
+
 # find_package(crowdik) from an installed tree, as a user's project does.
 add_test(NAME find_package COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DREADME=${PROJECT_SOURCE_DIR}/README.md
          -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
          -DTEST_SUPPORT=$<TARGET_FILE:crowdik_test_support> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
+         # The consumer is built as this tree is (its compiler and flags: a sanitizer build's
+         # libraries need the sanitizer's runtime).
+         "-DCONSUMER_CXX=${CMAKE_CXX_COMPILER}" "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+set_tests_properties(find_package PROPERTIES LABELS humanoid_kernel)  # the README's API runs one
+add_subdirectory(corpus)

@@ -16,7 +16,9 @@ namespace crowdik::test {
 inline constexpr float kOtherDevicePositionBound = 1e-3f;
 inline constexpr float kOtherDeviceRotationBound = 1e-3f;
 
-inline bool Finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+inline bool Finite(glm::vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 inline bool Finite(glm::quat q) {
   return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
 }

@@ -1,9 +1,10 @@
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-add_executable(crowdik crowdik.cpp picture.cpp crowd.cpp crowd_pictures.cpp figure_walk.cpp figure_foot.cpp
-               figure_folded_leg.cpp)
-target_link_libraries(crowdik PRIVATE crowdik::vk crowdik::motion crowdik_test_support CLI11::CLI11 PkgConfig::CAIRO crowdik_warnings)
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # font_caches.h
+add_executable(crowdik crowdik.cpp chains.cpp picture.cpp crowd.cpp crowd_pictures.cpp figure_walk.cpp
+               figure_foot.cpp figure_folded_leg.cpp)
+target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support CLI11::CLI11 PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_chains COMMAND crowdik chains --count 5000)
@@ -13,5 +14,17 @@ if(CROWDIK_BUILD_TESTS)
            --out-dir ${CMAKE_CURRENT_BINARY_DIR}/pictures)
   add_test(NAME cli_killed_write COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/killed_write.sh
            $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/killed)
-  add_test(NAME cli_out_of_memory COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/out_of_memory.sh $<TARGET_FILE:crowdik>)
+  # AddressSanitizer reserves terabytes of address space and ends the process on a failed `new`
+  # instead of throwing: under it the check cannot run, and says so (skipped, exit code 77).
+  set(sanitized "")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    set(sanitized sanitized)
+  endif()
+  add_test(NAME cli_out_of_memory COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/out_of_memory.sh $<TARGET_FILE:crowdik>
+           ${sanitized})
+  set_tests_properties(cli_out_of_memory PROPERTIES SKIP_RETURN_CODE 77)
+  # Tests that build a humanoid kernel: `scripts/dev.sh test` leaves them out of its sanitizer
+  # run, `scripts/dev.sh sanitize` runs them there too (under AddressSanitizer lavapipe takes
+  # about 3 minutes to build one humanoid kernel, 35 s without).
+  set_tests_properties(cli_crowd cli_killed_write PROPERTIES LABELS humanoid_kernel)
 endif()

@@ -10,10 +10,10 @@
 namespace crowdik {
 
 struct CrowdOptions {
-  std::uint32_t count = 10000;   // humanoids in the crowd
-  std::uint32_t frames = 240;    // at 60 frames per second
+  std::uint32_t count = 10000;  // humanoids in the crowd
+  std::uint32_t frames = 240;   // at 60 frames per second
   std::uint64_t seed = 1;
-  std::uint32_t sample = 64;     // the first `sample` humanoids are checked on the CPU every frame
+  std::uint32_t sample = 64;  // the first `sample` humanoids are checked on the CPU every frame
   std::string out_dir = "crowdik_pictures";
   vk::ContextDesc device;
 };

@@ -11,9 +11,9 @@
 namespace crowdik {
 
 struct PictureReport {
-  std::vector<std::string> files;      // the PNG files written, in order
-  std::size_t humanoid_frames = 0;     // humanoid-frames of the scenes, solved by both solvers
-  std::size_t mismatches = 0;          // of them, those where any output bit differs
+  std::vector<std::string> files;   // the PNG files written, in order
+  std::size_t humanoid_frames = 0;  // humanoid-frames of the scenes, solved by both solvers
+  std::size_t mismatches = 0;       // of them, those where any output bit differs
 };
 
 // Solves the picture scenes with `solver` and with the CPU reference: a humanoid walking the

@@ -38,8 +38,11 @@ inline Colour Mix(Colour a, Colour b, double t) {
 // The colour of a frame `age` through a sequence (0 oldest, 1 latest): matplotlib's viridis
 // from green (0.8) back to dark purple (0), so that overlaid figures stay apart.
 inline Colour FrameColour(double age) {
-  constexpr Colour kStops[] = {{0.478, 0.820, 0.318}, {0.133, 0.659, 0.518}, {0.165, 0.471, 0.557},
-                               {0.255, 0.267, 0.529}, {0.267, 0.005, 0.329}};
+  constexpr Colour kStops[] = {{0.478, 0.820, 0.318},
+                               {0.133, 0.659, 0.518},
+                               {0.165, 0.471, 0.557},
+                               {0.255, 0.267, 0.529},
+                               {0.267, 0.005, 0.329}};
   const double at = std::clamp(age, 0.0, 1.0) * 4.0;
   const int k = std::min(static_cast<int>(at), 3);
   return Mix(kStops[k], kStops[k + 1], at - k);
@@ -81,7 +84,7 @@ struct Bounds {
 // The view along `axis` that fits `b` plus `margin` metres into the pixel rectangle
 // (left, top, width, height), centred, the same scale both ways.
 inline View Fit(const Bounds& b, double margin, int axis, double sign, double left, double top,
-         double width, double height) {
+                double width, double height) {
   View v;
   v.axis = axis;
   v.sign = sign;
@@ -127,7 +130,8 @@ class Canvas {
     if (format_ == CanvasFormat::kSvg) cairo_surface_finish(surface_);
     cairo_surface_flush(surface_);
     const cairo_status_t drawn = cairo_surface_status(surface_);
-    if (drawn != CAIRO_STATUS_SUCCESS) return "cannot draw " + path + ": " + cairo_status_to_string(drawn);
+    if (drawn != CAIRO_STATUS_SUCCESS)
+      return "cannot draw " + path + ": " + cairo_status_to_string(drawn);
     return WriteWhole(path, [&](const std::string& to) {
       if (format_ == CanvasFormat::kSvg) {
         std::FILE* f = std::fopen(to.c_str(), "wb");
@@ -136,8 +140,9 @@ class Canvas {
         return std::fclose(f) == 0 && written ? std::string() : "cannot write " + to;
       }
       const cairo_status_t status = cairo_surface_write_to_png(surface_, to.c_str());
-      return status == CAIRO_STATUS_SUCCESS ? std::string()
-                                            : "cannot write " + path + ": " + cairo_status_to_string(status);
+      return status == CAIRO_STATUS_SUCCESS
+                 ? std::string()
+                 : "cannot write " + path + ": " + cairo_status_to_string(status);
     });
   }
 
@@ -158,7 +163,7 @@ inline void SetColour(cairo_t* cr, Colour c, double alpha = 1.0) {
 }
 
 inline void Line(cairo_t* cr, const View& v, glm::vec3 a, glm::vec3 b, Colour c, double width,
-          double alpha = 1.0) {
+                 double alpha = 1.0) {
   const Px pa = v(a), pb = v(b);
   SetColour(cr, c, alpha);
   cairo_set_line_width(cr, width);
@@ -167,7 +172,8 @@ inline void Line(cairo_t* cr, const View& v, glm::vec3 a, glm::vec3 b, Colour c,
   cairo_stroke(cr);
 }
 
-inline void Dot(cairo_t* cr, const View& v, glm::vec3 p, double radius, Colour c, double alpha = 1.0) {
+inline void Dot(cairo_t* cr, const View& v, glm::vec3 p, double radius, Colour c,
+                double alpha = 1.0) {
   const Px at = v(p);
   SetColour(cr, c, alpha);
   cairo_arc(cr, at.x, at.y, radius, 0.0, 2.0 * std::numbers::pi);
@@ -176,7 +182,7 @@ inline void Dot(cairo_t* cr, const View& v, glm::vec3 p, double radius, Colour c
 
 // An arrow from `from` along `direction` for `length` metres, the head 10 px long.
 inline void Arrow(cairo_t* cr, const View& v, glm::vec3 from, glm::vec3 direction, float length,
-           Colour c, double width) {
+                  Colour c, double width) {
   const Px a = v(from), b = v(from + direction * length);
   const double dx = b.x - a.x, dy = b.y - a.y, d = std::max(std::hypot(dx, dy), 1e-6);
   const double ux = dx / d, uy = dy / d, head = 10.0;
@@ -205,7 +211,7 @@ inline void Cross(cairo_t* cr, const View& v, glm::vec3 p, double half, Colour c
 
 // Text with its baseline at `at`; `anchor` 0 puts its left end there, 0.5 its middle, 1 its end.
 inline void Label(cairo_t* cr, Px at, const std::string& text, double size, Colour c = kInk,
-           double anchor = 0.0) {
+                  double anchor = 0.0) {
   cairo_set_font_size(cr, size);
   cairo_text_extents_t extents;
   cairo_text_extents(cr, text.c_str(), &extents);

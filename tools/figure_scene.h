@@ -6,10 +6,11 @@
 #include "crowd_pictures.h"
 #include "figure_canvas.h"
 
+#include <crowdik/compare.h>
 #include <crowdik/crowd.h>
+#include <crowdik/humanoid_solver.h>
 #include <crowdik/vk.h>
 
-#include <cstring>
 #include <span>
 #include <string>
 #include <vector>
@@ -35,11 +36,10 @@ struct Scene {
   Terrain terrain;
   vk::HumanoidSolver& solver;
   PictureReport& report;
+  bool on_terrain = false;  // the solver has this scene's terrain
 
   Scene(Terrain t, vk::HumanoidSolver& s, PictureReport& r)
-      : rig(DefaultHumanoidRig()), terrain(std::move(t)), solver(s), report(r) {
-    terrain.Apply(rig.info);
-  }
+      : rig(DefaultHumanoidRig()), terrain(std::move(t)), solver(s), report(r) {}
 
   std::span<const JointPose> Pose(const Frame& f, std::size_t humanoid) const {
     return std::span(f.poses).subspan(humanoid * rig.joints.size(), rig.joints.size());
@@ -51,27 +51,25 @@ struct Scene {
   // Solves the frame's input on the kernel into its outputs, and on the CPU reference, and
   // counts the humanoids whose outputs differ in any bit.
   std::string Solve(Frame& f) {
-    const std::size_t n = f.humanoids.size(), joints = rig.joints.size(), chains = rig.chains.size();
+    const std::size_t n = f.humanoids.size(), joints = rig.joints.size(),
+                      chains = rig.chains.size();
     f.poses.resize(n * joints);
     f.chain_statuses.resize(n * chains);
     f.statuses.resize(n);
     const HumanoidBatch batch{&rig, &terrain, f.humanoids, f.locals, f.targets, f.states};
-    // The scenes share the solver: each gives it its terrain (a few frames each, small grids).
-    if (Error e = solver.SetTerrain(terrain)) return e.message;
+    // The scenes share the solver, one scene after the other: each gives it its terrain at its
+    // first solve (the course's grid has 640,000 heights: not copied every frame).
+    if (!on_terrain)
+      if (Error e = solver.SetTerrain(terrain)) return e.message;
+    on_terrain = true;
     if (Error e = solver.Solve(batch, {f.poses, f.chain_statuses, f.statuses})) return e.message;
     std::vector<JointPose> poses(f.poses.size());
     std::vector<ChainStatus> chain_statuses(f.chain_statuses.size());
     std::vector<HumanoidStatus> statuses(n);
-    if (Error e = cpu::SolveHumanoids(batch, {poses, chain_statuses, statuses})) return e.message;
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool same =
-          std::memcmp(&poses[i * joints], &f.poses[i * joints], joints * sizeof(JointPose)) == 0 &&
-          std::memcmp(&chain_statuses[i * chains], &f.chain_statuses[i * chains],
-                      chains * sizeof(ChainStatus)) == 0 &&
-          std::memcmp(&statuses[i], &f.statuses[i], sizeof(HumanoidStatus)) == 0;
-      ++report.humanoid_frames;
-      report.mismatches += same ? 0 : 1;
-    }
+    const HumanoidOutput cpu{poses, chain_statuses, statuses};
+    if (Error e = cpu::SolveHumanoids(batch, cpu)) return e.message;
+    report.humanoid_frames += n;
+    report.mismatches += HumanoidsDiffering(rig, cpu, {f.poses, f.chain_statuses, f.statuses}, n);
     return {};
   }
 };
@@ -79,7 +77,7 @@ struct Scene {
 // `count` frames of the walkers at 60 fps from time 0, each solved from the previous one's
 // ground state.
 inline std::string Walk(Scene& scene, const std::vector<Walker>& walkers, std::uint32_t count,
-                 std::vector<Frame>& frames) {
+                        std::vector<Frame>& frames) {
   frames.assign(count, Frame{});
   for (std::uint32_t f = 0; f < count; ++f) {
     Frame& frame = frames[f];
@@ -87,7 +85,8 @@ inline std::string Walk(Scene& scene, const std::vector<Walker>& walkers, std::u
                  f == 0 ? 0.0f : 1.0f / kFps, frame.humanoids, frame.locals, frame.targets);
     frame.states.assign(walkers.size(), GroundState{});
     if (f > 0)
-      for (std::size_t i = 0; i < walkers.size(); ++i) frame.states[i] = frames[f - 1].statuses[i].state;
+      for (std::size_t i = 0; i < walkers.size(); ++i)
+        frame.states[i] = frames[f - 1].statuses[i].state;
     if (std::string e = scene.Solve(frame); !e.empty()) return e;
   }
   return {};
@@ -106,13 +105,13 @@ inline Walker Stroller(float x, float z) {
 // The terrain's cut along the segment from `from` to `to` (world xz, y ignored), filled down to
 // `bottom_y`: exact, as heights are bilinear between the samples a cell apart.
 inline void Ground(cairo_t* cr, const View& v, const Scene& scene, glm::vec3 from, glm::vec3 to,
-            float bottom_y, double fade = 0.0) {
+                   float bottom_y, double fade = 0.0) {
   const float length = glm::length(glm::vec2(to.x - from.x, to.z - from.z));
   const int steps = std::max(static_cast<int>(std::ceil(length / (0.5f * scene.terrain.cell))), 1);
   auto point = [&](int k) {
     const glm::vec3 p = from + (to - from) * (static_cast<float>(k) / static_cast<float>(steps));
     bool outside = false;
-    return glm::vec3(p.x, TerrainHeight(scene.rig.info, scene.terrain.heights, p.x, p.z, outside), p.z);
+    return glm::vec3(p.x, TerrainHeight(scene.terrain, p.x, p.z, outside), p.z);
   };
   const Px start = v(glm::vec3(from.x, bottom_y, from.z));
   cairo_move_to(cr, start.x, start.y);
@@ -133,7 +132,7 @@ inline void Ground(cairo_t* cr, const View& v, const Scene& scene, glm::vec3 fro
 // The terrain's cut through `through` along the view's horizontal axis, across the view's
 // rectangle and down to its bottom edge; `fade` toward white (0: none) for a cut behind another.
 inline void GroundAcross(cairo_t* cr, const View& v, const Scene& scene, glm::vec3 through,
-                  double fade = 0.0) {
+                         double fade = 0.0) {
   glm::vec3 from = through, to = through;
   from[v.axis] = static_cast<float>(v.sign * v.UAt(v.left));
   to[v.axis] = static_cast<float>(v.sign * v.UAt(v.left + v.width));
@@ -152,7 +151,7 @@ inline bool FarSide(const Rig& rig, std::size_t joint) {
 // Bones as lines from each joint to its parent, joints as dots. With `side_view` the left
 // side, behind, is drawn lighter.
 inline void Skeleton(cairo_t* cr, const View& v, const Rig& rig, std::span<const JointPose> pose,
-              Colour c, double alpha, double width, bool side_view) {
+                     Colour c, double alpha, double width, bool side_view) {
   for (int pass = 0; pass < 2; ++pass)  // the far side first, under the near side
     for (std::size_t j = 1; j < rig.joints.size(); ++j) {
       const bool far = side_view && FarSide(rig, j);
@@ -168,7 +167,8 @@ inline void Skeleton(cairo_t* cr, const View& v, const Rig& rig, std::span<const
 struct Sole {
   glm::vec3 heel, toe;
 };
-inline Sole SoleOf(const Rig& rig, std::uint32_t leg, std::span<const JointPose> pose, float scale) {
+inline Sole SoleOf(const Rig& rig, std::uint32_t leg, std::span<const JointPose> pose,
+                   float scale) {
   const RigChain& chain = rig.chains[leg];
   const JointPose& ankle = pose[chain.joint[chain.effector]];
   return {ankle.position_ws + ankle.rotation_ws * (chain.heel_ls * scale),
@@ -176,8 +176,8 @@ inline Sole SoleOf(const Rig& rig, std::uint32_t leg, std::span<const JointPose>
 }
 
 // The soles of the legs (heel to toe, the points grounding keeps on the ground), thin.
-inline void Soles(cairo_t* cr, const View& v, const Rig& rig, std::span<const JointPose> pose, float scale,
-           Colour c, bool side_view) {
+inline void Soles(cairo_t* cr, const View& v, const Rig& rig, std::span<const JointPose> pose,
+                  float scale, Colour c, bool side_view) {
   for (std::uint32_t leg = 0; leg < rig.info.leg_count; ++leg) {
     const RigChain& chain = rig.chains[leg];
     const bool far = side_view && FarSide(rig, chain.joint[chain.effector]);
@@ -188,7 +188,7 @@ inline void Soles(cairo_t* cr, const View& v, const Rig& rig, std::span<const Jo
 
 inline float GroundAt(const Scene& scene, glm::vec3 p) {
   bool outside = false;
-  return TerrainHeight(scene.rig.info, scene.terrain.heights, p.x, p.z, outside);
+  return TerrainHeight(scene.terrain, p.x, p.z, outside);
 }
 
 }  // namespace crowdik::figures

@@ -10,9 +10,13 @@
 
 namespace crowdik::figures {
 
-std::string StairsPicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames);
-std::string SlopePicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames);
-std::string FootPicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames);
-std::string FoldedLegPicture(const std::string& path, vk::HumanoidSolver& solver, PictureReport& report);
+std::string StairsPicture(const std::string& path, const Scene& scene,
+                          const std::vector<Frame>& frames);
+std::string SlopePicture(const std::string& path, const Scene& scene,
+                         const std::vector<Frame>& frames);
+std::string FootPicture(const std::string& path, const Scene& scene,
+                        const std::vector<Frame>& frames);
+std::string FoldedLegPicture(const std::string& path, vk::HumanoidSolver& solver,
+                             PictureReport& report);
 
 }  // namespace crowdik::figures

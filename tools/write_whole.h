@@ -12,7 +12,8 @@ namespace crowdik {
 // `write` writes the whole file to the path it is given (`path` + ".part") and returns empty,
 // or why it could not; the part is then renamed onto `path`, which within one directory is
 // atomic on POSIX. On failure the part is removed and the reason returned.
-inline std::string WriteWhole(const std::string& path, const std::function<std::string(const std::string&)>& write) {
+inline std::string WriteWhole(const std::string& path,
+                              const std::function<std::string(const std::string&)>& write) {
   const std::string part = path + ".part";
   std::string error = write(part);
   std::error_code ec;

@@ -21,7 +21,6 @@ namespace {
 // AlignToPole's first bend, as a fraction of the chain's reach.
 constexpr float kFirstBend = 0.05f;
 
-
 // The per-chain working set of docs/ALGORITHM.md "Setup". The kernel keeps the same arrays as
 // private variables of one invocation.
 struct ChainState {
@@ -43,7 +42,7 @@ struct ChainState {
   Vec3 dir[CROWDIK_MAX_JOINTS];  // bone directions as placed by the last ForwardReach
   Vec3 p[CROWDIK_MAX_JOINTS];
   Quat q[CROWDIK_MAX_JOINTS];
-  Quat q_in[CROWDIK_MAX_JOINTS];  // the input rotations, normalised once in Setup
+  Quat q_in[CROWDIK_MAX_JOINTS];          // the input rotations, normalised once in Setup
   Quat target_rotation{}, root_parent{};  // the chain's rotations, normalised once in Setup
 
   Vec3 InputPosition(std::uint32_t i) const { return joint[i].position_ws; }
@@ -269,8 +268,8 @@ void Rotations(ChainState& s, Quat orient) {
     PullTwist(s, i, orient);
   }
   const std::uint32_t e = s.e;
-  const Quat carried = QuatMul(QuatMul(s.q[e - 1], QuatConjugate(s.InputRotation(e - 1))),
-                               s.InputRotation(e));
+  const Quat carried =
+      QuatMul(QuatMul(s.q[e - 1], QuatConjugate(s.InputRotation(e - 1))), s.InputRotation(e));
   const Quat target = s.target_rotation;
   const float pull = s.chain.orientation_weight * s.joint[e].orientation_weight;
   s.q[e] = pull >= 1.0f ? target : pull > 0.0f ? QuatNlerp(carried, target, pull) : carried;
@@ -288,7 +287,8 @@ void CarryTail(ChainState& s) {
 void BlendWithInput(const ChainState& s, JointPose* out) {
   const float w = s.chain.ik_weight;
   if (w == 0.0f) {
-    for (std::uint32_t i = 0; i < s.n; ++i) out[i] = {s.joint[i].position_ws, s.joint[i].rotation_ws};
+    for (std::uint32_t i = 0; i < s.n; ++i)
+      out[i] = {s.joint[i].position_ws, s.joint[i].rotation_ws};
     return;
   }
   if (w == 1.0f) {
@@ -299,7 +299,8 @@ void BlendWithInput(const ChainState& s, JointPose* out) {
   Quat change = kIdentity;
   for (std::uint32_t i = 0; i < s.n; ++i) {
     // The tail past the effector takes the effector's change: it moves as one body.
-    if (i <= s.e) change = QuatNlerp(kIdentity, QuatMul(s.q[i], QuatConjugate(s.InputRotation(i))), w);
+    if (i <= s.e)
+      change = QuatNlerp(kIdentity, QuatMul(s.q[i], QuatConjugate(s.InputRotation(i))), w);
     out[i] = {position, ToGlm(QuatMul(change, s.InputRotation(i)))};
     if (i + 1 < s.n)
       position = position + QuatRotate(change, s.InputPosition(i + 1) - s.InputPosition(i));
@@ -351,50 +352,16 @@ void SolveChain(const ChainBatch& batch, const ChainOutput& output, std::uint32_
 
 }  // namespace
 
-// ValidateBatch's sentence, empty when the batch is usable.
-std::string BatchProblem(const ChainBatch& batch, const ChainOutput& output) {
-  if (output.poses.size() != batch.joints.size())
-    return "output.poses has " + std::to_string(output.poses.size()) + " entries, batch.joints " +
-           std::to_string(batch.joints.size());
-  if (output.statuses.size() != batch.chains.size())
-    return "output.statuses has " + std::to_string(output.statuses.size()) +
-           " entries, batch.chains " + std::to_string(batch.chains.size());
-  std::uint64_t previous_end = 0;
-  for (std::size_t c = 0; c < batch.chains.size(); ++c) {
-    const Chain& chain = batch.chains[c];
-    const std::uint64_t begin = chain.joint_offset;
-    const std::uint64_t end = begin + chain.joint_count;
-    if (chain.joint_count > CROWDIK_MAX_JOINTS)
-      return "chain " + std::to_string(c) + " has " + std::to_string(chain.joint_count) +
-             " joints, more than CROWDIK_MAX_JOINTS (" + std::to_string(CROWDIK_MAX_JOINTS) + ")";
-    if (end > batch.joints.size())
-      return "chain " + std::to_string(c) + ": joints [" + std::to_string(begin) + ", " +
-             std::to_string(end) + ") pass the end of batch.joints (" +
-             std::to_string(batch.joints.size()) + ")";
-    if (begin < previous_end)
-      return "chain " + std::to_string(c) + ": joint_offset " + std::to_string(begin) +
-             " overlaps or precedes the previous chain's joints (which end at " +
-             std::to_string(previous_end) + "); chains must index ascending, disjoint ranges";
-    previous_end = end;
-  }
-  return {};
-}
-
-Error ValidateBatch(const ChainBatch& batch, const ChainOutput& output) {
-  return InvalidInput(BatchProblem(batch, output));
-}
-
 bool ValidateChain(const ChainBatch& batch, std::uint32_t index) {
   const Chain& c = batch.chains[index];
   if (c.joint_count < 2) return false;  // above CROWDIK_MAX_JOINTS: refused by ValidateBatch
   if (c.effector < 1 || c.effector >= c.joint_count) return false;
   if (c.max_iterations > CROWDIK_MAX_ITERATIONS) return false;
   if (!Coordinate(c.target_position_ws) || !Coordinate(c.pole_direction_ws) ||
-      !Finite(c.target_rotation_ws) || !Finite(c.root_parent_rotation_ws) ||
-      !Finite(c.tolerance) || !(c.tolerance >= 0.0f))
+      !Finite(c.target_rotation_ws) || !Finite(c.root_parent_rotation_ws) || !Finite(c.tolerance) ||
+      !(c.tolerance >= 0.0f))
     return false;
-  if (!Weight(c.orientation_weight) || !Weight(c.pole_weight) || !Weight(c.ik_weight))
-    return false;
+  if (!Weight(c.orientation_weight) || !Weight(c.pole_weight) || !Weight(c.ik_weight)) return false;
   if (!Unit(c.target_rotation_ws) || !Unit(c.root_parent_rotation_ws)) return false;
   if (c.pole_weight > 0.0f && !(Length3(c.pole_direction_ws) > 1e-6f)) return false;
   for (std::uint32_t i = 0; i < c.joint_count; ++i) {
@@ -427,51 +394,5 @@ Error Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_
 }
 
 }  // namespace cpu
-
-namespace {
-// Hinge ranges narrower than this (radians) are locked, ranges within this of a full turn free.
-constexpr float kHingeTinyWidth = 1e-5f;
-}  // namespace
-
-JointLimit HingeLimit(glm::vec3 axis_ls, glm::vec3 reference_ls, float min_angle,
-                      float max_angle) {
-  JointLimit l{};
-  l.type = CROWDIK_LIMIT_HINGE;
-  l.axis_ls = axis_ls;
-  l.reference_ls = reference_ls;
-  const float width = max_angle - min_angle;
-  // A full turn or more constrains nothing: no hinge (the rounded sines of min and min + 2 pi
-  // differ, and would make a tiny arc of it).
-  if (width >= 2.0f * std::numbers::pi_v<float> - kHingeTinyWidth) l.type = 0;
-  // A range too narrow for the range test to tell from its complement locks the joint at its
-  // middle: the solvers read equal ends as a locked joint.
-  const bool locked = width < kHingeTinyWidth;
-  const float lo = locked ? 0.5f * (min_angle + max_angle) : min_angle;
-  const float hi = locked ? lo : max_angle;
-  l.hinge_min_cos = std::cos(lo);
-  l.hinge_min_sin = std::sin(lo);
-  l.hinge_max_cos = std::cos(hi);
-  l.hinge_max_sin = std::sin(hi);
-  return l;
-}
-
-JointLimit ConeLimit(glm::vec3 axis_ls, float half_angle) {
-  JointLimit l{};
-  l.type = CROWDIK_LIMIT_CONE;
-  l.axis_ls = axis_ls;
-  l.cone_cos = std::cos(half_angle);
-  l.cone_sin = std::sin(half_angle);
-  return l;
-}
-
-JointLimit TwistLimit(JointLimit limit, float min_angle, float max_angle) {
-  limit.type |= CROWDIK_LIMIT_TWIST;
-  // cos(pi / 2) rounds to -4e-8 in float; the half angles are within [-pi/2, pi/2].
-  limit.twist_min_half_cos = std::max(0.0f, std::cos(0.5f * min_angle));
-  limit.twist_min_half_sin = std::sin(0.5f * min_angle);
-  limit.twist_max_half_cos = std::max(0.0f, std::cos(0.5f * max_angle));
-  limit.twist_max_half_sin = std::sin(0.5f * max_angle);
-  return limit;
-}
 
 }  // namespace crowdik

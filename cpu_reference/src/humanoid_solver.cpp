@@ -1,11 +1,12 @@
 // The full-body humanoid solve of the CPU reference, following docs/ALGORITHM.md "Humanoids"
-// step by step: AnimatedPose, GroundFeet, DropPelvis, ClampStep, SoftenReach, the legs, PullSubBase and the spine,
-// CarryUnsolved, the arms, CarryUnsolved again. Every chain is solved by the chain solver
-// (chain_solver.cpp). shaders/humanoid_solver.comp is the same, operation for operation.
+// step by step: AnimatedPose, GroundFeet, DropPelvis, ClampStep, SoftenReach, the legs, PullSubBase
+// and the spine, CarryUnsolved, the arms, CarryUnsolved again. Every chain is solved by the chain
+// solver (chain_solver.cpp). shaders/humanoid_solver.comp is the same, operation for operation.
 // Grounding after FinalIK's Grounder and Unreal's Foot Placement: feet to the ground with the
 // animation's lift kept, the pelvis down by the lower foot's deficit, offsets speed-limited.
-#include <crowdik/humanoid.h>
+#include <crowdik/humanoid_solver.h>
 
+#include "animated_pose.h"
 #include "fabrik_math.h"
 #include "parallel.h"
 #include "terrain.h"
@@ -28,9 +29,10 @@ struct Body {
   const HumanoidBatch& batch;
   const Rig& rig;
   const RigInfo& info;
+  const TerrainGrid grid;
   const Humanoid& h;
-  const glm::quat* local;         // rig.joints.size()
-  const HumanoidTarget* target;   // rig.chains.size()
+  const glm::quat* local;        // rig.joints.size()
+  const HumanoidTarget* target;  // rig.chains.size()
   const GroundState& state_in;
   GroundState state_out{};
   std::uint32_t flags = 0;
@@ -40,9 +42,14 @@ struct Body {
   Quat leg_rotation[CROWDIK_MAX_LEGS];
 
   Body(const HumanoidBatch& b, std::size_t index)
-      : batch(b), rig(*b.rig), info(b.rig->info), h(b.humanoids[index]),
+      : batch(b),
+        rig(*b.rig),
+        info(b.rig->info),
+        grid(b.terrain->Grid()),
+        h(b.humanoids[index]),
         local(b.locals.data() + index * b.rig->joints.size()),
-        target(b.targets.data() + index * b.rig->chains.size()), state_in(b.states[index]) {}
+        target(b.targets.data() + index * b.rig->chains.size()),
+        state_in(b.states[index]) {}
 
   // Rotations are used normalised (ALGORITHM.md, "AnimatedPose", and AnimatedPose below):
   // validation accepts |q|^2 within 1e-3 of 1, and an unnormalised rotation would scale the
@@ -77,41 +84,16 @@ bool ValidateHumanoid(const Body& s) {
   return true;
 }
 
-// The one forward kinematics of crowdik (ForwardKinematics, the figures, the walk call it).
-void AnimatedPose(const Rig& rig, const Humanoid& h, const glm::quat* local, Vec3* p, Quat* q) {
-  for (std::uint32_t j = 0; j < rig.info.joint_count; ++j) {
-    const RigJoint& joint = rig.joints[j];
-    const Quat local_j = QuatNormalize(ToQuat(local[j]));
-    if (joint.parent == CROWDIK_NO_PARENT) {
-      p[j] = h.root_position_ws;
-      q[j] = QuatMul(QuatNormalize(ToQuat(h.root_rotation_ws)), local_j);
-    } else {
-      q[j] = QuatMul(q[joint.parent], local_j);
-      p[j] = p[joint.parent] + QuatRotate(q[joint.parent], joint.offset_ls * h.scale);
-    }
-  }
-}
-
-void AnimatedPose(Body& s) { AnimatedPose(s.rig, s.h, s.local, s.p, s.q); }
+void AnimatedPose(Body& s) { detail::AnimatedPose(s.rig, s.h, s.local, s.p, s.q); }
 
 }  // namespace
-
-void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::quat> locals,
-                       std::span<JointPose> pose) {
-  assert(rig.info.joint_count == rig.joints.size() && rig.joints.size() <= CROWDIK_MAX_RIG_JOINTS &&
-         locals.size() == rig.joints.size() && pose.size() == rig.joints.size());
-  Vec3 p[CROWDIK_MAX_RIG_JOINTS];
-  Quat q[CROWDIK_MAX_RIG_JOINTS];
-  AnimatedPose(rig, h, locals.data(), p, q);
-  for (std::size_t j = 0; j < rig.joints.size(); ++j) pose[j] = {p[j], ToGlm(q[j])};
-}
 
 namespace {
 
 float Height(Body& s, float x, float z) {
-  const Cell c = TerrainCell(s.info, s.batch.terrain->heights, x, z);
+  const Cell c = TerrainCell(s.grid, s.batch.terrain->heights, x, z);
   if (c.outside) s.flags |= CROWDIK_HUMANOID_OFF_TERRAIN;
-  return CellHeight(s.info, c);
+  return CellHeight(s.grid, c);
 }
 
 // The speed limit on an offset between frames (none on the first frame, dt == 0).
@@ -161,11 +143,11 @@ void GroundFeet(Body& s) {
     // flattest of the ground under heel, ankle and toe (a foot at a step edge stands on a tread,
     // not on the riser between).
     const std::span<const float> heights = s.batch.terrain->heights;
-    Vec3 normal = CellNormal(s.info, TerrainCell(s.info, heights, t.x, t.z));
-    const Vec3 under_heel =
-        CellNormal(s.info, TerrainCell(s.info, heights, t.x + heel_animated.x, t.z + heel_animated.z));
-    const Vec3 under_toe =
-        CellNormal(s.info, TerrainCell(s.info, heights, t.x + toe_animated.x, t.z + toe_animated.z));
+    Vec3 normal = CellNormal(s.grid, TerrainCell(s.grid, heights, t.x, t.z));
+    const Vec3 under_heel = CellNormal(
+        s.grid, TerrainCell(s.grid, heights, t.x + heel_animated.x, t.z + heel_animated.z));
+    const Vec3 under_toe = CellNormal(
+        s.grid, TerrainCell(s.grid, heights, t.x + toe_animated.x, t.z + toe_animated.z));
     if (under_heel.y > normal.y) normal = under_heel;
     if (under_toe.y > normal.y) normal = under_toe;
     if (normal.y < s.info.max_ankle_cos) {
@@ -180,7 +162,8 @@ void GroundFeet(Body& s) {
       // Written per component, the x and z without an added 0: 0 + (-0) would turn the sign of
       // a level ground's -0, and a kernel compiler may fold the addition away (the new ground
       // state keeps these bits).
-      normal = SafeNormalize(Vec3(normal.x * tilt, 1.0f + (normal.y - 1.0f) * tilt, normal.z * tilt), up);
+      normal = SafeNormalize(
+          Vec3(normal.x * tilt, 1.0f + (normal.y - 1.0f) * tilt, normal.z * tilt), up);
     }
     bool tilt_held = false;
     normal = LimitTilt(s, leg, normal, tilt_held);
@@ -356,7 +339,8 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
       ik_weight = 1.0f;
     }
     chain_status[c] = SolveRigChain(s, c, position, rotation, orientation_weight, ik_weight);
-    if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0f && (chain_status[c].flags & CROWDIK_STATUS_REACHED) == 0)
+    if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0f &&
+        (chain_status[c].flags & CROWDIK_STATUS_REACHED) == 0)
       s.flags |= CROWDIK_HUMANOID_FOOT_UNREACHED;
   }
   CarryUnsolved(s, true);
@@ -365,80 +349,6 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
 }
 
 }  // namespace
-
-// The humanoid kernel's loops per invocation: ValidateHumanoid, AnimatedPose, DropPelvis, both
-// CarryUnsolved and the stores run over the joints (at most 6 loops), GroundFeet, ClampStep,
-// SoftenReach and the checks over the legs, SoftenReach over the leg bones, PullSubBase over the
-// chains and the arm bones; each chain copies its joints in
-// and out and runs the chain solver: Validate, Setup, Rotations, CarryTail and BlendWithInput
-// over its joints (at most 10 loops) and, per iteration, AlignToPole, BackwardReach and
-// ForwardReach over the bones up to the effector and the iteration loop itself: 3 * effector + 4
-// trips. Each loop is counted once more for its entry.
-std::uint64_t HumanoidLoopTrips(const Rig& rig) {
-  const std::uint64_t joints = rig.joints.size(), chains = rig.chains.size();
-  std::uint64_t trips = 6 * (joints + 1) + 5 * (CROWDIK_MAX_LEGS + 1) + chains * (CROWDIK_MAX_RIG_CHAIN_JOINTS + 2);
-  for (const RigChain& c : rig.chains)
-    trips += 12 * (std::uint64_t{c.joint_count} + 1) +
-             std::uint64_t{c.max_iterations} * (3 * std::uint64_t{c.effector} + 4) +
-             (c.role == CROWDIK_ROLE_LEG ? std::uint64_t{c.effector} + 1 : 0);
-  return trips;
-}
-
-Error CheckLoopTrips(const Rig& rig) {
-  const std::uint64_t trips = HumanoidLoopTrips(rig);
-  if (trips <= CROWDIK_LOOP_TRIP_BUDGET) return {};
-  std::string chains;
-  for (std::size_t c = 0; c < rig.chains.size(); ++c)
-    chains += (c == 0 ? "" : ", ") +
-              (c < rig.chain_names.size() ? "'" + rig.chain_names[c] + "'" : "chain " + std::to_string(c)) +
-              " " + std::to_string(rig.chains[c].max_iterations) + " x effector " +
-              std::to_string(rig.chains[c].effector);
-  return InvalidInput("the rig's chains iterate too long for one kernel dispatch: up to " + std::to_string(trips) +
-         " loop trips per humanoid, more than " + std::to_string(CROWDIK_LOOP_TRIP_BUDGET) +
-         " (CROWDIK_LOOP_TRIP_BUDGET; about iterations x (3 x effector + 4) per chain); lower the "
-         "iterations of " + chains);
-}
-
-namespace {
-
-// ValidateHumanoidBatch's sentence, empty when the batch is usable.
-std::string HumanoidBatchProblem(const HumanoidBatch& batch, const HumanoidOutput& output,
-                                 TerrainHeights heights) {
-  if (batch.rig == nullptr || batch.terrain == nullptr) return "the batch needs a rig and a terrain";
-  if (Error error = ValidateRig(*batch.rig)) return "rig: " + error.message;
-  if (heights == TerrainHeights::kCheck) {
-    if (Error error = batch.terrain->Validate()) return error.message;
-  } else if (batch.terrain->heights.size() != std::size_t{batch.terrain->samples_x} * batch.terrain->samples_z) {
-    return "terrain heights has " + std::to_string(batch.terrain->heights.size()) + " values, samples_x * samples_z is " +
-           std::to_string(std::size_t{batch.terrain->samples_x} * batch.terrain->samples_z);
-  }
-  const RigInfo& info = batch.rig->info;
-  if (info.terrain_samples_x != batch.terrain->samples_x ||
-      info.terrain_samples_z != batch.terrain->samples_z || info.terrain_cell != batch.terrain->cell ||
-      info.terrain_origin_ws != batch.terrain->origin_ws)
-    return "the rig's terrain fields do not describe this terrain: call terrain.Apply(rig.info)";
-  const std::size_t n = batch.humanoids.size();
-  const std::size_t joints = batch.rig->joints.size(), chains = batch.rig->chains.size();
-  auto sized = [](std::size_t got, std::size_t want, const char* what) {
-    return got == want ? std::string()
-                       : std::string(what) + " has " + std::to_string(got) + " entries, " +
-                             std::to_string(want) + " expected";
-  };
-  for (const std::string& e :
-       {sized(batch.locals.size(), n * joints, "locals"), sized(batch.targets.size(), n * chains, "targets"),
-        sized(batch.states.size(), n, "states"), sized(output.poses.size(), n * joints, "output.poses"),
-        sized(output.chain_statuses.size(), n * chains, "output.chain_statuses"),
-        sized(output.statuses.size(), n, "output.statuses")})
-    if (!e.empty()) return e;
-  return {};
-}
-
-}  // namespace
-
-Error ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
-                            TerrainHeights heights) {
-  return InvalidInput(HumanoidBatchProblem(batch, output, heights));
-}
 
 namespace cpu {
 
@@ -449,6 +359,12 @@ Error SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
     for (std::size_t i = first; i < first + count; ++i) SolveHumanoid(batch, output, i);
   });
   return {};
+}
+
+Error SolveHumanoids(HumanoidSession& session, const HumanoidFrame& frame,
+                     const HumanoidOutput& output, unsigned thread_count) {
+  if (Error error = SolveHumanoids(session.Batch(frame), output, thread_count)) return error;
+  return session.Advance(output.statuses);
 }
 
 }  // namespace cpu

@@ -22,13 +22,30 @@ namespace {
 // Buffer bindings of shaders/chain_solver.comp, in binding order.
 // kPoses and kStatuses are the generic kernel's outputs, kRecords the shaped kernels'
 // (CROWDIK_CHAIN_RECORD_WORDS, layout.h).
-enum Binding : std::uint32_t { kChains, kJoints, kLimits, kPoses, kStatuses, kOrder, kRecords, kBindingCount };
-constexpr const char* kBindingNames[kBindingCount] = {"the chains", "the joints", "the joint limits",
-                                                      "the output poses", "the chain statuses",
-                                                      "the chain order", "the shaped chains' output records"};
-constexpr std::uint64_t kRecordSize[kBindingCount] = {sizeof(Chain), sizeof(Joint),
-                                                       sizeof(JointLimit), sizeof(JointPose),
-                                                       sizeof(ChainStatus), sizeof(std::uint32_t), 1};
+enum Binding : std::uint32_t {
+  kChains,
+  kJoints,
+  kLimits,
+  kPoses,
+  kStatuses,
+  kOrder,
+  kRecords,
+  kBindingCount
+};
+constexpr const char* kBindingNames[kBindingCount] = {"the chains",
+                                                      "the joints",
+                                                      "the joint limits",
+                                                      "the output poses",
+                                                      "the chain statuses",
+                                                      "the chain order",
+                                                      "the shaped chains' output records"};
+constexpr std::uint64_t kRecordSize[kBindingCount] = {sizeof(Chain),
+                                                      sizeof(Joint),
+                                                      sizeof(JointLimit),
+                                                      sizeof(JointPose),
+                                                      sizeof(ChainStatus),
+                                                      sizeof(std::uint32_t),
+                                                      1};
 
 // The inputs the shaped kernel reads as texel buffers (kernel.h).
 constexpr std::uint32_t kTexelInputs = 1u << kChains | 1u << kJoints | 1u << kLimits;
@@ -55,7 +72,8 @@ std::uint32_t IterationsPerDispatch(std::uint32_t joints) {
 // Specialisation constant ids of the shaped build (shaders/chain_solver.comp).
 constexpr std::uint32_t kShapeJointsId = 1, kShapeEffectorId = 2;
 constexpr std::uint32_t kShapeSide = CROWDIK_MAX_SHAPE_JOINTS + 1;  // of the pipeline table
-static_assert(CROWDIK_MAX_ITERATIONS == 1024, "kIterationClasses counts the classes of caps up to 1024");
+static_assert(CROWDIK_MAX_ITERATIONS == 1024,
+              "kIterationClasses counts the classes of caps up to 1024");
 static_assert(CROWDIK_MAX_SHAPE_JOINTS * (CROWDIK_MAX_SHAPE_JOINTS - 1) / 2 + 1 <= 255,
               "every pipeline's index fits a byte (Impl::pipeline_of_chain)");
 
@@ -79,6 +97,11 @@ std::uint32_t IterationClass(std::span<const Joint> joints, const Chain& chain) 
                  chain.max_iterations, CROWDIK_MAX_ITERATIONS)));  // 1 .. 12
 }
 
+// One past the chain's last joint, without overflow.
+std::uint64_t JointEnd(const Chain& chain) {
+  return std::uint64_t{chain.joint_offset} + chain.joint_count;
+}
+
 std::string CheckShapes(std::span<const ChainShape> shapes) {
   for (std::size_t k = 0; k < shapes.size(); ++k) {
     const ChainShape& s = shapes[k];
@@ -87,8 +110,8 @@ std::string CheckShapes(std::span<const ChainShape> shapes) {
       return name + ": joint_count " + std::to_string(s.joint_count) + " is outside 2 .. " +
              std::to_string(CROWDIK_MAX_SHAPE_JOINTS) + " (CROWDIK_MAX_SHAPE_JOINTS)";
     if (s.effector < 1 || s.effector >= s.joint_count)
-      return name + ": effector " + std::to_string(s.effector) + " is outside 1 .. joint_count - 1 (" +
-             std::to_string(s.joint_count - 1) + ")";
+      return name + ": effector " + std::to_string(s.effector) +
+             " is outside 1 .. joint_count - 1 (" + std::to_string(s.joint_count - 1) + ")";
     for (std::size_t j = 0; j < k; ++j)
       if (shapes[j].joint_count == s.joint_count && shapes[j].effector == s.effector)
         return name + " repeats shapes[" + std::to_string(j) + "]";
@@ -116,6 +139,18 @@ struct ChainSolver::Impl {
   double creation_ms = 0.0;
   bool poison_outputs = false;
 
+  // One chunk of a Solve: the chains [first, last) of the batch and the joint_count joints from
+  // joint_base on that they reference. Per pipeline p: its run [run_first[p], run_first[p + 1])
+  // of the order buffer, the longest chain and the highest iteration cap in it, and the first
+  // block of its records (record_bytes in all).
+  struct Chunk {
+    std::size_t first = 0, last = 0;
+    std::uint64_t joint_base = 0, joint_count = 0;
+    std::vector<std::uint32_t> run_first, most_joints, most_iterations, record_first;
+    std::uint64_t record_bytes = 0;
+    std::size_t chains() const { return last - first; }
+  };
+
   explicit Impl(Context::Impl& context, bool poison) : c(context), poison_outputs(poison) {}
   std::uint32_t PipelineOf(const Chain& chain) const {
     return chain.joint_count < kShapeSide && chain.effector < kShapeSide
@@ -128,6 +163,16 @@ struct ChainSolver::Impl {
                           binding == kPoses || binding == kStatuses || binding == kRecords);
   }
   Error Solve(const ChainBatch& batch, const ChainOutput& output);
+  Error PlanChunk(const ChainBatch& batch, std::size_t first, Chunk& chunk) const;
+  Error UploadChunk(const ChainBatch& batch, const Chunk& chunk);
+  void ClassifyChunk(const ChainBatch& batch, Chunk& chunk);
+  void OrderChunk(const Chunk& chunk);
+  Error ReserveRecords(Chunk& chunk);
+  void PoisonOutputs(const Chunk& chunk);
+  Error DispatchChunk(const ChainBatch& batch, const Chunk& chunk);
+  void ReadBackChunk(const ChainBatch& batch, const ChainOutput& output, const Chunk& chunk);
+  void ReadBackGeneric(const ChainBatch& batch, const ChainOutput& output, const Chunk& chunk);
+  void ReadBackShaped(const ChainBatch& batch, const ChainOutput& output, const Chunk& chunk) const;
 };
 
 Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& output) {
@@ -137,160 +182,228 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
   if (Error e = Reserve(kLimits, batch.limits.size())) return e;
   if (!batch.limits.empty())
     std::memcpy(kernel.Mapped(kLimits), batch.limits.data(), batch.limits.size_bytes());
-
-  // Chunks: as many chains as fit the buffer limit (less the texel padding) and one dispatch's
-  // workgroup count.
-  const std::uint64_t room = kernel.max_buffer_bytes - std::min<std::uint64_t>(kernel.max_buffer_bytes, kTexelPadding);
-  const std::uint64_t max_chains =
-      std::min(room / std::max<std::uint64_t>(sizeof(Chain), most_record_bytes), kernel.max_invocations);
-  const std::uint64_t max_joints = room / std::max(sizeof(Joint), sizeof(JointPose));
-  auto end_of = [&](std::size_t chain) {  // one past the chain's last joint, without overflow
-    return std::uint64_t{batch.chains[chain].joint_offset} + batch.chains[chain].joint_count;
-  };
-  std::size_t first = 0;
-  while (first < batch.chains.size()) {
-    const std::uint64_t joint_base = batch.chains[first].joint_offset;
-    std::size_t last = first;  // one past the chunk's last chain
-    while (last < batch.chains.size() && last - first < max_chains &&
-           end_of(last) - joint_base <= max_joints)
-      ++last;
-    if (last == first)
-      return {ErrorCode::kUnsupported, "chain " + std::to_string(first) + " has " +
-              std::to_string(batch.chains[first].joint_count) +
-              " joints, more than one storage buffer of " + std::to_string(kernel.max_buffer_bytes) +
-              " bytes holds on " + c.info.name};
-    const std::uint64_t joint_count = end_of(last - 1) - joint_base;
-    for (const auto& [binding, records] :
-         {std::pair{kChains, last - first}, std::pair{kStatuses, last - first},
-          std::pair{kOrder, last - first},
-          std::pair{kJoints, joint_count}, std::pair{kPoses, joint_count}})
-      if (Error e = Reserve(binding, records)) return e;
-
-    auto start = std::chrono::steady_clock::now();
-    const CopyJob uploads[] = {{kernel.Mapped(kChains), batch.chains.data() + first, (last - first) * sizeof(Chain)},
-                               {kernel.Mapped(kJoints), batch.joints.data() + joint_base, joint_count * sizeof(Joint)}};
-    CopyOnAllCores(uploads);
-    timings.upload_ms += Milliseconds(start);
-
-    // The chunk's chains by pipeline (a counting sort of their indices into the order buffer),
-    // then by iteration class within windows of each pipeline's run. The longest chain and the
-    // highest iteration cap of each pipeline's run decide how many dispatches it takes: one,
-    // unless long chains iterate long.
-    // Each chain's pipeline and iteration class are found in one pass in batch order, the
-    // chains and their joints read once, front to back. Found in pipeline order instead (every
-    // 7th chain for 7 shapes), the host's part of a Solve besides the copies took twice as long:
-    // at 100,000 chains 18 -> 9 ms (8 joints), 12 -> 6 ms (4 joints).
-    std::vector<std::uint32_t> run_first(pipeline_count + 1, 0), most_joints(pipeline_count, 0),
-        most_iterations(pipeline_count, 0);
-    pipeline_of_chain.resize(last - first);
-    class_of_chain.resize(last - first);
-    for (std::size_t k = first; k < last; ++k) {
-      const Chain& chain = batch.chains[k];
-      const std::uint32_t p = PipelineOf(chain);
-      pipeline_of_chain[k - first] = static_cast<std::uint8_t>(p);
-      class_of_chain[k - first] = static_cast<std::uint8_t>(IterationClass(batch.joints, chain));
-      ++run_first[p + 1];
-      most_joints[p] = std::max(most_joints[p], chain.joint_count);
-      most_iterations[p] = std::max(most_iterations[p],
-                                    std::min<std::uint32_t>(chain.max_iterations, CROWDIK_MAX_ITERATIONS));
-    }
-    for (std::uint32_t p = 0; p < pipeline_count; ++p) run_first[p + 1] += run_first[p];
-    by_pipeline.resize(last - first);
-    std::vector<std::uint32_t> next(run_first.begin(), run_first.end() - 1);
-    for (std::size_t k = 0; k < last - first; ++k)
-      by_pipeline[next[pipeline_of_chain[k]]++] = static_cast<std::uint32_t>(k);
-    order.resize(last - first);
-    place_of_chain.resize(last - first);
-    for (std::uint32_t p = 0; p < pipeline_count; ++p)
-      for (std::size_t window = run_first[p]; window < run_first[p + 1]; window += kOrderWindow) {
-        const std::size_t end = std::min<std::size_t>(run_first[p + 1], window + kOrderWindow);
-        std::array<std::uint32_t, kIterationClasses + 1> place{};
-        for (std::size_t k = window; k < end; ++k) ++place[class_of_chain[by_pipeline[k]] + 1u];
-        for (std::uint32_t i = 0; i < kIterationClasses; ++i) place[i + 1] += place[i];
-        for (std::size_t k = window; k < end; ++k) {
-          const std::size_t at = window + place[class_of_chain[by_pipeline[k]]]++;
-          order[at] = by_pipeline[k];
-          place_of_chain[by_pipeline[k]] = static_cast<std::uint32_t>(at);
-        }
-      }
-    std::memcpy(kernel.Mapped(kOrder), order.data(), order.size() * sizeof(std::uint32_t));
-    // Each shaped pipeline's run of records, one after the other (in blocks).
-    std::vector<std::uint32_t> record_first(pipeline_count + 1, 0);
-    for (std::uint32_t p = 1; p < pipeline_count; ++p)
-      record_first[p + 1] = record_first[p] + (run_first[p + 1] - run_first[p]) *
-                                                  (CROWDIK_CHAIN_RECORD_WORDS(shape_joints[p]) / block_words);
-    const std::uint64_t record_bytes = std::uint64_t{record_first[pipeline_count]} * block_words * sizeof(std::uint32_t);
-    if (Error e = Reserve(kRecords, record_bytes)) return e;
-    if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
-      std::memset(kernel.Mapped(kPoses), 0xff, joint_count * sizeof(JointPose));
-      std::memset(kernel.Mapped(kStatuses), 0xff, (last - first) * sizeof(ChainStatus));
-      std::memset(kernel.Mapped(kRecords), 0xff, record_bytes);
-    }
-    std::vector<PushConstants> pushes;
-    std::vector<Kernel::Dispatch> dispatches;  // their push constants pointed at once all are made
-    for (std::uint32_t p = 0; p < pipeline_count; ++p) {
-      if (run_first[p + 1] == run_first[p]) continue;
-      const std::uint32_t step = IterationsPerDispatch(most_joints[p]);
-      std::uint32_t begin = 0;
-      do {
-        pushes.push_back({run_first[p], run_first[p + 1] - run_first[p],
-                          static_cast<std::uint32_t>(joint_base),
-                          static_cast<std::uint32_t>(batch.limits.size()), begin, begin + step,
-                          record_first[p]});
-        dispatches.push_back({p, pushes.back().order_count, nullptr});
-        begin += step;
-      } while (begin < most_iterations[p]);
-    }
-    for (std::size_t k = 0; k < pushes.size(); ++k) dispatches[k].push = &pushes[k];
-    start = std::chrono::steady_clock::now();
-    if (Error e = kernel.Run(dispatches)) return e;
-    timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
-    timings.dispatch_ms += Milliseconds(start);
-
-    // Poses come back only for joints a chain references: runs of adjacent chains of the generic
-    // kernel are copied in one go, and joints between chains keep what the caller had there.
-    start = std::chrono::steady_clock::now();
-    readbacks.clear();
-    const auto* poses = static_cast<const JointPose*>(kernel.Mapped(kPoses));
-    const auto* statuses = static_cast<const ChainStatus*>(kernel.Mapped(kStatuses));
-    for (std::size_t run = first; run < last;) {
-      std::size_t end = run + 1;
-      if (pipeline_of_chain[run - first] == 0) {
-        while (end < last && pipeline_of_chain[end - first] == 0 && batch.chains[end].joint_offset == end_of(end - 1))
-          ++end;
-        const std::uint64_t begin_joint = batch.chains[run].joint_offset;
-        readbacks.push_back({output.poses.data() + begin_joint, poses + (begin_joint - joint_base),
-                             (end_of(end - 1) - begin_joint) * sizeof(JointPose)});
-        readbacks.push_back({output.statuses.data() + run, statuses + (run - first), (end - run) * sizeof(ChainStatus)});
-      }
-      run = end;
-    }
-    CopyOnAllCores(readbacks);
-    // The shaped chains' records (CROWDIK_CHAIN_RECORD_WORDS), in batch order: the caller's
-    // arrays are written front to back (in the order of the order buffer, 3x slower).
-    std::vector<const char*> run_records(pipeline_count);
-    std::vector<std::size_t> run_record_bytes(pipeline_count);
-    for (std::uint32_t p = 1; p < pipeline_count; ++p) {
-      run_record_bytes[p] = CROWDIK_CHAIN_RECORD_WORDS(shape_joints[p]) * sizeof(std::uint32_t);
-      run_records[p] = static_cast<const char*>(kernel.Mapped(kRecords)) +
-                       std::size_t{record_first[p]} * block_words * sizeof(std::uint32_t);
-    }
-    const auto copy_records = [&](std::size_t begin, std::size_t count) {
-      for (std::size_t k = begin; k < begin + count; ++k) {
-        const std::uint32_t p = pipeline_of_chain[k];
-        if (p == 0) continue;
-        const char* record = run_records[p] + (place_of_chain[k] - run_first[p]) * run_record_bytes[p];
-        const std::size_t pose_bytes = shape_joints[p] * sizeof(JointPose);
-        std::memcpy(output.poses.data() + batch.chains[first + k].joint_offset, record, pose_bytes);
-        std::memcpy(output.statuses.data() + first + k, record + pose_bytes, sizeof(ChainStatus));
-      }
-    };
-    detail::ParallelFor(last - first, record_bytes > kCopySplitAbove ? 0u : 1u, copy_records);
-    timings.readback_ms += Milliseconds(start);
+  for (std::size_t first = 0; first < batch.chains.size();) {
+    Chunk chunk;
+    if (Error e = PlanChunk(batch, first, chunk)) return e;
+    if (Error e = UploadChunk(batch, chunk)) return e;
+    ClassifyChunk(batch, chunk);
+    OrderChunk(chunk);
+    if (Error e = ReserveRecords(chunk)) return e;
+    if (poison_outputs) PoisonOutputs(chunk);
+    if (Error e = DispatchChunk(batch, chunk)) return e;
+    ReadBackChunk(batch, output, chunk);
     ++timings.chunks;
-    first = last;
+    first = chunk.last;
   }
   return {};
+}
+
+// Makes `chunk` the chains from `first` on: as many as fit the buffer limit (less the texel
+// padding) and one dispatch's workgroup count. Fails when chain `first` alone does not fit.
+Error ChainSolver::Impl::PlanChunk(const ChainBatch& batch, std::size_t first, Chunk& chunk) const {
+  const std::uint64_t room =
+      kernel.max_buffer_bytes - std::min<std::uint64_t>(kernel.max_buffer_bytes, kTexelPadding);
+  const std::uint64_t max_chains = std::min(
+      room / std::max<std::uint64_t>(sizeof(Chain), most_record_bytes), kernel.max_invocations);
+  const std::uint64_t max_joints = room / std::max(sizeof(Joint), sizeof(JointPose));
+  const std::uint64_t joint_base = batch.chains[first].joint_offset;
+  std::size_t last = first;  // one past the chunk's last chain
+  while (last < batch.chains.size() && last - first < max_chains &&
+         JointEnd(batch.chains[last]) - joint_base <= max_joints)
+    ++last;
+  if (last == first)
+    return {ErrorCode::kUnsupported, "chain " + std::to_string(first) + " has " +
+                                         std::to_string(batch.chains[first].joint_count) +
+                                         " joints, more than one storage buffer of " +
+                                         std::to_string(kernel.max_buffer_bytes) +
+                                         " bytes holds on " + c.info.name};
+  chunk.first = first;
+  chunk.last = last;
+  chunk.joint_base = joint_base;
+  chunk.joint_count = JointEnd(batch.chains[last - 1]) - joint_base;
+  return {};
+}
+
+// Reserves the chunk's buffers (but the records') and copies its chains and joints in.
+Error ChainSolver::Impl::UploadChunk(const ChainBatch& batch, const Chunk& chunk) {
+  for (const auto& [binding, records] :
+       {std::pair{kChains, chunk.chains()}, std::pair{kStatuses, chunk.chains()},
+        std::pair{kOrder, chunk.chains()}, std::pair{kJoints, chunk.joint_count},
+        std::pair{kPoses, chunk.joint_count}})
+    if (Error e = Reserve(binding, records)) return e;
+  const auto start = std::chrono::steady_clock::now();
+  const CopyJob uploads[] = {
+      {kernel.Mapped(kChains), batch.chains.data() + chunk.first, chunk.chains() * sizeof(Chain)},
+      {kernel.Mapped(kJoints), batch.joints.data() + chunk.joint_base,
+       chunk.joint_count * sizeof(Joint)}};
+  CopyOnAllCores(uploads);
+  timings.upload_ms += Milliseconds(start);
+  return {};
+}
+
+// Finds each chain's pipeline and iteration class (pipeline_of_chain, class_of_chain) and, per
+// pipeline, where its run starts, its longest chain and its highest iteration cap: these two
+// decide how many dispatches the run takes (one, unless long chains iterate long).
+// One pass in batch order, the chains and their joints read once, front to back. Found in
+// pipeline order instead (every 7th chain for 7 shapes), the host's part of a Solve besides the
+// copies took twice as long: at 100,000 chains 18 -> 9 ms (8 joints), 12 -> 6 ms (4 joints).
+void ChainSolver::Impl::ClassifyChunk(const ChainBatch& batch, Chunk& chunk) {
+  std::vector<std::uint32_t>& run_first = chunk.run_first;
+  run_first.assign(pipeline_count + 1, 0);
+  chunk.most_joints.assign(pipeline_count, 0);
+  chunk.most_iterations.assign(pipeline_count, 0);
+  pipeline_of_chain.resize(chunk.chains());
+  class_of_chain.resize(chunk.chains());
+  for (std::size_t k = chunk.first; k < chunk.last; ++k) {
+    const Chain& chain = batch.chains[k];
+    const std::uint32_t p = PipelineOf(chain);
+    pipeline_of_chain[k - chunk.first] = static_cast<std::uint8_t>(p);
+    class_of_chain[k - chunk.first] =
+        static_cast<std::uint8_t>(IterationClass(batch.joints, chain));
+    ++run_first[p + 1];
+    chunk.most_joints[p] = std::max(chunk.most_joints[p], chain.joint_count);
+    chunk.most_iterations[p] =
+        std::max(chunk.most_iterations[p],
+                 std::min<std::uint32_t>(chain.max_iterations, CROWDIK_MAX_ITERATIONS));
+  }
+  for (std::uint32_t p = 0; p < pipeline_count; ++p) run_first[p + 1] += run_first[p];
+}
+
+// Writes the order buffer: the chunk's chains by pipeline (a counting sort of their indices),
+// then by iteration class within windows of each pipeline's run; place_of_chain: the inverse.
+void ChainSolver::Impl::OrderChunk(const Chunk& chunk) {
+  const std::vector<std::uint32_t>& run_first = chunk.run_first;
+  by_pipeline.resize(chunk.chains());
+  std::vector<std::uint32_t> next(run_first.begin(), run_first.end() - 1);
+  for (std::size_t k = 0; k < chunk.chains(); ++k)
+    by_pipeline[next[pipeline_of_chain[k]]++] = static_cast<std::uint32_t>(k);
+  order.resize(chunk.chains());
+  place_of_chain.resize(chunk.chains());
+  for (std::uint32_t p = 0; p < pipeline_count; ++p)
+    for (std::size_t window = run_first[p]; window < run_first[p + 1]; window += kOrderWindow) {
+      const std::size_t end = std::min<std::size_t>(run_first[p + 1], window + kOrderWindow);
+      std::array<std::uint32_t, kIterationClasses + 1> place{};
+      for (std::size_t k = window; k < end; ++k) ++place[class_of_chain[by_pipeline[k]] + 1u];
+      for (std::uint32_t i = 0; i < kIterationClasses; ++i) place[i + 1] += place[i];
+      for (std::size_t k = window; k < end; ++k) {
+        const std::size_t at = window + place[class_of_chain[by_pipeline[k]]]++;
+        order[at] = by_pipeline[k];
+        place_of_chain[by_pipeline[k]] = static_cast<std::uint32_t>(at);
+      }
+    }
+  std::memcpy(kernel.Mapped(kOrder), order.data(), order.size() * sizeof(std::uint32_t));
+}
+
+// Lays each shaped pipeline's run of records out, one after the other (in blocks), and
+// reserves the records' buffer.
+Error ChainSolver::Impl::ReserveRecords(Chunk& chunk) {
+  std::vector<std::uint32_t>& record_first = chunk.record_first;
+  record_first.assign(pipeline_count + 1, 0);
+  for (std::uint32_t p = 1; p < pipeline_count; ++p)
+    record_first[p + 1] =
+        record_first[p] + (chunk.run_first[p + 1] - chunk.run_first[p]) *
+                              (CROWDIK_CHAIN_RECORD_WORDS(shape_joints[p]) / block_words);
+  chunk.record_bytes =
+      std::uint64_t{record_first[pipeline_count]} * block_words * sizeof(std::uint32_t);
+  return Reserve(kRecords, chunk.record_bytes);
+}
+
+// Fills the chunk's outputs with NaN: a result the kernel did not write shows as NaN, never as
+// stale data.
+void ChainSolver::Impl::PoisonOutputs(const Chunk& chunk) {
+  std::memset(kernel.Mapped(kPoses), 0xff, chunk.joint_count * sizeof(JointPose));
+  std::memset(kernel.Mapped(kStatuses), 0xff, chunk.chains() * sizeof(ChainStatus));
+  std::memset(kernel.Mapped(kRecords), 0xff, chunk.record_bytes);
+}
+
+// Runs each pipeline's run of the chunk, in as many dispatches as its iterations need
+// (IterationsPerDispatch), all in one submission, and waits for them.
+Error ChainSolver::Impl::DispatchChunk(const ChainBatch& batch, const Chunk& chunk) {
+  const std::vector<std::uint32_t>& run_first = chunk.run_first;
+  std::vector<PushConstants> pushes;
+  std::vector<Kernel::Dispatch> dispatches;  // their push constants pointed at once all are made
+  for (std::uint32_t p = 0; p < pipeline_count; ++p) {
+    if (run_first[p + 1] == run_first[p]) continue;
+    const std::uint32_t step = IterationsPerDispatch(chunk.most_joints[p]);
+    std::uint32_t begin = 0;
+    do {
+      pushes.push_back({run_first[p], run_first[p + 1] - run_first[p],
+                        static_cast<std::uint32_t>(chunk.joint_base),
+                        static_cast<std::uint32_t>(batch.limits.size()), begin, begin + step,
+                        chunk.record_first[p]});
+      dispatches.push_back({p, pushes.back().order_count, nullptr});
+      begin += step;
+    } while (begin < chunk.most_iterations[p]);
+  }
+  for (std::size_t k = 0; k < pushes.size(); ++k) dispatches[k].push = &pushes[k];
+  const auto start = std::chrono::steady_clock::now();
+  if (Error e = kernel.Run(dispatches)) return e;
+  timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
+  timings.dispatch_ms += Milliseconds(start);
+  return {};
+}
+
+// Copies the chunk's results into the caller's poses and statuses.
+void ChainSolver::Impl::ReadBackChunk(const ChainBatch& batch, const ChainOutput& output,
+                                      const Chunk& chunk) {
+  const auto start = std::chrono::steady_clock::now();
+  ReadBackGeneric(batch, output, chunk);
+  ReadBackShaped(batch, output, chunk);
+  timings.readback_ms += Milliseconds(start);
+}
+
+// The generic kernel's chains' statuses and poses. Poses come back only for joints a chain
+// references: runs of adjacent chains of the generic kernel are copied in one go, and joints
+// between chains keep what the caller had there.
+void ChainSolver::Impl::ReadBackGeneric(const ChainBatch& batch, const ChainOutput& output,
+                                        const Chunk& chunk) {
+  const std::size_t first = chunk.first, last = chunk.last;
+  readbacks.clear();
+  const auto* poses = static_cast<const JointPose*>(kernel.Mapped(kPoses));
+  const auto* statuses = static_cast<const ChainStatus*>(kernel.Mapped(kStatuses));
+  for (std::size_t run = first; run < last;) {
+    std::size_t end = run + 1;
+    if (pipeline_of_chain[run - first] == 0) {
+      while (end < last && pipeline_of_chain[end - first] == 0 &&
+             batch.chains[end].joint_offset == JointEnd(batch.chains[end - 1]))
+        ++end;
+      const std::uint64_t begin_joint = batch.chains[run].joint_offset;
+      readbacks.push_back({output.poses.data() + begin_joint,
+                           poses + (begin_joint - chunk.joint_base),
+                           (JointEnd(batch.chains[end - 1]) - begin_joint) * sizeof(JointPose)});
+      readbacks.push_back({output.statuses.data() + run, statuses + (run - first),
+                           (end - run) * sizeof(ChainStatus)});
+    }
+    run = end;
+  }
+  CopyOnAllCores(readbacks);
+}
+
+// The shaped chains' records (CROWDIK_CHAIN_RECORD_WORDS), in batch order: the caller's arrays
+// are written front to back (in the order of the order buffer, 3x slower).
+void ChainSolver::Impl::ReadBackShaped(const ChainBatch& batch, const ChainOutput& output,
+                                       const Chunk& chunk) const {
+  std::vector<const char*> run_records(pipeline_count);
+  std::vector<std::size_t> run_record_bytes(pipeline_count);
+  for (std::uint32_t p = 1; p < pipeline_count; ++p) {
+    run_record_bytes[p] = CROWDIK_CHAIN_RECORD_WORDS(shape_joints[p]) * sizeof(std::uint32_t);
+    run_records[p] = static_cast<const char*>(kernel.Mapped(kRecords)) +
+                     std::size_t{chunk.record_first[p]} * block_words * sizeof(std::uint32_t);
+  }
+  const auto copy_records = [&](std::size_t begin, std::size_t count) {
+    for (std::size_t k = begin; k < begin + count; ++k) {
+      const std::uint32_t p = pipeline_of_chain[k];
+      if (p == 0) continue;
+      const char* record =
+          run_records[p] + (place_of_chain[k] - chunk.run_first[p]) * run_record_bytes[p];
+      const std::size_t pose_bytes = shape_joints[p] * sizeof(JointPose);
+      std::memcpy(output.poses.data() + batch.chains[chunk.first + k].joint_offset, record,
+                  pose_bytes);
+      std::memcpy(output.statuses.data() + chunk.first + k, record + pose_bytes,
+                  sizeof(ChainStatus));
+    }
+  };
+  detail::ParallelFor(chunk.chains(), chunk.record_bytes > kCopySplitAbove ? 0u : 1u, copy_records);
 }
 
 ChainSolver::ChainSolver(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -307,21 +420,25 @@ Error ChainSolver::Create(Context& context, const ChainSolverDesc& desc,
   std::vector<PipelineDesc> pipelines{{kChainSolverSpv, {}}};
   const bool int64 = desc.int64_words && c.int64;
   const std::span<const std::uint32_t> shaped =
-      int64 ? std::span<const std::uint32_t>(kChainSolverShapedSpv) : std::span<const std::uint32_t>(kChainSolverShaped32Spv);
+      int64 ? std::span<const std::uint32_t>(kChainSolverShapedSpv)
+            : std::span<const std::uint32_t>(kChainSolverShaped32Spv);
   impl->block_words = int64 ? 8 : 4;
   for (const ChainShape& shape : desc.shapes) {
-    constants.push_back({SpecConstant{kShapeJointsId, shape.joint_count}, SpecConstant{kShapeEffectorId, shape.effector}});
+    constants.push_back({SpecConstant{kShapeJointsId, shape.joint_count},
+                         SpecConstant{kShapeEffectorId, shape.effector}});
     impl->shape_joints.push_back(shape.joint_count);
-    impl->most_record_bytes = std::max<std::uint64_t>(impl->most_record_bytes,
-                                                      CROWDIK_CHAIN_RECORD_WORDS(shape.joint_count) * sizeof(std::uint32_t));
+    impl->most_record_bytes = std::max<std::uint64_t>(
+        impl->most_record_bytes,
+        CROWDIK_CHAIN_RECORD_WORDS(shape.joint_count) * sizeof(std::uint32_t));
   }
   for (std::size_t s = 0; s < desc.shapes.size(); ++s) {
     pipelines.push_back({shaped, constants[s]});
     impl->pipeline_of[desc.shapes[s].joint_count * kShapeSide + desc.shapes[s].effector] =
         static_cast<std::uint32_t>(s + 1);
   }
-  Error error = impl->kernel.Create(c, {pipelines, kBindingNames, kTexelInputs, sizeof(PushConstants),
-                                        desc.local_size, desc.max_buffer_bytes});
+  Error error =
+      impl->kernel.Create(c, {pipelines, kBindingNames, kTexelInputs, sizeof(PushConstants),
+                              desc.local_size, desc.max_buffer_bytes});
   impl->pipeline_count = static_cast<std::uint32_t>(pipelines.size());
   // The driver compiles a pipeline at its first dispatch (lavapipe: 0.1-0.6 s for the generic
   // kernel, seconds for a shaped one): run each here, for no chain, so that no Solve pays.

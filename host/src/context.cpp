@@ -33,7 +33,8 @@ std::string ResultName(VkResult result) {
 }
 
 Error VkError(const std::string& what, VkResult result) {
-  const bool memory = result == VK_ERROR_OUT_OF_HOST_MEMORY || result == VK_ERROR_OUT_OF_DEVICE_MEMORY;
+  const bool memory =
+      result == VK_ERROR_OUT_OF_HOST_MEMORY || result == VK_ERROR_OUT_OF_DEVICE_MEMORY;
   return VkError(memory ? ErrorCode::kOutOfMemory : ErrorCode::kVulkan, what, result);
 }
 
@@ -49,9 +50,10 @@ Context::Impl::~Impl() {
 
 namespace {
 
-VKAPI_ATTR VkBool32 VKAPI_CALL OnValidationMessage(
-    VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
-    const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+VKAPI_ATTR VkBool32 VKAPI_CALL OnValidationMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                   VkDebugUtilsMessageTypeFlagsEXT,
+                                                   const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                   void* user) {
   if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
     static_cast<Context::Impl*>(user)->validation_messages.fetch_add(1);
     std::fprintf(stderr, "crowdik: validation: %s\n", data->pMessage);
@@ -61,22 +63,32 @@ VKAPI_ATTR VkBool32 VKAPI_CALL OnValidationMessage(
 
 const char* TypeName(VkPhysicalDeviceType type) {
   switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete";
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated";
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual";
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return "cpu";
-    default: return "other";
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return "discrete";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return "integrated";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return "virtual";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return "cpu";
+    default:
+      return "other";
   }
 }
 
 // Lower is preferred: discrete, integrated, virtual, CPU, other.
 int TypeRank(VkPhysicalDeviceType type) {
   switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
-    default: return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -85,7 +97,8 @@ Error LoadLoader() {
   if (loaded != VK_SUCCESS)
     return VkError(ErrorCode::kNoDevice,
                    "no Vulkan loader found (libvulkan.so.1): install libvulkan1 and a driver, "
-                   "e.g. Debian's mesa-vulkan-drivers", loaded);
+                   "e.g. Debian's mesa-vulkan-drivers",
+                   loaded);
   return {};
 }
 
@@ -103,7 +116,8 @@ Error CreateInstance(Context::Impl& c, bool validation) {
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "crowdik";
   app.pEngineName = "crowdik";
-  app.apiVersion = VK_API_VERSION_1_2;  // the highest we use (driver properties); 1.1 devices still work
+  app.apiVersion =
+      VK_API_VERSION_1_2;  // the highest we use (driver properties); 1.1 devices still work
   const char* layer = "VK_LAYER_KHRONOS_validation";
   const char* extension = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
   if (validation && !HasLayer(layer))
@@ -129,7 +143,8 @@ Error CreateInstance(Context::Impl& c, bool validation) {
   if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
     return VkError(ErrorCode::kNoDevice,
                    "no Vulkan driver found: install one (Debian: mesa-vulkan-drivers for "
-                   "lavapipe)", r);
+                   "lavapipe)",
+                   r);
   if (r != VK_SUCCESS) return VkError("vkCreateInstance failed", r);
   // volk's function pointers are process-wide, and the next instance reloads them: device
   // functions are therefore taken as the loader's trampolines (volkLoadInstance, never
@@ -157,7 +172,8 @@ std::vector<VkPhysicalDevice> PhysicalDevices(VkInstance instance, Error& error)
   VkResult r = vkEnumeratePhysicalDevices(instance, &count, nullptr);
   std::vector<VkPhysicalDevice> devices(count);
   if (r == VK_SUCCESS) r = vkEnumeratePhysicalDevices(instance, &count, devices.data());
-  if (r != VK_SUCCESS && r != VK_INCOMPLETE) error = VkError("vkEnumeratePhysicalDevices failed", r);
+  if (r != VK_SUCCESS && r != VK_INCOMPLETE)
+    error = VkError("vkEnumeratePhysicalDevices failed", r);
   else if (devices.empty())
     error = {ErrorCode::kNoDevice,
              "no Vulkan device found: install a driver (Debian: mesa-vulkan-drivers for lavapipe)"};
@@ -203,9 +219,9 @@ Error PickDevice(Context::Impl& c, const ContextDesc& desc) {
   if (chosen < 0)
     return {ErrorCode::kNoDevice,
             "no Vulkan device with a compute queue matches " +
-            (desc.device_index >= 0 ? "index " + std::to_string(desc.device_index)
-                                    : "name '" + desc.device_name + "'") +
-            "; devices: " + names};
+                (desc.device_index >= 0 ? "index " + std::to_string(desc.device_index)
+                                        : "name '" + desc.device_name + "'") +
+                "; devices: " + names};
   c.physical_device = devices[static_cast<std::size_t>(chosen)];
   c.info = {static_cast<std::uint32_t>(chosen), c.properties.deviceName,
             TypeName(c.properties.deviceType)};

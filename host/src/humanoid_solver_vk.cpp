@@ -17,11 +17,22 @@ namespace {
 
 // Buffer bindings of shaders/humanoid_solver.comp, in binding order.
 enum Binding : std::uint32_t {
-  kHeights, kHumanoids, kLocals, kTargets, kStatesIn, kRecords, kOrder, kBindingCount
+  kHeights,
+  kHumanoids,
+  kLocals,
+  kTargets,
+  kStatesIn,
+  kRecords,
+  kOrder,
+  kBindingCount
 };
 constexpr const char* kBindingNames[kBindingCount] = {
-    "the terrain heights (in pairs)", "the humanoids", "the local rotations", "the chain targets",
-    "the input ground states", "the output records (poses, chain and humanoid statuses)",
+    "the terrain heights (in pairs)",
+    "the humanoids",
+    "the local rotations",
+    "the chain targets",
+    "the input ground states",
+    "the output records (poses, chain and humanoid statuses)",
     "the humanoid order"};
 
 // The inputs, read by the kernel as texel buffers (kernel.h).
@@ -32,30 +43,26 @@ constexpr std::uint64_t kMinBinding = 16;
 
 struct PushConstants {  // `Dispatch` in the kernel: the terrain's grid is not part of the pipeline
   std::uint32_t order_first, order_count;
-  float terrain_origin_x, terrain_origin_y, terrain_origin_z;
-  float terrain_cell;
-  std::uint32_t terrain_samples_x, terrain_samples_z;
+  TerrainGrid grid;
 };
+static_assert(sizeof(PushConstants) == 32);
 
-// The rig's words in the order of the specialisation constant ids (layout.h), the terrain's
-// fields of RigInfo left zero (they travel as push constants, so one pipeline serves every
-// terrain). Two rigs that give the same words are solved by the same pipeline.
-constexpr std::size_t kRigWords = CROWDIK_SPEC_RIG_LIMITS + CROWDIK_SPEC_RIG_LIMITS_WORDS - CROWDIK_SPEC_RIG_INFO;
+// The rig's words in the order of the specialisation constant ids (layout.h). Two rigs that
+// give the same words are solved by the same pipeline.
+constexpr std::size_t kRigWords =
+    CROWDIK_SPEC_RIG_LIMITS + CROWDIK_SPEC_RIG_LIMITS_WORDS - CROWDIK_SPEC_RIG_INFO;
 using RigWords = std::array<std::uint32_t, kRigWords>;
 
 template <class T>
 void PutWords(RigWords& words, std::uint32_t spec_base, std::span<const T> records) {
   if (!records.empty())
-    std::memcpy(words.data() + (spec_base - CROWDIK_SPEC_RIG_INFO), records.data(), records.size_bytes());
+    std::memcpy(words.data() + (spec_base - CROWDIK_SPEC_RIG_INFO), records.data(),
+                records.size_bytes());
 }
 
 RigWords WordsOf(const Rig& rig) {
   RigWords words{};
-  RigInfo info = rig.info;
-  info.terrain_origin_ws = glm::vec3(0.0f);
-  info.terrain_cell = 0.0f;
-  info.terrain_samples_x = info.terrain_samples_z = 0;
-  PutWords(words, CROWDIK_SPEC_RIG_INFO, std::span<const RigInfo>(&info, 1));
+  PutWords(words, CROWDIK_SPEC_RIG_INFO, std::span<const RigInfo>(&rig.info, 1));
   PutWords(words, CROWDIK_SPEC_RIG_JOINTS, std::span<const RigJoint>(rig.joints));
   PutWords(words, CROWDIK_SPEC_RIG_CHAINS, std::span<const RigChain>(rig.chains));
   PutWords(words, CROWDIK_SPEC_RIG_LIMITS, std::span<const JointLimit>(rig.limits));
@@ -113,7 +120,6 @@ CopyJob Upload(void* to, std::span<const T> from) {
   return {to, from.data(), from.size_bytes()};
 }
 
-
 }  // namespace
 
 struct HumanoidSolver::Impl {
@@ -130,15 +136,42 @@ struct HumanoidSolver::Impl {
   // Each humanoid's FABRIK iterations (all chains, at most kMaxCost) in the last Solve, to
   // order the next one: empty when there is none of the same size.
   std::vector<std::uint8_t> last_cost;
-  std::vector<std::uint32_t> by_cost;  // a chunk's order before the pipelines' parts are made
+  std::vector<std::uint32_t> by_cost;   // a chunk's order before the pipelines' parts are made
   std::vector<std::uint8_t> arms_idle;  // per humanoid of a chunk: no arm target weighs above 0
 
   Impl(Context::Impl& context, const Rig& rig, const HumanoidSolverDesc& desc)
-      : c(context), rig_words(WordsOf(rig)), poison_outputs(desc.poison_outputs),
+      : c(context),
+        rig_words(WordsOf(rig)),
+        poison_outputs(desc.poison_outputs),
         arm_chains(desc.idle_arms_pipeline ? ArmChains(rig) : std::vector<std::uint32_t>{}) {}
   Error SetTerrain(const Terrain& t);
   std::uint32_t Order(const HumanoidBatch& batch, std::size_t first, std::size_t n);
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
+
+  // What one humanoid of a batch takes: its rig's joints and chains, and the bytes of its
+  // output record (CROWDIK_HUMANOID_RECORD_WORDS).
+  struct HumanoidSizes {
+    std::size_t joints, chains, record_bytes;
+  };
+  // The stages of Solve, in order. No error when the batch is valid and for this solver's
+  // terrain (the same object and grid) and rig.
+  Error CheckBatch(const HumanoidBatch& batch, const HumanoidOutput& output) const;
+  // The most humanoids one chunk may hold; fails when not even one fits a buffer.
+  Error ChunkSize(const HumanoidSizes& sizes, std::size_t& chunk) const;
+  // Makes every per-humanoid buffer hold n humanoids.
+  Error ReserveChunk(const HumanoidSizes& sizes, std::size_t n);
+  // Copies the chunk batch[first, first + n) in and writes its order (Order); returns the size
+  // of its first part, the humanoids whose arms are idle.
+  std::uint32_t UploadChunk(const HumanoidBatch& batch, const HumanoidSizes& sizes,
+                            std::size_t first, std::size_t n);
+  // Solves the chunk's `count` humanoids, the first `idle` of the order on kIdleArmsPipeline and
+  // the others on kFullPipeline, in one submission, and waits for them.
+  Error DispatchChunk(const PushConstants& grid, std::uint32_t count, std::uint32_t idle);
+  // Copies the chunk's records into the caller's poses, chain statuses and statuses.
+  void ReadBackChunk(const HumanoidOutput& output, const HumanoidSizes& sizes, std::size_t first,
+                     std::size_t n);
+  // Keeps each humanoid's iterations in this frame (last_cost), to order the next one.
+  void RememberCosts(const HumanoidOutput& output, std::size_t total, std::size_t chains);
 };
 
 Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
@@ -146,7 +179,9 @@ Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
   if (Error error = t.Validate()) return error;
   // Each sample with its neighbour in x (the last of a row: itself, never read as a neighbour).
   const std::vector<float>& heights = t.heights;
-  if (Error e = kernel.Reserve(kHeights, std::max<std::uint64_t>(2 * heights.size() * sizeof(float), kMinBinding), false))
+  if (Error e = kernel.Reserve(
+          kHeights, std::max<std::uint64_t>(2 * heights.size() * sizeof(float), kMinBinding),
+          false))
     return e;
   float* pairs = static_cast<float*>(kernel.Mapped(kHeights));
   for (std::size_t i = 0; i < heights.size(); ++i) {
@@ -160,9 +195,10 @@ Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
 }
 
 // Writes the order of the chunk batch[first, first + n) into the order buffer: the humanoids
-// whose arms are idle first (when there is a pipeline for them), then the others, each part by its last
-// frame's cost (OrderByCost) where there is one. Returns the size of the first part.
-std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_t first, std::size_t n) {
+// whose arms are idle first (when there is a pipeline for them), then the others, each part by its
+// last frame's cost (OrderByCost) where there is one. Returns the size of the first part.
+std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_t first,
+                                          std::size_t n) {
   by_cost.resize(n);
   if (last_cost.size() == batch.humanoids.size()) {
     OrderByCost(std::span<const std::uint8_t>(last_cost).subspan(first, n), by_cost.data());
@@ -178,8 +214,9 @@ std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_
   const HumanoidTarget* targets = batch.targets.data() + first * chains;
   arms_idle.resize(n);
   for (std::size_t h = 0; h < n; ++h)
-    arms_idle[h] = std::none_of(arm_chains.begin(), arm_chains.end(),
-                                [t = targets + h * chains](std::uint32_t arm) { return t[arm].weight > 0.0f; });
+    arms_idle[h] = std::none_of(
+        arm_chains.begin(), arm_chains.end(),
+        [t = targets + h * chains](std::uint32_t arm) { return t[arm].weight > 0.0f; });
   std::uint32_t idle = 0;
   for (std::uint32_t h : by_cost)
     if (arms_idle[h]) order[idle++] = h;
@@ -191,101 +228,146 @@ std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_
 
 Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
   timings = {};
+  if (Error error = CheckBatch(batch, output)) return error;
+  const std::size_t joints = batch.rig->joints.size(), chains = batch.rig->chains.size();
+  const std::size_t total = batch.humanoids.size();
+  if (total == 0) return {};
+  const PushConstants grid{0, 0, terrain->Grid()};
+  const HumanoidSizes sizes{joints, chains,
+                            CROWDIK_HUMANOID_RECORD_WORDS(joints, chains) * sizeof(std::uint32_t)};
+  std::size_t chunk = 0;
+  if (Error e = ChunkSize(sizes, chunk)) return e;
+  for (std::size_t first = 0; first < total; first += chunk) {
+    const std::size_t n = std::min(chunk, total - first);
+    if (Error e = ReserveChunk(sizes, n)) return e;
+    const std::uint32_t idle = UploadChunk(batch, sizes, first, n);
+    if (Error e = DispatchChunk(grid, static_cast<std::uint32_t>(n), idle)) return e;
+    ReadBackChunk(output, sizes, first, n);
+    ++timings.chunks;
+  }
+  RememberCosts(output, total, chains);
+  return {};
+}
+
+Error HumanoidSolver::Impl::CheckBatch(const HumanoidBatch& batch,
+                                       const HumanoidOutput& output) const {
   // The same object with the grid it had: a grid resized in place would read past the heights.
   if (batch.terrain == nullptr || batch.terrain != terrain || terrain->samples_x != samples_x ||
       terrain->samples_z != samples_z)
     return {ErrorCode::kInvalidInput,
-            "batch.terrain is not the terrain given to SetTerrain: the solver keeps the heights on "
-            "the device (call SetTerrain(terrain) first, and again after changing them)"};
+            "batch.terrain is not the solver's terrain: the solver keeps the heights on the device "
+            "(give the terrain to Create or SetTerrain, and SetTerrain again after changing them)"};
   if (Error error = ValidateHumanoidBatch(batch, output, TerrainHeights::kChecked)) return error;
-  const Rig& rig = *batch.rig;
-  if (WordsOf(rig) != rig_words)
+  if (WordsOf(*batch.rig) != rig_words)
     return {ErrorCode::kInvalidInput,
             "batch.rig is not the rig this solver was created for: a HumanoidSolver runs a kernel "
             "specialised for one rig (create one per rig)"};
-  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
-  const std::size_t total = batch.humanoids.size();
-  if (total == 0) return {};
-  const PushConstants grid{0, 0, rig.info.terrain_origin_ws.x, rig.info.terrain_origin_ws.y,
-                           rig.info.terrain_origin_ws.z, rig.info.terrain_cell,
-                           rig.info.terrain_samples_x, rig.info.terrain_samples_z};
+  return {};
+}
 
-  // Chunks: as many humanoids as the largest per-humanoid buffer (the records) and a dispatch allow.
-  const std::size_t record_bytes = CROWDIK_HUMANOID_RECORD_WORDS(joints, chains) * sizeof(std::uint32_t);
-  const std::uint64_t per_humanoid = std::max({record_bytes, joints * sizeof(glm::quat),
-                                               chains * sizeof(HumanoidTarget), sizeof(Humanoid)});
-  const std::size_t chunk = static_cast<std::size_t>(
+// Chunks: as many humanoids as the largest per-humanoid buffer (the records) and a dispatch allow.
+Error HumanoidSolver::Impl::ChunkSize(const HumanoidSizes& sizes, std::size_t& chunk) const {
+  const std::uint64_t per_humanoid =
+      std::max({sizes.record_bytes, sizes.joints * sizeof(glm::quat),
+                sizes.chains * sizeof(HumanoidTarget), sizeof(Humanoid)});
+  chunk = static_cast<std::size_t>(
       std::min<std::uint64_t>(kernel.max_buffer_bytes > kTexelPadding
                                   ? (kernel.max_buffer_bytes - kTexelPadding) / per_humanoid
                                   : 0,
                               kernel.max_invocations));
   if (chunk == 0)
-    return {ErrorCode::kUnsupported, "one humanoid needs " + std::to_string(per_humanoid) + " bytes in a buffer, more than the " +
-            std::to_string(kernel.max_buffer_bytes) + " bytes one storage buffer may hold on " + c.info.name};
-  for (std::size_t first = 0; first < total; first += chunk) {
-    const std::size_t n = std::min(chunk, total - first);
-    for (const auto& [binding, bytes, readback] :
-         {std::tuple{kHumanoids, n * sizeof(Humanoid), false},
-          std::tuple{kLocals, n * joints * sizeof(glm::quat), false},
-          std::tuple{kTargets, n * chains * sizeof(HumanoidTarget), false},
-          std::tuple{kStatesIn, n * sizeof(GroundState), false},
-          std::tuple{kRecords, n * record_bytes, true},
-          std::tuple{kOrder, n * sizeof(std::uint32_t), false}})
-      if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
-        return e;
-    auto start = std::chrono::steady_clock::now();
-    const CopyJob uploads[] = {Upload(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n)),
-                               Upload(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints)),
-                               Upload(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains)),
-                               Upload(kernel.Mapped(kStatesIn), batch.states.subspan(first, n))};
-    CopyOnAllCores(uploads);
-    const std::uint32_t idle = Order(batch, first, n);
-    if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
-      std::memset(kernel.Mapped(kRecords), 0xff, n * record_bytes);
-    }
-    timings.upload_ms += Milliseconds(start);
+    return {ErrorCode::kUnsupported, "one humanoid needs " + std::to_string(per_humanoid) +
+                                         " bytes in a buffer, more than the " +
+                                         std::to_string(kernel.max_buffer_bytes) +
+                                         " bytes one storage buffer may hold on " + c.info.name};
+  return {};
+}
 
-    start = std::chrono::steady_clock::now();
-    const std::uint32_t count = static_cast<std::uint32_t>(n);
-    PushConstants idle_push = grid, full_push = grid;
-    idle_push.order_count = idle;
-    full_push.order_first = idle;
-    full_push.order_count = count - idle;
-    std::vector<Kernel::Dispatch> dispatches;
-    if (idle > 0) dispatches.push_back({kIdleArmsPipeline, idle, &idle_push});
-    if (idle < count) dispatches.push_back({kFullPipeline, count - idle, &full_push});
-    if (Error e = kernel.Run(dispatches)) return e;
-    timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
-    timings.dispatch_ms += Milliseconds(start);
+Error HumanoidSolver::Impl::ReserveChunk(const HumanoidSizes& sizes, std::size_t n) {
+  for (const auto& [binding, bytes, readback] :
+       {std::tuple{kHumanoids, n * sizeof(Humanoid), false},
+        std::tuple{kLocals, n * sizes.joints * sizeof(glm::quat), false},
+        std::tuple{kTargets, n * sizes.chains * sizeof(HumanoidTarget), false},
+        std::tuple{kStatesIn, n * sizeof(GroundState), false},
+        std::tuple{kRecords, n * sizes.record_bytes, true},
+        std::tuple{kOrder, n * sizeof(std::uint32_t), false}})
+    if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
+      return e;
+  return {};
+}
 
-    start = std::chrono::steady_clock::now();
-    // Each record's three parts into the caller's three arrays (layout.h, CROWDIK_HUMANOID_RECORD_WORDS).
-    const std::size_t pose_bytes = joints * sizeof(JointPose), chain_bytes = chains * sizeof(ChainStatus);
-    const RecordPart parts[] = {{output.poses.data() + first * joints, 0, pose_bytes},
-                                {output.chain_statuses.data() + first * chains, pose_bytes, chain_bytes},
-                                {output.statuses.data() + first, pose_bytes + chain_bytes, sizeof(HumanoidStatus)}};
-    ScatterRecords(kernel.Mapped(kRecords), record_bytes, n, parts);
-    timings.readback_ms += Milliseconds(start);
-    ++timings.chunks;
+std::uint32_t HumanoidSolver::Impl::UploadChunk(const HumanoidBatch& batch,
+                                                const HumanoidSizes& sizes, std::size_t first,
+                                                std::size_t n) {
+  const std::size_t joints = sizes.joints, chains = sizes.chains;
+  const auto start = std::chrono::steady_clock::now();
+  const CopyJob uploads[] = {
+      Upload(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n)),
+      Upload(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints)),
+      Upload(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains)),
+      Upload(kernel.Mapped(kStatesIn), batch.states.subspan(first, n))};
+  CopyOnAllCores(uploads);
+  const std::uint32_t idle = Order(batch, first, n);
+  if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
+    std::memset(kernel.Mapped(kRecords), 0xff, n * sizes.record_bytes);
   }
-  // This frame's iterations, to order the next one (OrderByCost).
+  timings.upload_ms += Milliseconds(start);
+  return idle;
+}
+
+Error HumanoidSolver::Impl::DispatchChunk(const PushConstants& grid, std::uint32_t count,
+                                          std::uint32_t idle) {
+  const auto start = std::chrono::steady_clock::now();
+  PushConstants idle_push = grid, full_push = grid;
+  idle_push.order_count = idle;
+  full_push.order_first = idle;
+  full_push.order_count = count - idle;
+  std::vector<Kernel::Dispatch> dispatches;
+  if (idle > 0) dispatches.push_back({kIdleArmsPipeline, idle, &idle_push});
+  if (idle < count) dispatches.push_back({kFullPipeline, count - idle, &full_push});
+  if (Error e = kernel.Run(dispatches)) return e;
+  timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
+  timings.dispatch_ms += Milliseconds(start);
+  return {};
+}
+
+void HumanoidSolver::Impl::ReadBackChunk(const HumanoidOutput& output, const HumanoidSizes& sizes,
+                                         std::size_t first, std::size_t n) {
+  const auto start = std::chrono::steady_clock::now();
+  // Each record's three parts into the caller's three arrays (layout.h,
+  // CROWDIK_HUMANOID_RECORD_WORDS).
+  const std::size_t joints = sizes.joints, chains = sizes.chains;
+  const std::size_t pose_bytes = joints * sizeof(JointPose),
+                    chain_bytes = chains * sizeof(ChainStatus);
+  const RecordPart parts[] = {
+      {output.poses.data() + first * joints, 0, pose_bytes},
+      {output.chain_statuses.data() + first * chains, pose_bytes, chain_bytes},
+      {output.statuses.data() + first, pose_bytes + chain_bytes, sizeof(HumanoidStatus)}};
+  ScatterRecords(kernel.Mapped(kRecords), sizes.record_bytes, n, parts);
+  timings.readback_ms += Milliseconds(start);
+}
+
+void HumanoidSolver::Impl::RememberCosts(const HumanoidOutput& output, std::size_t total,
+                                         std::size_t chains) {
   const auto start = std::chrono::steady_clock::now();
   last_cost.resize(total);
   for (std::size_t h = 0; h < total; ++h) {
     std::uint32_t sum = 0;
-    for (std::size_t k = 0; k < chains; ++k) sum += output.chain_statuses[h * chains + k].iterations;
+    for (std::size_t k = 0; k < chains; ++k)
+      sum += output.chain_statuses[h * chains + k].iterations;
     last_cost[h] = static_cast<std::uint8_t>(std::min(sum, kMaxCost));
   }
   timings.readback_ms += Milliseconds(start);
-  return {};
 }
 
 HumanoidSolver::HumanoidSolver(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 HumanoidSolver::~HumanoidSolver() = default;
 
-Error HumanoidSolver::Create(Context& context, const Rig& rig, const HumanoidSolverDesc& desc,
+Error HumanoidSolver::Create(Context& context, const Rig& rig, const Terrain& terrain,
+                             const HumanoidSolverDesc& desc,
                              std::unique_ptr<HumanoidSolver>& solver) {
   if (Error error = ValidateRig(rig)) return {error.code, "rig: " + error.message};
+  if (Error error = terrain.Validate()) return error;
   const auto start = std::chrono::steady_clock::now();
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, rig, desc);
@@ -296,10 +378,12 @@ Error HumanoidSolver::Create(Context& context, const Rig& rig, const HumanoidSol
   const std::span<const std::uint32_t> spirv =
       desc.int64_words && c.int64 ? std::span<const std::uint32_t>(kHumanoidSolverSpv)
                                   : std::span<const std::uint32_t>(kHumanoidSolver32Spv);
-  const PipelineDesc pipelines[] = {{spirv, full_constants}, {spirv, idle_constants}};  // kFullPipeline, kIdleArmsPipeline
+  const PipelineDesc pipelines[] = {{spirv, full_constants},
+                                    {spirv, idle_constants}};  // kFullPipeline, kIdleArmsPipeline
   const std::uint32_t pipeline_count = impl->arm_chains.empty() ? 1 : 2;
-  Error error = impl->kernel.Create(c, {std::span(pipelines, pipeline_count), kBindingNames, kTexelInputs,
-                                        sizeof(PushConstants), desc.local_size, desc.max_buffer_bytes});
+  Error error =
+      impl->kernel.Create(c, {std::span(pipelines, pipeline_count), kBindingNames, kTexelInputs,
+                              sizeof(PushConstants), desc.local_size, desc.max_buffer_bytes});
   // The driver compiles a pipeline at its first dispatch (lavapipe: seconds for an unrolled
   // rig): run each here, for no humanoid, so that no Solve pays for it.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
@@ -307,6 +391,7 @@ Error HumanoidSolver::Create(Context& context, const Rig& rig, const HumanoidSol
   const PushConstants none{};
   const Kernel::Dispatch warm_up[] = {{kFullPipeline, 1, &none}, {kIdleArmsPipeline, 1, &none}};
   if (!error) error = impl->kernel.Run(std::span(warm_up, pipeline_count));
+  if (!error) error = impl->SetTerrain(terrain);
   if (error) return error;
   impl->creation_ms = Milliseconds(start);
   solver.reset(new HumanoidSolver(std::move(impl)));
@@ -317,6 +402,12 @@ Error HumanoidSolver::SetTerrain(const Terrain& terrain) { return impl_->SetTerr
 
 Error HumanoidSolver::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
   return impl_->Solve(batch, output);
+}
+
+Error HumanoidSolver::Solve(HumanoidSession& session, const HumanoidFrame& frame,
+                            const HumanoidOutput& output) {
+  if (Error error = impl_->Solve(session.Batch(frame), output)) return error;
+  return session.Advance(output.statuses);
 }
 
 const SolveTimings& HumanoidSolver::last_timings() const { return impl_->timings; }

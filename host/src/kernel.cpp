@@ -16,6 +16,24 @@
 
 namespace crowdik::vk {
 
+namespace {
+
+// The byte size to give a texel buffer asked to hold `size` bytes (a multiple of 16).
+// llvmpipe compiles a variant of the kernel for each "static state" of its texel buffers, and
+// that state depends on the buffer's byte size: whether it is a power of two (pot_width) and
+// whether its bits 8-15 are zero (lavapipe's buffer view size read as a texture's last_level).
+// Measured: a crowd of 3 after one of 2 paid an 8 s compile inside Solve. A texel buffer is
+// therefore a multiple of 64 KiB that is not a power of two, so that every size has the state
+// of the warm-up dispatch at creation (up to the device's maximum).
+std::uint64_t TexelBufferSize(std::uint64_t size, std::uint64_t device_max) {
+  constexpr std::uint64_t kStep = 64 << 10;
+  std::uint64_t steps = std::max<std::uint64_t>((size + kStep - 1) / kStep, 3);
+  if (std::has_single_bit(steps)) ++steps;
+  return steps * kStep <= device_max ? steps * kStep : size;
+}
+
+}  // namespace
+
 double Milliseconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
       .count();
@@ -30,13 +48,14 @@ void CopyOnAllCores(std::span<const CopyJob> jobs) {
     for (const CopyJob& job : jobs) {
       const std::size_t from = std::max(begin, at), to = std::min(end, at + job.bytes);
       if (from < to)
-        std::memcpy(static_cast<char*>(job.to) + (from - at), static_cast<const char*>(job.from) + (from - at),
-                    to - from);
+        std::memcpy(static_cast<char*>(job.to) + (from - at),
+                    static_cast<const char*>(job.from) + (from - at), to - from);
       at += job.bytes;
     }
   };
-  detail::ParallelFor(total, total > kCopySplitAbove ? 0u : 1u,
-                      [&copy](std::size_t first, std::size_t count) { copy(first, first + count); });
+  detail::ParallelFor(
+      total, total > kCopySplitAbove ? 0u : 1u,
+      [&copy](std::size_t first, std::size_t count) { copy(first, first + count); });
 }
 
 void ScatterRecords(const void* from, std::size_t record_bytes, std::size_t count,
@@ -54,11 +73,7 @@ void ScatterRecords(const void* from, std::size_t record_bytes, std::size_t coun
 Kernel::~Kernel() {
   if (c == nullptr || c->device == VK_NULL_HANDLE) return;
   vkDeviceWaitIdle(c->device);
-  for (Buffer& b : buffers) {
-    if (b.texels != VK_NULL_HANDLE) vkDestroyBufferView(c->device, b.texels, nullptr);
-    if (b.buffer != VK_NULL_HANDLE) vkDestroyBuffer(c->device, b.buffer, nullptr);
-    if (b.memory != VK_NULL_HANDLE) vkFreeMemory(c->device, b.memory, nullptr);
-  }
+  for (Buffer& b : buffers) DestroyBuffer(b);
   vkDestroyFence(c->device, fence, nullptr);
   vkDestroyCommandPool(c->device, command_pool, nullptr);
   vkDestroyDescriptorPool(c->device, pool, nullptr);
@@ -71,8 +86,9 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   const VkPhysicalDeviceLimits& limits = context.properties.limits;
   if (desc.local_size == 0 || desc.local_size > limits.maxComputeWorkGroupSize[0] ||
       desc.local_size > limits.maxComputeWorkGroupInvocations)
-    return {ErrorCode::kUnsupported, "local_size " + std::to_string(desc.local_size) + " is not supported by " +
-            context.info.name + " (max " + std::to_string(limits.maxComputeWorkGroupSize[0]) + ")"};
+    return {ErrorCode::kUnsupported, "local_size " + std::to_string(desc.local_size) +
+                                         " is not supported by " + context.info.name + " (max " +
+                                         std::to_string(limits.maxComputeWorkGroupSize[0]) + ")"};
   c = &context;
   binding_count = static_cast<std::uint32_t>(desc.bindings.size());
   binding_names.assign(desc.bindings.begin(), desc.bindings.end());
@@ -80,17 +96,31 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   push_constant_bytes = desc.push_constant_bytes;
   local_size = desc.local_size;
   texel_bindings = desc.texel_bindings;
-  std::uint64_t device_max = std::min<std::uint64_t>(
-      c->properties.limits.maxStorageBufferRange, std::uint64_t{256} << 20);
+  SetLimits(desc.max_buffer_bytes);
+  if (Error e = CreateLayouts()) return e;
+  if (Error e = BuildPipelines(desc.pipelines)) return e;
+  if (Error e = CreateDescriptorSet()) return e;
+  return CreateCommandBuffer();
+}
+
+void Kernel::SetLimits(std::uint64_t wanted_max_buffer_bytes) {
+  const VkPhysicalDeviceLimits& limits = c->properties.limits;
+  std::uint64_t device_max =
+      std::min<std::uint64_t>(limits.maxStorageBufferRange, std::uint64_t{256} << 20);
   if (texel_bindings != 0)
-    device_max = std::min<std::uint64_t>(device_max, std::uint64_t{16} * limits.maxTexelBufferElements);
+    device_max =
+        std::min<std::uint64_t>(device_max, std::uint64_t{16} * limits.maxTexelBufferElements);
   max_buffer_bytes =
-      desc.max_buffer_bytes == 0 ? device_max : std::min(desc.max_buffer_bytes, device_max);
+      wanted_max_buffer_bytes == 0 ? device_max : std::min(wanted_max_buffer_bytes, device_max);
   device_max_bytes = device_max;
-  max_invocations = std::uint64_t{c->properties.limits.maxComputeWorkGroupCount[0]} * local_size;
+  max_invocations = std::uint64_t{limits.maxComputeWorkGroupCount[0]} * local_size;
+}
+
+Error Kernel::CreateLayouts() {
   std::vector<VkDescriptorSetLayoutBinding> bindings;
   for (std::uint32_t i = 0; i < binding_count; ++i) {
-    bindings.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    bindings.push_back(
+        {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     if ((texel_bindings >> i & 1u) != 0)
       bindings.push_back({kTexelBinding + i, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1,
                           VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
@@ -109,9 +139,10 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   layout_info.pPushConstantRanges = &push;
   r = vkCreatePipelineLayout(c->device, &layout_info, nullptr, &pipeline_layout);
   if (r != VK_SUCCESS) return VkError("vkCreatePipelineLayout failed", r);
+  return {};
+}
 
-  if (Error e = BuildPipelines(desc.pipelines)) return e;
-
+Error Kernel::CreateDescriptorSet() {
   const std::uint32_t texel_count = static_cast<std::uint32_t>(std::popcount(texel_bindings));
   const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, binding_count},
                                         {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, texel_count}};
@@ -119,7 +150,7 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   pool_info.maxSets = 1;
   pool_info.poolSizeCount = texel_count > 0 ? 2 : 1;
   pool_info.pPoolSizes = sizes;
-  r = vkCreateDescriptorPool(c->device, &pool_info, nullptr, &pool);
+  VkResult r = vkCreateDescriptorPool(c->device, &pool_info, nullptr, &pool);
   if (r != VK_SUCCESS) return VkError("vkCreateDescriptorPool failed", r);
   VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   alloc.descriptorPool = pool;
@@ -127,11 +158,14 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   alloc.pSetLayouts = &set_layout;
   r = vkAllocateDescriptorSets(c->device, &alloc, &set);
   if (r != VK_SUCCESS) return VkError("vkAllocateDescriptorSets failed", r);
+  return {};
+}
 
+Error Kernel::CreateCommandBuffer() {
   VkCommandPoolCreateInfo command_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   command_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   command_info.queueFamilyIndex = c->queue_family;
-  r = vkCreateCommandPool(c->device, &command_info, nullptr, &command_pool);
+  VkResult r = vkCreateCommandPool(c->device, &command_info, nullptr, &command_pool);
   if (r != VK_SUCCESS) return VkError("vkCreateCommandPool failed", r);
   VkCommandBufferAllocateInfo buffer_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   buffer_info.commandPool = command_pool;
@@ -155,9 +189,11 @@ Error Kernel::BuildPipelines(std::span<const PipelineDesc> descs) {
   std::vector<Error> errors(descs.size());
   std::atomic<std::size_t> next{0};
   const auto build = [&] {
-    for (std::size_t i; (i = next++) < descs.size();) errors[i] = BuildPipeline(descs[i], pipelines[i]);
+    for (std::size_t i; (i = next++) < descs.size();)
+      errors[i] = BuildPipeline(descs[i], pipelines[i]);
   };
-  const std::size_t threads = std::min<std::size_t>(descs.size(), std::max(1u, std::thread::hardware_concurrency()));
+  const std::size_t threads =
+      std::min<std::size_t>(descs.size(), std::max(1u, std::thread::hardware_concurrency()));
   {
     std::vector<std::jthread> helpers;
     for (std::size_t t = 1; t < threads; ++t) {
@@ -185,7 +221,8 @@ Error Kernel::BuildPipeline(const PipelineDesc& desc, VkPipeline& pipeline) cons
   std::vector<VkSpecializationMapEntry> entries{{0, 0, sizeof(std::uint32_t)}};
   std::vector<std::uint32_t> values{local_size};
   for (const SpecConstant& constant : desc.constants) {
-    entries.push_back({constant.id, static_cast<std::uint32_t>(values.size() * sizeof(std::uint32_t)),
+    entries.push_back({constant.id,
+                       static_cast<std::uint32_t>(values.size() * sizeof(std::uint32_t)),
                        sizeof(std::uint32_t)});
     values.push_back(constant.value);
   }
@@ -210,47 +247,69 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
   if (texels) size += kTexelPadding;
   size = (size + 15) / 16 * 16;  // whole texels, for a texel view of the whole buffer
   if (size > max_buffer_bytes)
-    return {ErrorCode::kUnsupported, "the batch needs a " + std::to_string(size) + "-byte buffer for " + binding_names[binding] +
-            " (binding " + std::to_string(binding) + "), more than the " + std::to_string(max_buffer_bytes) +
-            " bytes one storage buffer may hold on " + c->info.name};
+    return {ErrorCode::kUnsupported, "the batch needs a " + std::to_string(size) +
+                                         "-byte buffer for " + binding_names[binding] +
+                                         " (binding " + std::to_string(binding) +
+                                         "), more than the " + std::to_string(max_buffer_bytes) +
+                                         " bytes one storage buffer may hold on " + c->info.name};
   if (b.size >= size) return {};
-  // llvmpipe compiles a variant of the kernel for each "static state" of its texel buffers, and
-  // that state depends on the buffer's byte size: whether it is a power of two (pot_width) and
-  // whether its bits 8-15 are zero (lavapipe's buffer view size read as a texture's last_level).
-  // Measured: a crowd of 3 after one of 2 paid an 8 s compile inside Solve. A texel buffer is
-  // therefore a multiple of 64 KiB that is not a power of two, so that every size has the state
-  // of the warm-up dispatch at creation (up to the device's maximum).
-  if (texels) {
-    constexpr std::uint64_t kStep = 64 << 10;
-    std::uint64_t steps = std::max<std::uint64_t>((size + kStep - 1) / kStep, 3);
-    if (std::has_single_bit(steps)) ++steps;
-    if (steps * kStep <= device_max_bytes) size = steps * kStep;
-  }
+  if (texels) size = TexelBufferSize(size, device_max_bytes);
   if (b.buffer != VK_NULL_HANDLE) {
-    if (b.texels != VK_NULL_HANDLE) vkDestroyBufferView(c->device, b.texels, nullptr);
-    vkDestroyBuffer(c->device, b.buffer, nullptr);
-    vkFreeMemory(c->device, b.memory, nullptr);
+    DestroyBuffer(b);
     b = {};
   }
+  if (Error e = CreateBuffer(binding, size, readback, b)) return e;
+  if (Error e = MapBuffer(b)) return e;
+  b.size = size;
+  return WriteDescriptors(binding, b);
+}
+
+void Kernel::DestroyBuffer(const Buffer& b) const {
+  if (b.texels != VK_NULL_HANDLE) vkDestroyBufferView(c->device, b.texels, nullptr);
+  if (b.buffer != VK_NULL_HANDLE) vkDestroyBuffer(c->device, b.buffer, nullptr);
+  if (b.memory != VK_NULL_HANDLE) vkFreeMemory(c->device, b.memory, nullptr);
+}
+
+Error Kernel::CreateBuffer(std::uint32_t binding, std::uint64_t size, bool readback,
+                           Buffer& b) const {
+  const bool texels = (texel_bindings >> binding & 1u) != 0;
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   info.size = size;
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-               (texels ? VkBufferUsageFlags{VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT} : VkBufferUsageFlags{0});
+               (texels ? VkBufferUsageFlags{VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT}
+                       : VkBufferUsageFlags{0});
   VkResult r = vkCreateBuffer(c->device, &info, nullptr, &b.buffer);
   if (r != VK_SUCCESS)
-    return VkError("vkCreateBuffer of " + std::to_string(size) + " bytes for " + binding_names[binding] + " failed", r);
+    return VkError("vkCreateBuffer of " + std::to_string(size) + " bytes for " +
+                       binding_names[binding] + " failed",
+                   r);
   VkMemoryRequirements needs;
   vkGetBufferMemoryRequirements(c->device, b.buffer, &needs);
-  // Memory types in order of preference; a type whose heap is too small is skipped, and an
-  // allocation that fails moves on to the next (a discrete GPU without resizable BAR has a
-  // device-local host-visible heap of only 256 MiB). Results are read back from host-cached
-  // memory where there is some: reading write-combined memory is slow.
-  const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
-                                     VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-  const VkMemoryPropertyFlags preferences[] = {
-      readback ? host | VK_MEMORY_PROPERTY_HOST_CACHED_BIT : host | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
-      host};
-  r = VK_ERROR_OUT_OF_DEVICE_MEMORY;
+  r = AllocateMemory(needs, readback, b.memory);
+  if (r != VK_SUCCESS) {
+    vkDestroyBuffer(c->device, b.buffer, nullptr);
+    b = {};
+    return VkError("out of memory: no host-visible coherent memory of " +
+                       std::to_string(needs.size) + " bytes for " + binding_names[binding] +
+                       " on " + c->info.name,
+                   r);
+  }
+  return {};
+}
+
+// Memory types in order of preference; a type whose heap is too small is skipped, and an
+// allocation that fails moves on to the next (a discrete GPU without resizable BAR has a
+// device-local host-visible heap of only 256 MiB). Results are read back from host-cached
+// memory where there is some: reading write-combined memory is slow.
+VkResult Kernel::AllocateMemory(const VkMemoryRequirements& needs, bool readback,
+                                VkDeviceMemory& memory) const {
+  const VkMemoryPropertyFlags host =
+      VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  const VkMemoryPropertyFlags preferences[] = {readback
+                                                   ? host | VK_MEMORY_PROPERTY_HOST_CACHED_BIT
+                                                   : host | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                                               host};
+  VkResult r = VK_ERROR_OUT_OF_DEVICE_MEMORY;
   for (const VkMemoryPropertyFlags wanted : preferences) {
     for (std::uint32_t i = 0; i < c->memory.memoryTypeCount && r != VK_SUCCESS; ++i) {
       const VkMemoryType& type = c->memory.memoryTypes[i];
@@ -260,20 +319,21 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
       VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
       alloc.allocationSize = needs.size;
       alloc.memoryTypeIndex = i;
-      r = vkAllocateMemory(c->device, &alloc, nullptr, &b.memory);
+      r = vkAllocateMemory(c->device, &alloc, nullptr, &memory);
     }
     if (r == VK_SUCCESS) break;
   }
-  if (r != VK_SUCCESS) {
-    vkDestroyBuffer(c->device, b.buffer, nullptr);
-    b = {};
-    return VkError("out of memory: no host-visible coherent memory of " + std::to_string(needs.size) +
-                   " bytes for " + binding_names[binding] + " on " + c->info.name, r);
-  }
-  r = vkBindBufferMemory(c->device, b.buffer, b.memory, 0);
+  return r;
+}
+
+Error Kernel::MapBuffer(Buffer& b) const {
+  VkResult r = vkBindBufferMemory(c->device, b.buffer, b.memory, 0);
   if (r == VK_SUCCESS) r = vkMapMemory(c->device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped);
   if (r != VK_SUCCESS) return VkError("binding or mapping a buffer failed", r);
-  b.size = size;
+  return {};
+}
+
+Error Kernel::WriteDescriptors(std::uint32_t binding, Buffer& b) const {
   const VkDescriptorBufferInfo buffer_info{b.buffer, 0, VK_WHOLE_SIZE};
   VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
   write.dstSet = set;
@@ -282,21 +342,21 @@ Error Kernel::Reserve(std::uint32_t binding, std::uint64_t size, bool readback) 
   write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   write.pBufferInfo = &buffer_info;
   vkUpdateDescriptorSets(c->device, 1, &write, 0, nullptr);
-  if (texels) {
-    VkBufferViewCreateInfo view{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
-    view.buffer = b.buffer;
-    view.format = VK_FORMAT_R32G32B32A32_UINT;
-    view.range = VK_WHOLE_SIZE;
-    r = vkCreateBufferView(c->device, &view, nullptr, &b.texels);
-    if (r != VK_SUCCESS) return VkError("vkCreateBufferView failed for " + std::string(binding_names[binding]), r);
-    VkWriteDescriptorSet texel_write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    texel_write.dstSet = set;
-    texel_write.dstBinding = kTexelBinding + binding;
-    texel_write.descriptorCount = 1;
-    texel_write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
-    texel_write.pTexelBufferView = &b.texels;
-    vkUpdateDescriptorSets(c->device, 1, &texel_write, 0, nullptr);
-  }
+  if ((texel_bindings >> binding & 1u) == 0) return {};
+  VkBufferViewCreateInfo view{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  view.buffer = b.buffer;
+  view.format = VK_FORMAT_R32G32B32A32_UINT;
+  view.range = VK_WHOLE_SIZE;
+  const VkResult r = vkCreateBufferView(c->device, &view, nullptr, &b.texels);
+  if (r != VK_SUCCESS)
+    return VkError("vkCreateBufferView failed for " + std::string(binding_names[binding]), r);
+  VkWriteDescriptorSet texel_write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  texel_write.dstSet = set;
+  texel_write.dstBinding = kTexelBinding + binding;
+  texel_write.descriptorCount = 1;
+  texel_write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+  texel_write.pTexelBufferView = &b.texels;
+  vkUpdateDescriptorSets(c->device, 1, &texel_write, 0, nullptr);
   return {};
 }
 

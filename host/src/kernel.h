@@ -43,7 +43,7 @@ struct KernelDesc {
   std::span<const char* const> bindings;
   std::uint32_t texel_bindings = 0;  // bit b: binding b is also a texel buffer (kTexelBinding)
   std::uint32_t push_constant_bytes = 0;
-  std::uint32_t local_size = 64;     // specialization constant 0
+  std::uint32_t local_size = 64;       // specialization constant 0
   std::uint64_t max_buffer_bytes = 0;  // 0: the device's maxStorageBufferRange, <= 256 MiB
 };
 
@@ -104,7 +104,7 @@ class Kernel {
   }
 
   std::uint64_t max_buffer_bytes = 0;
-  std::uint64_t max_invocations = 0;  // per Run: maxComputeWorkGroupCount[0] * local_size
+  std::uint64_t max_invocations = 0;   // per Run: maxComputeWorkGroupCount[0] * local_size
   std::uint64_t device_max_bytes = 0;  // the device's limit (max_buffer_bytes: the caller's)
 
  private:
@@ -119,8 +119,17 @@ class Kernel {
   Context::Impl* c = nullptr;
   std::uint32_t binding_count = 0, push_constant_bytes = 0, local_size = 0, texel_bindings = 0;
   std::vector<const char*> binding_names;
+  // The stages of Create, in order. Sets max_buffer_bytes (0: the device's), device_max_bytes
+  // and max_invocations from the device's limits.
+  void SetLimits(std::uint64_t wanted_max_buffer_bytes);
+  // The descriptor set layout (a texel binding twice) and the pipeline layout.
+  Error CreateLayouts();
   Error BuildPipelines(std::span<const PipelineDesc> descs);
   Error BuildPipeline(const PipelineDesc& desc, VkPipeline& pipeline) const;
+  // The descriptor pool and its one set.
+  Error CreateDescriptorSet();
+  // The command pool, its one command buffer and the fence.
+  Error CreateCommandBuffer();
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
   std::vector<VkPipeline> pipelines;
@@ -130,6 +139,17 @@ class Kernel {
   VkCommandBuffer command_buffer = VK_NULL_HANDLE;
   VkFence fence = VK_NULL_HANDLE;
   std::vector<Buffer> buffers;
+  // The stages of Reserve. Destroys what b holds (each handle that is not null).
+  void DestroyBuffer(const Buffer& b) const;
+  // Creates b's buffer of `size` bytes for `binding` and its memory; on failure b holds nothing.
+  Error CreateBuffer(std::uint32_t binding, std::uint64_t size, bool readback, Buffer& b) const;
+  // Allocates memory of the first type that suits `needs` (host-cached first for `readback`).
+  VkResult AllocateMemory(const VkMemoryRequirements& needs, bool readback,
+                          VkDeviceMemory& memory) const;
+  // Binds b's memory to its buffer and maps it whole.
+  Error MapBuffer(Buffer& b) const;
+  // Points the descriptor set's `binding` at b, and its texel binding at a new view of b.
+  Error WriteDescriptors(std::uint32_t binding, Buffer& b) const;
   // Set when a submitted dispatch could not be waited for: the command buffer and the buffers
   // may still be in use, so the kernel refuses further work.
   std::string broken;

@@ -14,9 +14,10 @@ TEST_CASE("DefaultChainIsValid", "[edge]") {
   // A Chain made with {} is a valid job: two joints from joint 0, the tip as effector, unit
   // rotations, full IK weight; only the joints and the target need setting.
   const glm::quat unit(1.0f, 0.0f, 0.0f, 0.0f);
-  const std::vector<crowdik::Joint> joints{{glm::vec3(0.0f), unit, 0.0f, CROWDIK_NO_LIMIT},
-                                           {glm::vec3(1.0f, 0.0f, 0.0f), unit, 0.0f, CROWDIK_NO_LIMIT},
-                                           {glm::vec3(2.0f, 0.0f, 0.0f), unit, 0.0f, CROWDIK_NO_LIMIT}};
+  const std::vector<crowdik::Joint> joints{
+      {glm::vec3(0.0f), unit, 0.0f, CROWDIK_NO_LIMIT},
+      {glm::vec3(1.0f, 0.0f, 0.0f), unit, 0.0f, CROWDIK_NO_LIMIT},
+      {glm::vec3(2.0f, 0.0f, 0.0f), unit, 0.0f, CROWDIK_NO_LIMIT}};
   crowdik::Chain chain;
   chain.joint_count = 3;
   chain.effector = 2;
@@ -237,16 +238,19 @@ TEST_CASE("Joints past a mid-chain effector stay rigid at a partial IK weight", 
     c.ik_weight = 0.5f;
     c.orientation_weight = 1.0f;
     set.joints[1].orientation_weight = 1.0f;
-    c.target_rotation_ws = glm::normalize(glm::angleAxis(std::numbers::pi_v<float>, rng.Direction()) * r);
+    c.target_rotation_ws =
+        glm::normalize(glm::angleAxis(std::numbers::pi_v<float>, rng.Direction()) * r);
     const Output out = SolveSet(set);
     const JointPose* o = out.poses.data();
     const glm::quat move = o[1].rotation_ws * glm::conjugate(set.joints[1].rotation_ws);
     for (std::uint32_t j = 2; j < 4; ++j) {
-      const glm::vec3 rigid = o[1].position_ws + move * (set.joints[j].position_ws - set.joints[1].position_ws);
+      const glm::vec3 rigid =
+          o[1].position_ws + move * (set.joints[j].position_ws - set.joints[1].position_ws);
       const float off = glm::length(o[j].position_ws - rigid);
       const float turn = QuatDifference(o[j].rotation_ws, move * set.joints[j].rotation_ws);
       if (!(off <= 1e-4f) || !(turn <= 1e-4f))
-        violations.Add("case ", k, " joint ", j, ": ", off, " m from its rigid place, rotation off by ", turn);
+        violations.Add("case ", k, " joint ", j, ": ", off,
+                       " m from its rigid place, rotation off by ", turn);
     }
   }
   REQUIRE_NONE(violations);
@@ -277,7 +281,8 @@ TEST_CASE("REACHED and UNREACHABLE exclude each other", "[edge]") {
   for (const BatchKind kind : kBatchKinds) {
     const Solved s = SolveRandom(kind);
     for (const ChainStatus& st : s.out.statuses)
-      REQUIRE_FALSE((IsFlagged(st, CROWDIK_STATUS_REACHED) && IsFlagged(st, CROWDIK_STATUS_UNREACHABLE)));
+      REQUIRE_FALSE(
+          (IsFlagged(st, CROWDIK_STATUS_REACHED) && IsFlagged(st, CROWDIK_STATUS_UNREACHABLE)));
   }
 }
 

@@ -98,8 +98,8 @@ void CheckLimitedChains(bool hinges) {
         const float angle = std::atan2(sign * glm::length(across), glm::dot(u, ref));
         const HingeRange& r = ranges[in[i].limit];
         if (!(angle >= r.min_angle - 1e-4f) || !(angle <= r.max_angle + 1e-4f))
-          violations.Add("chain ", ci, " joint ", i, ": bend ", angle / kDegree,
-                         " deg, range [", r.min_angle / kDegree, ", ", r.max_angle / kDegree, "]");
+          violations.Add("chain ", ci, " joint ", i, ": bend ", angle / kDegree, " deg, range [",
+                         r.min_angle / kDegree, ", ", r.max_angle / kDegree, "]");
       } else {
         const float angle = AngleBetween(u, axis);
         if (!(angle <= cones[in[i].limit] + 1e-4f))
@@ -181,8 +181,8 @@ TEST_CASE("A hinge clamps to the nearer end of its range", "[limits]") {
 
 TEST_CASE("FullTurnHinge constrains nothing", "[edge][limits]") {
   const float pi = std::numbers::pi_v<float>;
-  for (const auto& [lo, hi] : {std::pair{0.0f, 2.0f * pi}, std::pair{-pi, pi},
-                               std::pair{-0.1f, 2.0f * pi - 0.1f}}) {
+  for (const auto& [lo, hi] :
+       {std::pair{0.0f, 2.0f * pi}, std::pair{-pi, pi}, std::pair{-0.1f, 2.0f * pi - 0.1f}}) {
     CAPTURE(lo, hi);
     // In the z = 0 plane about the z axis: every in-plane target is allowed.
     ChainSet set = OneChain({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {0.3f, 1.5f, 0.0f});
@@ -225,8 +225,8 @@ TEST_CASE("A zero-width or tiny hinge range locks the joint", "[edge][limits]") 
     for (const float width : {0.0f, 1e-8f, 1e-6f, 1e-3f}) {
       CAPTURE(width);
       ChainSet set = OneChain({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {1.2f, 0.3f, 0.4f});
-      set.limits.push_back(crowdik::HingeLimit({0, 0, 1}, {1, 0, 0}, 90.0f * kDegree,
-                                               90.0f * kDegree + width));
+      set.limits.push_back(
+          crowdik::HingeLimit({0, 0, 1}, {1, 0, 0}, 90.0f * kDegree, 90.0f * kDegree + width));
       set.joints[1].limit = 0;
       const Output out = SolveSet(set);
       const glm::vec3 u = glm::normalize(out.poses[2].position_ws - out.poses[1].position_ws);

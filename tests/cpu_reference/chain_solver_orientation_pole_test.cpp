@@ -134,11 +134,13 @@ TEST_CASE("Each bone's rotation carries its input direction onto its output one,
     const JointPose* o = OutputOf(out, c);
     const glm::dvec3 a = glm::normalize(glm::dvec3(in[1].position_ws - in[0].position_ws));
     const glm::dvec3 b = glm::normalize(glm::dvec3(o[1].position_ws - o[0].position_ws));
-    const glm::dquat swing = glm::dquat(o[0].rotation_ws) * glm::conjugate(glm::dquat(in[0].rotation_ws));
+    const glm::dquat swing =
+        glm::dquat(o[0].rotation_ws) * glm::conjugate(glm::dquat(in[0].rotation_ws));
     const double error = glm::length(swing * a - b);
     near_half_turn += glm::dot(a, b) < std::cos(179.0 * std::numbers::pi / 180.0);
     worst = std::max(worst, error);
-    if (!(error <= 1e-5)) violations.Add("chain ", ci, ": swing carries the bone ", error, " off its new direction");
+    if (!(error <= 1e-5))
+      violations.Add("chain ", ci, ": swing carries the bone ", error, " off its new direction");
   }
   std::printf("half turns: %zu of %zu bones turned by 179-180 degrees, worst |swing(a) - b| %.3g\n",
               near_half_turn, set.chains.size(), worst);

@@ -9,7 +9,6 @@
 
 #include <catch2/catch.hpp>
 
-#include "../test_support.h"
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -20,6 +19,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "../test_support.h"
 
 using namespace crowdik::test;
 

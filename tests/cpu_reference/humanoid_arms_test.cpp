@@ -7,10 +7,9 @@
 #include <glm/geometric.hpp>
 #include <vector>
 
-TEST_CASE("Arms with target weight 0 keep the animation's forward kinematics",
-          "[humanoid][arms]") {
+TEST_CASE("Arms with target weight 0 keep the animation's forward kinematics", "[humanoid][arms]") {
   const Terrain t = CourseTerrain(0.02f);
-  const Rig rig = RigFor(t);
+  const Rig rig = DefaultHumanoidRig();
   CrowdDesc desc;
   desc.count = 16;
   desc.seed = 77;
@@ -30,19 +29,22 @@ TEST_CASE("Arms with target weight 0 keep the animation's forward kinematics",
       // Every joint hanging from the sub-base outside the spine: the arms and clavicles.
       for (std::uint32_t j = 1; j < joints; ++j) {
         const RigJoint& joint = rig.joints[j];
-        const bool arm = joint.chain != CROWDIK_NO_CHAIN && rig.chains[joint.chain].role == CROWDIK_ROLE_ARM;
+        const bool arm =
+            joint.chain != CROWDIK_NO_CHAIN && rig.chains[joint.chain].role == CROWDIK_ROLE_ARM;
         if (!arm && j != JointId("clavicle_l") && j != JointId("clavicle_r")) continue;
         const JointPose& parent = s.poses[h * joints + joint.parent];
         const JointPose& pose = s.poses[h * joints + j];
         const glm::quat q = parent.rotation_ws * f.locals[h * joints + j];
-        const glm::vec3 p = parent.position_ws + parent.rotation_ws * (joint.offset_ls * f.humanoids[h].scale);
+        const glm::vec3 p =
+            parent.position_ws + parent.rotation_ws * (joint.offset_ls * f.humanoids[h].scale);
         worst_position = std::max(worst_position, glm::length(pose.position_ws - p));
         worst_rotation = std::max(worst_rotation, QuatDifference(pose.rotation_ws, q));
       }
     }
   }
-  std::printf("unweighted arms vs forward kinematics: largest position difference %.3g m, rotation %.3g\n",
-              static_cast<double>(worst_position), static_cast<double>(worst_rotation));
+  std::printf(
+      "unweighted arms vs forward kinematics: largest position difference %.3g m, rotation %.3g\n",
+      static_cast<double>(worst_position), static_cast<double>(worst_rotation));
   CHECK(worst_position <= 1e-5f);
   CHECK(worst_rotation <= 1e-5f);
 }
@@ -52,8 +54,8 @@ TEST_CASE("An arm target beyond reach pulls the chest toward it, more with more 
   const Terrain t = PlaneTerrain(4.0f, 2.0f, 0.05f);
   const Rig& base = DefaultHumanoidRig();
   const std::uint32_t arm_l = ChainOf("arm_l"), chest = JointId("chest"), hand = JointId("hand_l");
-  const Frame rest = Animate(RigFor(t), t, {StandingWalker({1.5f, 0.0f})}, 0.0f, 0.0f);
-  const Solved unpulled = Solve(RigFor(t), t, rest);
+  const Frame rest = Animate(DefaultHumanoidRig(), t, {StandingWalker({1.5f, 0.0f})}, 0.0f, 0.0f);
+  const Solved unpulled = Solve(DefaultHumanoidRig(), t, rest);
   const glm::vec3 chest0 = PoseOf(unpulled, 0, chest).position_ws;
   // 1.2 m ahead of the left shoulder (+x forward, -z left for heading 0): out of the arm's reach.
   const glm::vec3 shoulder = PoseOf(unpulled, 0, JointId("upperarm_l")).position_ws;
@@ -64,7 +66,7 @@ TEST_CASE("An arm target beyond reach pulls the chest toward it, more with more 
   };
   float previous_along = 0.0f;
   for (const Pull pull : {Pull{0.5f, 0.5f}, Pull{0.5f, 1.0f}, Pull{2.0f, 1.0f}}) {
-    Rig rig = RigFor(t, base);
+    Rig rig = base;
     rig.chains[arm_l].weight = pull.rig_weight;
     Frame f = rest;
     f.targets[arm_l].position_ws = goal;

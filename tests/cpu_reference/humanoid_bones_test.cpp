@@ -10,7 +10,7 @@
 
 TEST_CASE("Every bone keeps its rest length times the scale", "[humanoid][bones]") {
   const Terrain t = CourseTerrain(0.02f);
-  const Rig rig = RigFor(t);
+  const Rig rig = DefaultHumanoidRig();
   CrowdDesc desc;
   desc.count = 48;
   desc.seed = 5;

@@ -42,14 +42,15 @@ TEST_CASE("A platform under one foot folds that leg, knee forward, up to max_ste
   const Rig& base = DefaultHumanoidRig();
   const Terrain flat = PlaneTerrain(4.0f, 2.0f, 0.01f);
   const Walker walker = StandingWalker({1.5f, 0.0f});
-  const Frame f = Animate(RigFor(flat), flat, {walker}, 0.0f, 0.0f);
+  const Frame f = Animate(DefaultHumanoidRig(), flat, {walker}, 0.0f, 0.0f);
   const std::uint32_t leg_l = ChainOf("leg_l"), leg_r = ChainOf("leg_r");
   const HumanoidTarget target = f.targets[leg_l];
   REQUIRE(target.position_ws.y == Approx(0.08).margin(1e-6));  // planted: no lift at time 0
   const float max_step = base.info.max_step * walker.scale;
   const float platform = GENERATE(0.15f, 0.3f, 0.44f, 0.6f);
-  const Terrain t = WithBox(flat, target.position_ws.x, target.position_ws.z, 0.3f, 0.06f, platform);
-  const Rig rig = RigFor(t);
+  const Terrain t =
+      WithBox(flat, target.position_ws.x, target.position_ws.z, 0.3f, 0.06f, platform);
+  const Rig rig = DefaultHumanoidRig();
   const Solved s = Solve(rig, t, f);
   const HumanoidStatus& status = s.statuses[0];
   const float offset = status.state.foot_offset[leg_l];
@@ -95,17 +96,19 @@ TEST_CASE("A platform under one foot folds that leg, knee forward, up to max_ste
   CHECK((status.flags & CROWDIK_HUMANOID_OFF_TERRAIN) == 0);
 }
 
-TEST_CASE("Each foot's floor says where its animation has the ground: a lifted foot keeps its lift above it",
-          "[humanoid][grounding]") {
+TEST_CASE(
+    "Each foot's floor says where its animation has the ground: a lifted foot keeps its lift above "
+    "it",
+    "[humanoid][grounding]") {
   const Terrain flat = PlaneTerrain(4.0f, 2.0f, 0.01f);
   const Walker walker = StandingWalker({1.5f, 0.0f});
-  Frame f = Animate(RigFor(flat), flat, {walker}, 0.0f, 0.0f);
+  Frame f = Animate(DefaultHumanoidRig(), flat, {walker}, 0.0f, 0.0f);
   const char* side = GENERATE("leg_l", "leg_r");
   const std::uint32_t leg = ChainOf(side), other = 1u - leg;
   const float box = 0.15f, lift = 0.05f;
   glm::vec3& target = f.targets[leg].position_ws;
   const Terrain t = WithBox(flat, target.x + 0.06f, target.z, 0.3f, 0.06f, box);
-  const Rig rig = RigFor(t);
+  const Rig rig = DefaultHumanoidRig();
   REQUIRE(f.humanoids[0].floor_y[leg] == 0.0f);
   target.y += lift;  // the animation lifts the foot 5 cm above its floor
   // A walk made on flat ground: grounding carries the lift onto the box.
@@ -115,14 +118,16 @@ TEST_CASE("Each foot's floor says where its animation has the ground: a lifted f
   f.humanoids[0].floor_y[leg] = box;
   target.y += box;
   const Solved knows_box = Solve(rig, t, f);
-  const glm::vec3 ankle = PoseOf(knows_box, 0, rig.chains[leg].joint[rig.chains[leg].effector]).position_ws;
-  std::printf("%s lifted over a %.2f m box: offset %.6f m with the flat floor, %.6f m with the "
-              "box as its floor, ankle %.6f m from its target, sole %.6f m above the box\n",
-              side, static_cast<double>(box),
-              static_cast<double>(on_flat.statuses[0].state.foot_offset[leg]),
-              static_cast<double>(knows_box.statuses[0].state.foot_offset[leg]),
-              static_cast<double>(glm::length(ankle - target)),
-              static_cast<double>(SoleClearance(rig, t, knows_box, 0, leg, walker.scale)));
+  const glm::vec3 ankle =
+      PoseOf(knows_box, 0, rig.chains[leg].joint[rig.chains[leg].effector]).position_ws;
+  std::printf(
+      "%s lifted over a %.2f m box: offset %.6f m with the flat floor, %.6f m with the "
+      "box as its floor, ankle %.6f m from its target, sole %.6f m above the box\n",
+      side, static_cast<double>(box),
+      static_cast<double>(on_flat.statuses[0].state.foot_offset[leg]),
+      static_cast<double>(knows_box.statuses[0].state.foot_offset[leg]),
+      static_cast<double>(glm::length(ankle - target)),
+      static_cast<double>(SoleClearance(rig, t, knows_box, 0, leg, walker.scale)));
   CHECK(on_flat.statuses[0].state.foot_offset[leg] == Approx(box).margin(1e-5));
   CHECK(knows_box.statuses[0].state.foot_offset[leg] == Approx(0.0).margin(1e-5));
   CHECK(glm::length(ankle - target) <= rig.chains[leg].tolerance * 1.001f);
@@ -136,52 +141,59 @@ TEST_CASE("Each foot's floor says where its animation has the ground: a lifted f
   }
 }
 
-TEST_CASE("A lifted foot tilts to the ground less the higher it is, not at all from tilt_fade_height",
-          "[humanoid][grounding]") {
+TEST_CASE(
+    "A lifted foot tilts to the ground less the higher it is, not at all from tilt_fade_height",
+    "[humanoid][grounding]") {
   constexpr float kSlope = 20.0f;
   const Terrain t = SlopeTerrain(4.0f, 2.0f, 0.01f, 0.0f, kSlope);
   // The rule at a fade height of 5 cm: lifts up to twice that, which a standing leg reaches.
-  Rig rig = RigFor(t);
+  Rig rig = DefaultHumanoidRig();
   rig.info.tilt_fade_height = 0.05f;
   const float fade = rig.info.tilt_fade_height;
   const float lift = GENERATE_COPY(0.0f, 0.25f * fade, 0.5f * fade, fade, 2.0f * fade);
   // Animated on a level floor at the slope's height under the walker, so that both feet are
   // planted at lift 0: the left one is then lifted.
   const Terrain level = PlaneTerrain(4.0f, 2.0f, 0.01f, 1.5f * std::tan(kSlope * kDegree));
-  Frame f = Animate(RigFor(level), level, {StandingWalker({1.5f, 0.0f})}, 0.0f, 0.0f);
+  Frame f = Animate(DefaultHumanoidRig(), level, {StandingWalker({1.5f, 0.0f})}, 0.0f, 0.0f);
   const std::uint32_t leg_l = ChainOf("leg_l");
   f.targets[leg_l].position_ws.y += lift;
   const Solved s = Solve(rig, t, f);
   const glm::quat foot = PoseOf(s, 0, JointId("foot_l")).rotation_ws;
-  const double tilt = std::acos(std::clamp(static_cast<double>((foot * glm::vec3(0, 1, 0)).y), -1.0, 1.0)) / kDegree;
+  const double tilt =
+      std::acos(std::clamp(static_cast<double>((foot * glm::vec3(0, 1, 0)).y), -1.0, 1.0)) /
+      kDegree;
   // The normal blended toward up by (1 - lift / fade), in double.
   const double w = std::max(1.0 - static_cast<double>(lift) / static_cast<double>(fade), 0.0);
   const double slope = static_cast<double>(kSlope) * std::numbers::pi / 180.0;
-  const double expected = std::atan2(w * std::sin(slope), 1.0 + w * (std::cos(slope) - 1.0)) * 180.0 / std::numbers::pi;
+  const double expected =
+      std::atan2(w * std::sin(slope), 1.0 + w * (std::cos(slope) - 1.0)) * 180.0 / std::numbers::pi;
   std::printf("foot lifted %.4f m on a %.0f degree slope: sole tilt %.4f deg, expected %.4f deg\n",
               static_cast<double>(lift), static_cast<double>(kSlope), tilt, expected);
   CHECK(tilt == Approx(expected).margin(0.01));
   CHECK(SoleClearance(rig, t, s, 0, leg_l, 1.0f) == Approx(lift).margin(1e-3));
 }
 
-TEST_CASE("A step down deeper than the leg: the leg stretches, softened and flagged, the pelvis drops at most max_pelvis_drop",
-          "[humanoid][grounding]") {
+TEST_CASE(
+    "A step down deeper than the leg: the leg stretches, softened and flagged, the pelvis drops at "
+    "most max_pelvis_drop",
+    "[humanoid][grounding]") {
   const Rig& base = DefaultHumanoidRig();
   const Terrain flat = PlaneTerrain(4.0f, 2.0f, 0.01f);
   const float scale = GENERATE(1.0f, 0.9f);
   const Walker walker = StandingWalker({1.5f, 0.0f}, scale);
-  const Frame f = Animate(RigFor(flat), flat, {walker}, 0.0f, 0.0f);
+  const Frame f = Animate(DefaultHumanoidRig(), flat, {walker}, 0.0f, 0.0f);
   const std::uint32_t leg_l = ChainOf("leg_l"), leg_r = ChainOf("leg_r");
   const glm::vec3 target = f.targets[leg_l].position_ws;
   const float depth = 1.5f;
   const Terrain t = WithBox(flat, target.x, target.z, 0.3f, 0.06f, -depth);
-  const Rig rig = RigFor(t);
+  const Rig rig = DefaultHumanoidRig();
   const Solved s = Solve(rig, t, f);
   const HumanoidStatus& status = s.statuses[0];
   const glm::vec3 hip = PoseOf(s, 0, JointId("thigh_l")).position_ws;
   const glm::vec3 ankle = PoseOf(s, 0, JointId("foot_l")).position_ws;
   const float reach = (glm::length(base.joints[JointId("calf_l")].offset_ls) +
-                       glm::length(base.joints[JointId("foot_l")].offset_ls)) * scale;
+                       glm::length(base.joints[JointId("foot_l")].offset_ls)) *
+                      scale;
   const glm::vec3 grounded = target + glm::vec3(0.0f, status.state.foot_offset[leg_l], 0.0f);
   const float off_line = std::acos(std::clamp(
       glm::dot(glm::normalize(ankle - hip), glm::normalize(grounded - hip)), -1.0f, 1.0f));
@@ -195,7 +207,8 @@ TEST_CASE("A step down deeper than the leg: the leg stretches, softened and flag
       static_cast<double>(off_line / kDegree), s.chains[leg_l].flags);
   CHECK(status.state.foot_offset[leg_l] == Approx(-depth).margin(1e-4));
   CHECK(status.state.pelvis_offset == -(base.info.max_pelvis_drop * scale));
-  CHECK(PoseOf(s, 0, 0).position_ws.y == f.humanoids[0].root_position_ws.y + status.state.pelvis_offset);
+  CHECK(PoseOf(s, 0, 0).position_ws.y ==
+        f.humanoids[0].root_position_ws.y + status.state.pelvis_offset);
   // SoftenReach pulls the target in to just short of the reach: flagged, solved toward it.
   CHECK((status.flags & CROWDIK_HUMANOID_FOOT_UNREACHED) != 0);
   const float start = rig.info.soft_reach * reach, w = reach - start;
@@ -219,7 +232,7 @@ TEST_CASE("A step down deeper than the leg: the leg stretches, softened and flag
 TEST_CASE("A humanoid off the terrain's edge is flagged, finite, on the edge height",
           "[humanoid][grounding]") {
   const Terrain t = SlopeTerrain(2.0f, 2.0f, 0.05f, 0.5f, 8.0f);
-  const Rig rig = RigFor(t);
+  const Rig rig = DefaultHumanoidRig();
   const std::vector<Walker> walkers{StandingWalker({1.0f, 0.0f}), StandingWalker({2.6f, 0.0f}),
                                     StandingWalker({40.0f, -30.0f}), StandingWalker({1.0f, 1.05f})};
   const Frame f = Animate(rig, t, walkers, 0.0f, 0.0f);
@@ -251,7 +264,7 @@ TEST_CASE("A heightfield of one cell grounds feet on its plane", "[humanoid][gro
   t.origin_ws = glm::vec3(-2.0f, 0.3f, -2.0f);
   t.cell = 6.0f;
   t.heights = {0.0f, 0.6f, 0.0f, 0.6f};  // a 0.1 slope along x
-  const Rig rig = RigFor(t);
+  const Rig rig = DefaultHumanoidRig();
   const Frame f = Animate(rig, t, {StandingWalker({1.0f, 0.0f})}, 0.0f, 0.0f);
   const Solved s = Solve(rig, t, f);
   CHECK(s.statuses[0].flags == 0);
@@ -260,10 +273,12 @@ TEST_CASE("A heightfield of one cell grounds feet on its plane", "[humanoid][gro
   for (std::uint32_t leg = 0; leg < 2; ++leg) {
     const float clearance = SoleClearance(rig, t, s, 0, leg, 1.0f);
     const RigChain& chain = rig.chains[leg];
-    const glm::vec3 sole_up = PoseOf(s, 0, chain.joint[chain.effector]).rotation_ws * glm::vec3(0, 1, 0);
+    const glm::vec3 sole_up =
+        PoseOf(s, 0, chain.joint[chain.effector]).rotation_ws * glm::vec3(0, 1, 0);
     const float tilt = std::acos(std::clamp(glm::dot(sole_up, normal), -1.0f, 1.0f)) / kDegree;
-    std::printf("one-cell terrain, leg %u: sole clearance %.6f m, sole normal %.4f deg off the ground's\n",
-                leg, static_cast<double>(clearance), static_cast<double>(tilt));
+    std::printf(
+        "one-cell terrain, leg %u: sole clearance %.6f m, sole normal %.4f deg off the ground's\n",
+        leg, static_cast<double>(clearance), static_cast<double>(tilt));
     CHECK(clearance == Approx(0.0).margin(1e-3));
     CHECK(tilt < 0.5f);
     CHECK((s.chains[leg].flags & CROWDIK_STATUS_REACHED) != 0);

@@ -20,9 +20,8 @@ using nlohmann::json;
 // ---- Rig JSON ---------------------------------------------------------------------------------
 
 std::string DefaultRigText() {
-  const std::filesystem::path path =
-      std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "cpu_reference" / "rigs" /
-      "humanoid.json";
+  const std::filesystem::path path = std::filesystem::path(__FILE__).parent_path() / ".." / ".." /
+                                     "cpu_reference" / "rigs" / "humanoid.json";
   std::ifstream in(path);
   REQUIRE(in.good());
   std::stringstream text;
@@ -97,7 +96,8 @@ TEST_CASE("The default humanoid rig has 22 joints and the 5 chains in solve orde
   Rig loaded;
   REQUIRE_FALSE(LoadRig(DefaultRigText(), loaded));
   CHECK(loaded.joints.size() == rig.joints.size());
-  CHECK(std::memcmp(loaded.chains.data(), rig.chains.data(), rig.chains.size() * sizeof(RigChain)) == 0);
+  CHECK(std::memcmp(loaded.chains.data(), rig.chains.data(),
+                    rig.chains.size() * sizeof(RigChain)) == 0);
 }
 
 TEST_CASE("LoadRig refuses a rig whose chains iterate past the kernels' loop budget",
@@ -198,7 +198,8 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
     RequireRefused(text, {"iterations", "twice"});
   }
   SECTION("iterations that are no whole number in range") {
-    for (const json& bad : {json(4294967296ull), json(1e19), json(2.9), json(-1), json(1025), json("8")}) {
+    for (const json& bad :
+         {json(4294967296ull), json(1e19), json(2.9), json(-1), json(1025), json("8")}) {
       INFO("iterations " << bad.dump());
       ChainNamed(doc, "leg_l")["iterations"] = bad;
       RequireRefused(doc.dump(), {"leg_l", "iterations", "whole number"});
@@ -219,7 +220,8 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
   }
   SECTION("a document nested a million levels deep") {
     std::string text = doc.dump();
-    text.insert(text.size() - 1, ",\"deep\":" + std::string(1000000, '[') + std::string(1000000, ']'));
+    text.insert(text.size() - 1,
+                ",\"deep\":" + std::string(1000000, '[') + std::string(1000000, ']'));
     RequireRefused(text, {"nests deeper"});
   }
   SECTION("a file of more than 16 MiB") {
@@ -234,11 +236,12 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
   }
 }
 
-TEST_CASE("A rig edited through the API is checked on every solve, the field named", "[humanoid][rig]") {
+TEST_CASE("A rig edited through the API is checked on every solve, the field named",
+          "[humanoid][rig]") {
   // Rig's fields are public: each edit below would reach an index out of range or a silently
   // wrong solve if the solvers trusted the struct.
   const Terrain flat = PlaneTerrain(4.0f, 2.0f, 0.05f);
-  const Frame f = Animate(RigFor(flat), flat, {StandingWalker({1.5f, 0.0f})}, 0.0f, 0.0f);
+  const Frame f = Animate(DefaultHumanoidRig(), flat, {StandingWalker({1.5f, 0.0f})}, 0.0f, 0.0f);
   struct Edit {
     const char* name;
     std::function<void(Rig&)> apply;
@@ -262,13 +265,14 @@ TEST_CASE("A rig edited through the API is checked on every solve, the field nam
       {"a NaN tolerance", [=](Rig& r) { r.chains[leg_l].tolerance = kNaN; }, "tolerance"},
       {"a NaN pole", [=](Rig& r) { r.chains[leg_l].pole_ms.x = kNaN; }, "pole"},
       {"a joint claiming a chain", [](Rig& r) { r.joints[6].chain = 2; }, "chain 'spine'"},
-      {"a NaN max_offset_speed", [](Rig& r) { r.info.max_offset_speed = kNaN; }, "max_offset_speed"},
+      {"a NaN max_offset_speed", [](Rig& r) { r.info.max_offset_speed = kNaN; },
+       "max_offset_speed"},
       {"soft_reach 2", [](Rig& r) { r.info.soft_reach = 2.0f; }, "soft_reach"},
       {"a NaN offset", [](Rig& r) { r.joints[3].offset_ls.y = kNaN; }, "joint 'chest'"},
   };
   for (const Edit& edit : edits) {
     INFO(edit.name);
-    Rig rig = RigFor(flat);
+    Rig rig = DefaultHumanoidRig();
     edit.apply(rig);
     const Error checked = ValidateRig(rig);
     INFO("ValidateRig said: " << checked.message);
@@ -282,5 +286,5 @@ TEST_CASE("A rig edited through the API is checked on every solve, the field nam
     CHECK(error.code == ErrorCode::kInvalidInput);
     CHECK(error.message == "rig: " + checked.message);
   }
-  CHECK_FALSE(ValidateRig(RigFor(flat)));
+  CHECK_FALSE(ValidateRig(DefaultHumanoidRig()));
 }

@@ -5,17 +5,17 @@
 #pragma once
 
 #include <crowdik/crowd.h>
-#include <crowdik/humanoid.h>
+#include <crowdik/humanoid_solver.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
 
-#include "../test_support.h"
 #include <cstdint>
 #include <glm/gtc/quaternion.hpp>
 #include <limits>
 #include <numbers>
 #include <vector>
+#include "../test_support.h"
 
 using namespace crowdik::test;
 
@@ -40,13 +40,6 @@ struct Solved {
   std::vector<ChainStatus> chains;
   std::vector<HumanoidStatus> statuses;
 };
-
-// A rig with the terrain's grid applied, as a batch needs it.
-inline Rig RigFor(const Terrain& terrain, const Rig& base = DefaultHumanoidRig()) {
-  Rig rig = base;
-  terrain.Apply(rig.info);
-  return rig;
-}
 
 inline Frame Animate(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                      float time, float dt) {
@@ -94,9 +87,9 @@ inline const JointPose& PoseOf(const Solved& s, std::size_t humanoid, std::uint3
   return s.poses[humanoid * DefaultHumanoidRig().joints.size() + joint];
 }
 
-inline float Ground(const Rig& rig, const Terrain& t, glm::vec3 p) {
+inline float Ground(const Terrain& t, glm::vec3 p) {
   bool outside = false;
-  return TerrainHeight(rig.info, t.heights, p.x, p.z, outside);
+  return TerrainHeight(t, p.x, p.z, outside);
 }
 
 // The sole points (heel, toe) of leg chain c under the output foot pose.
@@ -113,7 +106,7 @@ inline float SoleClearance(const Rig& rig, const Terrain& t, const Solved& s, st
                            std::uint32_t c, float scale) {
   glm::vec3 heel, toe;
   SolePoints(rig, s, h, c, scale, heel, toe);
-  return std::min(heel.y - Ground(rig, t, heel), toe.y - Ground(rig, t, toe));
+  return std::min(heel.y - Ground(t, heel), toe.y - Ground(t, toe));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // sanitizer report stops the fuzzer.
 #include "fuzz_input.h"
 
+#include <crowdik/chain_solver.h>
 #include <crowdik/compare.h>
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
@@ -60,10 +61,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const Error cpu_error = cpu::Solve(set.Batch(), {cpu_poses, cpu_statuses}, 1);
   const Error vk_error = solver->Solve(set.Batch(), {vk_poses, vk_statuses});
   if (fuzz::BothRefused(cpu_error, vk_error)) return 0;  // with the batch's sentence
-  const OutputDifference diff = CompareOutputs(set.Batch(), {cpu_poses, cpu_statuses}, {vk_poses, vk_statuses});
+  const OutputDifference diff =
+      CompareOutputs(set.Batch(), {cpu_poses, cpu_statuses}, {vk_poses, vk_statuses});
   if (!diff.BitIdentical()) {
-    std::fprintf(stderr, "%zu of %zu chains differ (chain %zu by %g m)\n", diff.chains_differing, diff.chains,
-                 diff.worst_chain, static_cast<double>(diff.max_position));
+    std::fprintf(stderr, "%zu of %zu chains differ (chain %zu by %g m)\n", diff.chains_differing,
+                 diff.chains, diff.worst_chain, static_cast<double>(diff.max_position));
     std::abort();
   }
   return 0;

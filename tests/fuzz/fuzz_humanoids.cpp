@@ -4,6 +4,7 @@
 #include "fuzz_input.h"
 
 #include <crowdik/crowd.h>
+#include <crowdik/humanoid_solver.h>
 #include <crowdik/vk.h>
 
 #include <cstdio>
@@ -29,7 +30,6 @@ bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   rig = DefaultHumanoidRig();
   terrain = StairsTerrain(6.0f, 4.0f, 0.05f, 1.0f, 6, 0.15f, 0.3f);
-  terrain.Apply(rig.info);
   std::unique_ptr<vk::Context> owned_context;
   Error error = vk::Context::Create({}, owned_context);
   context = owned_context.release();
@@ -37,10 +37,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     vk::HumanoidSolverDesc desc;
     desc.poison_outputs = true;  // an output the kernel missed shows as NaN bits
     std::unique_ptr<vk::HumanoidSolver> owned_solver;
-    error = vk::HumanoidSolver::Create(*context, rig, desc, owned_solver);
+    error = vk::HumanoidSolver::Create(*context, rig, terrain, desc, owned_solver);
     solver = owned_solver.release();
   }
-  if (solver) error = solver->SetTerrain(terrain);
   fuzz::RequireSolver(solver != nullptr, "fuzz_humanoids", error);
   return 0;
 }
@@ -61,7 +60,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::size_t h = 0; h < humanoids.size(); ++h)
     if ((reach >> (h % 8)) & 1)
       for (std::size_t c = 0; c < rig.chains.size(); ++c)
-        if (rig.chains[c].role == CROWDIK_ROLE_ARM) targets[h * rig.chains.size() + c].weight = 1.0f;
+        if (rig.chains[c].role == CROWDIK_ROLE_ARM)
+          targets[h * rig.chains.size() + c].weight = 1.0f;
   in.Damage(std::span(humanoids), 6);
   in.Damage(std::span(locals), 6);
   in.Damage(std::span(targets), 6);
@@ -75,7 +75,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const Error cpu_error = cpu::SolveHumanoids(batch, {cpu_poses, cpu_chains, cpu_statuses}, 1);
   const Error vk_error = solver->Solve(batch, {vk_poses, vk_chains, vk_statuses});
   if (fuzz::BothRefused(cpu_error, vk_error)) return 0;  // with the batch's sentence
-  if (!SameBits(cpu_poses, vk_poses) || !SameBits(cpu_chains, vk_chains) || !SameBits(cpu_statuses, vk_statuses)) {
+  if (!SameBits(cpu_poses, vk_poses) || !SameBits(cpu_chains, vk_chains) ||
+      !SameBits(cpu_statuses, vk_statuses)) {
     std::fprintf(stderr, "CPU and kernel outputs differ for %zu humanoids\n", n);
     std::abort();
   }

@@ -57,7 +57,7 @@ TEST_CASE("Plain FABRIK chains of every length match, in chunks and odd workgrou
           "[equivalence]") {
   auto context = MakeContext();
   vk::ChainSolverDesc solver_desc;
-  solver_desc.local_size = 7;  // a partial last workgroup in every chunk
+  solver_desc.local_size = 7;               // a partial last workgroup in every chunk
   solver_desc.max_buffer_bytes = 64 << 10;  // forces many chunks
   auto solver = MakeSolver(*context, solver_desc);
   RandomChainsDesc desc;
@@ -158,19 +158,22 @@ TEST_CASE("Chains drawn from wide distributions match on every output bit", "[eq
   }
 }
 
-TEST_CASE("Chains solved by kernels built for their shape match on every output bit, beside the generic kernel",
-          "[equivalence]") {
+TEST_CASE(
+    "Chains solved by kernels built for their shape match on every output bit, beside the generic "
+    "kernel",
+    "[equivalence]") {
   // Shaped and generic chains share chunks, SIMD groups of a dispatch never: each shape runs
   // from its own run of the order buffer. Long solves at the cap (tolerance 0) make the shaped
   // 16-joint kernel resume over two dispatches.
   auto context = MakeContext();
   vk::ChainSolverDesc desc;
   desc.poison_outputs = true;
-  desc.local_size = 7;                      // partial workgroups in every run
-  desc.max_buffer_bytes = 2 << 20;          // several chunks
+  desc.local_size = 7;              // partial workgroups in every run
+  desc.max_buffer_bytes = 2 << 20;  // several chunks
   desc.shapes = {{2, 1}, {3, 1}, {3, 2}, {4, 1}, {4, 3}, {8, 7}, {16, 9}};
   auto solver = MakeSolver(*context, desc);
-  std::printf("chain solver with %zu shapes built in %.0f ms\n", desc.shapes.size(), solver->creation_ms());
+  std::printf("chain solver with %zu shapes built in %.0f ms\n", desc.shapes.size(),
+              solver->creation_ms());
   auto shaped = [&](const Chain& c) {
     for (const vk::ChainShape& shape : desc.shapes)
       if (shape.joint_count == c.joint_count && shape.effector == c.effector) return true;

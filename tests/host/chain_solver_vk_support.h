@@ -2,6 +2,7 @@
 // context and solver, output buffers, and the element-by-element comparison with the CPU reference.
 #pragma once
 
+#include <crowdik/chain_solver.h>
 #include <crowdik/compare.h>
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
@@ -54,8 +55,8 @@ inline void RequireEquivalent(const vk::Context& context, const ChainSet& set, c
       "mismatches %zu, flag mismatches %zu; largest differences: position %.9g m, rotation %.9g, "
       "distance %.9g m (worst chain %zu)\n",
       context.device().name.c_str(), context.driver().c_str(), d.chains, set.joints.size(),
-      d.chains_differing, d.iteration_mismatches, d.flag_mismatches, d.max_position,
-      d.max_rotation, d.max_distance, d.worst_chain);
+      d.chains_differing, d.iteration_mismatches, d.flag_mismatches, d.max_position, d.max_rotation,
+      d.max_distance, d.worst_chain);
   if (context.is_lavapipe()) {
     REQUIRE(d.BitIdentical());
   } else {

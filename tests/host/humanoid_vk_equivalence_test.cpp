@@ -11,17 +11,6 @@
 
 namespace {
 
-// Bit for bit on lavapipe; elsewhere within the documented bound, with the same flags.
-void RequireAgreement(const vk::Context& context, const HumanoidDifference& d) {
-  if (context.is_lavapipe()) {
-    REQUIRE(d.BitIdentical());
-  } else {
-    REQUIRE(d.max_position <= kOtherDevicePositionBound);
-    REQUIRE(d.max_rotation <= kOtherDeviceRotationBound);
-    REQUIRE(d.humanoid_flag_mismatches == 0);
-  }
-}
-
 struct Scene {
   const char* name;
   Terrain terrain;
@@ -30,10 +19,11 @@ struct Scene {
 
 }  // namespace
 
-TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on plane, stairs and slope",
-          "[humanoid-equivalence]") {
+TEST_CASE(
+    "The humanoid kernel matches the CPU reference frame after frame on plane, stairs and slope",
+    "[humanoid-equivalence]") {
   auto context = MakeHumanoidContext();
-  auto solver = MakeHumanoidSolver(*context);
+  auto solver = MakeHumanoidSolver(*context, Terrain{});  // SetTerrain per scene below
   constexpr std::uint32_t kHumanoids = 10000;
   constexpr int kFrames = 10;
   std::vector<Scene> scenes;
@@ -57,7 +47,6 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
   double cpu_ms = 0.0, vk_ms = 0.0;
   for (const Scene& scene : scenes) {
     Rig rig = DefaultHumanoidRig();
-    scene.terrain.Apply(rig.info);
     REQUIRE_FALSE(solver->SetTerrain(scene.terrain));
     const std::vector<Walker> walkers = MakeCrowd(scene.crowd);
     Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
@@ -95,12 +84,11 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
         "distance %.9g m, ground state %.9g. CPU flags: %zu off terrain, %zu step too high, "
         "%zu with a foot offset, %zu chains unreachable, %zu limited\n",
         scene.name, context->device().name.c_str(), context->driver().c_str(), d.humanoids,
-        d.joints, d.chains, kFrames, d.poses_differing, d.chains_differing,
-        d.chain_flag_mismatches, d.iteration_mismatches, d.statuses_differing,
-        d.humanoid_flag_mismatches, static_cast<double>(d.max_position),
-        static_cast<double>(d.max_rotation), static_cast<double>(d.max_distance),
-        static_cast<double>(d.max_state), off_terrain, step_too_high, feet_moved, unreachable,
-        limited);
+        d.joints, d.chains, kFrames, d.poses_differing, d.chains_differing, d.chain_flag_mismatches,
+        d.iteration_mismatches, d.statuses_differing, d.humanoid_flag_mismatches,
+        static_cast<double>(d.max_position), static_cast<double>(d.max_rotation),
+        static_cast<double>(d.max_distance), static_cast<double>(d.max_state), off_terrain,
+        step_too_high, feet_moved, unreachable, limited);
     // The scene must exercise the grounding it claims to: feet moved off the animation's floor.
     if (std::string(scene.name) != "plane") CHECK(feet_moved > d.humanoids / 4);
     CHECK(off_terrain == 0);
@@ -110,22 +98,23 @@ TEST_CASE("The humanoid kernel matches the CPU reference frame after frame on pl
               cpu_ms, vk_ms, scenes.size() * kFrames);
 }
 
-TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on rigs of other shapes with arms reaching",
-          "[humanoid-equivalence]") {
+TEST_CASE(
+    "The humanoid kernel, built for each rig, matches the CPU reference on rigs of other shapes "
+    "with arms reaching",
+    "[humanoid-equivalence]") {
   auto context = MakeHumanoidContext();
   const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
-  for (const char* file : {"humanoid.json", "humanoid_clavicle_arms.json", "humanoid_no_arm_ik.json"}) {
+  for (const char* file :
+       {"humanoid.json", "humanoid_clavicle_arms.json", "humanoid_no_arm_ik.json"}) {
     Rig rig = LoadShippedRig(file);
-    terrain.Apply(rig.info);
     // The clavicle rig runs on the kernel of 32-bit words, the others on 64-bit ones where the
     // device has them: both variants must give the CPU's bits.
     vk::HumanoidSolverDesc desc;
     desc.int64_words = std::string(file) != "humanoid_clavicle_arms.json";
     std::unique_ptr<vk::HumanoidSolver> solver;
-    const Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
+    const Error error = vk::HumanoidSolver::Create(*context, rig, terrain, desc, solver);
     INFO(file << ": " << error.message);
     REQUIRE(solver);
-    REQUIRE_FALSE(solver->SetTerrain(terrain));
     const std::vector<Walker> walkers = StairsWalkers(3000, 505);
     Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
     HumanoidDifference d;
@@ -143,7 +132,8 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
       for (std::size_t h = 0; h < walkers.size(); ++h) {
         bool pulled = false;
         for (std::size_t c = 0; c < rig.chains.size(); ++c)
-          pulled = pulled || (rig.chains[c].role == CROWDIK_ROLE_ARM && a.targets[h * rig.chains.size() + c].weight > 0.0f);
+          pulled = pulled || (rig.chains[c].role == CROWDIK_ROLE_ARM &&
+                              a.targets[h * rig.chains.size() + c].weight > 0.0f);
         idle += !pulled;
       }
       arms_idle += idle;
@@ -153,26 +143,30 @@ TEST_CASE("The humanoid kernel, built for each rig, matches the CPU reference on
         CHECK(solver->last_timings().dispatches == 2);
       }
       for (std::size_t k = 0; k < cpu.chains.size(); ++k) {
-        arms_solved += rig.chains[k % rig.chains.size()].role == CROWDIK_ROLE_ARM && cpu.chains[k].iterations > 0;
+        arms_solved += rig.chains[k % rig.chains.size()].role == CROWDIK_ROLE_ARM &&
+                       cpu.chains[k].iterations > 0;
         limited += (cpu.chains[k].flags & CROWDIK_STATUS_LIMITED) != 0;
       }
       cpu.FeedBack();
       gpu.FeedBack();
     }
-    std::printf("rig %s (%zu joints, %zu chains), %s words: kernel built in %.0f ms; %zu humanoid solves, "
-                "%zu arm solves iterated, %zu with both arms at weight 0, %zu chains limited; differing "
-                "poses %zu, chain statuses %zu, humanoid statuses %zu; largest position difference %.9g m\n",
-                file, rig.joints.size(), rig.chains.size(), desc.int64_words ? "64-bit" : "32-bit",
-                solver->creation_ms(), d.humanoids,
-                arms_solved, arms_idle, limited, d.poses_differing, d.chains_differing, d.statuses_differing,
-                static_cast<double>(d.max_position));
+    std::printf(
+        "rig %s (%zu joints, %zu chains), %s words: kernel built in %.0f ms; %zu humanoid solves, "
+        "%zu arm solves iterated, %zu with both arms at weight 0, %zu chains limited; differing "
+        "poses %zu, chain statuses %zu, humanoid statuses %zu; largest position difference %.9g "
+        "m\n",
+        file, rig.joints.size(), rig.chains.size(), desc.int64_words ? "64-bit" : "32-bit",
+        solver->creation_ms(), d.humanoids, arms_solved, arms_idle, limited, d.poses_differing,
+        d.chains_differing, d.statuses_differing, static_cast<double>(d.max_position));
     if (std::string(file) != "humanoid_no_arm_ik.json") CHECK(arms_solved > d.humanoids / 8);
     RequireAgreement(*context, d);
   }
 }
 
-TEST_CASE("Rigs of 63 and 23 joints (odd pose word counts, records padded) match bit for bit on workgroups of 64 and 1",
-          "[humanoid-equivalence]") {
+TEST_CASE(
+    "Rigs of 63 and 23 joints (odd pose word counts, records padded) match bit for bit on "
+    "workgroups of 64 and 1",
+    "[humanoid-equivalence]") {
   // The default rig with a tail of joints off the left hand, in no chain: forward kinematics of
   // every one of them, the largest unrolled loops (63 joints, building in about a minute on
   // lavapipe), and 7 * joints pose words, an odd count, in a record padded to whole blocks.
@@ -186,11 +180,11 @@ TEST_CASE("Rigs of 63 and 23 joints (odd pose word counts, records padded) match
     const std::size_t first_tail = rig.joints.size();
     for (std::uint32_t k = 0; rig.joints.size() < joint_count; ++k) {
       const auto parent = static_cast<std::uint32_t>(k == 0 ? hand : rig.joints.size() - 1);
-      rig.joints.push_back({parent, glm::vec3(0.01f, 0.002f * static_cast<float>(k % 3), 0.0f), CROWDIK_NO_CHAIN});
+      rig.joints.push_back(
+          {parent, glm::vec3(0.01f, 0.002f * static_cast<float>(k % 3), 0.0f), CROWDIK_NO_CHAIN});
       rig.joint_names.push_back("tail_" + std::to_string(k));
     }
     rig.info.joint_count = joint_count;
-    terrain.Apply(rig.info);
     REQUIRE_FALSE(ValidateRig(rig));
     vk::HumanoidSolverDesc desc;
     desc.local_size = local_size;
@@ -199,10 +193,9 @@ TEST_CASE("Rigs of 63 and 23 joints (odd pose word counts, records padded) match
     // the pipeline for idle arms.
     desc.idle_arms_pipeline = joint_count != 63u;
     std::unique_ptr<vk::HumanoidSolver> solver;
-    const Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
+    const Error error = vk::HumanoidSolver::Create(*context, rig, terrain, desc, solver);
     INFO(error.message);
     REQUIRE(solver);
-    REQUIRE_FALSE(solver->SetTerrain(terrain));
     Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
     HumanoidDifference d;
     Animation a;
@@ -219,16 +212,19 @@ TEST_CASE("Rigs of 63 and 23 joints (odd pose word counts, records padded) match
       cpu.FeedBack();
       gpu.FeedBack();
     }
-    std::printf("%u-joint rig, workgroups of %u: kernel built in %.0f ms; %zu humanoid solves, "
-                "differing poses %zu, chain statuses %zu, humanoid statuses %zu\n",
-                joint_count, local_size, solver->creation_ms(), d.humanoids, d.poses_differing,
-                d.chains_differing, d.statuses_differing);
+    std::printf(
+        "%u-joint rig, workgroups of %u: kernel built in %.0f ms; %zu humanoid solves, "
+        "differing poses %zu, chain statuses %zu, humanoid statuses %zu\n",
+        joint_count, local_size, solver->creation_ms(), d.humanoids, d.poses_differing,
+        d.chains_differing, d.statuses_differing);
     RequireAgreement(*context, d);
   }
 }
 
-TEST_CASE("The order a solver takes from the last frame changes no bit, even when the crowd changes between frames",
-          "[humanoid-equivalence]") {
+TEST_CASE(
+    "The order a solver takes from the last frame changes no bit, even when the crowd changes "
+    "between frames",
+    "[humanoid-equivalence]") {
   // HumanoidSolver solves each frame in the order of the last one's iterations (within windows
   // of 256). Here frame 2 is another crowd of the same size, in reverse, so that the order is
   // stale; frame 3 is the first crowd again, with chunks of 700 humanoids (windows cut short).
@@ -236,24 +232,22 @@ TEST_CASE("The order a solver takes from the last frame changes no bit, even whe
   Rig rig = DefaultHumanoidRig();
   vk::HumanoidSolverDesc desc;
   desc.max_buffer_bytes = 700 * rig.joints.size() * sizeof(JointPose) + 16;
-  auto solver = MakeHumanoidSolver(*context, rig, desc);
   const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.05f, 1.0f, 5, 0.15f, 0.3f);
-  terrain.Apply(rig.info);
-  REQUIRE_FALSE(solver->SetTerrain(terrain));
+  auto solver = MakeHumanoidSolver(*context, terrain, rig, desc);
   std::vector<Walker> first = StairsWalkers(3000, 31), other = StairsWalkers(3000, 32);
   std::reverse(other.begin(), other.end());
   Side cpu_side(rig, first.size()), gpu_side(rig, first.size());
   HumanoidDifference d;
   for (int frame = 0; frame < 3; ++frame) {
     Animation a;
-    AnimateCrowd(rig, terrain, frame == 1 ? other : first, 0.5f + static_cast<float>(frame) / 60.0f, 1.0f / 60.0f,
-                 a.humanoids, a.locals, a.targets);
+    AnimateCrowd(rig, terrain, frame == 1 ? other : first, 0.5f + static_cast<float>(frame) / 60.0f,
+                 1.0f / 60.0f, a.humanoids, a.locals, a.targets);
     SolveCpu(rig, terrain, a, cpu_side);
     SolveVk(*solver, rig, terrain, a, gpu_side);
     CHECK(solver->last_timings().chunks > 1);
     d.Add(cpu_side, gpu_side);
   }
-  std::printf("stale order: %zu humanoids, %zu poses differing, %zu chains, %zu statuses\n", d.humanoids,
-              d.poses_differing, d.chains_differing, d.statuses_differing);
+  std::printf("stale order: %zu humanoids, %zu poses differing, %zu chains, %zu statuses\n",
+              d.humanoids, d.poses_differing, d.chains_differing, d.statuses_differing);
   RequireAgreement(*context, d);
 }

@@ -4,51 +4,74 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <vector>
 
-TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terrain", "[humanoid-equivalence]") {
+TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terrain",
+          "[humanoid-equivalence]") {
   auto context = MakeHumanoidContext();
   const Rig built_for = LoadShippedRig("humanoid_clavicle_arms.json");
-  auto solver = MakeHumanoidSolver(*context, built_for);
+  const Terrain created_on = PlaneTerrain(2.0f, 2.0f, 0.1f, 0.0f);
+  auto solver = MakeHumanoidSolver(*context, created_on, built_for);
   Rig rig = DefaultHumanoidRig();
   const Terrain terrain = PlaneTerrain(4.0f, 4.0f, 0.05f, 0.0f);
-  terrain.Apply(rig.info);
   CrowdDesc crowd;
   crowd.count = 2;
   Animation a;
   AnimateCrowd(rig, terrain, MakeCrowd(crowd), 0.0f, 0.0f, a.humanoids, a.locals, a.targets);
   Side side(rig, 2);
   const HumanoidBatch batch{&rig, &terrain, a.humanoids, a.locals, a.targets, side.states};
-  CHECK_THAT(solver->Solve(batch, side.View()).message, Catch::Contains("not the terrain given to SetTerrain"));
+  CHECK_THAT(solver->Solve(batch, side.View()).message,
+             Catch::Contains("not the solver's terrain"));
   REQUIRE_FALSE(solver->SetTerrain(terrain));
-  CHECK_THAT(solver->Solve(batch, side.View()).message, Catch::Contains("not the rig this solver was created for"));
+  CHECK_THAT(solver->Solve(batch, side.View()).message,
+             Catch::Contains("not the rig this solver was created for"));
   Terrain broken = terrain;
   broken.heights[5] = std::numeric_limits<float>::quiet_NaN();
   CHECK_THAT(solver->SetTerrain(broken).message, Catch::Contains("terrain height 5"));
   // The same rig on another terrain than the other tests' (the grid travels with each dispatch).
-  auto default_solver = MakeHumanoidSolver(*context);
-  REQUIRE_FALSE(default_solver->SetTerrain(terrain));
+  auto default_solver = MakeHumanoidSolver(*context, terrain);
   const Error solved = default_solver->Solve(batch, side.View());
   INFO(solved.message);
   CHECK_FALSE(solved);
-  // A terrain regridded in place after SetTerrain (rig fitted again) is refused, not read past.
+  // Frame after frame through sessions, the kernel's and the CPU's, the same bits.
+  HumanoidSession gpu_session(rig, terrain, 2), cpu_session(rig, terrain, 2);
+  Side cpu_side(rig, 2);
+  for (int frame = 1; frame <= 5; ++frame) {
+    AnimateCrowd(rig, terrain, MakeCrowd(crowd), static_cast<float>(frame) * kDt, kDt, a.humanoids,
+                 a.locals, a.targets);
+    REQUIRE_FALSE(
+        default_solver->Solve(gpu_session, {a.humanoids, a.locals, a.targets}, side.View()));
+    REQUIRE_FALSE(
+        cpu::SolveHumanoids(cpu_session, {a.humanoids, a.locals, a.targets}, cpu_side.View()));
+    HumanoidDifference d;
+    d.Add(cpu_side, side);
+    RequireAgreement(*context, d);
+    if (context->is_lavapipe())
+      CHECK(std::memcmp(gpu_session.states().data(), cpu_session.states().data(),
+                        2 * sizeof(GroundState)) == 0);
+  }
+  // A terrain regridded in place after SetTerrain is refused, not read past.
   Terrain regridded = terrain;
   REQUIRE_FALSE(default_solver->SetTerrain(regridded));
   regridded.samples_x *= 2;
   regridded.heights.resize(regridded.heights.size() * 2, 0.0f);
-  regridded.Apply(rig.info);
-  CHECK_THAT(default_solver->Solve({&rig, &regridded, a.humanoids, a.locals, a.targets, side.states}, side.View()).message,
-             Catch::Contains("not the terrain given to SetTerrain"));
+  CHECK_THAT(
+      default_solver
+          ->Solve({&rig, &regridded, a.humanoids, a.locals, a.targets, side.states}, side.View())
+          .message,
+      Catch::Contains("not the solver's terrain"));
 }
 
-TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, or edited wrong, is refused",
-          "[humanoid-equivalence]") {
+TEST_CASE(
+    "A rig at the kernel's loop budget matches bit for bit; one over it, or edited wrong, is "
+    "refused",
+    "[humanoid-equivalence]") {
   // Every chain at tolerance 0 runs to its cap: the caps raised together until the rig's bound
   // on loop trips (HumanoidLoopTrips) sits just under CROWDIK_LOOP_TRIP_BUDGET.
   Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
   Rig rig = DefaultHumanoidRig();
-  terrain.Apply(rig.info);
   for (RigChain& c : rig.chains) {
     c.tolerance = 0.0f;
     c.max_iterations = 0;
@@ -68,9 +91,8 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, o
   vk::HumanoidSolverDesc desc;
   desc.poison_outputs = true;
   std::unique_ptr<vk::HumanoidSolver> solver;
-  Error error = vk::HumanoidSolver::Create(*context, rig, desc, solver);
+  Error error = vk::HumanoidSolver::Create(*context, rig, terrain, desc, solver);
   REQUIRE(solver);
-  REQUIRE_FALSE(solver->SetTerrain(terrain));
   Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
   Animation a;
   HumanoidDifference d;
@@ -108,14 +130,13 @@ TEST_CASE("A rig at the kernel's loop budget matches bit for bit; one over it, o
   CHECK(solver->Solve(batch, gpu.View()).message == edited.message);
 }
 
-TEST_CASE("The kernel flags the same invalid humanoids as the CPU reference, the others bit for bit",
-          "[humanoid-equivalence]") {
+TEST_CASE(
+    "The kernel flags the same invalid humanoids as the CPU reference, the others bit for bit",
+    "[humanoid-equivalence]") {
   auto context = MakeHumanoidContext();
-  auto solver = MakeHumanoidSolver(*context);
   const Terrain t = CourseTerrain(0.02f);
-  REQUIRE_FALSE(solver->SetTerrain(t));
+  auto solver = MakeHumanoidSolver(*context, t);
   Rig rig = DefaultHumanoidRig();
-  t.Apply(rig.info);
   CrowdDesc crowd;
   crowd.count = 24;
   crowd.seed = 5150;

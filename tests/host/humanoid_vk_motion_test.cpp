@@ -17,20 +17,21 @@ constexpr double kDegrees = 180.0 / std::numbers::pi;
 
 // Motion-quality figures of one solver over a whole walk.
 struct Motion {
-  std::size_t planted = 0, tilt_checked = 0, frames = 0, flagged = 0, knee_checks = 0, knee_flips = 0;
+  std::size_t planted = 0, tilt_checked = 0, frames = 0, flagged = 0, knee_checks = 0,
+              knee_flips = 0;
   std::size_t pelvis_checked = 0, pelvis_limited = 0, pelvis_mismatches = 0;
-  double planted_max = 0.0, planted_sum = 0.0;      // |lowest sole point - ground|, planted
-  double tilt_max = 0.0, tilt_sum = 0.0;            // sole normal vs ground normal, degrees
-  double below_max = 0.0;                           // deepest sole point below ground, any frame
-  double knee_min = 1e9;                            // smallest knee offset along forward
-  double bone_max = 0.0;                            // relative bone length error
-  double move_max = 0.0, move_sum = 0.0;            // joint displacement between frames
+  double planted_max = 0.0, planted_sum = 0.0;  // |lowest sole point - ground|, planted
+  double tilt_max = 0.0, tilt_sum = 0.0;        // sole normal vs ground normal, degrees
+  double below_max = 0.0;                       // deepest sole point below ground, any frame
+  double knee_min = 1e9;                        // smallest knee offset along forward
+  double bone_max = 0.0;                        // relative bone length error
+  double move_max = 0.0, move_sum = 0.0;        // joint displacement between frames
   std::size_t move_count = 0, move_joint = 0, move_walker = 0, move_frame = 0;
   std::size_t moves_over_5cm = 0;
-  std::size_t unflagged_moves_over_5cm = 0;          // in humanoid-frames not flagged
-  double pelvis_max = 0.0;                          // |pelvis offset - expected|, unlimited
-  double worst_tilt_ground = 0.0;                   // ground tilt at the worst sole tilt
-  double worst_tilt_animated = 0.0;                 // the animation's own foot tilt there
+  std::size_t unflagged_moves_over_5cm = 0;            // in humanoid-frames not flagged
+  double pelvis_max = 0.0;                             // |pelvis offset - expected|, unlimited
+  double worst_tilt_ground = 0.0;                      // ground tilt at the worst sole tilt
+  double worst_tilt_animated = 0.0;                    // the animation's own foot tilt there
   std::string planted_where, below_where, move_where;  // the worst cases, for the report
 };
 
@@ -38,10 +39,11 @@ std::string Where(const Rig& rig, std::size_t walker, std::size_t frame, std::ui
                   glm::vec3 p, const GroundState& in, const GroundState& out) {
   char text[256];
   std::snprintf(text, sizeof text,
-                "walker %zu frame %zu %s at (%.3f, %.3f, %.3f), foot offset %.4f -> %.4f m",
-                walker, frame, rig.chain_names[chain].c_str(), static_cast<double>(p.x),
+                "walker %zu frame %zu %s at (%.3f, %.3f, %.3f), foot offset %.4f -> %.4f m", walker,
+                frame, rig.chain_names[chain].c_str(), static_cast<double>(p.x),
                 static_cast<double>(p.y), static_cast<double>(p.z),
-                static_cast<double>(in.foot_offset[chain]), static_cast<double>(out.foot_offset[chain]));
+                static_cast<double>(in.foot_offset[chain]),
+                static_cast<double>(out.foot_offset[chain]));
   return text;
 }
 
@@ -53,139 +55,186 @@ double AngleDegrees(glm::vec3 a, glm::vec3 b) {
          kDegrees;
 }
 
+// One humanoid of one solved frame, as the measures below read it.
+struct OneHumanoid {
+  const Rig& rig;
+  const Terrain& t;
+  const Animation& a;
+  const Side& side;
+  const std::vector<GroundState>& states_in;
+  std::size_t h, frame;
+  const Humanoid& hu;
+  const JointPose* pose;
+  bool flagged;
+
+  std::string WhereFoot(std::uint32_t c, glm::vec3 p) const {
+    return Where(rig, h, frame, c, p, states_in[h], side.statuses[h].state);
+  }
+};
+
+// A sole point's distance from the ground: its height above the ground times the ground
+// normal's y there (to the ground's tangent plane). On a tread's edge the 1 cm grid cell is a
+// riser 6-10 times steeper than it is wide, where the leg's 0.2 mm tolerance alone would read as
+// 1.6 mm of height.
+double Clearance(const Terrain& t, glm::vec3 p) {
+  bool outside = false;
+  return (p.y - TerrainHeight(t, p.x, p.z, outside)) *
+         static_cast<double>(TerrainNormal(t, p.x, p.z).y);
+}
+
+// The animated foot's tilt from level, degrees: the root's heading, then the locals down the rig.
+double AnimatedFootTilt(const OneHumanoid& s, const RigChain& chain) {
+  const std::size_t joints = s.rig.joints.size();
+  glm::quat q = s.hu.root_rotation_ws * s.a.locals[s.h * joints];
+  std::vector<std::uint32_t> path;
+  for (std::uint32_t j = chain.joint[chain.effector]; j != 0; j = s.rig.joints[j].parent)
+    path.push_back(j);
+  for (auto it = path.rbegin(); it != path.rend(); ++it) q = q * s.a.locals[s.h * joints + *it];
+  return AngleDegrees(Rotate(q, glm::vec3(0.0f, 1.0f, 0.0f)), glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
+// A planted foot of an unflagged humanoid: on the ground, its sole along the ground.
+void MeasurePlanted(const OneHumanoid& s, std::uint32_t c, glm::vec3 heel, glm::vec3 toe,
+                    double lowest, Motion& m) {
+  const RigChain& chain = s.rig.chains[c];
+  const JointPose& foot = s.pose[chain.joint[chain.effector]];
+  const double ankle_limit = std::acos(static_cast<double>(s.rig.info.max_ankle_cos)) * kDegrees;
+  ++m.planted;
+  if (std::abs(lowest) > m.planted_max) m.planted_where = s.WhereFoot(c, foot.position_ws);
+  m.planted_max = std::max(m.planted_max, std::abs(lowest));
+  m.planted_sum += std::abs(lowest);
+  // The ground the sole rests on: of the ground under heel, ankle and toe, the one whose normal
+  // is nearest the sole's (at a slope's kink or a step edge the foot rests on one side of it,
+  // docs/ALGORITHM.md GroundFeet).
+  const glm::vec3 sole_normal = Rotate(foot.rotation_ws, glm::vec3(0.0f, 1.0f, 0.0f));
+  glm::vec3 ground_normal(0.0f, 1.0f, 0.0f);
+  double tilt = 180.0;
+  for (const glm::vec3 at : {heel, foot.position_ws, toe}) {
+    const glm::vec3 n = TerrainNormal(s.t, at.x, at.z);
+    if (AngleDegrees(sole_normal, n) < tilt) {
+      tilt = AngleDegrees(sole_normal, n);
+      ground_normal = n;
+    }
+  }
+  const double ground_tilt = AngleDegrees(ground_normal, glm::vec3(0.0f, 1.0f, 0.0f));
+  if (ground_tilt > ankle_limit) return;
+  ++m.tilt_checked;
+  if (tilt > m.tilt_max) {
+    m.worst_tilt_ground = ground_tilt;
+    m.worst_tilt_animated = AnimatedFootTilt(s, chain);
+  }
+  m.tilt_max = std::max(m.tilt_max, tilt);
+  m.tilt_sum += tilt;
+}
+
+// Leg c: the sole against the ground (unflagged humanoids) and the knee's bend.
+void MeasureLeg(const OneHumanoid& s, std::uint32_t c, glm::vec3 forward, Motion& m) {
+  const RigChain& chain = s.rig.chains[c];
+  const JointPose& foot = s.pose[chain.joint[chain.effector]];
+  if (!s.flagged) {
+    const glm::vec3 heel = foot.position_ws + Rotate(foot.rotation_ws, chain.heel_ls * s.hu.scale);
+    const glm::vec3 toe = foot.position_ws + Rotate(foot.rotation_ws, chain.toe_ls * s.hu.scale);
+    const double heel_clear = Clearance(s.t, heel), toe_clear = Clearance(s.t, toe);
+    if (std::max(-heel_clear, -toe_clear) > m.below_max) {
+      m.below_max = std::max(-heel_clear, -toe_clear);
+      m.below_where = s.WhereFoot(c, foot.position_ws);
+    }
+    // Planted: the walk's target has no lift (AnimateCrowd's stance: the ankle target on the
+    // animation's floor, ankle height above it).
+    const float ankle_height = -chain.heel_ls.y;
+    const bool planted = s.a.targets[s.h * s.rig.chains.size() + c].position_ws.y ==
+                         s.hu.floor_y[c] + ankle_height * s.hu.scale;
+    if (planted) MeasurePlanted(s, c, heel, toe, std::min(heel_clear, toe_clear), m);
+  }
+  // The knee bends toward the chain direction (forward).
+  const glm::vec3 hip = s.pose[chain.joint[0]].position_ws;
+  const glm::vec3 knee = s.pose[chain.joint[1]].position_ws;
+  const glm::vec3 u = glm::normalize(foot.position_ws - hip);
+  const glm::vec3 k = knee - hip;
+  const double along = glm::dot(k - u * glm::dot(k, u), forward);
+  ++m.knee_checks;
+  m.knee_flips += !(along > 0.0);
+  m.knee_min = std::min(m.knee_min, along);
+}
+
+// Every joint's move since the previous frame.
+void MeasureMoves(const OneHumanoid& s, const std::vector<JointPose>& previous, Motion& m) {
+  const std::size_t joints = s.rig.joints.size();
+  for (std::size_t j = 0; j < joints; ++j) {
+    const glm::vec3 from = previous[s.h * joints + j].position_ws, to = s.pose[j].position_ws;
+    const double move = glm::length(to - from);
+    m.move_sum += move;
+    ++m.move_count;
+    m.moves_over_5cm += move > 0.05;
+    m.unflagged_moves_over_5cm += move > 0.05 && !s.flagged;
+    if (move <= m.move_max) continue;
+    m.move_max = move;
+    m.move_joint = j;
+    m.move_walker = s.h;
+    m.move_frame = s.frame;
+    char text[160];
+    std::snprintf(text, sizeof text, "from (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f)",
+                  static_cast<double>(from.x), static_cast<double>(from.y),
+                  static_cast<double>(from.z), static_cast<double>(to.x), static_cast<double>(to.y),
+                  static_cast<double>(to.z));
+    m.move_where = text;
+  }
+}
+
+// The pelvis drop: the lower foot's deficit, clamped by max_pelvis_drop, times the ground
+// weight, where the speed limit lets it be.
+void MeasurePelvis(const OneHumanoid& s, float lower_foot, Motion& m) {
+  const RigInfo& info = s.rig.info;
+  const float expected =
+      std::max(lower_foot, -(info.max_pelvis_drop * s.hu.scale)) * s.hu.ground_weight;
+  const float got = s.side.statuses[s.h].state.pelvis_offset;
+  const float before = s.states_in[s.h].pelvis_offset;
+  const float step = info.max_offset_speed * s.hu.scale * s.hu.dt;
+  if (s.hu.dt > 0.0f && std::abs(expected - before) > step) {
+    ++m.pelvis_limited;
+    m.pelvis_mismatches += std::abs(std::abs(got - before) - step) > 1e-6f;
+  } else {
+    ++m.pelvis_checked;
+    m.pelvis_max = std::max(m.pelvis_max, static_cast<double>(std::abs(got - expected)));
+    m.pelvis_mismatches += got != expected;
+  }
+  m.pelvis_mismatches += s.pose[0].position_ws.y != s.hu.root_position_ws.y + got;
+}
+
 void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& side,
              const std::vector<JointPose>& previous, bool has_previous,
              const std::vector<GroundState>& states_in, std::size_t frame, Motion& m) {
-  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
-  const double ankle_limit = std::acos(static_cast<double>(rig.info.max_ankle_cos)) * kDegrees;
+  const std::size_t joints = rig.joints.size();
   ++m.frames;
   for (std::size_t h = 0; h < a.humanoids.size(); ++h) {
-    const Humanoid& hu = a.humanoids[h];
-    const JointPose* pose = side.poses.data() + h * joints;
     // A flagged frame may miss its target (a foot on a step too high, down a hole): its feet
     // are not measured against the ground, everything else is.
-    const bool flagged = side.statuses[h].flags != 0;
-    m.flagged += flagged;
-    const glm::vec3 forward = Rotate(hu.root_rotation_ws, glm::vec3(0.0f, 0.0f, 1.0f));
+    const OneHumanoid s{rig,
+                        t,
+                        a,
+                        side,
+                        states_in,
+                        h,
+                        frame,
+                        a.humanoids[h],
+                        side.poses.data() + h * joints,
+                        side.statuses[h].flags != 0};
+    m.flagged += s.flagged;
+    const glm::vec3 forward = Rotate(s.hu.root_rotation_ws, glm::vec3(0.0f, 0.0f, 1.0f));
     float lower_foot = 0.0f;
-    for (std::uint32_t c = 0; c < chains; ++c) {
-      const RigChain& chain = rig.chains[c];
-      if (chain.role != CROWDIK_ROLE_LEG) continue;
+    for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
+      if (rig.chains[c].role != CROWDIK_ROLE_LEG) continue;
       lower_foot = std::min(lower_foot, side.statuses[h].state.foot_offset[c]);
-      const JointPose& foot = pose[chain.joint[chain.effector]];
-      if (!flagged) {
-        const glm::vec3 heel = foot.position_ws + Rotate(foot.rotation_ws, chain.heel_ls * hu.scale);
-        const glm::vec3 toe = foot.position_ws + Rotate(foot.rotation_ws, chain.toe_ls * hu.scale);
-        // A sole point's distance from the ground: its height above the ground times the
-        // ground normal's y there (to the ground's tangent plane). On a tread's edge the 1 cm
-        // grid cell is a riser 6-10 times steeper than it is wide, where the leg's 0.2 mm
-        // tolerance alone would read as 1.6 mm of height.
-        const auto clearance = [&](glm::vec3 p) {
-          bool outside = false;
-          return (p.y - TerrainHeight(rig.info, t.heights, p.x, p.z, outside)) *
-                 static_cast<double>(TerrainNormal(rig.info, t.heights, p.x, p.z).y);
-        };
-        const double heel_clear = clearance(heel), toe_clear = clearance(toe);
-        if (std::max(-heel_clear, -toe_clear) > m.below_max) {
-          m.below_max = std::max(-heel_clear, -toe_clear);
-          m.below_where = Where(rig, h, frame, c, foot.position_ws, states_in[h], side.statuses[h].state);
-        }
-        // Planted: the walk's target has no lift (AnimateCrowd's stance: the ankle target on the
-        // animation's floor, ankle height above it).
-        const float ankle_height = -chain.heel_ls.y;
-        const bool planted =
-            a.targets[h * chains + c].position_ws.y == hu.floor_y[c] + ankle_height * hu.scale;
-        if (planted) {
-          const double lowest = std::min(heel_clear, toe_clear);
-          ++m.planted;
-          if (std::abs(lowest) > m.planted_max)
-            m.planted_where = Where(rig, h, frame, c, foot.position_ws, states_in[h], side.statuses[h].state);
-          m.planted_max = std::max(m.planted_max, std::abs(lowest));
-          m.planted_sum += std::abs(lowest);
-          // The ground the sole rests on: of the ground under heel, ankle and toe, the one whose
-          // normal is nearest the sole's (at a slope's kink or a step edge the foot rests on one
-          // side of it, docs/ALGORITHM.md GroundFeet).
-          const glm::vec3 sole_normal = Rotate(foot.rotation_ws, glm::vec3(0.0f, 1.0f, 0.0f));
-          glm::vec3 ground_normal(0.0f, 1.0f, 0.0f);
-          double tilt = 180.0;
-          for (const glm::vec3 at : {heel, foot.position_ws, toe}) {
-            const glm::vec3 n = TerrainNormal(rig.info, t.heights, at.x, at.z);
-            if (AngleDegrees(sole_normal, n) < tilt) {
-              tilt = AngleDegrees(sole_normal, n);
-              ground_normal = n;
-            }
-          }
-          const double ground_tilt = AngleDegrees(ground_normal, glm::vec3(0.0f, 1.0f, 0.0f));
-          if (ground_tilt <= ankle_limit) {
-            ++m.tilt_checked;
-            if (tilt > m.tilt_max) {
-              m.worst_tilt_ground = ground_tilt;
-              // The animated foot: the root's heading, then the locals down the rig.
-              glm::quat q = hu.root_rotation_ws * a.locals[h * joints];
-              std::vector<std::uint32_t> path;
-              for (std::uint32_t j = chain.joint[chain.effector]; j != 0; j = rig.joints[j].parent)
-                path.push_back(j);
-              for (auto it = path.rbegin(); it != path.rend(); ++it) q = q * a.locals[h * joints + *it];
-              m.worst_tilt_animated = AngleDegrees(Rotate(q, glm::vec3(0.0f, 1.0f, 0.0f)), glm::vec3(0.0f, 1.0f, 0.0f));
-            }
-            m.tilt_max = std::max(m.tilt_max, tilt);
-            m.tilt_sum += tilt;
-          }
-        }
-      }
-      // The knee bends toward the chain direction (forward).
-      const glm::vec3 hip = pose[chain.joint[0]].position_ws;
-      const glm::vec3 knee = pose[chain.joint[1]].position_ws;
-      const glm::vec3 u = glm::normalize(foot.position_ws - hip);
-      const glm::vec3 k = knee - hip;
-      const double along = glm::dot(k - u * glm::dot(k, u), forward);
-      ++m.knee_checks;
-      m.knee_flips += !(along > 0.0);
-      m.knee_min = std::min(m.knee_min, along);
+      MeasureLeg(s, c, forward, m);
     }
     for (std::size_t j = 1; j < joints; ++j) {
-      const double rest = glm::length(rig.joints[j].offset_ls) * hu.scale;
+      const double rest = glm::length(rig.joints[j].offset_ls) * s.hu.scale;
       const double got =
-          glm::length(pose[j].position_ws - pose[rig.joints[j].parent].position_ws);
+          glm::length(s.pose[j].position_ws - s.pose[rig.joints[j].parent].position_ws);
       m.bone_max = std::max(m.bone_max, std::abs(got - rest) / rest);
     }
-    if (has_previous)
-      for (std::size_t j = 0; j < joints; ++j) {
-        const double move = glm::length(pose[j].position_ws - previous[h * joints + j].position_ws);
-        m.move_sum += move;
-        ++m.move_count;
-        m.moves_over_5cm += move > 0.05;
-        m.unflagged_moves_over_5cm += move > 0.05 && !flagged;
-        if (move > m.move_max) {
-          m.move_max = move;
-          m.move_joint = j;
-          m.move_walker = h;
-          m.move_frame = frame;
-          char text[160];
-          std::snprintf(text, sizeof text, "from (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f)",
-                        static_cast<double>(previous[h * joints + j].position_ws.x),
-                        static_cast<double>(previous[h * joints + j].position_ws.y),
-                        static_cast<double>(previous[h * joints + j].position_ws.z),
-                        static_cast<double>(pose[j].position_ws.x), static_cast<double>(pose[j].position_ws.y),
-                        static_cast<double>(pose[j].position_ws.z));
-          m.move_where = text;
-        }
-      }
-    // The pelvis drop: the lower foot's deficit, clamped by max_pelvis_drop, times the ground
-    // weight, where the speed limit lets it be.
-    const float expected =
-        std::max(lower_foot, -(rig.info.max_pelvis_drop * hu.scale)) * hu.ground_weight;
-    const float got = side.statuses[h].state.pelvis_offset;
-    const float step = rig.info.max_offset_speed * hu.scale * hu.dt;
-    if (hu.dt > 0.0f && std::abs(expected - states_in[h].pelvis_offset) > step) {
-      ++m.pelvis_limited;
-      m.pelvis_mismatches += std::abs(std::abs(got - states_in[h].pelvis_offset) - step) > 1e-6f;
-    } else {
-      ++m.pelvis_checked;
-      m.pelvis_max = std::max(m.pelvis_max, static_cast<double>(std::abs(got - expected)));
-      m.pelvis_mismatches += got != expected;
-    }
-    m.pelvis_mismatches += pose[0].position_ws.y != hu.root_position_ws.y + got;
+    if (has_previous) MeasureMoves(s, previous, m);
+    MeasurePelvis(s, lower_foot, m);
   }
 }
 
@@ -193,7 +242,8 @@ void ReportMotion(const char* solver, const Rig& rig, const Motion& m) {
   std::printf(
       "motion (%s): %zu frames; planted feet %zu: lowest sole point off the ground max %.6f m, "
       "mean %.6f m [worst: %s]; sole normal vs ground normal on %zu planted feet: max %.4f deg "
-      "(ground tilt there %.2f deg, the animated foot's own tilt %.2f deg), mean %.4f deg; deepest sole point below ground %.6f m [%s]; knees: %zu checks, "
+      "(ground tilt there %.2f deg, the animated foot's own tilt %.2f deg), mean %.4f deg; deepest "
+      "sole point below ground %.6f m [%s]; knees: %zu checks, "
       "%zu flips, smallest forward offset %.4f m; bone length error max %.3g; joint moves "
       "between frames: max %.4f m (%s of walker %zu at frame %zu, %s), mean %.4f m, %zu over 5 cm "
       "(%zu of them in frames not flagged); "
@@ -230,10 +280,8 @@ struct Walk {
 };
 
 Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max_speed) {
-  auto solver = MakeHumanoidSolver(context);
-  REQUIRE_FALSE(solver->SetTerrain(t));
+  auto solver = MakeHumanoidSolver(context, t);
   Rig rig = DefaultHumanoidRig();
-  t.Apply(rig.info);
   CrowdDesc crowd;
   crowd.count = 64;
   crowd.seed = 2026;
@@ -258,15 +306,17 @@ Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max
     Measure(rig, t, a, gpu, gpu_previous, frame > 0, gpu.states, static_cast<std::size_t>(frame),
             walk.gpu);
     for (const HumanoidStatus& s : cpu.statuses) walk.flagged += s.flags != 0;
-    for (const Humanoid& h : a.humanoids) walk.furthest = std::max(walk.furthest, h.root_position_ws.x);
+    for (const Humanoid& h : a.humanoids)
+      walk.furthest = std::max(walk.furthest, h.root_position_ws.x);
     cpu_previous = cpu.poses;
     gpu_previous = gpu.poses;
     cpu.FeedBack();
     gpu.FeedBack();
   }
-  std::printf("motion: %zu walkers at %.2f-%.2f m/s, furthest root x %.2f m, %zu flagged humanoid frames\n",
-              walkers.size(), static_cast<double>(min_speed), static_cast<double>(max_speed),
-              static_cast<double>(walk.furthest), walk.flagged);
+  std::printf(
+      "motion: %zu walkers at %.2f-%.2f m/s, furthest root x %.2f m, %zu flagged humanoid frames\n",
+      walkers.size(), static_cast<double>(min_speed), static_cast<double>(max_speed),
+      static_cast<double>(walk.furthest), walk.flagged);
   ReportMotion("CPU reference", rig, walk.cpu);
   ReportMotion(context.device().name.c_str(), rig, walk.gpu);
   return walk;
@@ -286,8 +336,9 @@ void RequireMotion(const vk::Context& context, const Walk& walk, double max_move
 
 }  // namespace
 
-TEST_CASE("Walkers on a plane into a 10 degree slope: feet, soles, knees, bones, smoothness, pelvis",
-          "[motion]") {
+TEST_CASE(
+    "Walkers on a plane into a 10 degree slope: feet, soles, knees, bones, smoothness, pelvis",
+    "[motion]") {
   auto context = MakeHumanoidContext();
   // At most 0.9 m/s (1.04 m/s at scale 1.15): a swing foot glides at up to about 2.8 times the
   // walking speed, 4.8 cm per frame here (at 1.0 m/s a knee moved 5.2 cm).
@@ -297,8 +348,9 @@ TEST_CASE("Walkers on a plane into a 10 degree slope: feet, soles, knees, bones,
   RequireMotion(*context, walk, 0.05);
 }
 
-TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bones, smoothness, pelvis",
-          "[motion]") {
+TEST_CASE(
+    "Walkers climbing the stairs-and-slopes course: feet, soles, knees, bones, smoothness, pelvis",
+    "[motion]") {
   // At 0.5-0.62 m/s (up to 0.71 m/s at scale 1.15), as people climb stairs: with strides of up
   // to 0.9 m on 30 cm treads, each swing rises up to three risers, 45 cm.
   auto context = MakeHumanoidContext();
@@ -310,8 +362,10 @@ TEST_CASE("Walkers climbing the stairs-and-slopes course: feet, soles, knees, bo
   RequireMotion(*context, walk, 0.05);
 }
 
-TEST_CASE("Walkers hurrying up the stairs-and-slopes course: feet, soles, knees, bones, smoothness, pelvis",
-          "[motion]") {
+TEST_CASE(
+    "Walkers hurrying up the stairs-and-slopes course: feet, soles, knees, bones, smoothness, "
+    "pelvis",
+    "[motion]") {
   // At 0.6-0.8 m/s (strides of up to 1.15 m at scale 1.15, shorter on the stairs): the swings
   // climb the risers with a lift-off lead and come down with a landing lag, at a bounded speed.
   auto context = MakeHumanoidContext();
@@ -362,9 +416,10 @@ Terrain RoughScene(const std::function<float(float)>& height) {
 // What holds on the impossible scenes, on both solvers: knees never bend backwards, bones keep
 // their lengths, the pelvis drop is what the feet ask within its speed limit, the frames where
 // the ground makes a target impossible are flagged, planted feet on the others are on the
-// ground, no sole goes into the ground unflagged, and no joint pops: none moves more than 8 cm in a frame. Not met there yet, and
-// printed: the 5 cm of walking ground, where a leg folds up toward a step the walk climbs but
-// cannot take (its hip limit holds it) or follows the walk's foot down a hole or a cliff.
+// ground, no sole goes into the ground unflagged, and no joint pops: none moves more than 8 cm in a
+// frame. Not met there yet, and printed: the 5 cm of walking ground, where a leg folds up toward a
+// step the walk climbs but cannot take (its hip limit holds it) or follows the walk's foot down a
+// hole or a cliff.
 void RequireImpossibleGround(const Walk& walk) {
   for (const Motion* m : {&walk.cpu, &walk.gpu}) {
     CHECK(m->knee_flips == 0);
@@ -376,21 +431,25 @@ void RequireImpossibleGround(const Walk& walk) {
   }
 }
 
-TEST_CASE("Walkers over 40 degree ramps and narrow steep stairs, up and down: feet, soles, knees, bones, smoothness, pelvis",
-          "[motion]") {
+TEST_CASE(
+    "Walkers over 40 degree ramps and narrow steep stairs, up and down: feet, soles, knees, bones, "
+    "smoothness, pelvis",
+    "[motion]") {
   auto context = MakeHumanoidContext();
   const bool ramps = GENERATE(true, false);
   INFO((ramps ? "ramps" : "narrow stairs"));
   std::printf("rough ground: %s\n", ramps ? "40 degree ramps" : "narrow steep stairs");
-  const Walk walk = WalkOver(*context, RoughScene(ramps ? RampsHeight : NarrowStairsHeight), 0.5f, 0.8f);
+  const Walk walk =
+      WalkOver(*context, RoughScene(ramps ? RampsHeight : NarrowStairsHeight), 0.5f, 0.8f);
   CHECK(walk.furthest > 5.0f);  // up, over the top and down again
   // On the ramps a foot that lands across a kink turns at max_tilt_speed, flagged while held.
   CHECK(walk.flagged <= (ramps ? 40u : 0u));
   RequireMotion(*context, walk, 0.05);
 }
 
-TEST_CASE("Walkers into a step too high, a hole and a cliff: flagged, smooth, knees forward, bones kept",
-          "[motion]") {
+TEST_CASE(
+    "Walkers into a step too high, a hole and a cliff: flagged, smooth, knees forward, bones kept",
+    "[motion]") {
   auto context = MakeHumanoidContext();
   const float step = DefaultHumanoidRig().info.max_step + 0.15f;
   const std::string name = GENERATE("step", "hole", "cliff");

@@ -4,13 +4,12 @@
 #pragma once
 
 #include <crowdik/crowd.h>
-#include <crowdik/humanoid.h>
+#include <crowdik/humanoid_solver.h>
 #include <crowdik/vk.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
 
-#include "../test_support.h"
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -18,6 +17,7 @@
 #include <memory>
 #include <string>
 #include <vector>
+#include "../test_support.h"
 
 using namespace crowdik;
 
@@ -36,10 +36,10 @@ inline std::unique_ptr<vk::Context> MakeHumanoidContext() {
 }
 
 inline std::unique_ptr<vk::HumanoidSolver> MakeHumanoidSolver(
-    vk::Context& context, const Rig& rig = DefaultHumanoidRig(),
+    vk::Context& context, const Terrain& terrain, const Rig& rig = DefaultHumanoidRig(),
     const vk::HumanoidSolverDesc& desc = {}) {
   std::unique_ptr<vk::HumanoidSolver> solver;
-  const Error error = vk::HumanoidSolver::Create(context, rig, desc, solver);
+  const Error error = vk::HumanoidSolver::Create(context, rig, terrain, desc, solver);
   INFO(error.message);
   REQUIRE(solver);
   return solver;
@@ -125,6 +125,17 @@ struct HumanoidDifference {
     }
   }
 };
+
+// Bit for bit on lavapipe; elsewhere within the documented bound, with the same flags.
+inline void RequireAgreement(const vk::Context& context, const HumanoidDifference& d) {
+  if (context.is_lavapipe()) {
+    REQUIRE(d.BitIdentical());
+  } else {
+    REQUIRE(d.max_position <= kOtherDevicePositionBound);
+    REQUIRE(d.max_rotation <= kOtherDeviceRotationBound);
+    REQUIRE(d.humanoid_flag_mismatches == 0);
+  }
+}
 
 // Walkers spread over the stairs of StairsTerrain(6, 4, ...): on the approach, the steps and the
 // top, feet on and over the risers.

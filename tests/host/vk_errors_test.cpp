@@ -3,6 +3,7 @@
 #include "chain_solver_vk_support.h"
 
 #include <crowdik/crowd.h>
+#include <crowdik/humanoid_solver.h>
 
 #include <cstring>
 #include <string>
@@ -22,8 +23,8 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
   Rig rig;
   REQUIRE_FALSE(LoadRig(json, rig));
   const Terrain terrain;  // one cell
-  terrain.Apply(rig.info);
-  const std::vector<Humanoid> humanoids(3, Humanoid{{0.0f, 1.0f, 0.0f}, 1.0f, glm::quat(1, 0, 0, 0), 0.0f, 1.0f, 0.0f});
+  const std::vector<Humanoid> humanoids(
+      3, Humanoid{{0.0f, 1.0f, 0.0f}, 1.0f, glm::quat(1, 0, 0, 0), {0.0f}, 1.0f, 0.0f});
   const std::vector<glm::quat> locals(3 * rig.joints.size(), glm::quat(1, 0, 0, 0));
   const std::vector<GroundState> states(3, GroundState{});
   std::vector<JointPose> poses(3 * rig.joints.size());
@@ -34,17 +35,15 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
   vk::HumanoidSolverDesc small;
   small.max_buffer_bytes = 700;
   std::unique_ptr<vk::HumanoidSolver> solver;
-  Error error = vk::HumanoidSolver::Create(*context, rig, small, solver);
+  Error error = vk::HumanoidSolver::Create(*context, rig, terrain, small, solver);
   REQUIRE(solver);
-  REQUIRE_FALSE(solver->SetTerrain(terrain));
   error = solver->Solve(batch, output);
   REQUIRE(error);
   CHECK(error.code == ErrorCode::kUnsupported);
   CHECK_THAT(error.message, Catch::Contains("one humanoid needs 896 bytes"));
   // With room, the chainless rig is just forward kinematics, the same on both solvers.
-  REQUIRE_FALSE(vk::HumanoidSolver::Create(*context, rig, {}, solver));
+  REQUIRE_FALSE(vk::HumanoidSolver::Create(*context, rig, terrain, {}, solver));
   REQUIRE(solver);
-  REQUIRE_FALSE(solver->SetTerrain(terrain));
   error = solver->Solve(batch, output);
   INFO(error.message);
   REQUIRE_FALSE(error);
@@ -100,7 +99,8 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     const Error error = solver->Solve(set.Batch(), out.View());
     REQUIRE(error);
     CHECK(error.code == ErrorCode::kUnsupported);
-    CHECK_THAT(error.message, Catch::Contains("6816-byte buffer for the joint limits"));  // a texel of padding
+    CHECK_THAT(error.message,
+               Catch::Contains("6816-byte buffer for the joint limits"));  // a texel of padding
   }
   SECTION("a chain longer than any chain may be refuses the batch, as on the CPU") {
     auto solver = MakeSolver(*context);
@@ -122,10 +122,14 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
   }
   SECTION("chain shapes outside what a shaped kernel is built for") {
     for (const auto& [shape, words] :
-         {std::pair{vk::ChainShape{1, 0}, "shapes[1]: joint_count 1 is outside 2 .. 16 (CROWDIK_MAX_SHAPE_JOINTS)"},
-          std::pair{vk::ChainShape{17, 16}, "shapes[1]: joint_count 17 is outside 2 .. 16 (CROWDIK_MAX_SHAPE_JOINTS)"},
-          std::pair{vk::ChainShape{4, 0}, "shapes[1]: effector 0 is outside 1 .. joint_count - 1 (3)"},
-          std::pair{vk::ChainShape{4, 4}, "shapes[1]: effector 4 is outside 1 .. joint_count - 1 (3)"},
+         {std::pair{vk::ChainShape{1, 0},
+                    "shapes[1]: joint_count 1 is outside 2 .. 16 (CROWDIK_MAX_SHAPE_JOINTS)"},
+          std::pair{vk::ChainShape{17, 16},
+                    "shapes[1]: joint_count 17 is outside 2 .. 16 (CROWDIK_MAX_SHAPE_JOINTS)"},
+          std::pair{vk::ChainShape{4, 0},
+                    "shapes[1]: effector 0 is outside 1 .. joint_count - 1 (3)"},
+          std::pair{vk::ChainShape{4, 4},
+                    "shapes[1]: effector 4 is outside 1 .. joint_count - 1 (3)"},
           std::pair{vk::ChainShape{4, 3}, "shapes[1] repeats shapes[0]"}}) {
       vk::ChainSolverDesc solver_desc;
       solver_desc.shapes = {{4, 3}, shape};

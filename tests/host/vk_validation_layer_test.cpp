@@ -36,14 +36,12 @@ TEST_CASE("The validation layer reports nothing for chunked humanoid solves", "[
   auto context = MakeContext(context_desc);
   vk::HumanoidSolverDesc solver_desc;
   solver_desc.max_buffer_bytes = 64 << 10;  // the terrain fits, the crowd needs chunks
+  const Rig rig = DefaultHumanoidRig();
+  const Terrain terrain = StairsTerrain(6.0f, 2.0f, 0.05f, 1.0f, 4, 0.15f, 0.3f);
   std::unique_ptr<vk::HumanoidSolver> solver;
-  Error error = vk::HumanoidSolver::Create(*context, DefaultHumanoidRig(), solver_desc, solver);
+  Error error = vk::HumanoidSolver::Create(*context, rig, terrain, solver_desc, solver);
   INFO(error.message);
   REQUIRE(solver);
-  Rig rig = DefaultHumanoidRig();
-  const Terrain terrain = StairsTerrain(6.0f, 2.0f, 0.05f, 1.0f, 4, 0.15f, 0.3f);
-  terrain.Apply(rig.info);
-  REQUIRE_FALSE(solver->SetTerrain(terrain));
   CrowdDesc crowd;
   crowd.count = 300;
   crowd.area_min = {0.2f, -0.5f};

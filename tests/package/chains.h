@@ -3,7 +3,7 @@
 // is not installed).
 #pragma once
 
-#include <crowdik/chain_solver.h>
+#include <crowdik/chain.h>
 
 #include <vector>
 
@@ -23,14 +23,16 @@ inline HandMadeChains MakeChains(unsigned count) {
     chain.joint_count = n;
     chain.effector = n - 1;
     chain.max_iterations = 64;
-    chain.target_position_ws = glm::vec3(0.5f * static_cast<float>(n - 1), 0.3f, 0.2f + 0.001f * static_cast<float>(c));
+    chain.target_position_ws =
+        glm::vec3(0.5f * static_cast<float>(n - 1), 0.3f, 0.2f + 0.001f * static_cast<float>(c));
     chain.tolerance = 1e-4f;
     chain.target_rotation_ws = identity;
     chain.root_parent_rotation_ws = identity;
     chain.ik_weight = 1.0f;
     set.chains.push_back(chain);
     for (unsigned j = 0; j < n; ++j)
-      set.joints.push_back({glm::vec3(static_cast<float>(j), 0.0f, 0.0f), identity, 0.0f, CROWDIK_NO_LIMIT});
+      set.joints.push_back(
+          {glm::vec3(static_cast<float>(j), 0.0f, 0.0f), identity, 0.0f, CROWDIK_NO_LIMIT});
   }
   return set;
 }

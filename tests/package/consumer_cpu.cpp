@@ -2,6 +2,8 @@
 // every chain reached its target.
 #include "chains.h"
 
+#include <crowdik/chain_solver.h>
+
 #include <cstdio>
 
 int main() {

@@ -1,5 +1,6 @@
 # ctest's find_package check: install the build tree into a scratch prefix, check that the
-# solver libraries hold none of the motion library's or the test support's code
+# solver libraries hold none of the motion library's or the test support's code, and that the
+# Vulkan solvers hold none of the CPU reference's nor the model any solver's
 # (docs/ARCHITECTURE.md), then configure, build and run tests/package against it, as a user
 # would: a consumer of crowdik::cpu alone, one of crowdik::vk alone, and the README's "API in
 # ten lines", taken from the README as written.
@@ -48,6 +49,26 @@ foreach(solver cpu vk)
   endforeach()
   message("libcrowdik_${solver}.a: none of the ${motion_count} motion and ${support_count} test-support symbols")
 endforeach()
+# The arrows of docs/ARCHITECTURE.md point down: the model defines none of the solvers' code,
+# the kernel's library none of the CPU reference's.
+defined_symbols(${lib}/libcrowdik_core.a core)
+defined_symbols(${lib}/libcrowdik_cpu.a cpu)
+defined_symbols(${lib}/libcrowdik_vk.a vk)
+foreach(pair "core;cpu" "core;vk" "vk;cpu")
+  list(GET pair 0 holder)
+  list(GET pair 1 owner)
+  set(found "")
+  foreach(symbol IN LISTS ${owner})
+    if(symbol IN_LIST ${holder})
+      list(APPEND found ${symbol})
+    endif()
+  endforeach()
+  list(LENGTH ${owner} owner_count)
+  if(found OR owner_count EQUAL 0)
+    message(FATAL_ERROR "libcrowdik_${holder}.a defines ${owner_count} symbols of libcrowdik_${owner}.a or nm found none: ${found}")
+  endif()
+  message("libcrowdik_${holder}.a: none of the ${owner_count} symbols of libcrowdik_${owner}.a")
+endforeach()
 foreach(header scenarios.h compare.h)
   if(EXISTS ${WORK}/prefix/include/crowdik/${header})
     message(FATAL_ERROR "crowdik/${header} (test support) was installed")
@@ -55,7 +76,8 @@ foreach(header scenarios.h compare.h)
 endforeach()
 
 run(${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/build -DCMAKE_PREFIX_PATH=${WORK}/prefix
-    -DCMAKE_BUILD_TYPE=Release -DREADME_API=${WORK}/readme_api.cpp)
+    -DCMAKE_BUILD_TYPE=Release -DREADME_API=${WORK}/readme_api.cpp
+    -DCMAKE_CXX_COMPILER=${CONSUMER_CXX} "-DCMAKE_CXX_FLAGS=${CONSUMER_CXX_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK}/build)
 run(${WORK}/build/consumer_cpu)
 run(${WORK}/build/consumer)

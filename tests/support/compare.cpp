@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <span>
 
 namespace crowdik {
 
@@ -11,6 +12,12 @@ namespace {
 template <class T>
 bool SameBits(const T& a, const T& b) {
   return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+// Elements [first, first + n) of two arrays, bit for bit.
+template <class T>
+bool SameBits(std::span<T> a, std::span<T> b, std::size_t first, std::size_t n) {
+  return std::memcmp(a.data() + first, b.data() + first, n * sizeof(T)) == 0;
 }
 
 // |a - b|, with a NaN on either side counted as infinitely far unless the bits agree.
@@ -52,6 +59,17 @@ OutputDifference CompareOutputs(const ChainBatch& batch, const ChainOutput& a,
     diff.chains_differing += differs;
   }
   return diff;
+}
+
+std::size_t HumanoidsDiffering(const Rig& rig, const HumanoidOutput& a, const HumanoidOutput& b,
+                               std::size_t count) {
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    differing += !SameBits(a.poses, b.poses, i * joints, joints) ||
+                 !SameBits(a.chain_statuses, b.chain_statuses, i * chains, chains) ||
+                 !SameBits(a.statuses, b.statuses, i, 1);
+  return differing;
 }
 
 }  // namespace crowdik

@@ -25,7 +25,8 @@ using detail::Mix64;
 using detail::Rng;
 
 // Powers of ten as exact float literals: the generator uses no pow.
-constexpr float kDecades[] = {1e-3f, 1e-2f, 1e-1f, 1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f, 1e8f};
+constexpr float kDecades[] = {1e-3f, 1e-2f, 1e-1f, 1e0f, 1e1f, 1e2f,
+                              1e3f,  1e4f,  1e5f,  1e6f, 1e7f, 1e8f};
 
 // Log-uniform in [10^lo, 10^(hi+1)), decades counted from 1e-3 (0) to 1e8 (11).
 float Decades(Rng& rng, std::uint32_t lo, std::uint32_t hi) {

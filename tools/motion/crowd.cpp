@@ -117,7 +117,8 @@ WalkRig FindWalkRig(const Rig& rig) {
 float WalkFloor(const GroundLine& around) {
   float sum = 0.0f;
   for (int k = -kFloorSamplesPerSide; k <= kFloorSamplesPerSide; ++k)
-    sum += around.Height(kFloorHalfWindow * static_cast<float>(k) / static_cast<float>(kFloorSamplesPerSide));
+    sum += around.Height(kFloorHalfWindow * static_cast<float>(k) /
+                         static_cast<float>(kFloorSamplesPerSide));
   return sum / static_cast<float>(2 * kFloorSamplesPerSide + 1);
 }
 
@@ -209,12 +210,13 @@ float PlantOnTread(const GroundLine& foot, float along, float heel_back, float t
   };
   for (const float spare : {0.03f, 0.02f, 0.01f})
     for (int k = 0; k <= 15; ++k)
-      for (const float at : {along + 0.01f * static_cast<float>(k), along - 0.01f * static_cast<float>(k)})
+      for (const float at :
+           {along + 0.01f * static_cast<float>(k), along - 0.01f * static_cast<float>(k)})
         if (clear(at, spare)) return at;
   return along;
 }
 
-
+// One leg's foot in one frame of the walk: its target in the animation's frame (on the walk's
 // floor, which grounding maps onto the ground), and the floor it has under it.
 struct LegFrame {
   FootPhase phase;
@@ -227,8 +229,8 @@ struct LegFrame {
 // What the walk can animate (crowd.h). The upper bounds keep a swing's terrain profile (one
 // sample a centimetre over a stride) small: a 1e8 m stride would ask for 40 GB.
 bool ValidWalker(const Walker& w) {
-  const float values[] = {w.start_xz.x, w.start_xz.y, w.heading, w.phase,
-                          w.stride,      w.step_height, w.speed,  w.scale};
+  const float values[] = {w.start_xz.x, w.start_xz.y,  w.heading, w.phase,
+                          w.stride,     w.step_height, w.speed,   w.scale};
   for (const float v : values)
     if (!std::isfinite(v)) return false;
   return w.stride > 0.0f && w.stride <= 10.0f && w.scale > 0.0f && w.scale <= 100.0f &&
@@ -236,95 +238,104 @@ bool ValidWalker(const Walker& w) {
          std::abs(w.start_xz.x) <= 1e6f && std::abs(w.start_xz.y) <= 1e6f;
 }
 
-// One walker's frame: its Humanoid, locals and targets.
-void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, const Terrain& terrain,
-                   const Walker& walker, float time, float dt, Humanoid& humanoid,
-                   glm::quat* locals, HumanoidTarget* targets) {
-  const float s = walker.scale;
-  const float stride = walker.stride * s;
-  const float cycle = walker.phase + time * walker.speed / walker.stride;
-  const float cos_h = std::cos(walker.heading), sin_h = std::sin(walker.heading);
-  // Heading h turns +x about +y by h; model +z (forward) turns onto it by h + 90 degrees, and
-  // model +x (left) onto `left`.
-  const glm::vec2 dir(cos_h, -sin_h);
-  const glm::vec2 left(-sin_h, -cos_h);
-  const GroundLine root_line{info, terrain, walker.start_xz, dir};
-  Route route(root_line, stride);
-  const float travelled = route.At(cycle - walker.phase);
-  const glm::vec2 root_xz = walker.start_xz + dir * travelled;
-  const float floor_y = WalkFloor({info, terrain, root_xz, dir});
+// A walker in one frame of the walk: what the stages of AnimateWalker share.
+struct WalkerFrame {
+  const Terrain& terrain;
+  const Walker& walker;
+  float s;                     // the walker's scale
+  float cycle;                 // cycles since time 0, from the walker's phase
+  glm::vec2 dir;               // the walking direction, world xz
+  glm::vec2 left;              // the character's left, world xz
+  Route& route;                // along the root's line
+  float travelled;             // metres along the path from the start
+  glm::vec2 root_xz;           // the root, on the path
+  float floor_y;               // the walk's floor around the root
+  float reach;                 // the stretch of a planted leg, hip to ankle
+  float heel_back, toe_ahead;  // the sole's extent behind and ahead of the ankle
+};
 
-  // The pelvis is lowest at double support, where the feet are a quarter stride ahead of and
-  // behind the hips, and low enough there for the legs to reach them; it rises by the bob (as
-  // far as the legs reach) toward mid-stance, twice a cycle.
-  const float reach = kReach * walk.leg_length * s;
-  const float quarter = 0.25f * route.StrideAt(travelled);
-  const float hip_low = std::sqrt(std::max(reach * reach - quarter * quarter, 0.0f));
+// The pelvis is lowest at double support, where the feet are a quarter stride ahead of and
+// behind the hips, and low enough there for the legs to reach them; it rises by the bob (as
+// far as the legs reach) toward mid-stance, twice a cycle. The hip's height above the ankles.
+float HipAboveAnkle(const WalkerFrame& f) {
+  const float quarter = 0.25f * f.route.StrideAt(f.travelled);
+  const float hip_low = std::sqrt(std::max(f.reach * f.reach - quarter * quarter, 0.0f));
   const float bob =
-      std::min(kBob * s, reach - hip_low) * 0.5f * (1.0f - std::cos(4.0f * kPi * cycle));
-  const float ankle_height = walk.ankle_height * s;
-  const float heel_back = walk.heel_back * s, toe_ahead = walk.toe_ahead * s;
-  // Each foot this frame. In stance it is planted on a tread and its target lies on the walk's
-  // floor: grounding puts it onto the ground, and the pelvis drops by its deficit. In swing it
-  // follows its planned path: the floor under it is the ground under its sole, shifted by the
-  // deficit grounding applies, which blends from the take-off's to the landing's; so grounding
-  // adds that deficit and no more, and the swing reaches the ground as planned.
-  LegFrame feet[CROWDIK_MAX_LEGS];
-  float hip_above_ankle = hip_low + bob;
-  for (std::size_t l = 0; l < walk.legs.size(); ++l) {
-    const Leg& leg = walk.legs[l];
-    LegFrame& foot = feet[l];
-    foot.phase = FootAt(cycle + leg.phase_offset, leg.phase_offset, walker.phase);
-    const glm::vec2 lateral = left * (leg.hip_x * s);
-    const GroundLine line{info, terrain, walker.start_xz, dir, lateral};
-    const float from = PlantOnTread(line, route.At(foot.phase.plant), heel_back, toe_ahead);
-    float along = from;
-    foot.height = 0.0f;
-    foot.floor_y = floor_y;
-    if (!foot.phase.stance) {
-      const float to = PlantOnTread(line, route.At(foot.phase.plant + 1.0f), heel_back, toe_ahead);
-      const PathProfile path(line, from - heel_back, to + toe_ahead);
-      const SwingPlan plan =
-          PlanSwing(line, path, from, to, heel_back, toe_ahead, walker.step_height * s, s);
-      const float w = foot.phase.swing;
-      along = plan.Along(w);
-      const auto walk_floor = [&](float at_cycle) {
-        return WalkFloor({info, terrain, walker.start_xz + dir * route.At(at_cycle - walker.phase), dir});
-      };
-      const float deficit_from = plan.from_ground - walk_floor(foot.phase.take_off);
-      const float deficit_to = plan.to_ground - walk_floor(foot.phase.landing);
-      const float deficit = deficit_from + (deficit_to - deficit_from) * Smoothstep(w);
-      foot.floor_y = line.Sole(along - heel_back, along + toe_ahead) - deficit;
-      foot.height = plan.Sole(w) - deficit - floor_y;
-    }
-    foot.xz = walker.start_xz + dir * along + lateral;
-    foot.ahead = along - travelled;
-    // Low enough for this leg to reach its foot: a plant moved onto a tread can lie further
-    // from the hip than a quarter stride.
-    hip_above_ankle = std::min(hip_above_ankle,
-                               std::sqrt(std::max(reach * reach - foot.ahead * foot.ahead, 0.0f)) + foot.height);
-  }
-  const float ankle_y = floor_y + ankle_height;
+      std::min(kBob * f.s, f.reach - hip_low) * 0.5f * (1.0f - std::cos(4.0f * kPi * f.cycle));
+  return hip_low + bob;
+}
 
+// A foot in swing, from its plant `from` along its line: its path planned over the terrain,
+// the floor under it the ground under its sole shifted by the deficit grounding applies, which
+// blends from the take-off's to the landing's. Sets the foot's height and floor; returns where
+// along the line it is.
+float SwingFoot(const WalkerFrame& f, const GroundLine& line, float from, LegFrame& foot) {
+  const float to =
+      PlantOnTread(line, f.route.At(foot.phase.plant + 1.0f), f.heel_back, f.toe_ahead);
+  const PathProfile path(line, from - f.heel_back, to + f.toe_ahead);
+  const SwingPlan plan =
+      PlanSwing(line, path, from, to, f.heel_back, f.toe_ahead, f.walker.step_height * f.s, f.s);
+  const float w = foot.phase.swing;
+  const float along = plan.Along(w);
+  const auto walk_floor = [&](float at_cycle) {
+    return WalkFloor(
+        {f.terrain, f.walker.start_xz + f.dir * f.route.At(at_cycle - f.walker.phase), f.dir});
+  };
+  const float deficit_from = plan.from_ground - walk_floor(foot.phase.take_off);
+  const float deficit_to = plan.to_ground - walk_floor(foot.phase.landing);
+  const float deficit = deficit_from + (deficit_to - deficit_from) * Smoothstep(w);
+  foot.floor_y = line.Sole(along - f.heel_back, along + f.toe_ahead) - deficit;
+  foot.height = plan.Sole(w) - deficit - f.floor_y;
+  return along;
+}
+
+// One foot this frame. In stance it is planted on a tread and its target lies on the walk's
+// floor: grounding puts it onto the ground, and the pelvis drops by its deficit. In swing it
+// follows its planned path (SwingFoot), so grounding adds that deficit and no more, and the
+// swing reaches the ground as planned.
+LegFrame FootFrame(const WalkerFrame& f, const Leg& leg) {
+  LegFrame foot{};
+  foot.phase = FootAt(f.cycle + leg.phase_offset, leg.phase_offset, f.walker.phase);
+  const glm::vec2 lateral = f.left * (leg.hip_x * f.s);
+  const GroundLine line{f.terrain, f.walker.start_xz, f.dir, lateral};
+  const float from = PlantOnTread(line, f.route.At(foot.phase.plant), f.heel_back, f.toe_ahead);
+  float along = from;
+  foot.height = 0.0f;
+  foot.floor_y = f.floor_y;
+  if (!foot.phase.stance) along = SwingFoot(f, line, from, foot);
+  foot.xz = f.walker.start_xz + f.dir * along + lateral;
+  foot.ahead = along - f.travelled;
+  return foot;
+}
+
+// The humanoid of the frame: its root above the walk's floor, each foot's floor, the weights.
+void PlaceHumanoid(const WalkRig& walk, const WalkerFrame& f, const LegFrame* feet, float ankle_y,
+                   float hip_above_ankle, float dt, Humanoid& humanoid) {
   humanoid.root_position_ws =
-      glm::vec3(root_xz.x, ankle_y + hip_above_ankle + walk.root_above_hip * s, root_xz.y);
-  humanoid.scale = s;
-  humanoid.root_rotation_ws = glm::angleAxis(0.5f * kPi + walker.heading, kAxisY);
-  for (std::size_t l = 0; l < walk.legs.size(); ++l) humanoid.floor_y[walk.legs[l].chain] = feet[l].floor_y;
+      glm::vec3(f.root_xz.x, ankle_y + hip_above_ankle + walk.root_above_hip * f.s, f.root_xz.y);
+  humanoid.scale = f.s;
+  humanoid.root_rotation_ws = glm::angleAxis(0.5f * kPi + f.walker.heading, kAxisY);
+  for (std::size_t l = 0; l < walk.legs.size(); ++l)
+    humanoid.floor_y[walk.legs[l].chain] = feet[l].floor_y;
   humanoid.ground_weight = 1.0f;
   humanoid.dt = dt;
+}
 
-  std::fill(locals, locals + rig.joints.size(), kNoRotation);
-  // The left leg is forward at cycle 0 (heel strike), so the pelvis turns its left hip forward
-  // then, and dips on the swing side during each stance.
-  const float sway = std::cos(2.0f * kPi * cycle);
+// The left leg is forward at cycle 0 (heel strike), so the pelvis turns its left hip forward
+// then, and dips on the swing side during each stance; the spine undoes the pelvis and turns
+// the shoulders the other way. Returns the pelvis's rotation.
+glm::quat PoseTorso(const WalkRig& walk, float cycle, float sway, glm::quat* locals) {
   const glm::quat pelvis = glm::angleAxis(-kPelvisYaw * sway, kAxisY) *
                            glm::angleAxis(kPelvisRoll * std::sin(2.0f * kPi * cycle), kAxisZ);
   locals[0] = pelvis;
-  // The spine undoes the pelvis and turns the shoulders the other way.
   if (walk.spine_base != CROWDIK_NO_PARENT)
     locals[walk.spine_base] = glm::conjugate(pelvis) * glm::angleAxis(kChestYaw * sway, kAxisY);
+  return pelvis;
+}
 
+// Each leg's ankle target, and its thigh, knee and ankle rotations.
+void PoseLegs(const WalkRig& walk, const LegFrame* feet, float ankle_y, float hip_above_ankle,
+              float cycle, glm::quat pelvis, glm::quat* locals, HumanoidTarget* targets) {
   for (std::size_t l = 0; l < walk.legs.size(); ++l) {
     const Leg& leg = walk.legs[l];
     const LegFrame& foot = feet[l];
@@ -347,8 +358,10 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
     // Flat in the world: the foot undoes the pelvis, thigh and knee (the thigh hangs from it).
     locals[leg.ankle] = glm::conjugate(pelvis * locals[leg.thigh] * locals[leg.knee]);
   }
+}
 
-  // Each arm hangs ~75 degrees down from the T-pose and swings against the leg of its side.
+// Each arm hangs ~75 degrees down from the T-pose and swings against the leg of its side.
+void PoseArms(const WalkRig& walk, float sway, glm::quat* locals) {
   for (const Arm& arm : walk.arms) {
     const float forward = -arm.side * kArmSwing * sway;  // left arm back at cycle 0
     locals[arm.upper] =
@@ -357,17 +370,72 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const RigInfo& info, con
     const float elbow = kElbowBend + kElbowSwing * forward / kArmSwing;
     locals[arm.lower] = glm::angleAxis(-arm.side * elbow, kAxisY);
   }
+}
 
-  // Spine and arm targets: where the animation puts their effectors, weight 0 (the animation
-  // stands). Forward kinematics of the animated pose (the solvers' own) gives them.
+// Spine and arm targets: where the animation puts their effectors, weight 0 (the animation
+// stands). Forward kinematics of the animated pose (the solvers' own) gives them.
+void StandingTargets(const Rig& rig, const Humanoid& humanoid, const glm::quat* locals,
+                     HumanoidTarget* targets) {
   assert(rig.joints.size() <= CROWDIK_MAX_RIG_JOINTS);
   JointPose pose[CROWDIK_MAX_RIG_JOINTS];
-  ForwardKinematics(rig, humanoid, std::span(locals, rig.joints.size()), std::span(pose, rig.joints.size()));
+  ForwardKinematics(rig, humanoid, std::span(locals, rig.joints.size()),
+                    std::span(pose, rig.joints.size()));
   for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
     const RigChain& chain = rig.chains[c];
     if (chain.role == CROWDIK_ROLE_LEG) continue;
     targets[c] = {pose[chain.joint[chain.effector]].position_ws, 0.0f, kNoRotation, 0.0f};
   }
+}
+
+// One walker's frame: its Humanoid, locals and targets.
+void AnimateWalker(const Rig& rig, const WalkRig& walk, const Terrain& terrain,
+                   const Walker& walker, float time, float dt, Humanoid& humanoid,
+                   glm::quat* locals, HumanoidTarget* targets) {
+  const float s = walker.scale;
+  const float cycle = walker.phase + time * walker.speed / walker.stride;
+  const float cos_h = std::cos(walker.heading), sin_h = std::sin(walker.heading);
+  // Heading h turns +x about +y by h; model +z (forward) turns onto it by h + 90 degrees, and
+  // model +x (left) onto `left`.
+  const glm::vec2 dir(cos_h, -sin_h);
+  const glm::vec2 left(-sin_h, -cos_h);
+  const GroundLine root_line{terrain, walker.start_xz, dir};
+  Route route(root_line, walker.stride * s);
+  const float travelled = route.At(cycle - walker.phase);
+  const glm::vec2 root_xz = walker.start_xz + dir * travelled;
+  const WalkerFrame f{terrain,
+                      walker,
+                      s,
+                      cycle,
+                      dir,
+                      left,
+                      route,
+                      travelled,
+                      root_xz,
+                      WalkFloor({terrain, root_xz, dir}),
+                      kReach * walk.leg_length * s,
+                      walk.heel_back * s,
+                      walk.toe_ahead * s};
+
+  LegFrame feet[CROWDIK_MAX_LEGS];
+  float hip_above_ankle = HipAboveAnkle(f);
+  for (std::size_t l = 0; l < walk.legs.size(); ++l) {
+    feet[l] = FootFrame(f, walk.legs[l]);
+    // Low enough for this leg to reach its foot: a plant moved onto a tread can lie further
+    // from the hip than a quarter stride.
+    const float ahead = feet[l].ahead;
+    hip_above_ankle =
+        std::min(hip_above_ankle,
+                 std::sqrt(std::max(f.reach * f.reach - ahead * ahead, 0.0f)) + feet[l].height);
+  }
+  const float ankle_y = f.floor_y + walk.ankle_height * s;
+  PlaceHumanoid(walk, f, feet, ankle_y, hip_above_ankle, dt, humanoid);
+
+  std::fill(locals, locals + rig.joints.size(), kNoRotation);
+  const float sway = std::cos(2.0f * kPi * cycle);
+  const glm::quat pelvis = PoseTorso(walk, cycle, sway, locals);
+  PoseLegs(walk, feet, ankle_y, hip_above_ankle, cycle, pelvis, locals, targets);
+  PoseArms(walk, sway, locals);
+  StandingTargets(rig, humanoid, locals, targets);
 }
 
 }  // namespace
@@ -397,8 +465,6 @@ void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walk
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets) {
   const WalkRig walk = FindWalkRig(rig);
   assert(!walk.legs.empty() && "the walk needs a rig with leg chains");
-  RigInfo info{};
-  terrain.Apply(info);
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   humanoids.resize(walkers.size());
   locals.resize(walkers.size() * joints);
@@ -407,15 +473,16 @@ void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walk
   detail::ParallelFor(walkers.size(), 0, [&](std::size_t first, std::size_t count) {
     for (std::size_t w = first; w < first + count; ++w) {
       if (ValidWalker(walkers[w])) {
-        AnimateWalker(rig, walk, info, terrain, walkers[w], time, dt, humanoids[w],
-                      &locals[w * joints], &targets[w * chains]);
+        AnimateWalker(rig, walk, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],
+                      &targets[w * chains]);
         continue;
       }
       // Not animated: a humanoid the solvers flag INVALID.
       humanoids[w] = Humanoid{};
       humanoids[w].root_position_ws = glm::vec3(std::numeric_limits<float>::quiet_NaN());
       std::fill_n(&locals[w * joints], joints, kNoRotation);
-      std::fill_n(&targets[w * chains], chains, HumanoidTarget{glm::vec3(0.0f), 0.0f, kNoRotation, 0.0f});
+      std::fill_n(&targets[w * chains], chains,
+                  HumanoidTarget{glm::vec3(0.0f), 0.0f, kNoRotation, 0.0f});
     }
   });
 }

@@ -26,7 +26,8 @@ SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from,
     float speed = 0.0f, short_by = 0.0f;
     for (int k = 1; k <= kSwingSamples; ++k) {
       const float w = SwingSample(k), v = SwingSample(k - 1);
-      speed = std::max(speed, std::hypot(plan.Along(w) - plan.Along(v), plan.Sole(w) - plan.Sole(v)));
+      speed =
+          std::max(speed, std::hypot(plan.Along(w) - plan.Along(v), plan.Sole(w) - plan.Sole(v)));
       if (k < kSwingSamples) short_by = std::max(short_by, clear[k] - plan.Sole(w));
     }
     if (&timing == &kSwingTimings[0] || short_by < best_short - 1e-3f * scale ||

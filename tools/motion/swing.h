@@ -17,14 +17,13 @@ inline constexpr float kPi = std::numbers::pi_v<float>;
 // The ground along a line on the terrain, `lateral` beside the one from `origin` along `dir`
 // (a walker's path, or one of its feet's), sampled with the solvers' own TerrainHeight.
 struct GroundLine {
-  const RigInfo& info;
   const Terrain& terrain;
   glm::vec2 origin, dir, lateral{0.0f};
 
   float Height(float along) const {
     const glm::vec2 xz = origin + dir * along + lateral;
     bool outside = false;
-    return TerrainHeight(info, terrain.heights, xz.x, xz.y, outside);
+    return TerrainHeight(terrain, xz.x, xz.y, outside);
   }
   // The ground a level sole from `heel` to `toe` stands on, as grounding samples it.
   float Sole(float heel, float toe) const { return std::max(Height(heel), Height(toe)); }
@@ -60,8 +59,10 @@ class PathProfile {
     float highest = std::max(foot_.Height(a), foot_.Height(b));
     const float last = kStep * static_cast<float>(samples_.size() - 1);
     const auto lo = static_cast<std::size_t>(std::ceil(std::clamp(a - first_, 0.0f, last) / kStep));
-    const auto hi = static_cast<std::size_t>(std::floor(std::clamp(b - first_, 0.0f, last) / kStep));
-    for (std::size_t i = lo; i <= hi && i < samples_.size(); ++i) highest = std::max(highest, samples_[i]);
+    const auto hi =
+        static_cast<std::size_t>(std::floor(std::clamp(b - first_, 0.0f, last) / kStep));
+    for (std::size_t i = lo; i <= hi && i < samples_.size(); ++i)
+      highest = std::max(highest, samples_[i]);
     return highest;
   }
 
@@ -97,7 +98,9 @@ static_assert(std::ranges::all_of(kSwingTimings, [](SwingTiming t) {
   return t.lead >= 0.0f && t.lag >= 0.0f && t.lead + t.lag < 1.0f;
 }));
 
-inline float SwingSample(int k) { return static_cast<float>(k) / static_cast<float>(kSwingSamples); }
+inline float SwingSample(int k) {
+  return static_cast<float>(k) / static_cast<float>(kSwingSamples);
+}
 
 struct SwingPlan {
   float from = 0.0f, to = 0.0f;  // plants along the path
@@ -118,20 +121,23 @@ struct SwingPlan {
     for (int k = 1; k < kSwingSamples; ++k) {
       envelope[k] = clear[k];
       for (int j = 1; j < kSwingSamples; ++j)
-        envelope[k] = std::max(envelope[k], clear[j] - rise * std::abs(SwingSample(k) - SwingSample(j)));
+        envelope[k] =
+            std::max(envelope[k], clear[j] - rise * std::abs(SwingSample(k) - SwingSample(j)));
     }
   }
   float Sole(float w) const {
-    const float base = from_ground + (to_ground - from_ground) * Smoothstep(w) + arc * std::sin(kPi * w);
+    const float base =
+        from_ground + (to_ground - from_ground) * Smoothstep(w) + arc * std::sin(kPi * w);
     const float at = std::clamp(w, 0.0f, 1.0f) * static_cast<float>(kSwingSamples);
     const int k = std::min(static_cast<int>(at), kSwingSamples - 1);
-    const float needed = envelope[k] + (envelope[k + 1] - envelope[k]) * (at - static_cast<float>(k));
+    const float needed =
+        envelope[k] + (envelope[k + 1] - envelope[k]) * (at - static_cast<float>(k));
     // Near the ends the sole leaves and meets the ground at `rise` (plus the arc's) at most;
     // where the plants lie further apart in height than that allows, on the straight line
     // between them.
-    const float cap = std::max(std::min(from_ground + rise * w, to_ground + rise * (1.0f - w)) +
-                                   arc * std::sin(kPi * w),
-                               from_ground + (to_ground - from_ground) * w);
+    const float cap = std::max(
+        std::min(from_ground + rise * w, to_ground + rise * (1.0f - w)) + arc * std::sin(kPi * w),
+        from_ground + (to_ground - from_ground) * w);
     return std::min(std::max(base, needed), cap);
   }
 };

@@ -4,36 +4,14 @@
 // Kinematics problem", Graphical Models 73(5), 2011. docs/ALGORITHM.md is the step-by-step
 // specification that this solver and shaders/chain_solver.comp both implement.
 //
-// The caller owns all memory. A batch is a set of spans; the solver allocates nothing.
+// The batch it takes, its check and the limit builders: crowdik/chain.h.
 #pragma once
 
-#include <crowdik/error.h>
-#include <crowdik/layout.h>
+#include <crowdik/chain.h>
 
-#include <span>
+#include <cstddef>
 
 namespace crowdik {
-
-// The input of one solve: chains, the joints they index, the limits the joints index.
-struct ChainBatch {
-  std::span<const Chain> chains;
-  std::span<const Joint> joints;
-  std::span<const JointLimit> limits;
-};
-
-// The output of one solve: one pose per joint of the batch, one status per chain.
-// Joints that no chain references are left untouched.
-struct ChainOutput {
-  std::span<JointPose> poses;       // size == batch.joints.size()
-  std::span<ChainStatus> statuses;  // size == batch.chains.size()
-};
-
-// Checks the batch's structure (not each chain's contents, which the solvers flag per chain):
-// output spans sized to the batch, and each chain's joint range inside the joint array, in
-// ascending order without overlap (so that chunks of chains map to contiguous joint ranges and
-// no two chains write the same pose). Returns no error when usable, else kInvalidInput with a
-// sentence that names the first bad chain.
-Error ValidateBatch(const ChainBatch& batch, const ChainOutput& output);
 
 // Returns true when chain `index` of the batch is solvable (docs/ALGORITHM.md, "Validate").
 // A chain that is not is flagged CROWDIK_STATUS_INVALID and its input pose copied to the output.
@@ -52,18 +30,5 @@ void SolveChains(const ChainBatch& batch, const ChainOutput& output, std::size_t
 Error Solve(const ChainBatch& batch, const ChainOutput& output, unsigned thread_count = 1);
 
 }  // namespace cpu
-
-// Limit builders: angles in radians, axes unit vectors in the parent joint's local frame.
-// Hinge: the bone's bend from `reference` (perpendicular to `axis`) stays within min_angle ..
-// max_angle, positive toward the side that a turn about `axis` takes `reference` to; the plane
-// of the bend is free (the parent may twist), so a pole decides it. Requires min <= max; a range
-// of a full turn or more constrains nothing (no hinge is stored), one narrower than 1e-5 rad
-// locks the joint at its middle (min == max: a locked joint).
-JointLimit HingeLimit(glm::vec3 axis_ls, glm::vec3 reference_ls, float min_angle, float max_angle);
-// Cone: the bone stays within half_angle (0..pi) of `axis`.
-JointLimit ConeLimit(glm::vec3 axis_ls, float half_angle);
-// Adds a twist range (-pi <= min <= 0 <= max <= pi) about the bone to any limit (or to none:
-// pass JointLimit{}).
-JointLimit TwistLimit(JointLimit limit, float min_angle, float max_angle);
 
 }  // namespace crowdik

@@ -7,7 +7,7 @@
 // same way: `Error X::Create(..., std::unique_ptr<X>& x)` sets x only on success.
 #pragma once
 
-#include <crowdik/chain_solver.h>
+#include <crowdik/chain.h>
 #include <crowdik/humanoid.h>
 
 #include <cstdint>
@@ -43,8 +43,8 @@ class Context {
   Context& operator=(const Context&) = delete;
 
   const PhysicalDeviceInfo& device() const;
-  std::string driver() const;   // driver name and info, e.g. "llvmpipe / Mesa 22.3.6"
-  bool is_lavapipe() const;     // Mesa's CPU driver, where results are bit-identical to crowdik::cpu
+  std::string driver() const;  // driver name and info, e.g. "llvmpipe / Mesa 22.3.6"
+  bool is_lavapipe() const;    // Mesa's CPU driver, where results are bit-identical to crowdik::cpu
   // Messages of severity warning or error the validation layer reported so far.
   std::uint32_t validation_messages() const;
 
@@ -144,27 +144,31 @@ struct HumanoidSolverDesc {
 // A solver is built for one rig: its pipelines have the rig's counts, topology and numbers as
 // constants (every loop unrolled), compiled at creation (lavapipe: 7-25 s each on a 2-core VM,
 // two side by side for a rig with arms: HumanoidSolverDesc::idle_arms_pipeline), so no Solve
-// pays for it. The terrain goes to the device once, with SetTerrain; any terrain works
-// with the same pipeline. Buffers grow to the largest chunk seen. Each Solve remembers every
+// pays for it. The terrain goes to the device once, at creation or with SetTerrain; any terrain
+// works with the same pipeline. Buffers grow to the largest chunk seen. Each Solve remembers every
 // humanoid's iteration count and solves the next batch of the same size in that order (so that
 // the humanoids of a SIMD group finish together): only the speed depends on it, never a
 // result. Not thread-safe.
 class HumanoidSolver {
  public:
-  // Fails with kInvalidInput "rig: ..." for a rig ValidateRig refuses, or with a Vulkan error.
-  static Error Create(Context& context, const Rig& rig, const HumanoidSolverDesc& desc,
-                      std::unique_ptr<HumanoidSolver>& solver);
+  // A solver for the rig on the terrain (SetTerrain). Fails with kInvalidInput "rig: ..." for a
+  // rig ValidateRig refuses, with Terrain::Validate's error, or with a Vulkan error.
+  static Error Create(Context& context, const Rig& rig, const Terrain& terrain,
+                      const HumanoidSolverDesc& desc, std::unique_ptr<HumanoidSolver>& solver);
   // Checks the terrain (Terrain::Validate) and copies its heights to the device. Solve then
-  // takes batches on this terrain (the same object); call it again after changing its heights.
+  // takes batches on this terrain (the same object, which must outlive its use); call it again
+  // after changing its heights, or to move the solver to another terrain.
   Error SetTerrain(const Terrain& terrain);
   ~HumanoidSolver();
   HumanoidSolver(const HumanoidSolver&) = delete;
   HumanoidSolver& operator=(const HumanoidSolver&) = delete;
 
   // Returns ValidateHumanoidBatch's error (nothing solved), a kInvalidInput refusal when
-  // batch.rig is not the solver's rig (its terrain fields aside) or batch.terrain not the one
-  // set, or a Vulkan error.
+  // batch.rig is not the solver's rig or batch.terrain not its terrain, or a Vulkan error.
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
+  // The session's next frame: Solve(session.Batch(frame), output), then
+  // session.Advance(output.statuses). On an error the session is as it was.
+  Error Solve(HumanoidSession& session, const HumanoidFrame& frame, const HumanoidOutput& output);
   const SolveTimings& last_timings() const;
   // Wall-clock milliseconds Create took: pipeline built and compiled by a first dispatch.
   double creation_ms() const;

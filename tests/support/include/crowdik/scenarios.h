@@ -4,7 +4,7 @@
 // own integer PRNG and no library distribution whose output may vary between implementations).
 #pragma once
 
-#include <crowdik/chain_solver.h>
+#include <crowdik/chain.h>
 
 #include <cstdint>
 #include <vector>

@@ -28,13 +28,13 @@ Terrain CourseTerrain(float cell = 0.01f);
 // One walker: where it starts, which way it goes, how it steps.
 struct Walker {
   glm::vec2 start_xz{0.0f};
-  float heading = 0.0f;      // radians about +y; 0 walks along +x
-  float phase = 0.0f;        // 0..1, where in its cycle it is at time 0
-  float stride = 1.3f;       // metres covered per cycle (two steps) at scale 1
-  float step_height = 0.12f; // swing foot lift at scale 1 (at least: higher where steps ask)
-  float speed = 1.0f;        // m/s at scale 1 on level ground: the cadence is speed / stride,
-                             // and strides shorten on steep ground (AnimateCrowd)
-  float scale = 1.0f;        // rig scale
+  float heading = 0.0f;       // radians about +y; 0 walks along +x
+  float phase = 0.0f;         // 0..1, where in its cycle it is at time 0
+  float stride = 1.3f;        // metres covered per cycle (two steps) at scale 1
+  float step_height = 0.12f;  // swing foot lift at scale 1 (at least: higher where steps ask)
+  float speed = 1.0f;         // m/s at scale 1 on level ground: the cadence is speed / stride,
+                              // and strides shorten on steep ground (AnimateCrowd)
+  float scale = 1.0f;         // rig scale
 };
 
 struct CrowdDesc {

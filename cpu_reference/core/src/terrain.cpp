@@ -18,7 +18,8 @@ std::string TerrainProblem(const Terrain& t) {
   if (t.samples_x < 2 || t.samples_z < 2) return "a terrain needs at least 2 x 2 height samples";
   if (t.heights.size() != std::size_t{t.samples_x} * t.samples_z)
     return "terrain heights has " + std::to_string(t.heights.size()) +
-           " values, samples_x * samples_z is " + std::to_string(std::size_t{t.samples_x} * t.samples_z);
+           " values, samples_x * samples_z is " +
+           std::to_string(std::size_t{t.samples_x} * t.samples_z);
   if (!(t.cell > 0.0f) || !std::isfinite(t.cell)) return "terrain cell must be a positive number";
   // Within the coordinate range the solvers accept (1e9 m), the far corner too: a ground at
   // -1e30 would make every leg INVALID and feed -1e30 offsets to the next frame.
@@ -37,22 +38,16 @@ std::string TerrainProblem(const Terrain& t) {
 
 Error Terrain::Validate() const { return InvalidInput(TerrainProblem(*this)); }
 
-void Terrain::Apply(RigInfo& info) const {
-  info.terrain_origin_ws = origin_ws;
-  info.terrain_cell = cell;
-  info.terrain_samples_x = samples_x;
-  info.terrain_samples_z = samples_z;
-}
-
-float TerrainHeight(const RigInfo& info, std::span<const float> heights, float x, float z,
-                    bool& outside) {
-  const Cell c = TerrainCell(info, heights, x, z);
+float TerrainHeight(const Terrain& terrain, float x, float z, bool& outside) {
+  const TerrainGrid grid = terrain.Grid();
+  const Cell c = TerrainCell(grid, terrain.heights, x, z);
   outside = c.outside;
-  return CellHeight(info, c);
+  return CellHeight(grid, c);
 }
 
-glm::vec3 TerrainNormal(const RigInfo& info, std::span<const float> heights, float x, float z) {
-  return CellNormal(info, TerrainCell(info, heights, x, z));
+glm::vec3 TerrainNormal(const Terrain& terrain, float x, float z) {
+  const TerrainGrid grid = terrain.Grid();
+  return CellNormal(grid, TerrainCell(grid, terrain.heights, x, z));
 }
 
 }  // namespace crowdik

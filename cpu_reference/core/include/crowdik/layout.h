@@ -63,13 +63,14 @@ namespace crowdik {
 #define CROWDIK_LIMIT_TWIST 4u
 
 // ChainStatus::flags bits.
-#define CROWDIK_STATUS_REACHED 1u      // final distance to target <= tolerance
-#define CROWDIK_STATUS_UNREACHABLE 2u  // not REACHED, and the target lies outside the shell the
-                                       // effector can reach: farther from the root than the
-                                       // chain's reach (stretched toward it) or nearer than its
-                                       // longest bone less the others
-#define CROWDIK_STATUS_LIMITED 4u      // a joint limit clamped a bone in the final pass
-#define CROWDIK_STATUS_INVALID 8u      // input rejected: output is the input pose, untouched
+#define CROWDIK_STATUS_REACHED 1u  // final distance to target <= tolerance
+#define CROWDIK_STATUS_UNREACHABLE \
+  2u                               // not REACHED, and the target lies outside the shell the
+                                   // effector can reach: farther from the root than the
+                                   // chain's reach (stretched toward it) or nearer than its
+                                   // longest bone less the others
+#define CROWDIK_STATUS_LIMITED 4u  // a joint limit clamped a bone in the final pass
+#define CROWDIK_STATUS_INVALID 8u  // input rejected: output is the input pose, untouched
 // Kernel-internal, never in a returned status: the chain's solve goes on in the next dispatch.
 #define CROWDIK_STATUS_IN_PROGRESS 0x80000000u
 
@@ -112,9 +113,9 @@ struct Joint {
 // Angles are stored as cosine/sine pairs so that no solver evaluates a trigonometric function:
 // build limits with crowdik::HingeLimit / ConeLimit / TwistLimit (crowdik/chain_solver.h).
 struct JointLimit {
-  CROWDIK_UINT type;             // CROWDIK_LIMIT_* bits
-  CROWDIK_VEC3(axis_ls);         // hinge axis or cone axis, unit, parent-local
-  CROWDIK_VEC3(reference_ls);    // hinge angle 0 direction, unit, perpendicular to axis_ls
+  CROWDIK_UINT type;                   // CROWDIK_LIMIT_* bits
+  CROWDIK_VEC3(axis_ls);               // hinge axis or cone axis, unit, parent-local
+  CROWDIK_VEC3(reference_ls);          // hinge angle 0 direction, unit, perpendicular to axis_ls
   float hinge_min_cos, hinge_min_sin;  // hinge range: counter-clockwise about axis_ls ...
   float hinge_max_cos, hinge_max_sin;  // ... from the min angle to the max angle
   float cone_cos, cone_sin;            // cone half-angle
@@ -153,18 +154,21 @@ struct ChainStatus {
 // HumanoidStatus::flags bits.
 #define CROWDIK_HUMANOID_INVALID 1u      // input rejected: poses zeroed, chains flagged INVALID
 #define CROWDIK_HUMANOID_OFF_TERRAIN 2u  // a foot sampled outside the heightfield (edge height)
-#define CROWDIK_HUMANOID_STEP_TOO_HIGH 4u  // a foot held max_step above the dropped pelvis, below its ground
-#define CROWDIK_HUMANOID_FOOT_OFF_GROUND 8u  // a foot held off its ground by a speed limit (a
-                                             // planted one either way, a lifted one below it):
-                                             // the ground under it jumped or turned
-#define CROWDIK_HUMANOID_FOOT_UNREACHED 16u  // a foot missed its grounded target: beyond
-                                             // soft_reach of its leg (pulled in, SoftenReach),
-                                             // or its leg's solve ended short (not REACHED)
+#define CROWDIK_HUMANOID_STEP_TOO_HIGH \
+  4u  // a foot held max_step above the dropped pelvis, below its ground
+#define CROWDIK_HUMANOID_FOOT_OFF_GROUND \
+  8u  // a foot held off its ground by a speed limit (a
+      // planted one either way, a lifted one below it):
+      // the ground under it jumped or turned
+#define CROWDIK_HUMANOID_FOOT_UNREACHED \
+  16u  // a foot missed its grounded target: beyond
+       // soft_reach of its leg (pulled in, SoftenReach),
+       // or its leg's solve ended short (not REACHED)
 
 // A joint of the rig. Rest rotations are the identity: a local rotation is the rotation from
 // the parent's frame, and the rest offset is in the parent's frame (model space at rest).
 struct RigJoint {
-  CROWDIK_UINT parent;     // index of an earlier joint, or CROWDIK_NO_PARENT for the root (joint 0)
+  CROWDIK_UINT parent;  // index of an earlier joint, or CROWDIK_NO_PARENT for the root (joint 0)
   CROWDIK_VEC3(offset_ls);  // from the parent at rest, metres at scale 1 (root: unused)
   CROWDIK_UINT chain;       // the chain it belongs to, or CROWDIK_NO_CHAIN
 };
@@ -172,60 +176,64 @@ struct RigJoint {
 // A chain of the rig: rig joint indices root to tip, each with its limit (index into the rig's
 // limit array or CROWDIK_NO_LIMIT).
 struct RigChain {
-  CROWDIK_UINT role;          // CROWDIK_ROLE_*
-  CROWDIK_UINT joint_count;   // 2 .. CROWDIK_MAX_RIG_CHAIN_JOINTS
-  CROWDIK_UINT effector;      // index in this chain
+  CROWDIK_UINT role;         // CROWDIK_ROLE_*
+  CROWDIK_UINT joint_count;  // 2 .. CROWDIK_MAX_RIG_CHAIN_JOINTS
+  CROWDIK_UINT effector;     // index in this chain
   CROWDIK_UINT max_iterations;
-  float tolerance;            // metres at scale 1
-  float weight;               // arms: how hard the chain pulls the sub-base, 0..
+  float tolerance;  // metres at scale 1
+  float weight;     // arms: how hard the chain pulls the sub-base, 0..
   float pole_weight;
-  CROWDIK_VEC3(pole_ms);      // chain direction in model space (knees forward, elbows back)
-  CROWDIK_VEC3(heel_ls);      // legs: sole points relative to the ankle, in the ankle's frame,
-  CROWDIK_VEC3(toe_ls);       //   metres at scale 1
+  CROWDIK_VEC3(pole_ms);  // chain direction in model space (knees forward, elbows back)
+  CROWDIK_VEC3(heel_ls);  // legs: sole points relative to the ankle, in the ankle's frame,
+  CROWDIK_VEC3(toe_ls);   //   metres at scale 1
   CROWDIK_UINT joint[CROWDIK_MAX_RIG_CHAIN_JOINTS];
   CROWDIK_UINT limit[CROWDIK_MAX_RIG_CHAIN_JOINTS];
 };
 
-// The rig as a whole and the grounding settings; also the terrain's grid (heights in a buffer).
+// The rig as a whole and the grounding settings.
 struct RigInfo {
   CROWDIK_UINT joint_count;
   CROWDIK_UINT chain_count;
-  CROWDIK_UINT sub_base;          // the joint the spine chain ends at and the arms hang from
+  CROWDIK_UINT sub_base;  // the joint the spine chain ends at and the arms hang from
   CROWDIK_UINT leg_count;
   float max_ankle_cos, max_ankle_sin;  // the foot tilts toward the ground normal up to this
-  float max_step;                 // metres at scale 1: a foot rises at most this much above
-                                  // the dropped pelvis's floor (ClampStep)
-  float max_pelvis_drop;          // metres at scale 1
-  float max_offset_speed;         // m/s at scale 1: how fast lifted feet and the pelvis move
-  float tilt_fade_height;         // metres at scale 1, > 0: a lifted foot tilts to the ground
-                                  // less the higher it is, and not at all from this lift on
-  float max_tilt_speed;           // per second, > 0: how fast a sole's tilt (the x and z of its
-                                  // ground normal) changes (LimitTilt)
-  float soft_reach;               // 0..1, of a leg's reach: beyond it a foot target is pulled in
-                                  // smoothly (SoftenReach); 1: never
-  CROWDIK_VEC3(terrain_origin_ws);  // world position of height sample (0, 0); its y is added
-  float terrain_cell;             // metres between samples, in x and in z
-  CROWDIK_UINT terrain_samples_x;  // >= 2; heights[z * samples_x + x]
-  CROWDIK_UINT terrain_samples_z;  // >= 2
+  float max_step;                      // metres at scale 1: a foot rises at most this much above
+                                       // the dropped pelvis's floor (ClampStep)
+  float max_pelvis_drop;               // metres at scale 1
+  float max_offset_speed;              // m/s at scale 1: how fast lifted feet and the pelvis move
+  float tilt_fade_height;              // metres at scale 1, > 0: a lifted foot tilts to the ground
+                                       // less the higher it is, and not at all from this lift on
+  float max_tilt_speed;  // per second, > 0: how fast a sole's tilt (the x and z of its
+                         // ground normal) changes (LimitTilt)
+  float soft_reach;      // 0..1, of a leg's reach: beyond it a foot target is pulled in
+                         // smoothly (SoftenReach); 1: never
+};
+
+// The terrain's grid as the humanoid solvers read it (Terrain::Grid; the heights in a buffer).
+struct TerrainGrid {
+  CROWDIK_VEC3(origin_ws);  // world position of height sample (0, 0); its y is added
+  float cell;               // metres between samples, in x and in z
+  CROWDIK_UINT samples_x;   // >= 2; heights[z * samples_x + x]
+  CROWDIK_UINT samples_z;   // >= 2
 };
 
 // One humanoid's input for one frame (besides its local rotations and chain targets).
 struct Humanoid {
-  CROWDIK_VEC3(root_position_ws);  // the root joint's world position, animated
-  float scale;                     // rig scale, > 0
-  CROWDIK_QUAT(root_rotation_ws);  // the root's parent frame: heading (the root's local rotation
-                                   // comes on top of it)
+  CROWDIK_VEC3(root_position_ws);   // the root joint's world position, animated
+  float scale;                      // rig scale, > 0
+  CROWDIK_QUAT(root_rotation_ws);   // the root's parent frame: heading (the root's local rotation
+                                    // comes on top of it)
   float floor_y[CROWDIK_MAX_LEGS];  // per leg: the height of the floor the animation has under
-                                   // that foot (a walk made on flat ground: the same for all)
-  float ground_weight;             // 0..1: how much of the lower foot's deficit the pelvis drops
-  float dt;                        // seconds since the previous frame; 0: no offset speed limit
+                                    // that foot (a walk made on flat ground: the same for all)
+  float ground_weight;              // 0..1: how much of the lower foot's deficit the pelvis drops
+  float dt;                         // seconds since the previous frame; 0: no offset speed limit
 };
 
 // One chain target of one humanoid (legs: where the animation puts the ankle on its floor).
 struct HumanoidTarget {
   CROWDIK_VEC3(position_ws);
-  float weight;                // the chain's IK weight (legs: 1 for grounding)
-  CROWDIK_QUAT(rotation_ws);   // effector orientation target (arms; legs use the ground's)
+  float weight;               // the chain's IK weight (legs: 1 for grounding)
+  CROWDIK_QUAT(rotation_ws);  // effector orientation target (arms; legs use the ground's)
   float rotation_weight;
 };
 
@@ -247,7 +255,8 @@ struct HumanoidStatus {
 // JointPoses (7 words each), ChainStatuses (3 words each) and HumanoidStatus (14 words), word
 // after word, padded to a multiple of 8 words so that the kernel stores it 8 words at a time
 // (shaders/humanoid_solver.comp, Records). The host copies the three parts out.
-#define CROWDIK_HUMANOID_RECORD_WORDS(joints, chains) ((7u * (joints) + 3u * (chains) + 14u + 7u) / 8u * 8u)
+#define CROWDIK_HUMANOID_RECORD_WORDS(joints, chains) \
+  ((7u * (joints) + 3u * (chains) + 14u + 7u) / 8u * 8u)
 
 // ---- The humanoid kernel's specialisation constants ----
 // shaders/humanoid_solver.comp is specialised for one rig: every 32-bit word of the rig is a
@@ -262,7 +271,7 @@ struct HumanoidStatus {
 // solve would leave as they are: the arms' FABRIK is compiled out (HumanoidSolver).
 #define CROWDIK_SPEC_ARM_IK 1
 #define CROWDIK_SPEC_RIG_INFO 16
-#define CROWDIK_SPEC_RIG_INFO_WORDS 18
+#define CROWDIK_SPEC_RIG_INFO_WORDS 12
 #define CROWDIK_SPEC_RIG_JOINTS 64
 #define CROWDIK_SPEC_RIG_JOINTS_WORDS 320
 #define CROWDIK_SPEC_RIG_CHAINS 384
@@ -273,7 +282,8 @@ struct HumanoidStatus {
 #ifdef __cplusplus
 static_assert(sizeof(RigJoint) == 20);
 static_assert(sizeof(RigChain) == 192);
-static_assert(sizeof(RigInfo) == 72);
+static_assert(sizeof(RigInfo) == 48);
+static_assert(sizeof(TerrainGrid) == 24);
 static_assert(sizeof(Humanoid) == 56);
 static_assert(sizeof(HumanoidTarget) == 36);
 static_assert(sizeof(GroundState) == 52);

@@ -43,9 +43,10 @@ inline bool ValidLimit(const JointLimit& l) {
   const bool cone = (l.type & CROWDIK_LIMIT_CONE) != 0;
   const bool twist = (l.type & CROWDIK_LIMIT_TWIST) != 0;
   if ((l.type & ~known) != 0 || (hinge && cone)) return false;
-  const float all[] = {l.hinge_min_cos, l.hinge_min_sin, l.hinge_max_cos, l.hinge_max_sin,
-                       l.cone_cos, l.cone_sin, l.twist_min_half_cos, l.twist_min_half_sin,
-                       l.twist_max_half_cos, l.twist_max_half_sin};
+  const float all[] = {l.hinge_min_cos,      l.hinge_min_sin,      l.hinge_max_cos,
+                       l.hinge_max_sin,      l.cone_cos,           l.cone_sin,
+                       l.twist_min_half_cos, l.twist_min_half_sin, l.twist_max_half_cos,
+                       l.twist_max_half_sin};
   if (!Finite(l.axis_ls) || !Finite(l.reference_ls) ||
       !std::all_of(std::begin(all), std::end(all), [](float v) { return Finite(v); }))
     return false;

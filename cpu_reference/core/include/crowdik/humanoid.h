@@ -1,12 +1,10 @@
-// crowdik/humanoid.h: rigs, terrains and the full-body humanoid solve of the CPU reference.
-//
-// A humanoid is solved per frame in the order of docs/ALGORITHM.md, "Humanoids": animated pose
-// (forward kinematics), foot grounding on a heightfield, pelvis drop, legs, spine to the
-// sub-base the arms pull, arms, each chain by the chain solver of crowdik/chain_solver.h. The
-// kernel shaders/humanoid_solver.comp does the same, operation for operation.
+// crowdik/humanoid.h: the humanoid model (crowdik::core): rigs and their loader, terrains, a
+// frame's batch and its check, forward kinematics, and the session that carries a crowd's
+// ground state from frame to frame. The solvers: crowdik/humanoid_solver.h (the CPU reference)
+// and crowdik/vk.h (the kernel), both in the order of docs/ALGORITHM.md, "Humanoids".
 #pragma once
 
-#include <crowdik/chain_solver.h>
+#include <crowdik/chain.h>
 
 #include <span>
 #include <string>
@@ -20,10 +18,10 @@ namespace crowdik {
 struct Rig {
   std::vector<std::string> joint_names;  // joint_names[i] names joints[i]
   std::vector<std::string> chain_names;
-  std::vector<RigJoint> joints;          // parents before children, joint 0 the root
-  std::vector<RigChain> chains;          // legs first, then the spine, then arms
+  std::vector<RigJoint> joints;  // parents before children, joint 0 the root
+  std::vector<RigChain> chains;  // legs first, then the spine, then arms
   std::vector<JointLimit> limits;
-  RigInfo info{};                        // terrain fields are filled by Terrain::Apply
+  RigInfo info{};
 
   // Index of the joint or chain with this name, or -1.
   int JointIndex(std::string_view name) const;
@@ -63,26 +61,26 @@ struct Terrain {
   // No error when usable, else kInvalidInput saying what is wrong (too few samples, size
   // mismatch, non-finite height, origin out of range).
   Error Validate() const;
-  // Copies the grid description into the rig info the solvers read.
-  void Apply(RigInfo& info) const;
+  // The grid as the solvers read it (the heights aside).
+  TerrainGrid Grid() const { return {origin_ws, cell, samples_x, samples_z}; }
 };
 
 // The input of one frame: humanoids share one rig and one terrain. Per humanoid: its Humanoid,
 // its local rotations (rig.joints.size() of them, relative to the rest pose), its chain targets
 // (rig.chains.size()) and the ground state the previous frame returned.
 struct HumanoidBatch {
-  const Rig* rig = nullptr;  // with terrain fields applied (Terrain::Apply)
+  const Rig* rig = nullptr;
   const Terrain* terrain = nullptr;
   std::span<const Humanoid> humanoids;
-  std::span<const glm::quat> locals;            // humanoids.size() * joints
-  std::span<const HumanoidTarget> targets;      // humanoids.size() * chains
-  std::span<const GroundState> states;          // humanoids.size()
+  std::span<const glm::quat> locals;        // humanoids.size() * joints
+  std::span<const HumanoidTarget> targets;  // humanoids.size() * chains
+  std::span<const GroundState> states;      // humanoids.size()
 };
 
 struct HumanoidOutput {
-  std::span<JointPose> poses;              // humanoids.size() * joints, world space
-  std::span<ChainStatus> chain_statuses;   // humanoids.size() * chains
-  std::span<HumanoidStatus> statuses;      // humanoids.size()
+  std::span<JointPose> poses;             // humanoids.size() * joints, world space
+  std::span<ChainStatus> chain_statuses;  // humanoids.size() * chains
+  std::span<HumanoidStatus> statuses;     // humanoids.size()
 };
 
 // Checks that the spans fit the rig and each other and that the terrain is valid. No error
@@ -93,14 +91,41 @@ enum class TerrainHeights { kCheck, kChecked };
 Error ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
                             TerrainHeights heights = TerrainHeights::kCheck);
 
-namespace cpu {
+// A frame's animated input, per humanoid as in HumanoidBatch; the ground states come from a
+// HumanoidSession.
+struct HumanoidFrame {
+  std::span<const Humanoid> humanoids;
+  std::span<const glm::quat> locals;        // humanoids.size() * joints
+  std::span<const HumanoidTarget> targets;  // humanoids.size() * chains
+};
 
-// Solves every humanoid of the batch on `thread_count` threads (0 = all). Returns
-// ValidateHumanoidBatch's error, solving nothing, when the batch is malformed.
-Error SolveHumanoids(const HumanoidBatch& batch, const HumanoidOutput& output,
-                     unsigned thread_count = 1);
+// One crowd on one rig and one terrain, frame after frame: the ground state that a frame's
+// solve returns (HumanoidStatus::state) is the next frame's input (HumanoidBatch::states). The
+// session keeps it: each frame, Batch joins it to the animated input and Advance takes the
+// solved frame's states; both solvers' session calls do the two around their solve. The states
+// stay the caller's to read and to drive by hand: zero one (GroundState{}) for a humanoid that
+// teleports, or set them all from a saved game. The rig and the terrain must outlive it.
+class HumanoidSession {
+ public:
+  // Every humanoid starts from GroundState{}: no offsets yet, feet level.
+  HumanoidSession(const Rig& rig, const Terrain& terrain, std::size_t humanoid_count);
 
-}  // namespace cpu
+  // The batch of the next frame: `frame` with the session's rig, terrain and ground states.
+  HumanoidBatch Batch(const HumanoidFrame& frame) const;
+  // Keeps the ground states of a solved frame for the next one. kInvalidInput, nothing kept,
+  // when `statuses` does not hold one status per humanoid.
+  Error Advance(std::span<const HumanoidStatus> statuses);
+
+  std::span<GroundState> states() { return states_; }
+  std::span<const GroundState> states() const { return states_; }
+  const Rig& rig() const { return *rig_; }
+  const Terrain& terrain() const { return *terrain_; }
+
+ private:
+  const Rig* rig_;
+  const Terrain* terrain_;
+  std::vector<GroundState> states_;
+};
 
 // The animated pose (docs/ALGORITHM.md, "AnimatedPose"): every joint's world position and
 // rotation from the humanoid's root, its local rotations (used normalised) and the rig's offsets
@@ -110,9 +135,9 @@ void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::q
                        std::span<JointPose> pose);
 
 // Bilinear height and the ground normal of the terrain at (x, z) (docs/ALGORITHM.md,
-// "Terrain"). `outside` is set when (x, z) lies beyond the grid, where the edge is extended.
-float TerrainHeight(const RigInfo& info, std::span<const float> heights, float x, float z,
-                    bool& outside);
-glm::vec3 TerrainNormal(const RigInfo& info, std::span<const float> heights, float x, float z);
+// "Terrain"), as grounding samples them. `outside` is set when (x, z) lies beyond the grid,
+// where the edge is extended. Requires a terrain Validate accepts.
+float TerrainHeight(const Terrain& terrain, float x, float z, bool& outside);
+glm::vec3 TerrainNormal(const Terrain& terrain, float x, float z);
 
 }  // namespace crowdik

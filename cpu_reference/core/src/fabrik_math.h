@@ -3,9 +3,9 @@
 // and the component-wise + - * /, never a builtin with its own evaluation order.
 #pragma once
 
+#include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
-#include <glm/gtc/quaternion.hpp>
 
 #include <cmath>
 

@@ -39,10 +39,12 @@ constexpr int kMaxRigDepth = 32;  // the default rig nests 7 deep
 // last one silently).
 json Parse(std::string_view text) {
   if (text.size() > kMaxRigBytes)
-    throw RigError("a rig file may have at most 16 MiB, this one has " + std::to_string(text.size()) + " bytes");
+    throw RigError("a rig file may have at most 16 MiB, this one has " +
+                   std::to_string(text.size()) + " bytes");
   std::vector<std::set<std::string>> keys;  // of each object being parsed, innermost last
-  const json::parser_callback_t check = [&keys](int depth, json::parse_event_t event, json& parsed) {
-    if (depth > kMaxRigDepth)
+  const json::parser_callback_t check = [&keys](int depth, json::parse_event_t event,
+                                                json& parsed) {
+    if (depth >= kMaxRigDepth)  // nlohmann counts the top level as depth 0
       throw RigError("rig JSON nests deeper than " + std::to_string(kMaxRigDepth) + " levels");
     if (event == json::parse_event_t::object_start) keys.emplace_back();
     if (event == json::parse_event_t::object_end) keys.pop_back();
@@ -65,6 +67,14 @@ void Keys(const json& j, const std::string& what, std::initializer_list<std::str
   }
 }
 
+// j's member `key`, which the reader needs: refused, naming `what` (the joint, chain or limit),
+// when missing.
+const json& Field(const json& j, const char* key, const std::string& what) {
+  const auto found = j.find(key);
+  if (found == j.end()) throw RigError(what + " has no '" + key + "'");
+  return *found;
+}
+
 float Number(const json& j, const std::string& what) {
   if (!j.is_number()) throw RigError(what + " must be a number");
   // Read as a double and range-checked before narrowing: a double beyond float's range does
@@ -78,7 +88,8 @@ float Number(const json& j, const std::string& what) {
 // A whole number in [0, max].
 std::uint32_t Count(const json& j, const std::string& what, std::uint32_t max) {
   const std::string range = " must be a whole number from 0 to " + std::to_string(max);
-  if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max) return static_cast<std::uint32_t>(j.get<std::uint64_t>());
+  if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max)
+    return static_cast<std::uint32_t>(j.get<std::uint64_t>());
   throw RigError(what + range);
 }
 
@@ -114,13 +125,16 @@ JointLimit ParseLimit(const json& j, const std::string& what) {
   if (j.contains("hinge")) {
     const json& h = j["hinge"];
     Keys(h, what + " hinge", {"axis", "reference", "range"});
-    const glm::vec3 axis = UnitVec3(h.at("axis"), what + " hinge axis");
-    const glm::vec3 ref = UnitVec3(h.at("reference"), what + " hinge reference");
+    const glm::vec3 axis = UnitVec3(Field(h, "axis", what + " hinge"), what + " hinge axis");
+    const glm::vec3 ref =
+        UnitVec3(Field(h, "reference", what + " hinge"), what + " hinge reference");
     if (std::abs(glm::dot(axis, ref)) > 1e-3f)
       throw RigError(what + " hinge reference must be perpendicular to its axis");
-    const json& range = h.at("range");
-    if (!range.is_array() || range.size() != 2) throw RigError(what + " hinge range must be [min, max]");
-    const float lo = Number(range[0], what + " hinge range"), hi = Number(range[1], what + " hinge range");
+    const json& range = Field(h, "range", what + " hinge");
+    if (!range.is_array() || range.size() != 2)
+      throw RigError(what + " hinge range must be [min, max]");
+    const float lo = Number(range[0], what + " hinge range"),
+                hi = Number(range[1], what + " hinge range");
     if (lo > hi) throw RigError(what + " hinge range must have min <= max");
     limit = HingeLimit(axis, ref, lo * kDegree, hi * kDegree);
   }
@@ -128,9 +142,10 @@ JointLimit ParseLimit(const json& j, const std::string& what) {
     if (j.contains("hinge")) throw RigError(what + " cannot have both a hinge and a cone");
     const json& c = j["cone"];
     Keys(c, what + " cone", {"axis", "angle"});
-    const float angle = Number(c.at("angle"), what + " cone angle");
+    const float angle = Number(Field(c, "angle", what + " cone"), what + " cone angle");
     if (angle < 0.0f || angle > 180.0f) throw RigError(what + " cone angle must be in [0, 180]");
-    limit = ConeLimit(UnitVec3(c.at("axis"), what + " cone axis"), angle * kDegree);
+    limit =
+        ConeLimit(UnitVec3(Field(c, "axis", what + " cone"), what + " cone axis"), angle * kDegree);
   }
   if (j.contains("twist")) {
     const json& t = j["twist"];
@@ -151,13 +166,14 @@ std::uint32_t Role(const std::string& role, const std::string& what) {
 }
 
 void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
-  const json& joints = doc.at("joints");
+  const json& joints = Field(doc, "joints", "a rig");
   if (!joints.is_array() || joints.empty() || joints.size() > CROWDIK_MAX_RIG_JOINTS)
     throw RigError("joints must be an array of 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) +
                    " joints");
   for (const json& j : joints) {
-    Keys(j, "a joint", {"name", "parent", "position"});
-    const std::string name = Text(j.at("name"), "a joint's name");
+    if (!j.is_object()) throw RigError("a joint must be an object");
+    const std::string name = Text(Field(j, "name", "a joint"), "a joint's name");
+    Keys(j, "joint '" + name + "'", {"name", "parent", "position"});
     if (rig.JointIndex(name) >= 0) throw RigError("joint '" + name + "' is defined twice");
     rig.joint_names.push_back(name);
   }
@@ -165,37 +181,37 @@ void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
     const json& j = joints[i];
     const std::string& name = rig.joint_names[i];
     RigJoint joint{CROWDIK_NO_PARENT, glm::vec3(0.0f), CROWDIK_NO_CHAIN};
-    rest_ms.push_back(RigVec3(j.at("position"), "joint '" + name + "' position"));
-    const json& parent = j.at("parent");
+    rest_ms.push_back(
+        RigVec3(Field(j, "position", "joint '" + name + "'"), "joint '" + name + "' position"));
+    const json& parent = Field(j, "parent", "joint '" + name + "'");
     if (parent.is_null()) {
-      if (i != 0) throw RigError("joint '" + name + "' has no parent; only the first joint may be the root");
+      if (i != 0)
+        throw RigError("joint '" + name + "' has no parent; only the first joint may be the root");
     } else {
       const std::string parent_name = Text(parent, "joint '" + name + "' parent");
       const int p = rig.JointIndex(parent_name);
-      if (p < 0) throw RigError("joint '" + name + "' has parent '" + parent_name + "', which is not a joint");
+      if (p < 0)
+        throw RigError("joint '" + name + "' has parent '" + parent_name +
+                       "', which is not a joint");
       if (p >= static_cast<int>(i))
         throw RigError("joint '" + name + "' comes before its parent '" + parent_name +
                        "': list parents first (this also rules out cycles)");
       joint.parent = static_cast<std::uint32_t>(p);
       joint.offset_ls = rest_ms[i] - rest_ms[static_cast<std::size_t>(p)];
     }
-    if (i == 0 && !parent.is_null()) throw RigError("the first joint, '" + name + "', must be the root (parent null)");
+    if (i == 0 && !parent.is_null())
+      throw RigError("the first joint, '" + name + "', must be the root (parent null)");
     rig.joints.push_back(joint);
   }
 }
 
-void ParseChain(const json& c, Rig& rig) {
-  if (!c.is_object()) throw RigError("a chain must be an object");
-  const std::string name = Text(c.at("name"), "a chain's name");
-  const std::string what = "chain '" + name + "'";
-  Keys(c, what, {"name", "role", "joints", "effector", "pole", "pole_weight", "iterations",
-                 "tolerance", "weight", "heel", "toe", "limits"});
-  if (rig.ChainIndex(name) >= 0) throw RigError(what + " is defined twice");
-  RigChain chain{};
-  chain.role = Role(Text(c.at("role"), what + " role"), what);
-  const json& names = c.at("joints");
+// A chain's "joints": a parent path of named joints, none in another chain, none the root's
+// zero-length bone; each joint is marked as the chain's (the chain's index is the next one).
+void ParseChainJoints(const json& c, const std::string& what, Rig& rig, RigChain& chain) {
+  const json& names = Field(c, "joints", what);
   if (!names.is_array() || names.size() < 2 || names.size() > CROWDIK_MAX_RIG_CHAIN_JOINTS)
-    throw RigError(what + " must list 2 to " + std::to_string(CROWDIK_MAX_RIG_CHAIN_JOINTS) + " joints");
+    throw RigError(what + " must list 2 to " + std::to_string(CROWDIK_MAX_RIG_CHAIN_JOINTS) +
+                   " joints");
   chain.joint_count = static_cast<std::uint32_t>(names.size());
   for (std::uint32_t k = 0; k < chain.joint_count; ++k) {
     const std::string joint_name = Text(names[k], what + " joint");
@@ -216,35 +232,55 @@ void ParseChain(const json& c, Rig& rig) {
     chain.joint[k] = static_cast<std::uint32_t>(j);
     chain.limit[k] = CROWDIK_NO_LIMIT;
   }
-  if (chain.joint[0] == 0) throw RigError(what + " must not contain the root joint '" + rig.joint_names[0] + "'");
-  const std::string effector = Text(c.at("effector"), what + " effector");
+}
+
+// A chain's "limits": an object from the chain's joint names to limits, appended to rig.limits.
+void ParseChainLimits(const json& limits, const std::string& what, Rig& rig, RigChain& chain) {
+  if (!limits.is_object()) throw RigError(what + " limits must be an object of joint names");
+  for (const auto& [joint_name, limit] : limits.items()) {
+    std::uint32_t k = 0;
+    while (k < chain.joint_count && rig.joint_names[chain.joint[k]] != joint_name) ++k;
+    if (k == chain.joint_count)
+      throw RigError(what + " limits joint '" + joint_name + "', which is not in the chain");
+    chain.limit[k] = static_cast<std::uint32_t>(rig.limits.size());
+    rig.limits.push_back(ParseLimit(limit, what + " joint '" + joint_name + "'"));
+  }
+}
+
+void ParseChain(const json& c, Rig& rig) {
+  if (!c.is_object()) throw RigError("a chain must be an object");
+  const std::string name = Text(Field(c, "name", "a chain"), "a chain's name");
+  const std::string what = "chain '" + name + "'";
+  Keys(c, what,
+       {"name", "role", "joints", "effector", "pole", "pole_weight", "iterations", "tolerance",
+        "weight", "heel", "toe", "limits"});
+  if (rig.ChainIndex(name) >= 0) throw RigError(what + " is defined twice");
+  RigChain chain{};
+  chain.role = Role(Text(Field(c, "role", what), what + " role"), what);
+  ParseChainJoints(c, what, rig, chain);
+  if (chain.joint[0] == 0)
+    throw RigError(what + " must not contain the root joint '" + rig.joint_names[0] + "'");
+  const std::string effector = Text(Field(c, "effector", what), what + " effector");
   chain.effector = CROWDIK_NO_LIMIT;
   for (std::uint32_t k = 1; k < chain.joint_count; ++k)
     if (rig.joint_names[chain.joint[k]] == effector) chain.effector = k;
   if (chain.effector == CROWDIK_NO_LIMIT)
     throw RigError(what + " effector '" + effector + "' is not one of its joints after the first");
-  chain.max_iterations = Count(c.value("iterations", json(16u)), what + " iterations", CROWDIK_MAX_ITERATIONS);
+  chain.max_iterations =
+      Count(c.value("iterations", json(16u)), what + " iterations", CROWDIK_MAX_ITERATIONS);
   chain.tolerance = Number(c.value("tolerance", json(0.001)), what + " tolerance");
   chain.weight = Number(c.value("weight", json(0.0)), what + " weight");
   chain.pole_weight = Number(c.value("pole_weight", json(0.0)), what + " pole_weight");
-  if (chain.tolerance < 0.0f || chain.weight < 0.0f || chain.pole_weight < 0.0f || chain.pole_weight > 1.0f)
+  if (chain.tolerance < 0.0f || chain.weight < 0.0f || chain.pole_weight < 0.0f ||
+      chain.pole_weight > 1.0f)
     throw RigError(what + ": tolerance and weight must be >= 0, pole_weight in [0, 1]");
-  chain.pole_ms = c.contains("pole") ? UnitVec3(c["pole"], what + " pole") : glm::vec3(0.0f, 0.0f, 1.0f);
+  chain.pole_ms =
+      c.contains("pole") ? UnitVec3(c["pole"], what + " pole") : glm::vec3(0.0f, 0.0f, 1.0f);
   if (chain.role == CROWDIK_ROLE_LEG) {
-    chain.heel_ls = RigVec3(c.at("heel"), what + " heel");
-    chain.toe_ls = RigVec3(c.at("toe"), what + " toe");
+    chain.heel_ls = RigVec3(Field(c, "heel", what), what + " heel");
+    chain.toe_ls = RigVec3(Field(c, "toe", what), what + " toe");
   }
-  if (c.contains("limits")) {
-    if (!c["limits"].is_object()) throw RigError(what + " limits must be an object of joint names");
-    for (const auto& [joint_name, limit] : c["limits"].items()) {
-      std::uint32_t k = 0;
-      while (k < chain.joint_count && rig.joint_names[chain.joint[k]] != joint_name) ++k;
-      if (k == chain.joint_count)
-        throw RigError(what + " limits joint '" + joint_name + "', which is not in the chain");
-      chain.limit[k] = static_cast<std::uint32_t>(rig.limits.size());
-      rig.limits.push_back(ParseLimit(limit, what + " joint '" + joint_name + "'"));
-    }
-  }
+  if (c.contains("limits")) ParseChainLimits(c["limits"], what, rig, chain);
   rig.chain_names.push_back(name);
   rig.chains.push_back(chain);
 }
@@ -264,17 +300,23 @@ void ParseRigInfo(Rig& rig, const json& doc) {
     rig.info.sub_base = static_cast<std::uint32_t>(j);
   }
   const json grounding = doc.value("grounding", json::object());
-  Keys(grounding, "grounding", {"max_ankle_angle", "max_step", "max_pelvis_drop", "max_offset_speed",
-                                "tilt_fade_height", "max_tilt_speed", "soft_reach"});
-  const float ankle = Number(grounding.value("max_ankle_angle", json(45.0)), "grounding max_ankle_angle");
+  Keys(grounding, "grounding",
+       {"max_ankle_angle", "max_step", "max_pelvis_drop", "max_offset_speed", "tilt_fade_height",
+        "max_tilt_speed", "soft_reach"});
+  const float ankle =
+      Number(grounding.value("max_ankle_angle", json(45.0)), "grounding max_ankle_angle");
   if (ankle < 0.0f || ankle > 90.0f) throw RigError("grounding max_ankle_angle must be in [0, 90]");
   rig.info.max_ankle_cos = std::cos(ankle * kDegree);
   rig.info.max_ankle_sin = std::sin(ankle * kDegree);
   rig.info.max_step = Number(grounding.value("max_step", json(0.45)), "grounding max_step");
-  rig.info.max_pelvis_drop = Number(grounding.value("max_pelvis_drop", json(0.4)), "grounding max_pelvis_drop");
-  rig.info.max_offset_speed = Number(grounding.value("max_offset_speed", json(1.5)), "grounding max_offset_speed");
-  rig.info.tilt_fade_height = Number(grounding.value("tilt_fade_height", json(0.15)), "grounding tilt_fade_height");
-  rig.info.max_tilt_speed = Number(grounding.value("max_tilt_speed", json(6.0)), "grounding max_tilt_speed");
+  rig.info.max_pelvis_drop =
+      Number(grounding.value("max_pelvis_drop", json(0.4)), "grounding max_pelvis_drop");
+  rig.info.max_offset_speed =
+      Number(grounding.value("max_offset_speed", json(1.5)), "grounding max_offset_speed");
+  rig.info.tilt_fade_height =
+      Number(grounding.value("tilt_fade_height", json(0.15)), "grounding tilt_fade_height");
+  rig.info.max_tilt_speed =
+      Number(grounding.value("max_tilt_speed", json(6.0)), "grounding max_tilt_speed");
   rig.info.soft_reach = Number(grounding.value("soft_reach", json(0.97)), "grounding soft_reach");
 }
 
@@ -282,89 +324,141 @@ void ParseRigInfo(Rig& rig, const json& doc) {
 
 namespace {
 
-// ValidateRig's sentence, empty when the rig is usable.
-std::string RigProblem(const Rig& rig) {
-  using detail::Finite;
-  const std::size_t joints = rig.joints.size(), chains = rig.chains.size(), limits = rig.limits.size();
-  const RigInfo& info = rig.info;
-  const auto joint_name = [&](std::size_t j) {
-    return j < rig.joint_names.size() ? "joint '" + rig.joint_names[j] + "'" : "joint " + std::to_string(j);
-  };
-  const auto chain_name = [&](std::size_t c) {
-    return c < rig.chain_names.size() ? "chain '" + rig.chain_names[c] + "'" : "chain " + std::to_string(c);
-  };
+using detail::Finite;
+
+// A joint or chain as messages name it: by its name when the rig has one, else by index.
+std::string JointName(const Rig& rig, std::size_t j) {
+  return j < rig.joint_names.size() ? "joint '" + rig.joint_names[j] + "'"
+                                    : "joint " + std::to_string(j);
+}
+std::string ChainName(const Rig& rig, std::size_t c) {
+  return c < rig.chain_names.size() ? "chain '" + rig.chain_names[c] + "'"
+                                    : "chain " + std::to_string(c);
+}
+
+// The counts against the layout's maxima and rig.info's copies of them.
+std::string CountProblem(const Rig& rig) {
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size(),
+                    limits = rig.limits.size();
   if (joints < 1 || joints > CROWDIK_MAX_RIG_JOINTS)
-    return "a rig has 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) + " joints, this one " + std::to_string(joints);
+    return "a rig has 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) + " joints, this one " +
+           std::to_string(joints);
   if (chains > CROWDIK_MAX_RIG_CHAINS)
-    return "a rig has at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains, this one " + std::to_string(chains);
+    return "a rig has at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains, this one " +
+           std::to_string(chains);
   if (limits > CROWDIK_MAX_RIG_LIMITS)
-    return "a rig has at most " + std::to_string(CROWDIK_MAX_RIG_LIMITS) + " joint limits, this one " + std::to_string(limits);
-  if (info.joint_count != joints || info.chain_count != chains)
+    return "a rig has at most " + std::to_string(CROWDIK_MAX_RIG_LIMITS) +
+           " joint limits, this one " + std::to_string(limits);
+  if (rig.info.joint_count != joints || rig.info.chain_count != chains)
     return "rig.info.joint_count and chain_count must be the sizes of rig.joints and rig.chains";
-  for (std::size_t j = 0; j < joints; ++j) {
+  return {};
+}
+
+// Parents before children, offsets in range, chain indices that exist.
+std::string JointProblem(const Rig& rig) {
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
     const RigJoint& joint = rig.joints[j];
     if ((j == 0) != (joint.parent == CROWDIK_NO_PARENT) || (j > 0 && joint.parent >= j))
-      return joint_name(j) + ": the root is joint 0 and every other joint's parent comes before it";
-    if (!Finite(joint.offset_ls) || std::abs(joint.offset_ls.x) > 2e3f || std::abs(joint.offset_ls.y) > 2e3f ||
-        std::abs(joint.offset_ls.z) > 2e3f)
-      return joint_name(j) + " offset must be finite, within 2000 m";
-    if (joint.chain != CROWDIK_NO_CHAIN && joint.chain >= chains) return joint_name(j) + " names a chain that does not exist";
+      return JointName(rig, j) +
+             ": the root is joint 0 and every other joint's parent comes before it";
+    if (!Finite(joint.offset_ls) || std::abs(joint.offset_ls.x) > 2e3f ||
+        std::abs(joint.offset_ls.y) > 2e3f || std::abs(joint.offset_ls.z) > 2e3f)
+      return JointName(rig, j) + " offset must be finite, within 2000 m";
+    if (joint.chain != CROWDIK_NO_CHAIN && joint.chain >= rig.chains.size())
+      return JointName(rig, j) + " names a chain that does not exist";
   }
+  return {};
+}
+
+// Chain c's joints: a parent path of bones with a direction, each joint in this chain only,
+// its limits valid.
+std::string ChainJointProblem(const Rig& rig, std::size_t c) {
+  const RigChain& chain = rig.chains[c];
+  const std::string what = ChainName(rig, c);
+  for (std::uint32_t k = 0; k < chain.joint_count; ++k) {
+    const std::uint32_t j = chain.joint[k];
+    if (j == 0 || j >= rig.joints.size())
+      return what + " joint " + std::to_string(k) +
+             " must be a joint of the rig other than the root";
+    if (rig.joints[j].chain != c)
+      return what + ": " + JointName(rig, j) + " does not say it belongs to this chain";
+    if (k > 0 && rig.joints[j].parent != chain.joint[k - 1]) return what + " must be a parent path";
+    if (k > 0 && !(glm::dot(rig.joints[j].offset_ls, rig.joints[j].offset_ls) >= 1e-8f))
+      return what + ": the bone to " + JointName(rig, j) + " has zero length";
+    if (chain.limit[k] != CROWDIK_NO_LIMIT &&
+        (chain.limit[k] >= rig.limits.size() || !detail::ValidLimit(rig.limits[chain.limit[k]])))
+      return what + " limit of " + JointName(rig, j) + " must index a valid limit of rig.limits";
+  }
+  if (std::count_if(rig.joints.begin(), rig.joints.end(), [c](const RigJoint& j) {
+        return j.chain == c;
+      }) != static_cast<std::ptrdiff_t>(chain.joint_count))
+    return what + ": a joint outside it says it belongs to it";
+  return {};
+}
+
+// Every chain: roles in solve order (legs, the spine, arms), its joints, its settings in range.
+std::string ChainProblem(const Rig& rig) {
   std::uint32_t legs = 0, previous_role = CROWDIK_ROLE_LEG;
   bool spine = false;
-  for (std::size_t c = 0; c < chains; ++c) {
+  for (std::size_t c = 0; c < rig.chains.size(); ++c) {
     const RigChain& chain = rig.chains[c];
-    const std::string what = chain_name(c);
+    const std::string what = ChainName(rig, c);
     if (chain.role > CROWDIK_ROLE_ARM) return what + " role must be leg, spine or arm";
-    if (chain.role < previous_role) return what + " must come earlier: list legs, then the spine, then arms";
+    if (chain.role < previous_role)
+      return what + " must come earlier: list legs, then the spine, then arms";
     previous_role = chain.role;
     legs += chain.role == CROWDIK_ROLE_LEG;
-    if (chain.role == CROWDIK_ROLE_SPINE && std::exchange(spine, true)) return "a rig has at most one spine chain";
+    if (chain.role == CROWDIK_ROLE_SPINE && std::exchange(spine, true))
+      return "a rig has at most one spine chain";
     if (chain.joint_count < 2 || chain.joint_count > CROWDIK_MAX_RIG_CHAIN_JOINTS)
       return what + " must have 2 to " + std::to_string(CROWDIK_MAX_RIG_CHAIN_JOINTS) + " joints";
     if (chain.effector < 1 || chain.effector >= chain.joint_count)
       return what + " effector must be one of its joints after the first";
-    for (std::uint32_t k = 0; k < chain.joint_count; ++k) {
-      const std::uint32_t j = chain.joint[k];
-      if (j == 0 || j >= joints) return what + " joint " + std::to_string(k) + " must be a joint of the rig other than the root";
-      if (rig.joints[j].chain != c) return what + ": " + joint_name(j) + " does not say it belongs to this chain";
-      if (k > 0 && rig.joints[j].parent != chain.joint[k - 1]) return what + " must be a parent path";
-      if (k > 0 && !(glm::dot(rig.joints[j].offset_ls, rig.joints[j].offset_ls) >= 1e-8f))
-        return what + ": the bone to " + joint_name(j) + " has zero length";
-      if (chain.limit[k] != CROWDIK_NO_LIMIT &&
-          (chain.limit[k] >= limits || !detail::ValidLimit(rig.limits[chain.limit[k]])))
-        return what + " limit of " + joint_name(j) + " must index a valid limit of rig.limits";
-    }
-    if (std::count_if(rig.joints.begin(), rig.joints.end(), [c](const RigJoint& j) { return j.chain == c; }) !=
-        static_cast<std::ptrdiff_t>(chain.joint_count))
-      return what + ": a joint outside it says it belongs to it";
+    if (std::string problem = ChainJointProblem(rig, c); !problem.empty()) return problem;
     if (chain.max_iterations > CROWDIK_MAX_ITERATIONS)
       return what + " max_iterations must be at most " + std::to_string(CROWDIK_MAX_ITERATIONS);
-    if (!(Finite(chain.tolerance) && chain.tolerance >= 0.0f) || !(Finite(chain.weight) && chain.weight >= 0.0f) ||
-        !detail::Weight(chain.pole_weight))
+    if (!(Finite(chain.tolerance) && chain.tolerance >= 0.0f) ||
+        !(Finite(chain.weight) && chain.weight >= 0.0f) || !detail::Weight(chain.pole_weight))
       return what + ": tolerance and weight must be finite and >= 0, pole_weight in [0, 1]";
-    if (!Finite(chain.pole_ms) || !detail::Unit(chain.pole_ms)) return what + " pole must be a unit direction";
-    if (!Finite(chain.heel_ls) || !Finite(chain.toe_ls)) return what + " heel and toe must be finite";
+    if (!Finite(chain.pole_ms) || !detail::Unit(chain.pole_ms))
+      return what + " pole must be a unit direction";
+    if (!Finite(chain.heel_ls) || !Finite(chain.toe_ls))
+      return what + " heel and toe must be finite";
   }
-  if (legs > CROWDIK_MAX_LEGS) return "a rig has at most " + std::to_string(CROWDIK_MAX_LEGS) + " legs";
-  if (info.leg_count != legs) return "rig.info.leg_count must be the number of leg chains";
-  if (info.sub_base != CROWDIK_NO_PARENT && info.sub_base >= joints) return "rig.info.sub_base must be a joint or none";
-  for (std::size_t c = 0; c < chains; ++c) {
+  if (legs > CROWDIK_MAX_LEGS)
+    return "a rig has at most " + std::to_string(CROWDIK_MAX_LEGS) + " legs";
+  if (rig.info.leg_count != legs) return "rig.info.leg_count must be the number of leg chains";
+  return {};
+}
+
+// The sub-base: the spine's effector, and the joint every arm hangs from.
+std::string SubBaseProblem(const Rig& rig) {
+  const RigInfo& info = rig.info;
+  if (info.sub_base != CROWDIK_NO_PARENT && info.sub_base >= rig.joints.size())
+    return "rig.info.sub_base must be a joint or none";
+  for (std::size_t c = 0; c < rig.chains.size(); ++c) {
     const RigChain& chain = rig.chains[c];
     if (chain.role == CROWDIK_ROLE_SPINE && chain.joint[chain.effector] != info.sub_base)
-      return "spine " + chain_name(c) + " must have the sub_base joint as its effector";
+      return "spine " + ChainName(rig, c) + " must have the sub_base joint as its effector";
     if (chain.role == CROWDIK_ROLE_ARM) {
       // The arm must hang from the sub-base through joints outside every chain, so that
       // forward kinematics can carry its root after the spine moved.
       std::uint32_t j = rig.joints[chain.joint[0]].parent;
-      while (j != CROWDIK_NO_PARENT && j != info.sub_base && rig.joints[j].chain == CROWDIK_NO_CHAIN)
+      while (j != CROWDIK_NO_PARENT && j != info.sub_base &&
+             rig.joints[j].chain == CROWDIK_NO_CHAIN)
         j = rig.joints[j].parent;
-      if (j == CROWDIK_NO_PARENT) return "arm " + chain_name(c) + " does not hang below the sub_base joint";
+      if (j == CROWDIK_NO_PARENT)
+        return "arm " + ChainName(rig, c) + " does not hang below the sub_base joint";
       if (j != info.sub_base)
-        return "arm " + chain_name(c) + " hangs from " + joint_name(j) + " of " + chain_name(rig.joints[j].chain) +
+        return "arm " + ChainName(rig, c) + " hangs from " + JointName(rig, j) + " of " +
+               ChainName(rig, rig.joints[j].chain) +
                ": an arm must hang from the sub_base through joints outside chains";
     }
   }
+  return {};
+}
+
+std::string GroundingProblem(const RigInfo& info) {
   const auto positive = [](float v) { return Finite(v) && v > 0.0f; };
   const auto non_negative = [](float v) { return Finite(v) && v >= 0.0f; };
   if (!detail::Weight(info.max_ankle_cos) || !detail::Weight(info.max_ankle_sin) ||
@@ -372,9 +466,22 @@ std::string RigProblem(const Rig& rig) {
       !non_negative(info.max_pelvis_drop) || !positive(info.max_offset_speed) ||
       !positive(info.tilt_fade_height) || !positive(info.max_tilt_speed) ||
       !(positive(info.soft_reach) && info.soft_reach <= 1.0f))
-    return "grounding: max_step and max_pelvis_drop must be >= 0, max_offset_speed, tilt_fade_height "
-           "and max_tilt_speed > 0, soft_reach in (0, 1], all finite, the ankle's cos and sin a unit pair "
+    return "grounding: max_step and max_pelvis_drop must be >= 0, max_offset_speed, "
+           "tilt_fade_height "
+           "and max_tilt_speed > 0, soft_reach in (0, 1], all finite, the ankle's cos and sin a "
+           "unit pair "
            "in [0, 1]";
+  return {};
+}
+
+// ValidateRig's sentence, empty when the rig is usable: the first problem, in this order (each
+// check relies on the ones before it for its indices).
+std::string RigProblem(const Rig& rig) {
+  if (std::string problem = CountProblem(rig); !problem.empty()) return problem;
+  if (std::string problem = JointProblem(rig); !problem.empty()) return problem;
+  if (std::string problem = ChainProblem(rig); !problem.empty()) return problem;
+  if (std::string problem = SubBaseProblem(rig); !problem.empty()) return problem;
+  if (std::string problem = GroundingProblem(rig.info); !problem.empty()) return problem;
   return CheckLoopTrips(rig).message;
 }
 
@@ -401,12 +508,12 @@ Error LoadRig(std::string_view text, Rig& rig) {
     Keys(doc, "a rig", {"comment", "name", "sub_base", "grounding", "joints", "chains"});
     std::vector<glm::vec3> rest_ms;
     ParseJoints(doc, rig, rest_ms);
-    const json& chains = doc.at("chains");
+    const json& chains = Field(doc, "chains", "a rig");
     if (!chains.is_array() || chains.size() > CROWDIK_MAX_RIG_CHAINS)
-      throw RigError("chains must be an array of at most " + std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains");
+      throw RigError("chains must be an array of at most " +
+                     std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains");
     for (const json& c : chains) ParseChain(c, rig);
     ParseRigInfo(rig, doc);
-    Terrain{}.Apply(rig.info);
     if (Error invalid = ValidateRig(rig)) throw RigError(invalid.message);
   } catch (const RigError& e) {
     rig = Rig{};
