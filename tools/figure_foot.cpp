@@ -54,22 +54,20 @@ struct FootOnEdge {
   Sole sole;
   glm::vec3 target;        // the animation's ankle target
   glm::vec3 ground_point;  // the ground under the target
-  glm::vec3 normal;        // the ground normal there, as grounding used it
-  bool clamped;            // whether the normal was tilted back to max_ankle_angle
+  glm::vec3 normal;        // the ground normal the sole took (grounding's, from the output)
+  bool clamped;            // whether it lies at max_ankle_angle
   glm::vec3 edge;          // where the higher tread begins
 };
 
-// The ground normal grounding used: at the animation's ankle target, tilted at most
-// max_ankle_angle from up (as in GroundFeet).
-glm::vec3 GroundingNormal(const Scene& scene, glm::vec3 target, bool& clamped) {
-  const RigInfo& info = scene.rig.info;
-  glm::vec3 normal = TerrainNormal(scene.terrain, target.x, target.z);
-  clamped = normal.y < info.max_ankle_cos;
-  if (clamped) {
-    const glm::vec3 across = glm::normalize(glm::vec3(normal.x, 0.0f, normal.z));
-    normal =
-        glm::vec3(across.x * info.max_ankle_sin, info.max_ankle_cos, across.z * info.max_ankle_sin);
-  }
+// The ground normal grounding gave the sole: the solver's own, from the frame's ground state
+// (GroundState::foot_tilt_x and _z, with y making it a unit vector), and whether it lies at
+// max_ankle_angle (within 1e-5 of its cosine).
+glm::vec3 GroundingNormal(const Scene& scene, const Frame& frame, std::uint32_t leg,
+                          bool& clamped) {
+  const GroundState& state = frame.statuses[0].state;
+  const float x = state.foot_tilt_x[leg], z = state.foot_tilt_z[leg];
+  const glm::vec3 normal(x, std::sqrt(std::max(1.0f - x * x - z * z, 0.0f)), z);
+  clamped = normal.y <= scene.rig.info.max_ankle_cos + 1e-5f;
   return normal;
 }
 
@@ -100,7 +98,7 @@ FootOnEdge FootOf(const Scene& scene, const Frame& frame, std::uint32_t leg) {
   foot.sole = SoleOf(scene.rig, leg, pose, frame.humanoids[0].scale);
   foot.target = scene.Targets(frame, 0)[leg].position_ws;
   foot.ground_point = glm::vec3(foot.target.x, GroundAt(scene, foot.target), foot.target.z);
-  foot.normal = GroundingNormal(scene, foot.target, foot.clamped);
+  foot.normal = GroundingNormal(scene, frame, leg, foot.clamped);
   foot.edge = StepEdge(scene, foot.sole);
   return foot;
 }
@@ -151,8 +149,9 @@ void LabelFoot(cairo_t* cr, const View& v, const FootOnEdge& foot, const RigInfo
   const double max_ankle_degrees =
       std::atan2(info.max_ankle_sin, info.max_ankle_cos) * 180.0 / std::numbers::pi;
   label(foot.ground_point + foot.normal * 0.06f, -12.0, 5.0,
-        foot.clamped ? Format("ground normal (tilt clamped to %.0f deg)", max_ankle_degrees)
-                     : "ground normal at the ankle target",
+        foot.clamped
+            ? Format("ground normal grounding used (at the %.0f deg limit)", max_ankle_degrees)
+            : "ground normal grounding used",
         kNormal);
   label(foot.target, -12.0, 22.0, "animation's ankle target", kTarget);
 }
