@@ -6,7 +6,7 @@
 RigInfo info;
 RigJoint rig_joints[CROWDIK_MAX_RIG_JOINTS];
 RigChain rig_chains[CROWDIK_MAX_RIG_CHAINS];
-const uint limit_count = CROWDIK_MAX_RIG_LIMITS;  // the rig's own count is checked at creation
+const uint limit_count = kRigLimitCount;
 JointLimit rig_limits[CROWDIK_MAX_RIG_LIMITS];
 
 float F(uint bits) { return uintBitsToFloat(bits); }
@@ -15,56 +15,38 @@ const uint kJointWords = CROWDIK_SPEC_RIG_JOINTS_WORDS / CROWDIK_MAX_RIG_JOINTS;
 const uint kChainWords = CROWDIK_SPEC_RIG_CHAINS_WORDS / CROWDIK_MAX_RIG_CHAINS;
 const uint kLimitWords = CROWDIK_SPEC_RIG_LIMITS_WORDS / CROWDIK_MAX_RIG_LIMITS;
 
-void LoadRig() {
-  LoadRigWords();
-  uint w[CROWDIK_SPEC_RIG_INFO_WORDS] = rig_info_words;
-  info = RigInfo(w[0], w[1], w[2], w[3], F(w[4]), F(w[5]), F(w[6]), F(w[7]), F(w[8]), F(w[9]),
+// The records from their words, in the order of the C++ structs (layout.h).
+RigInfo RigInfoFromWords(uint w[CROWDIK_SPEC_RIG_INFO_WORDS]) {
+  return RigInfo(w[0], w[1], w[2], w[3], F(w[4]), F(w[5]), F(w[6]), F(w[7]), F(w[8]), F(w[9]),
                  F(w[10]), F(w[11]));
-  CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
-    uint k = j * kJointWords;
-    rig_joints[j].parent = rig_joints_words[k];
-    rig_joints[j].offset_ls = float[3](F(rig_joints_words[k + 1u]), F(rig_joints_words[k + 2u]),
-                                       F(rig_joints_words[k + 3u]));
-    rig_joints[j].chain = rig_joints_words[k + 4u];
-  }
-  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
-    uint k = c * kChainWords;
-    RigChain chain;
-    chain.role = rig_chains_words[k];
-    chain.joint_count = rig_chains_words[k + 1u];
-    chain.effector = rig_chains_words[k + 2u];
-    chain.max_iterations = rig_chains_words[k + 3u];
-    chain.tolerance = F(rig_chains_words[k + 4u]);
-    chain.weight = F(rig_chains_words[k + 5u]);
-    chain.pole_weight = F(rig_chains_words[k + 6u]);
-    CROWDIK_UNROLL for (uint a = 0u; a < 3u; ++a) {
-      chain.pole_ms[a] = F(rig_chains_words[k + 7u + a]);
-      chain.heel_ls[a] = F(rig_chains_words[k + 10u + a]);
-      chain.toe_ls[a] = F(rig_chains_words[k + 13u + a]);
-    }
-    CROWDIK_UNROLL for (uint i = 0u; i < CROWDIK_MAX_RIG_CHAIN_JOINTS; ++i) {
-      chain.joint[i] = rig_chains_words[k + 16u + i];
-      chain.limit[i] = rig_chains_words[k + 32u + i];
-    }
-    rig_chains[c] = chain;
-  }
-  // Only the limits that some chain joint refers to are used; the compiler drops the others.
-  CROWDIK_UNROLL for (uint l = 0u; l < CROWDIK_MAX_RIG_LIMITS; ++l) {
-    uint b = l * kLimitWords;
-    rig_limits[l].type = rig_limits_words[b];
-    rig_limits[l].axis_ls = float[3](F(rig_limits_words[b + 1u]), F(rig_limits_words[b + 2u]),
-                                     F(rig_limits_words[b + 3u]));
-    rig_limits[l].reference_ls = float[3](F(rig_limits_words[b + 4u]), F(rig_limits_words[b + 5u]),
-                                          F(rig_limits_words[b + 6u]));
-    rig_limits[l].hinge_min_cos = F(rig_limits_words[b + 7u]);
-    rig_limits[l].hinge_min_sin = F(rig_limits_words[b + 8u]);
-    rig_limits[l].hinge_max_cos = F(rig_limits_words[b + 9u]);
-    rig_limits[l].hinge_max_sin = F(rig_limits_words[b + 10u]);
-    rig_limits[l].cone_cos = F(rig_limits_words[b + 11u]);
-    rig_limits[l].cone_sin = F(rig_limits_words[b + 12u]);
-    rig_limits[l].twist_min_half_cos = F(rig_limits_words[b + 13u]);
-    rig_limits[l].twist_min_half_sin = F(rig_limits_words[b + 14u]);
-    rig_limits[l].twist_max_half_cos = F(rig_limits_words[b + 15u]);
-    rig_limits[l].twist_max_half_sin = F(rig_limits_words[b + 16u]);
-  }
 }
+RigJoint RigJointFromWords(uint w[kJointWords]) {
+  return RigJoint(w[0], float[3](F(w[1]), F(w[2]), F(w[3])), w[4]);
+}
+RigChain RigChainFromWords(uint w[kChainWords]) {
+  RigChain chain;
+  chain.role = w[0];
+  chain.joint_count = w[1];
+  chain.effector = w[2];
+  chain.max_iterations = w[3];
+  chain.tolerance = F(w[4]);
+  chain.weight = F(w[5]);
+  chain.pole_weight = F(w[6]);
+  chain.pole_ms = float[3](F(w[7]), F(w[8]), F(w[9]));
+  chain.heel_ls = float[3](F(w[10]), F(w[11]), F(w[12]));
+  chain.toe_ls = float[3](F(w[13]), F(w[14]), F(w[15]));
+  // Only the chain's own joints: the kernel reads no slot past its joint_count.
+  CROWDIK_UNROLL for (uint i = 0u; i < chain.joint_count; ++i) {
+    chain.joint[i] = w[16u + i];
+    chain.limit[i] = w[32u + i];
+  }
+  return chain;
+}
+JointLimit JointLimitFromWords(uint w[kLimitWords]) {
+  return JointLimit(w[0], float[3](F(w[1]), F(w[2]), F(w[3])), float[3](F(w[4]), F(w[5]), F(w[6])),
+                    F(w[7]), F(w[8]), F(w[9]), F(w[10]), F(w[11]), F(w[12]), F(w[13]), F(w[14]),
+                    F(w[15]), F(w[16]));
+}
+
+// LoadRig(): fills info and the records up to the rig's counts, straight from the constants.
+#include "rig_load.glsl"

@@ -29,7 +29,7 @@ add_executable(host_tests
   host/humanoid_vk_equivalence_test.cpp
   host/humanoid_vk_invalid_input_test.cpp
   host/humanoid_vk_motion_test.cpp)
-target_link_libraries(host_tests PRIVATE crowdik_test_main crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support
+target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_test_main crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support
   crowdik_fp crowdik_warnings)
 target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")
 add_test(NAME equivalence COMMAND host_tests "[equivalence]")

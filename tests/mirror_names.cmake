@@ -104,7 +104,8 @@ mirror(NAME humanoid_solver
   GLSL_ONLY
     # Records read from buffers and texels as words, the rig from specialisation constants, the
     # record stored as 8-word blocks: the CPU reads and writes the C++ structs.
-    F V3 Q4 LoadRig ReadInputs LocalRotation Target RecordWord
+    F V3 Q4 RigInfoFromWords RigJointFromWords RigChainFromWords JointLimitFromWords
+    ReadInputs LocalRotation Target RecordWord
     # The accessors chain_solver.glsl asks its includer for (the CPU gives SolveRigChain a
     # chain batch of the body's pose).
     InputPosition RawInputRotation InputOrientationWeight LimitIndex JointLimitOf

@@ -33,4 +33,17 @@ inline float QuatDifference(glm::quat a, glm::quat b) {
   return std::min(max_abs(d1), max_abs(d2));
 }
 
+// How far a joint's change of rotation (its output rotation times the inverse of its input one,
+// read normalised) carries its input bone (from the joint to the next) off its output bone: the
+// distance of the two unit directions, in double. The solvers build every rotation so that it is
+// 0 up to float rounding (docs/ALGORITHM.md, Rotations, CarryTail and BlendWithInput).
+inline double BoneSwingError(glm::vec3 in_from, glm::vec3 in_to, glm::quat in_rotation,
+                             glm::vec3 out_from, glm::vec3 out_to, glm::quat out_rotation) {
+  const glm::dvec3 a = glm::normalize(glm::dvec3(in_to) - glm::dvec3(in_from));
+  const glm::dvec3 b = glm::normalize(glm::dvec3(out_to) - glm::dvec3(out_from));
+  const glm::dquat change =
+      glm::dquat(out_rotation) * glm::conjugate(glm::normalize(glm::dquat(in_rotation)));
+  return glm::length(change * a - b);
+}
+
 }  // namespace crowdik::test

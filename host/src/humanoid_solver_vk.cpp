@@ -126,6 +126,7 @@ struct HumanoidSolver::Impl {
   Context::Impl& c;
   Kernel kernel;
   RigWords rig_words;
+  std::uint32_t limit_count;  // the rig's, CROWDIK_SPEC_RIG_LIMIT_COUNT (its words end in zeros)
   const Terrain* terrain = nullptr;  // the one SetTerrain copied to the device, and its grid
   std::uint32_t samples_x = 0, samples_z = 0;
   SolveTimings timings;
@@ -142,6 +143,7 @@ struct HumanoidSolver::Impl {
   Impl(Context::Impl& context, const Rig& rig, const HumanoidSolverDesc& desc)
       : c(context),
         rig_words(WordsOf(rig)),
+        limit_count(static_cast<std::uint32_t>(rig.limits.size())),
         poison_outputs(desc.poison_outputs),
         arm_chains(desc.idle_arms_pipeline ? ArmChains(rig) : std::vector<std::uint32_t>{}) {}
   Error SetTerrain(const Terrain& t);
@@ -258,7 +260,7 @@ Error HumanoidSolver::Impl::CheckBatch(const HumanoidBatch& batch,
             "batch.terrain is not the solver's terrain: the solver keeps the heights on the device "
             "(give the terrain to Create or SetTerrain, and SetTerrain again after changing them)"};
   if (Error error = ValidateHumanoidBatch(batch, output, TerrainHeights::kChecked)) return error;
-  if (WordsOf(*batch.rig) != rig_words)
+  if (WordsOf(*batch.rig) != rig_words || batch.rig->limits.size() != limit_count)
     return {ErrorCode::kInvalidInput,
             "batch.rig is not the rig this solver was created for: a HumanoidSolver runs a kernel "
             "specialised for one rig (create one per rig)"};
@@ -372,6 +374,7 @@ Error HumanoidSolver::Create(Context& context, const Rig& rig, const Terrain& te
   Context::Impl& c = context.impl();
   auto impl = std::make_unique<Impl>(c, rig, desc);
   std::vector<SpecConstant> full_constants = ConstantsOf(impl->rig_words);
+  full_constants.push_back({CROWDIK_SPEC_RIG_LIMIT_COUNT, impl->limit_count});
   std::vector<SpecConstant> idle_constants = full_constants;
   full_constants.push_back({CROWDIK_SPEC_ARM_IK, 1});
   idle_constants.push_back({CROWDIK_SPEC_ARM_IK, 0});

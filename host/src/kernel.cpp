@@ -63,8 +63,10 @@ void ScatterRecords(const void* from, std::size_t record_bytes, std::size_t coun
   const auto copy = [&](std::size_t first, std::size_t n) {
     for (std::size_t r = first; r < first + n; ++r) {
       const char* record = static_cast<const char*>(from) + r * record_bytes;
-      for (const RecordPart& part : parts)
-        std::memcpy(static_cast<char*>(part.to) + r * part.bytes, record + part.offset, part.bytes);
+      for (const RecordPart& part : parts)  // a part of 0 bytes may have no array (null)
+        if (part.bytes != 0)
+          std::memcpy(static_cast<char*>(part.to) + r * part.bytes, record + part.offset,
+                      part.bytes);
     }
   };
   detail::ParallelFor(count, count * record_bytes > kCopySplitAbove ? 0u : 1u, copy);

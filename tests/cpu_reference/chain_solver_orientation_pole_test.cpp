@@ -132,12 +132,12 @@ TEST_CASE("Each bone's rotation carries its input direction onto its output one,
     const Chain& c = set.chains[ci];
     const Joint* in = InputOf(set, c);
     const JointPose* o = OutputOf(out, c);
-    const glm::dvec3 a = glm::normalize(glm::dvec3(in[1].position_ws - in[0].position_ws));
-    const glm::dvec3 b = glm::normalize(glm::dvec3(o[1].position_ws - o[0].position_ws));
-    const glm::dquat swing =
-        glm::dquat(o[0].rotation_ws) * glm::conjugate(glm::dquat(in[0].rotation_ws));
-    const double error = glm::length(swing * a - b);
-    near_half_turn += glm::dot(a, b) < std::cos(179.0 * std::numbers::pi / 180.0);
+    const double error = BoneSwingError(in[0].position_ws, in[1].position_ws, in[0].rotation_ws,
+                                        o[0].position_ws, o[1].position_ws, o[0].rotation_ws);
+    const glm::vec3 a = in[1].position_ws - in[0].position_ws,
+                    b = o[1].position_ws - o[0].position_ws;
+    near_half_turn += glm::dot(glm::normalize(a), glm::normalize(b)) <
+                      std::cos(179.0f * std::numbers::pi_v<float> / 180.0f);
     worst = std::max(worst, error);
     if (!(error <= 1e-5))
       violations.Add("chain ", ci, ": swing carries the bone ", error, " off its new direction");

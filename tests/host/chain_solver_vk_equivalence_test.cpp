@@ -2,7 +2,12 @@
 // shaped and half-turn batches, in chunks and at every workgroup size.
 #include "chain_solver_vk_support.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
 #include <vector>
 
 namespace {
@@ -233,4 +238,83 @@ TEST_CASE("Bones turned by 179 to 180 degrees match on every output bit", "[equi
   desc.poison_outputs = true;
   auto solver = MakeSolver(*context, desc);
   RequireSolvedAlike(*context, *solver, HalfTurnChains(20000, 181));
+}
+
+namespace {
+
+// Every bone of the chains that are not INVALID in `out`: how many, how many turned by 179 to
+// 180 degrees, and the worst BoneSwingError past what float positions can hold. The output bone
+// is the difference of two float positions, each rounded by up to half an ulp per coordinate,
+// so its direction is only known within eps * (|from| + |to|) / |bone| (4.8e-5 for a 5 cm bone
+// 10 m out); each bone off by more than 1e-5 beyond that is a violation.
+struct SwingCheck {
+  std::size_t bones = 0, near_half_turn = 0;
+  double worst = 0.0, worst_past_rounding = 0.0;
+  std::vector<std::string> violations;
+};
+
+double MaxAbs(glm::vec3 v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+
+SwingCheck CheckSwings(const ChainSet& set, const Outputs& out) {
+  SwingCheck check;
+  const float cos_179 = std::cos(179.0f * std::numbers::pi_v<float> / 180.0f);
+  for (std::size_t ci = 0; ci < set.chains.size(); ++ci) {
+    if (out.statuses[ci].flags & CROWDIK_STATUS_INVALID) continue;
+    const Chain& c = set.chains[ci];
+    const Joint* in = set.joints.data() + c.joint_offset;
+    const JointPose* o = out.poses.data() + c.joint_offset;
+    for (std::uint32_t i = 0; i + 1 < c.joint_count; ++i) {
+      const glm::vec3 a = in[i + 1].position_ws - in[i].position_ws;
+      const glm::vec3 b = o[i + 1].position_ws - o[i].position_ws;
+      if (glm::dot(a, a) == 0.0f) continue;  // a zero-length bone has no direction
+      ++check.bones;
+      check.near_half_turn += glm::dot(glm::normalize(a), glm::normalize(b)) < cos_179;
+      const double error =
+          test::BoneSwingError(in[i].position_ws, in[i + 1].position_ws, in[i].rotation_ws,
+                               o[i].position_ws, o[i + 1].position_ws, o[i].rotation_ws);
+      const double rounding = std::numeric_limits<float>::epsilon() *
+                              (MaxAbs(o[i].position_ws) + MaxAbs(o[i + 1].position_ws)) /
+                              glm::length(glm::dvec3(b));
+      check.worst = std::max(check.worst, error);
+      check.worst_past_rounding = std::max(check.worst_past_rounding, error - rounding);
+      if (!(error <= 1e-5 + rounding) && check.violations.size() < 10)
+        check.violations.push_back("chain " + std::to_string(ci) + " joint " + std::to_string(i) +
+                                   ": off by " + std::to_string(error));
+    }
+  }
+  return check;
+}
+
+}  // namespace
+
+TEST_CASE("A million chains: every bone's rotation carries its input bone onto its output one",
+          "[equivalence]") {
+  // docs/ALGORITHM.md, SwingBetween: 500,000 bones turned by 179 to 180 degrees and 500,000
+  // chains of the feature mix (2-16 joints, limits, poles, orientation targets, partial weights,
+  // degenerate and invalid chains), on both solvers, bit for bit.
+  ChainSet set = HalfTurnChains(500000, 182);
+  RandomChainsDesc desc;
+  desc.count = 500000;
+  desc.seed = 183;
+  desc.max_joints = 16;
+  set.Append(RandomChains(desc));
+  REQUIRE(set.chains.size() >= 1000000);
+  auto context = MakeContext();
+  auto solver = MakeSolver(*context);
+  Outputs cpu_out(set), gpu(set);
+  REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu_out.View(), 0));
+  const Error error = solver->Solve(set.Batch(), gpu.View());
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  RequireEquivalent(*context, set, cpu_out, gpu);
+  for (const Outputs* out : {&cpu_out, &gpu}) {
+    const SwingCheck check = CheckSwings(set, *out);
+    std::printf(
+        "%s: %zu bones, %zu turned by 179-180 degrees, worst |change(a) - b| %.3g, %.3g past "
+        "the positions' rounding\n",
+        out == &cpu_out ? "cpu" : "kernel", check.bones, check.near_half_turn, check.worst,
+        check.worst_past_rounding);
+    CHECK(check.near_half_turn > 450000);
+    for (const std::string& v : check.violations) FAIL_CHECK(v);
+  }
 }

@@ -3,11 +3,23 @@
 #include "chain_solver_vk_support.h"
 
 #include <crowdik/crowd.h>
+#include <dlfcn.h>
 
 #include <vector>
 
+namespace {
+
+// The layer leaks a few objects of its own per instance, and the Vulkan loader unloads it when
+// the instance goes: LeakSanitizer would then report them from an unknown module, which no
+// suppression can name. Loaded here for good (RTLD_NODELETE), its frames keep their library's
+// name for tests/lsan.supp. Does nothing outside the sanitizer build's leak check.
+void PinLayer() { dlopen("libVkLayer_khronos_validation.so", RTLD_NOW | RTLD_NODELETE); }
+
+}  // namespace
+
 TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "[validation]") {
   vk::ContextDesc context_desc;
+  PinLayer();
   context_desc.validation = true;
   auto context = MakeContext(context_desc);
   vk::ChainSolverDesc solver_desc;
@@ -32,6 +44,7 @@ TEST_CASE("The validation layer reports nothing for repeated, chunked solves", "
 
 TEST_CASE("The validation layer reports nothing for chunked humanoid solves", "[validation]") {
   vk::ContextDesc context_desc;
+  PinLayer();
   context_desc.validation = true;
   auto context = MakeContext(context_desc);
   vk::HumanoidSolverDesc solver_desc;
@@ -69,6 +82,7 @@ TEST_CASE("The validation layer reports nothing for chunked humanoid solves", "[
 }
 
 TEST_CASE("Contexts with and without validation coexist", "[validation]") {
+  PinLayer();
   vk::ContextDesc with_validation;
   with_validation.validation = true;
   auto first = MakeContext(with_validation);

@@ -270,6 +270,8 @@ struct HumanoidStatus {
 // serves humanoids whose arm targets all have IK weight 0 (none above 0), which their arms'
 // solve would leave as they are: the arms' FABRIK is compiled out (HumanoidSolver).
 #define CROWDIK_SPEC_ARM_IK 1
+// Id 2 is the rig's limit count (Rig::limits): the kernel builds only the rig's own records.
+#define CROWDIK_SPEC_RIG_LIMIT_COUNT 2
 #define CROWDIK_SPEC_RIG_INFO 16
 #define CROWDIK_SPEC_RIG_INFO_WORDS 12
 #define CROWDIK_SPEC_RIG_JOINTS 64
