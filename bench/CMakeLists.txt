@@ -10,5 +10,4 @@ if(CROWDIK_BUILD_TESTS)
   # Proves the benchmark runs and its kernel output matches; asserts nothing about time.
   add_test(NAME bench_smoke COMMAND crowdik_bench --sizes 1000 --joints 4 --humanoids 200 --reaching 200 --runs 1
            --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json --plot ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.png)
-  set_tests_properties(bench_smoke PROPERTIES LABELS humanoid_kernel)  # as in tools/CMakeLists.txt
 endif()

@@ -3,10 +3,10 @@
 #   scripts/dev.sh run    install what is missing, build, run the main job (crowdik crowd)
 #   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest); then
 #                         build it all again under AddressSanitizer and UndefinedBehaviorSanitizer,
-#                         run the suite there but the tests labelled humanoid_kernel, and each
-#                         fuzz target for CROWDIK_FUZZ_SECONDS (default 60)
-#   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite, humanoid_kernel
-#                         tests included (about 3 minutes per humanoid kernel they build)
+#                         run the suite there but the two tests labelled slow_under_asan, and
+#                         each fuzz target for CROWDIK_FUZZ_SECONDS (default 60)
+#   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite, slow_under_asan
+#                         tests included
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
 #   scripts/dev.sh fuzz [seconds]  build the fuzz targets, run each (default 600 s)
 # Idempotent: packages already installed are not fetched again, the build is incremental.
@@ -57,9 +57,9 @@ build_fuzz() {
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
 
 # The ctest suite in the sanitizer tree (arguments: ctest's, e.g. a label to leave out). Under
-# AddressSanitizer lavapipe builds a humanoid kernel in about 3 minutes instead of 35 s (the
-# sanitizer's allocator serves the driver's compiler too, which frees and maps large blocks
-# all the time): `test` leaves the 9 tests that build one (label humanoid_kernel) to `sanitize`.
+# AddressSanitizer lavapipe builds a humanoid kernel in 25-60 s instead of 3-13 s (the
+# sanitizer's allocator serves the driver's compiler too, and maps and unmaps its large blocks):
+# `test` leaves the two tests that build a dozen each (label slow_under_asan) to `sanitize`.
 run_sanitized_suite() {
   UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-fuzz -j "$(nproc)" --output-on-failure "$@"
 }
@@ -89,7 +89,7 @@ case "${1:-}" in
     install_missing && build
     ctest --test-dir build -j "$(nproc)" --output-on-failure
     build_fuzz
-    run_sanitized_suite --label-exclude humanoid_kernel
+    run_sanitized_suite --label-exclude slow_under_asan
     run_fuzz "${CROWDIK_FUZZ_SECONDS:-60}"
     ;;
   sanitize)

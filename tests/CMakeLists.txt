@@ -37,9 +37,11 @@ add_test(NAME vk_validation COMMAND host_tests "[validation]")
 add_test(NAME vk_errors COMMAND host_tests "[errors]")
 add_test(NAME humanoid_equivalence COMMAND host_tests "[humanoid-equivalence]")
 add_test(NAME humanoid_motion COMMAND host_tests "[motion]")
-# Tests that build a humanoid kernel (the label as in tools/CMakeLists.txt).
-set_tests_properties(vk_validation vk_errors humanoid_equivalence humanoid_motion PROPERTIES
-                     LABELS humanoid_kernel)
+# The two tests that build a dozen humanoid kernels each, of rigs up to 63 joints and at
+# several workgroup sizes: under AddressSanitizer lavapipe's compiler takes 25-60 s per kernel
+# (its allocator maps and unmaps the compiler's large blocks), so `scripts/dev.sh test` leaves
+# them out of its sanitizer run and `scripts/dev.sh sanitize` runs them there.
+set_tests_properties(humanoid_equivalence humanoid_motion PROPERTIES LABELS slow_under_asan)
 # The validation run must not pick up a user's layer settings file.
 set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PATH=/nonexistent")
 
@@ -60,5 +62,4 @@ add_test(NAME find_package COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR
          # libraries need the sanitizer's runtime).
          "-DCONSUMER_CXX=${CMAKE_CXX_COMPILER}" "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
-set_tests_properties(find_package PROPERTIES LABELS humanoid_kernel)  # the README's API runs one
 add_subdirectory(corpus)

@@ -23,8 +23,4 @@ if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_out_of_memory COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/out_of_memory.sh $<TARGET_FILE:crowdik>
            ${sanitized})
   set_tests_properties(cli_out_of_memory PROPERTIES SKIP_RETURN_CODE 77)
-  # Tests that build a humanoid kernel: `scripts/dev.sh test` leaves them out of its sanitizer
-  # run, `scripts/dev.sh sanitize` runs them there too (under AddressSanitizer lavapipe takes
-  # about 3 minutes to build one humanoid kernel, 35 s without).
-  set_tests_properties(cli_crowd cli_killed_write PROPERTIES LABELS humanoid_kernel)
 endif()

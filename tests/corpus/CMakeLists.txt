@@ -37,4 +37,3 @@ add_test(NAME corpus.kernel.chains COMMAND corpus_tests "[kernel-chains]")
 add_test(NAME corpus.kernel.humanoids COMMAND corpus_tests "[kernel-humanoids]")
 add_test(NAME corpus.summary COMMAND corpus_tests "[summary]")
 set_tests_properties(corpus.kernel.chains corpus.kernel.humanoids PROPERTIES TIMEOUT 600)
-set_tests_properties(corpus.kernel.humanoids PROPERTIES LABELS humanoid_kernel)  # tests/CMakeLists.txt

@@ -143,7 +143,7 @@ struct HumanoidSolverDesc {
 // solves a frame of the whole crowd, with the same outputs as crowdik::cpu::SolveHumanoids.
 // A solver is built for one rig: its pipelines have the rig's counts, topology and numbers as
 // constants (every loop unrolled), compiled at creation (lavapipe, 2-core VM, the default rig's
-// two pipelines side by side: 13 s, 3.4 s from Mesa's disk cache), so no Solve
+// two pipelines side by side: 11-13 s, 2.3-3.4 s from Mesa's disk cache), so no Solve
 // pays for it. The terrain goes to the device once, at creation or with SetTerrain; any terrain
 // works with the same pipeline. Buffers grow to the largest chunk seen. Each Solve remembers every
 // humanoid's iteration count and solves the next batch of the same size in that order (so that
