@@ -251,3 +251,49 @@ TEST_CASE(
               d.humanoids, d.poses_differing, d.chains_differing, d.statuses_differing);
   RequireAgreement(*context, d);
 }
+
+TEST_CASE("Rigs with no joint limit and with the 64 a rig may have match bit for bit",
+          "[humanoid-equivalence]") {
+  // The kernel builds the rig's limit records up to its own count (CROWDIK_SPEC_RIG_LIMIT_COUNT,
+  // rig_load.glsl): none at all, and all 64, with the ones the chains use at the last indices.
+  const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
+  const std::vector<Walker> walkers = StairsWalkers(500, 707);
+  auto context = MakeHumanoidContext();
+  Rig none = DefaultHumanoidRig();
+  none.limits.clear();
+  for (RigChain& chain : none.chains)
+    for (std::uint32_t& limit : chain.limit) limit = CROWDIK_NO_LIMIT;
+  Rig all = DefaultHumanoidRig();
+  const std::uint32_t used = static_cast<std::uint32_t>(all.limits.size());
+  const std::uint32_t shift = CROWDIK_MAX_RIG_LIMITS - used;
+  std::vector<JointLimit> limits(shift, all.limits[0]);
+  limits.insert(limits.end(), all.limits.begin(), all.limits.end());
+  all.limits = limits;
+  for (RigChain& chain : all.chains)
+    for (std::uint32_t& limit : chain.limit)
+      if (limit != CROWDIK_NO_LIMIT) limit += shift;
+  for (const Rig* rig : {&none, &all}) {
+    auto solver = MakeHumanoidSolver(*context, terrain, *rig);
+    Side cpu(*rig, walkers.size()), gpu(*rig, walkers.size());
+    HumanoidDifference d;
+    Animation a;
+    std::size_t limited = 0;
+    for (int frame = 0; frame < 6; ++frame) {
+      AnimateCrowd(*rig, terrain, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
+                   a.humanoids, a.locals, a.targets);
+      PullArms(*rig, a);
+      SolveCpu(*rig, terrain, a, cpu);
+      SolveVk(*solver, *rig, terrain, a, gpu);
+      d.Add(cpu, gpu);
+      for (const ChainStatus& s : cpu.chains) limited += (s.flags & CROWDIK_STATUS_LIMITED) != 0;
+      cpu.FeedBack();
+      gpu.FeedBack();
+    }
+    std::printf(
+        "rig with %zu limits: %zu humanoid solves, %zu chains limited, %zu poses differing\n",
+        rig->limits.size(), d.humanoids, limited, d.poses_differing);
+    if (rig == &none) CHECK(limited == 0);
+    if (rig == &all) CHECK(limited > 0);
+    RequireAgreement(*context, d);
+  }
+}
