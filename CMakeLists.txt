@@ -41,6 +41,7 @@ add_subdirectory(cpu_reference)
 add_subdirectory(shaders)
 add_subdirectory(host)
 add_subdirectory(tools/motion)
+add_subdirectory(tools/gltf)
 if(CROWDIK_BUILD_TESTS OR CROWDIK_BUILD_BENCH OR CROWDIK_BUILD_TOOLS OR CROWDIK_FUZZ)
   add_subdirectory(tests/support)
 endif()
@@ -57,15 +58,18 @@ if(CROWDIK_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk and crowdik::motion.
+# find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk, crowdik::motion and
+# crowdik::gltf.
 include(CMakePackageConfigHelpers)
-install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion EXPORT crowdikTargets)
-install(DIRECTORY cpu_reference/core/include/ cpu_reference/include/ host/include/ tools/motion/include/ TYPE INCLUDE)
+install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion crowdik_gltf EXPORT crowdikTargets)
+install(DIRECTORY cpu_reference/core/include/ cpu_reference/include/ host/include/ tools/motion/include/
+        tools/gltf/include/ TYPE INCLUDE)
 install(EXPORT crowdikTargets NAMESPACE crowdik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake [=[
 include(CMakeFindDependencyMacro)
 find_dependency(glm)
 find_dependency(Threads)
+find_dependency(TinyGLTF)
 include(${CMAKE_CURRENT_LIST_DIR}/crowdikTargets.cmake)
 ]=])
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/crowdikConfigVersion.cmake

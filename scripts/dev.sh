@@ -3,10 +3,10 @@
 #   scripts/dev.sh run    install what is missing, build, run the main job (crowdik crowd)
 #   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest); then
 #                         build it all again under AddressSanitizer and UndefinedBehaviorSanitizer,
-#                         run the suite there but the two tests labelled slow_under_asan, and
-#                         each fuzz target for CROWDIK_FUZZ_SECONDS (default 60)
-#   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite, slow_under_asan
-#                         tests included
+#                         run the whole suite there (the largest crowds at a quarter of their
+#                         size, CROWDIK_TEST_SCALE), and each fuzz target for CROWDIK_FUZZ_SECONDS
+#                         (default 60)
+#   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite at full size
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
 #   scripts/dev.sh fuzz [seconds]  build the fuzz targets, run each (default 600 s)
 # Idempotent: packages already installed are not fetched again, the build is incremental.
@@ -17,8 +17,9 @@ packages=(
   build-essential cmake pkg-config
   mesa-vulkan-drivers libvulkan-dev libvulkan-volk-dev vulkan-tools vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
-  libglm-dev catch2 libcli11-dev nlohmann-json3-dev libcairo2-dev libfontconfig-dev
+  libglm-dev catch2 libcli11-dev nlohmann-json3-dev libcairo2-dev libfontconfig-dev libtinygltf-dev
   clang libclang-rt-14-dev clang-format
+  chromium
 )
 
 install_missing() {
@@ -32,6 +33,21 @@ install_missing() {
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# The npm packages, as each package-lock.json pins them, from the npm registry: the viewer
+# page's (tools/viewer: three.js, esbuild) and the web checks' (tests/web: the Khronos glTF
+# validator, pngjs).
+install_npm() {
+  if ! command -v npm >/dev/null; then
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends nodejs npm
+  fi
+  for dir in tools/viewer tests/web; do
+    npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error >/dev/null
+  done
 }
 
 build() {
@@ -56,10 +72,11 @@ build_fuzz() {
 # Leaks: only the Vulkan driver's own allocations are suppressed (tests/lsan.supp).
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
 
-# The ctest suite in the sanitizer tree (arguments: ctest's, e.g. a label to leave out). Under
-# AddressSanitizer lavapipe builds a humanoid kernel in 25-60 s instead of 3-13 s (the
-# sanitizer's allocator serves the driver's compiler too, and maps and unmaps its large blocks):
-# `test` leaves the two tests that build a dozen each (label slow_under_asan) to `sanitize`.
+# The ctest suite in the sanitizer tree (arguments: ctest's). Under AddressSanitizer lavapipe
+# builds a humanoid kernel in 11-35 s instead of 1.5-6 s (the sanitizer's allocator serves the
+# driver's compiler too, and maps fresh pages for each of its blocks over 128 KiB), and the
+# CPU reference runs 5-10x slower: `test` runs it with CROWDIK_TEST_SCALE=0.25, which the
+# tests of large crowds read (tests/test_support.h, Scaled), to keep CI under 20 minutes.
 run_sanitized_suite() {
   UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-fuzz -j "$(nproc)" --output-on-failure "$@"
 }
@@ -81,27 +98,27 @@ run_fuzz() {
 
 case "${1:-}" in
   run)
-    install_missing && build
+    install_missing && install_npm && build
     shift
     build/tools/crowdik crowd "$@"
     ;;
   test)
-    install_missing && build
+    install_missing && install_npm && build
     ctest --test-dir build -j "$(nproc)" --output-on-failure
     build_fuzz
-    run_sanitized_suite --label-exclude slow_under_asan
+    CROWDIK_TEST_SCALE=0.25 run_sanitized_suite
     run_fuzz "${CROWDIK_FUZZ_SECONDS:-60}"
     ;;
   sanitize)
-    install_missing && build_fuzz
+    install_missing && install_npm && build_fuzz
     run_sanitized_suite
     ;;
   fuzz)
-    install_missing && build_fuzz
+    install_missing && install_npm && build_fuzz
     run_fuzz "${2:-600}"
     ;;
   bench)
-    install_missing && build
+    install_missing && install_npm && build
     shift
     build/bench/crowdik_bench "$@"
     ;;

@@ -85,27 +85,22 @@ uint record;  // this chain's first block
 uint RecordWordIn(uint f) { return RecordBlockWord(record + f / CROWDIK_BLOCK_WORDS, f % CROWDIK_BLOCK_WORDS); }
 Joint joint_in[CROWDIK_CHAIN_CAPACITY];
 JointLimit limit_in[CROWDIK_CHAIN_CAPACITY];
-float F(uint bits) { return uintBitsToFloat(bits); }
 void ReadJoints() {
-  ReadWords(joint_texels, first_joint * 9u, kShapeJoints * 9u);
-  uint w[CROWDIK_MAX_READ_WORDS];
-  CROWDIK_UNROLL for (uint k = 0u; k < kShapeJoints * 9u; ++k) w[k] = read_words[k];
+  ReadTexels(joint_texels, first_joint * 9u, kShapeJoints * 9u);
   CROWDIK_UNROLL for (uint i = 0u; i < kShapeJoints; ++i) {
     uint b = 9u * i;
-    joint_in[i] = Joint(float[3](F(w[b]), F(w[b + 1u]), F(w[b + 2u])),
-                        float[4](F(w[b + 3u]), F(w[b + 4u]), F(w[b + 5u]), F(w[b + 6u])),
-                        F(w[b + 7u]), w[b + 8u]);
+    joint_in[i] = Joint(float[3](ReadFloat(b), ReadFloat(b + 1u), ReadFloat(b + 2u)),
+                        float[4](ReadFloat(b + 3u), ReadFloat(b + 4u), ReadFloat(b + 5u), ReadFloat(b + 6u)), ReadFloat(b + 7u),
+                        ReadWord(b + 8u));
   }
   // Every joint's limit record is read; a joint without one reads record 0 (the buffer holds
   // at least one), which is never used.
   CROWDIK_UNROLL for (uint i = 0u; i < kShapeJoints; ++i) {
     uint limit = joint_in[i].limit < limit_count ? joint_in[i].limit : 0u;
-    ReadWords(limit_texels, limit * 17u, 17u);
-    uint l[17];
-    CROWDIK_UNROLL for (uint k = 0u; k < 17u; ++k) l[k] = read_words[k];
-    limit_in[i] = JointLimit(l[0], float[3](F(l[1]), F(l[2]), F(l[3])),
-                             float[3](F(l[4]), F(l[5]), F(l[6])), F(l[7]), F(l[8]), F(l[9]),
-                             F(l[10]), F(l[11]), F(l[12]), F(l[13]), F(l[14]), F(l[15]), F(l[16]));
+    ReadTexels(limit_texels, limit * 17u, 17u);
+    limit_in[i] = JointLimit(ReadWord(0u), float[3](ReadFloat(1u), ReadFloat(2u), ReadFloat(3u)),
+                             float[3](ReadFloat(4u), ReadFloat(5u), ReadFloat(6u)), ReadFloat(7u), ReadFloat(8u), ReadFloat(9u), ReadFloat(10u),
+                             ReadFloat(11u), ReadFloat(12u), ReadFloat(13u), ReadFloat(14u), ReadFloat(15u), ReadFloat(16u));
   }
 }
 vec3 InputPosition(uint i) { return V3(joint_in[i].position_ws); }
@@ -128,13 +123,11 @@ JointLimit JointLimitOf(uint i) { return limits[LimitIndex(i)]; }
 
 #if CROWDIK_SHAPED
 void ReadChain(uint index) {
-  ReadWords(chain_texels, index * 22u, 22u);
-  uint w[22];
-  CROWDIK_UNROLL for (uint k = 0u; k < 22u; ++k) w[k] = read_words[k];
-  chain = Chain(w[0], w[1], w[2], w[3], float[3](F(w[4]), F(w[5]), F(w[6])), F(w[7]),
-                float[4](F(w[8]), F(w[9]), F(w[10]), F(w[11])), F(w[12]),
-                float[3](F(w[13]), F(w[14]), F(w[15])), F(w[16]),
-                float[4](F(w[17]), F(w[18]), F(w[19]), F(w[20])), F(w[21]));
+  ReadTexels(chain_texels, index * 22u, 22u);
+  chain = Chain(ReadWord(0u), ReadWord(1u), ReadWord(2u), ReadWord(3u),
+                float[3](ReadFloat(4u), ReadFloat(5u), ReadFloat(6u)), ReadFloat(7u), float[4](ReadFloat(8u), ReadFloat(9u), ReadFloat(10u), ReadFloat(11u)),
+                ReadFloat(12u), float[3](ReadFloat(13u), ReadFloat(14u), ReadFloat(15u)), ReadFloat(16u),
+                float[4](ReadFloat(17u), ReadFloat(18u), ReadFloat(19u), ReadFloat(20u)), ReadFloat(21u));
 }
 #endif
 

@@ -37,7 +37,7 @@ layout(constant_id = CROWDIK_SPEC_ARM_IK) const bool kArmIk = true;
 // The inputs, read as texels (texel_words.glsl). Terrain sample i is stored with its neighbour
 // in x, (h[i], h[i + 1]), two samples to a texel, so that a cell is two reads
 // (HumanoidSolver::SetTerrain writes them). A local rotation is one texel; the humanoid, its
-// targets and its ground state are read by ReadWords.
+// targets and its ground state are read by ReadTexels and ReadWord.
 layout(binding = CROWDIK_TEXEL_BINDING + 0) uniform usamplerBuffer height_pair_texels;
 layout(binding = CROWDIK_TEXEL_BINDING + 1) uniform usamplerBuffer humanoid_texels;
 layout(binding = CROWDIK_TEXEL_BINDING + 2) uniform usamplerBuffer local_texels;
@@ -108,26 +108,22 @@ vec4 leg_rotation[CROWDIK_MAX_LEGS];
 vec4 local_in[CROWDIK_MAX_RIG_JOINTS];
 HumanoidTarget target_in[CROWDIK_MAX_RIG_CHAINS];
 void ReadInputs() {
-  ReadWords(humanoid_texels, humanoid * 14u, 14u);
-  float w[14];
-  CROWDIK_UNROLL for (uint k = 0u; k < 14u; ++k) w[k] = uintBitsToFloat(read_words[k]);
-  h = Humanoid(float[3](w[0], w[1], w[2]), w[3], float[4](w[4], w[5], w[6], w[7]),
-               float[4](w[8], w[9], w[10], w[11]), w[12], w[13]);
-  ReadWords(state_texels, humanoid * 13u, 13u);
-  float s[13];
-  CROWDIK_UNROLL for (uint k = 0u; k < 13u; ++k) s[k] = uintBitsToFloat(read_words[k]);
-  state_in = GroundState(s[0], float[4](s[1], s[2], s[3], s[4]), float[4](s[5], s[6], s[7], s[8]),
-                         float[4](s[9], s[10], s[11], s[12]));
+  ReadTexels(humanoid_texels, humanoid * 14u, 14u);
+  h = Humanoid(float[3](ReadFloat(0u), ReadFloat(1u), ReadFloat(2u)), ReadFloat(3u), float[4](ReadFloat(4u), ReadFloat(5u), ReadFloat(6u), ReadFloat(7u)),
+               float[4](ReadFloat(8u), ReadFloat(9u), ReadFloat(10u), ReadFloat(11u)), ReadFloat(12u), ReadFloat(13u));
+  ReadTexels(state_texels, humanoid * 13u, 13u);
+  state_in = GroundState(ReadFloat(0u), float[4](ReadFloat(1u), ReadFloat(2u), ReadFloat(3u), ReadFloat(4u)),
+                         float[4](ReadFloat(5u), ReadFloat(6u), ReadFloat(7u), ReadFloat(8u)),
+                         float[4](ReadFloat(9u), ReadFloat(10u), ReadFloat(11u), ReadFloat(12u)));
   CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j)
     local_in[j] = uintBitsToFloat(texelFetch(local_texels, int(humanoid * info.joint_count + j)));
   uint words = info.chain_count * 9u;
-  ReadWords(target_texels, humanoid * words, words);
-  float t[CROWDIK_MAX_READ_WORDS];
-  CROWDIK_UNROLL for (uint k = 0u; k < words; ++k) t[k] = uintBitsToFloat(read_words[k]);
+  ReadTexels(target_texels, humanoid * words, words);
   CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
     uint b = c * 9u;
-    target_in[c] = HumanoidTarget(float[3](t[b], t[b + 1u], t[b + 2u]), t[b + 3u],
-                                  float[4](t[b + 4u], t[b + 5u], t[b + 6u], t[b + 7u]), t[b + 8u]);
+    target_in[c] = HumanoidTarget(float[3](ReadFloat(b), ReadFloat(b + 1u), ReadFloat(b + 2u)), ReadFloat(b + 3u),
+                                  float[4](ReadFloat(b + 4u), ReadFloat(b + 5u), ReadFloat(b + 6u), ReadFloat(b + 7u)),
+                                  ReadFloat(b + 8u));
   }
 }
 

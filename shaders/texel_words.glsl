@@ -1,24 +1,34 @@
 // Records read from a uniform texel buffer of 4-word texels (host/src/kernel.h, kTexelBinding):
 // llvmpipe fetches a texel without branching, one 128-bit load per lane, where a storage buffer
 // costs a branch per lane and per word. Records lie back to back, so one may start at any word
-// of a texel: ReadWords fetches the texels that cover it and picks its words by that offset.
-// Before including this file the includer defines CROWDIK_UNROLL (`[[unroll]]`) and
+// of a texel: ReadTexels fetches the texels that cover it and ReadWord picks its words by that
+// offset. Before including this file the includer defines CROWDIK_UNROLL (`[[unroll]]`) and
 // CROWDIK_MAX_READ_WORDS, the longest record it reads. The host pads each texel buffer by a
 // texel, so that the covering texels of the last record exist.
+//
+// The words are picked as they are used, never stored in arrays of words: lavapipe's copy
+// propagation keeps an entry per stored array element and copies the list at every branch, and
+// three arrays per record read (the texels' words, the record's, the caller's) cost the humanoid
+// kernel's creation 28.3 instead of 24.8 GB of copying (docs/ALGORITHM.md, "The cost is at
+// creation").
 
-uint read_words[CROWDIK_MAX_READ_WORDS];
+uvec4 read_texels[(CROWDIK_MAX_READ_WORDS + 6u) / 4u];
+uint read_shift;  // the record's first word in read_texels[0]
 
-// Words [first, first + count) of `texels` into read_words[0 .. count), count a constant.
-void ReadWords(usamplerBuffer texels, uint first, uint count) {
-  uint base = first >> 2u, shift = first & 3u;
-  uint w[CROWDIK_MAX_READ_WORDS + 8u];
-  CROWDIK_UNROLL for (uint k = 0u; k < (count + 6u) / 4u; ++k) {
-    uvec4 texel = texelFetch(texels, int(base + k));
-    w[4u * k] = texel.x;
-    w[4u * k + 1u] = texel.y;
-    w[4u * k + 2u] = texel.z;
-    w[4u * k + 3u] = texel.w;
-  }
-  CROWDIK_UNROLL for (uint i = 0u; i < count; ++i)
-    read_words[i] = shift == 0u ? w[i] : shift == 1u ? w[i + 1u] : shift == 2u ? w[i + 2u] : w[i + 3u];
+// The texels that cover words [first, first + count) of `texels`, count a constant.
+void ReadTexels(usamplerBuffer texels, uint first, uint count) {
+  uint base = first >> 2u;
+  read_shift = first & 3u;
+  CROWDIK_UNROLL for (uint k = 0u; k < (count + 6u) / 4u; ++k)
+    read_texels[k] = texelFetch(texels, int(base + k));
 }
+
+// Word i of the record ReadTexels read, i a constant.
+uint TexelWord(uint j) { return read_texels[j >> 2u][j & 3u]; }
+uint ReadWord(uint i) {
+  return read_shift == 0u   ? TexelWord(i)
+         : read_shift == 1u ? TexelWord(i + 1u)
+         : read_shift == 2u ? TexelWord(i + 2u)
+                            : TexelWord(i + 3u);
+}
+float ReadFloat(uint i) { return uintBitsToFloat(ReadWord(i)); }

@@ -16,7 +16,8 @@ add_executable(cpu_reference_tests
   cpu_reference/humanoid_ground_state_test.cpp
   cpu_reference/humanoid_invalid_test.cpp
   cpu_reference/humanoid_arms_test.cpp
-  cpu_reference/humanoid_bones_test.cpp)
+  cpu_reference/humanoid_bones_test.cpp
+  cpu_reference/humanoid_world_to_local_test.cpp)
 target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik::cpu crowdik::motion
   crowdik_test_support crowdik_fp crowdik_warnings)
 add_test(NAME cpu_properties COMMAND cpu_reference_tests "~[humanoid]")
@@ -28,7 +29,8 @@ add_executable(host_tests
   host/vk_errors_test.cpp
   host/humanoid_vk_equivalence_test.cpp
   host/humanoid_vk_invalid_input_test.cpp
-  host/humanoid_vk_motion_test.cpp)
+  host/humanoid_vk_motion_test.cpp
+  host/humanoid_vk_support.cpp)
 target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_test_main crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support
   crowdik_fp crowdik_warnings)
 target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")
@@ -37,13 +39,15 @@ add_test(NAME vk_validation COMMAND host_tests "[validation]")
 add_test(NAME vk_errors COMMAND host_tests "[errors]")
 add_test(NAME humanoid_equivalence COMMAND host_tests "[humanoid-equivalence]")
 add_test(NAME humanoid_motion COMMAND host_tests "[motion]")
-# The two tests that build a dozen humanoid kernels each, of rigs up to 63 joints and at
-# several workgroup sizes: under AddressSanitizer lavapipe's compiler takes 25-60 s per kernel
-# (its allocator maps and unmaps the compiler's large blocks), so `scripts/dev.sh test` leaves
-# them out of its sanitizer run and `scripts/dev.sh sanitize` runs them there.
-set_tests_properties(humanoid_equivalence humanoid_motion PROPERTIES LABELS slow_under_asan)
 # The validation run must not pick up a user's layer settings file.
 set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PATH=/nonexistent")
+
+# The solved crowd out as glTF (crowdik::gltf), read back with tinygltf.
+find_package(TinyGLTF REQUIRED)
+add_executable(gltf_tests gltf/crowd_glb_test.cpp)
+target_link_libraries(gltf_tests PRIVATE crowdik_test_main crowdik::gltf crowdik::cpu crowdik::motion
+  TinyGLTF::TinyGLTF crowdik_warnings)
+add_test(NAME gltf_round_trip COMMAND gltf_tests)
 
 # The kernels' GLSL and the CPU reference's C++ define the same helper and stage names.
 add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}

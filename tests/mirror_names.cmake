@@ -81,7 +81,7 @@ mirror(NAME chain_solver
   GLSL_ONLY
     # Records read from buffers and texels as words, outputs stored as 8-word blocks: the CPU
     # reads and writes the C++ structs.
-    F V3 Q4 RawInputRotation InputOrientationWeight LimitIndex ReadChain ReadJoints RecordWord
+    V3 Q4 RawInputRotation InputOrientationWeight LimitIndex ReadChain ReadJoints RecordWord
     RecordBlockWord RecordWordIn StoreOutputs
     # A long solve split over dispatches (docs/ALGORITHM.md, "The chain kernel"): the CPU runs
     # SolveChain's parts in one call.
@@ -113,10 +113,11 @@ mirror(NAME humanoid_solver
     # unrolled into calls (docs/ALGORITHM.md, "The humanoid kernel").
     SolveChainOfRig
   CPP_ONLY
-    # The API: batch checks, the thread split, the loop budget, forward kinematics for
-    # callers, the session that carries the ground state between frames.
+    # The API: batch checks, the thread split, the loop budget, forward kinematics and the
+    # local transforms of a pose for callers, the session that carries the ground state
+    # between frames.
     SolveHumanoids SolveHumanoid ValidateHumanoidBatch HumanoidBatchProblem CheckLoopTrips
-    HumanoidLoopTrips ForwardKinematics Batch Advance)
+    HumanoidLoopTrips ForwardKinematics WorldToLocal Batch Advance)
 
 if(failures)
   list(JOIN failures "\n  " text)

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdlib>
 
 namespace crowdik::test {
 
@@ -15,6 +17,16 @@ namespace crowdik::test {
 // of joint position and 1e-3 of a rotation component. Not yet measured on a GPU.
 inline constexpr float kOtherDevicePositionBound = 1e-3f;
 inline constexpr float kOtherDeviceRotationBound = 1e-3f;
+
+// A test's crowd size n scaled by the environment's CROWDIK_TEST_SCALE (a number in (0, 1];
+// unset or anything else: 1), at least 1: the sanitizer run of scripts/dev.sh test solves
+// smaller crowds through the same test cases.
+inline std::size_t Scaled(std::size_t n) {
+  const char* text = std::getenv("CROWDIK_TEST_SCALE");
+  const double scale = text ? std::atof(text) : 1.0;
+  if (!(scale > 0.0 && scale <= 1.0)) return n;
+  return std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(n) * scale));
+}
 
 inline bool Finite(glm::vec3 v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);

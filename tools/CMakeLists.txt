@@ -2,16 +2,23 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # font_caches.h
+add_subdirectory(viewer)
 add_executable(crowdik crowdik.cpp chains.cpp picture.cpp crowd.cpp crowd_pictures.cpp figure_walk.cpp
-               figure_foot.cpp figure_folded_leg.cpp)
-target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support CLI11::CLI11 PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
+               figure_foot.cpp figure_folded_leg.cpp viewer_page.cpp)
+if(CROWDIK_VIEWER_DIR)
+  add_dependencies(crowdik crowdik_viewer)
+  target_compile_definitions(crowdik PRIVATE CROWDIK_VIEWER_DIR="${CROWDIK_VIEWER_DIR}")
+  set_source_files_properties(viewer_page.cpp PROPERTIES
+    OBJECT_DEPENDS "${CROWDIK_VIEWER_DIR}/viewer.js;${CROWDIK_VIEWER_DIR}/index.html")
+endif()
+target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::gltf crowdik_test_support CLI11::CLI11 PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_chains COMMAND crowdik chains --count 5000)
   add_test(NAME cli_picture COMMAND crowdik picture --out ${CMAKE_CURRENT_BINARY_DIR}/chains.svg)
   add_test(NAME cli_refusals COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/refusals.sh $<TARGET_FILE:crowdik>)
-  add_test(NAME cli_crowd COMMAND crowdik crowd --count 500 --frames 20
-           --out-dir ${CMAKE_CURRENT_BINARY_DIR}/pictures)
+  add_test(NAME cli_crowd COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/crowd_glb.sh $<TARGET_FILE:crowdik>
+           ${CMAKE_CURRENT_BINARY_DIR}/crowd ${PROJECT_SOURCE_DIR})
   add_test(NAME cli_killed_write COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/killed_write.sh
            $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/killed)
   # AddressSanitizer reserves terabytes of address space and ends the process on a failed `new`

@@ -5,9 +5,11 @@
 #include "crowd.h"
 
 #include "crowd_pictures.h"
+#include "viewer_page.h"
 
 #include <crowdik/compare.h>
 #include <crowdik/crowd.h>
+#include <crowdik/gltf.h>
 #include <crowdik/humanoid_solver.h>
 
 #include <algorithm>
@@ -230,15 +232,31 @@ int RunCrowd(const CrowdOptions& o) {
   if (Error e = solver->SetTerrain(course)) return Fail(e.message);  // the pictures set theirs
   const std::uint32_t progress_every = std::max(o.frames / 10u, 1u);
 
+  // The solved walk of the first glb_count humanoids, recorded frame after frame for --glb.
+  const std::size_t recorded = o.glb.empty() ? 0 : std::min<std::size_t>(o.glb_count, n);
+  std::vector<float> scales(recorded);
+  for (std::size_t h = 0; h < recorded; ++h) scales[h] = walkers[h].scale;
+  CrowdRecording recording(rig, &course, scales, kFps);
+
   Tally t;
   for (std::uint32_t f = 0; f < o.frames; ++f) {
     if (Error e = RunFrame(*solver, rig, course, walkers, f, cpu_frames, frame, sides, t))
       return Fail(e.message);
+    if (recorded > 0)
+      if (Error e = recording.AddFrame(sides.gpu.poses)) return Fail(e.message);
     if ((f + 1) % progress_every == 0 || f + 1 == o.frames)
       std::fprintf(stderr, "crowdik crowd: frame %u of %u, %zu mismatching so far, %.1f s\n", f + 1,
                    o.frames, t.Mismatched(), Seconds(run_start));
   }
   Report(o, *context, t, n, sample, cpu_frames, pictures);
+  if (recorded > 0) {
+    if (Error e = WriteCrowdGlb(recording, o.glb)) return Fail(e.message);
+    std::printf("glb: %s (%zu humanoids, %u frames)\n", o.glb.c_str(), recorded, o.frames);
+    if (o.viewer) {
+      if (std::string e = WriteViewerPage(o.glb); !e.empty()) return Fail(e);
+      std::printf("viewer: the page beside it (.html, viewer.js)\n");
+    }
+  }
 
   const bool identical = t.Mismatched() == 0 && pictures.mismatches == 0;
   if (!identical && !context->is_lavapipe())

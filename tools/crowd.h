@@ -15,6 +15,9 @@ struct CrowdOptions {
   std::uint64_t seed = 1;
   std::uint32_t sample = 64;  // the first `sample` humanoids are checked on the CPU every frame
   std::string out_dir = "crowdik_pictures";
+  std::string glb;                // when set: the solved walk of the first glb_count humanoids
+  std::uint32_t glb_count = 100;  // as a .glb (crowdik/gltf.h)
+  bool viewer = false;            // and the viewer page beside it (viewer_page.h)
   vk::ContextDesc device;
 };
 

@@ -105,6 +105,18 @@ CLI::App* AddCrowdCommand(CLI::App& app, CrowdOptions& crowd) {
   command->add_option("--sample", crowd.sample,
                       "Humanoids checked against the CPU reference each frame");
   command->add_option("--out-dir", crowd.out_dir, "Where to write the PNG pictures");
+  command->add_option("--glb", crowd.glb,
+                      "Write the solved walk of the first --glb-count humanoids, with the terrain, "
+                      "to this binary glTF file");
+  auto* glb_count =
+      command->add_option("--glb-count", crowd.glb_count, "Humanoids in the --glb file")
+          ->check(CLI::Range(1u, 100000u))
+          ->capture_default_str();
+  auto* viewer =
+      command->add_flag("--viewer", crowd.viewer,
+                        "Write the viewer page (a .html and viewer.js) beside the --glb file");
+  glb_count->needs("--glb");
+  viewer->needs("--glb");
   command->add_option("--device", crowd.device.device_name,
                       "Use the device whose name contains this");
   command->add_option("--device-index", crowd.device.device_index, "Use the device with this index")

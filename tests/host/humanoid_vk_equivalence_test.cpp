@@ -22,14 +22,13 @@ struct Scene {
 TEST_CASE(
     "The humanoid kernel matches the CPU reference frame after frame on plane, stairs and slope",
     "[humanoid-equivalence]") {
-  auto context = MakeHumanoidContext();
-  auto solver = MakeHumanoidSolver(*context, Terrain{});  // SetTerrain per scene below
-  constexpr std::uint32_t kHumanoids = 10000;
+  vk::Context& context = SharedHumanoidContext();
+  const auto humanoids = static_cast<std::uint32_t>(Scaled(10000));
   constexpr int kFrames = 10;
   std::vector<Scene> scenes;
   {
     CrowdDesc crowd;
-    crowd.count = kHumanoids;
+    crowd.count = humanoids;
     crowd.seed = 101;
     crowd.area_min = {0.5f, -2.5f};
     crowd.area_max = {6.0f, 2.5f};
@@ -47,7 +46,7 @@ TEST_CASE(
   double cpu_ms = 0.0, vk_ms = 0.0;
   for (const Scene& scene : scenes) {
     Rig rig = DefaultHumanoidRig();
-    REQUIRE_FALSE(solver->SetTerrain(scene.terrain));
+    vk::HumanoidSolver& solver = SharedDefaultSolver(scene.terrain);
     const std::vector<Walker> walkers = MakeCrowd(scene.crowd);
     Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
     HumanoidDifference d;
@@ -59,7 +58,7 @@ TEST_CASE(
       const auto t0 = std::chrono::steady_clock::now();
       SolveCpu(rig, scene.terrain, a, cpu);
       const auto t1 = std::chrono::steady_clock::now();
-      SolveVk(*solver, rig, scene.terrain, a, gpu);
+      SolveVk(solver, rig, scene.terrain, a, gpu);
       const auto t2 = std::chrono::steady_clock::now();
       cpu_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
       vk_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
@@ -83,8 +82,8 @@ TEST_CASE(
         "statuses %zu (flags %zu); largest differences: position %.9g m, rotation %.9g, chain "
         "distance %.9g m, ground state %.9g. CPU flags: %zu off terrain, %zu step too high, "
         "%zu with a foot offset, %zu chains unreachable, %zu limited\n",
-        scene.name, context->device().name.c_str(), context->driver().c_str(), d.humanoids,
-        d.joints, d.chains, kFrames, d.poses_differing, d.chains_differing, d.chain_flag_mismatches,
+        scene.name, context.device().name.c_str(), context.driver().c_str(), d.humanoids, d.joints,
+        d.chains, kFrames, d.poses_differing, d.chains_differing, d.chain_flag_mismatches,
         d.iteration_mismatches, d.statuses_differing, d.humanoid_flag_mismatches,
         static_cast<double>(d.max_position), static_cast<double>(d.max_rotation),
         static_cast<double>(d.max_distance), static_cast<double>(d.max_state), off_terrain,
@@ -92,7 +91,7 @@ TEST_CASE(
     // The scene must exercise the grounding it claims to: feet moved off the animation's floor.
     if (std::string(scene.name) != "plane") CHECK(feet_moved > d.humanoids / 4);
     CHECK(off_terrain == 0);
-    RequireAgreement(*context, d);
+    RequireAgreement(context, d);
   }
   std::printf("humanoid equivalence: CPU (all threads) %.1f ms, kernel %.1f ms for %zu frames\n",
               cpu_ms, vk_ms, scenes.size() * kFrames);
@@ -111,10 +110,17 @@ TEST_CASE(
     // device has them: both variants must give the CPU's bits.
     vk::HumanoidSolverDesc desc;
     desc.int64_words = std::string(file) != "humanoid_clavicle_arms.json";
-    std::unique_ptr<vk::HumanoidSolver> solver;
-    const Error error = vk::HumanoidSolver::Create(*context, rig, terrain, desc, solver);
-    INFO(file << ": " << error.message);
-    REQUIRE(solver);
+    // The shipped default rig on the shared solver of the default rig, the others on their own.
+    std::unique_ptr<vk::HumanoidSolver> own;
+    vk::HumanoidSolver* solver = nullptr;
+    if (std::string(file) == "humanoid.json") {
+      solver = &SharedDefaultSolver(terrain);
+    } else {
+      const Error error = vk::HumanoidSolver::Create(*context, rig, terrain, desc, own);
+      INFO(file << ": " << error.message);
+      REQUIRE(own);
+      solver = own.get();
+    }
     const std::vector<Walker> walkers = StairsWalkers(3000, 505);
     Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
     HumanoidDifference d;
@@ -272,8 +278,12 @@ TEST_CASE("Rigs with no joint limit and with the 64 a rig may have match bit for
   for (RigChain& chain : all.chains)
     for (std::uint32_t& limit : chain.limit)
       if (limit != CROWDIK_NO_LIMIT) limit += shift;
+  // One pipeline each: the humanoids whose arms are idle run through the full one (the same
+  // bits); the idle-arms pipeline reads the same limit records.
+  vk::HumanoidSolverDesc desc;
+  desc.idle_arms_pipeline = false;
   for (const Rig* rig : {&none, &all}) {
-    auto solver = MakeHumanoidSolver(*context, terrain, *rig);
+    auto solver = MakeHumanoidSolver(*context, terrain, *rig, desc);
     Side cpu(*rig, walkers.size()), gpu(*rig, walkers.size());
     HumanoidDifference d;
     Animation a;

@@ -13,7 +13,9 @@ TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terra
   auto context = MakeHumanoidContext();
   const Rig built_for = LoadShippedRig("humanoid_clavicle_arms.json");
   const Terrain created_on = PlaneTerrain(2.0f, 2.0f, 0.1f, 0.0f);
-  auto solver = MakeHumanoidSolver(*context, created_on, built_for);
+  vk::HumanoidSolverDesc one_pipeline;  // this solver only refuses
+  one_pipeline.idle_arms_pipeline = false;
+  auto solver = MakeHumanoidSolver(*context, created_on, built_for, one_pipeline);
   Rig rig = DefaultHumanoidRig();
   const Terrain terrain = PlaneTerrain(4.0f, 4.0f, 0.05f, 0.0f);
   CrowdDesc crowd;
@@ -30,8 +32,9 @@ TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terra
   Terrain broken = terrain;
   broken.heights[5] = std::numeric_limits<float>::quiet_NaN();
   CHECK_THAT(solver->SetTerrain(broken).message, Catch::Contains("terrain height 5"));
-  // The same rig on another terrain than the other tests' (the grid travels with each dispatch).
-  auto default_solver = MakeHumanoidSolver(*context, terrain);
+  // The default rig's shared solver on another terrain than the other tests' (the grid travels
+  // with each dispatch).
+  vk::HumanoidSolver* default_solver = &SharedDefaultSolver(terrain);
   const Error solved = default_solver->Solve(batch, side.View());
   INFO(solved.message);
   CHECK_FALSE(solved);
@@ -133,9 +136,9 @@ TEST_CASE(
 TEST_CASE(
     "The kernel flags the same invalid humanoids as the CPU reference, the others bit for bit",
     "[humanoid-equivalence]") {
-  auto context = MakeHumanoidContext();
+  vk::Context& context = SharedHumanoidContext();
   const Terrain t = CourseTerrain(0.02f);
-  auto solver = MakeHumanoidSolver(*context, t);
+  vk::HumanoidSolver* solver = &SharedDefaultSolver(t);
   Rig rig = DefaultHumanoidRig();
   CrowdDesc crowd;
   crowd.count = 24;
@@ -165,7 +168,7 @@ TEST_CASE(
   }
   HumanoidDifference d;
   d.Add(cpu, gpu);
-  if (context->is_lavapipe()) {
+  if (context.is_lavapipe()) {
     CHECK(d.BitIdentical());
   } else {
     CHECK(d.max_position <= kOtherDevicePositionBound);

@@ -279,8 +279,9 @@ struct Walk {
   float furthest = 0.0f;
 };
 
-Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max_speed) {
-  auto solver = MakeHumanoidSolver(context, t);
+// On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk.
+Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
+  vk::HumanoidSolver& solver = SharedDefaultSolver(t);
   Rig rig = DefaultHumanoidRig();
   CrowdDesc crowd;
   crowd.count = 64;
@@ -300,7 +301,7 @@ Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max
     AnimateCrowd(rig, t, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
                  a.humanoids, a.locals, a.targets);
     SolveCpu(rig, t, a, cpu);
-    SolveVk(*solver, rig, t, a, gpu);
+    SolveVk(solver, rig, t, a, gpu);
     Measure(rig, t, a, cpu, cpu_previous, frame > 0, cpu.states, static_cast<std::size_t>(frame),
             walk.cpu);
     Measure(rig, t, a, gpu, gpu_previous, frame > 0, gpu.states, static_cast<std::size_t>(frame),
@@ -318,18 +319,18 @@ Walk WalkOver(vk::Context& context, const Terrain& t, float min_speed, float max
       walkers.size(), static_cast<double>(min_speed), static_cast<double>(max_speed),
       static_cast<double>(walk.furthest), walk.flagged);
   ReportMotion("CPU reference", rig, walk.cpu);
-  ReportMotion(context.device().name.c_str(), rig, walk.gpu);
+  ReportMotion(SharedHumanoidContext().device().name.c_str(), rig, walk.gpu);
   return walk;
 }
 
 // The criteria on both solvers' figures of a walk.
-void RequireMotion(const vk::Context& context, const Walk& walk, double max_move) {
+void RequireMotion(const Walk& walk, double max_move) {
   {
     INFO("CPU reference");
     RequireMotion(walk.cpu, max_move);
   }
   {
-    INFO("kernel on " << context.device().name);
+    INFO("kernel on " << SharedHumanoidContext().device().name);
     RequireMotion(walk.gpu, max_move);
   }
 }
@@ -339,13 +340,12 @@ void RequireMotion(const vk::Context& context, const Walk& walk, double max_move
 TEST_CASE(
     "Walkers on a plane into a 10 degree slope: feet, soles, knees, bones, smoothness, pelvis",
     "[motion]") {
-  auto context = MakeHumanoidContext();
   // At most 0.9 m/s (1.04 m/s at scale 1.15): a swing foot glides at up to about 2.8 times the
   // walking speed, 4.8 cm per frame here (at 1.0 m/s a knee moved 5.2 cm).
-  const Walk walk = WalkOver(*context, SlopeTerrain(12.0f, 4.0f, 0.01f, 3.0f, 10.0f), 0.6f, 0.9f);
+  const Walk walk = WalkOver(SlopeTerrain(12.0f, 4.0f, 0.01f, 3.0f, 10.0f), 0.6f, 0.9f);
   CHECK(walk.furthest > 6.0f);  // well onto the slope
   CHECK(walk.flagged == 0);
-  RequireMotion(*context, walk, 0.05);
+  RequireMotion(walk, 0.05);
 }
 
 TEST_CASE(
@@ -353,13 +353,12 @@ TEST_CASE(
     "[motion]") {
   // At 0.5-0.62 m/s (up to 0.71 m/s at scale 1.15), as people climb stairs: with strides of up
   // to 0.9 m on 30 cm treads, each swing rises up to three risers, 45 cm.
-  auto context = MakeHumanoidContext();
-  const Walk walk = WalkOver(*context, CourseTerrain(), 0.5f, 0.62f);
+  const Walk walk = WalkOver(CourseTerrain(), 0.5f, 0.62f);
   CHECK(walk.furthest > 7.0f);  // past the stairs and the landing, down the slope
   // A foot that lands with its heel on the landing and its toe past the slope's kink turns to
   // the slope at max_tilt_speed (LimitTilt) and is flagged for a frame: at most 2 of 38,400.
   CHECK(walk.flagged <= 2);
-  RequireMotion(*context, walk, 0.05);
+  RequireMotion(walk, 0.05);
 }
 
 TEST_CASE(
@@ -368,11 +367,10 @@ TEST_CASE(
     "[motion]") {
   // At 0.6-0.8 m/s (strides of up to 1.15 m at scale 1.15, shorter on the stairs): the swings
   // climb the risers with a lift-off lead and come down with a landing lag, at a bounded speed.
-  auto context = MakeHumanoidContext();
-  const Walk walk = WalkOver(*context, CourseTerrain(), 0.6f, 0.8f);
+  const Walk walk = WalkOver(CourseTerrain(), 0.6f, 0.8f);
   CHECK(walk.furthest > 8.3f);  // past the stairs, the landing and the slope down
   CHECK(walk.flagged == 0);
-  RequireMotion(*context, walk, 0.05);
+  RequireMotion(walk, 0.05);
 }
 
 namespace {
@@ -435,22 +433,19 @@ TEST_CASE(
     "Walkers over 40 degree ramps and narrow steep stairs, up and down: feet, soles, knees, bones, "
     "smoothness, pelvis",
     "[motion]") {
-  auto context = MakeHumanoidContext();
   const bool ramps = GENERATE(true, false);
   INFO((ramps ? "ramps" : "narrow stairs"));
   std::printf("rough ground: %s\n", ramps ? "40 degree ramps" : "narrow steep stairs");
-  const Walk walk =
-      WalkOver(*context, RoughScene(ramps ? RampsHeight : NarrowStairsHeight), 0.5f, 0.8f);
+  const Walk walk = WalkOver(RoughScene(ramps ? RampsHeight : NarrowStairsHeight), 0.5f, 0.8f);
   CHECK(walk.furthest > 5.0f);  // up, over the top and down again
   // On the ramps a foot that lands across a kink turns at max_tilt_speed, flagged while held.
   CHECK(walk.flagged <= (ramps ? 40u : 0u));
-  RequireMotion(*context, walk, 0.05);
+  RequireMotion(walk, 0.05);
 }
 
 TEST_CASE(
     "Walkers into a step too high, a hole and a cliff: flagged, smooth, knees forward, bones kept",
     "[motion]") {
-  auto context = MakeHumanoidContext();
   const float step = DefaultHumanoidRig().info.max_step + 0.15f;
   const std::string name = GENERATE("step", "hole", "cliff");
   std::function<float(float)> height;
@@ -459,7 +454,7 @@ TEST_CASE(
   if (name == "cliff") height = [](float x) { return x >= 3.0f ? -2.0f : 0.0f; };
   INFO(name);
   std::printf("rough ground: %s\n", name.c_str());
-  const Walk walk = WalkOver(*context, RoughScene(height), 0.5f, 0.8f);
+  const Walk walk = WalkOver(RoughScene(height), 0.5f, 0.8f);
   CHECK(walk.flagged > 0);
   RequireImpossibleGround(walk);
 }

@@ -23,6 +23,17 @@ using namespace crowdik;
 
 using namespace crowdik::test;
 
+namespace crowdik::test {
+
+// The context that the humanoid tests of host_tests share, and the default rig's solver on it
+// (default HumanoidSolverDesc), created once and pointed at `terrain` (SetTerrain) at each call
+// (humanoid_vk_support.cpp): the walks and scenes of several tests need the same kernel, and
+// under AddressSanitizer (scripts/dev.sh test) lavapipe takes 25-40 s to build one.
+vk::Context& SharedHumanoidContext();
+vk::HumanoidSolver& SharedDefaultSolver(const Terrain& terrain);
+
+}  // namespace crowdik::test
+
 namespace {
 
 constexpr float kDt = 1.0f / 60.0f;

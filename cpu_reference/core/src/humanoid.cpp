@@ -22,6 +22,25 @@ void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::q
   for (std::size_t j = 0; j < rig.joints.size(); ++j) pose[j] = {p[j], ToGlm(q[j])};
 }
 
+void WorldToLocal(const Rig& rig, std::span<const JointPose> world, std::span<glm::quat> rotations,
+                  std::span<glm::vec3> translations) {
+  assert(world.size() == rig.joints.size() && rotations.size() == rig.joints.size() &&
+         translations.size() == rig.joints.size());
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    const glm::vec3 position = world[j].position_ws;
+    const glm::quat rotation = world[j].rotation_ws;
+    const std::uint32_t parent = rig.joints[j].parent;
+    if (parent == CROWDIK_NO_PARENT) {
+      rotations[j] = glm::normalize(rotation);
+      translations[j] = position;
+      continue;
+    }
+    const glm::quat to_parent = glm::conjugate(world[parent].rotation_ws);
+    rotations[j] = glm::normalize(to_parent * rotation);
+    translations[j] = to_parent * (position - world[parent].position_ws);
+  }
+}
+
 // The humanoid kernel's loops per invocation: ValidateHumanoid, AnimatedPose, DropPelvis, both
 // CarryUnsolved and the stores run over the joints (at most 6 loops), GroundFeet, ClampStep,
 // SoftenReach and the checks over the legs, SoftenReach over the leg bones, PullSubBase over the

@@ -24,6 +24,8 @@ enum class ErrorCode : std::uint32_t {
   // Any other failure of a Vulkan call (its VkResult is named). A solver that returns it while
   // waiting for its kernel refuses further work: create another.
   kVulkan,
+  // A file could not be written or read (the message names it and the system's reason).
+  kIo,
 };
 
 // Empty (code kNone, no message) when the call succeeded; else the code and a sentence that

@@ -134,6 +134,16 @@ class HumanoidSession {
 void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::quat> locals,
                        std::span<JointPose> pose);
 
+// The local transforms that pose `world` (one humanoid's poses, world space, as the solvers
+// return them) by forward kinematics: for joint j with parent p, rotations[j] =
+// conjugate(q_p) * q_j and translations[j] = conjugate(q_p) * (x_j - x_p), the offset from the
+// parent in the parent's frame; for the root, its world rotation and position. For engines and
+// files that pose skeletons by local transforms (glTF, BVH). Rotations are renormalised; the
+// world pose comes back within float rounding. Requires a rig ValidateRig accepts and one
+// entry per joint in each span.
+void WorldToLocal(const Rig& rig, std::span<const JointPose> world, std::span<glm::quat> rotations,
+                  std::span<glm::vec3> translations);
+
 // Bilinear height and the ground normal of the terrain at (x, z) (docs/ALGORITHM.md,
 // "Terrain"), as grounding samples them. `outside` is set when (x, z) lies beyond the grid,
 // where the edge is extended. Requires a terrain Validate accepts.

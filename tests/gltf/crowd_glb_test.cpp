@@ -1,0 +1,215 @@
+// WriteCrowdGlb (crowdik/gltf.h): the .glb read back with tinygltf poses every recorded frame's
+// world poses again, through the file's node hierarchy and animation keys; bad recordings and
+// unwritable paths are refused with a sentence, leaving no file.
+#include <crowdik/crowd.h>
+#include <crowdik/gltf.h>
+#include <crowdik/humanoid_solver.h>
+
+#include <tiny_gltf.h>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+using namespace crowdik;
+
+namespace {
+
+// A crowd solved by the CPU reference for `frames` frames at 60 fps on the course, recorded.
+struct Recorded {
+  Rig rig = DefaultHumanoidRig();
+  Terrain course = CourseTerrain(0.02f);
+  std::vector<Walker> walkers;
+  std::vector<std::vector<JointPose>> poses;  // per frame
+};
+
+Recorded SolveCrowd(std::size_t count, int frames) {
+  Recorded r;
+  CrowdDesc desc;
+  desc.count = static_cast<std::uint32_t>(count);
+  desc.seed = 31;
+  desc.area_min = {0.8f, -1.0f};
+  desc.area_max = {2.0f, 1.0f};
+  r.walkers = MakeCrowd(desc);
+  HumanoidSession session(r.rig, r.course, count);
+  std::vector<Humanoid> humanoids;
+  std::vector<glm::quat> locals;
+  std::vector<HumanoidTarget> targets;
+  std::vector<JointPose> poses(count * r.rig.joints.size());
+  std::vector<ChainStatus> chains(count * r.rig.chains.size());
+  std::vector<HumanoidStatus> statuses(count);
+  for (int f = 0; f < frames; ++f) {
+    AnimateCrowd(r.rig, r.course, r.walkers, static_cast<float>(f) / 60.0f, f ? 1.0f / 60.0f : 0.0f,
+                 humanoids, locals, targets);
+    const Error error =
+        cpu::SolveHumanoids(session, {humanoids, locals, targets}, {poses, chains, statuses}, 0);
+    INFO(error.message);
+    REQUIRE_FALSE(error);
+    r.poses.push_back(poses);
+  }
+  return r;
+}
+
+std::string ScratchPath(const char* name) {
+  const auto dir = std::filesystem::temp_directory_path() / "crowdik_gltf_test";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+// Element `i` of a float accessor of `n` components, tightly packed.
+const float* Element(const tinygltf::Model& m, int accessor, std::size_t i, std::size_t n) {
+  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(accessor)];
+  REQUIRE(a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT);
+  REQUIRE(i < a.count);
+  const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  const unsigned char* data = m.buffers[static_cast<std::size_t>(v.buffer)].data.data();
+  return reinterpret_cast<const float*>(data + v.byteOffset + a.byteOffset + i * n * sizeof(float));
+}
+
+// The node name WriteCrowdGlb gives joint `joint` of humanoid h (built by appending: GCC 12's
+// -Wrestrict misfires on "h" + std::to_string(h) + ...).
+std::string JointNode(std::size_t h, const std::string& joint) {
+  std::string name = "h";
+  name += std::to_string(h);
+  name += '/';
+  name += joint;
+  return name;
+}
+
+// The angle between two rotations, radians.
+double Angle(glm::quat a, glm::quat b) {
+  const glm::quat d = glm::conjugate(a) * b;
+  return 2.0 * std::atan2(static_cast<double>(glm::length(glm::vec3(d.x, d.y, d.z))),
+                          std::abs(static_cast<double>(d.w)));
+}
+
+}  // namespace
+
+TEST_CASE("A written .glb, read back with tinygltf, poses every recorded frame again", "[gltf]") {
+  constexpr std::size_t kHumanoids = 6;
+  constexpr int kFrames = 40;
+  const Recorded r = SolveCrowd(kHumanoids, kFrames);
+  std::vector<float> scales;
+  for (const Walker& w : r.walkers) scales.push_back(w.scale);
+  CrowdRecording recording(r.rig, &r.course, scales, 60.0f);
+  for (const auto& frame : r.poses) REQUIRE_FALSE(recording.AddFrame(frame));
+  const std::string path = ScratchPath("crowd.glb");
+  const Error written = WriteCrowdGlb(recording, path);
+  INFO(written.message);
+  REQUIRE_FALSE(written);
+  CHECK_FALSE(std::filesystem::exists(path + ".part"));
+
+  tinygltf::Model m;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  REQUIRE(loader.LoadBinaryFromFile(&m, &err, &warn, path));
+  INFO(err << warn);
+  REQUIRE(m.animations.size() == 1);
+  REQUIRE(m.skins.size() == kHumanoids);
+  const std::size_t joints = r.rig.joints.size();
+  // Nodes by name, parents from the children lists, channels by node and path.
+  std::map<std::string, int> node_of;
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) node_of[m.nodes[i].name] = static_cast<int>(i);
+  std::vector<int> parent_of(m.nodes.size(), -1);
+  for (std::size_t i = 0; i < m.nodes.size(); ++i)
+    for (int c : m.nodes[i].children) parent_of[static_cast<std::size_t>(c)] = static_cast<int>(i);
+  std::map<std::pair<int, std::string>, int> output_of;
+  int input = -1;
+  for (const tinygltf::AnimationChannel& c : m.animations[0].channels) {
+    const tinygltf::AnimationSampler& s =
+        m.animations[0].samplers[static_cast<std::size_t>(c.sampler)];
+    output_of[{c.target_node, c.target_path}] = s.output;
+    input = s.input;
+  }
+  REQUIRE(input >= 0);
+  REQUIRE(m.accessors[static_cast<std::size_t>(input)].count == kFrames);
+
+  double worst_position = 0.0, worst_angle = 0.0;
+  for (int f = 0; f < kFrames; ++f) {
+    CHECK(*Element(m, input, static_cast<std::size_t>(f), 1) == static_cast<float>(f) / 60.0f);
+    for (std::size_t h = 0; h < kHumanoids; ++h) {
+      std::vector<glm::quat> q(joints);
+      std::vector<glm::vec3> p(joints);
+      for (std::size_t j = 0; j < joints; ++j) {
+        const std::string name = JointNode(h, r.rig.joint_names[j]);
+        REQUIRE(node_of.count(name) == 1);
+        const int node = node_of[name];
+        REQUIRE(output_of.count({node, "rotation"}) == 1);
+        REQUIRE(output_of.count({node, "translation"}) == 1);
+        const float* rq = Element(m, output_of[{node, "rotation"}], static_cast<std::size_t>(f), 4);
+        const float* rt =
+            Element(m, output_of[{node, "translation"}], static_cast<std::size_t>(f), 3);
+        const glm::quat local(rq[3], rq[0], rq[1], rq[2]);
+        const glm::vec3 offset(rt[0], rt[1], rt[2]);
+        const std::uint32_t parent = r.rig.joints[j].parent;
+        if (parent == CROWDIK_NO_PARENT) {
+          CHECK(parent_of[static_cast<std::size_t>(node)] == -1);
+          q[j] = local;
+          p[j] = offset;
+        } else {
+          CHECK(parent_of[static_cast<std::size_t>(node)] ==
+                node_of[JointNode(h, r.rig.joint_names[parent])]);
+          q[j] = q[parent] * local;
+          p[j] = p[parent] + q[parent] * offset;
+        }
+        const JointPose& solved = r.poses[static_cast<std::size_t>(f)][h * joints + j];
+        worst_position =
+            std::max(worst_position, static_cast<double>(glm::length(p[j] - solved.position_ws)));
+        worst_angle = std::max(worst_angle, Angle(q[j], solved.rotation_ws));
+      }
+    }
+  }
+  std::printf(
+      "glb round trip: %zu humanoids, %d frames, %zu bytes: worst position %.3g m, "
+      "rotation %.3g rad\n",
+      kHumanoids, kFrames, static_cast<std::size_t>(std::filesystem::file_size(path)),
+      worst_position, worst_angle);
+  CHECK(worst_position <= 1e-5);
+  CHECK(worst_angle <= 1e-5);
+}
+
+TEST_CASE("Recordings that cannot be written are refused with a sentence, and no file is left",
+          "[gltf]") {
+  const Recorded r = SolveCrowd(2, 1);
+  CrowdRecording empty(r.rig, &r.course, {1.0f, 1.0f}, 60.0f);
+  const std::string path = ScratchPath("refused.glb");
+  std::filesystem::remove(path);
+  Error e = WriteCrowdGlb(empty, path);
+  CHECK(e.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(e.message, Catch::Contains("no frame"));
+  CHECK_FALSE(std::filesystem::exists(path));
+
+  CrowdRecording recording(r.rig, nullptr, {1.0f, 1.0f}, 60.0f);
+  std::vector<JointPose> short_frame(r.poses[0].begin(), r.poses[0].begin() + 5);
+  e = recording.AddFrame(short_frame);
+  CHECK(e.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(e.message, Catch::Contains("fewer than the 44"));
+  std::vector<JointPose> bad = r.poses[0];
+  bad[30].position_ws.y = std::numeric_limits<float>::quiet_NaN();
+  e = recording.AddFrame(bad);
+  CHECK(e.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(e.message, Catch::Contains("pose 30 is not finite"));
+  CHECK(recording.frames() == 0);
+
+  REQUIRE_FALSE(recording.AddFrame(r.poses[0]));
+  const std::string nowhere = "/nonexistent/crowdik/crowd.glb";
+  e = WriteCrowdGlb(recording, nowhere);
+  CHECK(e.code == ErrorCode::kIo);
+  CHECK_THAT(e.message, Catch::Contains(nowhere));
+  // Without a terrain the file holds the crowd alone.
+  REQUIRE_FALSE(WriteCrowdGlb(recording, path));
+  tinygltf::Model m;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  REQUIRE(loader.LoadBinaryFromFile(&m, &err, &warn, path));
+  CHECK(m.meshes.size() == 1);
+}
