@@ -41,7 +41,7 @@ add_subdirectory(cpu_reference)
 add_subdirectory(shaders)
 add_subdirectory(host)
 add_subdirectory(tools/motion)
-add_subdirectory(tools/gltf)
+add_subdirectory(tools/export)
 if(CROWDIK_BUILD_TESTS OR CROWDIK_BUILD_BENCH OR CROWDIK_BUILD_TOOLS OR CROWDIK_FUZZ)
   add_subdirectory(tests/support)
 endif()
@@ -59,11 +59,11 @@ if(CROWDIK_FUZZ)
 endif()
 
 # find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk, crowdik::motion and
-# crowdik::gltf.
+# crowdik::export.
 include(CMakePackageConfigHelpers)
-install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion crowdik_gltf EXPORT crowdikTargets)
+install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion crowdik_export EXPORT crowdikTargets)
 install(DIRECTORY cpu_reference/core/include/ cpu_reference/include/ host/include/ tools/motion/include/
-        tools/gltf/include/ TYPE INCLUDE)
+        tools/export/include/ TYPE INCLUDE)
 install(EXPORT crowdikTargets NAMESPACE crowdik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake [=[
 include(CMakeFindDependencyMacro)

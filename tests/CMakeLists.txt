@@ -2,6 +2,11 @@ find_package(Catch2 2 REQUIRED)
 
 add_library(crowdik_test_main OBJECT test_main.cpp)
 target_link_libraries(crowdik_test_main PUBLIC Catch2::Catch2)
+# The main of the executables that drive the kernels: --skip-without-vulkan makes a machine
+# without a Vulkan device skip their tests (exit 77) instead of failing them.
+add_library(crowdik_vk_test_main OBJECT vk_test_main.cpp)
+target_link_libraries(crowdik_vk_test_main PUBLIC Catch2::Catch2 crowdik::vk)
+set(skip_without_vulkan --skip-without-vulkan)
 
 # Tests mirror the sources: tests/cpu_reference for cpu_reference/, tests/host for host/.
 add_executable(cpu_reference_tests
@@ -31,23 +36,36 @@ add_executable(host_tests
   host/humanoid_vk_invalid_input_test.cpp
   host/humanoid_vk_motion_test.cpp
   host/humanoid_vk_support.cpp)
-target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_test_main crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support
+target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_vk_test_main crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support
   crowdik_fp crowdik_warnings)
 target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")
-add_test(NAME equivalence COMMAND host_tests "[equivalence]")
-add_test(NAME vk_validation COMMAND host_tests "[validation]")
-add_test(NAME vk_errors COMMAND host_tests "[errors]")
-add_test(NAME humanoid_equivalence COMMAND host_tests "[humanoid-equivalence]")
-add_test(NAME humanoid_motion COMMAND host_tests "[motion]")
+add_test(NAME equivalence COMMAND host_tests ${skip_without_vulkan} "[equivalence]")
+add_test(NAME vk_validation COMMAND host_tests ${skip_without_vulkan} "[validation]")
+add_test(NAME vk_errors COMMAND host_tests ${skip_without_vulkan} "[errors]")
+# The rig-shape cases apart from the others: each builds kernels for rigs of its own, and two
+# processes keep both cores busy in the sanitizer run, where a kernel takes 11-35 s to build.
+add_test(NAME humanoid_equivalence COMMAND host_tests ${skip_without_vulkan}
+         "[humanoid-equivalence]~[rig-shapes]")
+add_test(NAME humanoid_rig_shapes COMMAND host_tests ${skip_without_vulkan} "[rig-shapes]")
+add_test(NAME humanoid_motion COMMAND host_tests ${skip_without_vulkan} "[motion]")
+set_tests_properties(equivalence vk_validation vk_errors humanoid_equivalence humanoid_rig_shapes
+  humanoid_motion PROPERTIES SKIP_RETURN_CODE 77)
+# The longest first (ctest starts tests of a higher cost first).
+set_tests_properties(humanoid_equivalence humanoid_rig_shapes humanoid_motion PROPERTIES COST 100)
+# Without a Vulkan driver (the loader pointed at none) the kernels' tests say "skipped".
+add_test(NAME skip_without_vulkan COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:host_tests>
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/skip_without_vulkan.cmake)
 # The validation run must not pick up a user's layer settings file.
 set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PATH=/nonexistent")
 
-# The solved crowd out as glTF (crowdik::gltf), read back with tinygltf.
+# The solved crowd out (crowdik::export): the .glb read back with tinygltf, the BVH with a
+# reader of the tests' own.
 find_package(TinyGLTF REQUIRED)
-add_executable(gltf_tests gltf/crowd_glb_test.cpp)
-target_link_libraries(gltf_tests PRIVATE crowdik_test_main crowdik::gltf crowdik::cpu crowdik::motion
-  TinyGLTF::TinyGLTF crowdik_warnings)
-add_test(NAME gltf_round_trip COMMAND gltf_tests)
+add_executable(export_tests export/crowd_glb_test.cpp export/bvh_test.cpp)
+target_link_libraries(export_tests PRIVATE crowdik_test_main crowdik::export crowdik::cpu
+  crowdik::motion TinyGLTF::TinyGLTF crowdik_warnings)
+add_test(NAME export_gltf COMMAND export_tests "[gltf]")
+add_test(NAME export_bvh COMMAND export_tests "[bvh]")
 
 # The kernels' GLSL and the CPU reference's C++ define the same helper and stage names.
 add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}

@@ -11,7 +11,7 @@ if(CROWDIK_VIEWER_DIR)
   set_source_files_properties(viewer_page.cpp PROPERTIES
     OBJECT_DEPENDS "${CROWDIK_VIEWER_DIR}/viewer.js;${CROWDIK_VIEWER_DIR}/index.html")
 endif()
-target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::gltf crowdik_test_support CLI11::CLI11 PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
+target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::export crowdik_test_support CLI11::CLI11 PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_chains COMMAND crowdik chains --count 5000)

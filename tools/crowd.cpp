@@ -7,6 +7,7 @@
 #include "crowd_pictures.h"
 #include "viewer_page.h"
 
+#include <crowdik/bvh.h>
 #include <crowdik/compare.h>
 #include <crowdik/crowd.h>
 #include <crowdik/gltf.h>
@@ -232,8 +233,10 @@ int RunCrowd(const CrowdOptions& o) {
   if (Error e = solver->SetTerrain(course)) return Fail(e.message);  // the pictures set theirs
   const std::uint32_t progress_every = std::max(o.frames / 10u, 1u);
 
-  // The solved walk of the first glb_count humanoids, recorded frame after frame for --glb.
-  const std::size_t recorded = o.glb.empty() ? 0 : std::min<std::size_t>(o.glb_count, n);
+  // The solved walk of the first glb_count humanoids (--glb) or of the first one (--bvh),
+  // recorded frame after frame.
+  const std::size_t recorded = std::min<std::size_t>(
+      std::max<std::size_t>(o.glb.empty() ? 0 : o.glb_count, o.bvh.empty() ? 0 : 1), n);
   std::vector<float> scales(recorded);
   for (std::size_t h = 0; h < recorded; ++h) scales[h] = walkers[h].scale;
   CrowdRecording recording(rig, &course, scales, kFps);
@@ -249,7 +252,11 @@ int RunCrowd(const CrowdOptions& o) {
                    o.frames, t.Mismatched(), Seconds(run_start));
   }
   Report(o, *context, t, n, sample, cpu_frames, pictures);
-  if (recorded > 0) {
+  if (!o.bvh.empty()) {
+    if (Error e = WriteHumanoidBvh(recording, 0, o.bvh)) return Fail(e.message);
+    std::printf("bvh: %s (humanoid 0, %u frames)\n", o.bvh.c_str(), o.frames);
+  }
+  if (!o.glb.empty()) {
     if (Error e = WriteCrowdGlb(recording, o.glb)) return Fail(e.message);
     std::printf("glb: %s (%zu humanoids, %u frames)\n", o.glb.c_str(), recorded, o.frames);
     if (o.viewer) {

@@ -18,6 +18,7 @@ struct CrowdOptions {
   std::string glb;                // when set: the solved walk of the first glb_count humanoids
   std::uint32_t glb_count = 100;  // as a .glb (crowdik/gltf.h)
   bool viewer = false;            // and the viewer page beside it (viewer_page.h)
+  std::string bvh;                // when set: the solved walk of humanoid 0 as BVH
   vk::ContextDesc device;
 };
 

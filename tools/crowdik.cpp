@@ -115,6 +115,8 @@ CLI::App* AddCrowdCommand(CLI::App& app, CrowdOptions& crowd) {
   auto* viewer =
       command->add_flag("--viewer", crowd.viewer,
                         "Write the viewer page (a .html and viewer.js) beside the --glb file");
+  command->add_option("--bvh", crowd.bvh,
+                      "Write the solved walk of the first humanoid to this BVH file");
   glb_count->needs("--glb");
   viewer->needs("--glb");
   command->add_option("--device", crowd.device.device_name,

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `crowdik crowd` end to end: the walk solved and checked against the CPU reference, the
-# pictures, the solved walk as a .glb that the Khronos glTF validator passes with no error, and
+# pictures, the first walker as BVH, the solved walk as a .glb that the Khronos glTF validator
+# passes with no error, and
 # the viewer page beside it, loaded by headless Chromium: the page must report that it plays
 # the crowd, no error, and its screenshot must show the bodies (tests/web).
 # Usage: crowd_glb.sh path/to/crowdik scratch-dir source-dir
@@ -11,7 +12,11 @@ web=$3/tests/web
 rm -rf "$dir"
 mkdir -p "$dir"
 "$crowdik" crowd --count 500 --frames 20 --out-dir "$dir/pictures" --glb "$dir/crowd.glb" \
-  --glb-count 50 --viewer
+  --glb-count 50 --viewer --bvh "$dir/walker.bvh"
+if [ "$(head -c 9 "$dir/walker.bvh")" != HIERARCHY ] || ! grep -q "^Frames: 20$" "$dir/walker.bvh"; then
+  echo "FAILED: $dir/walker.bvh is not the BVH of 20 frames"
+  exit 1
+fi
 if [ ! -d "$web/node_modules/gltf-validator" ]; then
   echo "FAILED: the web checks are not installed (scripts/dev.sh runs npm ci in tests/web)"
   exit 1

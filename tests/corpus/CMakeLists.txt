@@ -17,7 +17,7 @@ add_executable(corpus_tests
   corpus_rig_files.cpp
   corpus_rig_json_test.cpp
   corpus_rig_json_values_test.cpp)
-target_link_libraries(corpus_tests PRIVATE crowdik_test_main crowdik::cpu crowdik::vk
+target_link_libraries(corpus_tests PRIVATE crowdik_vk_test_main crowdik::cpu crowdik::vk
   crowdik::motion crowdik_test_support crowdik_fp crowdik_warnings)
 target_compile_definitions(corpus_tests PRIVATE
   CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs"
@@ -33,7 +33,8 @@ include(${Catch2_DIR}/Catch.cmake)
 # One ctest test per row; fixme rows are hidden ([.fixme]) and so not discovered.
 catch_discover_tests(corpus_tests TEST_SPEC "[corpus]~[fixme]" TEST_PREFIX "corpus."
   PROPERTIES TIMEOUT 120)
-add_test(NAME corpus.kernel.chains COMMAND corpus_tests "[kernel-chains]")
-add_test(NAME corpus.kernel.humanoids COMMAND corpus_tests "[kernel-humanoids]")
+add_test(NAME corpus.kernel.chains COMMAND corpus_tests ${skip_without_vulkan} "[kernel-chains]")
+add_test(NAME corpus.kernel.humanoids COMMAND corpus_tests ${skip_without_vulkan} "[kernel-humanoids]")
 add_test(NAME corpus.summary COMMAND corpus_tests "[summary]")
-set_tests_properties(corpus.kernel.chains corpus.kernel.humanoids PROPERTIES TIMEOUT 600)
+set_tests_properties(corpus.kernel.chains corpus.kernel.humanoids PROPERTIES TIMEOUT 600
+  SKIP_RETURN_CODE 77)

@@ -110,7 +110,10 @@ std::vector<RigFileRow> Rows() {
       LoadRow("rig.json.grounding.number", Edited([](json& doc) { doc["grounding"] = 5; }),
               Refused("grounding must be an object")),
       LoadRow("rig.json.key.top.misspelt", File("misspelt_top_key.json"),
-              Refused("a rig has an unknown key 'chians'")),
+              Refused("a rig has an unknown key 'chians' (did you mean 'chains'?)")),
+      // A key close to none: no suggestion, the known keys listed.
+      LoadRow("rig.json.key.top.unrelated", Edited([](json& doc) { doc["colour"] = "red"; }),
+              Refused("a rig has an unknown key 'colour' (known: ")),
       LoadRow("rig.json.key.grounding.misspelt",
               Edited([](json& doc) { doc["grounding"]["max_stpe"] = 0.3; }),
               Refused("grounding has an unknown key 'max_stpe'")),
@@ -119,13 +122,14 @@ std::vector<RigFileRow> Rows() {
                 joint["parnet"] = joint["parent"];
                 joint.erase("parent");
               }),
-              Refused("joint 'thigh_l' has an unknown key 'parnet'")),
-      LoadRow("rig.json.key.chain.misspelt", Edited([](json& doc) {
-                json& leg = ChainNamed(doc, "leg_l");
-                leg["pole_wieght"] = leg["pole_weight"];
-                leg.erase("pole_weight");
-              }),
-              Refused("chain 'leg_l' has an unknown key 'pole_wieght'")),
+              Refused("joint 'thigh_l' has an unknown key 'parnet' (did you mean 'parent'?)")),
+      LoadRow(
+          "rig.json.key.chain.misspelt", Edited([](json& doc) {
+            json& leg = ChainNamed(doc, "leg_l");
+            leg["pole_wieght"] = leg["pole_weight"];
+            leg.erase("pole_weight");
+          }),
+          Refused("chain 'leg_l' has an unknown key 'pole_wieght' (did you mean 'pole_weight'?)")),
       LoadRow("rig.json.key.hinge.misspelt", Edited([](json& doc) {
                 json& hinge = ChainNamed(doc, "leg_l")["limits"]["calf_l"]["hinge"];
                 hinge["axsi"] = hinge["axis"];

@@ -100,7 +100,7 @@ TEST_CASE(
 TEST_CASE(
     "The humanoid kernel, built for each rig, matches the CPU reference on rigs of other shapes "
     "with arms reaching",
-    "[humanoid-equivalence]") {
+    "[humanoid-equivalence][rig-shapes]") {
   auto context = MakeHumanoidContext();
   const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);
   for (const char* file :
@@ -172,7 +172,7 @@ TEST_CASE(
 TEST_CASE(
     "Rigs of 63 and 23 joints (odd pose word counts, records padded) match bit for bit on "
     "workgroups of 64 and 1",
-    "[humanoid-equivalence]") {
+    "[humanoid-equivalence][rig-shapes]") {
   // The default rig with a tail of joints off the left hand, in no chain: forward kinematics of
   // every one of them, the largest unrolled loops (63 joints, building in about a minute on
   // lavapipe), and 7 * joints pose words, an odd count, in a record padded to whole blocks.
@@ -259,7 +259,7 @@ TEST_CASE(
 }
 
 TEST_CASE("Rigs with no joint limit and with the 64 a rig may have match bit for bit",
-          "[humanoid-equivalence]") {
+          "[humanoid-equivalence][rig-shapes]") {
   // The kernel builds the rig's limit records up to its own count (CROWDIK_SPEC_RIG_LIMIT_COUNT,
   // rig_load.glsl): none at all, and all 64, with the ones the chains use at the last indices.
   const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.02f, 1.0f, 8, 0.15f, 0.3f);

@@ -52,15 +52,41 @@ json Parse(std::string_view text) {
   return json::parse(text, check);
 }
 
+// The edit distance of a and b (insertions, deletions, substitutions and swaps of neighbours),
+// for the "did you mean" of an unknown key.
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t k = 0; k <= b.size(); ++k) d[0][k] = k;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t k = 1; k <= b.size(); ++k) {
+      d[i][k] =
+          std::min({d[i - 1][k] + 1, d[i][k - 1] + 1, d[i - 1][k - 1] + (a[i - 1] != b[k - 1])});
+      if (i > 1 && k > 1 && a[i - 1] == b[k - 2] && a[i - 2] == b[k - 1])
+        d[i][k] = std::min(d[i][k], d[i - 2][k - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
 // Refuses a key the reader does not know (a misspelt "pole_wieght" would otherwise silently
-// leave the default in place).
+// leave the default in place), with the known key it is closest to when that is at most two
+// edits (a third of the key's length for short ones) away.
 void Keys(const json& j, const std::string& what, std::initializer_list<std::string_view> known) {
   if (!j.is_object()) throw RigError(what + " must be an object");
   for (const auto& item : j.items()) {
     if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
-    std::string list;
-    for (const std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-    throw RigError(what + " has an unknown key '" + item.key() + "' (known: " + list + ")");
+    std::string list, closest;
+    std::size_t best = std::min<std::size_t>(2, (item.key().size() + 2) / 3) + 1;
+    for (const std::string_view k : known) {
+      list += (list.empty() ? "" : ", ") + std::string(k);
+      if (const std::size_t e = EditDistance(item.key(), k); e < best) {
+        best = e;
+        closest = k;
+      }
+    }
+    throw RigError(what + " has an unknown key '" + item.key() + "'" +
+                   (closest.empty() ? "" : " (did you mean '" + closest + "'?)") +
+                   " (known: " + list + ")");
   }
 }
 

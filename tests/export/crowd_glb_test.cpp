@@ -1,69 +1,21 @@
 // WriteCrowdGlb (crowdik/gltf.h): the .glb read back with tinygltf poses every recorded frame's
 // world poses again, through the file's node hierarchy and animation keys; bad recordings and
 // unwritable paths are refused with a sentence, leaving no file.
-#include <crowdik/crowd.h>
+#include "export_test_support.h"
+
 #include <crowdik/gltf.h>
-#include <crowdik/humanoid_solver.h>
 
 #include <tiny_gltf.h>
 
-#include <catch2/catch.hpp>
-
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <glm/geometric.hpp>
-#include <glm/gtc/quaternion.hpp>
 #include <limits>
 #include <map>
 #include <string>
 #include <vector>
 
-using namespace crowdik;
-
 namespace {
-
-// A crowd solved by the CPU reference for `frames` frames at 60 fps on the course, recorded.
-struct Recorded {
-  Rig rig = DefaultHumanoidRig();
-  Terrain course = CourseTerrain(0.02f);
-  std::vector<Walker> walkers;
-  std::vector<std::vector<JointPose>> poses;  // per frame
-};
-
-Recorded SolveCrowd(std::size_t count, int frames) {
-  Recorded r;
-  CrowdDesc desc;
-  desc.count = static_cast<std::uint32_t>(count);
-  desc.seed = 31;
-  desc.area_min = {0.8f, -1.0f};
-  desc.area_max = {2.0f, 1.0f};
-  r.walkers = MakeCrowd(desc);
-  HumanoidSession session(r.rig, r.course, count);
-  std::vector<Humanoid> humanoids;
-  std::vector<glm::quat> locals;
-  std::vector<HumanoidTarget> targets;
-  std::vector<JointPose> poses(count * r.rig.joints.size());
-  std::vector<ChainStatus> chains(count * r.rig.chains.size());
-  std::vector<HumanoidStatus> statuses(count);
-  for (int f = 0; f < frames; ++f) {
-    AnimateCrowd(r.rig, r.course, r.walkers, static_cast<float>(f) / 60.0f, f ? 1.0f / 60.0f : 0.0f,
-                 humanoids, locals, targets);
-    const Error error =
-        cpu::SolveHumanoids(session, {humanoids, locals, targets}, {poses, chains, statuses}, 0);
-    INFO(error.message);
-    REQUIRE_FALSE(error);
-    r.poses.push_back(poses);
-  }
-  return r;
-}
-
-std::string ScratchPath(const char* name) {
-  const auto dir = std::filesystem::temp_directory_path() / "crowdik_gltf_test";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
 
 // Element `i` of a float accessor of `n` components, tightly packed.
 const float* Element(const tinygltf::Model& m, int accessor, std::size_t i, std::size_t n) {
@@ -85,23 +37,13 @@ std::string JointNode(std::size_t h, const std::string& joint) {
   return name;
 }
 
-// The angle between two rotations, radians.
-double Angle(glm::quat a, glm::quat b) {
-  const glm::quat d = glm::conjugate(a) * b;
-  return 2.0 * std::atan2(static_cast<double>(glm::length(glm::vec3(d.x, d.y, d.z))),
-                          std::abs(static_cast<double>(d.w)));
-}
-
 }  // namespace
 
 TEST_CASE("A written .glb, read back with tinygltf, poses every recorded frame again", "[gltf]") {
   constexpr std::size_t kHumanoids = 6;
   constexpr int kFrames = 40;
   const Recorded r = SolveCrowd(kHumanoids, kFrames);
-  std::vector<float> scales;
-  for (const Walker& w : r.walkers) scales.push_back(w.scale);
-  CrowdRecording recording(r.rig, &r.course, scales, 60.0f);
-  for (const auto& frame : r.poses) REQUIRE_FALSE(recording.AddFrame(frame));
+  const CrowdRecording recording = Record(r, &r.course);
   const std::string path = ScratchPath("crowd.glb");
   const Error written = WriteCrowdGlb(recording, path);
   INFO(written.message);

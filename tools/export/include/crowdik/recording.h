@@ -1,6 +1,5 @@
-// crowdik/gltf.h: the solved crowd out, as one binary glTF 2.0 file (.glb) that Blender, three.js
-// and engines open: each humanoid's skeleton, a simple skinned body, one animation of every
-// joint's local rotation and translation over the recorded frames, and the terrain as a mesh.
+// crowdik/recording.h: a solved crowd's world poses frame after frame, for the writers of
+// crowdik::export (crowdik/gltf.h, crowdik/bvh.h).
 #pragma once
 
 #include <crowdik/error.h>
@@ -8,13 +7,12 @@
 
 #include <cstddef>
 #include <span>
-#include <string>
 #include <vector>
 
 namespace crowdik {
 
-// A crowd's solved poses, frame after frame: what WriteCrowdGlb writes. The rig (and the
-// terrain, when given) must outlive it.
+// A crowd's solved poses, frame after frame: what WriteCrowdGlb and WriteHumanoidBvh write. The rig
+// (and the terrain, when given) must outlive it.
 class CrowdRecording {
  public:
   // `scales`: each humanoid's Humanoid::scale (the body's boxes are drawn at it).
@@ -41,15 +39,5 @@ class CrowdRecording {
   std::size_t frames_ = 0;
   std::vector<JointPose> poses_;  // frames_ * humanoids * joints
 };
-
-// Writes the recording to `path` as a .glb, whole or not at all (a temporary name renamed when
-// complete). Per humanoid h: joint nodes "h<h>/<joint name>" in the rig's hierarchy, posed by
-// their local transforms (WorldToLocal) at frame 0; a body, one box per bone bound to the
-// bone's parent joint, skinned to that skeleton; and channels of the animation "crowd" that
-// key every joint's rotation and translation at every frame (time frame / fps, linear). The
-// terrain, when the recording has one, is a grey mesh of its heightfield (at most 257 x 257
-// vertices: coarser grids are sampled every k-th sample). kInvalidInput for a recording with no
-// frame or no humanoid; kIo naming the path when it cannot be written.
-Error WriteCrowdGlb(const CrowdRecording& recording, const std::string& path);
 
 }  // namespace crowdik

@@ -1,0 +1,22 @@
+// crowdik/gltf.h: the solved crowd out, as one binary glTF 2.0 file (.glb) that Blender, three.js
+// and engines open: each humanoid's skeleton, a simple skinned body, one animation of every
+// joint's local rotation and translation over the recorded frames, and the terrain as a mesh.
+#pragma once
+
+#include <crowdik/recording.h>
+
+#include <string>
+
+namespace crowdik {
+
+// Writes the recording to `path` as a .glb, whole or not at all (a temporary name renamed when
+// complete). Per humanoid h: joint nodes "h<h>/<joint name>" in the rig's hierarchy, posed by
+// their local transforms (WorldToLocal) at frame 0; a body, one box per bone bound to the
+// bone's parent joint, skinned to that skeleton; and channels of the animation "crowd" that
+// key every joint's rotation and translation at every frame (time frame / fps, linear). The
+// terrain, when the recording has one, is a grey mesh of its heightfield (at most 257 x 257
+// vertices: coarser grids are sampled every k-th sample). kInvalidInput for a recording with no
+// frame or no humanoid; kIo naming the path when it cannot be written.
+Error WriteCrowdGlb(const CrowdRecording& recording, const std::string& path);
+
+}  // namespace crowdik
