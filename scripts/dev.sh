@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # crowdik's one entry point on a fresh Debian 12 machine:
-#   scripts/dev.sh run    install what is missing, build, run the main job (crowdik crowd)
+#   scripts/dev.sh run    install what is missing, build, run the main job (crowdik crowd, its
+#                         pictures, the first 100 walkers as crowd.glb with the viewer page and
+#                         the first as walker.bvh, all in crowdik_pictures/)
 #   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest); then
 #                         build it all again under AddressSanitizer and UndefinedBehaviorSanitizer,
 #                         run the whole suite there (the largest crowds at a quarter of their
@@ -100,7 +102,9 @@ case "${1:-}" in
   run)
     install_missing && install_npm && build
     shift
-    build/tools/crowdik crowd "$@"
+    mkdir -p crowdik_pictures
+    build/tools/crowdik crowd --glb crowdik_pictures/crowd.glb --viewer \
+      --bvh crowdik_pictures/walker.bvh "$@"
     ;;
   test)
     install_missing && install_npm && build

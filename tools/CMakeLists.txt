@@ -5,6 +5,7 @@ pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # font_caches
 add_subdirectory(viewer)
 add_executable(crowdik crowdik.cpp chains.cpp picture.cpp crowd.cpp crowd_pictures.cpp figure_walk.cpp
                figure_foot.cpp figure_folded_leg.cpp viewer_page.cpp)
+target_compile_definitions(crowdik PRIVATE CROWDIK_VERSION="${PROJECT_VERSION}")
 if(CROWDIK_VIEWER_DIR)
   add_dependencies(crowdik crowdik_viewer)
   target_compile_definitions(crowdik PRIVATE CROWDIK_VIEWER_DIR="${CROWDIK_VIEWER_DIR}")
@@ -15,6 +16,8 @@ target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion c
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_chains COMMAND crowdik chains --count 5000)
+  add_test(NAME cli_version COMMAND crowdik --version)
+  set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "^crowdik ${PROJECT_VERSION}")
   add_test(NAME cli_picture COMMAND crowdik picture --out ${CMAKE_CURRENT_BINARY_DIR}/chains.svg)
   add_test(NAME cli_refusals COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/refusals.sh $<TARGET_FILE:crowdik>)
   add_test(NAME cli_crowd COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/crowd_glb.sh $<TARGET_FILE:crowdik>

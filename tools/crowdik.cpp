@@ -147,6 +147,9 @@ bool KnownCommand(const CLI::App& app, int argc, char** argv) {
 int main(int argc, char** argv) {
   const FontCaches font_caches;
   CLI::App app{"crowdik: FABRIK inverse kinematics for crowds, on Vulkan and on the CPU"};
+  app.set_version_flag("--version", "crowdik " CROWDIK_VERSION);
+  // Every option's default in --help.
+  app.option_defaults()->always_capture_default();
   app.require_subcommand(1);
   CLI::App* devices = app.add_subcommand("devices", "List the Vulkan devices");
   ChainsOptions chains;
