@@ -291,14 +291,16 @@ TEST_CASE("A million chains: every bone's rotation carries its input bone onto i
           "[equivalence]") {
   // docs/ALGORITHM.md, SwingBetween: 500,000 bones turned by 179 to 180 degrees and 500,000
   // chains of the feature mix (2-16 joints, limits, poles, orientation targets, partial weights,
-  // degenerate and invalid chains), on both solvers, bit for bit.
-  ChainSet set = HalfTurnChains(500000, 182);
+  // degenerate and invalid chains), on both solvers, bit for bit. (A quarter of each in the
+  // sanitizer run, CROWDIK_TEST_SCALE.)
+  const auto half = static_cast<std::uint32_t>(Scaled(500000));
+  ChainSet set = HalfTurnChains(half, 182);
   RandomChainsDesc desc;
-  desc.count = 500000;
+  desc.count = half;
   desc.seed = 183;
   desc.max_joints = 16;
   set.Append(RandomChains(desc));
-  REQUIRE(set.chains.size() >= 1000000);
+  REQUIRE(set.chains.size() >= 2 * std::size_t{half});
   auto context = MakeContext();
   auto solver = MakeSolver(*context);
   Outputs cpu_out(set), gpu(set);
@@ -314,7 +316,7 @@ TEST_CASE("A million chains: every bone's rotation carries its input bone onto i
         "the positions' rounding\n",
         out == &cpu_out ? "cpu" : "kernel", check.bones, check.near_half_turn, check.worst,
         check.worst_past_rounding);
-    CHECK(check.near_half_turn > 450000);
+    CHECK(check.near_half_turn > half / 10 * 9);
     for (const std::string& v : check.violations) FAIL_CHECK(v);
   }
 }
