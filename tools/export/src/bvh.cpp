@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <glm/gtc/quaternion.hpp>
 #include <numbers>
 #include <vector>

@@ -151,10 +151,9 @@ MeshData Body(const Rig& rig, std::span<const glm::vec3> rest) {
     const glm::vec3 u = glm::normalize(glm::cross(d, side)) * half;
     const glm::vec3 v = glm::normalize(glm::cross(d, u)) * half;
     const auto joint = static_cast<std::uint8_t>(parent);
-    const glm::vec3 e = bone;
-    // The corners: around the bone's start (s) and its end (s + e).
-    const glm::vec3 c[8] = {a - u - v,     a + u - v,     a + u + v,     a - u + v,
-                            a - u - v + e, a + u - v + e, a + u + v + e, a - u + v + e};
+    // The corners: around the bone's start a, then around its end a + bone.
+    const glm::vec3 c[8] = {a - u - v,        a + u - v,        a + u + v,        a - u + v,
+                            a - u - v + bone, a + u - v + bone, a + u + v + bone, a - u + v + bone};
     const glm::vec3 nu = glm::normalize(u), nv = glm::normalize(v);
     m.Quad(c[0], c[3], c[2], c[1], -d, joint);
     m.Quad(c[4], c[5], c[6], c[7], d, joint);
