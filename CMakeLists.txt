@@ -42,6 +42,7 @@ add_subdirectory(shaders)
 add_subdirectory(host)
 add_subdirectory(tools/motion)
 add_subdirectory(tools/export)
+add_subdirectory(tools/import)
 if(CROWDIK_BUILD_TESTS OR CROWDIK_BUILD_BENCH OR CROWDIK_BUILD_TOOLS OR CROWDIK_FUZZ)
   add_subdirectory(tests/support)
 endif()
@@ -58,12 +59,13 @@ if(CROWDIK_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk, crowdik::motion and
-# crowdik::export.
+# find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk, crowdik::motion,
+# crowdik::export and crowdik::import.
 include(CMakePackageConfigHelpers)
-install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion crowdik_export EXPORT crowdikTargets)
+install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion crowdik_export crowdik_import
+        EXPORT crowdikTargets)
 install(DIRECTORY cpu_reference/core/include/ cpu_reference/include/ host/include/ tools/motion/include/
-        tools/export/include/ TYPE INCLUDE)
+        tools/export/include/ tools/import/include/ TYPE INCLUDE)
 install(EXPORT crowdikTargets NAMESPACE crowdik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake [=[
 include(CMakeFindDependencyMacro)

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # crowdik's one entry point on a fresh Debian 12 machine:
-#   scripts/dev.sh run    install what is missing, build, run the main job (crowdik crowd, its
-#                         pictures, the first 100 walkers as crowd.glb with the viewer page and
-#                         the first as walker.bvh, all in crowdik_pictures/)
+#   scripts/dev.sh run    install what is missing, build, run the main job: the shipped scene
+#                         (crowdik run tools/scenes/hills.json: 1,000 walkers over a PNG
+#                         heightfield, crowd.glb with its viewer page, walker.bvh, stats.json
+#                         in crowdik_out/)
 #   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest); then
 #                         build it all again under AddressSanitizer and UndefinedBehaviorSanitizer,
 #                         run the whole suite there (the largest crowds and batches at a quarter
 #                         of their size, CROWDIK_TEST_SCALE), and each fuzz target for
-#                         CROWDIK_FUZZ_SECONDS (default 40)
+#                         CROWDIK_FUZZ_SECONDS (default 25)
 #   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite at full size
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
 #   scripts/dev.sh fuzz [seconds]  build the fuzz targets, run each (default 600 s)
@@ -20,6 +21,7 @@ packages=(
   mesa-vulkan-drivers libvulkan-dev libvulkan-volk-dev vulkan-tools vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
   libglm-dev catch2 libcli11-dev nlohmann-json3-dev libcairo2-dev libfontconfig-dev libtinygltf-dev
+  libstb-dev
   clang libclang-rt-14-dev clang-format
   chromium
 )
@@ -89,7 +91,7 @@ run_sanitized_suite() {
 # a CPU/kernel difference; the input that did it is left in build-fuzz/crashes.
 run_fuzz() {
   mkdir -p build-fuzz/crashes
-  for target in rig chains humanoids; do
+  for target in rig chains humanoids scene heightfield; do
     mkdir -p "build-fuzz/corpus/$target"
     echo "fuzz_$target: $1 s"
     "build-fuzz/tests/fuzz/fuzz_$target" \
@@ -102,16 +104,14 @@ case "${1:-}" in
   run)
     install_missing && install_npm && build
     shift
-    mkdir -p crowdik_pictures
-    build/tools/crowdik crowd --glb crowdik_pictures/crowd.glb --viewer \
-      --bvh crowdik_pictures/walker.bvh "$@"
+    build/tools/crowdik run tools/scenes/hills.json "$@"
     ;;
   test)
     install_missing && install_npm && build
     ctest --test-dir build -j "$(nproc)" --output-on-failure
     build_fuzz
     CROWDIK_TEST_SCALE=0.25 run_sanitized_suite
-    run_fuzz "${CROWDIK_FUZZ_SECONDS:-40}"
+    run_fuzz "${CROWDIK_FUZZ_SECONDS:-25}"
     ;;
   sanitize)
     install_missing && install_npm && build_fuzz

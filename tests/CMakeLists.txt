@@ -67,6 +67,15 @@ target_link_libraries(export_tests PRIVATE crowdik_test_main crowdik::export cro
 add_test(NAME export_gltf COMMAND export_tests "[gltf]")
 add_test(NAME export_bvh COMMAND export_tests "[bvh]")
 
+# The user's own inputs in (crowdik::import): scene files and PNG heightfields.
+add_executable(import_tests import/scene_test.cpp import/heightfield_png_test.cpp)
+target_link_libraries(import_tests PRIVATE crowdik_test_main crowdik::import crowdik_warnings)
+target_compile_definitions(import_tests PRIVATE
+  CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/corpus/data"
+  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/tools/scenes")
+add_test(NAME import_scene COMMAND import_tests "[scene]")
+add_test(NAME import_heightfield COMMAND import_tests "[heightfield]")
+
 # The kernels' GLSL and the CPU reference's C++ define the same helper and stage names.
 add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/mirror_names.cmake)

@@ -3,8 +3,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # font_caches.h
 add_subdirectory(viewer)
-add_executable(crowdik crowdik.cpp chains.cpp picture.cpp crowd.cpp crowd_pictures.cpp figure_walk.cpp
-               figure_foot.cpp figure_folded_leg.cpp viewer_page.cpp)
+find_package(nlohmann_json REQUIRED)  # the run's stats
+add_executable(crowdik crowdik.cpp chains.cpp picture.cpp crowd.cpp run.cpp progress.cpp crowd_pictures.cpp
+               figure_walk.cpp figure_foot.cpp figure_folded_leg.cpp viewer_page.cpp)
 target_compile_definitions(crowdik PRIVATE CROWDIK_VERSION="${PROJECT_VERSION}")
 if(CROWDIK_VIEWER_DIR)
   add_dependencies(crowdik crowdik_viewer)
@@ -12,7 +13,7 @@ if(CROWDIK_VIEWER_DIR)
   set_source_files_properties(viewer_page.cpp PROPERTIES
     OBJECT_DEPENDS "${CROWDIK_VIEWER_DIR}/viewer.js;${CROWDIK_VIEWER_DIR}/index.html")
 endif()
-target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::export crowdik_test_support CLI11::CLI11 PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
+target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::export crowdik::import crowdik_test_support nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_chains COMMAND crowdik chains --count 5000)
@@ -22,6 +23,8 @@ if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_refusals COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/refusals.sh $<TARGET_FILE:crowdik>)
   add_test(NAME cli_crowd COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/crowd_glb.sh $<TARGET_FILE:crowdik>
            ${CMAKE_CURRENT_BINARY_DIR}/crowd ${PROJECT_SOURCE_DIR})
+  add_test(NAME cli_run COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/run_scene.sh $<TARGET_FILE:crowdik>
+           ${CMAKE_CURRENT_BINARY_DIR}/run ${PROJECT_SOURCE_DIR})
   add_test(NAME cli_killed_write COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/killed_write.sh
            $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/killed)
   # AddressSanitizer reserves terabytes of address space and ends the process on a failed `new`

@@ -1,5 +1,6 @@
-// The `crowdik crowd` subcommand: a crowd walking over the demo course on the Vulkan device,
-// checked against the CPU reference frame by frame, and the pictures of crowd_pictures.h.
+// The `crowdik crowd` subcommand: the built-in scene, a crowd walking over the demo course on
+// the Vulkan device, checked against the CPU reference frame by frame (run.h), and the pictures
+// of crowd_pictures.h.
 #pragma once
 
 #include <crowdik/vk.h>

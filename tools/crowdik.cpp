@@ -8,12 +8,15 @@
 //   crowdik crowd [--count N] ...     walks a crowd over the demo course on the device, checks a
 //                                    sample against the CPU reference, writes PNG pictures
 //                                    (crowd.h)
+//   crowdik run scene.json ...       runs a scene file (crowdik/scene.h) on its backend and
+//                                    writes its outputs (run.h)
 #include <crowdik/vk.h>
 
 #include "chains.h"
 #include "crowd.h"
 #include "font_caches.h"
 #include "picture.h"
+#include "run.h"
 
 #include <CLI/CLI.hpp>
 
@@ -127,6 +130,54 @@ CLI::App* AddCrowdCommand(CLI::App& app, CrowdOptions& crowd) {
   return command;
 }
 
+// `crowdik run`: the scene file, and what the command line sets over it.
+struct RunCommand {
+  std::string scene;
+  std::string out_dir = "crowdik_out";
+  std::string backend;                  // empty: the scene's
+  std::uint32_t count = 0, frames = 0;  // 0: the scene's
+  RunOptions options;
+};
+
+CLI::App* AddRunCommand(CLI::App& app, RunCommand& run) {
+  CLI::App* command = app.add_subcommand(
+      "run",
+      "Run a scene file (docs/SCENE_FORMAT.md): its crowd solved on its backend, its "
+      "outputs written");
+  command->add_option("scene", run.scene, "The scene file (JSON)")->required();
+  command->add_option("--out-dir", run.out_dir, "Where the scene's outputs are written");
+  command->add_option("--backend", run.backend, "vulkan or cpu (default: the scene's)")
+      ->check(CLI::IsMember({"vulkan", "cpu"}));
+  command->add_option("--count", run.count, "Humanoids (default: the scene's)")
+      ->check(CLI::Range(1u, kMaxSceneHumanoids));
+  command->add_option("--frames", run.frames, "Frames (default: the scene's)")
+      ->check(CLI::Range(1u, kMaxSceneFrames));
+  command->add_option("--device", run.options.device.device_name,
+                      "Use the device whose name contains this (default: the scene's)");
+  command
+      ->add_option("--device-index", run.options.device.device_index,
+                   "Use the device with this index")
+      ->check(kNotNegative);
+  command->add_flag("--validation", run.options.device.validation,
+                    "Enable the Khronos validation layer");
+  return command;
+}
+
+int RunSceneFile(RunCommand& run) {
+  Scene scene;
+  if (const Error error = ReadScene(run.scene, scene)) {
+    std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+    return 1;
+  }
+  if (!run.backend.empty()) scene.backend = run.backend == "cpu" ? Backend::kCpu : Backend::kVulkan;
+  if (run.count > 0) scene.crowd.count = run.count;
+  if (run.frames > 0) scene.frames = run.frames;
+  if (scene.area_fitted)
+    FitCrowdArea(scene.terrain, static_cast<float>(scene.frames) / scene.fps, scene.crowd);
+  run.options.out_dir = run.out_dir;
+  return RunScene(scene, run.options);
+}
+
 // "crowdik foo" names the word, where CLI11 would say "A subcommand is required". Returns false
 // (the message printed) when the first argument is a word that names no subcommand.
 bool KnownCommand(const CLI::App& app, int argc, char** argv) {
@@ -158,12 +209,15 @@ int main(int argc, char** argv) {
   CLI::App* picture = AddPictureCommand(app, picture_path);
   CrowdOptions crowd;
   CLI::App* crowd_cmd = AddCrowdCommand(app, crowd);
+  RunCommand run;
+  CLI::App* run_cmd = AddRunCommand(app, run);
   if (!KnownCommand(app, argc, argv)) return 2;
   CLI11_PARSE(app, argc, argv);
   // A batch larger than the process may allocate ends here with a sentence, not an abort.
   try {
     if (devices->parsed()) return ListDevices();
     if (crowd_cmd->parsed()) return RunCrowd(crowd);
+    if (run_cmd->parsed()) return RunSceneFile(run);
     if (picture->parsed()) return RunPicture(picture_path);
     return RunChains(chains);
   } catch (const std::bad_alloc&) {

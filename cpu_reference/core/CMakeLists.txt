@@ -11,7 +11,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/default_rig.h
 # crowdik::core, the model both solvers read: layout.h, the chain batch and its check, the limit
 # builders, the rig and its loader, the terrain, the humanoid batch and its check, forward
 # kinematics and the session (docs/ARCHITECTURE.md).
-add_library(crowdik_core src/chain.cpp src/humanoid.cpp src/rig.cpp src/rig_check.cpp src/terrain.cpp)
+add_library(crowdik_core src/chain.cpp src/humanoid.cpp src/json_reader.cpp src/rig.cpp src/rig_check.cpp src/terrain.cpp)
 add_library(crowdik::core ALIAS crowdik_core)
 set_target_properties(crowdik_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
 target_include_directories(crowdik_core PUBLIC

@@ -236,6 +236,46 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
   }
 }
 
+TEST_CASE("Rest rotations load per joint, normalised, the others the identity, and are checked",
+          "[humanoid][rig]") {
+  json doc = DefaultRigJson();
+  // glTF's order: [x, y, z, w]; a quarter turn about z, 0.05 % off unit length.
+  JointNamed(doc, "calf_l")["rotation"] = {0.0, 0.0, 0.70746, 0.70746};
+  Rig rig;
+  const Error error = LoadRig(doc.dump(), rig);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  REQUIRE(rig.rest_rotations.size() == rig.joints.size());
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    const glm::quat q = rig.rest_rotations[j];
+    if (rig.joint_names[j] == "calf_l") {
+      CHECK(q.z == Approx(std::sqrt(0.5)).epsilon(1e-6));
+      CHECK(q.w == Approx(std::sqrt(0.5)).epsilon(1e-6));
+    } else {
+      CHECK(q == glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+    }
+  }
+  // A rig without any keeps none: every rest rotation the identity.
+  CHECK(DefaultHumanoidRig().rest_rotations.empty());
+
+  JointNamed(doc, "calf_l")["rotation"] = {0.0, 0.0, 1.0};
+  RequireRefused(doc.dump(), {"joint 'calf_l' rotation must be a quaternion [x, y, z, w]"});
+  JointNamed(doc, "calf_l")["rotation"] = {0.0, 0.0, 0.0, 1.01};
+  RequireRefused(doc.dump(), {"joint 'calf_l' rotation must be a unit quaternion"});
+  JointNamed(doc, "calf_l")["rotation"] = {0.0, 0.0, 0.0, "1"};
+  RequireRefused(doc.dump(), {"joint 'calf_l' rotation must be a number"});
+
+  Rig edited = DefaultHumanoidRig();
+  edited.rest_rotations.assign(3, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+  CHECK_THAT(
+      ValidateRig(edited).message,
+      Catch::Contains("a rig's rest_rotations hold 3 rotations, one per joint (22) or none"));
+  edited.rest_rotations.assign(edited.joints.size(), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+  edited.rest_rotations[5] = glm::quat(0.9f, 0.0f, 0.0f, 0.0f);
+  CHECK_THAT(ValidateRig(edited).message,
+             Catch::Contains("joint 'head' rest rotation must be a unit quaternion"));
+}
+
 TEST_CASE("A rig edited through the API is checked on every solve, the field named",
           "[humanoid][rig]") {
   // Rig's fields are public: each edit below would reach an index out of range or a silently

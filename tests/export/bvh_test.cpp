@@ -30,6 +30,11 @@ struct Bvh {
   std::vector<double> values;  // frames * channels
 };
 
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 Bvh ReadBvh(const std::string& path) {
   std::ifstream in(path);
   REQUIRE(in);
@@ -149,6 +154,13 @@ TEST_CASE("A written BVH file, read back, poses every recorded frame of the huma
               joints, kFrames, worst_position, worst_angle);
   CHECK(worst_position <= 1e-5);
   CHECK(worst_angle <= 1e-5);
+
+  // A rig with rest rotations writes the same file: BVH's joints rest in the world's frame.
+  Recorded with_rest = r;
+  with_rest.rig = OrientedRig();
+  const std::string oriented_path = ScratchPath("walker_oriented.bvh");
+  REQUIRE_FALSE(WriteHumanoidBvh(Record(with_rest, nullptr), humanoid, oriented_path));
+  CHECK(ReadText(oriented_path) == ReadText(path));
 
   CHECK(WriteHumanoidBvh(recording, 3, path).code == ErrorCode::kInvalidInput);
   CHECK(WriteHumanoidBvh(recording, 0, "/nonexistent/crowdik/walker.bvh").code == ErrorCode::kIo);

@@ -42,7 +42,19 @@ std::string JointNode(std::size_t h, const std::string& joint) {
 TEST_CASE("A written .glb, read back with tinygltf, poses every recorded frame again", "[gltf]") {
   constexpr std::size_t kHumanoids = 6;
   constexpr int kFrames = 40;
-  const Recorded r = SolveCrowd(kHumanoids, kFrames);
+  // The default rig, and the same with rest rotations: its joints' own frames in the file.
+  const bool oriented = GENERATE(false, true);
+  INFO((oriented ? "with" : "without") << " rest rotations");
+  const Recorded r =
+      SolveCrowd(kHumanoids, kFrames, oriented ? OrientedRig() : DefaultHumanoidRig());
+  if (oriented) {
+    // The solvers never read rest rotations: the same walk, bit for bit.
+    const Recorded plain = SolveCrowd(kHumanoids, kFrames);
+    for (int f = 0; f < kFrames; ++f)
+      REQUIRE(std::memcmp(r.poses[static_cast<std::size_t>(f)].data(),
+                          plain.poses[static_cast<std::size_t>(f)].data(),
+                          plain.poses[0].size() * sizeof(JointPose)) == 0);
+  }
   const CrowdRecording recording = Record(r, &r.course);
   const std::string path = ScratchPath("crowd.glb");
   const Error written = WriteCrowdGlb(recording, path);
@@ -75,7 +87,11 @@ TEST_CASE("A written .glb, read back with tinygltf, poses every recorded frame a
   REQUIRE(input >= 0);
   REQUIRE(m.accessors[static_cast<std::size_t>(input)].count == kFrames);
 
-  double worst_position = 0.0, worst_angle = 0.0;
+  // The rest pose at scale 1, for the skin: each joint's position.
+  std::vector<glm::vec3> rest(joints);
+  for (std::size_t j = 1; j < joints; ++j)
+    rest[j] = rest[r.rig.joints[j].parent] + r.rig.joints[j].offset_ls;
+  double worst_position = 0.0, worst_angle = 0.0, worst_skin = 0.0;
   for (int f = 0; f < kFrames; ++f) {
     CHECK(*Element(m, input, static_cast<std::size_t>(f), 1) == static_cast<float>(f) / 60.0f);
     for (std::size_t h = 0; h < kHumanoids; ++h) {
@@ -104,17 +120,35 @@ TEST_CASE("A written .glb, read back with tinygltf, poses every recorded frame a
           p[j] = p[parent] + q[parent] * offset;
         }
         const JointPose& solved = r.poses[static_cast<std::size_t>(f)][h * joints + j];
+        // The node's frame: the solved turn from rest times the joint's rest rotation.
+        const glm::quat frame =
+            oriented ? solved.rotation_ws * r.rig.rest_rotations[j] : solved.rotation_ws;
         worst_position =
             std::max(worst_position, static_cast<double>(glm::length(p[j] - solved.position_ws)));
-        worst_angle = std::max(worst_angle, Angle(q[j], solved.rotation_ws));
+        worst_angle = std::max(worst_angle, Angle(q[j], frame));
+      }
+      // The skin: a body vertex at a joint's rest position, bound to its parent, lands on the
+      // solved joint through the parent node and its inverse bind matrix.
+      const tinygltf::Skin& skin = m.skins[h];
+      for (std::size_t j = 1; j < joints; ++j) {
+        const std::uint32_t parent = r.rig.joints[j].parent;
+        const float* ib = Element(m, skin.inverseBindMatrices, parent, 16);
+        const glm::mat4 inverse_bind(ib[0], ib[1], ib[2], ib[3], ib[4], ib[5], ib[6], ib[7], ib[8],
+                                     ib[9], ib[10], ib[11], ib[12], ib[13], ib[14], ib[15]);
+        const glm::vec4 bound = inverse_bind * glm::vec4(rest[j], 1.0f);
+        const glm::vec3 skinned = p[parent] + q[parent] * glm::vec3(bound);
+        const JointPose& solved = r.poses[static_cast<std::size_t>(f)][h * joints + j];
+        worst_skin =
+            std::max(worst_skin, static_cast<double>(glm::length(skinned - solved.position_ws)));
       }
     }
   }
+  CHECK(worst_skin <= 1e-4);
   std::printf(
       "glb round trip: %zu humanoids, %d frames, %zu bytes: worst position %.3g m, "
-      "rotation %.3g rad\n",
+      "rotation %.3g rad, skin %.3g m\n",
       kHumanoids, kFrames, static_cast<std::size_t>(std::filesystem::file_size(path)),
-      worst_position, worst_angle);
+      worst_position, worst_angle, worst_skin);
   CHECK(worst_position <= 1e-5);
   CHECK(worst_angle <= 1e-5);
 }

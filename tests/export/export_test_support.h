@@ -19,6 +19,18 @@ using namespace crowdik;
 
 namespace {
 
+// The default rig with every joint given a rest rotation of its own (seeded, far from the
+// identity), as a skeleton from a file whose joints have frames of their own.
+Rig OrientedRig() {
+  Rig rig = DefaultHumanoidRig();
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    const float a = 0.7f + 0.37f * static_cast<float>(j);
+    const glm::vec3 axis = glm::normalize(glm::vec3(std::sin(3.0f * a), std::cos(a), 0.5f));
+    rig.rest_rotations.push_back(glm::angleAxis(a, axis));
+  }
+  return rig;
+}
+
 // A crowd solved by the CPU reference for `frames` frames at 60 fps on the course, recorded.
 struct Recorded {
   Rig rig = DefaultHumanoidRig();
@@ -27,8 +39,9 @@ struct Recorded {
   std::vector<std::vector<JointPose>> poses;  // per frame
 };
 
-Recorded SolveCrowd(std::size_t count, int frames) {
+Recorded SolveCrowd(std::size_t count, int frames, const Rig& rig = DefaultHumanoidRig()) {
   Recorded r;
+  r.rig = rig;
   CrowdDesc desc;
   desc.count = static_cast<std::uint32_t>(count);
   desc.seed = 31;

@@ -460,6 +460,20 @@ std::vector<Walker> MakeCrowd(const CrowdDesc& desc) {
   return walkers;
 }
 
+void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc) {
+  constexpr float kFootMargin = 0.6f;  // how far beyond a walker's root its feet reach, metres
+  const float longest = seconds * desc.max_speed * desc.max_scale;
+  const float length = static_cast<float>(terrain.samples_x - 1) * terrain.cell;
+  const float depth = static_cast<float>(terrain.samples_z - 1) * terrain.cell;
+  const float drift = longest * std::sin(desc.max_heading);
+  const float x0 = terrain.origin_ws.x + kFootMargin;
+  const float z_mid = terrain.origin_ws.z + 0.5f * depth;
+  const float z_half = std::max(0.5f * depth - kFootMargin - drift, 0.0f);
+  desc.area_min = glm::vec2(x0, z_mid - z_half);
+  desc.area_max =
+      glm::vec2(std::max(x0, terrain.origin_ws.x + length - kFootMargin - longest), z_mid + z_half);
+}
+
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets) {

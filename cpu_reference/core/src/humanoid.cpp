@@ -26,17 +26,21 @@ void WorldToLocal(const Rig& rig, std::span<const JointPose> world, std::span<gl
                   std::span<glm::vec3> translations) {
   assert(world.size() == rig.joints.size() && rotations.size() == rig.joints.size() &&
          translations.size() == rig.joints.size());
+  // The joint's own frame: its turn from rest times its rest rotation.
+  const auto frame = [&](std::size_t j) {
+    return rig.rest_rotations.empty() ? world[j].rotation_ws
+                                      : world[j].rotation_ws * rig.rest_rotations[j];
+  };
   for (std::size_t j = 0; j < rig.joints.size(); ++j) {
     const glm::vec3 position = world[j].position_ws;
-    const glm::quat rotation = world[j].rotation_ws;
     const std::uint32_t parent = rig.joints[j].parent;
     if (parent == CROWDIK_NO_PARENT) {
-      rotations[j] = glm::normalize(rotation);
+      rotations[j] = glm::normalize(frame(j));
       translations[j] = position;
       continue;
     }
-    const glm::quat to_parent = glm::conjugate(world[parent].rotation_ws);
-    rotations[j] = glm::normalize(to_parent * rotation);
+    const glm::quat to_parent = glm::conjugate(frame(parent));
+    rotations[j] = glm::normalize(to_parent * frame(j));
     translations[j] = to_parent * (position - world[parent].position_ws);
   }
 }

@@ -56,6 +56,15 @@ std::string JointProblem(const Rig& rig) {
     if (joint.chain != CROWDIK_NO_CHAIN && joint.chain >= rig.chains.size())
       return JointName(rig, j) + " names a chain that does not exist";
   }
+  if (!rig.rest_rotations.empty() && rig.rest_rotations.size() != rig.joints.size())
+    return "a rig's rest_rotations hold " + std::to_string(rig.rest_rotations.size()) +
+           " rotations, one per joint (" + std::to_string(rig.joints.size()) + ") or none";
+  for (std::size_t j = 0; j < rig.rest_rotations.size(); ++j) {
+    const glm::quat q = rig.rest_rotations[j];
+    const float norm = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    if (!(std::abs(norm - 1.0f) <= 2e-3f))
+      return JointName(rig, j) + " rest rotation must be a unit quaternion";
+  }
   return {};
 }
 

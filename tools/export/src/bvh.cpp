@@ -40,7 +40,11 @@ Error WriteHumanoidBvh(const CrowdRecording& r, std::size_t humanoid, const std:
   if (r.frames() == 0 || humanoid >= r.humanoids())
     return InvalidInput("recording: no frame, or no humanoid " + std::to_string(humanoid) +
                         ", to write to " + path);
-  const Rig& rig = r.rig();
+  // BVH has no rest rotations: a joint's frame at rest is the world's, its OFFSET in its
+  // parent's frame. The rig's rest rotations are left out, so that the rotations WorldToLocal
+  // gives turn each joint from that rest.
+  Rig rig = r.rig();
+  rig.rest_rotations.clear();
   const std::size_t joints = rig.joints.size();
   std::vector<std::uint32_t> order;
   DepthFirst(rig, 0, order);

@@ -124,7 +124,7 @@ int AddMesh(Builder& b, const MeshData& m, int material, bool skinned, const cha
   return static_cast<int>(b.model.meshes.size() - 1);
 }
 
-// The rig's rest pose at scale 1 (identity rotations): each joint's position.
+// The rig's rest pose at scale 1: each joint's position.
 std::vector<glm::vec3> RestPositions(const Rig& rig) {
   std::vector<glm::vec3> rest(rig.joints.size());
   for (std::size_t j = 0; j < rig.joints.size(); ++j) {
@@ -251,17 +251,23 @@ Error WriteCrowdGlb(const CrowdRecording& r, const std::string& path) {
   b.model.accessors[static_cast<std::size_t>(time_accessor)].minValues = {times.front()};
   b.model.accessors[static_cast<std::size_t>(time_accessor)].maxValues = {times.back()};
 
-  // Inverse bind matrices per humanoid: the rest pose at its scale, column-major.
+  // Inverse bind matrices per humanoid, column-major: from the rest pose at its scale into the
+  // joint's own frame, v -> conjugate(rest rotation) * s * (v - rest position).
   std::vector<float> bind(n * joints * 16, 0.0f);
   for (std::size_t h = 0; h < n; ++h)
     for (std::size_t j = 0; j < joints; ++j) {
-      float* m = &bind[(h * joints + j) * 16];
       const float s = r.scale(h);
-      m[0] = m[5] = m[10] = s;
+      const glm::quat to_joint = glm::conjugate(
+          rig.rest_rotations.empty() ? glm::quat(1.0f, 0.0f, 0.0f, 0.0f) : rig.rest_rotations[j]);
+      const glm::mat3 m3 = glm::mat3_cast(to_joint) * s;
+      const glm::vec3 t = to_joint * (-s * rest[j]);
+      float* m = &bind[(h * joints + j) * 16];
+      for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 3; ++k) m[c * 4 + k] = m3[c][k];
+      m[12] = t.x;
+      m[13] = t.y;
+      m[14] = t.z;
       m[15] = 1.0f;
-      m[12] = -s * rest[j].x;
-      m[13] = -s * rest[j].y;
-      m[14] = -s * rest[j].z;
     }
   const int bind_view = b.View(bind.data(), bind.size() * sizeof(float), 0);
 

@@ -22,6 +22,14 @@ struct Rig {
   std::vector<RigChain> chains;  // legs first, then the spine, then arms
   std::vector<JointLimit> limits;
   RigInfo info{};
+  // Each joint's rest rotation in model space, for skeletons whose joints have frames of their
+  // own (glTF, an engine's), one per joint; empty: every one the identity. The solvers never
+  // read it: every rotation they take and return is relative to the rest pose (a local rotation
+  // and a JointPose's rotation_ws turn the joint from its rest orientation; the joint's own frame
+  // is rotation_ws * rest_rotations[j]), and offsets are in the parent's rest-aligned frame, so
+  // a rig's rest rotations change no solved bit. WorldToLocal turns them into the joints' own
+  // frames.
+  std::vector<glm::quat> rest_rotations;
 
   // Index of the joint or chain with this name, or -1.
   int JointIndex(std::string_view name) const;
@@ -135,12 +143,13 @@ void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::q
                        std::span<JointPose> pose);
 
 // The local transforms that pose `world` (one humanoid's poses, world space, as the solvers
-// return them) by forward kinematics: for joint j with parent p, rotations[j] =
-// conjugate(q_p) * q_j and translations[j] = conjugate(q_p) * (x_j - x_p), the offset from the
-// parent in the parent's frame; for the root, its world rotation and position. For engines and
-// files that pose skeletons by local transforms (glTF, BVH). Rotations are renormalised; the
-// world pose comes back within float rounding. Requires a rig ValidateRig accepts and one
-// entry per joint in each span.
+// return them) by forward kinematics, in the joints' own frames: with q_j = rotation_ws of joint
+// j times its rest rotation (Rig::rest_rotations, the identity when empty), for joint j with
+// parent p, rotations[j] = conjugate(q_p) * q_j and translations[j] = conjugate(q_p) * (x_j -
+// x_p), the offset from the parent in the parent's frame; for the root, q_root and its
+// position. For engines and files that pose skeletons by local transforms (glTF, BVH). Rotations
+// are renormalised; the world pose comes back within float rounding. Requires a rig ValidateRig
+// accepts and one entry per joint in each span.
 void WorldToLocal(const Rig& rig, std::span<const JointPose> world, std::span<glm::quat> rotations,
                   std::span<glm::vec3> translations);
 

@@ -13,7 +13,8 @@ namespace crowdik {
 // with its rest offset (the rig's offset at the humanoid's scale) and six channels,
 // "Xposition Yposition Zposition Zrotation Xrotation Yrotation": its whole local translation
 // (the root's: its world position) and its local rotation R = Rz * Rx * Ry in degrees, from
-// WorldToLocal; leaves end in an End Site. Every joint carries positions so that the file gives
+// WorldToLocal with the rig's rest rotations left out (BVH's joints rest in the world's frame);
+// leaves end in an End Site. Every joint carries positions so that the file gives
 // back the solved world poses exactly (FABRIK keeps bone lengths to float rounding, not to the
 // bit), as Blender reads them: absolute, not added to the offset. One frame per recorded frame
 // at 1 / fps. kInvalidInput for no frame or a humanoid past the recording's; kIo naming the

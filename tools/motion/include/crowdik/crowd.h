@@ -50,6 +50,13 @@ struct CrowdDesc {
 // Seeded walkers: random phases, headings, sizes and speeds within the description.
 std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
 
+// Sets desc.area_min and area_max to where walkers start so that the crowd stays on `terrain`
+// for `seconds`: far enough from its +x end and its sides for the longest walk the description
+// allows (its biggest walker at full speed, drifting sideways at the largest heading), from
+// 0.6 m past its -x edge. A walk too long for the terrain leaves the area at that edge and
+// some walkers walk off the end (their statuses say OFF_TERRAIN).
+void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc);
+
 // One frame of input for the walkers at `time` seconds: per walker its Humanoid (dt as given),
 // rig.joints.size() local rotations and rig.chains.size() targets (arms and spine: weight 0,
 // the animation stands). The vectors are resized to fit. The walk's floor follows the terrain

@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""Writes the PNG heightfields the repository holds: the shipped scene's ground
+(tools/scenes/hills.png), the corpus's heightfield files (tests/corpus/data/heightfield_*.png),
+good and bad, and the heightfield fuzz target's seeds (tests/fuzz/corpus/heightfield). Run from the repository root; the files are committed, so this only runs when
+they change. Python's zlib and struct are all it needs."""
+import math
+import struct
+import zlib
+
+
+def chunk(kind, data):
+    body = kind + data
+    return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body) & 0xFFFFFFFF)
+
+
+def png(width, height, depth, color_type, rows):
+    """rows: a list of bytes objects, one per image row, already in PNG sample order."""
+    raw = b"".join(b"\x00" + row for row in rows)  # filter 0 (none) on every row
+    return (b"\x89PNG\r\n\x1a\n"
+            + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, depth, color_type, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+
+
+def gray16(width, height, value):
+    return png(width, height, 16, 0, [b"".join(struct.pack(">H", value(x, z)) for x in range(width))
+                                      for z in range(height)])
+
+
+def hills(x, z):
+    """The shipped scene's ground, 20 m x 8 m at 5 cm: flat for 2 m, then rolling hills along
+    the walk (+x) with a cross slope, grades up to about 25 %; 1.5 m at white."""
+    xm, zm = x * 0.05, z * 0.05
+    ramp = min(max((xm - 2.0) / 4.0, 0.0), 1.0)
+    h = ramp * (0.3 + 0.2 * math.sin(xm * 0.6) + 0.06 * math.sin(xm * 1.5 + 1.3)
+                + 0.04 * math.sin(zm * 1.4) * math.cos(xm * 0.7))
+    return max(0, min(65535, round(h / 1.5 * 65535)))
+
+
+def write(path, data):
+    with open(path, "wb") as f:
+        f.write(data)
+
+
+write("tools/scenes/hills.png", gray16(401, 161, hills))
+data = "tests/corpus/data/"
+# Good: 3 x 2 samples, 0, 1/3, 2/3 of white on the first row, white, black, half on the second.
+write(data + "heightfield_3x2.png", gray16(3, 2, lambda x, z: [[0, 21845, 43690], [65535, 0, 32768]][z][x]))
+write(data + "heightfield_gray8.png", png(4, 4, 8, 0, [bytes([x * 60 for x in range(4)])] * 4))
+write(data + "heightfield_rgb16.png", png(2, 2, 16, 2, [b"\x00\x01" * 6] * 2))
+write(data + "heightfield_gray_alpha16.png", png(2, 2, 16, 4, [b"\x10\x00\xff\xff" * 2] * 2))
+write(data + "heightfield_1x5.png", gray16(1, 5, lambda x, z: 100 * z))
+write(data + "heightfield_truncated.png", gray16(64, 64, lambda x, z: x * 1000)[:200])
+write(data + "heightfield_not_png.png", b"GIF89a this is not a PNG file\n")
+seeds = "tests/fuzz/corpus/heightfield/"
+write(seeds + "3x2.png", gray16(3, 2, lambda x, z: [[0, 21845, 43690], [65535, 0, 32768]][z][x]))
+write(seeds + "gradient_16x9.png", gray16(16, 9, lambda x, z: x * 4000 + z * 500))
+write(seeds + "gray8_4x4.png", png(4, 4, 8, 0, [bytes([x * 60 for x in range(4)])] * 4))

@@ -1,0 +1,46 @@
+// crowdik/character.h: the user's own character (crowdik::import): a skinned humanoid from a
+// glTF 2.0 file (.gltf or .glb) becomes a Rig for both solvers through a role map, a small
+// JSON document that says which of the file's joints is the root, which chains are legs, the
+// spine and arms, with their limits and weights (docs/CHARACTER_FORMAT.md).
+#pragma once
+
+#include <crowdik/error.h>
+#include <crowdik/humanoid.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace crowdik {
+
+// A character as the solvers take it: the rig, in crowdik's frame (metres, y up, facing +z,
+// the file's frame turned about y by `to_crowdik`), each joint's rest position from the file's
+// rest pose (node scales applied) and its own frame at rest (Rig::rest_rotations, turned the
+// same way), so that WorldToLocal and the .glb writer pose the file's joints as the file has
+// them; the rig's joint names are the file's node names.
+struct Character {
+  Rig rig;
+  std::vector<int> nodes;  // per rig joint, its node in the file
+  glm::quat to_crowdik{1.0f, 0.0f, 0.0f, 0.0f};
+};
+
+// The largest glTF file a character may be read from.
+inline constexpr std::size_t kMaxGltfBytes = std::size_t{256} << 20;
+
+// Reads the character in `gltf` (a .glb's bytes, or a .gltf's JSON text whose external buffers
+// are read from `base_dir`) through the role map `roles` (JSON text). kInvalidInput, `character`
+// left as it was, with a sentence naming the part at fault: a file that is not glTF, truncated
+// or inconsistent (tinygltf's own message), no skin, a role naming a joint the skin does not
+// have, a joint scaled unevenly or mirrored, more joints than a rig may have, and every
+// refusal LoadRig makes of the rig that results.
+Error LoadGltfCharacter(std::span<const std::uint8_t> gltf, const std::filesystem::path& base_dir,
+                        std::string_view roles, Character& character);
+
+// Reads both files (kIo naming one that cannot be read) and loads them as above.
+Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem::path& roles,
+                        Character& character);
+
+}  // namespace crowdik

@@ -1,0 +1,264 @@
+// Scene files (crowdik/scene.h): JSON to a Scene, every key checked by the readers rig files use
+// (json_reader.h), the files a scene names read relative to it. docs/SCENE_FORMAT.md is the
+// format's reference; its keys, defaults and ranges are the ones below.
+#include <crowdik/scene.h>
+
+#include <crowdik/heightfield.h>
+
+#include "json_reader.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+#include <system_error>
+
+namespace crowdik {
+
+namespace {
+
+using namespace json_reader;
+
+constexpr float kDegree = std::numbers::pi_v<float> / 180.0f;
+// A heightfield image may be this large on disk (a 4097 x 4097 16-bit PNG stored without
+// compression is 32 MiB).
+constexpr std::size_t kMaxPngBytes = std::size_t{64} << 20;
+
+// An Error thrown from inside the reader (a file that cannot be read, a heightfield refused),
+// returned as it is.
+struct ErrorThrown {
+  Error error;
+};
+
+void Throw(Error error) {
+  if (error) throw ErrorThrown{std::move(error)};
+}
+
+float NumberIn(const json& j, const std::string& what, float lo, float hi, bool open_lo = false) {
+  const float v = Number(j, what);
+  if (v < lo || v > hi || (open_lo && v == lo))
+    throw JsonError(what + " must be in " + (open_lo ? "(" : "[") + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "]");
+  return v;
+}
+
+// An optional number of `j`, `fallback` when absent.
+float OptionalIn(const json& j, const char* key, const std::string& what, float fallback, float lo,
+                 float hi, bool open_lo = false) {
+  return j.contains(key) ? NumberIn(j[key], what + " " + key, lo, hi, open_lo) : fallback;
+}
+
+glm::vec2 Pair(const json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 2) throw JsonError(what + " must be an array of 2 numbers");
+  return {Number(j[0], what), Number(j[1], what)};
+}
+
+// [min, max] within [lo, hi].
+glm::vec2 Range(const json& j, const std::string& what, float lo, float hi) {
+  const glm::vec2 r = Pair(j, what);
+  if (r.x > r.y || r.x < lo || r.y > hi)
+    throw JsonError(what + " must be [min, max] with " + std::to_string(lo) +
+                    " <= min <= max <= " + std::to_string(hi));
+  return r;
+}
+
+std::string Path(const json& j, const std::string& what) {
+  std::string path = Text(j, what);
+  if (path.empty()) throw JsonError(what + " must not be empty");
+  return path;
+}
+
+void ReadCharacter(const json& j, const std::filesystem::path& base, Scene& scene) {
+  Keys(j, "character", {"rig"});
+  if (!j.contains("rig")) return;
+  const std::string file = Path(j["rig"], "character rig");
+  std::string text;
+  Throw(ReadFile(base / file, kMaxDocumentBytes, text));
+  if (Error error = LoadRig(text, scene.rig))
+    throw JsonError("character rig " + file + ": " + error.message);
+}
+
+// The built-in terrains' extent and cell: at most kMaxHeightfieldSide samples a side.
+struct Extent {
+  float length, depth, cell;
+};
+Extent ReadExtent(const json& j, const std::string& what) {
+  Extent e{OptionalIn(j, "length", what, 16.0f, 0.0f, 1e4f, true),
+           OptionalIn(j, "depth", what, 4.0f, 0.0f, 1e4f, true),
+           OptionalIn(j, "cell", what, 0.05f, 1e-3f, 100.0f)};
+  const float side = static_cast<float>(kMaxHeightfieldSide - 1) * e.cell;
+  if (e.length > side || e.depth > side)
+    throw JsonError(what + ": length and depth may be at most " +
+                    std::to_string(kMaxHeightfieldSide - 1) + " cells");
+  return e;
+}
+
+Terrain ReadTerrain(const json& j, const std::filesystem::path& base) {
+  if (!j.is_object()) throw JsonError("terrain must be an object");
+  const std::string type = Text(Field(j, "type", "terrain"), "terrain type");
+  const std::string what = "terrain '" + type + "'";
+  if (type == "course") {
+    Keys(j, what, {"type", "cell"});
+    return CourseTerrain(OptionalIn(j, "cell", what, 0.01f, 1e-3f, 1.0f));
+  }
+  if (type == "plane") {
+    Keys(j, what, {"type", "length", "depth", "cell", "height"});
+    const Extent e = ReadExtent(j, what);
+    return PlaneTerrain(e.length, e.depth, e.cell,
+                        OptionalIn(j, "height", what, 0.0f, -1e6f, 1e6f));
+  }
+  if (type == "stairs") {
+    Keys(j, what, {"type", "length", "depth", "cell", "approach", "steps", "rise", "run"});
+    const Extent e = ReadExtent(j, what);
+    return StairsTerrain(e.length, e.depth, e.cell,
+                         OptionalIn(j, "approach", what, 2.0f, 0.0f, 1e4f),
+                         j.contains("steps") ? Count(j["steps"], what + " steps", 1000) : 6u,
+                         OptionalIn(j, "rise", what, 0.15f, -10.0f, 10.0f),
+                         OptionalIn(j, "run", what, 0.30f, 0.0f, 100.0f, true));
+  }
+  if (type == "slope") {
+    Keys(j, what, {"type", "length", "depth", "cell", "approach", "angle"});
+    const Extent e = ReadExtent(j, what);
+    return SlopeTerrain(e.length, e.depth, e.cell,
+                        OptionalIn(j, "approach", what, 2.0f, 0.0f, 1e4f),
+                        OptionalIn(j, "angle", what, 10.0f, -60.0f, 60.0f));
+  }
+  if (type == "png") {
+    Keys(j, what, {"type", "file", "origin", "cell", "height"});
+    const std::string file = Path(Field(j, "file", what), what + " file");
+    HeightfieldPlacement placement;
+    if (j.contains("origin")) placement.origin_ws = Vec3(j["origin"], what + " origin");
+    placement.cell = OptionalIn(j, "cell", what, placement.cell, 0.0f, 100.0f, true);
+    placement.height = OptionalIn(j, "height", what, placement.height, 0.0f, 1e4f);
+    std::string bytes;
+    Throw(ReadFile(base / file, kMaxPngBytes, bytes));
+    Terrain terrain;
+    if (Error error =
+            LoadPngHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
+                               placement, terrain))
+      throw JsonError(what + " file " + file + ": " + error.message);
+    return terrain;
+  }
+  throw JsonError("terrain type must be course, plane, stairs, slope or png, not '" + type + "'");
+}
+
+void ReadCrowd(const json& j, Scene& scene) {
+  Keys(j, "crowd", {"count", "seed", "area_min", "area_max", "scale", "speed", "max_heading"});
+  CrowdDesc& d = scene.crowd;
+  if (j.contains("count")) {
+    d.count = Count(j["count"], "crowd count", kMaxSceneHumanoids);
+    if (d.count == 0) throw JsonError("crowd count must be at least 1");
+  }
+  if (j.contains("seed")) {
+    if (!j["seed"].is_number_unsigned())
+      throw JsonError("crowd seed must be a whole number from 0 to 18446744073709551615");
+    d.seed = j["seed"].get<std::uint64_t>();
+  }
+  if (j.contains("area_min") != j.contains("area_max"))
+    throw JsonError("crowd area_min and area_max must be given together");
+  if (j.contains("area_min")) {
+    scene.area_fitted = false;
+    d.area_min = Pair(j["area_min"], "crowd area_min");
+    d.area_max = Pair(j["area_max"], "crowd area_max");
+    if (d.area_min.x > d.area_max.x || d.area_min.y > d.area_max.y)
+      throw JsonError("crowd area_min must not be beyond area_max");
+    if (std::abs(d.area_min.x) > 1e6f || std::abs(d.area_min.y) > 1e6f ||
+        std::abs(d.area_max.x) > 1e6f || std::abs(d.area_max.y) > 1e6f)
+      throw JsonError("crowd area must be within 1e6 m");
+  }
+  if (j.contains("scale")) {
+    const glm::vec2 r = Range(j["scale"], "crowd scale", 0.01f, 100.0f);
+    d.min_scale = r.x, d.max_scale = r.y;
+  }
+  if (j.contains("speed")) {
+    const glm::vec2 r = Range(j["speed"], "crowd speed", 0.0f, 20.0f);
+    d.min_speed = r.x, d.max_speed = r.y;
+  }
+  d.max_heading = OptionalIn(j, "max_heading", "crowd", 6.0f, 0.0f, 180.0f) * kDegree;
+}
+
+void ReadOutputs(const json& j, SceneOutputs& o) {
+  Keys(j, "outputs", {"glb", "glb_count", "viewer", "bvh", "stats"});
+  if (j.contains("glb")) o.glb = Path(j["glb"], "outputs glb");
+  if (j.contains("glb_count")) {
+    o.glb_count = Count(j["glb_count"], "outputs glb_count", 100000);
+    if (o.glb_count == 0) throw JsonError("outputs glb_count must be at least 1");
+  }
+  if (j.contains("viewer")) o.viewer = Flag(j["viewer"], "outputs viewer");
+  if (o.viewer && o.glb.empty()) throw JsonError("outputs viewer needs outputs glb");
+  if (j.contains("bvh")) o.bvh = Path(j["bvh"], "outputs bvh");
+  if (j.contains("stats")) o.stats = Path(j["stats"], "outputs stats");
+}
+
+Backend ReadBackend(const json& j) {
+  const std::string name = Text(j, "backend");
+  if (name == "vulkan") return Backend::kVulkan;
+  if (name == "cpu") return Backend::kCpu;
+  throw JsonError("backend must be vulkan or cpu, not '" + name + "'");
+}
+
+}  // namespace
+
+Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::string& bytes) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return {ErrorCode::kIo, "cannot read " + path.string() + ": " + ec.message()};
+  if (size > max_bytes)
+    return InvalidInput(path.string() + " has " + std::to_string(size) +
+                        " bytes; it may have at most " + std::to_string(max_bytes));
+  std::ifstream in(path, std::ios::binary);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  if (!in.read(text.data(), static_cast<std::streamsize>(size)))
+    return {ErrorCode::kIo, "cannot read " + path.string() + ": " + std::strerror(errno)};
+  bytes = std::move(text);
+  return {};
+}
+
+Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene& out) {
+  try {
+    const json doc = Parse(text, "scene");
+    Keys(doc, "a scene",
+         {"comment", "name", "character", "terrain", "crowd", "frames", "fps", "backend", "device",
+          "check", "outputs"});
+    Scene scene;
+    scene.rig = DefaultHumanoidRig();
+    if (doc.contains("name")) scene.name = Text(doc["name"], "name");
+    if (doc.contains("character")) ReadCharacter(doc["character"], base, scene);
+    if (std::ranges::none_of(scene.rig.chains,
+                             [](const RigChain& c) { return c.role == CROWDIK_ROLE_LEG; }))
+      throw JsonError("character rig has no leg chain, which the walk needs");
+    scene.terrain = ReadTerrain(Field(doc, "terrain", "a scene"), base);
+    if (doc.contains("frames")) {
+      scene.frames = Count(doc["frames"], "frames", kMaxSceneFrames);
+      if (scene.frames == 0) throw JsonError("frames must be at least 1");
+    }
+    if (doc.contains("fps")) scene.fps = NumberIn(doc["fps"], "fps", 0.0f, 1000.0f, true);
+    scene.crowd.max_heading = 6.0f * kDegree;
+    if (doc.contains("crowd")) ReadCrowd(doc["crowd"], scene);
+    if (scene.area_fitted)
+      FitCrowdArea(scene.terrain, static_cast<float>(scene.frames) / scene.fps, scene.crowd);
+    if (doc.contains("backend")) scene.backend = ReadBackend(doc["backend"]);
+    if (doc.contains("device")) scene.device = Text(doc["device"], "device");
+    if (doc.contains("check")) scene.check = Count(doc["check"], "check", kMaxSceneHumanoids);
+    if (doc.contains("outputs")) ReadOutputs(doc["outputs"], scene.outputs);
+    out = std::move(scene);
+  } catch (const JsonError& e) {
+    return InvalidInput(e.what());
+  } catch (const ErrorThrown& e) {
+    return e.error;
+  } catch (const json::exception& e) {
+    return InvalidInput(std::string("scene JSON: ") + e.what());
+  }
+  return {};
+}
+
+Error ReadScene(const std::filesystem::path& path, Scene& scene) {
+  std::string text;
+  if (Error error = ReadFile(path, kMaxDocumentBytes, text)) return error;
+  if (Error error = LoadScene(text, path.parent_path(), scene))
+    return {error.code, path.string() + ": " + error.message};
+  return {};
+}
+
+}  // namespace crowdik

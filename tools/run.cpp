@@ -1,0 +1,349 @@
+// A scene's run (run.h): the whole crowd on the scene's backend, frame after frame; on Vulkan a
+// sample solved by the CPU reference too and compared bit for bit, and the first frames' whole
+// crowd on the CPU as well, to time it.
+#include "run.h"
+
+#include "crowd_pictures.h"
+#include "progress.h"
+#include "viewer_page.h"
+#include "write_whole.h"
+
+#include <crowdik/bvh.h>
+#include <crowdik/compare.h>
+#include <crowdik/gltf.h>
+#include <crowdik/humanoid_solver.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <span>
+#include <thread>
+#include <vector>
+
+namespace crowdik {
+
+namespace {
+
+// Frames at the start of a Vulkan run whose whole crowd the CPU reference solves too (on one
+// thread and on all cores), for its throughput.
+constexpr std::uint32_t kCpuTimedFrames = 3;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "crowdik: %s\n", message.c_str());
+  return 1;
+}
+
+// One solver's side of the run: the first `count` humanoids of the crowd, their ground state
+// carried from frame to frame by a session, and the last frame's outputs.
+struct Solution {
+  HumanoidSession session;
+  std::vector<JointPose> poses;
+  std::vector<ChainStatus> chain_statuses;
+  std::vector<HumanoidStatus> statuses;
+
+  Solution(std::size_t count, const Rig& rig, const Terrain& terrain)
+      : session(rig, terrain, count),
+        poses(count * rig.joints.size()),
+        chain_statuses(count * rig.chains.size()),
+        statuses(count) {}
+  HumanoidOutput Output() { return {poses, chain_statuses, statuses}; }
+  std::size_t size() const { return statuses.size(); }
+};
+
+// One frame's animated input, whole crowd.
+struct CrowdFrame {
+  std::vector<Humanoid> humanoids;
+  std::vector<glm::quat> locals;
+  std::vector<HumanoidTarget> targets;
+
+  // The first `count` humanoids.
+  HumanoidFrame First(const Rig& rig, std::size_t count) const {
+    return {std::span<const Humanoid>(humanoids).first(count),
+            std::span<const glm::quat>(locals).first(count * rig.joints.size()),
+            std::span<const HumanoidTarget>(targets).first(count * rig.chains.size())};
+  }
+};
+
+// FNV-1a over bytes, continued from `hash`: the run's poses in one number, so that two runs
+// (two backends) are compared by their reports.
+std::uint64_t Fnv1a(std::uint64_t hash, std::span<const JointPose> poses) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(poses.data());
+  for (std::size_t i = 0; i < poses.size_bytes(); ++i) hash = (hash ^ bytes[i]) * 0x100000001b3ull;
+  return hash;
+}
+
+std::string Hex(std::uint64_t value) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+// The run's tallies: humanoid-frames checked and mismatching, grounding flags, times, the hash.
+struct Tally {
+  double solve_s = 0.0, dispatch_ms = 0.0, cpu_one_s = 0.0, cpu_all_s = 0.0;
+  std::size_t checked = 0, mismatched = 0, full_checked = 0, one_mismatched = 0, all_mismatched = 0;
+  std::size_t off_terrain = 0, step_too_high = 0, off_ground = 0, unreached = 0, invalid = 0;
+  std::uint64_t pose_hash = 0xcbf29ce484222325ull;
+
+  void CountFlags(std::span<const HumanoidStatus> statuses) {
+    for (const HumanoidStatus& s : statuses) {
+      off_terrain += (s.flags & CROWDIK_HUMANOID_OFF_TERRAIN) != 0;
+      step_too_high += (s.flags & CROWDIK_HUMANOID_STEP_TOO_HIGH) != 0;
+      off_ground += (s.flags & CROWDIK_HUMANOID_FOOT_OFF_GROUND) != 0;
+      unreached += (s.flags & CROWDIK_HUMANOID_FOOT_UNREACHED) != 0;
+      invalid += (s.flags & CROWDIK_HUMANOID_INVALID) != 0;
+    }
+  }
+  std::size_t Mismatched() const { return mismatched + one_mismatched + all_mismatched; }
+};
+
+// The CPU reference on a solution's humanoids, timed: `seconds` grows by the solve's time.
+Error TimeCpu(Solution& cpu, const CrowdFrame& frame, const Rig& rig, unsigned threads,
+              double& seconds) {
+  const auto start = std::chrono::steady_clock::now();
+  Error error =
+      cpu::SolveHumanoids(cpu.session, frame.First(rig, cpu.size()), cpu.Output(), threads);
+  seconds += Seconds(start);
+  return error;
+}
+
+// The run's sides: the whole crowd on the backend; on Vulkan, the CPU reference on the sample
+// every frame and on the whole crowd in the timed frames (empty when there are none).
+struct Sides {
+  Solution main, cpu_sample, cpu_one, cpu_all;
+};
+
+struct Run {
+  const Scene& scene;
+  const RunOptions& options;
+  std::unique_ptr<vk::Context> context;        // Vulkan only
+  std::unique_ptr<vk::HumanoidSolver> solver;  // Vulkan only
+  std::vector<Walker> walkers;
+  std::uint32_t cpu_frames = 0;
+  Tally t;
+
+  bool vulkan() const { return solver != nullptr; }
+  std::string Output(const std::string& name) const {
+    return options.out_dir.empty() ? name
+                                   : (std::filesystem::path(options.out_dir) / name).string();
+  }
+
+  // Frame f: animated, solved on the backend (and on Vulkan by the CPU reference), compared,
+  // tallied.
+  Error Frame(std::uint32_t f, CrowdFrame& frame, Sides& s) {
+    const Rig& rig = scene.rig;
+    const float time = static_cast<float>(f) / scene.fps;
+    const float dt = f == 0 ? 0.0f : 1.0f / scene.fps;
+    AnimateCrowd(rig, scene.terrain, walkers, time, dt, frame.humanoids, frame.locals,
+                 frame.targets);
+    const HumanoidFrame whole = frame.First(rig, s.main.size());
+    const auto start = std::chrono::steady_clock::now();
+    if (Error e = vulkan() ? solver->Solve(s.main.session, whole, s.main.Output())
+                           : cpu::SolveHumanoids(s.main.session, whole, s.main.Output(), 0))
+      return e;
+    t.solve_s += Seconds(start);
+    if (vulkan()) t.dispatch_ms += solver->last_timings().dispatch_ms;
+    t.CountFlags(s.main.statuses);
+    t.pose_hash = Fnv1a(t.pose_hash, s.main.poses);
+    if (!vulkan()) return {};
+
+    const HumanoidFrame sample = frame.First(rig, s.cpu_sample.size());
+    if (Error e = cpu::SolveHumanoids(s.cpu_sample.session, sample, s.cpu_sample.Output(), 0))
+      return e;
+    t.checked += s.cpu_sample.size();
+    t.mismatched +=
+        HumanoidsDiffering(rig, s.cpu_sample.Output(), s.main.Output(), s.cpu_sample.size());
+    if (f < cpu_frames) {
+      if (Error e = TimeCpu(s.cpu_one, frame, rig, 1, t.cpu_one_s)) return e;
+      if (Error e = TimeCpu(s.cpu_all, frame, rig, 0, t.cpu_all_s)) return e;
+      t.full_checked += s.main.size();
+      t.one_mismatched +=
+          HumanoidsDiffering(rig, s.cpu_one.Output(), s.main.Output(), s.main.size());
+      t.all_mismatched +=
+          HumanoidsDiffering(rig, s.cpu_all.Output(), s.main.Output(), s.main.size());
+    }
+    return {};
+  }
+
+  void Report(std::size_t sample, const PictureReport* pictures) const {
+    const std::size_t n = walkers.size();
+    const double solved = static_cast<double>(n) * scene.frames;
+    const unsigned cores = std::max(std::thread::hardware_concurrency(), 1u);
+    if (vulkan())
+      std::printf("device: %s (%s, %s)\n", context->device().name.c_str(),
+                  context->device().type.c_str(), context->driver().c_str());
+    else
+      std::printf("backend: the CPU reference on %u threads\n", cores);
+    std::printf("crowd: %zu humanoids (seed %llu) on %s, %u frames at %g fps\n", n,
+                static_cast<unsigned long long>(scene.crowd.seed),
+                scene.name.empty() ? "the scene's terrain" : scene.name.c_str(), scene.frames,
+                static_cast<double>(scene.fps));
+    if (vulkan()) {
+      std::printf(
+          "mismatching: %zu of %zu humanoid-frames checked (the first %zu humanoids every "
+          "frame, against the CPU reference)\n",
+          t.mismatched, t.checked, sample);
+      if (cpu_frames > 0)
+        std::printf(
+            "mismatching: %zu and %zu of %zu humanoid-frames of the whole crowd in frames 0-%u "
+            "(CPU on 1 thread and on %u)\n",
+            t.one_mismatched, t.all_mismatched, t.full_checked, cpu_frames - 1, cores);
+    }
+    std::printf(
+        "grounding: %zu humanoid-frames off the terrain, %zu with a step too high, %zu with "
+        "a foot held off the ground, %zu with a foot unreached, %zu invalid\n",
+        t.off_terrain, t.step_too_high, t.off_ground, t.unreached, t.invalid);
+    if (vulkan()) {
+      std::printf("vulkan kernel: %.0f humanoids/s end to end, %.0f humanoids/s dispatch only\n",
+                  solved / t.solve_s, solved / (t.dispatch_ms * 1e-3));
+      if (cpu_frames > 0) {
+        const double timed = static_cast<double>(n) * cpu_frames;
+        std::printf(
+            "cpu reference: %.0f humanoids/s on 1 thread, %.0f humanoids/s on %u threads "
+            "(whole crowd, frames 0-%u)\n",
+            timed / t.cpu_one_s, timed / t.cpu_all_s, cores, cpu_frames - 1);
+      }
+      if (options.device.validation)
+        std::printf("validation: %u warnings or errors\n", context->validation_messages());
+    } else {
+      std::printf("cpu reference: %.0f humanoids/s on %u threads\n", solved / t.solve_s, cores);
+    }
+    std::printf("poses: FNV-1a %s over every pose of every frame\n", Hex(t.pose_hash).c_str());
+    if (pictures) {
+      std::printf("pictures: %zu in %s (scenes: %zu humanoid-frames, %zu mismatching the CPU)\n",
+                  pictures->files.size(), options.pictures_dir.c_str(), pictures->humanoid_frames,
+                  pictures->mismatches);
+      for (const std::string& file : pictures->files) std::printf("  %s\n", file.c_str());
+    }
+  }
+
+  std::string WriteStats(const std::string& path) const {
+    const double solved = static_cast<double>(walkers.size()) * scene.frames;
+    nlohmann::json j = {
+        {"scene", scene.name},
+        {"backend", vulkan() ? "vulkan" : "cpu"},
+        {"device", vulkan() ? context->device().name : std::string("cpu")},
+        {"humanoids", walkers.size()},
+        {"frames", scene.frames},
+        {"fps", scene.fps},
+        {"solve_seconds", t.solve_s},
+        {"humanoids_per_second", solved / t.solve_s},
+        {"checked_humanoid_frames", t.checked + t.full_checked},
+        {"mismatching_humanoid_frames", t.Mismatched()},
+        {"flags",
+         {{"off_terrain", t.off_terrain},
+          {"step_too_high", t.step_too_high},
+          {"foot_off_ground", t.off_ground},
+          {"foot_unreached", t.unreached},
+          {"invalid", t.invalid}}},
+        {"pose_fnv1a", Hex(t.pose_hash)},
+    };
+    return WriteWhole(path, [&j](const std::string& part) {
+      std::ofstream out(part);
+      out << j.dump(2) << "\n";
+      return out.flush() ? std::string() : "cannot write " + part;
+    });
+  }
+};
+
+// Creates the directory that will hold `path`, or says why it cannot.
+std::string MakeParent(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  return ec ? "cannot create the directory " + parent.string() + ": " + ec.message()
+            : std::string();
+}
+
+}  // namespace
+
+int RunScene(const Scene& scene, const RunOptions& o) {
+  const Rig& rig = scene.rig;
+  Run run{scene, o, nullptr, nullptr, MakeCrowd(scene.crowd), 0, {}};
+  PictureReport pictures;
+  if (scene.backend == Backend::kVulkan) {
+    vk::ContextDesc device = o.device;
+    if (device.device_name.empty()) device.device_name = scene.device;
+    Error error = vk::Context::Create(device, run.context);
+    if (!error)
+      error = vk::HumanoidSolver::Create(*run.context, rig, scene.terrain, {}, run.solver);
+    if (error) return Fail(error.message);
+    std::fprintf(stderr, "crowdik: humanoid kernel built for the rig in %.0f ms\n",
+                 run.solver->creation_ms());
+    // The pictures first, so that a bad directory fails early.
+    if (!o.pictures_dir.empty()) {
+      std::fprintf(stderr, "crowdik: the pictures first, into %s\n", o.pictures_dir.c_str());
+      if (std::string e = WriteCrowdPictures(*run.solver, o.pictures_dir, pictures); !e.empty())
+        return Fail(e);
+      if (Error e = run.solver->SetTerrain(scene.terrain)) return Fail(e.message);
+    }
+    run.cpu_frames = std::min(kCpuTimedFrames, scene.frames);
+  }
+  for (const std::string* file : {&scene.outputs.glb, &scene.outputs.bvh, &scene.outputs.stats})
+    if (!file->empty())
+      if (std::string e = MakeParent(run.Output(*file)); !e.empty()) return Fail(e);
+
+  const std::size_t n = run.walkers.size();
+  const std::size_t sample = run.vulkan() ? std::min<std::size_t>(scene.check, n) : 0;
+  const std::size_t timed = run.cpu_frames > 0 ? n : 0;
+  const Terrain& terrain = scene.terrain;
+  Sides sides{
+      {n, rig, terrain}, {sample, rig, terrain}, {timed, rig, terrain}, {timed, rig, terrain}};
+  CrowdFrame frame;
+
+  // The solved walk of the first glb_count humanoids (.glb) or of the first one (BVH), recorded
+  // frame after frame.
+  const SceneOutputs& out = scene.outputs;
+  const std::size_t recorded = std::min<std::size_t>(
+      std::max<std::size_t>(out.glb.empty() ? 0 : out.glb_count, out.bvh.empty() ? 0 : 1), n);
+  std::vector<float> scales(recorded);
+  for (std::size_t h = 0; h < recorded; ++h) scales[h] = run.walkers[h].scale;
+  CrowdRecording recording(rig, &terrain, scales, scene.fps);
+
+  std::fprintf(stderr, "crowdik: %zu humanoids, %u frames on the %s\n", n, scene.frames,
+               run.vulkan() ? "Vulkan kernel" : "CPU reference");
+  Progress progress("crowdik", scene.frames, n);
+  for (std::uint32_t f = 0; f < scene.frames; ++f) {
+    if (Error e = run.Frame(f, frame, sides)) return Fail(e.message);
+    if (recorded > 0)
+      if (Error e = recording.AddFrame(sides.main.poses)) return Fail(e.message);
+    progress.Frame(f + 1, run.vulkan() ? std::to_string(run.t.Mismatched()) + " mismatching so far"
+                                       : std::string("CPU"));
+  }
+  run.Report(sample, o.pictures_dir.empty() ? nullptr : &pictures);
+  if (!out.bvh.empty()) {
+    const std::string path = run.Output(out.bvh);
+    if (Error e = WriteHumanoidBvh(recording, 0, path)) return Fail(e.message);
+    std::printf("bvh: %s (humanoid 0, %u frames)\n", path.c_str(), scene.frames);
+  }
+  if (!out.glb.empty()) {
+    const std::string path = run.Output(out.glb);
+    if (Error e = WriteCrowdGlb(recording, path)) return Fail(e.message);
+    std::printf("glb: %s (%zu humanoids, %u frames)\n", path.c_str(), recorded, scene.frames);
+    if (out.viewer) {
+      if (std::string e = WriteViewerPage(path); !e.empty()) return Fail(e);
+      std::printf("viewer: the page beside it (.html, viewer.js)\n");
+    }
+  }
+  if (!out.stats.empty()) {
+    const std::string path = run.Output(out.stats);
+    if (std::string e = run.WriteStats(path); !e.empty()) return Fail(e);
+    std::printf("stats: %s\n", path.c_str());
+  }
+  if (!run.vulkan()) return 0;
+  const bool identical = run.t.Mismatched() == 0 && pictures.mismatches == 0;
+  if (!identical && !run.context->is_lavapipe())
+    std::printf("note: not lavapipe, where bit-identical results are not expected\n");
+  return identical || !run.context->is_lavapipe() ? 0 : 2;
+}
+
+}  // namespace crowdik
