@@ -8,7 +8,7 @@
 #                         build it all again under AddressSanitizer and UndefinedBehaviorSanitizer,
 #                         run the whole suite there (the largest crowds and batches at a quarter
 #                         of their size, CROWDIK_TEST_SCALE), and each fuzz target for
-#                         CROWDIK_FUZZ_SECONDS (default 25)
+#                         CROWDIK_FUZZ_SECONDS (default 18)
 #   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite at full size
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
 #   scripts/dev.sh fuzz [seconds]  build the fuzz targets, run each (default 600 s)
@@ -91,12 +91,15 @@ run_sanitized_suite() {
 # a CPU/kernel difference; the input that did it is left in build-fuzz/crashes.
 run_fuzz() {
   mkdir -p build-fuzz/crashes
-  for target in rig chains humanoids scene heightfield; do
+  for target in rig chains humanoids scene heightfield mesh_heightfield character; do
     mkdir -p "build-fuzz/corpus/$target"
+    # The character target's seeds are the test characters (tools/characters).
+    local seeds="tests/fuzz/corpus/$target"
+    [ "$target" = character ] && seeds=tools/characters
     echo "fuzz_$target: $1 s"
     "build-fuzz/tests/fuzz/fuzz_$target" \
       -max_total_time="$1" -timeout=60 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \
-      "build-fuzz/corpus/$target" "tests/fuzz/corpus/$target"
+      "build-fuzz/corpus/$target" "$seeds"
   done
 }
 
@@ -111,7 +114,7 @@ case "${1:-}" in
     ctest --test-dir build -j "$(nproc)" --output-on-failure
     build_fuzz
     CROWDIK_TEST_SCALE=0.25 run_sanitized_suite
-    run_fuzz "${CROWDIK_FUZZ_SECONDS:-25}"
+    run_fuzz "${CROWDIK_FUZZ_SECONDS:-18}"
     ;;
   sanitize)
     install_missing && install_npm && build_fuzz

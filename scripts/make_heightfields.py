@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Writes the PNG heightfields the repository holds: the shipped scene's ground
-(tools/scenes/hills.png), the corpus's heightfield files (tests/corpus/data/heightfield_*.png),
-good and bad, and the heightfield fuzz target's seeds (tests/fuzz/corpus/heightfield). Run from the repository root; the files are committed, so this only runs when
-they change. Python's zlib and struct are all it needs."""
+"""Writes the heightfields the repository holds: the shipped scene's ground
+(tools/scenes/hills.png), the corpus's heightfield files (tests/corpus/data/heightfield_*.png,
+good and bad, and heightfield_mesh.gltf, a ground of glTF meshes) and the heightfield fuzz
+target's seeds (tests/fuzz/corpus/heightfield). Run from the repository root; the files are
+committed, so this only runs when they change. Python's zlib, struct, base64 and json are all
+it needs. (heightfield_empty_idat.png is not written here: fuzz_heightfield found it.)"""
 import math
 import struct
 import zlib
@@ -55,3 +57,45 @@ seeds = "tests/fuzz/corpus/heightfield/"
 write(seeds + "3x2.png", gray16(3, 2, lambda x, z: [[0, 21845, 43690], [65535, 0, 32768]][z][x]))
 write(seeds + "gradient_16x9.png", gray16(16, 9, lambda x, z: x * 4000 + z * 500))
 write(seeds + "gray8_4x4.png", png(4, 4, 8, 0, [bytes([x * 60 for x in range(4)])] * 4))
+
+
+def mesh_gltf():
+    """A ground as glTF meshes (tests/corpus/data/heightfield_mesh.gltf): a 4 m x 2 m quad at
+    y = 0, and a box's top, a 0.5 m square at y = 0.25 with one wall, under a node that moves it
+    by (1, 0, 0.5) and scales it by 2: its top covers x 1-2, z 0.5-1.5 at y = 0.5."""
+    import base64
+    import json
+    ground = [(0, 0, 0), (4, 0, 0), (4, 0, 2), (0, 0, 2)]
+    box = [(0, 0.25, 0), (0.5, 0.25, 0), (0.5, 0.25, 0.5), (0, 0.25, 0.5), (0, 0, 0), (0.5, 0, 0)]
+    quad = [0, 2, 1, 0, 3, 2]
+    box_index = quad + [4, 0, 1, 4, 1, 5]  # the top, then the wall at z = 0 (seen edge-on)
+    data = b""
+    views, accessors = [], []
+    for points, index in ((ground, quad), (box, box_index)):
+        for kind, blob, count, extra in (
+                ("VEC3", b"".join(struct.pack("<3f", *p) for p in points), len(points),
+                 {"min": [min(p[k] for p in points) for k in range(3)],
+                  "max": [max(p[k] for p in points) for k in range(3)]}),
+                ("SCALAR", b"".join(struct.pack("<H", i) for i in index), len(index), {})):
+            while len(data) % 4:
+                data += b"\0"
+            views.append({"buffer": 0, "byteOffset": len(data), "byteLength": len(blob),
+                          "target": 34962 if kind == "VEC3" else 34963})
+            accessors.append(dict({"bufferView": len(views) - 1, "count": count, "type": kind,
+                                   "componentType": 5126 if kind == "VEC3" else 5123}, **extra))
+            data += blob
+    doc = {
+        "asset": {"version": "2.0", "generator": "scripts/make_heightfields.py"},
+        "scene": 0, "scenes": [{"nodes": [0, 1]}],
+        "nodes": [{"name": "ground", "mesh": 0},
+                  {"name": "box", "mesh": 1, "translation": [1, 0, 0.5], "scale": [2, 2, 2]}],
+        "meshes": [{"name": "ground", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]},
+                   {"name": "box", "primitives": [{"attributes": {"POSITION": 2}, "indices": 3}]}],
+        "accessors": accessors, "bufferViews": views,
+        "buffers": [{"byteLength": len(data),
+                     "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}],
+    }
+    return (json.dumps(doc, indent=1) + "\n").encode()
+
+
+write(data + "heightfield_mesh.gltf", mesh_gltf())

@@ -36,9 +36,10 @@ add_executable(host_tests
   host/humanoid_vk_invalid_input_test.cpp
   host/humanoid_vk_motion_test.cpp
   host/humanoid_vk_support.cpp)
-target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_vk_test_main crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support
-  crowdik_fp crowdik_warnings)
-target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs")
+target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_vk_test_main crowdik::cpu crowdik::vk crowdik::motion
+  crowdik::import crowdik_test_support crowdik_fp crowdik_warnings)
+target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs"
+  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
 add_test(NAME equivalence COMMAND host_tests ${skip_without_vulkan} "[equivalence]")
 add_test(NAME vk_validation COMMAND host_tests ${skip_without_vulkan} "[validation]")
 add_test(NAME vk_errors COMMAND host_tests ${skip_without_vulkan} "[errors]")
@@ -48,10 +49,13 @@ add_test(NAME humanoid_equivalence COMMAND host_tests ${skip_without_vulkan}
          "[humanoid-equivalence]~[rig-shapes]")
 add_test(NAME humanoid_rig_shapes COMMAND host_tests ${skip_without_vulkan} "[rig-shapes]")
 add_test(NAME humanoid_motion COMMAND host_tests ${skip_without_vulkan} "[motion]")
+# The glTF test characters (tools/characters) walked by both solvers.
+add_test(NAME humanoid_characters COMMAND host_tests ${skip_without_vulkan} "[characters]")
 set_tests_properties(equivalence vk_validation vk_errors humanoid_equivalence humanoid_rig_shapes
-  humanoid_motion PROPERTIES SKIP_RETURN_CODE 77)
+  humanoid_motion humanoid_characters PROPERTIES SKIP_RETURN_CODE 77)
 # The longest first (ctest starts tests of a higher cost first).
-set_tests_properties(humanoid_equivalence humanoid_rig_shapes humanoid_motion PROPERTIES COST 100)
+set_tests_properties(humanoid_equivalence humanoid_rig_shapes humanoid_motion humanoid_characters
+  PROPERTIES COST 100)
 # Without a Vulkan driver (the loader pointed at none) the kernels' tests say "skipped".
 add_test(NAME skip_without_vulkan COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:host_tests>
          -P ${CMAKE_CURRENT_SOURCE_DIR}/skip_without_vulkan.cmake)
@@ -68,13 +72,17 @@ add_test(NAME export_gltf COMMAND export_tests "[gltf]")
 add_test(NAME export_bvh COMMAND export_tests "[bvh]")
 
 # The user's own inputs in (crowdik::import): scene files and PNG heightfields.
-add_executable(import_tests import/scene_test.cpp import/heightfield_png_test.cpp)
-target_link_libraries(import_tests PRIVATE crowdik_test_main crowdik::import crowdik_warnings)
+add_executable(import_tests import/scene_test.cpp import/heightfield_png_test.cpp
+  import/gltf_character_test.cpp)
+target_link_libraries(import_tests PRIVATE crowdik_test_main crowdik::import TinyGLTF::TinyGLTF
+  crowdik_warnings)
 target_compile_definitions(import_tests PRIVATE
   CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/corpus/data"
-  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/tools/scenes")
+  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/tools/scenes"
+  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
 add_test(NAME import_scene COMMAND import_tests "[scene]")
 add_test(NAME import_heightfield COMMAND import_tests "[heightfield]")
+add_test(NAME import_character COMMAND import_tests "[character]")
 
 # The kernels' GLSL and the CPU reference's C++ define the same helper and stage names.
 add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}

@@ -37,3 +37,13 @@ if(CROWDIK_BUILD_TESTS)
            ${sanitized})
   set_tests_properties(cli_out_of_memory PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# The test characters of tools/characters/ (committed; characters_up_to_date checks that this
+# program writes them unchanged). Never installed.
+find_package(TinyGLTF REQUIRED)
+add_executable(crowdik_make_characters characters/make_characters.cpp)
+target_link_libraries(crowdik_make_characters PRIVATE TinyGLTF::TinyGLTF glm::glm crowdik_fp crowdik_warnings)
+if(CROWDIK_BUILD_TESTS)
+  add_test(NAME characters_up_to_date COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/characters_up_to_date.sh
+           $<TARGET_FILE:crowdik_make_characters> ${CMAKE_CURRENT_BINARY_DIR}/characters ${PROJECT_SOURCE_DIR})
+endif()

@@ -23,7 +23,8 @@ target_link_libraries(corpus_tests PRIVATE crowdik_vk_test_main crowdik::cpu cro
 target_compile_definitions(corpus_tests PRIVATE
   CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs"
   CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/tools/scenes")
+  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/tools/scenes"
+  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
 # The command-line rows run the crowdik binary, where it is built.
 if(TARGET crowdik)
   target_sources(corpus_tests PRIVATE corpus_cli_test.cpp)

@@ -121,9 +121,9 @@ inline void CheckRefusal(const Expected& expected, const Error& error, const cha
 }
 
 // The categories of the summary table, in its order.
-inline constexpr const char* kCategories[] = {"chains",       "limits",    "rig_json", "rig_api",
-                                              "terrains",     "humanoids", "walkers",  "scenes",
-                                              "heightfields", "cli"};
+inline constexpr const char* kCategories[] = {"chains",       "limits",     "rig_json", "rig_api",
+                                              "terrains",     "humanoids",  "walkers",  "scenes",
+                                              "heightfields", "characters", "cli"};
 
 // One row as the summary counts it.
 struct RowInfo {

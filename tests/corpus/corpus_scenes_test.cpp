@@ -1,11 +1,16 @@
 // Corpus rows of the user's own inputs (crowdik::import): scene files (LoadScene, the files they
-// name read from tests/corpus/data/) and PNG heightfields (LoadPngHeightfield on the files of
-// tests/corpus/data/, written by scripts/make_heightfields.py). Each bad input must be refused
+// name read from tests/corpus/data/), PNG heightfields (LoadPngHeightfield on the files of
+// tests/corpus/data/, written by scripts/make_heightfields.py) and glTF characters
+// (LoadGltfCharacter on the test characters of tools/characters/, their file or role map
+// edited). Each bad input must be refused
 // with one sentence naming it, and the scene or terrain left as it was; the good ones load.
 #include "corpus.h"
 
+#include <crowdik/character.h>
 #include <crowdik/heightfield.h>
 #include <crowdik/scene.h>
+
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <functional>
@@ -79,13 +84,20 @@ std::vector<SceneRow> SceneRows() {
       {"scene.duplicate_key", Course(R"("fps": 30, "fps": 60)"),
        Refused("key 'fps' appears twice in one object")},
       {"scene.terrain.unknown_type", R"({"terrain": {"type": "moon"}})",
-       Refused("terrain type must be course, plane, stairs, slope or png, not 'moon'")},
+       Refused("terrain type must be course, plane, stairs, slope, png or gltf, not 'moon'")},
       {"scene.terrain.key_of_another_type", R"({"terrain": {"type": "course", "angle": 5}})",
        Refused("terrain 'course' has an unknown key 'angle'")},
       {"scene.terrain.plane_too_many_cells",
        R"({"terrain": {"type": "plane", "length": 1000, "cell": 0.01}})",
        Refused("terrain 'plane': length and depth may be at most 4096 cells")},
       {"scene.terrain.png_missing_file", Png("no_such_heightfield.png"), missing},
+      {"scene.terrain.gltf_mesh",
+       R"({"terrain": {"type": "gltf", "file": "heightfield_mesh.gltf", "cell": 0.1}})", Solved()},
+      {"scene.terrain.gltf_not_gltf",
+       R"({"terrain": {"type": "gltf", "file": "heightfield_3x2.png"}})",
+       Refused("terrain 'gltf' file heightfield_3x2.png: glTF file: ")},
+      {"scene.terrain.gltf_missing_file",
+       R"({"terrain": {"type": "gltf", "file": "no_such_ground.glb"}})", missing},
       {"scene.terrain.png_directory", Png("."), missing},
       {"scene.terrain.png_8_bit", Png("heightfield_gray8.png"),
        Refused("file heightfield_gray8.png: heightfield PNG must be 16-bit grayscale; this one "
@@ -155,6 +167,71 @@ std::string CheckHeightfield(const HeightfieldRow& row) {
   return report;
 }
 
+struct MeshRow {
+  std::string name;
+  std::function<std::string()> gltf;
+  float cell;
+  Expected expected;
+};
+
+std::function<std::string()> Mesh(std::function<void(nlohmann::json&)> edit = {}) {
+  return [edit] {
+    std::string bytes;
+    if (Error error = ReadFile(kData / "heightfield_mesh.gltf", 1 << 20, bytes)) return bytes;
+    nlohmann::json doc = nlohmann::json::parse(bytes);
+    if (edit) edit(doc);
+    return doc.dump();
+  };
+}
+
+std::string CheckMesh(const MeshRow& row) {
+  const std::string bytes = row.gltf();
+  Terrain terrain;
+  terrain.cell = 0.125f;
+  const Error error =
+      LoadGltfHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
+                          kData, row.cell, glm::vec3(0.0f), terrain);
+  std::string report = CheckError(row.expected, error, "LoadGltfHeightfield");
+  if (error && terrain.cell != 0.125f) report += "the refused load changed the terrain\n";
+  return report;
+}
+
+std::vector<MeshRow> MeshRows() {
+  using nlohmann::json;
+  return {
+      {"heightfield.mesh.steps", Mesh(), 0.1f, Solved()},
+      {"heightfield.mesh.not_gltf", [] { return std::string("solid ground\n"); }, 0.1f,
+       Refused("glTF file: ")},
+      {"heightfield.mesh.no_meshes", Mesh([](json& d) {
+         for (json& n : d["nodes"]) n.erase("mesh");
+       }),
+       0.1f, Refused("glTF file has no triangles to make ground of")},
+      {"heightfield.mesh.points_only", Mesh([](json& d) {
+         for (json& m : d["meshes"]) m["primitives"][0]["mode"] = 0;
+       }),
+       0.1f, Refused("glTF file has no triangles to make ground of")},
+      {"heightfield.mesh.index_past_vertices",
+       Mesh([](json& d) { d["accessors"][1]["componentType"] = 5125; }), 0.1f,
+       Refused("mesh 'ground' indices: accessor 1 reads past its buffer view or buffer")},
+      {"heightfield.mesh.accessor_past_view",
+       Mesh([](json& d) { d["accessors"][0]["count"] = 40; }), 0.1f,
+       Refused("mesh 'ground' POSITION: accessor 0 reads past its buffer view or buffer")},
+      {"heightfield.mesh.position_not_float",
+       Mesh([](json& d) { d["accessors"][0]["componentType"] = 5123; }), 0.1f,
+       Refused("mesh 'ground' POSITION must be an accessor of float VEC3")},
+      {"heightfield.mesh.node_mesh_missing", Mesh([](json& d) { d["nodes"][1]["mesh"] = 9; }), 0.1f,
+       Refused("glTF node 'box' names a mesh that does not exist")},
+      {"heightfield.mesh.far_vertex", Mesh([](json& d) {
+         d["nodes"][1]["translation"] = {2e6, 0, 0};
+       }),
+       0.1f, Refused("mesh 'box' has a vertex beyond 1e6 m or not finite")},
+      {"heightfield.mesh.too_many_samples", Mesh(), 0.0005f,
+       Refused("samples a side; use a larger cell")},
+      {"heightfield.mesh.cell_zero", Mesh(), 0.0f,
+       Refused("mesh heightfield cell must be in (0, 100] m")},
+  };
+}
+
 std::vector<HeightfieldRow> HeightfieldRows() {
   return {
       {"heightfield.png.3x2", "heightfield_3x2.png", Solved()},
@@ -171,6 +248,175 @@ std::vector<HeightfieldRow> HeightfieldRows() {
       {"heightfield.png.not_png", "heightfield_not_png.png",
        Refused("heightfield PNG is not a PNG image")},
       {"heightfield.png.empty", "empty.json", Refused("heightfield PNG is not a PNG image")},
+      // Found by fuzz_heightfield: a first IDAT chunk of length 0, where stb_image calls
+      // memcpy(NULL, p, 0) (tools/import/CMakeLists.txt); the rest is not a valid image.
+      {"heightfield.png.empty_idat", "heightfield_empty_idat.png",
+       Refused("heightfield PNG cannot be decoded")},
+  };
+}
+
+// ---- Characters: tools/characters/tall.gltf and its role map, edited ----
+
+const std::filesystem::path kCharacters = CROWDIK_CHARACTER_DIR;
+using nlohmann::json;
+using JsonEdit = std::function<void(json&)>;
+
+std::string Bytes(const std::filesystem::path& path) {
+  std::string bytes;
+  if (Error error = ReadFile(path, kMaxGltfBytes, bytes)) return error.message;
+  return bytes;
+}
+
+struct CharacterRow {
+  std::string name;
+  std::function<std::string()> gltf;   // the file's bytes
+  std::function<std::string()> roles;  // the role map's text
+  Expected expected;
+};
+
+std::function<std::string()> TallFile(JsonEdit edit = {}) {
+  return [edit] {
+    json doc = json::parse(Bytes(kCharacters / "tall.gltf"));
+    if (edit) edit(doc);
+    return doc.dump();
+  };
+}
+std::function<std::string()> TallRoles(JsonEdit edit = {}) {
+  return [edit] {
+    json doc = json::parse(Bytes(kCharacters / "tall.roles.json"));
+    if (edit) edit(doc);
+    return doc.dump();
+  };
+}
+std::function<std::string()> Text(std::string text) {
+  return [text] { return text; };
+}
+// The stocky character as a .glb, cut to `bytes` bytes (all of it when 0).
+std::function<std::string()> StockyGlb(std::size_t bytes) {
+  return [bytes] {
+    const std::string gltf = Bytes(kCharacters / "stocky.gltf");
+    json doc = json::parse(gltf);
+    // The data URI's bytes as the binary chunk: a .glb of the same model.
+    const std::string uri = doc["buffers"][0]["uri"];
+    const std::string base64 = uri.substr(uri.find(',') + 1);
+    std::string bin;
+    static const std::string kAlphabet =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::uint32_t acc = 0;
+    int bits = 0;
+    for (const char ch : base64) {
+      const std::size_t v = kAlphabet.find(ch);
+      if (v == std::string::npos) continue;
+      acc = (acc << 6) | static_cast<std::uint32_t>(v);
+      bits += 6;
+      if (bits >= 8) {
+        bits -= 8;
+        bin.push_back(static_cast<char>((acc >> bits) & 0xff));
+      }
+    }
+    doc["buffers"][0].erase("uri");
+    std::string text = doc.dump();
+    while (text.size() % 4) text.push_back(' ');
+    while (bin.size() % 4) bin.push_back('\0');
+    std::string glb;
+    const auto u32 = [&glb](std::uint32_t v) {
+      for (int k = 0; k < 4; ++k) glb.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
+    };
+    glb += "glTF";
+    u32(2);
+    u32(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+    u32(static_cast<std::uint32_t>(text.size()));
+    glb += "JSON" + text;
+    u32(static_cast<std::uint32_t>(bin.size()));
+    glb += std::string("BIN\0", 4) + bin;
+    return bytes == 0 ? glb : glb.substr(0, bytes);
+  };
+}
+std::function<std::string()> StockyRoles() {
+  return [] { return Bytes(kCharacters / "stocky.roles.json"); };
+}
+
+std::string CheckCharacter(const CharacterRow& row) {
+  const std::string file = row.gltf(), roles = row.roles();
+  Character character;
+  character.nodes = {-7};
+  const Error error =
+      LoadGltfCharacter({reinterpret_cast<const std::uint8_t*>(file.data()), file.size()},
+                        kCharacters, roles, character);
+  std::string report = CheckError(row.expected, error, "LoadGltfCharacter");
+  if (error && character.nodes != std::vector<int>{-7})
+    report += "the refused load changed the character\n";
+  if (!error && ValidateRig(character.rig)) report += "the character's rig does not validate\n";
+  return report;
+}
+
+// The index of the tall character's node named `name`.
+json& Node(json& doc, const std::string& name) {
+  for (json& n : doc["nodes"])
+    if (n.value("name", "") == name) return n;
+  return doc["nodes"][0];
+}
+
+std::vector<CharacterRow> CharacterRows() {
+  return {
+      {"character.tall", TallFile(), TallRoles(), Solved()},
+      {"character.stocky_glb", StockyGlb(0), StockyRoles(), Solved()},
+      {"character.glb_truncated", StockyGlb(1000), StockyRoles(), Refused("glTF file: ")},
+      {"character.glb_header_only", StockyGlb(12), StockyRoles(), Refused("glTF file: ")},
+      {"character.not_gltf", Text("not a glTF file"), TallRoles(), Refused("glTF file: ")},
+      {"character.empty_file", Text(""), TallRoles(), Refused("glTF file: ")},
+      {"character.no_skin", TallFile([](json& d) {
+         d.erase("skins");
+         for (json& n : d["nodes"]) n.erase("skin");
+       }),
+       TallRoles(), Refused("glTF file has no skin: a character needs a skinned skeleton")},
+      {"character.node_scaled_unevenly", TallFile([](json& d) {
+         Node(d, "LeftLeg")["scale"] = {1.0, 1.2, 1.0};
+       }),
+       TallRoles(),
+       Refused("glTF joint 'LeftLeg' is scaled unevenly, sheared or mirrored at rest")},
+      {"character.node_mirrored", TallFile([](json& d) {
+         Node(d, "Spine")["scale"] = {-1.0, 1.0, 1.0};
+       }),
+       TallRoles(), Refused("glTF joint 'Spine' is scaled unevenly, sheared or mirrored at rest")},
+      {"character.two_joints_one_name",
+       TallFile([](json& d) { Node(d, "RightFoot")["name"] = "LeftFoot"; }), TallRoles(),
+       Refused("glTF skin 0 has two joints named 'LeftFoot'")},
+      {"character.node_two_parents",
+       TallFile([](json& d) { Node(d, "Spine")["children"].push_back(14); }), TallRoles(),
+       Refused("has two parents")},
+      {"character.roles.misspelt_key", TallFile(), TallRoles([](json& r) { r["frowrad"] = "+z"; }),
+       Refused("a role map has an unknown key 'frowrad' (did you mean 'forward'?)")},
+      {"character.roles.not_json", TallFile(), Text("{\"root\": "),
+       Refused("role map JSON: [json.exception.parse_error")},
+      {"character.roles.no_root", TallFile(), TallRoles([](json& r) { r.erase("root"); }),
+       Refused("a role map has no 'root'")},
+      {"character.roles.root_missing", TallFile(), TallRoles([](json& r) { r["root"] = "Pelvis"; }),
+       Refused("role map root 'Pelvis' is not a joint of the file's skin 0")},
+      {"character.roles.chain_joint_missing", TallFile(),
+       TallRoles([](json& r) { r["chains"][0]["joints"][1] = "LeftKnee"; }),
+       Refused("role map: chain 'leg_l' names joint 'LeftKnee', which is not a joint")},
+      {"character.roles.no_legs_limit_on_missing_joint", TallFile(), TallRoles([](json& r) {
+         r["chains"][0]["limits"]["LeftKnee"] = r["chains"][0]["limits"]["LeftLeg"];
+       }),
+       Refused("chain 'leg_l' limits joint 'LeftKnee', which is not in the chain")},
+      {"character.roles.leg_without_heel", TallFile(),
+       TallRoles([](json& r) { r["chains"][1].erase("heel"); }),
+       Refused("role map: chain 'leg_r' has no 'heel'")},
+      {"character.roles.forward_up", TallFile(), TallRoles([](json& r) { r["forward"] = "+y"; }),
+       Refused("role map forward must be +z, -z, +x or -x, not '+y'")},
+      {"character.roles.skin_past_end", TallFile(), TallRoles([](json& r) { r["skin"] = 1; }),
+       Refused("role map skin 1 is not one of the file's 1 skins")},
+      {"character.roles.leave_out_missing", TallFile(),
+       TallRoles([](json& r) { r["leave_out"] = {"LeftPinky"}; }),
+       Refused("role map leave_out joint 'LeftPinky' is not a joint of the file's skin 0")},
+      // Leaving out the head: the spine chain then names a joint the rig does not have.
+      {"character.roles.leave_out_in_chain", TallFile(),
+       TallRoles([](json& r) { r["leave_out"] = {"Head"}; }),
+       Refused("chain 'spine' names joint 'Head', which is not a joint")},
+      {"character.roles.root_below_chain", TallFile(),
+       TallRoles([](json& r) { r["root"] = "Spine"; }),
+       Refused("chain 'leg_l' names joint 'LeftUpLeg', which is not a joint")},
   };
 }
 
@@ -186,6 +432,9 @@ bool Register(const std::vector<Row>& rows, const char* category,
 [[maybe_unused]] const bool kScenes = Register(SceneRows(), "scenes", &CheckScene);
 [[maybe_unused]] const bool kHeightfields =
     Register(HeightfieldRows(), "heightfields", &CheckHeightfield);
+[[maybe_unused]] const bool kMeshes = Register(MeshRows(), "heightfields", &CheckMesh);
+[[maybe_unused]] const bool kCharacterRows =
+    Register(CharacterRows(), "characters", &CheckCharacter);
 
 }  // namespace
 

@@ -2,9 +2,13 @@
 // measured from the inputs and the output poses alone (GLM, crowdik::TerrainHeight for the ground).
 #include "humanoid_vk_support.h"
 
+#include <crowdik/character.h>
+#include <crowdik/compare.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <glm/geometric.hpp>
 #include <numbers>
@@ -271,20 +275,20 @@ void RequireMotion(const Motion& m, double max_move) {
   CHECK(m.pelvis_mismatches == 0);
 }
 
-// A 10 s walk at 60 fps of 64 walkers at min_speed..max_speed (m/s at scale 1; scales are
-// 0.85-1.15) over `t`, solved by both solvers, with the motion measured on each.
+// A 10 s walk at 60 fps of `count` walkers at min_speed..max_speed (m/s at scale 1; scales are
+// 0.85-1.15) over `t`, solved by both solvers, with the motion measured on each and the two
+// compared bit for bit.
 struct Walk {
   Motion cpu, gpu;
-  std::size_t flagged = 0;
+  std::size_t flagged = 0, mismatched = 0;
   float furthest = 0.0f;
 };
 
-// On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk.
-Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
-  vk::HumanoidSolver& solver = SharedDefaultSolver(t);
-  Rig rig = DefaultHumanoidRig();
+// `solver` built for `rig` (and set to `t`).
+Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, float min_speed,
+              float max_speed, std::uint32_t count = 64) {
   CrowdDesc crowd;
-  crowd.count = 64;
+  crowd.count = count;
   crowd.seed = 2026;
   crowd.area_min = {0.5f, -1.0f};
   crowd.area_max = {1.5f, 1.0f};
@@ -307,6 +311,7 @@ Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
     Measure(rig, t, a, gpu, gpu_previous, frame > 0, gpu.states, static_cast<std::size_t>(frame),
             walk.gpu);
     for (const HumanoidStatus& s : cpu.statuses) walk.flagged += s.flags != 0;
+    walk.mismatched += HumanoidsDiffering(rig, cpu.View(), gpu.View(), walkers.size());
     for (const Humanoid& h : a.humanoids)
       walk.furthest = std::max(walk.furthest, h.root_position_ws.x);
     cpu_previous = cpu.poses;
@@ -315,16 +320,23 @@ Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
     gpu.FeedBack();
   }
   std::printf(
-      "motion: %zu walkers at %.2f-%.2f m/s, furthest root x %.2f m, %zu flagged humanoid frames\n",
+      "motion: %zu walkers at %.2f-%.2f m/s, furthest root x %.2f m, %zu flagged humanoid frames, "
+      "%zu humanoid-frames differing between the solvers\n",
       walkers.size(), static_cast<double>(min_speed), static_cast<double>(max_speed),
-      static_cast<double>(walk.furthest), walk.flagged);
+      static_cast<double>(walk.furthest), walk.flagged, walk.mismatched);
   ReportMotion("CPU reference", rig, walk.cpu);
   ReportMotion(SharedHumanoidContext().device().name.c_str(), rig, walk.gpu);
   return walk;
 }
 
-// The criteria on both solvers' figures of a walk.
+// On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk.
+Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
+  return WalkOver(DefaultHumanoidRig(), SharedDefaultSolver(t), t, min_speed, max_speed);
+}
+
+// The criteria on both solvers' figures of a walk, and their outputs the same bits on lavapipe.
 void RequireMotion(const Walk& walk, double max_move) {
+  if (SharedHumanoidContext().is_lavapipe()) CHECK(walk.mismatched == 0);
   {
     INFO("CPU reference");
     RequireMotion(walk.cpu, max_move);
@@ -457,4 +469,37 @@ TEST_CASE(
   const Walk walk = WalkOver(RoughScene(height), 0.5f, 0.8f);
   CHECK(walk.flagged > 0);
   RequireImpossibleGround(walk);
+}
+
+TEST_CASE(
+    "The test characters (glTF, their own proportions and joint frames) on stairs and a slope: "
+    "feet, soles, knees, bones, smoothness, pelvis, both solvers bit for bit",
+    "[characters]") {
+  const std::string name = GENERATE("tall", "stocky");
+  INFO(name);
+  Character character;
+  const std::filesystem::path dir = CROWDIK_CHARACTER_DIR;
+  const Error read =
+      ReadGltfCharacter(dir / (name + ".gltf"), dir / (name + ".roles.json"), character);
+  INFO(read.message);
+  REQUIRE_FALSE(read);
+  const Rig& rig = character.rig;
+  // The stocky one's steps are scaled to its legs (0.7 of the default rig's).
+  const float k = name == "stocky" ? 0.7f : 1.0f;
+  const Terrain stairs = StairsTerrain(14.0f, 4.0f, 0.01f, 3.0f, 10, 0.15f * k, 0.3f);
+  const Terrain slope = SlopeTerrain(12.0f, 4.0f, 0.01f, 3.0f, 10.0f);
+  std::unique_ptr<vk::HumanoidSolver> solver;
+  const Error created =
+      vk::HumanoidSolver::Create(SharedHumanoidContext(), rig, stairs, {}, solver);
+  INFO(created.message);
+  REQUIRE(solver);
+  const auto walkers = static_cast<std::uint32_t>(test::Scaled(64));
+  for (const Terrain* t : {&stairs, &slope}) {
+    std::printf("character %s on the %s\n", name.c_str(), t == &stairs ? "stairs" : "slope");
+    REQUIRE_FALSE(solver->SetTerrain(*t));
+    const Walk walk = WalkOver(rig, *solver, *t, 0.5f * k, 0.62f * k, walkers);
+    CHECK(walk.furthest > 5.0f);  // onto the stairs or the slope
+    CHECK(walk.flagged <= 2);
+    RequireMotion(walk, 0.05);
+  }
 }

@@ -47,6 +47,31 @@ TEST_CASE("A 16-bit PNG becomes the heightfield of its samples, row 0 at the -z 
   CHECK(TerrainHeight(terrain, 10.0f, 20.0f, outside) == Approx(-1.0f).margin(1e-6));
 }
 
+TEST_CASE("glTF meshes become the heightfield of their top surface", "[heightfield]") {
+  // heightfield_mesh.gltf: a 4 m x 2 m ground at y = 0 and, under a node that moves it by (1, 0,
+  // 0.5) and scales it by 2, a box top at y = 0.5 over x 1-2, z 0.5-1.5, with an edge-on wall.
+  const std::string gltf = DataFile("heightfield_mesh.gltf");
+  Terrain terrain;
+  const Error error =
+      LoadGltfHeightfield({reinterpret_cast<const std::uint8_t*>(gltf.data()), gltf.size()},
+                          CROWDIK_CORPUS_DATA, 0.1f, glm::vec3(0.0f, 0.25f, 0.0f), terrain);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  CHECK(terrain.samples_x == 41);
+  CHECK(terrain.samples_z == 21);
+  CHECK(terrain.cell == 0.1f);
+  CHECK(terrain.origin_ws == glm::vec3(0.0f, 0.25f, 0.0f));
+  bool outside = true;
+  const auto height = [&](float x, float z) { return TerrainHeight(terrain, x, z, outside); };
+  CHECK(height(0.5f, 0.5f) == Approx(0.25f).margin(1e-6));  // the ground, raised by the origin
+  CHECK(height(3.0f, 1.8f) == Approx(0.25f).margin(1e-6));
+  CHECK(height(1.5f, 1.0f) == Approx(0.75f).margin(1e-6));  // the box top above the ground
+  CHECK(height(1.0f, 0.5f) == Approx(0.75f).margin(1e-6));  // its corner sample, on its edges
+  CHECK(height(2.0f, 1.5f) == Approx(0.75f).margin(1e-6));
+  CHECK(height(2.1f, 1.0f) == Approx(0.25f).margin(1e-6));
+  CHECK_FALSE(outside);
+}
+
 TEST_CASE("The shipped scene's heightfield loads at its size", "[heightfield]") {
   Scene scene;
   const Error error = ReadScene(std::filesystem::path(CROWDIK_SCENE_DIR) / "hills.json", scene);

@@ -6,9 +6,8 @@
 #include <crowdik/character.h>
 #include <crowdik/scene.h>
 
+#include "gltf_model.h"
 #include "json_reader.h"
-
-#include <tiny_gltf.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -22,69 +21,7 @@ namespace crowdik {
 namespace {
 
 using namespace json_reader;
-
-// Images are never decoded: a character's textures play no part in its rig.
-bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-               const unsigned char*, int, void*) {
-  return true;
-}
-
-std::string NodeName(const tinygltf::Model& m, std::size_t node) {
-  const std::string& name = m.nodes[node].name;
-  return name.empty() ? "node " + std::to_string(node) : name;
-}
-
-// A node's local transform: its matrix, or T * R * S.
-glm::dmat4 LocalMatrix(const tinygltf::Node& n) {
-  if (n.matrix.size() == 16) {
-    glm::dmat4 m;
-    for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) m[c][r] = n.matrix[static_cast<std::size_t>(c * 4 + r)];
-    return m;
-  }
-  glm::dmat4 m(1.0);
-  if (n.translation.size() == 3)
-    m = glm::translate(m, glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
-  if (n.rotation.size() == 4)
-    m *= glm::mat4_cast(
-        glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2])));
-  if (n.scale.size() == 3) m = glm::scale(m, glm::dvec3(n.scale[0], n.scale[1], n.scale[2]));
-  return m;
-}
-
-// Every node's world matrix, from its parents (a node is the child of at most one, and no node
-// its own ancestor: refused otherwise, as glTF requires).
-std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>& parent) {
-  const std::size_t n = m.nodes.size();
-  parent.assign(n, -1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (const int c : m.nodes[i].children) {
-      if (c < 0 || static_cast<std::size_t>(c) >= n)
-        throw JsonError("glTF node '" + NodeName(m, i) + "' has a child that does not exist");
-      if (parent[static_cast<std::size_t>(c)] >= 0)
-        throw JsonError("glTF node '" + NodeName(m, static_cast<std::size_t>(c)) +
-                        "' has two parents");
-      parent[static_cast<std::size_t>(c)] = static_cast<int>(i);
-    }
-  std::vector<glm::dmat4> world(n);
-  std::vector<char> done(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<std::size_t> path;  // i and its ancestors not yet done, nearest first
-    for (int k = static_cast<int>(i); k >= 0 && !done[static_cast<std::size_t>(k)];
-         k = parent[static_cast<std::size_t>(k)]) {
-      if (path.size() > n)
-        throw JsonError("glTF node '" + NodeName(m, i) + "' is its own ancestor");
-      path.push_back(static_cast<std::size_t>(k));
-    }
-    for (auto k = path.rbegin(); k != path.rend(); ++k) {
-      const int p = parent[*k];
-      const glm::dmat4 local = LocalMatrix(m.nodes[*k]);
-      world[*k] = p < 0 ? local : world[static_cast<std::size_t>(p)] * local;
-      done[*k] = 1;
-    }
-  }
-  return world;
-}
+using gltf::NodeName;
 
 // The rotation about +y that turns the file's `forward` axis onto +z.
 glm::dquat ToCrowdik(const std::string& forward) {
@@ -114,29 +51,6 @@ glm::dquat JointFrame(const glm::dmat4& world, const std::string& name) {
   return glm::normalize(glm::quat_cast(r / s));
 }
 
-tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesystem::path& base) {
-  if (file.size() > kMaxGltfBytes)
-    throw JsonError("a glTF file may have at most 256 MiB, this one has " +
-                    std::to_string(file.size()) + " bytes");
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(&SkipImage, nullptr);
-  tinygltf::Model model;
-  std::string err, warn;
-  const bool binary =
-      file.size() >= 4 && file[0] == 'g' && file[1] == 'l' && file[2] == 'T' && file[3] == 'F';
-  const std::string dir = base.string();
-  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(),
-                                                       static_cast<unsigned int>(file.size()), dir)
-                         : loader.LoadASCIIFromString(&model, &err, &warn,
-                                                      reinterpret_cast<const char*>(file.data()),
-                                                      static_cast<unsigned int>(file.size()), dir);
-  if (!ok) {
-    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw JsonError(std::string("glTF file: ") + (err.empty() ? "cannot be read" : err));
-  }
-  return model;
-}
-
 }  // namespace
 
 Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesystem::path& base,
@@ -146,7 +60,7 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
     Keys(roles, "a role map",
          {"comment", "name", "forward", "skin", "root", "leave_out", "sub_base", "grounding",
           "chains"});
-    const tinygltf::Model m = ReadModel(file, base);
+    const tinygltf::Model m = gltf::ReadModel(file, base);
     if (m.skins.empty())
       throw JsonError("glTF file has no skin: a character needs a skinned skeleton");
     const std::uint32_t skin_index =
@@ -156,7 +70,7 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
                       std::to_string(m.skins.size()) + " skins");
     const tinygltf::Skin& skin = m.skins[skin_index];
     std::vector<int> parent;
-    const std::vector<glm::dmat4> world = WorldMatrices(m, parent);
+    const std::vector<glm::dmat4> world = gltf::WorldMatrices(m, parent);
 
     // The skin's joints by name (each name once), and those left out with their descendants.
     std::map<std::string, int> joint_of;

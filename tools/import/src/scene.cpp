@@ -3,6 +3,7 @@
 // format's reference; its keys, defaults and ranges are the ones below.
 #include <crowdik/scene.h>
 
+#include <crowdik/character.h>
 #include <crowdik/heightfield.h>
 
 #include "json_reader.h"
@@ -69,14 +70,26 @@ std::string Path(const json& j, const std::string& what) {
   return path;
 }
 
+// A rig file, or a glTF character and its role map.
 void ReadCharacter(const json& j, const std::filesystem::path& base, Scene& scene) {
-  Keys(j, "character", {"rig"});
-  if (!j.contains("rig")) return;
-  const std::string file = Path(j["rig"], "character rig");
-  std::string text;
-  Throw(ReadFile(base / file, kMaxDocumentBytes, text));
-  if (Error error = LoadRig(text, scene.rig))
-    throw JsonError("character rig " + file + ": " + error.message);
+  Keys(j, "character", {"rig", "gltf", "roles"});
+  if (j.contains("rig")) {
+    if (j.contains("gltf") || j.contains("roles"))
+      throw JsonError("character names a rig or a glTF file with its roles, not both");
+    const std::string file = Path(j["rig"], "character rig");
+    std::string text;
+    Throw(ReadFile(base / file, kMaxDocumentBytes, text));
+    if (Error error = LoadRig(text, scene.rig))
+      throw JsonError("character rig " + file + ": " + error.message);
+    return;
+  }
+  if (j.contains("gltf") != j.contains("roles"))
+    throw JsonError("character gltf and roles must be given together");
+  if (!j.contains("gltf")) return;
+  Character character;
+  Throw(ReadGltfCharacter(base / Path(j["gltf"], "character gltf"),
+                          base / Path(j["roles"], "character roles"), character));
+  scene.rig = std::move(character.rig);
 }
 
 // The built-in terrains' extent and cell: at most kMaxHeightfieldSide samples a side.
@@ -140,7 +153,23 @@ Terrain ReadTerrain(const json& j, const std::filesystem::path& base) {
       throw JsonError(what + " file " + file + ": " + error.message);
     return terrain;
   }
-  throw JsonError("terrain type must be course, plane, stairs, slope or png, not '" + type + "'");
+  if (type == "gltf") {
+    Keys(j, what, {"type", "file", "origin", "cell"});
+    const std::string file = Path(Field(j, "file", what), what + " file");
+    const glm::vec3 origin =
+        j.contains("origin") ? Vec3(j["origin"], what + " origin") : glm::vec3(0.0f);
+    const float cell = OptionalIn(j, "cell", what, 0.05f, 0.0f, 100.0f, true);
+    std::string bytes;
+    Throw(ReadFile(base / file, kMaxGltfBytes, bytes));
+    Terrain terrain;
+    if (Error error =
+            LoadGltfHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
+                                (base / file).parent_path(), cell, origin, terrain))
+      throw JsonError(what + " file " + file + ": " + error.message);
+    return terrain;
+  }
+  throw JsonError("terrain type must be course, plane, stairs, slope, png or gltf, not '" + type +
+                  "'");
 }
 
 void ReadCrowd(const json& j, Scene& scene) {

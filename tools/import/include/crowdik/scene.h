@@ -27,7 +27,8 @@ struct SceneOutputs {
 
 struct Scene {
   std::string name;
-  Rig rig;  // the character's, DefaultHumanoidRig() when the scene names none
+  Rig rig;  // the character's (a rig file's, or a glTF character's, crowdik/character.h),
+            // DefaultHumanoidRig() when the scene names none
   Terrain terrain;
   CrowdDesc crowd;  // count, seed, where walkers start, their size and speed ranges
   // The start area was fitted to the terrain (FitCrowdArea), the file giving none: a change of
