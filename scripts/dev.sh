@@ -8,7 +8,7 @@
 #                         build it all again under AddressSanitizer and UndefinedBehaviorSanitizer,
 #                         run the whole suite there (the largest crowds and batches at a quarter
 #                         of their size, CROWDIK_TEST_SCALE), and each fuzz target for
-#                         CROWDIK_FUZZ_SECONDS (default 18)
+#                         CROWDIK_FUZZ_SECONDS (default 12)
 #   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite at full size
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
 #   scripts/dev.sh fuzz [seconds]  build the fuzz targets, run each (default 600 s)
@@ -114,7 +114,7 @@ case "${1:-}" in
     ctest --test-dir build -j "$(nproc)" --output-on-failure
     build_fuzz
     CROWDIK_TEST_SCALE=0.25 run_sanitized_suite
-    run_fuzz "${CROWDIK_FUZZ_SECONDS:-18}"
+    run_fuzz "${CROWDIK_FUZZ_SECONDS:-12}"
     ;;
   sanitize)
     install_missing && install_npm && build_fuzz

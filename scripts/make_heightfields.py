@@ -53,6 +53,11 @@ write(data + "heightfield_gray_alpha16.png", png(2, 2, 16, 4, [b"\x10\x00\xff\xf
 write(data + "heightfield_1x5.png", gray16(1, 5, lambda x, z: 100 * z))
 write(data + "heightfield_truncated.png", gray16(64, 64, lambda x, z: x * 1000)[:200])
 write(data + "heightfield_not_png.png", b"GIF89a this is not a PNG file\n")
+# A 2 x 2 image whose pixel data inflates to 128 MiB of zeros from 128 KiB: a decoder that grows
+# its buffer as it inflates must stop.
+bomb = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 2, 2, 16, 0, 0, 0, 0))
+        + chunk(b"IDAT", zlib.compress(bytes(128 << 20), 9)) + chunk(b"IEND", b""))
+write(data + "heightfield_zlib_bomb.png", bomb)
 seeds = "tests/fuzz/corpus/heightfield/"
 write(seeds + "3x2.png", gray16(3, 2, lambda x, z: [[0, 21845, 43690], [65535, 0, 32768]][z][x]))
 write(seeds + "gradient_16x9.png", gray16(16, 9, lambda x, z: x * 4000 + z * 500))

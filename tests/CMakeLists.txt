@@ -71,11 +71,13 @@ target_link_libraries(export_tests PRIVATE crowdik_test_main crowdik::export cro
 add_test(NAME export_gltf COMMAND export_tests "[gltf]")
 add_test(NAME export_bvh COMMAND export_tests "[bvh]")
 
-# The user's own inputs in (crowdik::import): scene files and PNG heightfields.
+# The user's own inputs in (crowdik::import): scene files, PNG and mesh heightfields, glTF
+# characters (their files edited as JSON in the tests).
+find_package(nlohmann_json REQUIRED)
 add_executable(import_tests import/scene_test.cpp import/heightfield_png_test.cpp
   import/gltf_character_test.cpp)
 target_link_libraries(import_tests PRIVATE crowdik_test_main crowdik::import TinyGLTF::TinyGLTF
-  crowdik_warnings)
+  nlohmann_json::nlohmann_json crowdik_warnings)
 target_compile_definitions(import_tests PRIVATE
   CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/corpus/data"
   CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/tools/scenes"

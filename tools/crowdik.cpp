@@ -174,6 +174,10 @@ int RunSceneFile(RunCommand& run) {
   if (run.frames > 0) scene.frames = run.frames;
   if (scene.area_fitted)
     FitCrowdArea(scene.terrain, static_cast<float>(scene.frames) / scene.fps, scene.crowd);
+  if (const Error error = CheckGlbSize(scene)) {
+    std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+    return 1;
+  }
   run.options.out_dir = run.out_dir;
   return RunScene(scene, run.options);
 }
@@ -211,7 +215,7 @@ int main(int argc, char** argv) {
   CLI::App* crowd_cmd = AddCrowdCommand(app, crowd);
   RunCommand run;
   CLI::App* run_cmd = AddRunCommand(app, run);
-  if (!KnownCommand(app, argc, argv)) return 2;
+  if (!KnownCommand(app, argc, argv)) return 1;  // 2 says that lavapipe disagreed
   CLI11_PARSE(app, argc, argv);
   // A batch larger than the process may allocate ends here with a sentence, not an abort.
   try {
@@ -222,8 +226,8 @@ int main(int argc, char** argv) {
     return RunChains(chains);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
-                 "crowdik: out of memory: the batch does not fit in the memory this process "
-                 "may use; use a smaller --count\n");
+                 "crowdik: out of memory: the work asked for does not fit in the memory this "
+                 "process may use; use a smaller --count (or fewer --frames and outputs)\n");
     return 3;
   }
 }

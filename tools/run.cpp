@@ -117,9 +117,11 @@ Error TimeCpu(Solution& cpu, const CrowdFrame& frame, const Rig& rig, unsigned t
 }
 
 // The run's sides: the whole crowd on the backend; on Vulkan, the CPU reference on the sample
-// every frame and on the whole crowd in the timed frames (empty when there are none).
+// every frame and on the whole crowd in the timed frames (none when there are none, and none
+// once they are over).
 struct Sides {
-  Solution main, cpu_sample, cpu_one, cpu_all;
+  Solution main, cpu_sample;
+  std::unique_ptr<Solution> cpu_one, cpu_all;
 };
 
 struct Run {
@@ -163,13 +165,14 @@ struct Run {
     t.mismatched +=
         HumanoidsDiffering(rig, s.cpu_sample.Output(), s.main.Output(), s.cpu_sample.size());
     if (f < cpu_frames) {
-      if (Error e = TimeCpu(s.cpu_one, frame, rig, 1, t.cpu_one_s)) return e;
-      if (Error e = TimeCpu(s.cpu_all, frame, rig, 0, t.cpu_all_s)) return e;
+      if (Error e = TimeCpu(*s.cpu_one, frame, rig, 1, t.cpu_one_s)) return e;
+      if (Error e = TimeCpu(*s.cpu_all, frame, rig, 0, t.cpu_all_s)) return e;
       t.full_checked += s.main.size();
       t.one_mismatched +=
-          HumanoidsDiffering(rig, s.cpu_one.Output(), s.main.Output(), s.main.size());
+          HumanoidsDiffering(rig, s.cpu_one->Output(), s.main.Output(), s.main.size());
       t.all_mismatched +=
-          HumanoidsDiffering(rig, s.cpu_all.Output(), s.main.Output(), s.main.size());
+          HumanoidsDiffering(rig, s.cpu_all->Output(), s.main.Output(), s.main.size());
+      if (f + 1 == cpu_frames) s.cpu_one.reset(), s.cpu_all.reset();  // timed: memory back
     }
     return {};
   }
@@ -255,13 +258,17 @@ struct Run {
   }
 };
 
-// Creates the directory that will hold `path`, or says why it cannot.
+// Creates the directory that will hold `path` and writes a file there, or says why it cannot:
+// before the run, not after it.
 std::string MakeParent(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  return ec ? "cannot create the directory " + parent.string() + ": " + ec.message()
-            : std::string();
+  if (ec) return "cannot create the directory " + parent.string() + ": " + ec.message();
+  const std::string probe = path + ".probe";
+  if (!std::ofstream(probe)) return "cannot write " + path;
+  std::filesystem::remove(probe, ec);
+  return {};
 }
 
 }  // namespace
@@ -294,10 +301,12 @@ int RunScene(const Scene& scene, const RunOptions& o) {
 
   const std::size_t n = run.walkers.size();
   const std::size_t sample = run.vulkan() ? std::min<std::size_t>(scene.check, n) : 0;
-  const std::size_t timed = run.cpu_frames > 0 ? n : 0;
   const Terrain& terrain = scene.terrain;
-  Sides sides{
-      {n, rig, terrain}, {sample, rig, terrain}, {timed, rig, terrain}, {timed, rig, terrain}};
+  Sides sides{{n, rig, terrain}, {sample, rig, terrain}, nullptr, nullptr};
+  if (run.cpu_frames > 0) {
+    sides.cpu_one = std::make_unique<Solution>(n, rig, terrain);
+    sides.cpu_all = std::make_unique<Solution>(n, rig, terrain);
+  }
   CrowdFrame frame;
 
   // The solved walk of the first glb_count humanoids (.glb) or of the first one (BVH), recorded

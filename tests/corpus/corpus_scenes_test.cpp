@@ -133,7 +133,15 @@ std::vector<SceneRow> SceneRows() {
       {"scene.frames.zero", Course(R"("frames": 0)"), Refused("frames must be at least 1")},
       {"scene.frames.fraction", Course(R"("frames": 2.5)"),
        Refused("frames must be a whole number")},
-      {"scene.fps.zero", Course(R"("fps": 0)"), Refused("fps must be in (0")},
+      {"scene.fps.zero", Course(R"("fps": 0)"), Refused("fps must be in [1")},
+      {"scene.fps.tiny", Course(R"("fps": 1e-40)"), Refused("fps must be in [1")},
+      {"scene.terrain.course_cell_too_fine", R"({"terrain": {"type": "course", "cell": 0.001}})",
+       Refused("terrain 'course' cell must be in [0.004")},
+      {"scene.key.16_mib", "{\"" + std::string(16 << 20, 'k') + "\": 1}",
+       Refused("a scene file may have at most 16 MiB")},
+      {"scene.key.1_mib", "{\"" + std::string(1 << 20, 'k') + "\": 1, \"terrain\": {}}",
+       Refused("a scene has an unknown key "
+               "'kkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkk...'")},
       {"scene.fps.string", Course(R"("fps": "60")"), Refused("fps must be a number")},
       {"scene.backend.unknown", Course(R"("backend": "metal")"),
        Refused("backend must be vulkan or cpu, not 'metal'")},
@@ -143,6 +151,20 @@ std::vector<SceneRow> SceneRows() {
        Refused("outputs viewer must be true or false")},
       {"scene.outputs.empty_path", Course(R"("outputs": {"bvh": ""})"),
        Refused("outputs bvh must not be empty")},
+      {"scene.outputs.absolute_path", Course(R"("outputs": {"stats": "/home/u/.profile"})"),
+       Refused("outputs stats must be a path within the output directory, not '/home/u/.profile'")},
+      {"scene.outputs.parent_path", Course(R"("outputs": {"glb": "out/../../x.glb"})"),
+       Refused("outputs glb must be a path within the output directory")},
+      {"scene.outputs.one_file_twice", Course(R"("outputs": {"glb": "a", "stats": "./a"})"),
+       Refused("outputs name one file twice")},
+      {"scene.outputs.glb_too_large",
+       Course(R"("crowd": {"count": 1000}, "frames": 10000, "outputs": {"glb": "a.glb",
+                 "glb_count": 1000})"),
+       Refused("outputs glb: 1000 humanoids of 22 joints over 10000 frames make 5874 MiB")},
+      {"scene.outputs.glb_largest",
+       Course(R"("crowd": {"count": 1000}, "frames": 5000, "outputs": {"glb": "a.glb",
+                 "glb_count": 1000})"),
+       Solved()},
       {"scene.outputs.glb_count_zero", Course(R"("outputs": {"glb": "a.glb", "glb_count": 0})"),
        Refused("outputs glb_count must be at least 1")},
   };
@@ -229,6 +251,22 @@ std::vector<MeshRow> MeshRows() {
        Refused("samples a side; use a larger cell")},
       {"heightfield.mesh.cell_zero", Mesh(), 0.0f,
        Refused("mesh heightfield cell must be in (0, 100] m")},
+      // The ground as one strip and the box top as a fan: the same heightfield.
+      {"heightfield.mesh.strip_and_fan", Mesh([](json& d) {
+         d["meshes"][0]["primitives"][0]["mode"] = 5;
+         d["meshes"][1]["primitives"][0]["mode"] = 6;
+       }),
+       0.1f, Solved()},
+      // 100,000 nodes naming one mesh: 200,000 triangles, each over the 4 m x 2 m ground at
+      // 1 cm, 80,000 samples.
+      {"heightfield.mesh.one_mesh_everywhere", Mesh([](json& d) {
+         for (int k = 0; k < 100000; ++k) d["nodes"].push_back({{"mesh", 0}});
+       }),
+       0.01f, Refused("the meshes' triangles cover more than 2^30 samples between them")},
+      {"heightfield.mesh.too_many_triangles", Mesh([](json& d) {
+         for (int k = 0; k < 1100000; ++k) d["nodes"].push_back({{"mesh", 1}});
+       }),
+       0.1f, Refused("the meshes have more than 2097152 triangles")},
   };
 }
 
@@ -248,6 +286,9 @@ std::vector<HeightfieldRow> HeightfieldRows() {
       {"heightfield.png.not_png", "heightfield_not_png.png",
        Refused("heightfield PNG is not a PNG image")},
       {"heightfield.png.empty", "empty.json", Refused("heightfield PNG is not a PNG image")},
+      // 128 KiB that inflate to 128 MiB: stb_image's allocations are capped (80 MiB a block).
+      {"heightfield.png.zlib_bomb", "heightfield_zlib_bomb.png",
+       Refused("heightfield PNG cannot be decoded (outofmem)")},
       // Found by fuzz_heightfield: a first IDAT chunk of length 0, where stb_image calls
       // memcpy(NULL, p, 0) (tools/import/CMakeLists.txt); the rest is not a valid image.
       {"heightfield.png.empty_idat", "heightfield_empty_idat.png",
@@ -374,11 +415,13 @@ std::vector<CharacterRow> CharacterRows() {
          Node(d, "LeftLeg")["scale"] = {1.0, 1.2, 1.0};
        }),
        TallRoles(),
-       Refused("glTF joint 'LeftLeg' is scaled unevenly, sheared or mirrored at rest")},
+       Refused(
+           "glTF joint 'LeftLeg' is scaled unevenly, sheared, mirrored or beyond float at rest")},
       {"character.node_mirrored", TallFile([](json& d) {
          Node(d, "Spine")["scale"] = {-1.0, 1.0, 1.0};
        }),
-       TallRoles(), Refused("glTF joint 'Spine' is scaled unevenly, sheared or mirrored at rest")},
+       TallRoles(),
+       Refused("glTF joint 'Spine' is scaled unevenly, sheared, mirrored or beyond float at rest")},
       {"character.two_joints_one_name",
        TallFile([](json& d) { Node(d, "RightFoot")["name"] = "LeftFoot"; }), TallRoles(),
        Refused("glTF skin 0 has two joints named 'LeftFoot'")},
@@ -414,6 +457,23 @@ std::vector<CharacterRow> CharacterRows() {
       {"character.roles.leave_out_in_chain", TallFile(),
        TallRoles([](json& r) { r["leave_out"] = {"Head"}; }),
        Refused("chain 'spine' names joint 'Head', which is not a joint")},
+      {"character.roles.root_left_out", TallFile(),
+       TallRoles([](json& r) { r["leave_out"] = {"Hips"}; }),
+       Refused("role map leave_out names the root 'Hips'")},
+      // A helper node (not a joint) between the hips and the spine: walked through.
+      {"character.helper_node_between_joints", TallFile([](json& d) {
+         json& hips = Node(d, "Hips");
+         const int spine = hips["children"][0];
+         hips["children"][0] = static_cast<int>(d["nodes"].size());
+         d["nodes"].push_back({{"name", "Spine_ctrl"}, {"children", {spine}}});
+       }),
+       TallRoles(), Solved()},
+      {"character.joint_at_infinity", TallFile([](json& d) {
+         Node(d, "Armature")["scale"] = {1e200, 1e200, 1e200};
+         Node(d, "Hips")["scale"] = {1e200, 1e200, 1e200};
+       }),
+       TallRoles(),
+       Refused("glTF joint 'Hips' is scaled unevenly, sheared, mirrored or beyond float at rest")},
       {"character.roles.root_below_chain", TallFile(),
        TallRoles([](json& r) { r["root"] = "Spine"; }),
        Refused("chain 'leg_l' names joint 'LeftUpLeg', which is not a joint")},

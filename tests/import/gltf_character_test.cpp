@@ -9,7 +9,9 @@
 #include <catch2/catch.hpp>
 
 #include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -146,4 +148,30 @@ TEST_CASE("A scene walks a glTF character", "[character]") {
   REQUIRE_FALSE(error);
   CHECK(scene.rig.joint_names[0] == "Hips");
   CHECK(scene.rig.rest_rotations.size() == 22);
+}
+
+TEST_CASE("A helper node between two joints is walked through: the same rig", "[character]") {
+  std::string text, roles;
+  REQUIRE_FALSE(ReadFile(kCharacters / "tall.gltf", kMaxGltfBytes, text));
+  REQUIRE_FALSE(ReadFile(kCharacters / "tall.roles.json", 1 << 20, roles));
+  // Between the hips and the spine: an empty at the origin of its parent, not in the skin.
+  nlohmann::json doc = nlohmann::json::parse(text);
+  for (nlohmann::json& node : doc["nodes"])
+    if (node.value("name", "") == "Hips") {
+      const int spine = node["children"][0];
+      node["children"][0] = static_cast<int>(doc["nodes"].size());
+      doc["nodes"].push_back({{"name", "Spine_ctrl"}, {"children", {spine}}});
+      break;
+    }
+  const std::string edited = doc.dump();
+  Character with_helper;
+  const Error error =
+      LoadGltfCharacter({reinterpret_cast<const std::uint8_t*>(edited.data()), edited.size()},
+                        kCharacters, roles, with_helper);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  const Character plain = Read("tall");
+  CHECK(with_helper.rig.joint_names == plain.rig.joint_names);
+  CHECK(std::memcmp(with_helper.rig.joints.data(), plain.rig.joints.data(),
+                    plain.rig.joints.size() * sizeof(RigJoint)) == 0);
 }

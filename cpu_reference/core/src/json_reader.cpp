@@ -50,12 +50,17 @@ void Keys(const json& j, const std::string& what, std::initializer_list<std::str
     std::size_t best = std::min<std::size_t>(2, (item.key().size() + 2) / 3) + 1;
     for (const std::string_view k : known) {
       list += (list.empty() ? "" : ", ") + std::string(k);
+      // The lengths' difference bounds the distance from below: a 16 MiB key costs nothing.
+      const std::size_t apart = item.key().size() > k.size() ? item.key().size() - k.size()
+                                                             : k.size() - item.key().size();
+      if (apart >= best) continue;
       if (const std::size_t e = EditDistance(item.key(), k); e < best) {
         best = e;
         closest = k;
       }
     }
-    throw JsonError(what + " has an unknown key '" + item.key() + "'" +
+    const std::string key = item.key().size() > 64 ? item.key().substr(0, 64) + "..." : item.key();
+    throw JsonError(what + " has an unknown key '" + key + "'" +
                     (closest.empty() ? "" : " (did you mean '" + closest + "'?)") +
                     " (known: " + list + ")");
   }

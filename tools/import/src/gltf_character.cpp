@@ -40,14 +40,14 @@ glm::dquat JointFrame(const glm::dmat4& world, const std::string& name) {
   glm::dmat3 r(world);
   const double sx = glm::length(r[0]), sy = glm::length(r[1]), sz = glm::length(r[2]);
   const double s = (sx + sy + sz) / 3.0;
-  if (!(s > 1e-9) || std::abs(sx - s) > 1e-3 * s || std::abs(sy - s) > 1e-3 * s ||
-      std::abs(sz - s) > 1e-3 * s || glm::determinant(r) <= 0.0 ||
+  if (!std::isfinite(s) || !(s > 1e-9) || std::abs(sx - s) > 1e-3 * s ||
+      std::abs(sy - s) > 1e-3 * s || std::abs(sz - s) > 1e-3 * s || glm::determinant(r) <= 0.0 ||
       std::abs(glm::dot(r[0], r[1])) > 1e-3 * s * s ||
       std::abs(glm::dot(r[1], r[2])) > 1e-3 * s * s ||
       std::abs(glm::dot(r[0], r[2])) > 1e-3 * s * s)
     throw JsonError("glTF joint '" + name +
-                    "' is scaled unevenly, sheared or mirrored at rest: a joint may only be "
-                    "turned and scaled evenly");
+                    "' is scaled unevenly, sheared, mirrored or beyond float at rest: a joint may "
+                    "only be turned and scaled evenly");
   return glm::normalize(glm::quat_cast(r / s));
 }
 
@@ -77,8 +77,8 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
     std::vector<char> in_skin(m.nodes.size(), 0), left_out(m.nodes.size(), 0);
     for (const int j : skin.joints) {
       if (j < 0 || static_cast<std::size_t>(j) >= m.nodes.size())
-        throw JsonError("glTF skin " + std::to_string(skin_index) +
-                        " names a node that does not exist");
+        throw JsonError("glTF skin " + std::to_string(skin_index) + " names node " +
+                        std::to_string(j) + ", which does not exist");
       if (!joint_of.emplace(NodeName(m, static_cast<std::size_t>(j)), j).second)
         throw JsonError("glTF skin " + std::to_string(skin_index) + " has two joints named '" +
                         NodeName(m, static_cast<std::size_t>(j)) + "'");
@@ -99,17 +99,31 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
         left_out[static_cast<std::size_t>(joint_named(name, "role map leave_out joint"))] = 1;
     }
     const int root = joint_named(Field(roles, "root", "a role map"), "role map root");
+    if (left_out[static_cast<std::size_t>(root)])
+      throw JsonError("role map leave_out names the root '" +
+                      NodeName(m, static_cast<std::size_t>(root)) + "'");
 
     // The rig's joints: the root and the skin's joints below it, depth first, parents first.
+    // A node between two joints that is not a joint itself (a helper, a constraint's empty) is
+    // walked through: the joint below it hangs from the nearest joint above.
     const glm::dquat to_crowdik =
         ToCrowdik(roles.contains("forward") ? Text(roles["forward"], "role map forward") : "+z");
     Character c;
     c.to_crowdik = glm::quat(to_crowdik);
     json joints = json::array();
-    std::vector<int> stack = {root};
+    struct Visit {
+      int node, rig_parent;  // the nearest joint above, -1 for the root
+    };
+    std::vector<Visit> stack = {{root, -1}};  // WorldMatrices refused cycles: the walk ends
     while (!stack.empty()) {
-      const int node = stack.back();
+      const auto [node, rig_parent] = stack.back();
       stack.pop_back();
+      const auto& children = m.nodes[static_cast<std::size_t>(node)].children;
+      if (!in_skin[static_cast<std::size_t>(node)]) {  // a helper: walked through
+        for (auto k = children.rbegin(); k != children.rend(); ++k)
+          if (!left_out[static_cast<std::size_t>(*k)]) stack.push_back({*k, rig_parent});
+        continue;
+      }
       if (c.nodes.size() >= CROWDIK_MAX_RIG_JOINTS)
         throw JsonError("the skin has more than " + std::to_string(CROWDIK_MAX_RIG_JOINTS) +
                         " joints under '" + NodeName(m, static_cast<std::size_t>(root)) +
@@ -117,20 +131,18 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
       const std::string name = NodeName(m, static_cast<std::size_t>(node));
       const glm::dmat4& w = world[static_cast<std::size_t>(node)];
       const glm::dvec3 position = to_crowdik * glm::dvec3(w[3]);
+      if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z))
+        throw JsonError("glTF joint '" + name + "' is not at a finite position at rest");
       const glm::dquat frame = to_crowdik * JointFrame(w, name);
       json joint = {{"name", name},
                     {"position", {position.x, position.y, position.z}},
                     {"rotation", {frame.x, frame.y, frame.z, frame.w}}};
       joint["parent"] =
-          node == root
-              ? json(nullptr)
-              : json(NodeName(m, static_cast<std::size_t>(parent[static_cast<std::size_t>(node)])));
+          rig_parent < 0 ? json(nullptr) : json(NodeName(m, static_cast<std::size_t>(rig_parent)));
       joints.push_back(joint);
       c.nodes.push_back(node);
-      const auto& children = m.nodes[static_cast<std::size_t>(node)].children;
       for (auto k = children.rbegin(); k != children.rend(); ++k)
-        if (in_skin[static_cast<std::size_t>(*k)] && !left_out[static_cast<std::size_t>(*k)])
-          stack.push_back(*k);
+        if (!left_out[static_cast<std::size_t>(*k)]) stack.push_back({*k, node});
     }
     json rig = {{"name", roles.value("name", json("character"))},
                 {"joints", joints},

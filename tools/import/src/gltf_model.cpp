@@ -16,6 +16,31 @@ using json_reader::JsonError;
 
 namespace {
 
+// External files (buffers, images) are read only when they are regular files (a FIFO would
+// block) of at most kMaxGltfBytes, all of them together within that budget too: a small .gltf
+// must not make the reader take a disk image into memory.
+struct FileBudget {
+  std::uint64_t left = kMaxGltfBytes;
+};
+
+bool ReadBoundedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                     void* user) {
+  auto* budget = static_cast<FileBudget*>(user);
+  std::error_code ec;
+  const bool regular = std::filesystem::is_regular_file(path, ec);
+  const std::uint64_t size = regular ? std::filesystem::file_size(path, ec) : 0;
+  if (!regular || ec) {
+    if (err) *err += "'" + path + "' is not a file that can be read";
+    return false;
+  }
+  if (size > budget->left) {
+    if (err) *err += "'" + path + "' makes the file's parts larger than 256 MiB";
+    return false;
+  }
+  budget->left -= size;
+  return tinygltf::ReadWholeFile(out, err, path, nullptr);
+}
+
 // Images are never decoded: a character's textures play no part in its rig.
 bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                const unsigned char*, int, void*) {
@@ -101,7 +126,7 @@ std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>
     for (int k = static_cast<int>(i); k >= 0 && !done[static_cast<std::size_t>(k)];
          k = parent[static_cast<std::size_t>(k)]) {
       if (path.size() > n)
-        throw JsonError("glTF node '" + NodeName(m, i) + "' is its own ancestor");
+        throw JsonError("glTF node '" + NodeName(m, path.back()) + "' is its own ancestor");
       path.push_back(static_cast<std::size_t>(k));
     }
     for (auto k = path.rbegin(); k != path.rend(); ++k) {
@@ -120,6 +145,9 @@ tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesys
                     std::to_string(file.size()) + " bytes");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&SkipImage, nullptr);
+  FileBudget budget;
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &ReadBoundedFile,
+                         &tinygltf::WriteWholeFile, &budget});
   tinygltf::Model model;
   std::string err, warn;
   const bool binary =

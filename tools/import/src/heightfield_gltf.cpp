@@ -11,6 +11,28 @@
 
 namespace crowdik {
 
+namespace {
+
+// Bounds on the work a file may ask for: a small file whose nodes all name one large mesh, or
+// whose triangles each span the whole grid, must be refused, not take hours or gigabytes.
+constexpr std::size_t kMaxTriangles = std::size_t{1} << 21;
+constexpr std::uint64_t kMaxCoverage = std::uint64_t{1} << 30;  // samples tested, all triangles
+
+// The triangles of a primitive's index list: a list, a strip or a fan (glTF modes 4, 5, 6).
+std::vector<std::uint32_t> Triangles(int mode, const std::vector<std::uint32_t>& index) {
+  if (mode == TINYGLTF_MODE_TRIANGLES || mode == -1) return index;
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 2; i < index.size(); ++i) {
+    if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+      out.insert(out.end(), {index[i - 2], index[i - 1], index[i]});
+    else
+      out.insert(out.end(), {index[0], index[i - 1], index[i]});
+  }
+  return out;
+}
+
+}  // namespace
+
 Error LoadGltfHeightfield(std::span<const std::uint8_t> file, const std::filesystem::path& base,
                           float cell, glm::vec3 origin_ws, Terrain& out) {
   if (!(cell > 0.0f && cell <= 100.0f))
@@ -31,18 +53,28 @@ Error LoadGltfHeightfield(std::span<const std::uint8_t> file, const std::filesys
         throw json_reader::JsonError("glTF node '" + gltf::NodeName(m, n) +
                                      "' names a mesh that does not exist");
       for (const tinygltf::Primitive& p : m.meshes[static_cast<std::size_t>(mesh)].primitives) {
-        if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) continue;  // -1: the default
+        // Triangles (-1: the default), strips and fans; points and lines are no ground.
+        if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES &&
+            p.mode != TINYGLTF_MODE_TRIANGLE_STRIP && p.mode != TINYGLTF_MODE_TRIANGLE_FAN)
+          continue;
         const auto position = p.attributes.find("POSITION");
         if (position == p.attributes.end()) continue;
-        const std::string what = "mesh '" + m.meshes[static_cast<std::size_t>(mesh)].name + "'";
+        const std::string& mesh_name = m.meshes[static_cast<std::size_t>(mesh)].name;
+        const std::string what =
+            mesh_name.empty() ? "mesh " + std::to_string(mesh) : "mesh '" + mesh_name + "'";
         const std::vector<glm::vec3> v = gltf::ReadVec3(m, position->second, what + " POSITION");
-        std::vector<std::uint32_t> index;
+        std::vector<std::uint32_t> list;
         if (p.indices >= 0) {
-          index = gltf::ReadIndices(m, p.indices, what + " indices");
+          list = gltf::ReadIndices(m, p.indices, what + " indices");
         } else {
-          index.resize(v.size());
-          for (std::size_t i = 0; i < v.size(); ++i) index[i] = static_cast<std::uint32_t>(i);
+          list.resize(v.size());
+          for (std::size_t i = 0; i < v.size(); ++i) list[i] = static_cast<std::uint32_t>(i);
         }
+        const std::vector<std::uint32_t> index = Triangles(p.mode, list);
+        if (corners.size() / 3 + index.size() / 3 > kMaxTriangles)
+          throw json_reader::JsonError("the meshes have more than " +
+                                       std::to_string(kMaxTriangles) +
+                                       " triangles, the most a heightfield is made of");
         for (std::size_t i = 0; i + 2 < index.size(); i += 3)
           for (std::size_t k = 0; k < 3; ++k) {
             if (index[i + k] >= v.size())
@@ -75,25 +107,44 @@ Error LoadGltfHeightfield(std::span<const std::uint8_t> file, const std::filesys
         std::max(static_cast<std::uint32_t>(std::floor((hi.z - lo.z) / cell + kSnap)) + 1u, 2u);
     const double unset = -std::numeric_limits<double>::max();
     std::vector<double> top(std::size_t{t.samples_x} * t.samples_z, unset);
+    // Each triangle's samples: those of its box in xz (none for one seen edge-on from above),
+    // all counted before any is tested, so that a file asking for too much is refused at once.
+    struct Box {
+      std::uint32_t x0, z0, x1, z1;
+      double area;
+    };
+    std::vector<Box> boxes(corners.size() / 3);
+    std::uint64_t coverage = 0;
     for (std::size_t i = 0; i < corners.size(); i += 3) {
       const glm::dvec3 a = corners[i], b = corners[i + 1], c = corners[i + 2];
-      // Barycentric weights in xz; a triangle seen edge-on from above covers no sample.
-      const double area = (b.x - a.x) * (c.z - a.z) - (c.x - a.x) * (b.z - a.z);
-      if (std::abs(area) < 1e-12) continue;
+      Box& box = boxes[i / 3];
+      box.area = (b.x - a.x) * (c.z - a.z) - (c.x - a.x) * (b.z - a.z);
       const double x0 = std::min({a.x, b.x, c.x}) - lo.x, x1 = std::max({a.x, b.x, c.x}) - lo.x;
       const double z0 = std::min({a.z, b.z, c.z}) - lo.z, z1 = std::max({a.z, b.z, c.z}) - lo.z;
-      const auto sx0 = static_cast<std::uint32_t>(std::max(std::ceil(x0 / cell - kSnap), 0.0));
-      const auto sz0 = static_cast<std::uint32_t>(std::max(std::ceil(z0 / cell - kSnap), 0.0));
-      const auto sx1 =
-          std::min(static_cast<std::uint32_t>(std::floor(x1 / cell + kSnap)), t.samples_x - 1);
-      const auto sz1 =
-          std::min(static_cast<std::uint32_t>(std::floor(z1 / cell + kSnap)), t.samples_z - 1);
-      for (std::uint32_t z = sz0; z <= sz1; ++z)
-        for (std::uint32_t x = sx0; x <= sx1; ++x) {
+      box.x0 = static_cast<std::uint32_t>(std::max(std::ceil(x0 / cell - kSnap), 0.0));
+      box.z0 = static_cast<std::uint32_t>(std::max(std::ceil(z0 / cell - kSnap), 0.0));
+      box.x1 = std::min(static_cast<std::uint32_t>(std::floor(x1 / cell + kSnap)), t.samples_x - 1);
+      box.z1 = std::min(static_cast<std::uint32_t>(std::floor(z1 / cell + kSnap)), t.samples_z - 1);
+      if (std::abs(box.area) < 1e-12 || box.x0 > box.x1 || box.z0 > box.z1) {
+        box.area = 0.0;
+        continue;
+      }
+      coverage += std::uint64_t{box.x1 - box.x0 + 1} * (box.z1 - box.z0 + 1);
+    }
+    if (coverage > kMaxCoverage)
+      throw json_reader::JsonError(
+          "the meshes' triangles cover more than 2^30 samples between them: use a larger cell");
+    for (std::size_t i = 0; i < corners.size(); i += 3) {
+      const glm::dvec3 a = corners[i], b = corners[i + 1], c = corners[i + 2];
+      const Box& box = boxes[i / 3];
+      if (box.area == 0.0) continue;
+      for (std::uint32_t z = box.z0; z <= box.z1; ++z)
+        for (std::uint32_t x = box.x0; x <= box.x1; ++x) {
+          // Barycentric weights in xz.
           const double px = lo.x + x * static_cast<double>(cell),
                        pz = lo.z + z * static_cast<double>(cell);
-          const double wb = ((px - a.x) * (c.z - a.z) - (c.x - a.x) * (pz - a.z)) / area;
-          const double wc = ((b.x - a.x) * (pz - a.z) - (px - a.x) * (b.z - a.z)) / area;
+          const double wb = ((px - a.x) * (c.z - a.z) - (c.x - a.x) * (pz - a.z)) / box.area;
+          const double wc = ((b.x - a.x) * (pz - a.z) - (px - a.x) * (b.z - a.z)) / box.area;
           const double wa = 1.0 - wb - wc;
           // Samples on an edge (within a millionth of the triangle) belong to it.
           constexpr double kEdge = -kSnap;

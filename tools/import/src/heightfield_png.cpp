@@ -3,8 +3,29 @@
 // depth before anything is decoded, so that a wrong file is refused by what it claims.
 #include <crowdik/heightfield.h>
 
+#include <cstdlib>
+
+namespace {
+
+// stb_image inflates a PNG's pixel data into a buffer it doubles as it goes, up to gigabytes,
+// before it checks the size the header gives: a few megabytes of deflated zeros in a 2 x 2
+// image would take them. Its allocations go through these, which refuse any block larger than
+// the largest image's filtered rows need (4097 rows of 4097 16-bit samples, a filter byte
+// each, with slack), so that stb fails with "outofmem" instead.
+constexpr std::size_t kMaxStbBlock = std::size_t{80} << 20;
+
+void* StbMalloc(std::size_t size) { return size > kMaxStbBlock ? nullptr : std::malloc(size); }
+void* StbRealloc(void* p, std::size_t size) {
+  return size > kMaxStbBlock ? nullptr : std::realloc(p, size);
+}
+
+}  // namespace
+
 // Compiled here, PNG only, with its functions static to this file: under the sanitizers and
 // the fuzzer the decoder is instrumented with crowdik's own code.
+#define STBI_MALLOC(size) StbMalloc(size)
+#define STBI_REALLOC(p, size) StbRealloc(p, size)
+#define STBI_FREE(p) std::free(p)
 #define STB_IMAGE_IMPLEMENTATION
 #define STB_IMAGE_STATIC
 #define STBI_ONLY_PNG

@@ -70,6 +70,19 @@ std::string Path(const json& j, const std::string& what) {
   return path;
 }
 
+// An output's file name: relative, and within the output directory (no "..": a scene from
+// someone else must not write over a file elsewhere).
+std::string OutputPath(const json& j, const std::string& what) {
+  std::string path = Path(j, what);
+  const std::filesystem::path p(path);
+  if (p.is_absolute())
+    throw JsonError(what + " must be a path within the output directory, not '" + path + "'");
+  for (const auto& part : p.lexically_normal())
+    if (part == "..")
+      throw JsonError(what + " must be a path within the output directory, not '" + path + "'");
+  return path;
+}
+
 // A rig file, or a glTF character and its role map.
 void ReadCharacter(const json& j, const std::filesystem::path& base, Scene& scene) {
   Keys(j, "character", {"rig", "gltf", "roles"});
@@ -113,7 +126,8 @@ Terrain ReadTerrain(const json& j, const std::filesystem::path& base) {
   const std::string what = "terrain '" + type + "'";
   if (type == "course") {
     Keys(j, what, {"type", "cell"});
-    return CourseTerrain(OptionalIn(j, "cell", what, 0.01f, 1e-3f, 1.0f));
+    // The course is 16 m long: at most 4096 cells.
+    return CourseTerrain(OptionalIn(j, "cell", what, 0.01f, 0.004f, 1.0f));
   }
   if (type == "plane") {
     Keys(j, what, {"type", "length", "depth", "cell", "height"});
@@ -209,15 +223,21 @@ void ReadCrowd(const json& j, Scene& scene) {
 
 void ReadOutputs(const json& j, SceneOutputs& o) {
   Keys(j, "outputs", {"glb", "glb_count", "viewer", "bvh", "stats"});
-  if (j.contains("glb")) o.glb = Path(j["glb"], "outputs glb");
+  if (j.contains("glb")) o.glb = OutputPath(j["glb"], "outputs glb");
   if (j.contains("glb_count")) {
     o.glb_count = Count(j["glb_count"], "outputs glb_count", 100000);
     if (o.glb_count == 0) throw JsonError("outputs glb_count must be at least 1");
   }
   if (j.contains("viewer")) o.viewer = Flag(j["viewer"], "outputs viewer");
   if (o.viewer && o.glb.empty()) throw JsonError("outputs viewer needs outputs glb");
-  if (j.contains("bvh")) o.bvh = Path(j["bvh"], "outputs bvh");
-  if (j.contains("stats")) o.stats = Path(j["stats"], "outputs stats");
+  if (j.contains("bvh")) o.bvh = OutputPath(j["bvh"], "outputs bvh");
+  if (j.contains("stats")) o.stats = OutputPath(j["stats"], "outputs stats");
+  const auto same = [](const std::string& a, const std::string& b) {
+    return !a.empty() && std::filesystem::path(a).lexically_normal() ==
+                             std::filesystem::path(b).lexically_normal();
+  };
+  if (same(o.glb, o.bvh) || same(o.glb, o.stats) || same(o.bvh, o.stats))
+    throw JsonError("outputs name one file twice");
 }
 
 Backend ReadBackend(const json& j) {
@@ -228,6 +248,22 @@ Backend ReadBackend(const json& j) {
 }
 
 }  // namespace
+
+Error CheckGlbSize(const Scene& scene) {
+  if (scene.outputs.glb.empty()) return {};
+  // Each recorded joint-frame keys a rotation and a translation, 28 bytes; glTF's binary
+  // chunk has a 32-bit length.
+  const std::uint64_t humanoids = std::min(scene.outputs.glb_count, scene.crowd.count);
+  const std::uint64_t bytes = humanoids * scene.rig.joints.size() * scene.frames * 28;
+  if (bytes > (std::uint64_t{3} << 30))
+    return InvalidInput("outputs glb: " + std::to_string(humanoids) + " humanoids of " +
+                        std::to_string(scene.rig.joints.size()) + " joints over " +
+                        std::to_string(scene.frames) + " frames make " +
+                        std::to_string(bytes >> 20) +
+                        " MiB of animation, more than a .glb holds (3 GiB here): lower glb_count "
+                        "or frames");
+  return {};
+}
 
 Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::string& bytes) {
   std::error_code ec;
@@ -262,7 +298,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
       scene.frames = Count(doc["frames"], "frames", kMaxSceneFrames);
       if (scene.frames == 0) throw JsonError("frames must be at least 1");
     }
-    if (doc.contains("fps")) scene.fps = NumberIn(doc["fps"], "fps", 0.0f, 1000.0f, true);
+    if (doc.contains("fps")) scene.fps = NumberIn(doc["fps"], "fps", 1.0f, 1000.0f);
     scene.crowd.max_heading = 6.0f * kDegree;
     if (doc.contains("crowd")) ReadCrowd(doc["crowd"], scene);
     if (scene.area_fitted)
@@ -271,6 +307,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     if (doc.contains("device")) scene.device = Text(doc["device"], "device");
     if (doc.contains("check")) scene.check = Count(doc["check"], "check", kMaxSceneHumanoids);
     if (doc.contains("outputs")) ReadOutputs(doc["outputs"], scene.outputs);
+    if (Error error = CheckGlbSize(scene)) throw JsonError(error.message);
     out = std::move(scene);
   } catch (const JsonError& e) {
     return InvalidInput(e.what());

@@ -30,14 +30,15 @@ inline constexpr std::uint32_t kMaxHeightfieldSide = 4097;
 Error LoadPngHeightfield(std::span<const std::uint8_t> png, const HeightfieldPlacement& placement,
                          Terrain& terrain);
 
-// Rasterises the triangles of every mesh of a glTF file (a .glb's bytes or a .gltf's text, its
-// external buffers read from `base_dir`), placed by their nodes, into a heightfield of cell
-// `cell` metres over their extent in x and z: each sample is the highest surface above it (the
-// top of a box, not its floor), plus `origin_ws` (moving the whole ground). A sample no
-// triangle covers (a hole, a gap between meshes) takes the lowest height of the mesh. Points and
-// lines are skipped. kInvalidInput, `terrain` untouched, with a sentence naming what is wrong:
-// not glTF or truncated, no triangles, an accessor out of its buffer, a cell not in (0, 100],
-// a grid of more than kMaxHeightfieldSide samples a side, coordinates beyond 1e6 m.
+// Rasterises the triangles (lists, strips, fans) of every mesh of a glTF file (a .glb's bytes or a
+// .gltf's text, its external buffers read from `base_dir`), placed by their nodes, into a
+// heightfield of cell `cell` metres over their extent in x and z: each sample is the highest
+// surface above it (the top of a box, not its floor), plus `origin_ws` (moving the whole ground). A
+// sample no triangle covers (a hole, a gap between meshes) takes the lowest height of the mesh.
+// Points and lines are skipped. kInvalidInput, `terrain` untouched, with a sentence naming what is
+// wrong: not glTF or truncated, no triangles, an accessor out of its buffer, a cell not in (0,
+// 100], a grid of more than kMaxHeightfieldSide samples a side, coordinates beyond 1e6 m, more than
+// 2^21 triangles or 2^30 samples covered by them together (a small file asking for hours).
 Error LoadGltfHeightfield(std::span<const std::uint8_t> gltf, const std::filesystem::path& base_dir,
                           float cell, glm::vec3 origin_ws, Terrain& terrain);
 

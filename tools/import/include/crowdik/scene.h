@@ -55,6 +55,12 @@ Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::st
 // naming the key, value or file at fault: unknown keys with a "did you mean" where one is close.
 Error LoadScene(std::string_view json, const std::filesystem::path& base_dir, Scene& scene);
 
+// No error when the scene's .glb output fits in a .glb (its animation at most 3 GiB: glb_count
+// humanoids of the rig's joints over the frames, 28 bytes each joint-frame), else
+// kInvalidInput naming glb_count and frames. LoadScene checks it; a caller that changes the
+// count or the frames checks it again.
+Error CheckGlbSize(const Scene& scene);
+
 // ReadFile and LoadScene, the named files relative to the scene file's directory.
 Error ReadScene(const std::filesystem::path& path, Scene& scene);
 
