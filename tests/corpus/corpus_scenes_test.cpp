@@ -10,10 +10,12 @@
 #include <crowdik/heightfield.h>
 #include <crowdik/scene.h>
 
+#include <tiny_gltf.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,24 @@ namespace crowdik::corpus {
 namespace {
 
 const std::filesystem::path kData = CROWDIK_CORPUS_DATA;
+
+using JsonEdit = std::function<void(nlohmann::json&)>;
+
+// A file's bytes (the reader's message when it cannot be read: the row then fails on it).
+std::string Bytes(const std::filesystem::path& path) {
+  std::string bytes;
+  if (Error error = ReadFile(path, kMaxGltfBytes, bytes)) return error.message;
+  return bytes;
+}
+
+// A JSON file (a .gltf, a role map) parsed, edited by `edit` and written again.
+std::function<std::string()> Edited(std::filesystem::path path, JsonEdit edit = {}) {
+  return [path, edit] {
+    nlohmann::json doc = nlohmann::json::parse(Bytes(path));
+    if (edit) edit(doc);
+    return doc.dump();
+  };
+}
 
 // The row's check against what it expects, `who` naming the reader.
 std::string CheckError(const Expected& expected, const Error& error, const char* who) {
@@ -196,14 +216,8 @@ struct MeshRow {
   Expected expected;
 };
 
-std::function<std::string()> Mesh(std::function<void(nlohmann::json&)> edit = {}) {
-  return [edit] {
-    std::string bytes;
-    if (Error error = ReadFile(kData / "heightfield_mesh.gltf", 1 << 20, bytes)) return bytes;
-    nlohmann::json doc = nlohmann::json::parse(bytes);
-    if (edit) edit(doc);
-    return doc.dump();
-  };
+std::function<std::string()> Mesh(JsonEdit edit = {}) {
+  return Edited(kData / "heightfield_mesh.gltf", std::move(edit));
 }
 
 std::string CheckMesh(const MeshRow& row) {
@@ -300,13 +314,6 @@ std::vector<HeightfieldRow> HeightfieldRows() {
 
 const std::filesystem::path kCharacters = CROWDIK_CHARACTER_DIR;
 using nlohmann::json;
-using JsonEdit = std::function<void(json&)>;
-
-std::string Bytes(const std::filesystem::path& path) {
-  std::string bytes;
-  if (Error error = ReadFile(path, kMaxGltfBytes, bytes)) return error.message;
-  return bytes;
-}
 
 struct CharacterRow {
   std::string name;
@@ -316,61 +323,25 @@ struct CharacterRow {
 };
 
 std::function<std::string()> TallFile(JsonEdit edit = {}) {
-  return [edit] {
-    json doc = json::parse(Bytes(kCharacters / "tall.gltf"));
-    if (edit) edit(doc);
-    return doc.dump();
-  };
+  return Edited(kCharacters / "tall.gltf", std::move(edit));
 }
 std::function<std::string()> TallRoles(JsonEdit edit = {}) {
-  return [edit] {
-    json doc = json::parse(Bytes(kCharacters / "tall.roles.json"));
-    if (edit) edit(doc);
-    return doc.dump();
-  };
+  return Edited(kCharacters / "tall.roles.json", std::move(edit));
 }
 std::function<std::string()> Text(std::string text) {
   return [text] { return text; };
 }
-// The stocky character as a .glb, cut to `bytes` bytes (all of it when 0).
+// The stocky character as a .glb (written by tinygltf), cut to `bytes` bytes (all of it when 0).
 std::function<std::string()> StockyGlb(std::size_t bytes) {
   return [bytes] {
-    const std::string gltf = Bytes(kCharacters / "stocky.gltf");
-    json doc = json::parse(gltf);
-    // The data URI's bytes as the binary chunk: a .glb of the same model.
-    const std::string uri = doc["buffers"][0]["uri"];
-    const std::string base64 = uri.substr(uri.find(',') + 1);
-    std::string bin;
-    static const std::string kAlphabet =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::uint32_t acc = 0;
-    int bits = 0;
-    for (const char ch : base64) {
-      const std::size_t v = kAlphabet.find(ch);
-      if (v == std::string::npos) continue;
-      acc = (acc << 6) | static_cast<std::uint32_t>(v);
-      bits += 6;
-      if (bits >= 8) {
-        bits -= 8;
-        bin.push_back(static_cast<char>((acc >> bits) & 0xff));
-      }
-    }
-    doc["buffers"][0].erase("uri");
-    std::string text = doc.dump();
-    while (text.size() % 4) text.push_back(' ');
-    while (bin.size() % 4) bin.push_back('\0');
-    std::string glb;
-    const auto u32 = [&glb](std::uint32_t v) {
-      for (int k = 0; k < 4; ++k) glb.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
-    };
-    glb += "glTF";
-    u32(2);
-    u32(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
-    u32(static_cast<std::uint32_t>(text.size()));
-    glb += "JSON" + text;
-    u32(static_cast<std::uint32_t>(bin.size()));
-    glb += std::string("BIN\0", 4) + bin;
-    return bytes == 0 ? glb : glb.substr(0, bytes);
+    tinygltf::Model model;
+    tinygltf::TinyGLTF gltf;
+    std::string err, warn;
+    if (!gltf.LoadASCIIFromFile(&model, &err, &warn, (kCharacters / "stocky.gltf").string()))
+      return err;
+    std::ostringstream glb;
+    gltf.WriteGltfSceneToStream(&model, glb, false, true);
+    return bytes == 0 ? glb.str() : glb.str().substr(0, bytes);
   };
 }
 std::function<std::string()> StockyRoles() {
