@@ -91,11 +91,11 @@ run_sanitized_suite() {
 # a CPU/kernel difference; the input that did it is left in build-fuzz/crashes.
 run_fuzz() {
   mkdir -p build-fuzz/crashes
-  for target in rig chains humanoids scene heightfield mesh_heightfield character; do
+  for target in rig chains humanoids scene heightfield mesh_heightfield character clip; do
     mkdir -p "build-fuzz/corpus/$target"
-    # The character target's seeds are the test characters (tools/characters).
+    # The character and clip targets' seeds are the test characters (tools/characters).
     local seeds="tests/fuzz/corpus/$target"
-    [ "$target" = character ] && seeds=tools/characters
+    [ "$target" = character ] || [ "$target" = clip ] && seeds=tools/characters
     echo "fuzz_$target: $1 s"
     "build-fuzz/tests/fuzz/fuzz_$target" \
       -max_total_time="$1" -timeout=60 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \

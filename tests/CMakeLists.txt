@@ -72,10 +72,11 @@ add_test(NAME export_gltf COMMAND export_tests "[gltf]")
 add_test(NAME export_bvh COMMAND export_tests "[bvh]")
 
 # The user's own inputs in (crowdik::import): scene files, PNG and mesh heightfields, glTF
-# characters (their files edited as JSON in the tests).
+# characters and their clips (their files edited as JSON in the tests), and clips played by a
+# crowd (crowdik::motion, on those clips).
 find_package(nlohmann_json REQUIRED)
 add_executable(import_tests import/scene_test.cpp import/heightfield_png_test.cpp
-  import/gltf_character_test.cpp)
+  import/gltf_character_test.cpp import/gltf_clip_test.cpp motion/clip_test.cpp)
 target_link_libraries(import_tests PRIVATE crowdik_test_main crowdik::import TinyGLTF::TinyGLTF
   nlohmann_json::nlohmann_json crowdik_warnings)
 target_compile_definitions(import_tests PRIVATE
@@ -85,6 +86,7 @@ target_compile_definitions(import_tests PRIVATE
 add_test(NAME import_scene COMMAND import_tests "[scene]")
 add_test(NAME import_heightfield COMMAND import_tests "[heightfield]")
 add_test(NAME import_character COMMAND import_tests "[character]")
+add_test(NAME import_clip COMMAND import_tests "[clip]")
 
 # The kernels' GLSL and the CPU reference's C++ define the same helper and stage names.
 add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}

@@ -26,7 +26,7 @@ if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_run COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/run_scene.sh $<TARGET_FILE:crowdik>
            ${CMAKE_CURRENT_BINARY_DIR}/run ${PROJECT_SOURCE_DIR})
   add_test(NAME cli_killed_write COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/killed_write.sh
-           $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/killed)
+           $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/killed ${PROJECT_SOURCE_DIR})
   # AddressSanitizer reserves terabytes of address space and ends the process on a failed `new`
   # instead of throwing: under it the check cannot run, and says so (skipped, exit code 77).
   set(sanitized "")
@@ -42,7 +42,10 @@ endif()
 # program writes them unchanged). Never installed.
 find_package(TinyGLTF REQUIRED)
 add_executable(crowdik_make_characters characters/make_characters.cpp)
-target_link_libraries(crowdik_make_characters PRIVATE TinyGLTF::TinyGLTF glm::glm crowdik_fp crowdik_warnings)
+target_link_libraries(crowdik_make_characters PRIVATE crowdik_import crowdik_cpu crowdik_motion
+  TinyGLTF::TinyGLTF glm::glm crowdik_fp crowdik_warnings)
+target_compile_definitions(crowdik_make_characters PRIVATE
+  CROWDIK_ROLES_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME characters_up_to_date COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/characters_up_to_date.sh
            $<TARGET_FILE:crowdik_make_characters> ${CMAKE_CURRENT_BINARY_DIR}/characters ${PROJECT_SOURCE_DIR})

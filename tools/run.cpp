@@ -145,8 +145,12 @@ struct Run {
     const Rig& rig = scene.rig;
     const float time = static_cast<float>(f) / scene.fps;
     const float dt = f == 0 ? 0.0f : 1.0f / scene.fps;
-    AnimateCrowd(rig, scene.terrain, walkers, time, dt, frame.humanoids, frame.locals,
-                 frame.targets);
+    if (scene.clip)
+      AnimateClipCrowd(rig, *scene.clip, scene.terrain, walkers, time, dt, frame.humanoids,
+                       frame.locals, frame.targets);
+    else
+      AnimateCrowd(rig, scene.terrain, walkers, time, dt, frame.humanoids, frame.locals,
+                   frame.targets);
     const HumanoidFrame whole = frame.First(rig, s.main.size());
     const auto start = std::chrono::steady_clock::now();
     if (Error e = vulkan() ? solver->Solve(s.main.session, whole, s.main.Output())
@@ -186,10 +190,10 @@ struct Run {
                   context->device().type.c_str(), context->driver().c_str());
     else
       std::printf("backend: the CPU reference on %u threads\n", cores);
-    std::printf("crowd: %zu humanoids (seed %llu) on %s, %u frames at %g fps\n", n,
+    std::printf("crowd: %zu humanoids (seed %llu) on %s, %u frames at %g fps, %s\n", n,
                 static_cast<unsigned long long>(scene.crowd.seed),
                 scene.name.empty() ? "the scene's terrain" : scene.name.c_str(), scene.frames,
-                static_cast<double>(scene.fps));
+                static_cast<double>(scene.fps), Motion().c_str());
     if (vulkan()) {
       std::printf(
           "mismatching: %zu of %zu humanoid-frames checked (the first %zu humanoids every "
@@ -229,6 +233,10 @@ struct Run {
     }
   }
 
+  std::string Motion() const {
+    return scene.clip ? "playing the clip '" + scene.clip->name + "'" : "the built-in walk";
+  }
+
   std::string WriteStats(const std::string& path) const {
     const double solved = static_cast<double>(walkers.size()) * scene.frames;
     nlohmann::json j = {
@@ -238,6 +246,7 @@ struct Run {
         {"humanoids", walkers.size()},
         {"frames", scene.frames},
         {"fps", scene.fps},
+        {"motion", scene.clip ? scene.clip->name : std::string("walk")},
         {"solve_seconds", t.solve_s},
         {"humanoids_per_second", solved / t.solve_s},
         {"checked_humanoid_frames", t.checked + t.full_checked},

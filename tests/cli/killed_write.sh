@@ -1,52 +1,65 @@
 #!/usr/bin/env bash
-# Kills `crowdik crowd` at moments spread over the writing of its pictures, and checks that every
-# picture it left is whole (a PNG ends with its IEND chunk): files are written to a ".part" name
-# and renamed when complete. Each kill waits for the run to say it has begun the pictures (the
-# kernel's build before them takes seconds to minutes), so that the kills land among the writes.
-# Usage: killed_write.sh path/to/crowdik scratch-dir
+# Kills `crowdik run` (the shipped scene, 300 walkers, on the CPU reference: no Vulkan, no kernel
+# to build) at moments spread over the writing of its outputs, and checks that every file it left
+# under its own name is whole (a .glb is as long as its header says, a BVH ends with its last
+# frame's line): each output is written to a ".part" name and renamed when complete
+# (tools/write_whole.h, the writer of every file the tools write, pictures included). The outputs
+# are written after the last frame: walker.bvh, then the 17 MB crowd.glb, its viewer page, the
+# stats.
+# Usage: killed_write.sh path/to/crowdik scratch-dir source-dir
 set -u
 crowdik=$1
 dir=$2
+scene=$3/tools/scenes/hills.json
 rm -rf "$dir"
 mkdir -p "$dir"
 failed=0
-whole_seen=0  # kills after which some picture was already whole
-# Two kills at fixed moments into the pictures, and one as soon as the first picture is whole
-# (while the others are being written): that one does not depend on the machine's speed.
-for delay in 0.1 0.25 first; do
-  rm -f "$dir"/*.png "$dir"/*.part
-  "$crowdik" crowd --count 300 --frames 10 --out-dir "$dir" >/dev/null 2>"$dir/log" &
+whole_seen=0  # kills after which some output was already whole
+# Each kill waits for one file to appear, so that it lands at a known point of the writes
+# whatever the machine's speed: the BVH whole (the .glb about to be written), the .glb's part
+# (its bytes being written), the .glb whole (the viewer page and stats being written).
+for moment in walker.bvh crowd.glb.part crowd.glb; do
+  rm -rf "${dir:?}/out"
+  "$crowdik" run "$scene" --backend cpu --count 300 --out-dir "$dir/out" >/dev/null 2>"$dir/log" &
   pid=$!
   waited=0
-  until grep -q "pictures first" "$dir/log" 2>/dev/null &&
-      { [ "$delay" != first ] || ls "$dir"/*.png >/dev/null 2>&1; }; do
-    if ! kill -0 "$pid" 2>/dev/null || [ "$waited" -ge 6000 ]; then
-      echo "FAILED: crowdik crowd ended or stalled before the moment to kill it: $(cat "$dir/log")"
+  until [ -e "$dir/out/$moment" ]; do
+    if ! kill -0 "$pid" 2>/dev/null || [ "$waited" -ge 60000 ]; then
+      echo "FAILED: crowdik run ended or stalled before $moment appeared: $(cat "$dir/log")"
       exit 1
     fi
-    sleep 0.05
+    sleep 0.001
     waited=$((waited + 1))
   done
-  [ "$delay" != first ] && sleep "$delay"
   kill -9 "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
-  when="${delay} s into the pictures"
-  [ "$delay" = first ] && when="once the first picture was whole"
-  pictures=0
-  for png in "$dir"/*.png; do
-    [ -e "$png" ] || continue
-    pictures=$((pictures + 1))
-    if [ "$(tail -c 8 "$png" | od -An -tx1 | tr -d ' \n')" != "49454e44ae426082" ]; then
-      echo "FAILED: killed $when, $png is not a whole PNG"
-      failed=1
-    fi
+  when="once $moment appeared"
+  whole=0
+  for file in "$dir"/out/*; do
+    case "$file" in
+      *.part) continue ;;
+      *.glb)
+        # The .glb's header: magic, version, then the file's length (little-endian).
+        length=$(od -An -tu4 -j8 -N4 "$file" | tr -d ' ')
+        if [ "$length" != "$(stat -c %s "$file")" ]; then
+          echo "FAILED: killed $when, $file is $(stat -c %s "$file") bytes, its header says $length"
+          failed=1
+        fi ;;
+      *.bvh)
+        if [ "$(tail -c 1 "$file" | od -An -c | tr -d ' ')" != '\n' ] ||
+          [ "$(grep -c '' "$file")" -lt 240 ]; then
+          echo "FAILED: killed $when, $file is not a whole BVH"
+          failed=1
+        fi ;;
+    esac
+    whole=$((whole + 1))
   done
-  echo "killed $when: ${pictures} whole pictures, $(ls "$dir" | grep -c '\.part$') partial files under .part names"
-  [ "$pictures" -gt 0 ] && whole_seen=$((whole_seen + 1))
+  echo "killed $when: $whole whole files, $(ls "$dir/out" | grep -c '\.part$') partial files under .part names"
+  [ "$whole" -gt 0 ] && whole_seen=$((whole_seen + 1))
 done
-# A check that never saw a picture written would test nothing.
+# A check that never saw a file written would test nothing.
 if [ "$whole_seen" -eq 0 ]; then
-  echo "FAILED: no kill came after a picture was written"
+  echo "FAILED: no kill came after an output was written"
   failed=1
 fi
 exit $failed

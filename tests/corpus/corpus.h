@@ -123,7 +123,7 @@ inline void CheckRefusal(const Expected& expected, const Error& error, const cha
 // The categories of the summary table, in its order.
 inline constexpr const char* kCategories[] = {"chains",       "limits",     "rig_json", "rig_api",
                                               "terrains",     "humanoids",  "walkers",  "scenes",
-                                              "heightfields", "characters", "cli"};
+                                              "heightfields", "characters", "clips",    "cli"};
 
 // One row as the summary counts it.
 struct RowInfo {

@@ -79,6 +79,11 @@ std::string Png(const std::string& file, const std::string& more = "") {
          (more.empty() ? "" : ", " + more) + "}}";
 }
 
+// The tall test character, from tests/corpus/data.
+const std::string kTall =
+    R"("character": {"gltf": "../../../tools/characters/tall.gltf",
+                     "roles": "../../../tools/characters/tall.roles.json"})";
+
 std::vector<SceneRow> SceneRows() {
   const Expected missing = Refused("cannot read ", ErrorCode::kIo);
   return {
@@ -111,6 +116,28 @@ std::vector<SceneRow> SceneRows() {
        R"({"terrain": {"type": "plane", "length": 1000, "cell": 0.01}})",
        Refused("terrain 'plane': length and depth may be at most 4096 cells")},
       {"scene.terrain.png_missing_file", Png("no_such_heightfield.png"), missing},
+      {"scene.motion.clip", Course(kTall + R"(, "motion": {"clip": "run", "rate": [0.5, 2]})"),
+       Solved()},
+      {"scene.motion.misspelt_key", Course(kTall + R"(, "motion": {"clpi": "walk"})"),
+       Refused("motion has an unknown key 'clpi' (did you mean 'clip'?)")},
+      {"scene.motion.no_clip", Course(kTall + R"(, "motion": {})"),
+       Refused("motion has no 'clip'")},
+      {"scene.motion.crowd_speed",
+       Course(kTall + R"(, "motion": {"clip": "walk"}, "crowd": {"speed": [1, 2]})"),
+       Refused("crowd speed is the built-in walk's: a clip's crowd plays it at the motion's rate")},
+      {"scene.motion.rate_zero", Course(kTall + R"(, "motion": {"clip": "walk", "rate": [0, 1]})"),
+       Refused("motion rate must be [min, max] with 0.01")},
+      {"scene.motion.too_fast", Course(kTall + R"(, "motion": {"clip": "run", "rate": [1, 10]})"),
+       Refused("motion rate makes the clip's walkers faster than 20 m/s")},
+      {"scene.motion.rig_character_without_gltf",
+       Course(R"("character": {"rig": "small_rig.json"}, "motion": {"clip": "walk"})"),
+       Refused("motion gltf must name the clip's file: the character is not a glTF file")},
+      {"scene.motion.missing_file",
+       Course(kTall + R"(, "motion": {"clip": "walk", "gltf": "no_such_clip.glb"})"), missing},
+      {"scene.motion.clip_for_another_skeleton",
+       Course(kTall +
+              R"(, "motion": {"clip": "walk", "gltf": "../../../tools/characters/stocky.gltf"})"),
+       Refused("stocky.gltf: clip 'walk' is for another skeleton")},
       {"scene.terrain.gltf_mesh",
        R"({"terrain": {"type": "gltf", "file": "heightfield_mesh.gltf", "cell": 0.1}})", Solved()},
       {"scene.terrain.gltf_not_gltf",
@@ -451,6 +478,154 @@ std::vector<CharacterRow> CharacterRows() {
   };
 }
 
+// ---- Clips: the test characters' own, their files edited ----
+
+struct ClipRow {
+  std::string name;
+  std::string character;              // tall or stocky: whose rig the clip is read for
+  std::function<std::string()> gltf;  // the clip file's bytes
+  std::string animation;
+  Expected expected;
+};
+
+// The tall character's file as a .glb (written by tinygltf) after `edit` of its model.
+using ModelEdit = std::function<void(tinygltf::Model&)>;
+std::function<std::string()> TallGlb(ModelEdit edit = {}) {
+  return [edit] {
+    tinygltf::Model model;
+    tinygltf::TinyGLTF gltf;
+    std::string err, warn;
+    if (!gltf.LoadASCIIFromFile(&model, &err, &warn, (kCharacters / "tall.gltf").string()))
+      return err;
+    if (edit) edit(model);
+    std::ostringstream glb;
+    gltf.WriteGltfSceneToStream(&model, glb, false, true);
+    return glb.str();
+  };
+}
+
+int NodeIndex(const tinygltf::Model& m, const std::string& name) {
+  for (std::size_t i = 0; i < m.nodes.size(); ++i)
+    if (m.nodes[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+// The float data of an accessor of the model (the test characters' are tightly packed).
+float* Floats(tinygltf::Model& m, int accessor) {
+  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(accessor)];
+  const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  return reinterpret_cast<float*>(m.buffers[0].data.data() + v.byteOffset + a.byteOffset);
+}
+
+// The walk's channel that turns (or moves) joint `node`, and its sampler.
+tinygltf::AnimationSampler& Sampler(tinygltf::Model& m, const std::string& node,
+                                    const std::string& path) {
+  tinygltf::Animation& walk = m.animations[0];
+  for (const tinygltf::AnimationChannel& ch : walk.channels)
+    if (ch.target_node == NodeIndex(m, node) && ch.target_path == path)
+      return walk.samplers[static_cast<std::size_t>(ch.sampler)];
+  return walk.samplers[0];
+}
+
+std::string CheckClip(const ClipRow& row) {
+  Character character;
+  if (Error error = ReadGltfCharacter(kCharacters / (row.character + ".gltf"),
+                                      kCharacters / (row.character + ".roles.json"), character))
+    return "the character does not load: " + error.message + "\n";
+  const std::string file = row.gltf();
+  Clip clip;
+  clip.name = "untouched";
+  const Error error =
+      LoadGltfClip({reinterpret_cast<const std::uint8_t*>(file.data()), file.size()}, kCharacters,
+                   character, row.animation, clip);
+  std::string report = CheckError(row.expected, error, "LoadGltfClip");
+  if (error && clip.name != "untouched") report += "the refused load changed the clip\n";
+  if (!error && ValidateClip(character.rig, clip)) report += "the clip does not validate\n";
+  return report;
+}
+
+std::vector<ClipRow> ClipRows() {
+  const auto file = [](const std::string& name) {
+    return [name] { return Bytes(kCharacters / (name + ".gltf")); };
+  };
+  const std::string another = "is for another skeleton";
+  return {
+      {"clip.tall_walk", "tall", file("tall"), "walk", Solved()},
+      {"clip.stocky_run", "stocky", file("stocky"), "run", Solved()},
+      {"clip.tall_run_glb", "tall", TallGlb(), "run", Solved()},
+      // A clip for another skeleton: the stocky one's run on the tall one (other joint names),
+      // and the tall one's walk with a shin 20 % longer (the same names).
+      {"clip.another_skeleton_names", "tall", file("stocky"), "run",
+       Refused("clip 'run' " + another + ": its file has no joint 'Hips' of the character")},
+      {"clip.another_skeleton_bones", "tall", TallGlb([](tinygltf::Model& m) {
+         std::vector<double>& t =
+             m.nodes[static_cast<std::size_t>(NodeIndex(m, "LeftFoot"))].translation;
+         for (double& v : t) v *= 1.2;
+       }),
+       "walk", Refused("clip 'walk' " + another + ": its bone from 'LeftLeg' to 'LeftFoot' is")},
+      {"clip.no_such_animation", "tall", file("tall"), "jog",
+       Refused("glTF file has no animation 'jog' (it has 'walk', 'run')")},
+      {"clip.unnamed_of_two", "tall", file("tall"), "",
+       Refused("glTF file has 2 animations: name one of 'walk', 'run'")},
+      {"clip.no_animation", "tall", TallGlb([](tinygltf::Model& m) { m.animations.clear(); }),
+       "walk", Refused("glTF file has no animation")},
+      {"clip.not_gltf", "tall", Text("not a glTF file"), "walk", Refused("glTF file: ")},
+      {"clip.times_not_increasing", "tall", TallGlb([](tinygltf::Model& m) {
+         Floats(m, Sampler(m, "LeftLeg", "rotation").input)[3] = 0.0f;
+       }),
+       "walk", Refused("clip 'walk' channel 0 times must be finite and increasing")},
+      {"clip.interpolation_unknown", "tall", TallGlb([](tinygltf::Model& m) {
+         Sampler(m, "LeftLeg", "rotation").interpolation = "SMOOTH";
+       }),
+       "walk", Refused("interpolation must be LINEAR, STEP or CUBICSPLINE, not 'SMOOTH'")},
+      {"clip.cubic_spline_of_linear_keys", "tall", TallGlb([](tinygltf::Model& m) {
+         Sampler(m, "LeftLeg", "rotation").interpolation = "CUBICSPLINE";
+       }),
+       "walk", Refused("has 76 times and values for 25 keys")},
+      {"clip.rotation_values_vec3", "tall", TallGlb([](tinygltf::Model& m) {
+         Sampler(m, "LeftLeg", "rotation").output = Sampler(m, "Hips", "translation").output;
+       }),
+       "walk", Refused("values must be an accessor of float VEC4")},
+      {"clip.zero_rotation", "tall", TallGlb([](tinygltf::Model& m) {
+         float* q = Floats(m, Sampler(m, "Spine", "rotation").output);
+         for (int i = 0; i < 4; ++i) q[4 * 10 + i] = 0.0f;
+       }),
+       "walk", Refused("turns node 'Spine' by a rotation of zero length (key 10)")},
+      {"clip.animated_node_with_matrix", "tall", TallGlb([](tinygltf::Model& m) {
+         tinygltf::Node& spine = m.nodes[static_cast<std::size_t>(NodeIndex(m, "Spine"))];
+         spine.matrix = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 11, 0, 1};  // its rest place
+         spine.translation.clear();
+         spine.rotation.clear();
+       }),
+       "walk", Refused("animates node 'Spine', which has a matrix")},
+      {"clip.does_not_loop", "tall", TallGlb([](tinygltf::Model& m) {
+         float* q = Floats(m, Sampler(m, "LeftLeg", "rotation").output);
+         q[4 * 75 + 0] = 0.5f, q[4 * 75 + 1] = 0.0f, q[4 * 75 + 2] = 0.0f, q[4 * 75 + 3] = 0.866f;
+       }),
+       "walk", Refused("clip 'walk' does not loop: joint 'LeftLeg' ends")},
+      // The Armature turns the file's z up and scales centimetres: +10 is 10 cm higher.
+      {"clip.root_ends_higher", "tall", TallGlb([](tinygltf::Model& m) {
+         Floats(m, Sampler(m, "Hips", "translation").output)[3 * 75 + 2] += 10.0f;
+       }),
+       "walk", Refused("clip 'walk' does not loop: its root ends 0.1")},
+      // The root glides sideways at 6 m/s: no foot is ever still.
+      {"clip.feet_never_planted", "tall", TallGlb([](tinygltf::Model& m) {
+         float* t = Floats(m, Sampler(m, "Hips", "translation").output);
+         for (int k = 0; k < 76; ++k) t[3 * k] += 10.0f * static_cast<float>(k);
+       }),
+       "walk", Refused("clip 'walk': the foot of leg_l is never planted")},
+      {"clip.an_hour_and_more", "tall", TallGlb([](tinygltf::Model& m) {
+         Floats(m, Sampler(m, "LeftLeg", "rotation").input)[75] = 4000.0f;
+         m.accessors[static_cast<std::size_t>(Sampler(m, "LeftLeg", "rotation").input)]
+             .maxValues = {4000.0};
+       }),
+       "walk", Refused("a clip must last more than 0 s and at most an hour")},
+      {"clip.sampler_past_end", "tall",
+       TallGlb([](tinygltf::Model& m) { m.animations[0].channels[2].sampler = 999; }), "walk",
+       Refused("clip 'walk' channel 2 names sampler 999, which does not exist")},
+  };
+}
+
 template <class Row>
 bool Register(const std::vector<Row>& rows, const char* category,
               std::string (*check)(const Row&)) {
@@ -466,6 +641,7 @@ bool Register(const std::vector<Row>& rows, const char* category,
 [[maybe_unused]] const bool kMeshes = Register(MeshRows(), "heightfields", &CheckMesh);
 [[maybe_unused]] const bool kCharacterRows =
     Register(CharacterRows(), "characters", &CheckCharacter);
+[[maybe_unused]] const bool kClipRows = Register(ClipRows(), "clips", &CheckClip);
 
 }  // namespace
 

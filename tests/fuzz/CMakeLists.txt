@@ -15,17 +15,20 @@ add_executable(fuzz_scene fuzz_scene.cpp)
 add_executable(fuzz_heightfield fuzz_heightfield.cpp)
 add_executable(fuzz_mesh_heightfield fuzz_mesh_heightfield.cpp)
 add_executable(fuzz_character fuzz_character.cpp)
-foreach(target fuzz_scene fuzz_heightfield fuzz_mesh_heightfield fuzz_character)
+add_executable(fuzz_clip fuzz_clip.cpp)
+foreach(target fuzz_scene fuzz_heightfield fuzz_mesh_heightfield fuzz_character fuzz_clip)
   target_link_libraries(${target} PRIVATE crowdik_import)
 endforeach()
 # The files a scene (or a .gltf's buffers) names are read from the corpus's data.
 foreach(target fuzz_scene fuzz_mesh_heightfield)
   target_compile_definitions(${target} PRIVATE CROWDIK_CORPUS_DATA="${PROJECT_SOURCE_DIR}/tests/corpus/data")
 endforeach()
-# The character target reads the tall test character's role map; its seeds are the test
-# characters themselves (scripts/dev.sh).
-target_compile_definitions(fuzz_character PRIVATE CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
+# The character and clip targets read the tall test character (its role map; the clip's rig);
+# their seeds are the test characters themselves (scripts/dev.sh).
+foreach(target fuzz_character fuzz_clip)
+  target_compile_definitions(${target} PRIVATE CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
+endforeach()
 foreach(target fuzz_rig fuzz_chains fuzz_humanoids fuzz_scene fuzz_heightfield fuzz_mesh_heightfield
-        fuzz_character)
+        fuzz_character fuzz_clip)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

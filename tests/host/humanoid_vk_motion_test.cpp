@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <glm/geometric.hpp>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -70,6 +71,7 @@ struct OneHumanoid {
   const Humanoid& hu;
   const JointPose* pose;
   bool flagged;
+  bool clip;  // played from a clip (AnimateClipCrowd), not the built-in walk
 
   std::string WhereFoot(std::uint32_t c, glm::vec3 p) const {
     return Where(rig, h, frame, c, p, states_in[h], side.statuses[h].state);
@@ -86,15 +88,34 @@ double Clearance(const Terrain& t, glm::vec3 p) {
          static_cast<double>(TerrainNormal(t, p.x, p.z).y);
 }
 
-// The animated foot's tilt from level, degrees: the root's heading, then the locals down the rig.
-double AnimatedFootTilt(const OneHumanoid& s, const RigChain& chain) {
+// The animated foot's rotation: the root's heading, then the locals down the rig.
+glm::quat AnimatedFoot(const OneHumanoid& s, const RigChain& chain) {
   const std::size_t joints = s.rig.joints.size();
   glm::quat q = s.hu.root_rotation_ws * s.a.locals[s.h * joints];
   std::vector<std::uint32_t> path;
   for (std::uint32_t j = chain.joint[chain.effector]; j != 0; j = s.rig.joints[j].parent)
     path.push_back(j);
   for (auto it = path.rbegin(); it != path.rend(); ++it) q = q * s.a.locals[s.h * joints + *it];
-  return AngleDegrees(Rotate(q, glm::vec3(0.0f, 1.0f, 0.0f)), glm::vec3(0.0f, 1.0f, 0.0f));
+  return q;
+}
+
+// The animated foot's tilt from level, degrees.
+double AnimatedFootTilt(const OneHumanoid& s, const RigChain& chain) {
+  return AngleDegrees(Rotate(AnimatedFoot(s, chain), glm::vec3(0.0f, 1.0f, 0.0f)),
+                      glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
+// Planted: the walk's stance target has no lift (AnimateCrowd: the ankle target on the
+// animation's floor, ankle height above it); a clip's pinned plant neither (AnimateClipCrowd:
+// its lowest sole point on the floor), to float rounding.
+bool Planted(const OneHumanoid& s, std::uint32_t c) {
+  const RigChain& chain = s.rig.chains[c];
+  const glm::vec3 t = s.a.targets[s.h * s.rig.chains.size() + c].position_ws;
+  if (!s.clip) return t.y == s.hu.floor_y[c] + -chain.heel_ls.y * s.hu.scale;
+  const glm::quat foot = glm::normalize(AnimatedFoot(s, chain));
+  const float lift = (t.y - s.hu.floor_y[c]) + std::min(Rotate(foot, chain.heel_ls * s.hu.scale).y,
+                                                        Rotate(foot, chain.toe_ls * s.hu.scale).y);
+  return std::abs(lift) < 1e-5f;
 }
 
 // A planted foot of an unflagged humanoid: on the ground, its sole along the ground.
@@ -143,12 +164,7 @@ void MeasureLeg(const OneHumanoid& s, std::uint32_t c, glm::vec3 forward, Motion
       m.below_max = std::max(-heel_clear, -toe_clear);
       m.below_where = s.WhereFoot(c, foot.position_ws);
     }
-    // Planted: the walk's target has no lift (AnimateCrowd's stance: the ankle target on the
-    // animation's floor, ankle height above it).
-    const float ankle_height = -chain.heel_ls.y;
-    const bool planted = s.a.targets[s.h * s.rig.chains.size() + c].position_ws.y ==
-                         s.hu.floor_y[c] + ankle_height * s.hu.scale;
-    if (planted) MeasurePlanted(s, c, heel, toe, std::min(heel_clear, toe_clear), m);
+    if (Planted(s, c)) MeasurePlanted(s, c, heel, toe, std::min(heel_clear, toe_clear), m);
   }
   // The knee bends toward the chain direction (forward).
   const glm::vec3 hip = s.pose[chain.joint[0]].position_ws;
@@ -207,7 +223,7 @@ void MeasurePelvis(const OneHumanoid& s, float lower_foot, Motion& m) {
 
 void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& side,
              const std::vector<JointPose>& previous, bool has_previous,
-             const std::vector<GroundState>& states_in, std::size_t frame, Motion& m) {
+             const std::vector<GroundState>& states_in, std::size_t frame, bool clip, Motion& m) {
   const std::size_t joints = rig.joints.size();
   ++m.frames;
   for (std::size_t h = 0; h < a.humanoids.size(); ++h) {
@@ -222,7 +238,8 @@ void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& s
                         frame,
                         a.humanoids[h],
                         side.poses.data() + h * joints,
-                        side.statuses[h].flags != 0};
+                        side.statuses[h].flags != 0,
+                        clip};
     m.flagged += s.flagged;
     const glm::vec3 forward = Rotate(s.hu.root_rotation_ws, glm::vec3(0.0f, 0.0f, 1.0f));
     float lower_foot = 0.0f;
@@ -261,17 +278,18 @@ void ReportMotion(const char* solver, const Rig& rig, const Motion& m) {
       m.pelvis_checked, m.pelvis_max, m.pelvis_limited, m.pelvis_mismatches);
 }
 
-// The criteria; `max_move` is the largest joint move per frame allowed.
-void RequireMotion(const Motion& m, double max_move) {
-  CHECK(m.planted > 1000);
-  CHECK(m.tilt_checked > 1000);
+// The criteria; `max_move` is the largest joint move per frame allowed, `least` the
+// fewest planted feet and pelvis drops measured.
+void RequireMotion(const Motion& m, double max_move, std::size_t least = 1000) {
+  CHECK(m.planted > least);
+  CHECK(m.tilt_checked > least);
   CHECK(m.planted_max <= 1e-3);
   CHECK(m.tilt_max <= 2.0);
   CHECK(m.below_max <= 1e-3);
   CHECK(m.knee_flips == 0);
   CHECK(m.bone_max <= 1e-4);
   CHECK(m.move_max <= max_move);
-  CHECK(m.pelvis_checked > 1000);
+  CHECK(m.pelvis_checked > least);
   CHECK(m.pelvis_mismatches == 0);
 }
 
@@ -284,9 +302,11 @@ struct Walk {
   float furthest = 0.0f;
 };
 
-// `solver` built for `rig` (and set to `t`).
+// `solver` built for `rig` (and set to `t`). With `clip`, the walkers play it
+// (AnimateClipCrowd) instead of the walk, `frames` frames.
 Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, float min_speed,
-              float max_speed, std::uint32_t count = 64) {
+              float max_speed, std::uint32_t count = 64, const Clip* clip = nullptr,
+              int frames = 600) {
   CrowdDesc crowd;
   crowd.count = count;
   crowd.seed = 2026;
@@ -296,20 +316,22 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
   crowd.max_speed = max_speed;
   crowd.max_heading = 0.05f;  // 10 s at <= 1.04 m/s: at most 0.52 m sideways, on the terrain
   const std::vector<Walker> walkers = MakeCrowd(crowd);
-  constexpr int kFrames = 600;
   Side cpu(rig, walkers.size()), gpu(rig, walkers.size());
   std::vector<JointPose> cpu_previous, gpu_previous;
   Animation a;
   Walk walk;
-  for (int frame = 0; frame < kFrames; ++frame) {
-    AnimateCrowd(rig, t, walkers, static_cast<float>(frame) * kDt, frame == 0 ? 0.0f : kDt,
-                 a.humanoids, a.locals, a.targets);
+  for (int frame = 0; frame < frames; ++frame) {
+    const float time = static_cast<float>(frame) * kDt, dt = frame == 0 ? 0.0f : kDt;
+    if (clip)
+      AnimateClipCrowd(rig, *clip, t, walkers, time, dt, a.humanoids, a.locals, a.targets);
+    else
+      AnimateCrowd(rig, t, walkers, time, dt, a.humanoids, a.locals, a.targets);
     SolveCpu(rig, t, a, cpu);
     SolveVk(solver, rig, t, a, gpu);
     Measure(rig, t, a, cpu, cpu_previous, frame > 0, cpu.states, static_cast<std::size_t>(frame),
-            walk.cpu);
+            clip != nullptr, walk.cpu);
     Measure(rig, t, a, gpu, gpu_previous, frame > 0, gpu.states, static_cast<std::size_t>(frame),
-            walk.gpu);
+            clip != nullptr, walk.gpu);
     for (const HumanoidStatus& s : cpu.statuses) walk.flagged += s.flags != 0;
     walk.mismatched += HumanoidsDiffering(rig, cpu.View(), gpu.View(), walkers.size());
     for (const Humanoid& h : a.humanoids)
@@ -335,16 +357,41 @@ Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
 }
 
 // The criteria on both solvers' figures of a walk, and their outputs the same bits on lavapipe.
-void RequireMotion(const Walk& walk, double max_move) {
+void RequireMotion(const Walk& walk, double max_move, std::size_t least = 1000) {
   if (SharedHumanoidContext().is_lavapipe()) CHECK(walk.mismatched == 0);
   {
     INFO("CPU reference");
-    RequireMotion(walk.cpu, max_move);
+    RequireMotion(walk.cpu, max_move, least);
   }
   {
     INFO("kernel on " << SharedHumanoidContext().device().name);
-    RequireMotion(walk.gpu, max_move);
+    RequireMotion(walk.gpu, max_move, least);
   }
+}
+
+// The test character `name` (tools/characters) and one solver built for its rig, shared by the
+// tests of this file (a kernel build each: 11-35 s under AddressSanitizer), set to `t`.
+struct TestCharacter {
+  Character character;
+  vk::HumanoidSolver* solver;
+};
+TestCharacter ReadTestCharacter(const std::string& name, const Terrain& t) {
+  SharedHumanoidContext();  // constructed first, destroyed after the solvers
+  static std::map<std::string, std::pair<Character, std::unique_ptr<vk::HumanoidSolver>>> shared;
+  auto& [character, solver] = shared[name];
+  if (!solver) {
+    const std::filesystem::path dir = CROWDIK_CHARACTER_DIR;
+    const Error read =
+        ReadGltfCharacter(dir / (name + ".gltf"), dir / (name + ".roles.json"), character);
+    INFO(read.message);
+    REQUIRE_FALSE(read);
+    const Error created =
+        vk::HumanoidSolver::Create(SharedHumanoidContext(), character.rig, t, {}, solver);
+    INFO(created.message);
+    REQUIRE(solver);
+  }
+  REQUIRE_FALSE(solver->SetTerrain(t));
+  return {character, solver.get()};
 }
 
 }  // namespace
@@ -477,29 +524,60 @@ TEST_CASE(
     "[characters]") {
   const std::string name = GENERATE("tall", "stocky");
   INFO(name);
-  Character character;
-  const std::filesystem::path dir = CROWDIK_CHARACTER_DIR;
-  const Error read =
-      ReadGltfCharacter(dir / (name + ".gltf"), dir / (name + ".roles.json"), character);
-  INFO(read.message);
-  REQUIRE_FALSE(read);
-  const Rig& rig = character.rig;
   // The stocky one's steps are scaled to its legs (0.7 of the default rig's).
   const float k = name == "stocky" ? 0.7f : 1.0f;
   const Terrain stairs = StairsTerrain(14.0f, 4.0f, 0.01f, 3.0f, 10, 0.15f * k, 0.3f);
   const Terrain slope = SlopeTerrain(12.0f, 4.0f, 0.01f, 3.0f, 10.0f);
-  std::unique_ptr<vk::HumanoidSolver> solver;
-  const Error created =
-      vk::HumanoidSolver::Create(SharedHumanoidContext(), rig, stairs, {}, solver);
-  INFO(created.message);
-  REQUIRE(solver);
   const auto walkers = static_cast<std::uint32_t>(test::Scaled(64));
   for (const Terrain* t : {&stairs, &slope}) {
     std::printf("character %s on the %s\n", name.c_str(), t == &stairs ? "stairs" : "slope");
-    REQUIRE_FALSE(solver->SetTerrain(*t));
-    const Walk walk = WalkOver(rig, *solver, *t, 0.5f * k, 0.62f * k, walkers);
+    const TestCharacter c = ReadTestCharacter(name, *t);
+    const Walk walk = WalkOver(c.character.rig, *c.solver, *t, 0.5f * k, 0.62f * k, walkers);
     CHECK(walk.furthest > 5.0f);  // onto the stairs or the slope
     CHECK(walk.flagged <= 2);
     RequireMotion(walk, 0.05);
+  }
+}
+
+TEST_CASE(
+    "The test characters' glTF clips on a slope and over hills: feet, soles, knees, bones, "
+    "smoothness, pelvis, both solvers bit for bit",
+    "[characters]") {
+  const std::string name = GENERATE("tall", "stocky");
+  // Rolling hills: 12 cm swells 3 m apart along x, 8 cm 2.4 m apart across.
+  const Terrain hills = [] {
+    Terrain t = PlaneTerrain(24.0f, 4.0f, 0.02f);
+    const float k = 2.0f * std::numbers::pi_v<float> * t.cell;
+    for (std::uint32_t z = 0; z < t.samples_z; ++z)
+      for (std::uint32_t x = 0; x < t.samples_x; ++x)
+        t.heights[z * t.samples_x + x] = 0.12f * std::sin(k * static_cast<float>(x) / 3.0f) +
+                                         0.08f * std::sin(k * static_cast<float>(z) / 2.4f);
+    return t;
+  }();
+  const Terrain slope = SlopeTerrain(24.0f, 4.0f, 0.01f, 2.0f, 10.0f);
+  const auto walkers = static_cast<std::uint32_t>(test::Scaled(32));
+  for (const char* motion : {"walk", "run"}) {
+    for (const Terrain* t : {&slope, &hills}) {
+      INFO(name << " " << motion);
+      std::printf("character %s playing its %s on the %s\n", name.c_str(), motion,
+                  t == &slope ? "slope" : "hills");
+      const TestCharacter c = ReadTestCharacter(name, *t);
+      Clip clip;
+      const std::filesystem::path dir = CROWDIK_CHARACTER_DIR;
+      const Error read = ReadGltfClip(dir / (name + ".gltf"), c.character, motion, clip);
+      INFO(read.message);
+      REQUIRE_FALSE(read);
+      // 5 s. The walk at 0.7-0.78 of its own speed, as the walk tests go (at most 0.9 m/s at
+      // scale 1: the tall one's clip walks at 1.15 m/s, where a swinging foot goes 6.5 cm a
+      // frame); the run at 0.9-1.1 of its own, where the root alone goes 5-6 cm a frame: the
+      // 5 cm holds at walking speed.
+      const bool walking = std::string(motion) == "walk";
+      const float slow = walking ? 0.7f : 0.9f, fast = walking ? 0.78f : 1.1f;
+      const Walk walk = WalkOver(c.character.rig, *c.solver, *t, slow * clip.Speed(),
+                                 fast * clip.Speed(), walkers, &clip, 300);
+      CHECK(walk.furthest > 4.0f);
+      CHECK(walk.flagged == 0);
+      RequireMotion(walk, walking ? 0.05 : 0.15, 400);
+    }
   }
 }

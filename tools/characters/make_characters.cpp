@@ -5,20 +5,34 @@
 //                metres; each joint's +y along its bone; facing +z in the file's world.
 //   stocky.gltf  1.35 m, short legs, wide hips, a "root" joint on the floor above the pelvis,
 //                each joint's +x along its bone (Maya's habit); facing +x.
-// Each has a skinned body (a box per bone). Usage: crowdik_make_characters output-dir. The files
-// are committed; ctest's characters_up_to_date checks that this program writes them unchanged.
+// Each has a skinned body (a box per bone) and two looping clips with root motion, "walk" and
+// "run": crowdik's own motion solved by its CPU reference on flat ground (the built-in walk at
+// the character's size; a run made here, with a flight phase), turned into the file's joint
+// frames. Usage: crowdik_make_characters output-dir (the role maps are read from the source
+// tree's tools/characters). The files are committed; ctest's characters_up_to_date checks that
+// this program writes them unchanged.
+#include <crowdik/character.h>
+#include <crowdik/crowd.h>
+#include <crowdik/humanoid_solver.h>
+
 #include <tiny_gltf.h>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace {
+
+using crowdik::Humanoid;
+using crowdik::HumanoidTarget;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -131,10 +145,17 @@ struct Writer {
 std::vector<double> Doubles(glm::dvec3 v) { return {v.x, v.y, v.z}; }
 std::vector<double> Doubles(glm::dquat q) { return {q.x, q.y, q.z, q.w}; }
 
+// A character's file: its model, and each node's world matrix at rest and parent (-1: none).
+struct File {
+  tinygltf::Model model;
+  std::vector<glm::dmat4> world;
+  std::vector<int> parent;
+};
+
 // The character as a glTF model: the skeleton's nodes with their local transforms, the skin,
 // and a body of a box per bone bound to the bone's parent joint.
-tinygltf::Model Character(const std::string& name, const std::vector<Joint>& j,
-                          const Convention& c) {
+File Character(const std::string& name, const std::vector<Joint>& j, const Convention& c) {
+  File file;
   Writer w;
   w.model.asset.version = "2.0";
   w.model.asset.generator = "crowdik_make_characters";
@@ -152,6 +173,9 @@ tinygltf::Model Character(const std::string& name, const std::vector<Joint>& j,
     armature.rotation = Doubles(armature_rotation);
     armature.scale = {armature_scale, armature_scale, armature_scale};
     w.model.nodes.push_back(armature);
+    file.world.push_back(glm::mat4_cast(armature_rotation) *
+                         glm::scale(glm::dmat4(1.0), glm::dvec3(armature_scale)));
+    file.parent.push_back(-1);
     scene.nodes.push_back(0);
     first = 1;
   }
@@ -183,6 +207,7 @@ tinygltf::Model Character(const std::string& name, const std::vector<Joint>& j,
     node.rotation = Doubles(glm::normalize(to_parent * frame[k]));
     node.translation = Doubles(to_parent * (position[k] - parent_position) / parent_scale);
     w.model.nodes.push_back(node);
+    file.parent.push_back(j[k].parent >= 0 ? first + j[k].parent : (c.armature ? 0 : -1));
     const int self = first + static_cast<int>(k);
     if (j[k].parent >= 0)
       w.model.nodes[static_cast<std::size_t>(first + j[k].parent)].children.push_back(self);
@@ -195,6 +220,7 @@ tinygltf::Model Character(const std::string& name, const std::vector<Joint>& j,
     const double s = c.armature ? armature_scale : 1.0;
     const glm::dmat4 world = glm::translate(glm::dmat4(1.0), position[k]) *
                              glm::mat4_cast(frame[k]) * glm::scale(glm::dmat4(1.0), glm::dvec3(s));
+    file.world.push_back(world);
     const glm::dmat4 inverse = glm::inverse(world);
     for (int col = 0; col < 4; ++col)
       for (int row = 0; row < 4; ++row)
@@ -266,7 +292,244 @@ tinygltf::Model Character(const std::string& name, const std::vector<Joint>& j,
   scene.nodes.push_back(static_cast<int>(w.model.nodes.size() - 1));
   w.model.scenes.push_back(scene);
   w.model.defaultScene = 0;
-  return w.model;
+  file.model = std::move(w.model);
+  return file;
+}
+
+// ---- Clips ----
+
+constexpr float kFps = 60.0f;
+
+// One frame of a clip's input: what the solver takes for the one humanoid.
+struct ClipInput {
+  Humanoid humanoid{};
+  std::vector<glm::quat> locals;
+  std::vector<HumanoidTarget> targets;
+};
+using MakeInput = std::function<void(float time, float dt, ClipInput& in)>;
+
+// The leg chains' hip-to-ankle length, metres.
+float LegLength(const crowdik::Rig& rig) {
+  const crowdik::RigChain& leg = rig.chains[0];
+  float length = 0.0f;
+  for (std::uint32_t k = 1; k <= leg.effector; ++k)
+    length += glm::length(rig.joints[leg.joint[k]].offset_ls);
+  return length;
+}
+
+std::vector<glm::vec3> RestPositions(const crowdik::Rig& rig) {
+  std::vector<glm::vec3> rest(rig.joints.size(), glm::vec3(0.0f));
+  for (std::size_t j = 1; j < rig.joints.size(); ++j)
+    rest[j] = rest[rig.joints[j].parent] + rig.joints[j].offset_ls;
+  return rest;
+}
+
+// The built-in walk of one walker on flat ground, along +x from (2, 0), sized to the legs.
+MakeInput Walk(const crowdik::Rig& rig, const crowdik::Terrain& plane, float& seconds) {
+  const float k = LegLength(rig) / 0.9f;
+  crowdik::Walker w;
+  w.start_xz = glm::vec2(2.0f, 0.0f);
+  w.speed = 1.1f * k;
+  w.stride = w.speed * 1.25f;
+  w.step_height = 0.12f * k;
+  seconds = w.stride / w.speed;
+  return [&rig, &plane, w](float time, float dt, ClipInput& in) {
+    std::vector<Humanoid> h;
+    crowdik::AnimateCrowd(rig, plane, {w}, time, dt, h, in.locals, in.targets);
+    in.humanoid = h[0];
+  };
+}
+
+// A run: a cycle of kRunCycle seconds in which each foot is planted for kRunStance of it and
+// swings for the rest, both feet off the ground between (flight); the pelvis lowest at
+// mid-stance, leaning forward; arms bent and swinging against the legs. Along +z from the
+// origin, the root facing +z. The legs' targets are solved by the CPU reference.
+MakeInput Run(const crowdik::Rig& rig, float& seconds) {
+  constexpr float kRunCycle = 0.65f, kRunStance = 0.3f;
+  constexpr float kDegree = static_cast<float>(kPi / 180.0);
+  const float leg = LegLength(rig), k = leg / 0.9f;
+  const float speed = 3.0f * k, stride = speed * kRunCycle;
+  const std::vector<glm::vec3> rest = RestPositions(rig);
+  const float ankle_height = -rig.chains[0].heel_ls.y;
+  const float root_above_hip = -rest[rig.chains[0].joint[0]].y;
+  // At touch-down the foot is half a contact ahead of the hip, within 96.5 % of the leg.
+  const float ahead = 0.5f * speed * kRunCycle * kRunStance;
+  const float reach = 0.965f * leg, bob = 0.02f * k;
+  const float hip_touch = 0.985f * std::sqrt(reach * reach - ahead * ahead);
+  const float hip_mean = hip_touch + bob * std::cos(2.0f * static_cast<float>(kPi) * kRunStance);
+  seconds = kRunCycle;
+  return [&rig, rest, speed, stride, ankle_height, root_above_hip, hip_mean, bob, k](
+             float time, float dt, ClipInput& in) {
+    const float two_pi = 2.0f * static_cast<float>(kPi);
+    const float u = time / kRunCycle;
+    in.locals.assign(rig.joints.size(), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+    in.targets.assign(rig.chains.size(), {});
+    const float hip = hip_mean - bob * std::cos(2.0f * two_pi * (u - 0.5f * kRunStance));
+    Humanoid& h = in.humanoid;
+    h = Humanoid{};
+    h.root_position_ws = glm::vec3(0.0f, ankle_height + hip + root_above_hip, speed * time);
+    h.scale = 1.0f;
+    h.root_rotation_ws = glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+    h.ground_weight = 1.0f;
+    h.dt = dt;
+    const float sway = std::cos(two_pi * u);
+    const glm::quat pelvis = glm::angleAxis(7.0f * kDegree, glm::vec3(1, 0, 0)) *
+                             glm::angleAxis(-6.0f * kDegree * sway, glm::vec3(0, 1, 0));
+    in.locals[0] = pelvis;
+    for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
+      const crowdik::RigChain& chain = rig.chains[c];
+      if (chain.role == CROWDIK_ROLE_LEG) {
+        const float side = rest[chain.joint[0]].x >= 0.0f ? 1.0f : -1.0f;  // left first
+        const float offset = side > 0.0f ? 0.0f : 0.5f;
+        const float phase = u + offset, cycle = std::floor(phase), f = phase - cycle;
+        // Planted where the root is at mid-stance; the swing to the next plant, a stride on.
+        const float plant = stride * (cycle - offset + 0.5f * kRunStance);
+        float z = plant, lift = 0.0f, knee = 35.0f * kDegree;
+        if (f >= kRunStance) {
+          const float w = (f - kRunStance) / (1.0f - kRunStance);
+          z = plant + stride * w * w * (3.0f - 2.0f * w);
+          lift = 0.22f * k * std::sin(static_cast<float>(kPi) * w);
+          knee = (35.0f + 75.0f * std::sin(static_cast<float>(kPi) * w)) * kDegree;
+        }
+        in.targets[c] = {glm::vec3(0.8f * rest[chain.joint[0]].x, ankle_height + lift, z), 1.0f,
+                         glm::quat(1.0f, 0.0f, 0.0f, 0.0f), 0.0f};
+        const float pitch = std::atan2(z - h.root_position_ws.z, hip - lift);
+        const glm::quat thigh = glm::angleAxis(-(pitch + 0.5f * knee), glm::vec3(1, 0, 0));
+        const glm::quat shin = glm::angleAxis(knee, glm::vec3(1, 0, 0));
+        in.locals[chain.joint[0]] = thigh;
+        in.locals[chain.joint[1]] = shin;
+        in.locals[chain.joint[chain.effector]] = glm::conjugate(pelvis * thigh * shin);
+      } else if (chain.role == CROWDIK_ROLE_ARM) {
+        const float side = rest[chain.joint[0]].x >= 0.0f ? 1.0f : -1.0f;
+        const float forward = -side * 30.0f * kDegree * sway;
+        in.locals[chain.joint[0]] = glm::angleAxis(-forward, glm::vec3(1, 0, 0)) *
+                                    glm::angleAxis(-side * 70.0f * kDegree, glm::vec3(0, 0, 1));
+        in.locals[chain.joint[1]] = glm::angleAxis(
+            -side * (80.0f + 15.0f * forward / (30.0f * kDegree)) * kDegree, glm::vec3(0, 1, 0));
+      }
+    }
+    // Arms and the spine stand as animated: their targets where the pose puts them, weight 0.
+    std::vector<crowdik::JointPose> pose(rig.joints.size());
+    crowdik::ForwardKinematics(rig, h, in.locals, pose);
+    for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
+      const crowdik::RigChain& chain = rig.chains[c];
+      if (chain.role != CROWDIK_ROLE_LEG)
+        in.targets[c] = {pose[chain.joint[chain.effector]].position_ws, 0.0f,
+                         glm::quat(1.0f, 0.0f, 0.0f, 0.0f), 0.0f};
+    }
+  };
+}
+
+// One loop of `input` (seconds long, a whole number of frames at kFps) solved by the CPU
+// reference, as the file's animation `name`: a rotation channel per joint and the root's
+// translation, in the file's joint frames. The poses are brought back to the clip's own frame
+// (the first frame's root at the origin in x and z, facing +z) and then to the file's.
+void AddClip(tinygltf::Model& model, const crowdik::Character& character,
+             const std::vector<glm::dmat4>& rest_world, const std::vector<int>& parent_node,
+             const std::string& name, const crowdik::Terrain& plane, const MakeInput& input,
+             float seconds) {
+  const crowdik::Rig& rig = character.rig;
+  const std::size_t joints = rig.joints.size();
+  const auto frames = static_cast<std::uint32_t>(std::lround(seconds * kFps)) + 1;
+  crowdik::HumanoidSession session(rig, plane, 1);
+  std::vector<float> times(frames);
+  std::vector<std::vector<float>> rotations(joints);
+  std::vector<float> translations;
+  glm::vec3 origin(0.0f);
+  glm::quat heading(1.0f, 0.0f, 0.0f, 0.0f);
+  const glm::quat to_file = glm::conjugate(character.to_crowdik);
+  // The root's node's parent, at rest: the root's translation and rotation are local to it.
+  const int root_parent = parent_node[static_cast<std::size_t>(character.nodes[0])];
+  const glm::dmat4 parent_world =
+      root_parent < 0 ? glm::dmat4(1.0) : rest_world[static_cast<std::size_t>(root_parent)];
+  const glm::dmat4 to_parent = glm::inverse(parent_world);
+  const glm::dmat3 parent_turn(parent_world);  // its rotation times its even scale
+  const glm::dquat parent_rotation =
+      glm::normalize(glm::quat_cast(parent_turn / glm::length(parent_turn[0])));
+  for (std::uint32_t f = 0; f < frames; ++f) {
+    const float time = static_cast<float>(f) / kFps;
+    ClipInput in;
+    input(time, f == 0 ? 0.0f : 1.0f / kFps, in);
+    std::vector<crowdik::JointPose> poses(joints);
+    std::vector<crowdik::ChainStatus> chains(rig.chains.size());
+    std::vector<crowdik::HumanoidStatus> status(1);
+    const crowdik::HumanoidFrame frame{{&in.humanoid, 1}, in.locals, in.targets};
+    if (crowdik::Error e = crowdik::cpu::SolveHumanoids(session, frame, {poses, chains, status}))
+      throw std::runtime_error(e.message);
+    if (status[0].flags != 0)
+      throw std::runtime_error(name + " frame " + std::to_string(f) + " flagged " +
+                               std::to_string(status[0].flags));
+    if (f == 0) {
+      origin = glm::vec3(in.humanoid.root_position_ws.x, 0.0f, in.humanoid.root_position_ws.z);
+      heading = glm::conjugate(in.humanoid.root_rotation_ws);
+    }
+    for (crowdik::JointPose& p : poses) {
+      p.position_ws = heading * (p.position_ws - origin);
+      p.rotation_ws = heading * p.rotation_ws;
+    }
+    std::vector<glm::quat> local(joints);
+    std::vector<glm::vec3> translation(joints);
+    crowdik::WorldToLocal(rig, poses, local, translation);
+    times[f] = time;
+    // The root: its frame and place in the file's world, relative to its node's parent.
+    const glm::dquat root_frame = glm::dquat(to_file * local[0]);
+    local[0] = glm::quat(glm::normalize(glm::conjugate(parent_rotation) * root_frame));
+    const glm::dvec3 root =
+        glm::dvec3(to_parent * glm::dvec4(glm::dvec3(to_file * translation[0]), 1.0));
+    for (int a = 0; a < 3; ++a) translations.push_back(static_cast<float>(root[a]));
+    for (std::size_t j = 0; j < joints; ++j)
+      for (const float v : {local[j].x, local[j].y, local[j].z, local[j].w})
+        rotations[j].push_back(v);
+  }
+
+  Writer w{std::move(model)};
+  tinygltf::Animation animation;
+  animation.name = name;
+  const int time_accessor =
+      w.Accessor(w.View(times.data(), times.size() * sizeof(float), 0),
+                 TINYGLTF_COMPONENT_TYPE_FLOAT, times.size(), TINYGLTF_TYPE_SCALAR);
+  w.model.accessors[static_cast<std::size_t>(time_accessor)].minValues = {times.front()};
+  w.model.accessors[static_cast<std::size_t>(time_accessor)].maxValues = {times.back()};
+  const auto channel = [&](int node, const char* path, const std::vector<float>& values, int type) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = time_accessor;
+    sampler.interpolation = "LINEAR";
+    sampler.output = w.Accessor(w.View(values.data(), values.size() * sizeof(float), 0),
+                                TINYGLTF_COMPONENT_TYPE_FLOAT, frames, type);
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel ch;
+    ch.sampler = static_cast<int>(animation.samplers.size() - 1);
+    ch.target_node = node;
+    ch.target_path = path;
+    animation.channels.push_back(ch);
+  };
+  channel(character.nodes[0], "translation", translations, TINYGLTF_TYPE_VEC3);
+  for (std::size_t j = 0; j < joints; ++j)
+    channel(character.nodes[j], "rotation", rotations[j], TINYGLTF_TYPE_VEC4);
+  w.model.animations.push_back(animation);
+  model = std::move(w.model);
+}
+
+// The character's two clips, added to its model (written to `path`, read back through its
+// role map for the rig).
+void AddClips(File& file, const std::string& path, const std::string& roles) {
+  crowdik::Character character;
+  if (crowdik::Error e = crowdik::ReadGltfCharacter(path, roles, character))
+    throw std::runtime_error(e.message);
+  // Flat ground along +x for the walk, along +z (x from -2 m) for the run.
+  const crowdik::Terrain along_x = crowdik::PlaneTerrain(40.0f, 4.0f, 0.05f);
+  crowdik::Terrain along_z = crowdik::PlaneTerrain(4.0f, 40.0f, 0.05f);
+  along_z.origin_ws.x = -2.0f;
+  float seconds = 0.0f;
+  const MakeInput walk = Walk(character.rig, along_x, seconds);
+  AddClip(file.model, character, file.world, file.parent, "walk", along_x, walk, seconds);
+  const MakeInput run = Run(character.rig, seconds);
+  AddClip(file.model, character, file.world, file.parent, "run", along_z, run, seconds);
+}
+
+bool Write(tinygltf::Model& model, const std::string& path) {
+  tinygltf::TinyGLTF writer;
+  return writer.WriteGltfSceneToFile(&model, path, true, true, true, false);
 }
 
 }  // namespace
@@ -292,14 +555,18 @@ int main(int argc, char** argv) {
   const Convention x_forward{glm::angleAxis(kPi / 2.0, glm::dvec3(0.0, 1.0, 0.0)), 0, false};
   struct Out {
     const char* name;
-    tinygltf::Model model;
+    File file;
   } outs[] = {{"tall", Character("tall", Skeleton(tall, tall_names, false), blender)},
               {"stocky", Character("stocky", Skeleton(stocky, stocky_names, true), x_forward)}};
   for (Out& o : outs) {
-    tinygltf::TinyGLTF writer;
     const std::string path = dir + "/" + o.name + ".gltf";
-    if (!writer.WriteGltfSceneToFile(&o.model, path, true, true, true, false)) {
-      std::fprintf(stderr, "crowdik_make_characters: cannot write %s\n", path.c_str());
+    const std::string roles = std::string(CROWDIK_ROLES_DIR "/") + o.name + ".roles.json";
+    try {
+      if (!Write(o.file.model, path)) throw std::runtime_error("cannot write " + path);
+      AddClips(o.file, path, roles);
+      if (!Write(o.file.model, path)) throw std::runtime_error("cannot write " + path);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "crowdik_make_characters: %s: %s\n", o.name, e.what());
       return 1;
     }
     std::printf("%s\n", path.c_str());

@@ -1,11 +1,11 @@
 # crowdik::import: the user's own inputs in. Scene files (crowdik/scene.h, read with the JSON
 # field readers rig files use), heightfields from 16-bit PNG images (crowdik/heightfield.h,
-# decoded by Debian's stb_image, compiled into this library) and characters from glTF files
-# (crowdik/character.h, read by Debian's tinygltf).
+# decoded by Debian's stb_image, compiled into this library), characters and their clips from
+# glTF files (crowdik/character.h, read by Debian's tinygltf).
 find_package(nlohmann_json REQUIRED)
 find_package(TinyGLTF REQUIRED)
 add_library(crowdik_import src/scene.cpp src/heightfield_png.cpp src/heightfield_gltf.cpp
-  src/gltf_model.cpp src/gltf_character.cpp)
+  src/gltf_model.cpp src/gltf_character.cpp src/gltf_clip.cpp)
 add_library(crowdik::import ALIAS crowdik_import)
 set_target_properties(crowdik_import PROPERTIES EXPORT_NAME import POSITION_INDEPENDENT_CODE ON)
 target_include_directories(crowdik_import PUBLIC

@@ -33,13 +33,6 @@ constexpr glm::quat kNoRotation{1.0f, 0.0f, 0.0f, 0.0f};
 
 constexpr float kCycleSeconds = 1.25f;  // stride / speed: one left and one right step
 
-// The animation's floor is the mean terrain height over this window along the walking direction
-// around the root, so that the root climbs stairs as a ramp. The samples are one centimetre
-// apart, not coarser: with samples 5 cm apart, the 30 cm treads of the course make three
-// samples cross a riser in the same frame, a 2.6 cm jump of the mean.
-constexpr float kFloorHalfWindow = 0.4f;
-constexpr int kFloorSamplesPerSide = 40;
-
 // Motion amplitudes of the walk (radians, metres at scale 1).
 constexpr float kBob = 0.02f;                  // pelvis rise from double support to mid-stance
 constexpr float kReach = 0.96f;                // of the leg's length: the stretch of a planted leg
@@ -111,15 +104,6 @@ WalkRig FindWalkRig(const Rig& rig) {
     }
   }
   return walk;
-}
-
-// The walk's floor (see kFloorHalfWindow) around the line's origin, a root's position.
-float WalkFloor(const GroundLine& around) {
-  float sum = 0.0f;
-  for (int k = -kFloorSamplesPerSide; k <= kFloorSamplesPerSide; ++k)
-    sum += around.Height(kFloorHalfWindow * static_cast<float>(k) /
-                         static_cast<float>(kFloorSamplesPerSide));
-  return sum / static_cast<float>(2 * kFloorSamplesPerSide + 1);
 }
 
 // How far along its path a walker's root is, `u` cycles after its start. Cadence is constant
@@ -491,12 +475,7 @@ void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walk
                       &targets[w * chains]);
         continue;
       }
-      // Not animated: a humanoid the solvers flag INVALID.
-      humanoids[w] = Humanoid{};
-      humanoids[w].root_position_ws = glm::vec3(std::numeric_limits<float>::quiet_NaN());
-      std::fill_n(&locals[w * joints], joints, kNoRotation);
-      std::fill_n(&targets[w * chains], chains,
-                  HumanoidTarget{glm::vec3(0.0f), 0.0f, kNoRotation, 0.0f});
+      InvalidWalkerFrame(joints, chains, humanoids[w], &locals[w * joints], &targets[w * chains]);
     }
   });
 }

@@ -1,5 +1,6 @@
 // The swing of a foot in the walk cycle (crowd.cpp): the ground along the foot's path and the
-// planned arc of its sole from one plant to the next, clear of every step between. Internal to
+// planned arc of its sole from one plant to the next, clear of every step between; and the
+// animation's floor under a root, which clips (clip.cpp) walk on too. Internal to
 // crowdik::motion.
 #pragma once
 
@@ -7,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -28,6 +30,33 @@ struct GroundLine {
   // The ground a level sole from `heel` to `toe` stands on, as grounding samples it.
   float Sole(float heel, float toe) const { return std::max(Height(heel), Height(toe)); }
 };
+
+// The animation's floor is the mean terrain height over this window along the walking direction
+// around the root, so that the root climbs stairs as a ramp (the walk's and a clip's alike).
+// The samples are one centimetre apart, not coarser: with samples 5 cm apart, the 30 cm treads
+// of the course make three samples cross a riser in the same frame, a 2.6 cm jump of the mean.
+inline constexpr float kFloorHalfWindow = 0.4f;
+inline constexpr int kFloorSamplesPerSide = 40;
+
+// The walk's floor (see kFloorHalfWindow) around the line's origin, a root's position.
+inline float WalkFloor(const GroundLine& around) {
+  float sum = 0.0f;
+  for (int k = -kFloorSamplesPerSide; k <= kFloorSamplesPerSide; ++k)
+    sum += around.Height(kFloorHalfWindow * static_cast<float>(k) /
+                         static_cast<float>(kFloorSamplesPerSide));
+  return sum / static_cast<float>(2 * kFloorSamplesPerSide + 1);
+}
+
+// A walker the animation cannot play, in one frame: a humanoid with a NaN root (the solvers
+// flag it INVALID), identity locals, every target at the origin with weight 0.
+inline void InvalidWalkerFrame(std::size_t joints, std::size_t chains, Humanoid& humanoid,
+                               glm::quat* locals, HumanoidTarget* targets) {
+  humanoid = Humanoid{};
+  humanoid.root_position_ws = glm::vec3(std::numeric_limits<float>::quiet_NaN());
+  std::fill_n(locals, joints, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+  std::fill_n(targets, chains,
+              HumanoidTarget{glm::vec3(0.0f), 0.0f, glm::quat(1.0f, 0.0f, 0.0f, 0.0f), 0.0f});
+}
 
 inline float Smoothstep(float w) { return w * w * (3.0f - 2.0f * w); }
 

@@ -34,23 +34,6 @@ glm::dquat ToCrowdik(const std::string& forward) {
   throw JsonError("role map forward must be +z, -z, +x or -x, not '" + forward + "'");
 }
 
-// A joint's frame at rest from its world matrix: a rotation and one positive scale, refused
-// when the scale is uneven, sheared or mirrored (a rig's joints turn, they do not stretch).
-glm::dquat JointFrame(const glm::dmat4& world, const std::string& name) {
-  glm::dmat3 r(world);
-  const double sx = glm::length(r[0]), sy = glm::length(r[1]), sz = glm::length(r[2]);
-  const double s = (sx + sy + sz) / 3.0;
-  if (!std::isfinite(s) || !(s > 1e-9) || std::abs(sx - s) > 1e-3 * s ||
-      std::abs(sy - s) > 1e-3 * s || std::abs(sz - s) > 1e-3 * s || glm::determinant(r) <= 0.0 ||
-      std::abs(glm::dot(r[0], r[1])) > 1e-3 * s * s ||
-      std::abs(glm::dot(r[1], r[2])) > 1e-3 * s * s ||
-      std::abs(glm::dot(r[0], r[2])) > 1e-3 * s * s)
-    throw JsonError("glTF joint '" + name +
-                    "' is scaled unevenly, sheared, mirrored or beyond float at rest: a joint may "
-                    "only be turned and scaled evenly");
-  return glm::normalize(glm::quat_cast(r / s));
-}
-
 }  // namespace
 
 Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesystem::path& base,
@@ -133,7 +116,7 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
       const glm::dvec3 position = to_crowdik * glm::dvec3(w[3]);
       if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z))
         throw JsonError("glTF joint '" + name + "' is not at a finite position at rest");
-      const glm::dquat frame = to_crowdik * JointFrame(w, name);
+      const glm::dquat frame = to_crowdik * gltf::JointFrame(w, name, "at rest");
       json joint = {{"name", name},
                     {"position", {position.x, position.y, position.z}},
                     {"rotation", {frame.x, frame.y, frame.z, frame.w}}};

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <cmath>
 #include <cstring>
 
 namespace crowdik::gltf {
@@ -45,24 +46,6 @@ bool ReadBoundedFile(std::vector<unsigned char>* out, std::string* err, const st
 bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                const unsigned char*, int, void*) {
   return true;
-}
-
-// A node's local transform: its matrix, or T * R * S.
-glm::dmat4 LocalMatrix(const tinygltf::Node& n) {
-  if (n.matrix.size() == 16) {
-    glm::dmat4 m;
-    for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) m[c][r] = n.matrix[static_cast<std::size_t>(c * 4 + r)];
-    return m;
-  }
-  glm::dmat4 m(1.0);
-  if (n.translation.size() == 3)
-    m = glm::translate(m, glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
-  if (n.rotation.size() == 4)
-    m *= glm::mat4_cast(
-        glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2])));
-  if (n.scale.size() == 3) m = glm::scale(m, glm::dvec3(n.scale[0], n.scale[1], n.scale[2]));
-  return m;
 }
 
 // The bytes an accessor reads: `count` elements of `size` bytes, `stride` apart, all within its
@@ -105,6 +88,57 @@ std::string NodeName(const tinygltf::Model& m, std::size_t node) {
   return name.empty() ? "node " + std::to_string(node) : name;
 }
 
+glm::dmat4 Trs(const glm::dvec3& t, const glm::dquat& r, const glm::dvec3& s) {
+  return glm::scale(glm::translate(glm::dmat4(1.0), t) * glm::mat4_cast(r), s);
+}
+
+glm::dmat4 LocalMatrix(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    glm::dmat4 m;
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m[c][r] = n.matrix[static_cast<std::size_t>(c * 4 + r)];
+    return m;
+  }
+  glm::dvec3 t(0.0), s(1.0);
+  glm::dquat r(1.0, 0.0, 0.0, 0.0);
+  if (n.translation.size() == 3)
+    t = glm::dvec3(n.translation[0], n.translation[1], n.translation[2]);
+  if (n.rotation.size() == 4)
+    r = glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
+  if (n.scale.size() == 3) s = glm::dvec3(n.scale[0], n.scale[1], n.scale[2]);
+  return Trs(t, r, s);
+}
+
+namespace {
+
+// Every node's world matrix from its local one and its parent's, each node once (linear in the
+// nodes). With `m`, a cycle is refused, naming a node on it; without, the parents are
+// WorldMatrices' own, which has refused them.
+std::vector<glm::dmat4> Compose(const std::vector<int>& parent,
+                                const std::vector<glm::dmat4>& local, const tinygltf::Model* m) {
+  const std::size_t n = parent.size();
+  std::vector<glm::dmat4> world(n);
+  std::vector<char> done(n, 0);
+  std::vector<std::size_t> path;  // a node and its ancestors not yet done, nearest first
+  for (std::size_t i = 0; i < n; ++i) {
+    path.clear();
+    for (int k = static_cast<int>(i); k >= 0 && !done[static_cast<std::size_t>(k)];
+         k = parent[static_cast<std::size_t>(k)]) {
+      if (m && path.size() > n)
+        throw JsonError("glTF node '" + NodeName(*m, path.back()) + "' is its own ancestor");
+      path.push_back(static_cast<std::size_t>(k));
+    }
+    for (auto k = path.rbegin(); k != path.rend(); ++k) {
+      const int p = parent[*k];
+      world[*k] = p < 0 ? local[*k] : world[static_cast<std::size_t>(p)] * local[*k];
+      done[*k] = 1;
+    }
+  }
+  return world;
+}
+
+}  // namespace
+
 // Every node's world matrix, from its parents (a node is the child of at most one, and no node
 // its own ancestor: refused otherwise, as glTF requires).
 std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>& parent) {
@@ -119,24 +153,28 @@ std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>
                         "' has two parents");
       parent[static_cast<std::size_t>(c)] = static_cast<int>(i);
     }
-  std::vector<glm::dmat4> world(n);
-  std::vector<char> done(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<std::size_t> path;  // i and its ancestors not yet done, nearest first
-    for (int k = static_cast<int>(i); k >= 0 && !done[static_cast<std::size_t>(k)];
-         k = parent[static_cast<std::size_t>(k)]) {
-      if (path.size() > n)
-        throw JsonError("glTF node '" + NodeName(m, path.back()) + "' is its own ancestor");
-      path.push_back(static_cast<std::size_t>(k));
-    }
-    for (auto k = path.rbegin(); k != path.rend(); ++k) {
-      const int p = parent[*k];
-      const glm::dmat4 local = LocalMatrix(m.nodes[*k]);
-      world[*k] = p < 0 ? local : world[static_cast<std::size_t>(p)] * local;
-      done[*k] = 1;
-    }
-  }
-  return world;
+  std::vector<glm::dmat4> local(n);
+  for (std::size_t i = 0; i < n; ++i) local[i] = LocalMatrix(m.nodes[i]);
+  return Compose(parent, local, &m);
+}
+
+std::vector<glm::dmat4> WorldMatrices(const std::vector<int>& parent,
+                                      const std::vector<glm::dmat4>& local) {
+  return Compose(parent, local, nullptr);
+}
+
+glm::dquat JointFrame(const glm::dmat4& world, const std::string& name, const std::string& when) {
+  glm::dmat3 r(world);
+  const double sx = glm::length(r[0]), sy = glm::length(r[1]), sz = glm::length(r[2]);
+  const double s = (sx + sy + sz) / 3.0;
+  if (!std::isfinite(s) || !(s > 1e-9) || std::abs(sx - s) > 1e-3 * s ||
+      std::abs(sy - s) > 1e-3 * s || std::abs(sz - s) > 1e-3 * s || glm::determinant(r) <= 0.0 ||
+      std::abs(glm::dot(r[0], r[1])) > 1e-3 * s * s ||
+      std::abs(glm::dot(r[1], r[2])) > 1e-3 * s * s ||
+      std::abs(glm::dot(r[0], r[2])) > 1e-3 * s * s)
+    throw JsonError("glTF joint '" + name + "' is scaled unevenly, sheared, mirrored or beyond " +
+                    "float " + when + ": a joint may only be turned and scaled evenly");
+  return glm::normalize(glm::quat_cast(r / s));
 }
 
 tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesystem::path& base) {
@@ -165,15 +203,31 @@ tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesys
   return model;
 }
 
-std::vector<glm::vec3> ReadVec3(const tinygltf::Model& m, int accessor, const std::string& what) {
+std::vector<float> ReadFloats(const tinygltf::Model& m, int accessor, int components,
+                              const std::string& what) {
+  const int type = components == 1   ? TINYGLTF_TYPE_SCALAR
+                   : components == 3 ? TINYGLTF_TYPE_VEC3
+                                     : TINYGLTF_TYPE_VEC4;
   if (accessor >= 0 && static_cast<std::size_t>(accessor) < m.accessors.size()) {
     const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(accessor)];
-    if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || a.type != TINYGLTF_TYPE_VEC3)
-      throw JsonError(what + " must be an accessor of float VEC3");
+    if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || a.type != type)
+      throw JsonError(what + " must be an accessor of float " +
+                      (components == 1   ? "SCALAR"
+                       : components == 3 ? "VEC3"
+                                         : "VEC4"));
   }
-  const Span s = AccessorSpan(m, accessor, 12, what);
-  std::vector<glm::vec3> out(s.count);
-  for (std::size_t i = 0; i < s.count; ++i) std::memcpy(&out[i], s.data + i * s.stride, 12);
+  const auto size = static_cast<std::size_t>(components) * 4;
+  const Span s = AccessorSpan(m, accessor, size, what);
+  std::vector<float> out(s.count * static_cast<std::size_t>(components));
+  for (std::size_t i = 0; i < s.count; ++i)
+    std::memcpy(&out[i * static_cast<std::size_t>(components)], s.data + i * s.stride, size);
+  return out;
+}
+
+std::vector<glm::vec3> ReadVec3(const tinygltf::Model& m, int accessor, const std::string& what) {
+  const std::vector<float> f = ReadFloats(m, accessor, 3, what);
+  std::vector<glm::vec3> out(f.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {f[3 * i], f[3 * i + 1], f[3 * i + 2]};
   return out;
 }
 

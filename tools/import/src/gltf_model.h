@@ -1,12 +1,14 @@
-// What crowdik::import's glTF readers share (characters, mesh heightfields): a file read by
-// tinygltf with its size bounded and its images left undecoded, node names for messages, every
-// node's world matrix at rest, and accessor data read with every index and range checked. Each
+// What crowdik::import's glTF readers share (characters, clips, mesh heightfields): a file read
+// by tinygltf with its size bounded and its images left undecoded, node names for messages,
+// every node's world matrix at rest or in a pose, joint frames, and accessor data read with
+// every index and range checked. Each
 // throws json_reader::JsonError with a sentence naming the part of the file at fault.
 #pragma once
 
 #include <tiny_gltf.h>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include <cstdint>
 #include <filesystem>
@@ -22,12 +24,29 @@ tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesys
 // A node's name, or "node <index>" for a node without one.
 std::string NodeName(const tinygltf::Model& m, std::size_t node);
 
+// A node's local transform at rest: its matrix, or T * R * S.
+glm::dmat4 LocalMatrix(const tinygltf::Node& n);
+// T * R * S.
+glm::dmat4 Trs(const glm::dvec3& t, const glm::dquat& r, const glm::dvec3& s);
+
 // Every node's world matrix (its matrix, or T * R * S, times its parents'), and its parent (-1
 // for a root). Refuses a child index past the nodes, a node with two parents, a cycle.
 std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>& parent);
+// The same from every node's local transform (`local`, one per node, a pose of the file) and
+// the parents WorldMatrices found.
+std::vector<glm::dmat4> WorldMatrices(const std::vector<int>& parent,
+                                      const std::vector<glm::dmat4>& local);
+
+// A joint's frame from its world matrix: a rotation and one positive scale, refused when the
+// scale is uneven, sheared or mirrored (a rig's joints turn, they do not stretch), naming the
+// joint and `when` ("at rest", "in clip 'walk' at 0.5 s").
+glm::dquat JointFrame(const glm::dmat4& world, const std::string& name, const std::string& when);
 
 // The float VEC3 elements of an accessor (POSITION), its view's stride honoured.
 std::vector<glm::vec3> ReadVec3(const tinygltf::Model& m, int accessor, const std::string& what);
+// The float elements of an accessor of `components` floats each (SCALAR 1, VEC3 3, VEC4 4).
+std::vector<float> ReadFloats(const tinygltf::Model& m, int accessor, int components,
+                              const std::string& what);
 // The indices of an accessor of unsigned bytes, shorts or ints.
 std::vector<std::uint32_t> ReadIndices(const tinygltf::Model& m, int accessor,
                                        const std::string& what);

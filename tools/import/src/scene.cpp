@@ -83,26 +83,44 @@ std::string OutputPath(const json& j, const std::string& what) {
   return path;
 }
 
-// A rig file, or a glTF character and its role map.
-void ReadCharacter(const json& j, const std::filesystem::path& base, Scene& scene) {
+// The character: a rig file, or a glTF character and its role map (its file kept in `gltf`,
+// where clips may come from).
+Character ReadCharacter(const json& j, const std::filesystem::path& base,
+                        std::filesystem::path& gltf) {
   Keys(j, "character", {"rig", "gltf", "roles"});
+  Character character;
+  character.rig = DefaultHumanoidRig();
   if (j.contains("rig")) {
     if (j.contains("gltf") || j.contains("roles"))
       throw JsonError("character names a rig or a glTF file with its roles, not both");
     const std::string file = Path(j["rig"], "character rig");
     std::string text;
     Throw(ReadFile(base / file, kMaxDocumentBytes, text));
-    if (Error error = LoadRig(text, scene.rig))
+    if (Error error = LoadRig(text, character.rig))
       throw JsonError("character rig " + file + ": " + error.message);
-    return;
+    return character;
   }
   if (j.contains("gltf") != j.contains("roles"))
     throw JsonError("character gltf and roles must be given together");
-  if (!j.contains("gltf")) return;
-  Character character;
-  Throw(ReadGltfCharacter(base / Path(j["gltf"], "character gltf"),
-                          base / Path(j["roles"], "character roles"), character));
-  scene.rig = std::move(character.rig);
+  if (!j.contains("gltf")) return character;
+  gltf = base / Path(j["gltf"], "character gltf");
+  Throw(ReadGltfCharacter(gltf, base / Path(j["roles"], "character roles"), character));
+  return character;
+}
+
+// The clip the crowd plays, from the character's glTF file or another; its playback rates.
+Clip ReadMotion(const json& j, const std::filesystem::path& base, const Character& character,
+                const std::filesystem::path& character_gltf, glm::vec2& rate) {
+  Keys(j, "motion", {"clip", "gltf", "rate"});
+  const std::string name = Text(Field(j, "clip", "motion"), "motion clip");
+  std::filesystem::path file = character_gltf;
+  if (j.contains("gltf")) file = base / Path(j["gltf"], "motion gltf");
+  if (file.empty())
+    throw JsonError("motion gltf must name the clip's file: the character is not a glTF file");
+  rate = j.contains("rate") ? Range(j["rate"], "motion rate", 0.01f, 10.0f) : glm::vec2(0.9f, 1.1f);
+  Clip clip;
+  Throw(ReadGltfClip(file, character, name, clip));
+  return clip;
 }
 
 // The built-in terrains' extent and cell: at most kMaxHeightfieldSide samples a side.
@@ -284,15 +302,22 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
   try {
     const json doc = Parse(text, "scene");
     Keys(doc, "a scene",
-         {"comment", "name", "character", "terrain", "crowd", "frames", "fps", "backend", "device",
-          "check", "outputs"});
+         {"comment", "name", "character", "motion", "terrain", "crowd", "frames", "fps", "backend",
+          "device", "check", "outputs"});
     Scene scene;
-    scene.rig = DefaultHumanoidRig();
     if (doc.contains("name")) scene.name = Text(doc["name"], "name");
-    if (doc.contains("character")) ReadCharacter(doc["character"], base, scene);
-    if (std::ranges::none_of(scene.rig.chains,
+    std::filesystem::path character_gltf;
+    Character character;
+    character.rig = DefaultHumanoidRig();
+    if (doc.contains("character"))
+      character = ReadCharacter(doc["character"], base, character_gltf);
+    if (std::ranges::none_of(character.rig.chains,
                              [](const RigChain& c) { return c.role == CROWDIK_ROLE_LEG; }))
       throw JsonError("character rig has no leg chain, which the walk needs");
+    glm::vec2 rate(1.0f);
+    if (doc.contains("motion"))
+      scene.clip = ReadMotion(doc["motion"], base, character, character_gltf, rate);
+    scene.rig = std::move(character.rig);
     scene.terrain = ReadTerrain(Field(doc, "terrain", "a scene"), base);
     if (doc.contains("frames")) {
       scene.frames = Count(doc["frames"], "frames", kMaxSceneFrames);
@@ -301,6 +326,17 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     if (doc.contains("fps")) scene.fps = NumberIn(doc["fps"], "fps", 1.0f, 1000.0f);
     scene.crowd.max_heading = 6.0f * kDegree;
     if (doc.contains("crowd")) ReadCrowd(doc["crowd"], scene);
+    if (scene.clip) {
+      // A clip's walkers go at its speed times their rate.
+      if (doc.contains("crowd") && doc["crowd"].contains("speed"))
+        throw JsonError(
+            "crowd speed is the built-in walk's: a clip's crowd plays it at the motion's "
+            "rate");
+      scene.crowd.min_speed = scene.clip->Speed() * rate.x;
+      scene.crowd.max_speed = scene.clip->Speed() * rate.y;
+      if (scene.crowd.max_speed > 20.0f)
+        throw JsonError("motion rate makes the clip's walkers faster than 20 m/s");
+    }
     if (scene.area_fitted)
       FitCrowdArea(scene.terrain, static_cast<float>(scene.frames) / scene.fps, scene.crowd);
     if (doc.contains("backend")) scene.backend = ReadBackend(doc["backend"]);

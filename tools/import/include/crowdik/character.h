@@ -1,9 +1,11 @@
 // crowdik/character.h: the user's own character (crowdik::import): a skinned humanoid from a
 // glTF 2.0 file (.gltf or .glb) becomes a Rig for both solvers through a role map, a small
 // JSON document that says which of the file's joints is the root, which chains are legs, the
-// spine and arms, with their limits and weights (docs/CHARACTER_FORMAT.md).
+// spine and arms, with their limits and weights (docs/CHARACTER_FORMAT.md); and its animation
+// clips, a walk or a run, as the crowd plays them (crowdik/clip.h).
 #pragma once
 
+#include <crowdik/clip.h>
 #include <crowdik/error.h>
 #include <crowdik/humanoid.h>
 
@@ -42,5 +44,27 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> gltf, const std::filesyste
 // Reads both files (kIo naming one that cannot be read) and loads them as above.
 Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem::path& roles,
                         Character& character);
+
+// Reads the animation named `animation` (empty: the file's only one) of the glTF file `gltf`
+// as a clip of `character`, sampled at 60 samples a second (at least two a loop) over the
+// animation's time span, its plants found (FindPlants). The file may be the character's own or
+// another whose skeleton has the character's joint names and bone lengths (within 2 % and
+// 1 mm): each rig joint's rotation is taken relative to that file's rest pose (the clip's
+// joints need not have the character's joint frames), the root's place is its world position
+// (any node above it may move it: root motion), all turned by character.to_crowdik. Channels
+// may be LINEAR, STEP or CUBICSPLINE, on translation, rotation and scale (morph weights are
+// skipped); joints below the root keep their bone lengths: only their rotations are read.
+// kInvalidInput, `clip` left as it was, naming what is wrong: no such animation, a joint the
+// file lacks or a bone of another length ("for another skeleton"), a channel's data (times not
+// increasing, values not float, counts that do not match), a joint scaled unevenly in the
+// clip, a span of 0 s or over an hour, a clip that does not loop (a joint ending more than
+// 15 degrees from where it started, the root more than 5 cm higher or lower), one too long to
+// sample (over 2^22 joint-samples, or 2^26 node-samples), a foot never planted (FindPlants).
+Error LoadGltfClip(std::span<const std::uint8_t> gltf, const std::filesystem::path& base_dir,
+                   const Character& character, std::string_view animation, Clip& clip);
+
+// Reads the file (kIo naming it when it cannot be read) and loads its clip as above.
+Error ReadGltfClip(const std::filesystem::path& gltf, const Character& character,
+                   std::string_view animation, Clip& clip);
 
 }  // namespace crowdik

@@ -1,14 +1,16 @@
 // crowdik/scene.h: scene files (crowdik::import), what `crowdik run scene.json` solves: the
-// character, the ground, the crowd, how long, on which backend, and what to write. Every key,
-// unit and default: docs/SCENE_FORMAT.md.
+// character, its motion, the ground, the crowd, how long, on which backend, and what to write.
+// Every key, unit and default: docs/SCENE_FORMAT.md.
 #pragma once
 
+#include <crowdik/clip.h>
 #include <crowdik/crowd.h>
 #include <crowdik/error.h>
 #include <crowdik/humanoid.h>
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -30,7 +32,11 @@ struct Scene {
   Rig rig;  // the character's (a rig file's, or a glTF character's, crowdik/character.h),
             // DefaultHumanoidRig() when the scene names none
   Terrain terrain;
-  CrowdDesc crowd;  // count, seed, where walkers start, their size and speed ranges
+  // What the walkers play: a glTF clip of the character (crowdik/clip.h), or none: the
+  // built-in walk (crowdik/crowd.h).
+  std::optional<Clip> clip;
+  CrowdDesc crowd;  // count, seed, where walkers start, their size and speed ranges (with a
+                    // clip: its speed times the motion's rates)
   // The start area was fitted to the terrain (FitCrowdArea), the file giving none: a change of
   // frames or fps is to fit it again.
   bool area_fitted = true;

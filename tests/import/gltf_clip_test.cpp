@@ -1,0 +1,156 @@
+// Tests of glTF clips (crowdik/character.h, LoadGltfClip) on the test characters' own clips
+// (tools/characters, "walk" and "run", written by crowdik_make_characters): sampled at 60 a
+// second, in crowdik's frame whatever the file's, looping, their feet's plants found. A clip is
+// the same motion from a file with other joint frames. The refusals are corpus rows
+// (tests/corpus/corpus_scenes_test.cpp, "clip.").
+#include "clip_test_support.h"
+
+#include <tiny_gltf.h>
+#include <catch2/catch.hpp>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <cmath>
+#include <sstream>
+
+using namespace crowdik;
+using namespace crowdik::test;
+
+TEST_CASE("The test characters' clips load at 60 samples a second, walking forward at their speed",
+          "[clip]") {
+  const std::string name = GENERATE("tall", "stocky");
+  const std::string motion = GENERATE("walk", "run");
+  INFO(name << " " << motion);
+  const Character c = ReadCharacter(name);
+  const Clip clip = ReadClip(c, name, motion);
+  // make_characters: the walk 1.25 s at 1.1 m/s, the run 0.65 s at 3 m/s, both for 0.9 m legs.
+  const float k = LegLength(c.rig) / 0.9f;
+  CHECK(clip.name == motion);
+  CHECK(clip.samples == (motion == "walk" ? 76u : 40u));
+  CHECK(clip.rate == Approx(60.0f).epsilon(1e-5));
+  CHECK(clip.Speed() == Approx((motion == "walk" ? 1.1f : 3.0f) * k).epsilon(0.01));
+  // Forward is +z in crowdik's frame (the stocky file faces +x).
+  CHECK(clip.Travel().y > 0.0f);
+  CHECK(std::abs(clip.Travel().x) < 1e-3f * clip.Travel().y);
+  // Solved on flat ground at y = 0: the soles touch it.
+  CHECK(std::abs(clip.floor_y) < 1e-3f);
+  // It loops: the last sample is the first, one loop on.
+  const std::size_t joints = c.rig.joints.size();
+  for (std::size_t j = 0; j < joints; ++j)
+    CHECK(std::abs(glm::dot(clip.locals[j], clip.locals[(clip.samples - 1) * joints + j])) >
+          0.9999f);
+}
+
+TEST_CASE("A clip's plants: the walk has double support, the run a flight, each foot still",
+          "[clip]") {
+  const std::string name = GENERATE("tall", "stocky");
+  const std::string motion = GENERATE("walk", "run");
+  INFO(name << " " << motion);
+  const Character c = ReadCharacter(name);
+  const Clip clip = ReadClip(c, name, motion);
+  const std::size_t legs = 2, loop = clip.samples - 1;
+  std::size_t planted[2] = {0, 0}, both = 0, none = 0;
+  for (std::size_t k = 0; k < loop; ++k) {
+    const bool l = clip.planted[k * legs] != 0, r = clip.planted[k * legs + 1] != 0;
+    planted[0] += l, planted[1] += r, both += l && r, none += !l && !r;
+  }
+  for (const std::size_t p : planted) {
+    const double fraction = static_cast<double>(p) / static_cast<double>(loop);
+    // The walk plants a foot for half its cycle, the run for 0.3 of it.
+    if (motion == "walk") CHECK((fraction > 0.4 && fraction < 0.65));
+    if (motion == "run") CHECK((fraction > 0.2 && fraction < 0.4));
+  }
+  if (motion == "walk") CHECK(both > 0);
+  if (motion == "walk") CHECK(none == 0);
+  if (motion == "run") CHECK(both == 0);
+  if (motion == "run") CHECK(none > 0);
+  // A planted ankle stays where its plant pins it (the clip's feet do not slide).
+  for (std::uint32_t k = 0; k < clip.samples; ++k) {
+    const std::vector<JointPose> pose = ClipPose(c.rig, clip, k);
+    for (std::size_t l = 0; l < legs; ++l) {
+      if (!clip.planted[k * legs + l]) continue;
+      const RigChain& chain = c.rig.chains[l];
+      const glm::vec3 ankle = pose[chain.joint[chain.effector]].position_ws;
+      CHECK(glm::length(glm::vec2(ankle.x, ankle.z) - clip.plant_xz[k * legs + l]) < 2e-3f);
+    }
+  }
+}
+
+TEST_CASE("A clip is the same motion from a file whose joints have other frames", "[clip]") {
+  // The tall file re-exported with every joint's frame turned by a quarter about its own x
+  // (its children and the animation's rotations turned to match, the inverse bind matrices
+  // left as they are: no reader here uses them): the rig's rotations from rest come out the
+  // same.
+  const Character c = ReadCharacter("tall");
+  const Clip reference = ReadClip(c, "tall", "walk");
+  tinygltf::Model m = TallModel();
+  const glm::dquat turn = glm::angleAxis(std::acos(-1.0) / 2.0, glm::dvec3(1.0, 0.0, 0.0));
+  std::vector<char> is_joint(m.nodes.size(), 0);
+  for (const int j : m.skins[0].joints) is_joint[static_cast<std::size_t>(j)] = 1;
+  const auto rotation = [](const std::vector<double>& r) {
+    return r.size() == 4 ? glm::dquat(r[3], r[0], r[1], r[2]) : glm::dquat(1.0, 0.0, 0.0, 0.0);
+  };
+  const auto set = [](std::vector<double>& r, const glm::dquat& q) { r = {q.x, q.y, q.z, q.w}; };
+  for (std::size_t n = 0; n < m.nodes.size(); ++n) {
+    if (!is_joint[n]) continue;
+    // The node's frame: r -> r * turn; each child's translation and rotation undo it.
+    set(m.nodes[n].rotation, rotation(m.nodes[n].rotation) * turn);
+    for (const int child : m.nodes[n].children) {
+      tinygltf::Node& ch = m.nodes[static_cast<std::size_t>(child)];
+      set(ch.rotation, glm::conjugate(turn) * rotation(ch.rotation));
+      const glm::dvec3 t = glm::conjugate(turn) *
+                           glm::dvec3(ch.translation[0], ch.translation[1], ch.translation[2]);
+      ch.translation = {t.x, t.y, t.z};
+    }
+  }
+  // The animation's rotation keys, the same way (each key of node n: turn its frame, undo the
+  // parent's).
+  std::vector<int> parent(m.nodes.size(), -1);
+  for (std::size_t n = 0; n < m.nodes.size(); ++n)
+    for (const int child : m.nodes[n].children)
+      parent[static_cast<std::size_t>(child)] = static_cast<int>(n);
+  for (tinygltf::Animation& a : m.animations)
+    for (const tinygltf::AnimationChannel& ch : a.channels) {
+      const tinygltf::AnimationSampler& s = a.samplers[static_cast<std::size_t>(ch.sampler)];
+      const tinygltf::Accessor& acc = m.accessors[static_cast<std::size_t>(s.output)];
+      const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+      auto* data =
+          reinterpret_cast<float*>(m.buffers[0].data.data() + v.byteOffset + acc.byteOffset);
+      const int p = parent[static_cast<std::size_t>(ch.target_node)];
+      const bool parent_turned = p >= 0 && is_joint[static_cast<std::size_t>(p)];
+      for (std::size_t key = 0; key < acc.count; ++key) {
+        float* e = data + key * (ch.target_path == "rotation" ? 4 : 3);
+        if (ch.target_path == "rotation") {
+          glm::dquat q(e[3], e[0], e[1], e[2]);
+          q = (parent_turned ? glm::conjugate(turn) : glm::dquat(1.0, 0.0, 0.0, 0.0)) * q * turn;
+          e[0] = static_cast<float>(q.x), e[1] = static_cast<float>(q.y);
+          e[2] = static_cast<float>(q.z), e[3] = static_cast<float>(q.w);
+        } else if (parent_turned) {
+          const glm::dvec3 t = glm::conjugate(turn) * glm::dvec3(e[0], e[1], e[2]);
+          e[0] = static_cast<float>(t.x), e[1] = static_cast<float>(t.y),
+          e[2] = static_cast<float>(t.z);
+        }
+      }
+    }
+  std::ostringstream glb;
+  tinygltf::TinyGLTF gltf;
+  gltf.WriteGltfSceneToStream(&m, glb, false, true);
+  const std::string bytes = glb.str();
+  Clip turned;
+  const Error error =
+      LoadGltfClip({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
+                   kCharacterDir, c, "walk", turned);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  REQUIRE(turned.samples == reference.samples);
+  float worst_rotation = 0.0f, worst_root = 0.0f;
+  for (std::size_t i = 0; i < reference.locals.size(); ++i)
+    worst_rotation =
+        std::max(worst_rotation, 1.0f - std::abs(glm::dot(turned.locals[i], reference.locals[i])));
+  for (std::size_t k = 0; k < reference.samples; ++k)
+    worst_root =
+        std::max(worst_root, glm::length(turned.root_positions[k] - reference.root_positions[k]));
+  CHECK(worst_rotation < 1e-6f);
+  CHECK(worst_root < 1e-5f);
+  CHECK(turned.planted == reference.planted);
+}

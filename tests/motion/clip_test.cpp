@@ -1,0 +1,210 @@
+// Tests of clips played by a crowd (crowdik/clip.h): AnimateClipCrowd on flat ground gives the
+// clip's own poses, turned to the walker's heading and scaled, its root from the walker's
+// start, at the walker's rate; planted feet stay pinned on the floor with no lift; walkers the
+// clip cannot play are flagged; ValidateClip and FindPlants refuse what they promise to. Clips:
+// the test characters' own (tools/characters).
+#include "../import/clip_test_support.h"
+
+#include <crowdik/crowd.h>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+using namespace crowdik;
+using namespace crowdik::test;
+
+namespace {
+
+struct Frame {
+  std::vector<Humanoid> humanoids;
+  std::vector<glm::quat> locals;
+  std::vector<HumanoidTarget> targets;
+};
+
+Frame Play(const Rig& rig, const Clip& clip, const Terrain& t, const Walker& w, float time) {
+  Frame f;
+  AnimateClipCrowd(rig, clip, t, {w}, time, 1.0f / 60.0f, f.humanoids, f.locals, f.targets);
+  return f;
+}
+
+std::vector<JointPose> Pose(const Rig& rig, const Frame& f) {
+  std::vector<JointPose> pose(rig.joints.size());
+  ForwardKinematics(rig, f.humanoids[0], f.locals, pose);
+  return pose;
+}
+
+}  // namespace
+
+TEST_CASE("A walker playing a clip on flat ground poses the clip, turned, scaled and moved",
+          "[clip]") {
+  const std::string motion = GENERATE("walk", "run");
+  INFO(motion);
+  const Character c = ReadCharacter("stocky");
+  const Rig& rig = c.rig;
+  const Clip clip = ReadClip(c, "stocky", motion);
+  const Terrain plane = PlaneTerrain(30.0f, 6.0f, 0.05f, 0.25f);
+  Walker w;
+  w.start_xz = {2.0f, 0.3f};
+  w.heading = 0.2f;
+  const std::uint32_t first = 15;  // the walker starts at this sample
+  const std::uint32_t loop = clip.samples - 1;
+  w.phase = static_cast<float>(first) / static_cast<float>(loop);
+  w.speed = clip.Speed();
+  w.scale = 1.1f;
+  // The clip's frame to the world's: +z along the heading, turned about y by 90 degrees + it.
+  const glm::quat heading =
+      glm::angleAxis(0.5f * std::numbers::pi_v<float> + w.heading, glm::vec3(0.0f, 1.0f, 0.0f));
+  float worst = 0.0f;
+  for (std::uint32_t k = 0; k <= 2 * loop; ++k) {
+    const float time = static_cast<float>(k) / clip.rate;
+    const Frame f = Play(rig, clip, plane, w, time);
+    const Humanoid& h = f.humanoids[0];
+    if (k == 0) {
+      CHECK(h.root_position_ws.x == Approx(w.start_xz.x).margin(1e-5));
+      CHECK(h.root_position_ws.z == Approx(w.start_xz.y).margin(1e-5));
+    }
+    CHECK(h.floor_y[0] == Approx(0.25f).margin(1e-6));
+    CHECK(h.scale == w.scale);
+    const std::uint32_t sample = (first + k) % loop;
+    CHECK(h.root_position_ws.y ==
+          Approx(0.25f + (clip.root_positions[sample].y - clip.floor_y) * w.scale).margin(1e-4));
+    const std::vector<JointPose> pose = Pose(rig, f), expected = ClipPose(rig, clip, sample);
+    for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+      const glm::vec3 want =
+          heading * ((expected[j].position_ws - expected[0].position_ws) * w.scale);
+      worst = std::max(worst, glm::length(pose[j].position_ws - pose[0].position_ws - want));
+    }
+  }
+  CHECK(worst < 1e-4f);
+}
+
+TEST_CASE("A walker's planted feet stay pinned on the floor with no lift", "[clip]") {
+  const Character c = ReadCharacter("tall");
+  const Rig& rig = c.rig;
+  const Clip clip = ReadClip(c, "tall", "walk");
+  const Terrain plane = PlaneTerrain(30.0f, 6.0f, 0.05f);
+  Walker w;
+  w.start_xz = {2.0f, 0.0f};
+  w.phase = 0.37f;
+  w.speed = 0.8f * clip.Speed();  // slower than recorded: the plants stay pinned all the same
+  w.scale = 0.9f;
+  std::size_t pinned = 0;
+  glm::vec3 previous[2]{};
+  bool was_planted[2] = {false, false};
+  for (int k = 0; k < 200; ++k) {
+    const Frame f = Play(rig, clip, plane, w, static_cast<float>(k) / 60.0f);
+    const std::vector<JointPose> pose = Pose(rig, f);
+    for (std::uint32_t l = 0; l < 2; ++l) {
+      const RigChain& chain = rig.chains[l];
+      const HumanoidTarget& t = f.targets[l];
+      CHECK(t.weight == 1.0f);
+      const glm::quat foot = pose[chain.joint[chain.effector]].rotation_ws;
+      // GroundFeet's lift (docs/ALGORITHM.md) of this target.
+      const float lift =
+          (t.position_ws.y - f.humanoids[0].floor_y[l]) +
+          std::min((foot * (chain.heel_ls * w.scale)).y, (foot * (chain.toe_ls * w.scale)).y);
+      // Pinned: on the floor to float rounding (a foot the clip lifts by less than grounding's
+      // 1 mm at scale 1 is grounded as planted too, where the clip has it).
+      const bool planted = std::abs(lift) < 1e-5f;
+      CHECK((planted || lift > 0.0f));
+      if (planted && was_planted[l]) {
+        ++pinned;
+        CHECK(glm::length(t.position_ws - previous[l]) < 1e-4f);
+      }
+      was_planted[l] = planted;
+      previous[l] = t.position_ws;
+    }
+    for (std::uint32_t c2 = 2; c2 < rig.chains.size(); ++c2) CHECK(f.targets[c2].weight == 0.0f);
+  }
+  CHECK(pinned > 150);  // about half of 400 foot-frames
+}
+
+TEST_CASE("A walker plays the clip at its speed: whole loops cover the clip's travel", "[clip]") {
+  const Character c = ReadCharacter("tall");
+  const Clip clip = ReadClip(c, "tall", "run");
+  const Terrain plane = PlaneTerrain(60.0f, 6.0f, 0.05f);
+  Walker w;
+  w.start_xz = {2.0f, 0.0f};
+  w.phase = 0.0f;
+  w.speed = 1.5f * clip.Speed();
+  w.scale = 1.2f;
+  // 3 loops at 1.5 times the recorded rate.
+  const float time = 3.0f * clip.Duration() / 1.5f;
+  const Frame f = Play(c.rig, clip, plane, w, time);
+  CHECK(f.humanoids[0].root_position_ws.x - w.start_xz.x ==
+        Approx(3.0f * glm::length(clip.Travel()) * w.scale).epsilon(1e-4));
+  CHECK(f.humanoids[0].root_position_ws.z == Approx(0.0f).margin(1e-3));
+}
+
+TEST_CASE("Walkers a clip cannot play get humanoids the solvers flag INVALID", "[clip]") {
+  const Character c = ReadCharacter("tall");
+  const Clip clip = ReadClip(c, "tall", "walk");
+  Walker w;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<Walker> bad = {[&] {
+                                     Walker b = w;
+                                     b.speed = nan;
+                                     return b;
+                                   }(),
+                                   [&] {
+                                     Walker b = w;
+                                     b.scale = 0.0f;
+                                     return b;
+                                   }(),
+                                   [&] {
+                                     Walker b = w;
+                                     b.speed = 21.0f;
+                                     return b;
+                                   }(),
+                                   [&] {
+                                     Walker b = w;
+                                     b.start_xz.x = 2e6f;
+                                     return b;
+                                   }(),
+                                   [&] {
+                                     Walker b = w;
+                                     b.phase = std::numeric_limits<float>::infinity();
+                                     return b;
+                                   }()};
+  Frame f;
+  AnimateClipCrowd(c.rig, clip, PlaneTerrain(20.0f, 4.0f, 0.05f), bad, 0.5f, 0.0f, f.humanoids,
+                   f.locals, f.targets);
+  for (const Humanoid& h : f.humanoids) CHECK(std::isnan(h.root_position_ws.x));
+}
+
+TEST_CASE("ValidateClip and FindPlants refuse clips that do not fit or do not walk", "[clip]") {
+  const Character c = ReadCharacter("tall");
+  const Clip good = ReadClip(c, "tall", "walk");
+  const auto refused = [&](Clip clip, const std::string& message) {
+    const Error error = FindPlants(c.rig, clip);
+    INFO(error.message);
+    CHECK(error.code == ErrorCode::kInvalidInput);
+    CHECK(error.message.find(message) != std::string::npos);
+  };
+  Clip one = good;
+  one.samples = 1;
+  refused(one, "has fewer than 2 samples");
+  Clip short_locals = good;
+  short_locals.locals.pop_back();
+  refused(short_locals, "must have one local per joint and one root position per sample");
+  Clip zero_rate = good;
+  zero_rate.rate = 0.0f;
+  refused(zero_rate, "rate must be finite and above 0");
+  Clip stretched = good;
+  stretched.locals[3] *= 2.0f;
+  refused(stretched, "has a local rotation that is not of unit length");
+  Clip far = good;
+  far.root_positions[2].x = 2e6f;
+  refused(far, "has a root position not finite or beyond 1e6 m");
+  // The whole body glides forward 6 m/s faster than the clip walks: no foot is ever still.
+  Clip gliding = good;
+  for (std::uint32_t k = 0; k < gliding.samples; ++k)
+    gliding.root_positions[k].z += 0.1f * static_cast<float>(k);
+  refused(gliding, "is never planted");
+  Clip again = good;
+  CHECK_FALSE(FindPlants(c.rig, again));
+  CHECK(again.planted == good.planted);
+}

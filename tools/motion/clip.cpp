@@ -1,0 +1,266 @@
+// Clips played by a crowd (crowdik/clip.h): the feet's plants found in a clip, and each walker's
+// frame of it. Input generation, like the walk (crowd.cpp): deterministic and plausible, not
+// part of the solve.
+#include <crowdik/clip.h>
+
+#include "parallel.h"
+#include "swing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+namespace crowdik {
+
+namespace {
+
+using namespace walk;
+
+constexpr glm::quat kNoRotation{1.0f, 0.0f, 0.0f, 0.0f};
+
+std::vector<std::uint32_t> LegChains(const Rig& rig) {
+  std::vector<std::uint32_t> legs;
+  for (std::uint32_t c = 0; c < rig.chains.size(); ++c)
+    if (rig.chains[c].role == CROWDIK_ROLE_LEG) legs.push_back(c);
+  return legs;
+}
+
+bool Finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// The pose at sample k, root at its place, at scale 1, in the clip's frame.
+void SamplePose(const Rig& rig, const Clip& clip, std::uint32_t k, std::span<JointPose> pose) {
+  Humanoid h{};
+  h.root_position_ws = clip.root_positions[k];
+  h.scale = 1.0f;
+  h.root_rotation_ws = kNoRotation;
+  const std::size_t joints = rig.joints.size();
+  ForwardKinematics(rig, h, std::span(clip.locals).subspan(k * joints, joints), pose);
+}
+
+// The lowest point of a foot's sole (heel or toe) below its ankle, turned by the foot's rotation
+// and scaled: what GroundFeet's lift adds to the ankle's height (docs/ALGORITHM.md).
+float SoleBelowAnkle(const RigChain& chain, glm::quat foot, float scale) {
+  return std::min((foot * (chain.heel_ls * scale)).y, (foot * (chain.toe_ls * scale)).y);
+}
+
+// The clip's runs of planted samples of one leg, each pinned at its middle sample: sets
+// plant_xz for them. `planted` and `ankle` over samples 0 .. m - 1 of a loop of m (the loop's
+// end left out), `travel` one loop's root motion.
+void PinPlants(const std::vector<std::uint8_t>& planted, const std::vector<glm::vec2>& ankle,
+               glm::vec2 travel, std::vector<glm::vec2>& pin) {
+  const std::size_t m = ankle.size();
+  const auto start = std::find(planted.begin(), planted.end(), 0);
+  if (start == planted.end()) {  // planted throughout: one plant, in place
+    std::fill(pin.begin(), pin.end(), ankle[m / 2]);
+    return;
+  }
+  // From the first sample after a lifted one, once round the loop: a run that wraps past the
+  // loop's end continues in the next loop, one travel further on.
+  const std::size_t first = static_cast<std::size_t>(start - planted.begin()) + 1;
+  std::vector<std::size_t> run;  // unwrapped indices, first .. first + m - 1
+  const auto close_run = [&] {
+    if (run.empty()) return;
+    const std::size_t mid = run[run.size() / 2];
+    const glm::vec2 at = ankle[mid % m] + static_cast<float>(mid / m) * travel;
+    for (const std::size_t u : run) pin[u % m] = at - static_cast<float>(u / m) * travel;
+    run.clear();
+  };
+  for (std::size_t u = first; u < first + m; ++u) {
+    if (planted[u % m])
+      run.push_back(u);
+    else
+      close_run();
+  }
+  close_run();
+}
+
+// Where in the clip `loops` loops from its start are: which loop, between which samples.
+struct ClipTime {
+  float loop;
+  std::uint32_t sample;  // between this sample and the next
+  float fraction;
+};
+ClipTime At(const Clip& clip, float loops) {
+  const float loop = std::floor(loops);
+  const float x = (loops - loop) * static_cast<float>(clip.samples - 1);
+  const std::uint32_t i = std::min(static_cast<std::uint32_t>(x), clip.samples - 2);
+  return {loop, i, x - static_cast<float>(i)};
+}
+
+glm::vec2 RootXz(const Clip& clip, const ClipTime& t) {
+  const glm::vec3 p =
+      glm::mix(clip.root_positions[t.sample], clip.root_positions[t.sample + 1], t.fraction);
+  return {p.x, p.z};
+}
+
+// One walker's frame of the clip: its Humanoid, locals and targets (AnimateClipCrowd).
+void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>& legs,
+              const Terrain& terrain, const Walker& walker, float time, float dt,
+              Humanoid& humanoid, glm::quat* locals, HumanoidTarget* targets) {
+  const std::size_t joints = rig.joints.size();
+  const float speed = clip.Speed();
+  const float rate = speed > 0.0f ? walker.speed / speed : 1.0f;
+  const float loops = walker.phase + time * rate / clip.Duration();
+  const ClipTime at = At(clip, loops), start = At(clip, walker.phase);
+  const std::uint32_t i = at.sample;
+  const float a = at.fraction;
+
+  for (std::size_t j = 0; j < joints; ++j) {
+    const glm::quat q0 = clip.locals[i * joints + j];
+    glm::quat q1 = clip.locals[(i + 1) * joints + j];
+    if (glm::dot(q0, q1) < 0.0f) q1 = -q1;
+    locals[j] = glm::normalize(q0 * (1.0f - a) + q1 * a);
+  }
+  // Clip x and z (from the loop's start) to world x and z: the clip's +z onto the heading's
+  // direction, its +x onto the character's left, times the scale.
+  const float s = walker.scale;
+  const float cos_h = std::cos(walker.heading), sin_h = std::sin(walker.heading);
+  const glm::vec2 dir(cos_h, -sin_h), left(-sin_h, -cos_h);
+  // The root is at the walker's start at time 0.
+  const glm::vec2 travel = clip.Travel();
+  const glm::vec2 origin = RootXz(clip, start) + start.loop * travel;
+  const auto to_world = [&](glm::vec2 clip_xz) {
+    const glm::vec2 m = (clip_xz + at.loop * travel - origin) * s;
+    return walker.start_xz + left * m.x + dir * m.y;
+  };
+  const glm::vec3 root = glm::mix(clip.root_positions[i], clip.root_positions[i + 1], a);
+  const glm::vec2 root_xz = to_world({root.x, root.z});
+  const float floor_y = WalkFloor({terrain, root_xz, dir});
+
+  humanoid = Humanoid{};
+  humanoid.root_position_ws =
+      glm::vec3(root_xz.x, floor_y + (root.y - clip.floor_y) * s, root_xz.y);
+  humanoid.scale = s;
+  humanoid.root_rotation_ws = glm::angleAxis(0.5f * kPi + walker.heading, glm::vec3(0, 1, 0));
+  for (const std::uint32_t c : legs) humanoid.floor_y[c] = floor_y;
+  humanoid.ground_weight = 1.0f;
+  humanoid.dt = dt;
+
+  JointPose pose[CROWDIK_MAX_RIG_JOINTS];
+  ForwardKinematics(rig, humanoid, std::span(locals, joints), std::span(pose, joints));
+  for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
+    const RigChain& chain = rig.chains[c];
+    targets[c] = {pose[chain.joint[chain.effector]].position_ws, 0.0f, kNoRotation, 0.0f};
+  }
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    const RigChain& chain = rig.chains[legs[l]];
+    HumanoidTarget& target = targets[legs[l]];
+    target.weight = 1.0f;
+    const std::size_t here = i * legs.size() + l, next = (i + 1) * legs.size() + l;
+    if (!clip.planted[here] || !clip.planted[next]) continue;  // lifted: where the clip has it
+    const glm::vec2 pin = to_world(glm::mix(clip.plant_xz[here], clip.plant_xz[next], a));
+    const float ankle_y =
+        floor_y - SoleBelowAnkle(chain, pose[chain.joint[chain.effector]].rotation_ws, s);
+    target.position_ws = glm::vec3(pin.x, ankle_y, pin.y);
+  }
+}
+
+bool ValidClipWalker(const Walker& w) {
+  const float values[] = {w.start_xz.x, w.start_xz.y, w.heading, w.phase, w.speed, w.scale};
+  for (const float v : values)
+    if (!std::isfinite(v)) return false;
+  return w.scale > 0.0f && w.scale <= 100.0f && w.speed >= 0.0f && w.speed <= 20.0f &&
+         std::abs(w.start_xz.x) <= 1e6f && std::abs(w.start_xz.y) <= 1e6f;
+}
+
+}  // namespace
+
+glm::vec2 Clip::Travel() const {
+  const glm::vec3 d = root_positions.back() - root_positions.front();
+  return {d.x, d.z};
+}
+
+float Clip::Speed() const { return glm::length(Travel()) / Duration(); }
+
+Error ValidateClip(const Rig& rig, const Clip& clip) {
+  if (Error error = ValidateRig(rig)) return error;
+  const std::string what = "clip '" + clip.name + "'";
+  if (clip.samples < 2) return InvalidInput(what + " has fewer than 2 samples");
+  if (!std::isfinite(clip.rate) || !(clip.rate > 0.0f))
+    return InvalidInput(what + " rate must be finite and above 0");
+  if (clip.locals.size() != std::size_t{clip.samples} * rig.joints.size() ||
+      clip.root_positions.size() != clip.samples)
+    return InvalidInput(what + " must have one local per joint and one root position per sample");
+  for (const glm::quat q : clip.locals)
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(q.w) ||
+        !(std::abs(glm::dot(q, q) - 1.0f) <= 1e-3f))
+      return InvalidInput(what + " has a local rotation that is not of unit length");
+  for (const glm::vec3 p : clip.root_positions)
+    if (!Finite(p) || std::abs(p.x) > 1e6f || std::abs(p.y) > 1e6f || std::abs(p.z) > 1e6f)
+      return InvalidInput(what + " has a root position not finite or beyond 1e6 m");
+  return {};
+}
+
+Error FindPlants(const Rig& rig, Clip& clip) {
+  if (Error error = ValidateClip(rig, clip)) return error;
+  const std::vector<std::uint32_t> legs = LegChains(rig);
+  const std::uint32_t n = clip.samples, m = n - 1;  // the loop's end repeats sample 0
+  std::vector<JointPose> pose(rig.joints.size());
+  std::vector<std::vector<glm::vec2>> ankle(legs.size(), std::vector<glm::vec2>(n));
+  std::vector<std::vector<float>> sole(legs.size(), std::vector<float>(n));
+  float floor_y = std::numeric_limits<float>::infinity();
+  for (std::uint32_t k = 0; k < n; ++k) {
+    SamplePose(rig, clip, k, pose);
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      const RigChain& chain = rig.chains[legs[l]];
+      const JointPose& foot = pose[chain.joint[chain.effector]];
+      ankle[l][k] = {foot.position_ws.x, foot.position_ws.z};
+      sole[l][k] = foot.position_ws.y + SoleBelowAnkle(chain, foot.rotation_ws, 1.0f);
+      floor_y = std::min(floor_y, sole[l][k]);
+    }
+  }
+  const glm::vec2 travel = clip.Travel();
+  std::vector<std::uint8_t> planted(std::size_t{n} * legs.size());
+  std::vector<glm::vec2> plant_xz(std::size_t{n} * legs.size(), glm::vec2(0.0f));
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    const RigChain& chain = rig.chains[legs[l]];
+    float leg = 0.0f;
+    for (std::uint32_t k = 1; k <= chain.effector; ++k)
+      leg += glm::length(rig.joints[chain.joint[k]].offset_ls);
+    // The ankle's speed in x and z by central differences round the loop.
+    std::vector<std::uint8_t> down(m);
+    for (std::uint32_t k = 0; k < m; ++k) {
+      const glm::vec2 before = k == 0 ? ankle[l][m - 1] - travel : ankle[l][k - 1];
+      const float speed = glm::length(ankle[l][k + 1] - before) * clip.rate * 0.5f;
+      down[k] = sole[l][k] - floor_y <= kPlantHeight * leg && speed <= kPlantSpeed * leg;
+    }
+    if (std::find(down.begin(), down.end(), 1) == down.end())
+      return InvalidInput(
+          "clip '" + clip.name + "': the foot of " + rig.chain_names[legs[l]] +
+          " is never planted (its sole never within " + std::to_string(kPlantHeight * leg) +
+          " m of the clip's floor with its ankle slower than " + std::to_string(kPlantSpeed * leg) +
+          " m/s): a crowd's clip must walk, a foot on the floor at a time");
+    std::vector<glm::vec2> pin(m);
+    PinPlants(down, std::vector<glm::vec2>(ankle[l].begin(), ankle[l].begin() + m), travel, pin);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      planted[k * legs.size() + l] = down[k % m];
+      plant_xz[k * legs.size() + l] = k < m ? pin[k] : pin[0] + travel;
+    }
+  }
+  clip.floor_y = floor_y;
+  clip.planted = std::move(planted);
+  clip.plant_xz = std::move(plant_xz);
+  return {};
+}
+
+void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
+                      const std::vector<Walker>& walkers, float time, float dt,
+                      std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,
+                      std::vector<HumanoidTarget>& targets) {
+  const std::vector<std::uint32_t> legs = LegChains(rig);
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  humanoids.resize(walkers.size());
+  locals.resize(walkers.size() * joints);
+  targets.resize(walkers.size() * chains);
+  detail::ParallelFor(walkers.size(), 0, [&](std::size_t first, std::size_t count) {
+    for (std::size_t w = first; w < first + count; ++w) {
+      if (ValidClipWalker(walkers[w]))
+        PlayClip(rig, clip, legs, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],
+                 &targets[w * chains]);
+      else
+        InvalidWalkerFrame(joints, chains, humanoids[w], &locals[w * joints], &targets[w * chains]);
+    }
+  });
+}
+
+}  // namespace crowdik

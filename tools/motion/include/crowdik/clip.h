@@ -1,0 +1,81 @@
+// crowdik/clip.h: animation clips played by a crowd (crowdik::motion): a looping clip of a rig's
+// local rotations and its root's path (root motion), the feet's plants found in it from foot
+// speed and height, and every walker's frame of it over any terrain, the animated input of the
+// humanoid solvers as crowdik/crowd.h's walk makes it. A glTF animation becomes a Clip with
+// crowdik/character.h's LoadGltfClip.
+#pragma once
+
+#include <crowdik/crowd.h>
+#include <crowdik/error.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace crowdik {
+
+// One loop of a clip in the rig's own terms, sampled at a fixed rate. The clip's frame is the
+// rig's model space where it walks: metres at scale 1, y up, the character facing +z at rest,
+// its floor at `floor_y`.
+struct Clip {
+  std::string name;
+  float rate = 60.0f;  // samples per second, > 0
+  // Sample k is at k / rate seconds, 0 <= k < samples, samples >= 2. The last one ends the
+  // loop: the pose of the first, its root one loop further on (Travel).
+  std::uint32_t samples = 0;
+  std::vector<glm::quat> locals;          // samples * joints, as HumanoidBatch::locals: relative
+                                          // to the rest pose, the root's in the clip's frame
+  std::vector<glm::vec3> root_positions;  // samples: the root joint in the clip's frame
+
+  // Found by FindPlants:
+  float floor_y = 0.0f;               // the floor the clip walks on: its feet's lowest sole point
+  std::vector<std::uint8_t> planted;  // samples * legs (the rig's leg chains, in order): 1 where
+                                      // that foot is planted
+  std::vector<glm::vec2> plant_xz;    // samples * legs: where a planted foot's ankle stays
+                                      // (x, z in the clip's frame, in that sample's loop)
+
+  float Duration() const { return static_cast<float>(samples - 1) / rate; }
+  // How far the root goes in x and z over one loop, and how fast (m/s at scale 1).
+  glm::vec2 Travel() const;
+  float Speed() const;
+};
+
+// No error when the clip fits the rig: samples >= 2, rate finite and > 0, one local per joint
+// and sample, one root position per sample, every value finite, positions within 1e6 m, every
+// rotation of unit length (within 1e-3). Else kInvalidInput naming the first problem.
+Error ValidateClip(const Rig& rig, const Clip& clip);
+
+// The plants of each foot (Clip::floor_y, planted and plant_xz), from the clip's own forward
+// kinematics at scale 1: a foot is planted at a sample where its lowest sole point (heel or
+// toe, RigChain::heel_ls and toe_ls) is within kPlantHeight of the leg's length above the
+// clip's floor (the lowest any sole point comes) and its ankle moves slower than kPlantSpeed
+// leg lengths per second in x and z. Each run of planted samples pins its ankle where it is at
+// the run's middle sample: a foot that slides in the clip stands still in the crowd.
+// kInvalidInput when ValidateClip refuses the clip, or when a foot is never planted (a clip
+// that does not walk), naming the leg.
+inline constexpr float kPlantHeight = 0.04f;
+inline constexpr float kPlantSpeed = 0.3f;
+Error FindPlants(const Rig& rig, Clip& clip);
+
+// One frame of the walkers playing `clip` at `time` seconds, as AnimateCrowd makes the walk's:
+// per walker its Humanoid (dt as given), rig.joints.size() local rotations and rig.chains.size()
+// targets. A walker starts at its start_xz at time 0 the clip's `phase` (0..1 of a loop) in,
+// heads as its heading says (0: the clip's +z along +x), plays the clip `speed / clip.Speed()`
+// times as fast as recorded (Walker::speed: m/s at scale 1) at its scale, and moves with the
+// clip's root. The clip's floor is laid on the walk's floor, the mean ground around the root
+// (as the walk's root climbs stairs as a ramp), the same floor under every foot. Legs: a
+// planted foot's ankle target stays where its plant pins it, on that floor (no lift), and
+// grounding puts it onto the ground; a lifted one is where the clip has it, its lift above the
+// floor kept. Arms and the spine: where the clip puts their effectors, weight 0. The clip is
+// played as recorded on any ground: unlike the walk, it plans no swing over steps and keeps its
+// stride on slopes. Requires a clip FindPlants accepted for `rig`. A walker the clip cannot
+// play (a field not finite, scale not in (0, 100], speed not in [0, 20] m/s, a start beyond
+// 1e6 m) gets a humanoid with a NaN root, which the solvers flag INVALID. Walker::stride and
+// step_height play no part. Runs on all hardware threads; the result does not depend on how
+// many.
+void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
+                      const std::vector<Walker>& walkers, float time, float dt,
+                      std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,
+                      std::vector<HumanoidTarget>& targets);
+
+}  // namespace crowdik
