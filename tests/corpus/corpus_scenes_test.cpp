@@ -11,8 +11,10 @@
 #include <crowdik/scene.h>
 
 #include <tiny_gltf.h>
+#include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <sstream>
@@ -122,6 +124,8 @@ std::vector<SceneRow> SceneRows() {
        Refused("motion has an unknown key 'clpi' (did you mean 'clip'?)")},
       {"scene.motion.no_clip", Course(kTall + R"(, "motion": {})"),
        Refused("motion has no 'clip'")},
+      {"scene.motion.clip_empty", Course(kTall + R"(, "motion": {"clip": ""})"),
+       Refused("motion clip must name an animation, not be empty")},
       {"scene.motion.crowd_speed",
        Course(kTall + R"(, "motion": {"clip": "walk"}, "crowd": {"speed": [1, 2]})"),
        Refused("crowd speed is the built-in walk's: a clip's crowd plays it at the motion's rate")},
@@ -527,6 +531,21 @@ tinygltf::AnimationSampler& Sampler(tinygltf::Model& m, const std::string& node,
   return walk.samplers[0];
 }
 
+// Every key time of the model's animations times `factor` (each time accessor once: the test
+// characters' samplers share one).
+void Retime(tinygltf::Model& m, float factor) {
+  std::vector<int> done;
+  for (const tinygltf::Animation& a : m.animations)
+    for (const tinygltf::AnimationSampler& s : a.samplers) {
+      if (std::find(done.begin(), done.end(), s.input) != done.end()) continue;
+      done.push_back(s.input);
+      tinygltf::Accessor& times = m.accessors[static_cast<std::size_t>(s.input)];
+      float* t = Floats(m, s.input);
+      for (std::size_t k = 0; k < times.count; ++k) t[k] *= factor;
+      times.maxValues = {t[times.count - 1]};
+    }
+}
+
 std::string CheckClip(const ClipRow& row) {
   Character character;
   if (Error error = ReadGltfCharacter(kCharacters / (row.character + ".gltf"),
@@ -619,7 +638,66 @@ std::vector<ClipRow> ClipRows() {
          m.accessors[static_cast<std::size_t>(Sampler(m, "LeftLeg", "rotation").input)]
              .maxValues = {4000.0};
        }),
-       "walk", Refused("a clip must last more than 0 s and at most an hour")},
+       "walk", Refused("a clip must last from 0.1 s to an hour")},
+      {"clip.shorter_than_a_tenth", "tall", TallGlb([](tinygltf::Model& m) { Retime(m, 0.05f); }),
+       "walk", Refused("clip 'walk' lasts 0.062500 s: a clip must last from 0.1 s to an hour")},
+      // 3,000 s at 60 samples a second, the skeleton under 400 nodes (each posing it): 180,001
+      // samples of 423 posing nodes and 23 channels, 80 million node-samples.
+      {"clip.too_long_to_sample", "tall", TallGlb([](tinygltf::Model& m) {
+         Retime(m, 2400.0f);
+         int above = NodeIndex(m, "Armature");
+         for (int k = 0; k < 400; ++k) {
+           tinygltf::Node holder;
+           holder.children = {above};
+           m.nodes.push_back(holder);
+           above = static_cast<int>(m.nodes.size() - 1);
+         }
+         m.scenes[0].nodes[0] = above;
+       }),
+       "walk",
+       Refused("clip 'walk' is too long to sample: 180001 samples of 22 joints, 423 nodes posing "
+               "them and 23 channels")},
+      {"clip.joint_scaled_unevenly", "tall", TallGlb([](tinygltf::Model& m) {
+         tinygltf::Animation& walk = m.animations[0];
+         tinygltf::AnimationSampler scale = walk.samplers[0];
+         scale.output = Sampler(m, "Hips", "translation").output;  // VEC3 keys, far from even
+         walk.samplers.push_back(scale);
+         tinygltf::AnimationChannel ch;
+         ch.sampler = static_cast<int>(walk.samplers.size() - 1);
+         ch.target_node = NodeIndex(m, "LeftLeg");
+         ch.target_path = "scale";
+         walk.channels.push_back(ch);
+       }),
+       "walk",
+       Refused("glTF joint 'LeftLeg' is scaled unevenly, sheared, mirrored or beyond "
+               "float in clip 'walk' at 0.000000 s")},
+      {"clip.node_animated_twice", "tall", TallGlb([](tinygltf::Model& m) {
+         m.animations[0].channels.push_back(m.animations[0].channels[3]);
+       }),
+       "walk", Refused("a second time")},
+      {"clip.target_node_past_end", "tall",
+       TallGlb([](tinygltf::Model& m) { m.animations[0].channels[1].target_node = 999; }), "walk",
+       Refused("clip 'walk' channel 1 targets node 999, which does not exist")},
+      {"clip.two_joints_one_name", "tall", TallGlb([](tinygltf::Model& m) {
+         m.nodes[static_cast<std::size_t>(NodeIndex(m, "RightFoot"))].name = "LeftFoot";
+       }),
+       "walk", Refused("clip 'walk': its file has two joints named 'LeftFoot'")},
+      // The clip's file with its arms down at rest (an A-pose): each arm's rotations from that
+      // rest pose would play 45 degrees off on the character's T-pose.
+      {"clip.another_rest_pose", "tall", TallGlb([](tinygltf::Model& m) {
+         std::vector<double>& r =
+             m.nodes[static_cast<std::size_t>(NodeIndex(m, "LeftArm"))].rotation;
+         const glm::dquat down = glm::angleAxis(0.25 * 3.14159265358979, glm::dvec3(0, 0, 1));
+         const glm::dquat q = glm::dquat(r[3], r[0], r[1], r[2]) * down;
+         r = {q.x, q.y, q.z, q.w};
+       }),
+       "walk",
+       Refused("clip 'walk' is for another rest pose: its bone from 'LeftArm' to "
+               "'LeftForeArm' points")},
+      {"clip.a_mesh_named_as_a_joint", "tall", TallGlb([](tinygltf::Model& m) {
+         m.nodes[static_cast<std::size_t>(NodeIndex(m, "tall_body"))].name = "Head";
+       }),
+       "walk", Solved()},
       {"clip.sampler_past_end", "tall",
        TallGlb([](tinygltf::Model& m) { m.animations[0].channels[2].sampler = 999; }), "walk",
        Refused("clip 'walk' channel 2 names sampler 999, which does not exist")},

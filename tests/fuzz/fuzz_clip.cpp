@@ -1,7 +1,8 @@
 // Fuzz target: glTF clips. The bytes are a glTF file (.gltf text or .glb) whose animation "walk"
 // is read as a clip of the tall test character (tools/characters/tall.gltf and its role map):
 // LoadGltfClip either refuses with a sentence and leaves the clip as it was, or gives a clip
-// that ValidateClip accepts, its plants found for every leg, which a walker then plays.
+// that ValidateClip accepts, its plants found for every leg, which a walker then plays to a
+// finite pose at any time.
 #include <crowdik/character.h>
 #include <crowdik/clip.h>
 
@@ -47,16 +48,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t legs = 2;
   if (clip.planted.size() != clip.samples * legs || clip.plant_xz.size() != clip.samples * legs)
     Fail("a clip without its plants", clip.name);
-  // Played at a time inside its second loop: every humanoid finite.
+  // Played inside its second loop, and at fixed times far into a run: every humanoid finite.
   std::vector<Humanoid> humanoids;
   std::vector<glm::quat> locals;
   std::vector<HumanoidTarget> targets;
   Walker walker;
-  walker.speed = clip.Speed() > 0.0f ? std::min(clip.Speed(), 20.0f) : 1.0f;
-  AnimateClipCrowd(tall.rig, clip, PlaneTerrain(8.0f, 4.0f, 0.5f), {walker}, 1.5f * clip.Duration(),
-                   1.0f / 60.0f, humanoids, locals, targets);
-  if (!std::isfinite(humanoids[0].root_position_ws.x) ||
-      !std::isfinite(humanoids[0].root_position_ws.y))
-    Fail("a clip played to a root not finite", clip.name);
+  walker.speed = std::min(clip.Speed(), 20.0f);
+  const Terrain plane = PlaneTerrain(8.0f, 4.0f, 0.5f);
+  for (const float time : {1.5f * clip.Duration(), 4.0f, 1e5f}) {
+    AnimateClipCrowd(tall.rig, clip, plane, {walker}, time, 1.0f / 60.0f, humanoids, locals,
+                     targets);
+    const Humanoid& h = humanoids[0];
+    bool finite = std::isfinite(h.root_position_ws.x) && std::isfinite(h.root_position_ws.y) &&
+                  std::isfinite(h.root_position_ws.z);
+    for (const glm::quat& q : locals) finite = finite && std::isfinite(q.x + q.y + q.z + q.w);
+    for (const HumanoidTarget& t : targets)
+      finite = finite && std::isfinite(t.position_ws.x + t.position_ws.y + t.position_ws.z);
+    if (!finite) Fail("a clip played to a pose not finite", clip.name);
+  }
   return 0;
 }

@@ -40,6 +40,13 @@ inline tinygltf::Model TallModel() {
   return m;
 }
 
+inline int NodeIndex(const tinygltf::Model& m, const std::string& name) {
+  for (std::size_t i = 0; i < m.nodes.size(); ++i)
+    if (m.nodes[i].name == name) return static_cast<int>(i);
+  FAIL("no node " << name);
+  return -1;
+}
+
 // The first leg's hip-to-ankle length at scale 1.
 inline float LegLength(const Rig& rig) {
   const RigChain& leg = rig.chains[0];

@@ -10,7 +10,10 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <functional>
 #include <sstream>
 
 using namespace crowdik;
@@ -103,15 +106,19 @@ TEST_CASE("A clip is the same motion from a file whose joints have other frames"
       ch.translation = {t.x, t.y, t.z};
     }
   }
-  // The animation's rotation keys, the same way (each key of node n: turn its frame, undo the
-  // parent's).
-  std::vector<int> parent(m.nodes.size(), -1);
+  // The animation's keys of the joints, the same way (each rotation key of node n: turn its
+  // frame, undo the parent's; each translation key, the parent's), each accessor once.
+  std::vector<int> parent(m.nodes.size(), -1), done;
   for (std::size_t n = 0; n < m.nodes.size(); ++n)
     for (const int child : m.nodes[n].children)
       parent[static_cast<std::size_t>(child)] = static_cast<int>(n);
   for (tinygltf::Animation& a : m.animations)
     for (const tinygltf::AnimationChannel& ch : a.channels) {
       const tinygltf::AnimationSampler& s = a.samplers[static_cast<std::size_t>(ch.sampler)];
+      REQUIRE(is_joint[static_cast<std::size_t>(ch.target_node)]);
+      REQUIRE((ch.target_path == "rotation" || ch.target_path == "translation"));
+      if (std::find(done.begin(), done.end(), s.output) != done.end()) continue;
+      done.push_back(s.output);
       const tinygltf::Accessor& acc = m.accessors[static_cast<std::size_t>(s.output)];
       const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(acc.bufferView)];
       auto* data =
@@ -153,4 +160,136 @@ TEST_CASE("A clip is the same motion from a file whose joints have other frames"
   CHECK(worst_rotation < 1e-6f);
   CHECK(worst_root < 1e-5f);
   CHECK(turned.planted == reference.planted);
+}
+
+namespace {
+
+// The tall character's walk from its file edited by `edit`, as a .glb.
+Clip EditedWalk(const Character& c, const std::function<void(tinygltf::Model&)>& edit) {
+  tinygltf::Model m = TallModel();
+  edit(m);
+  std::ostringstream glb;
+  tinygltf::TinyGLTF gltf;
+  gltf.WriteGltfSceneToStream(&m, glb, false, true);
+  const std::string bytes = glb.str();
+  Clip clip;
+  const Error error =
+      LoadGltfClip({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
+                   kCharacterDir, c, "walk", clip);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  return clip;
+}
+
+float WorstRotation(const Clip& a, const Clip& b) {
+  float worst = 0.0f;
+  for (std::size_t i = 0; i < a.locals.size(); ++i)
+    worst = std::max(worst, 1.0f - std::abs(glm::dot(a.locals[i], b.locals[i])));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "Clips sample STEP and CUBICSPLINE keys, tracks of their own spans, and root motion "
+    "from a node above the root",
+    "[clip]") {
+  const Character c = ReadCharacter("tall");
+  const Clip reference = ReadClip(c, "tall", "walk");
+  // The walk's keys are at its samples' times: STEP keys and cubic ones with zero tangents
+  // give the same values there.
+  const Clip step = EditedWalk(c, [](tinygltf::Model& m) {
+    for (tinygltf::AnimationSampler& s : m.animations[0].samplers) s.interpolation = "STEP";
+  });
+  CHECK(WorstRotation(step, reference) < 1e-6f);
+  const Clip cubic = EditedWalk(c, [](tinygltf::Model& m) {
+    // Each sampler's output as (in-tangent 0, value, out-tangent 0) per key, in a buffer of its
+    // own.
+    for (tinygltf::AnimationSampler& s : m.animations[0].samplers) {
+      const tinygltf::Accessor& values = m.accessors[static_cast<std::size_t>(s.output)];
+      const int components = values.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+      const tinygltf::BufferView& view = m.bufferViews[static_cast<std::size_t>(values.bufferView)];
+      const auto* v = reinterpret_cast<const float*>(m.buffers[0].data.data() + view.byteOffset +
+                                                     values.byteOffset);
+      std::vector<float> keys;
+      for (std::size_t k = 0; k < values.count; ++k) {
+        keys.insert(keys.end(), static_cast<std::size_t>(components), 0.0f);
+        keys.insert(keys.end(), v + k * components, v + (k + 1) * components);
+        keys.insert(keys.end(), static_cast<std::size_t>(components), 0.0f);
+      }
+      tinygltf::Buffer buffer;
+      buffer.data.resize(keys.size() * sizeof(float));
+      std::memcpy(buffer.data.data(), keys.data(), buffer.data.size());
+      m.buffers.push_back(buffer);
+      tinygltf::BufferView cubic_view;
+      cubic_view.buffer = static_cast<int>(m.buffers.size() - 1);
+      cubic_view.byteLength = buffer.data.size();
+      m.bufferViews.push_back(cubic_view);
+      tinygltf::Accessor cubic_values = values;
+      cubic_values.bufferView = static_cast<int>(m.bufferViews.size() - 1);
+      cubic_values.byteOffset = 0;
+      cubic_values.count = 3 * values.count;
+      m.accessors.push_back(cubic_values);
+      s.output = static_cast<int>(m.accessors.size() - 1);
+      s.interpolation = "CUBICSPLINE";
+    }
+  });
+  CHECK(WorstRotation(cubic, reference) < 1e-6f);
+  // A track of two keys, the second at float(1/3) s (not a sample's time in double), beside
+  // the 1.25 s ones: the Spine's scale, kept at 1. And the armature above the root moving 10 cm
+  // along x over the clip (slow enough for the plants to stay), which the root's path takes on.
+  const Clip extra = EditedWalk(c, [](tinygltf::Model& m) {
+    tinygltf::Animation& walk = m.animations[0];
+    const float third[2] = {0.0f, 1.0f / 3.0f}, whole[2] = {0.0f, 1.25f};
+    const float moves[6] = {0.0f, 0.0f, 0.0f, 0.1f, 0.0f, 0.0f};
+    const float scales[6] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+    tinygltf::Buffer buffer;
+    for (const auto& [data, bytes] :
+         {std::pair{third, sizeof third}, std::pair{whole, sizeof whole},
+          std::pair{moves, sizeof moves}, std::pair{scales, sizeof scales}})
+      buffer.data.insert(buffer.data.end(), reinterpret_cast<const unsigned char*>(data),
+                         reinterpret_cast<const unsigned char*>(data) + bytes);
+    m.buffers.push_back(buffer);
+    std::size_t offset = 0;
+    const auto add = [&](std::size_t bytes, int type, std::size_t count, double last) {
+      tinygltf::BufferView view;
+      view.buffer = static_cast<int>(m.buffers.size() - 1);
+      view.byteOffset = offset;
+      view.byteLength = bytes;
+      offset += bytes;
+      m.bufferViews.push_back(view);
+      tinygltf::Accessor a;
+      a.bufferView = static_cast<int>(m.bufferViews.size() - 1);
+      a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+      a.type = type;
+      a.count = count;
+      if (type == TINYGLTF_TYPE_SCALAR) a.minValues = {0.0}, a.maxValues = {last};
+      m.accessors.push_back(a);
+      return static_cast<int>(m.accessors.size() - 1);
+    };
+    const int third_times = add(sizeof third, TINYGLTF_TYPE_SCALAR, 2, 1.0 / 3.0);
+    const int whole_times = add(sizeof whole, TINYGLTF_TYPE_SCALAR, 2, 1.25);
+    const int move_keys = add(sizeof moves, TINYGLTF_TYPE_VEC3, 2, 0.0);
+    const int scale_keys = add(sizeof scales, TINYGLTF_TYPE_VEC3, 2, 0.0);
+    const auto channel = [&](int times, int keys, const char* node, const char* path) {
+      tinygltf::AnimationSampler sampler;
+      sampler.input = times;
+      sampler.output = keys;
+      walk.samplers.push_back(sampler);
+      tinygltf::AnimationChannel ch;
+      ch.sampler = static_cast<int>(walk.samplers.size() - 1);
+      ch.target_node = NodeIndex(m, node);
+      ch.target_path = path;
+      walk.channels.push_back(ch);
+    };
+    channel(third_times, scale_keys, "Spine", "scale");
+    channel(whole_times, move_keys, "Armature", "translation");
+  });
+  REQUIRE(extra.samples == reference.samples);
+  for (std::uint32_t k = 0; k < reference.samples; ++k) {
+    const float along = static_cast<float>(k) / static_cast<float>(reference.samples - 1);
+    const glm::vec3 moved = extra.root_positions[k] - reference.root_positions[k];
+    CHECK(moved.x == Approx(0.1f * along).margin(1e-5));
+    CHECK(moved.y == Approx(0.0f).margin(1e-4));
+  }
 }

@@ -62,10 +62,15 @@ TEST_CASE("A walker playing a clip on flat ground poses the clip, turned, scaled
     const float time = static_cast<float>(k) / clip.rate;
     const Frame f = Play(rig, clip, plane, w, time);
     const Humanoid& h = f.humanoids[0];
-    if (k == 0) {
-      CHECK(h.root_position_ws.x == Approx(w.start_xz.x).margin(1e-5));
-      CHECK(h.root_position_ws.z == Approx(w.start_xz.y).margin(1e-5));
-    }
+    // The root from the walker's start: the clip's own path from sample `first` on (and a
+    // loop's travel for each loop passed), turned and scaled.
+    const std::uint32_t passed = (first + k) / loop;
+    const glm::vec3 path =
+        clip.root_positions[(first + k) % loop] - clip.root_positions[first] +
+        static_cast<float>(passed) * glm::vec3(clip.Travel().x, 0.0f, clip.Travel().y);
+    const glm::vec3 root = heading * (path * w.scale);
+    CHECK(h.root_position_ws.x == Approx(w.start_xz.x + root.x).margin(1e-4));
+    CHECK(h.root_position_ws.z == Approx(w.start_xz.y + root.z).margin(1e-4));
     CHECK(h.floor_y[0] == Approx(0.25f).margin(1e-6));
     CHECK(h.scale == w.scale);
     const std::uint32_t sample = (first + k) % loop;
@@ -113,6 +118,11 @@ TEST_CASE("A walker's planted feet stay pinned on the floor with no lift", "[cli
       if (planted && was_planted[l]) {
         ++pinned;
         CHECK(glm::length(t.position_ws - previous[l]) < 1e-4f);
+        // Where the clip's ankle is: on flat ground the pin is the clip's own foot (a still
+        // one), not a mirrored or shifted place.
+        const glm::vec3 ankle = pose[chain.joint[chain.effector]].position_ws;
+        CHECK(glm::length(glm::vec2(t.position_ws.x - ankle.x, t.position_ws.z - ankle.z)) <
+              2e-3f * w.scale);
       }
       was_planted[l] = planted;
       previous[l] = t.position_ws;

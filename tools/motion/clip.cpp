@@ -17,6 +17,8 @@ namespace {
 using namespace walk;
 
 constexpr glm::quat kNoRotation{1.0f, 0.0f, 0.0f, 0.0f};
+// Slower than this a clip plays in place: at its recorded rate, whatever a walker's speed.
+constexpr float kInPlaceSpeed = 1e-3f;
 
 std::vector<std::uint32_t> LegChains(const Rig& rig) {
   std::vector<std::uint32_t> legs;
@@ -80,11 +82,11 @@ struct ClipTime {
   std::uint32_t sample;  // between this sample and the next
   float fraction;
 };
-ClipTime At(const Clip& clip, float loops) {
-  const float loop = std::floor(loops);
-  const float x = (loops - loop) * static_cast<float>(clip.samples - 1);
+ClipTime At(const Clip& clip, double loops) {
+  const double loop = std::floor(loops);
+  const double x = (loops - loop) * static_cast<double>(clip.samples - 1);
   const std::uint32_t i = std::min(static_cast<std::uint32_t>(x), clip.samples - 2);
-  return {loop, i, x - static_cast<float>(i)};
+  return {static_cast<float>(loop), i, static_cast<float>(x - static_cast<double>(i))};
 }
 
 glm::vec2 RootXz(const Clip& clip, const ClipTime& t) {
@@ -99,9 +101,15 @@ void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>
               Humanoid& humanoid, glm::quat* locals, HumanoidTarget* targets) {
   const std::size_t joints = rig.joints.size();
   const float speed = clip.Speed();
-  const float rate = speed > 0.0f ? walker.speed / speed : 1.0f;
-  const float loops = walker.phase + time * rate / clip.Duration();
-  const ClipTime at = At(clip, loops), start = At(clip, walker.phase);
+  const double rate = speed >= kInPlaceSpeed ? walker.speed / speed : 1.0;
+  // In double: a long run's loops keep their fraction (a float at 1e6 loops steps by 1/16).
+  const double phase = walker.phase - std::floor(static_cast<double>(walker.phase));
+  const double loops = phase + static_cast<double>(time) * rate / clip.Duration();
+  if (!std::isfinite(loops) || loops > 1e12) {
+    InvalidWalkerFrame(joints, rig.chains.size(), humanoid, locals, targets);
+    return;
+  }
+  const ClipTime at = At(clip, loops), start = At(clip, phase);
   const std::uint32_t i = at.sample;
   const float a = at.fraction;
 
@@ -147,11 +155,19 @@ void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>
     HumanoidTarget& target = targets[legs[l]];
     target.weight = 1.0f;
     const std::size_t here = i * legs.size() + l, next = (i + 1) * legs.size() + l;
-    if (!clip.planted[here] || !clip.planted[next]) continue;  // lifted: where the clip has it
-    const glm::vec2 pin = to_world(glm::mix(clip.plant_xz[here], clip.plant_xz[next], a));
+    // Planted at both samples: pinned. At one: the pinned place blended with the clip's ankle
+    // over the interval, so that the foot lands on and leaves its pin without a jump. At
+    // neither: lifted, where the clip has it.
+    const bool from = clip.planted[here] != 0, to = clip.planted[next] != 0;
+    const float pinned = from ? (to ? 1.0f : 1.0f - a) : (to ? a : 0.0f);
+    if (pinned == 0.0f) continue;
+    const glm::vec2 pin =
+        to_world(from && to ? glm::mix(clip.plant_xz[here], clip.plant_xz[next], a)
+                            : clip.plant_xz[from ? here : next]);
     const float ankle_y =
         floor_y - SoleBelowAnkle(chain, pose[chain.joint[chain.effector]].rotation_ws, s);
-    target.position_ws = glm::vec3(pin.x, ankle_y, pin.y);
+    const glm::vec3 on_pin(pin.x, ankle_y, pin.y);
+    target.position_ws = pinned == 1.0f ? on_pin : glm::mix(target.position_ws, on_pin, pinned);
   }
 }
 
@@ -166,11 +182,14 @@ bool ValidClipWalker(const Walker& w) {
 }  // namespace
 
 glm::vec2 Clip::Travel() const {
+  if (root_positions.empty()) return glm::vec2(0.0f);
   const glm::vec3 d = root_positions.back() - root_positions.front();
   return {d.x, d.z};
 }
 
-float Clip::Speed() const { return glm::length(Travel()) / Duration(); }
+float Clip::Speed() const {
+  return samples >= 2 && rate > 0.0f ? glm::length(Travel()) / Duration() : 0.0f;
+}
 
 Error ValidateClip(const Rig& rig, const Clip& clip) {
   if (Error error = ValidateRig(rig)) return error;
@@ -194,6 +213,7 @@ Error ValidateClip(const Rig& rig, const Clip& clip) {
 Error FindPlants(const Rig& rig, Clip& clip) {
   if (Error error = ValidateClip(rig, clip)) return error;
   const std::vector<std::uint32_t> legs = LegChains(rig);
+  if (legs.empty()) return InvalidInput("rig has no leg chain: a clip's plants are its feet's");
   const std::uint32_t n = clip.samples, m = n - 1;  // the loop's end repeats sample 0
   std::vector<JointPose> pose(rig.joints.size());
   std::vector<std::vector<glm::vec2>> ankle(legs.size(), std::vector<glm::vec2>(n));
@@ -230,6 +250,12 @@ Error FindPlants(const Rig& rig, Clip& clip) {
           " is never planted (its sole never within " + std::to_string(kPlantHeight * leg) +
           " m of the clip's floor with its ankle slower than " + std::to_string(kPlantSpeed * leg) +
           " m/s): a crowd's clip must walk, a foot on the floor at a time");
+    if (std::find(down.begin(), down.end(), 0) == down.end() &&
+        glm::length(travel) > kPlantHeight * leg)
+      return InvalidInput("clip '" + clip.name + "': the foot of " + rig.chain_names[legs[l]] +
+                          " is planted throughout the clip while its root moves " +
+                          std::to_string(glm::length(travel)) +
+                          " m a loop: pinned, it would be dragged");
     std::vector<glm::vec2> pin(m);
     PinPlants(down, std::vector<glm::vec2>(ankle[l].begin(), ankle[l].begin() + m), travel, pin);
     for (std::uint32_t k = 0; k < n; ++k) {
@@ -252,9 +278,15 @@ void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
   humanoids.resize(walkers.size());
   locals.resize(walkers.size() * joints);
   targets.resize(walkers.size() * chains);
+  // A clip whose arrays do not fit the rig (not one FindPlants accepted for it) plays no walker.
+  const std::size_t n = clip.samples;
+  const bool fits = n >= 2 && clip.rate > 0.0f && !legs.empty() &&
+                    clip.locals.size() == n * joints && clip.root_positions.size() == n &&
+                    clip.planted.size() == n * legs.size() &&
+                    clip.plant_xz.size() == n * legs.size();
   detail::ParallelFor(walkers.size(), 0, [&](std::size_t first, std::size_t count) {
     for (std::size_t w = first; w < first + count; ++w) {
-      if (ValidClipWalker(walkers[w]))
+      if (fits && ValidClipWalker(walkers[w]))
         PlayClip(rig, clip, legs, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],
                  &targets[w * chains]);
       else

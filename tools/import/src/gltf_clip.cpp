@@ -28,8 +28,11 @@ constexpr double kSamplesPerSecond = 60.0;
 constexpr double kMaxSeconds = 3600.0;
 constexpr double kLoopDegrees = 15.0;
 constexpr double kLoopHeight = 0.05;  // metres
+constexpr double kMinSeconds = 0.1;
+constexpr double kMaxBoneDegrees = 10.0;  // a bone's rest direction, clip file vs character
 constexpr std::uint64_t kMaxClipJointSamples = std::uint64_t{1} << 22;
 constexpr std::uint64_t kMaxClipNodeSamples = std::uint64_t{1} << 26;
+constexpr std::uint64_t kMaxClipFloats = std::uint64_t{1} << 24;  // keys read, all channels
 
 enum class Path { kTranslation, kRotation, kScale };
 enum class Interpolation { kLinear, kStep, kCubic };
@@ -45,8 +48,11 @@ struct Track {
   int components;
 };
 
-// The track's value at time t (before its first key: the first; after its last: the last).
-glm::dvec4 Evaluate(const Track& t, double time) {
+// The track's value at time t (before its first key: the first; after its last: the last). A
+// time within float rounding of a key is at that key: the samples fall on the keys of a clip
+// keyed at 60 per second, whose float times are a rounding off those of the samples.
+glm::dvec4 Evaluate(const Track& t, double sample_time) {
+  const double time = sample_time + 1e-6 * std::max(1.0, std::abs(sample_time));
   const auto c = static_cast<std::size_t>(t.components);
   const std::size_t per_key = t.interpolation == Interpolation::kCubic ? 3 * c : c;
   const std::size_t value = t.interpolation == Interpolation::kCubic ? c : 0;
@@ -58,10 +64,12 @@ glm::dvec4 Evaluate(const Track& t, double time) {
   const std::size_t keys = t.times.size();
   if (time <= t.times.front()) return at(0, value);
   if (time >= t.times.back()) return at(keys - 1, value);
-  const auto upper = std::upper_bound(t.times.begin(), t.times.end(), static_cast<float>(time));
+  // Compared as doubles, as above: the key after `time` is then one before the end.
+  const auto upper = std::upper_bound(t.times.begin(), t.times.end(), time,
+                                      [](double v, float key) { return v < key; });
   const std::size_t k1 = static_cast<std::size_t>(upper - t.times.begin()), k0 = k1 - 1;
   const double t0 = t.times[k0], t1 = t.times[k1], span = t1 - t0;
-  const double u = span > 0.0 ? (time - t0) / span : 0.0;
+  const double u = span > 0.0 ? std::max(sample_time - t0, 0.0) / span : 0.0;
   if (t.interpolation == Interpolation::kStep) return at(k0, value);
   if (t.interpolation == Interpolation::kCubic) {
     // glTF's cubic Hermite spline: values and tangents (scaled by the keys' distance).
@@ -97,9 +105,21 @@ const tinygltf::Animation& FindAnimation(const tinygltf::Model& m, std::string_v
   throw JsonError("glTF file has no animation '" + std::string(name) + "' (it has " + names + ")");
 }
 
+// The accessor's element count, or 0 for one that does not exist (ReadFloats refuses it).
+std::uint64_t Count(const tinygltf::Model& m, int accessor) {
+  return accessor >= 0 && static_cast<std::size_t>(accessor) < m.accessors.size()
+             ? m.accessors[static_cast<std::size_t>(accessor)].count
+             : 0;
+}
+
+// The animation's channels on the nodes that pose the rig (`posing`): each checked, read once
+// (a node's path animated by two channels is refused, as glTF requires), the keys of all of
+// them together at most kMaxClipFloats floats.
 std::vector<Track> ReadTracks(const tinygltf::Model& m, const tinygltf::Animation& animation,
-                              const std::string& what) {
+                              const std::vector<char>& posing, const std::string& what) {
   std::vector<Track> tracks;
+  std::vector<std::uint8_t> animated(m.nodes.size(), 0);  // bit per path
+  std::uint64_t floats = 0;
   for (std::size_t k = 0; k < animation.channels.size(); ++k) {
     const tinygltf::AnimationChannel& ch = animation.channels[k];
     const std::string channel = what + " channel " + std::to_string(k);
@@ -117,6 +137,11 @@ std::vector<Track> ReadTracks(const tinygltf::Model& m, const tinygltf::Animatio
       throw JsonError(channel + " targets node " + std::to_string(ch.target_node) +
                       ", which does not exist");
     t.node = static_cast<std::size_t>(ch.target_node);
+    const auto bit = static_cast<std::uint8_t>(1u << static_cast<int>(t.path));
+    if (animated[t.node] & bit)
+      throw JsonError(channel + " animates the " + ch.target_path + " of node '" +
+                      NodeName(m, t.node) + "' a second time");
+    animated[t.node] |= bit;
     if (m.nodes[t.node].matrix.size() == 16)
       throw JsonError(channel + " animates node '" + NodeName(m, t.node) +
                       "', which has a matrix (glTF animates only nodes given by translation, "
@@ -134,6 +159,10 @@ std::vector<Track> ReadTracks(const tinygltf::Model& m, const tinygltf::Animatio
     else
       throw JsonError(channel + " interpolation must be LINEAR, STEP or CUBICSPLINE, not '" +
                       s.interpolation + "'");
+    if (!posing[t.node]) continue;  // a node that does not move the rig's joints
+    floats += Count(m, s.input) + Count(m, s.output) * static_cast<std::uint64_t>(t.components);
+    if (floats > kMaxClipFloats)
+      throw JsonError(what + " has more than 2^24 floats of keys on the character's joints");
     t.times = gltf::ReadFloats(m, s.input, 1, channel + " times");
     t.values = gltf::ReadFloats(m, s.output, t.components, channel + " values");
     if (t.times.empty()) throw JsonError(channel + " has no keys");
@@ -158,7 +187,7 @@ std::vector<Track> ReadTracks(const tinygltf::Model& m, const tinygltf::Animatio
       }
     tracks.push_back(std::move(t));
   }
-  if (tracks.empty()) throw JsonError(what + " animates no node");
+  if (tracks.empty()) throw JsonError(what + " moves none of the character's joints");
   return tracks;
 }
 
@@ -167,34 +196,76 @@ double Degrees(const glm::dquat& a, const glm::dquat& b) {
   return 2.0 * std::acos(d) * 180.0 / std::numbers::pi;
 }
 
+// The file's node for each of the character's joints, by name (NodeName: "node 7" for one
+// without): among the skins' joints first, then the other nodes (a mesh may share a bone's name).
+std::vector<std::size_t> JointNodes(const tinygltf::Model& m, const Rig& rig,
+                                    const std::string& what) {
+  std::vector<char> in_skin(m.nodes.size(), 0);
+  for (const tinygltf::Skin& skin : m.skins)
+    for (const int j : skin.joints)
+      if (j >= 0 && static_cast<std::size_t>(j) < m.nodes.size())
+        in_skin[static_cast<std::size_t>(j)] = 1;
+  const std::size_t ambiguous = m.nodes.size();
+  std::map<std::string, std::size_t> joint_of, node_of;
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    auto& names = in_skin[i] ? joint_of : node_of;
+    if (!names.emplace(NodeName(m, i), i).second) names[NodeName(m, i)] = ambiguous;
+  }
+  std::vector<std::size_t> node(rig.joints.size());
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    auto found = joint_of.find(rig.joint_names[j]);
+    if (found == joint_of.end()) found = node_of.find(rig.joint_names[j]);
+    if (found == node_of.end())
+      throw JsonError(what + " is for another skeleton: its file has no joint '" +
+                      rig.joint_names[j] + "' of the character");
+    if (found->second == ambiguous)
+      throw JsonError(what + ": its file has two joints named '" + rig.joint_names[j] + "'");
+    node[j] = found->second;
+  }
+  return node;
+}
+
+// Spreads what the last sample misses of closing the loop (its pose is the first's, its root
+// height the first's) over the clip: each joint's rotation is turned by the share k / m of the
+// turn from its last to its first rotation, the root raised by that share of the difference.
+void CloseLoop(std::size_t joints, Clip& clip) {
+  const std::uint32_t m = clip.samples - 1;
+  for (std::size_t j = 0; j < joints; ++j) {
+    const glm::dquat first(clip.locals[j]), last(clip.locals[m * joints + j]);
+    glm::dquat gap = first * glm::conjugate(last);
+    if (gap.w < 0.0) gap = -gap;
+    for (std::uint32_t k = 1; k <= m; ++k) {
+      const glm::dquat share = glm::slerp(glm::dquat(1.0, 0.0, 0.0, 0.0), gap,
+                                          static_cast<double>(k) / static_cast<double>(m));
+      glm::quat q(glm::normalize(share * glm::dquat(clip.locals[k * joints + j])));
+      if (glm::dot(q, clip.locals[(k - 1) * joints + j]) < 0.0f) q = -q;
+      clip.locals[k * joints + j] = q;
+    }
+    clip.locals[m * joints + j] = clip.locals[j];
+  }
+  const float rise = clip.root_positions[0].y - clip.root_positions[m].y;
+  for (std::uint32_t k = 1; k <= m; ++k)
+    clip.root_positions[k].y += rise * static_cast<float>(k) / static_cast<float>(m);
+  clip.root_positions[m].y = clip.root_positions[0].y;
+}
+
 }  // namespace
 
 Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::path& base,
                    const Character& character, std::string_view animation_name, Clip& out) {
   try {
     const Rig& rig = character.rig;
+    if (Error error = ValidateRig(rig)) return {error.code, "rig: " + error.message};
+    if (rig.joint_names.size() != rig.joints.size())
+      return InvalidInput("rig: joint_names must name every joint");
     const tinygltf::Model m = gltf::ReadModel(file, base);
     std::string label;
     const tinygltf::Animation& animation = FindAnimation(m, animation_name, label);
     const std::string what = "clip '" + label + "'";
+    const std::vector<std::size_t> node = JointNodes(m, rig, what);
 
-    // The character's joints among the file's nodes, by name.
-    std::map<std::string, std::size_t> node_of;
-    for (std::size_t i = 0; i < m.nodes.size(); ++i)
-      if (!m.nodes[i].name.empty() && !node_of.emplace(m.nodes[i].name, i).second)
-        node_of[m.nodes[i].name] = m.nodes.size();  // two nodes of one name: ambiguous
-    std::vector<std::size_t> node(rig.joints.size());
-    for (std::size_t j = 0; j < rig.joints.size(); ++j) {
-      const auto found = node_of.find(rig.joint_names[j]);
-      if (found == node_of.end())
-        throw JsonError(what + " is for another skeleton: its file has no joint '" +
-                        rig.joint_names[j] + "' of the character");
-      if (found->second == m.nodes.size())
-        throw JsonError(what + ": its file has two nodes named '" + rig.joint_names[j] + "'");
-      node[j] = found->second;
-    }
-
-    // The file's rest pose: its bones as long as the character's, its joints' rest frames.
+    // The file's rest pose: its bones as long as the character's and pointing the same way (a
+    // clip is its rotations from the file's rest pose), its joints' rest frames.
     std::vector<int> parent;
     const std::vector<glm::dmat4> rest = gltf::WorldMatrices(m, parent);
     const glm::dquat to_crowdik(character.to_crowdik);
@@ -205,50 +276,62 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
       rest_position[j] = to_crowdik * glm::dvec3(rest[node[j]][3]);
       if (j == 0) continue;
       const std::size_t p = rig.joints[j].parent;
-      const double clip_bone = glm::length(rest_position[j] - rest_position[p]);
-      const double rig_bone = glm::length(glm::dvec3(rig.joints[j].offset_ls));
-      if (!(std::abs(clip_bone - rig_bone) <= 0.02 * rig_bone + 1e-3))
-        throw JsonError(what + " is for another skeleton: its bone from '" + rig.joint_names[p] +
-                        "' to '" + rig.joint_names[j] + "' is " + std::to_string(clip_bone) +
-                        " m long, the character's " + std::to_string(rig_bone) + " m");
+      const glm::dvec3 clip_bone = rest_position[j] - rest_position[p];
+      const glm::dvec3 rig_bone(rig.joints[j].offset_ls);
+      const double clip_length = glm::length(clip_bone), rig_length = glm::length(rig_bone);
+      const std::string bone =
+          "its bone from '" + rig.joint_names[p] + "' to '" + rig.joint_names[j] + "'";
+      if (!(std::abs(clip_length - rig_length) <= 0.02 * rig_length + 1e-3))
+        throw JsonError(what + " is for another skeleton: " + bone + " is " +
+                        std::to_string(clip_length) + " m long, the character's " +
+                        std::to_string(rig_length) + " m");
+      if (rig_length > 1e-6 && clip_length > 1e-6) {
+        const double degrees =
+            std::acos(
+                std::clamp(glm::dot(clip_bone, rig_bone) / (clip_length * rig_length), -1.0, 1.0)) *
+            180.0 / std::numbers::pi;
+        if (degrees > kMaxBoneDegrees)
+          throw JsonError(what + " is for another rest pose: " + bone + " points " +
+                          std::to_string(degrees) +
+                          " degrees away from the character's at rest (at most 10)");
+      }
     }
 
-    const std::vector<Track> tracks = ReadTracks(m, animation, what);
+    // The nodes that pose the rig's joints: the joints and every node above them, parents first.
+    std::vector<char> posing(m.nodes.size(), 0);
+    std::vector<std::size_t> chain, order;
+    for (const std::size_t n : node) {
+      chain.clear();
+      for (int k = static_cast<int>(n); k >= 0 && !posing[static_cast<std::size_t>(k)];
+           k = parent[static_cast<std::size_t>(k)])
+        chain.push_back(static_cast<std::size_t>(k));
+      for (auto k = chain.rbegin(); k != chain.rend(); ++k) {
+        posing[*k] = 1;
+        order.push_back(*k);
+      }
+    }
+
+    const std::vector<Track> tracks = ReadTracks(m, animation, posing, what);
     double first = tracks[0].times.front(), last = tracks[0].times.back();
     for (const Track& t : tracks) {
       first = std::min(first, static_cast<double>(t.times.front()));
       last = std::max(last, static_cast<double>(t.times.back()));
     }
     const double seconds = last - first;
-    if (!(seconds > 0.0) || seconds > kMaxSeconds)
+    if (!(seconds >= kMinSeconds) || seconds > kMaxSeconds)
       throw JsonError(what + " lasts " + std::to_string(seconds) +
-                      " s: a clip must last more than 0 s and at most an hour");
+                      " s: a clip must last from 0.1 s to an hour");
     const auto intervals =
         static_cast<std::uint32_t>(std::max(1.0, std::round(seconds * kSamplesPerSecond)));
-    // Bounded memory and work: the clip's rotations, and every node posed at every sample.
+    // Bounded memory and work: the clip's rotations, and every posing node at every sample.
     const std::uint64_t samples = std::uint64_t{intervals} + 1;
     if (samples * rig.joints.size() > kMaxClipJointSamples ||
-        samples * (m.nodes.size() + tracks.size()) > kMaxClipNodeSamples)
+        samples * (order.size() + tracks.size()) > kMaxClipNodeSamples)
       throw JsonError(what + " is too long to sample: " + std::to_string(samples) + " samples of " +
-                      std::to_string(rig.joints.size()) + " joints and " +
-                      std::to_string(m.nodes.size()) + " nodes (at most 2^22 joint-samples and " +
-                      "2^26 node-samples)");
-
-    // Each node's rest translation, rotation and scale, which the tracks override.
-    struct Trs {
-      glm::dvec3 t{0.0}, s{1.0};
-      glm::dquat r{1.0, 0.0, 0.0, 0.0};
-    };
-    std::vector<Trs> rest_trs(m.nodes.size());
-    for (std::size_t i = 0; i < m.nodes.size(); ++i) {
-      const tinygltf::Node& n = m.nodes[i];
-      if (n.translation.size() == 3)
-        rest_trs[i].t = {n.translation[0], n.translation[1], n.translation[2]};
-      if (n.rotation.size() == 4)
-        rest_trs[i].r =
-            glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
-      if (n.scale.size() == 3) rest_trs[i].s = {n.scale[0], n.scale[1], n.scale[2]};
-    }
+                      std::to_string(rig.joints.size()) + " joints, " +
+                      std::to_string(order.size()) + " nodes posing them and " +
+                      std::to_string(tracks.size()) + " channels (at most 2^22 joint-samples " +
+                      "and 2^26 node- and channel-samples)");
 
     Clip clip;
     clip.name = label;
@@ -257,11 +340,13 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
     const std::size_t joints = rig.joints.size();
     clip.locals.resize(clip.samples * joints);
     clip.root_positions.resize(clip.samples);
-    std::vector<glm::dquat> first_locals(joints);
-    std::vector<glm::dmat4> local(m.nodes.size());
+    std::vector<gltf::Trs> rest_trs(m.nodes.size()), pose(m.nodes.size());
+    for (const std::size_t n : order) rest_trs[n] = gltf::NodeTrs(m.nodes[n]);
+    std::vector<glm::dmat4> world(m.nodes.size());
+    std::vector<glm::dquat> turn(joints);
     for (std::uint32_t k = 0; k < clip.samples; ++k) {
       const double time = k == intervals ? last : first + seconds * k / intervals;
-      std::vector<Trs> pose = rest_trs;
+      for (const std::size_t n : order) pose[n] = rest_trs[n];
       for (const Track& t : tracks) {
         const glm::dvec4 v = Evaluate(t, time);
         if (t.path == Path::kTranslation) pose[t.node].t = glm::dvec3(v);
@@ -272,23 +357,23 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
           if (glm::length(q) > 1e-9) pose[t.node].r = glm::normalize(q);
         }
       }
-      for (std::size_t i = 0; i < m.nodes.size(); ++i)
-        local[i] = m.nodes[i].matrix.size() == 16 ? gltf::LocalMatrix(m.nodes[i])
-                                                  : gltf::Trs(pose[i].t, pose[i].r, pose[i].s);
-      const std::vector<glm::dmat4> world = gltf::WorldMatrices(parent, local);
+      for (const std::size_t n : order) {
+        const glm::dmat4 local =
+            m.nodes[n].matrix.size() == 16 ? gltf::LocalMatrix(m.nodes[n]) : pose[n].Matrix();
+        const int p = parent[n];
+        world[n] = p < 0 ? local : world[static_cast<std::size_t>(p)] * local;
+      }
       const std::string when = "in " + what + " at " + std::to_string(time) + " s";
-      // q_j, the joint's turn from rest in crowdik's frame: its frame now times its rest frame's
-      // inverse; the rig's local rotation is q_j relative to its parent's q.
-      std::vector<glm::dquat> turn(joints);
+      // The joint's turn from rest in crowdik's frame: its frame now times its rest frame's
+      // inverse; the rig's local rotation is that relative to its parent's.
       for (std::size_t j = 0; j < joints; ++j) {
         turn[j] = to_crowdik * gltf::JointFrame(world[node[j]], rig.joint_names[j], when) *
                   glm::conjugate(rest_frame[j]);
-        glm::dquat l = j == 0 ? turn[0] : glm::conjugate(turn[rig.joints[j].parent]) * turn[j];
-        l = glm::normalize(l);
-        if (k == 0) first_locals[j] = l;
-        if (k == intervals && Degrees(l, first_locals[j]) > kLoopDegrees)
+        const glm::dquat l =
+            glm::normalize(j == 0 ? turn[0] : glm::conjugate(turn[rig.joints[j].parent]) * turn[j]);
+        if (k == intervals && Degrees(l, glm::dquat(clip.locals[j])) > kLoopDegrees)
           throw JsonError(what + " does not loop: joint '" + rig.joint_names[j] + "' ends " +
-                          std::to_string(Degrees(l, first_locals[j])) +
+                          std::to_string(Degrees(l, glm::dquat(clip.locals[j]))) +
                           " degrees from where it starts (at most 15)");
         // Each rotation on the side of the previous sample's, for interpolation.
         glm::quat f(l);
@@ -304,6 +389,7 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
       throw JsonError(what + " does not loop: its root ends " +
                       std::to_string(clip.root_positions.back().y - clip.root_positions.front().y) +
                       " m higher than it starts (at most 0.05 m either way)");
+    CloseLoop(joints, clip);
     if (Error error = FindPlants(rig, clip)) throw JsonError(error.message);
     out = std::move(clip);
   } catch (const JsonError& e) {

@@ -88,56 +88,26 @@ std::string NodeName(const tinygltf::Model& m, std::size_t node) {
   return name.empty() ? "node " + std::to_string(node) : name;
 }
 
-glm::dmat4 Trs(const glm::dvec3& t, const glm::dquat& r, const glm::dvec3& s) {
+glm::dmat4 Trs::Matrix() const {
   return glm::scale(glm::translate(glm::dmat4(1.0), t) * glm::mat4_cast(r), s);
 }
 
-glm::dmat4 LocalMatrix(const tinygltf::Node& n) {
-  if (n.matrix.size() == 16) {
-    glm::dmat4 m;
-    for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) m[c][r] = n.matrix[static_cast<std::size_t>(c * 4 + r)];
-    return m;
-  }
-  glm::dvec3 t(0.0), s(1.0);
-  glm::dquat r(1.0, 0.0, 0.0, 0.0);
-  if (n.translation.size() == 3)
-    t = glm::dvec3(n.translation[0], n.translation[1], n.translation[2]);
+Trs NodeTrs(const tinygltf::Node& n) {
+  Trs trs;
+  if (n.translation.size() == 3) trs.t = {n.translation[0], n.translation[1], n.translation[2]};
   if (n.rotation.size() == 4)
-    r = glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
-  if (n.scale.size() == 3) s = glm::dvec3(n.scale[0], n.scale[1], n.scale[2]);
-  return Trs(t, r, s);
+    trs.r = glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
+  if (n.scale.size() == 3) trs.s = {n.scale[0], n.scale[1], n.scale[2]};
+  return trs;
 }
 
-namespace {
-
-// Every node's world matrix from its local one and its parent's, each node once (linear in the
-// nodes). With `m`, a cycle is refused, naming a node on it; without, the parents are
-// WorldMatrices' own, which has refused them.
-std::vector<glm::dmat4> Compose(const std::vector<int>& parent,
-                                const std::vector<glm::dmat4>& local, const tinygltf::Model* m) {
-  const std::size_t n = parent.size();
-  std::vector<glm::dmat4> world(n);
-  std::vector<char> done(n, 0);
-  std::vector<std::size_t> path;  // a node and its ancestors not yet done, nearest first
-  for (std::size_t i = 0; i < n; ++i) {
-    path.clear();
-    for (int k = static_cast<int>(i); k >= 0 && !done[static_cast<std::size_t>(k)];
-         k = parent[static_cast<std::size_t>(k)]) {
-      if (m && path.size() > n)
-        throw JsonError("glTF node '" + NodeName(*m, path.back()) + "' is its own ancestor");
-      path.push_back(static_cast<std::size_t>(k));
-    }
-    for (auto k = path.rbegin(); k != path.rend(); ++k) {
-      const int p = parent[*k];
-      world[*k] = p < 0 ? local[*k] : world[static_cast<std::size_t>(p)] * local[*k];
-      done[*k] = 1;
-    }
-  }
-  return world;
+glm::dmat4 LocalMatrix(const tinygltf::Node& n) {
+  if (n.matrix.size() != 16) return NodeTrs(n).Matrix();
+  glm::dmat4 m;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) m[c][r] = n.matrix[static_cast<std::size_t>(c * 4 + r)];
+  return m;
 }
-
-}  // namespace
 
 // Every node's world matrix, from its parents (a node is the child of at most one, and no node
 // its own ancestor: refused otherwise, as glTF requires).
@@ -153,14 +123,25 @@ std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>
                         "' has two parents");
       parent[static_cast<std::size_t>(c)] = static_cast<int>(i);
     }
-  std::vector<glm::dmat4> local(n);
-  for (std::size_t i = 0; i < n; ++i) local[i] = LocalMatrix(m.nodes[i]);
-  return Compose(parent, local, &m);
-}
-
-std::vector<glm::dmat4> WorldMatrices(const std::vector<int>& parent,
-                                      const std::vector<glm::dmat4>& local) {
-  return Compose(parent, local, nullptr);
+  std::vector<glm::dmat4> world(n);
+  std::vector<char> done(n, 0);
+  std::vector<std::size_t> path;  // a node and its ancestors not yet done, nearest first
+  for (std::size_t i = 0; i < n; ++i) {
+    path.clear();
+    for (int k = static_cast<int>(i); k >= 0 && !done[static_cast<std::size_t>(k)];
+         k = parent[static_cast<std::size_t>(k)]) {
+      if (path.size() > n)
+        throw JsonError("glTF node '" + NodeName(m, path.back()) + "' is its own ancestor");
+      path.push_back(static_cast<std::size_t>(k));
+    }
+    for (auto k = path.rbegin(); k != path.rend(); ++k) {
+      const int p = parent[*k];
+      const glm::dmat4 local = LocalMatrix(m.nodes[*k]);
+      world[*k] = p < 0 ? local : world[static_cast<std::size_t>(p)] * local;
+      done[*k] = 1;
+    }
+  }
+  return world;
 }
 
 glm::dquat JointFrame(const glm::dmat4& world, const std::string& name, const std::string& when) {

@@ -1,6 +1,6 @@
 // What crowdik::import's glTF readers share (characters, clips, mesh heightfields): a file read
 // by tinygltf with its size bounded and its images left undecoded, node names for messages,
-// every node's world matrix at rest or in a pose, joint frames, and accessor data read with
+// every node's world matrix at rest, local transforms, joint frames, and accessor data read with
 // every index and range checked. Each
 // throws json_reader::JsonError with a sentence naming the part of the file at fault.
 #pragma once
@@ -24,18 +24,20 @@ tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesys
 // A node's name, or "node <index>" for a node without one.
 std::string NodeName(const tinygltf::Model& m, std::size_t node);
 
+// A node's translation, rotation and scale (each the identity where the node has none).
+struct Trs {
+  glm::dvec3 t{0.0}, s{1.0};
+  glm::dquat r{1.0, 0.0, 0.0, 0.0};
+
+  glm::dmat4 Matrix() const;  // T * R * S
+};
+Trs NodeTrs(const tinygltf::Node& n);
 // A node's local transform at rest: its matrix, or T * R * S.
 glm::dmat4 LocalMatrix(const tinygltf::Node& n);
-// T * R * S.
-glm::dmat4 Trs(const glm::dvec3& t, const glm::dquat& r, const glm::dvec3& s);
 
 // Every node's world matrix (its matrix, or T * R * S, times its parents'), and its parent (-1
 // for a root). Refuses a child index past the nodes, a node with two parents, a cycle.
 std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>& parent);
-// The same from every node's local transform (`local`, one per node, a pose of the file) and
-// the parents WorldMatrices found.
-std::vector<glm::dmat4> WorldMatrices(const std::vector<int>& parent,
-                                      const std::vector<glm::dmat4>& local);
 
 // A joint's frame from its world matrix: a rotation and one positive scale, refused when the
 // scale is uneven, sheared or mirrored (a rig's joints turn, they do not stretch), naming the

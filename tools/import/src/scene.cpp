@@ -113,6 +113,7 @@ Clip ReadMotion(const json& j, const std::filesystem::path& base, const Characte
                 const std::filesystem::path& character_gltf, glm::vec2& rate) {
   Keys(j, "motion", {"clip", "gltf", "rate"});
   const std::string name = Text(Field(j, "clip", "motion"), "motion clip");
+  if (name.empty()) throw JsonError("motion clip must name an animation, not be empty");
   std::filesystem::path file = character_gltf;
   if (j.contains("gltf")) file = base / Path(j["gltf"], "motion gltf");
   if (file.empty())

@@ -48,18 +48,24 @@ Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem
 // Reads the animation named `animation` (empty: the file's only one) of the glTF file `gltf`
 // as a clip of `character`, sampled at 60 samples a second (at least two a loop) over the
 // animation's time span, its plants found (FindPlants). The file may be the character's own or
-// another whose skeleton has the character's joint names and bone lengths (within 2 % and
-// 1 mm): each rig joint's rotation is taken relative to that file's rest pose (the clip's
-// joints need not have the character's joint frames), the root's place is its world position
-// (any node above it may move it: root motion), all turned by character.to_crowdik. Channels
-// may be LINEAR, STEP or CUBICSPLINE, on translation, rotation and scale (morph weights are
-// skipped); joints below the root keep their bone lengths: only their rotations are read.
-// kInvalidInput, `clip` left as it was, naming what is wrong: no such animation, a joint the
-// file lacks or a bone of another length ("for another skeleton"), a channel's data (times not
-// increasing, values not float, counts that do not match), a joint scaled unevenly in the
-// clip, a span of 0 s or over an hour, a clip that does not loop (a joint ending more than
-// 15 degrees from where it started, the root more than 5 cm higher or lower), one too long to
-// sample (over 2^22 joint-samples, or 2^26 node-samples), a foot never planted (FindPlants).
+// another whose skeleton has the character's joint names (a skin's joints first, then other
+// nodes), bone lengths (within 2 % plus 1 mm) and rest pose (each bone within 10 degrees of
+// the character's direction): each rig joint's rotation is taken relative to that file's rest
+// pose (the clip's joints need not have the character's joint frames), the root's place is
+// its world position (any node above it may move it: root motion), all turned by
+// character.to_crowdik. Channels may be LINEAR, STEP or CUBICSPLINE, on translation, rotation
+// and scale (morph weights, and nodes that do not pose the rig's joints, are skipped); joints
+// below the root keep their bone lengths: only their rotations are read. The last sample is
+// made to close the loop: what it misses of the first pose (at most 15 degrees a joint, 5 cm
+// of root height) is spread over the clip. kInvalidInput, `clip` left as it was, naming what
+// is wrong: a rig ValidateRig refuses, no such animation, a joint the file lacks, a bone of
+// another length ("for another skeleton") or direction ("for another rest pose"), a channel's
+// data (a node's path animated twice, times not increasing, values not float or beyond 1e6,
+// counts that do not match, a rotation key of zero length, more than 2^24 floats of keys), a
+// joint scaled unevenly in the clip, a span under 0.1 s or over an hour, a clip too long to
+// sample (over 2^22 joint-samples, or 2^26 samples of posing nodes and channels), one that
+// does not loop (a joint ending more than 15 degrees from where it started, the root more
+// than 5 cm higher or lower), a foot never planted or dragged (FindPlants).
 Error LoadGltfClip(std::span<const std::uint8_t> gltf, const std::filesystem::path& base_dir,
                    const Character& character, std::string_view animation, Clip& clip);
 

@@ -35,7 +35,8 @@ struct Clip {
                                       // (x, z in the clip's frame, in that sample's loop)
 
   float Duration() const { return static_cast<float>(samples - 1) / rate; }
-  // How far the root goes in x and z over one loop, and how fast (m/s at scale 1).
+  // How far the root goes in x and z over one loop, and how fast (m/s at scale 1; 0 for a clip
+  // of fewer than 2 samples).
   glm::vec2 Travel() const;
   float Speed() const;
 };
@@ -51,28 +52,31 @@ Error ValidateClip(const Rig& rig, const Clip& clip);
 // clip's floor (the lowest any sole point comes) and its ankle moves slower than kPlantSpeed
 // leg lengths per second in x and z. Each run of planted samples pins its ankle where it is at
 // the run's middle sample: a foot that slides in the clip stands still in the crowd.
-// kInvalidInput when ValidateClip refuses the clip, or when a foot is never planted (a clip
-// that does not walk), naming the leg.
+// kInvalidInput when ValidateClip refuses the clip, the rig has no leg, or a foot is never
+// planted (a clip that does not walk) or planted throughout while the root moves (it would be
+// dragged), naming the leg.
 inline constexpr float kPlantHeight = 0.04f;
 inline constexpr float kPlantSpeed = 0.3f;
 Error FindPlants(const Rig& rig, Clip& clip);
 
 // One frame of the walkers playing `clip` at `time` seconds, as AnimateCrowd makes the walk's:
 // per walker its Humanoid (dt as given), rig.joints.size() local rotations and rig.chains.size()
-// targets. A walker starts at its start_xz at time 0 the clip's `phase` (0..1 of a loop) in,
-// heads as its heading says (0: the clip's +z along +x), plays the clip `speed / clip.Speed()`
-// times as fast as recorded (Walker::speed: m/s at scale 1) at its scale, and moves with the
+// targets. A walker starts at its start_xz at time 0 the clip's `phase` in (the fraction of a
+// loop: 0.25 and 1.25 alike), heads as its heading says (0: the clip's +z along +x), plays the
+// clip `speed / clip.Speed()` times as fast as recorded (Walker::speed: m/s at scale 1; a clip
+// slower than 1 mm/s plays in place at its recorded rate) at its scale, and moves with the
 // clip's root. The clip's floor is laid on the walk's floor, the mean ground around the root
 // (as the walk's root climbs stairs as a ramp), the same floor under every foot. Legs: a
 // planted foot's ankle target stays where its plant pins it, on that floor (no lift), and
 // grounding puts it onto the ground; a lifted one is where the clip has it, its lift above the
-// floor kept. Arms and the spine: where the clip puts their effectors, weight 0. The clip is
-// played as recorded on any ground: unlike the walk, it plans no swing over steps and keeps its
-// stride on slopes. Requires a clip FindPlants accepted for `rig`. A walker the clip cannot
-// play (a field not finite, scale not in (0, 100], speed not in [0, 20] m/s, a start beyond
-// 1e6 m) gets a humanoid with a NaN root, which the solvers flag INVALID. Walker::stride and
-// step_height play no part. Runs on all hardware threads; the result does not depend on how
-// many.
+// floor kept; between a planted sample and a lifted one the target blends from one to the
+// other. Arms and the spine: where the clip puts their effectors, weight 0. The clip is played
+// as recorded on any ground: unlike the walk, it plans no swing over steps and keeps its
+// stride on slopes. A walker the clip cannot play (a field not finite, scale not in (0, 100],
+// speed not in [0, 20] m/s, a start beyond 1e6 m, more than 1e12 loops in), and every walker
+// of a clip whose arrays do not fit the rig (not one FindPlants accepted for it), gets a
+// humanoid with a NaN root, which the solvers flag INVALID. Walker::stride and step_height
+// play no part. Runs on all hardware threads; the result does not depend on how many.
 void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
                       const std::vector<Walker>& walkers, float time, float dt,
                       std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,
