@@ -6,9 +6,9 @@
 #                         in crowdik_out/)
 #   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest); then
 #                         build it all again under AddressSanitizer and UndefinedBehaviorSanitizer,
-#                         run the whole suite there (the largest crowds and batches at a quarter
-#                         of their size, CROWDIK_TEST_SCALE), and each fuzz target for
-#                         CROWDIK_FUZZ_SECONDS (default 12)
+#                         run the suite there (the largest crowds and batches at a quarter of
+#                         their size, CROWDIK_TEST_SCALE; all but humanoid_rig_shapes, below), and
+#                         each fuzz target for CROWDIK_FUZZ_SECONDS (default 12)
 #   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite at full size
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
 #   scripts/dev.sh fuzz [seconds]  build the fuzz targets, run each (default 600 s)
@@ -113,7 +113,11 @@ case "${1:-}" in
     install_missing && install_npm && build
     ctest --test-dir build -j "$(nproc)" --output-on-failure
     build_fuzz
-    CROWDIK_TEST_SCALE=0.25 run_sanitized_suite
+    # humanoid_rig_shapes builds the kernel for eight other rigs (a 63-joint one among them):
+    # 5 minutes of lavapipe's compiler under the sanitizer's allocator, a quarter of the run,
+    # for host code that the default rig's suites, the corpus's kernel rows and fuzz_humanoids
+    # run there too. It runs in the release suite above, and in `sanitize`.
+    CROWDIK_TEST_SCALE=0.25 run_sanitized_suite -E '^humanoid_rig_shapes$'
     run_fuzz "${CROWDIK_FUZZ_SECONDS:-12}"
     ;;
   sanitize)
