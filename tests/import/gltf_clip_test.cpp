@@ -79,89 +79,6 @@ TEST_CASE("A clip's plants: the walk has double support, the run a flight, each 
   }
 }
 
-TEST_CASE("A clip is the same motion from a file whose joints have other frames", "[clip]") {
-  // The tall file re-exported with every joint's frame turned by a quarter about its own x
-  // (its children and the animation's rotations turned to match, the inverse bind matrices
-  // left as they are: no reader here uses them): the rig's rotations from rest come out the
-  // same.
-  const Character c = ReadCharacter("tall");
-  const Clip reference = ReadClip(c, "tall", "walk");
-  tinygltf::Model m = TallModel();
-  const glm::dquat turn = glm::angleAxis(std::acos(-1.0) / 2.0, glm::dvec3(1.0, 0.0, 0.0));
-  std::vector<char> is_joint(m.nodes.size(), 0);
-  for (const int j : m.skins[0].joints) is_joint[static_cast<std::size_t>(j)] = 1;
-  const auto rotation = [](const std::vector<double>& r) {
-    return r.size() == 4 ? glm::dquat(r[3], r[0], r[1], r[2]) : glm::dquat(1.0, 0.0, 0.0, 0.0);
-  };
-  const auto set = [](std::vector<double>& r, const glm::dquat& q) { r = {q.x, q.y, q.z, q.w}; };
-  for (std::size_t n = 0; n < m.nodes.size(); ++n) {
-    if (!is_joint[n]) continue;
-    // The node's frame: r -> r * turn; each child's translation and rotation undo it.
-    set(m.nodes[n].rotation, rotation(m.nodes[n].rotation) * turn);
-    for (const int child : m.nodes[n].children) {
-      tinygltf::Node& ch = m.nodes[static_cast<std::size_t>(child)];
-      set(ch.rotation, glm::conjugate(turn) * rotation(ch.rotation));
-      const glm::dvec3 t = glm::conjugate(turn) *
-                           glm::dvec3(ch.translation[0], ch.translation[1], ch.translation[2]);
-      ch.translation = {t.x, t.y, t.z};
-    }
-  }
-  // The animation's keys of the joints, the same way (each rotation key of node n: turn its
-  // frame, undo the parent's; each translation key, the parent's), each accessor once.
-  std::vector<int> parent(m.nodes.size(), -1), done;
-  for (std::size_t n = 0; n < m.nodes.size(); ++n)
-    for (const int child : m.nodes[n].children)
-      parent[static_cast<std::size_t>(child)] = static_cast<int>(n);
-  for (tinygltf::Animation& a : m.animations)
-    for (const tinygltf::AnimationChannel& ch : a.channels) {
-      const tinygltf::AnimationSampler& s = a.samplers[static_cast<std::size_t>(ch.sampler)];
-      REQUIRE(is_joint[static_cast<std::size_t>(ch.target_node)]);
-      REQUIRE((ch.target_path == "rotation" || ch.target_path == "translation"));
-      if (std::find(done.begin(), done.end(), s.output) != done.end()) continue;
-      done.push_back(s.output);
-      const tinygltf::Accessor& acc = m.accessors[static_cast<std::size_t>(s.output)];
-      const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(acc.bufferView)];
-      auto* data =
-          reinterpret_cast<float*>(m.buffers[0].data.data() + v.byteOffset + acc.byteOffset);
-      const int p = parent[static_cast<std::size_t>(ch.target_node)];
-      const bool parent_turned = p >= 0 && is_joint[static_cast<std::size_t>(p)];
-      for (std::size_t key = 0; key < acc.count; ++key) {
-        float* e = data + key * (ch.target_path == "rotation" ? 4 : 3);
-        if (ch.target_path == "rotation") {
-          glm::dquat q(e[3], e[0], e[1], e[2]);
-          q = (parent_turned ? glm::conjugate(turn) : glm::dquat(1.0, 0.0, 0.0, 0.0)) * q * turn;
-          e[0] = static_cast<float>(q.x), e[1] = static_cast<float>(q.y);
-          e[2] = static_cast<float>(q.z), e[3] = static_cast<float>(q.w);
-        } else if (parent_turned) {
-          const glm::dvec3 t = glm::conjugate(turn) * glm::dvec3(e[0], e[1], e[2]);
-          e[0] = static_cast<float>(t.x), e[1] = static_cast<float>(t.y),
-          e[2] = static_cast<float>(t.z);
-        }
-      }
-    }
-  std::ostringstream glb;
-  tinygltf::TinyGLTF gltf;
-  gltf.WriteGltfSceneToStream(&m, glb, false, true);
-  const std::string bytes = glb.str();
-  Clip turned;
-  const Error error =
-      LoadGltfClip({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
-                   kCharacterDir, c, "walk", turned);
-  INFO(error.message);
-  REQUIRE_FALSE(error);
-  REQUIRE(turned.samples == reference.samples);
-  float worst_rotation = 0.0f, worst_root = 0.0f;
-  for (std::size_t i = 0; i < reference.locals.size(); ++i)
-    worst_rotation =
-        std::max(worst_rotation, 1.0f - std::abs(glm::dot(turned.locals[i], reference.locals[i])));
-  for (std::size_t k = 0; k < reference.samples; ++k)
-    worst_root =
-        std::max(worst_root, glm::length(turned.root_positions[k] - reference.root_positions[k]));
-  CHECK(worst_rotation < 1e-6f);
-  CHECK(worst_root < 1e-5f);
-  CHECK(turned.planted == reference.planted);
-}
-
 namespace {
 
 // The tall character's walk from its file edited by `edit`, as a .glb.
@@ -189,6 +106,78 @@ float WorstRotation(const Clip& a, const Clip& b) {
 }
 
 }  // namespace
+
+TEST_CASE("A clip is the same motion from a file whose joints have other frames", "[clip]") {
+  // The tall file re-exported with every joint's frame turned by a quarter about its own x
+  // (its children and the animation's rotations turned to match, the inverse bind matrices
+  // left as they are: no reader here uses them): the rig's rotations from rest come out the
+  // same.
+  const Character c = ReadCharacter("tall");
+  const Clip reference = ReadClip(c, "tall", "walk");
+  const glm::dquat turn = glm::angleAxis(std::acos(-1.0) / 2.0, glm::dvec3(1.0, 0.0, 0.0));
+  const Clip turned = EditedWalk(c, [&](tinygltf::Model& m) {
+    std::vector<char> is_joint(m.nodes.size(), 0);
+    for (const int j : m.skins[0].joints) is_joint[static_cast<std::size_t>(j)] = 1;
+    const auto rotation = [](const std::vector<double>& r) {
+      return r.size() == 4 ? glm::dquat(r[3], r[0], r[1], r[2]) : glm::dquat(1.0, 0.0, 0.0, 0.0);
+    };
+    const auto set = [](std::vector<double>& r, const glm::dquat& q) { r = {q.x, q.y, q.z, q.w}; };
+    for (std::size_t n = 0; n < m.nodes.size(); ++n) {
+      if (!is_joint[n]) continue;
+      // The node's frame: r -> r * turn; each child's translation and rotation undo it.
+      set(m.nodes[n].rotation, rotation(m.nodes[n].rotation) * turn);
+      for (const int child : m.nodes[n].children) {
+        tinygltf::Node& ch = m.nodes[static_cast<std::size_t>(child)];
+        set(ch.rotation, glm::conjugate(turn) * rotation(ch.rotation));
+        const glm::dvec3 t = glm::conjugate(turn) *
+                             glm::dvec3(ch.translation[0], ch.translation[1], ch.translation[2]);
+        ch.translation = {t.x, t.y, t.z};
+      }
+    }
+    // The animation's keys of the joints, the same way (each rotation key of node n: turn its
+    // frame, undo the parent's; each translation key, the parent's), each accessor once.
+    std::vector<int> parent(m.nodes.size(), -1), done;
+    for (std::size_t n = 0; n < m.nodes.size(); ++n)
+      for (const int child : m.nodes[n].children)
+        parent[static_cast<std::size_t>(child)] = static_cast<int>(n);
+    for (tinygltf::Animation& a : m.animations)
+      for (const tinygltf::AnimationChannel& ch : a.channels) {
+        const tinygltf::AnimationSampler& s = a.samplers[static_cast<std::size_t>(ch.sampler)];
+        REQUIRE(is_joint[static_cast<std::size_t>(ch.target_node)]);
+        REQUIRE((ch.target_path == "rotation" || ch.target_path == "translation"));
+        if (std::find(done.begin(), done.end(), s.output) != done.end()) continue;
+        done.push_back(s.output);
+        const tinygltf::Accessor& acc = m.accessors[static_cast<std::size_t>(s.output)];
+        const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+        auto* data =
+            reinterpret_cast<float*>(m.buffers[0].data.data() + v.byteOffset + acc.byteOffset);
+        const int p = parent[static_cast<std::size_t>(ch.target_node)];
+        const bool parent_turned = p >= 0 && is_joint[static_cast<std::size_t>(p)];
+        for (std::size_t key = 0; key < acc.count; ++key) {
+          float* e = data + key * (ch.target_path == "rotation" ? 4 : 3);
+          if (ch.target_path == "rotation") {
+            glm::dquat q(e[3], e[0], e[1], e[2]);
+            q = (parent_turned ? glm::conjugate(turn) : glm::dquat(1.0, 0.0, 0.0, 0.0)) * q * turn;
+            e[0] = static_cast<float>(q.x), e[1] = static_cast<float>(q.y);
+            e[2] = static_cast<float>(q.z), e[3] = static_cast<float>(q.w);
+          } else if (parent_turned) {
+            const glm::dvec3 t = glm::conjugate(turn) * glm::dvec3(e[0], e[1], e[2]);
+            e[0] = static_cast<float>(t.x), e[1] = static_cast<float>(t.y),
+            e[2] = static_cast<float>(t.z);
+          }
+        }
+      }
+  });
+  REQUIRE(turned.samples == reference.samples);
+  const float worst_rotation = WorstRotation(turned, reference);
+  float worst_root = 0.0f;
+  for (std::size_t k = 0; k < reference.samples; ++k)
+    worst_root =
+        std::max(worst_root, glm::length(turned.root_positions[k] - reference.root_positions[k]));
+  CHECK(worst_rotation < 1e-6f);
+  CHECK(worst_root < 1e-5f);
+  CHECK(turned.planted == reference.planted);
+}
 
 TEST_CASE(
     "Clips sample STEP and CUBICSPLINE keys, tracks of their own spans, and root motion "
