@@ -14,12 +14,13 @@ Progress::Progress(std::string label, std::uint32_t frames, std::size_t humanoid
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
-void Progress::Frame(std::uint32_t done, const std::string& note) {
+void Progress::Frame(std::uint32_t done, const std::string& note, double once) {
   const auto now = std::chrono::steady_clock::now();
   const bool last = done >= frames_;
   const double seconds = std::chrono::duration<double>(now - start_).count();
-  const double rate = seconds > 0.0 ? static_cast<double>(humanoids_) * done / seconds : 0.0;
-  const double left = done > 0 ? seconds / done * (frames_ - done) : 0.0;
+  const double solving = std::max(seconds - once, 0.0);
+  const double rate = solving > 0.0 ? static_cast<double>(humanoids_) * done / solving : 0.0;
+  const double left = done > 0 ? solving / done * (frames_ - done) : 0.0;
   if (terminal_) {
     if (!last && now - last_draw_ < std::chrono::milliseconds(100)) return;
     last_draw_ = now;
@@ -29,6 +30,7 @@ void Progress::Frame(std::uint32_t done, const std::string& note) {
                  label_.c_str(), std::string(static_cast<std::size_t>(filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(), done, frames_,
                  rate, left, note.c_str());
+    open_ = !last;
     if (last) std::fputc('\n', stderr);
     return;
   }
@@ -36,6 +38,11 @@ void Progress::Frame(std::uint32_t done, const std::string& note) {
   if (done % every == 0 || last)
     std::fprintf(stderr, "%s: frame %u of %u, %.0f humanoids/s, %.1f s, %.0f s left, %s\n",
                  label_.c_str(), done, frames_, rate, seconds, left, note.c_str());
+}
+
+void Progress::Close() {
+  if (open_) std::fputc('\n', stderr);
+  open_ = false;
 }
 
 }  // namespace crowdik

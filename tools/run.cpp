@@ -331,11 +331,17 @@ int RunScene(const Scene& scene, const RunOptions& o) {
                run.vulkan() ? "Vulkan kernel" : "CPU reference");
   Progress progress("crowdik", scene.frames, n);
   for (std::uint32_t f = 0; f < scene.frames; ++f) {
-    if (Error e = run.Frame(f, frame, sides)) return Fail(e.message);
-    if (recorded > 0)
-      if (Error e = recording.AddFrame(sides.main.poses)) return Fail(e.message);
-    progress.Frame(f + 1, run.vulkan() ? std::to_string(run.t.Mismatched()) + " mismatching so far"
-                                       : std::string("CPU"));
+    Error e = run.Frame(f, frame, sides);
+    if (!e && recorded > 0) e = recording.AddFrame(sides.main.poses);
+    if (e) {
+      progress.Close();
+      return Fail(e.message);
+    }
+    // The CPU reference's timing of the first frames' whole crowd is not the run's pace.
+    progress.Frame(f + 1,
+                   run.vulkan() ? std::to_string(run.t.Mismatched()) + " mismatching so far"
+                                : std::string("CPU"),
+                   run.t.cpu_one_s + run.t.cpu_all_s);
   }
   run.Report(sample, o.pictures_dir.empty() ? nullptr : &pictures);
   if (!out.bvh.empty()) {

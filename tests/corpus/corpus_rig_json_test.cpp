@@ -176,6 +176,10 @@ std::vector<RigFileRow> Rows() {
       // comment are 32 levels, the most README allows.
       LoadRow("rig.json.depth.32",
               WithComment([] { return std::string(31, '[') + std::string(31, ']'); }), Solved()),
+      // A value in the 32nd level is taken (it once was refused: the check counted it a level).
+      LoadRow("rig.json.depth.32_with_a_value",
+              WithComment([] { return std::string(31, '[') + "0" + std::string(31, ']'); }),
+              Solved()),
       LoadRow("rig.json.depth.33",
               WithComment([] { return std::string(32, '[') + std::string(32, ']'); }), too_deep),
       EveryPrefixRow("rig.json.truncated.small_rig", File("small_rig.json")),

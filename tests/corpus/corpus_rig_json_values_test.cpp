@@ -155,6 +155,10 @@ std::vector<RigFileRow> Rows() {
           Refused("chain 'leg_r' has no 'heel'")),
       ChainValueRow("rig.json.chain.heel.nan_string", "leg_r", "heel", json::array({0, "NaN", 0}),
                     Refused("chain 'leg_r' heel must be a number")),
+      ChainValueRow("rig.json.chain.heel.on_an_arm", "arm_l", "heel", json::array({0, -0.1, 0}),
+                    Refused("chain 'arm_l' has a heel, which only a leg has: its role is 'arm'")),
+      ChainValueRow("rig.json.chain.toe.on_the_spine", "spine", "toe", json::array({0, 0, 0.1}),
+                    Refused("chain 'spine' has a toe, which only a leg has: its role is 'spine'")),
       EditRow(
           "rig.json.spine.effector_not_sub_base",
           [](json& doc) { ChainNamed(doc, "spine")["effector"] = "neck"; },

@@ -16,7 +16,12 @@ json Parse(std::string_view text, const std::string& what) {
   std::vector<std::set<std::string>> keys;  // of each object being parsed, innermost last
   const json::parser_callback_t check = [&keys, &what](int depth, json::parse_event_t event,
                                                        json& parsed) {
-    if (depth >= kMaxDocumentDepth)  // nlohmann counts the top level as depth 0
+    // nlohmann gives a container's start the depth of the level it opens, less one (the top
+    // level's is 0), and a value inside the depth of its container's level: a 33rd level is
+    // refused as it opens, a value in the 32nd taken.
+    const bool opens =
+        event == json::parse_event_t::object_start || event == json::parse_event_t::array_start;
+    if (depth > kMaxDocumentDepth || (opens && depth >= kMaxDocumentDepth))
       throw JsonError(what + " JSON nests deeper than " + std::to_string(kMaxDocumentDepth) +
                       " levels");
     if (event == json::parse_event_t::object_start) keys.emplace_back();

@@ -204,6 +204,10 @@ void ParseChain(const json& c, Rig& rig) {
   if (chain.role == CROWDIK_ROLE_LEG) {
     chain.heel_ls = RigVec3(Field(c, "heel", what), what + " heel");
     chain.toe_ls = RigVec3(Field(c, "toe", what), what + " toe");
+  } else if (c.contains("heel") || c.contains("toe")) {  // a sole on another chain: a slip
+    throw JsonError(what + " has a " + (c.contains("heel") ? "heel" : "toe") +
+                    ", which only a leg has: its role is '" + Text(c["role"], what + " role") +
+                    "'");
   }
   if (c.contains("limits")) ParseChainLimits(c["limits"], what, rig, chain);
   rig.chain_names.push_back(name);
