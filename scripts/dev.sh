@@ -7,8 +7,8 @@
 #   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest); then
 #                         build it all again under AddressSanitizer and UndefinedBehaviorSanitizer,
 #                         run the suite there (the largest crowds and batches at a quarter of
-#                         their size, CROWDIK_TEST_SCALE; all but humanoid_rig_shapes, below), and
-#                         each fuzz target for CROWDIK_FUZZ_SECONDS (default 12)
+#                         their size, CROWDIK_TEST_SCALE; all but four tests, below), and each
+#                         fuzz target for CROWDIK_FUZZ_SECONDS (default 12), one per core at once
 #   scripts/dev.sh sanitize  the sanitizer build's run of the whole suite at full size
 #   scripts/dev.sh bench  install what is missing, build, run the benchmark
 #   scripts/dev.sh fuzz [seconds]  build the fuzz targets, run each (default 600 s)
@@ -76,6 +76,15 @@ build_fuzz() {
 # Leaks: only the Vulkan driver's own allocations are suppressed (tests/lsan.supp).
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
 
+# What `test` leaves to the release suite (`sanitize` runs them too), for CI's 20 minutes: the
+# suites whose time under the sanitizers is lavapipe's compiler and kernels, not crowdik's
+# host code, which other tests run there. humanoid_rig_shapes builds the kernels of eight
+# other rigs (5 minutes under ASan's allocator); equivalence compares the chain kernel and the
+# CPU reference on large batches (fuzz_chains and the corpus's kernel rows compare them under
+# the sanitizers); bench_smoke builds the benchmark's ten chain kernels; find_package builds
+# and installs a consumer project, packaging rather than code.
+sanitized_suite_leaves_out='^(humanoid_rig_shapes|equivalence|bench_smoke|find_package)$'
+
 # The ctest suite in the sanitizer tree (arguments: ctest's). Under AddressSanitizer lavapipe
 # builds a humanoid kernel in 11-35 s instead of 1.5-6 s (the sanitizer's allocator serves the
 # driver's compiler too, and maps fresh pages for each of its blocks over 128 KiB), and the
@@ -88,19 +97,37 @@ run_sanitized_suite() {
 # Each fuzz target for $1 seconds (its start included), from the committed seeds
 # (tests/fuzz/corpus, read only) and what earlier runs found (build-fuzz/corpus). Fails on a
 # crash, a hang, a leak outside the Vulkan driver (tests/lsan.supp), a sanitizer report or
-# a CPU/kernel difference; the input that did it is left in build-fuzz/crashes.
+# a CPU/kernel difference; the input that did it is left in build-fuzz/crashes. A target runs
+# on one thread: as many run at once as there are cores, each printing its log when done.
+fuzz_one() {
+  local target=$1 seconds=$2
+  mkdir -p "build-fuzz/corpus/$target"
+  # The character and clip targets' seeds are the test characters (tools/characters).
+  local seeds="tests/fuzz/corpus/$target"
+  if [ "$target" = character ] || [ "$target" = clip ]; then seeds=tools/characters; fi
+  local status=0
+  "build-fuzz/tests/fuzz/fuzz_$target" \
+    -max_total_time="$seconds" -timeout=60 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \
+    "build-fuzz/corpus/$target" "$seeds" >"build-fuzz/fuzz_$target.log" 2>&1 || status=$?
+  echo "fuzz_$target: $seconds s, exit $status"
+  cat "build-fuzz/fuzz_$target.log"
+  return "$status"
+}
+
 run_fuzz() {
   mkdir -p build-fuzz/crashes
-  for target in rig chains humanoids scene heightfield mesh_heightfield character clip; do
-    mkdir -p "build-fuzz/corpus/$target"
-    # The character and clip targets' seeds are the test characters (tools/characters).
-    local seeds="tests/fuzz/corpus/$target"
-    [ "$target" = character ] || [ "$target" = clip ] && seeds=tools/characters
-    echo "fuzz_$target: $1 s"
-    "build-fuzz/tests/fuzz/fuzz_$target" \
-      -max_total_time="$1" -timeout=60 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \
-      "build-fuzz/corpus/$target" "$seeds"
+  local targets=(rig chains humanoids scene heightfield mesh_heightfield character clip)
+  local cores failed=0 i
+  cores=$(nproc)
+  for ((i = 0; i < ${#targets[@]}; i += cores)); do
+    local pids=()
+    for target in "${targets[@]:i:cores}"; do
+      fuzz_one "$target" "$1" &
+      pids+=($!)
+    done
+    for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
   done
+  return "$failed"
 }
 
 case "${1:-}" in
@@ -113,11 +140,7 @@ case "${1:-}" in
     install_missing && install_npm && build
     ctest --test-dir build -j "$(nproc)" --output-on-failure
     build_fuzz
-    # humanoid_rig_shapes builds the kernel for eight other rigs (a 63-joint one among them):
-    # 5 minutes of lavapipe's compiler under the sanitizer's allocator, a quarter of the run,
-    # for host code that the default rig's suites, the corpus's kernel rows and fuzz_humanoids
-    # run there too. It runs in the release suite above, and in `sanitize`.
-    CROWDIK_TEST_SCALE=0.25 run_sanitized_suite -E '^humanoid_rig_shapes$'
+    CROWDIK_TEST_SCALE=0.25 run_sanitized_suite -E "$sanitized_suite_leaves_out"
     run_fuzz "${CROWDIK_FUZZ_SECONDS:-12}"
     ;;
   sanitize)

@@ -177,8 +177,8 @@ struct HumanoidSolver::Impl {
 };
 
 Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
-  terrain = nullptr;
-  if (Error error = t.Validate()) return error;
+  if (Error error = t.Validate()) return error;  // refused: the solver keeps its terrain
+  terrain = nullptr;                             // until these heights are all on the device
   // Each sample with its neighbour in x (the last of a row: itself, never read as a neighbour).
   const std::vector<float>& heights = t.heights;
   if (Error e = kernel.Reserve(

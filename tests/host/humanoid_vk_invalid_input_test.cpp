@@ -11,11 +11,10 @@
 TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terrain",
           "[humanoid-equivalence]") {
   auto context = MakeHumanoidContext();
-  const Rig built_for = LoadShippedRig("humanoid_clavicle_arms.json");
+  // The default rig's shared solver (no kernel of its own to build), set to a terrain the
+  // batches are not on, then given a batch of another rig.
   const Terrain created_on = PlaneTerrain(2.0f, 2.0f, 0.1f, 0.0f);
-  vk::HumanoidSolverDesc one_pipeline;  // this solver only refuses
-  one_pipeline.idle_arms_pipeline = false;
-  auto solver = MakeHumanoidSolver(*context, created_on, built_for, one_pipeline);
+  vk::HumanoidSolver* default_solver = &SharedDefaultSolver(created_on);
   Rig rig = DefaultHumanoidRig();
   const Terrain terrain = PlaneTerrain(4.0f, 4.0f, 0.05f, 0.0f);
   CrowdDesc crowd;
@@ -24,17 +23,25 @@ TEST_CASE("A humanoid solver refuses a batch of another rig, and takes any terra
   AnimateCrowd(rig, terrain, MakeCrowd(crowd), 0.0f, 0.0f, a.humanoids, a.locals, a.targets);
   Side side(rig, 2);
   const HumanoidBatch batch{&rig, &terrain, a.humanoids, a.locals, a.targets, side.states};
-  CHECK_THAT(solver->Solve(batch, side.View()).message,
+  CHECK_THAT(default_solver->Solve(batch, side.View()).message,
              Catch::Contains("not the solver's terrain"));
-  REQUIRE_FALSE(solver->SetTerrain(terrain));
-  CHECK_THAT(solver->Solve(batch, side.View()).message,
+  REQUIRE_FALSE(default_solver->SetTerrain(terrain));
+  const Rig other = LoadShippedRig("humanoid_clavicle_arms.json");
+  Animation other_a;
+  AnimateCrowd(other, terrain, MakeCrowd(crowd), 0.0f, 0.0f, other_a.humanoids, other_a.locals,
+               other_a.targets);
+  Side other_side(other, 2);
+  CHECK_THAT(default_solver
+                 ->Solve({&other, &terrain, other_a.humanoids, other_a.locals, other_a.targets,
+                          other_side.states},
+                         other_side.View())
+                 .message,
              Catch::Contains("not the rig this solver was created for"));
   Terrain broken = terrain;
   broken.heights[5] = std::numeric_limits<float>::quiet_NaN();
-  CHECK_THAT(solver->SetTerrain(broken).message, Catch::Contains("terrain height 5"));
-  // The default rig's shared solver on another terrain than the other tests' (the grid travels
-  // with each dispatch).
-  vk::HumanoidSolver* default_solver = &SharedDefaultSolver(terrain);
+  CHECK_THAT(default_solver->SetTerrain(broken).message, Catch::Contains("terrain height 5"));
+  // Refused, it still has `terrain` (another than the other tests': the grid travels with
+  // each dispatch).
   const Error solved = default_solver->Solve(batch, side.View());
   INFO(solved.message);
   CHECK_FALSE(solved);

@@ -157,7 +157,9 @@ class HumanoidSolver {
                       const HumanoidSolverDesc& desc, std::unique_ptr<HumanoidSolver>& solver);
   // Checks the terrain (Terrain::Validate) and copies its heights to the device. Solve then
   // takes batches on this terrain (the same object, which must outlive its use); call it again
-  // after changing its heights, or to move the solver to another terrain.
+  // after changing its heights, or to move the solver to another terrain. A terrain Validate
+  // refuses changes nothing; after a Vulkan error the solver has no terrain until the next
+  // SetTerrain.
   Error SetTerrain(const Terrain& terrain);
   ~HumanoidSolver();
   HumanoidSolver(const HumanoidSolver&) = delete;
