@@ -698,6 +698,21 @@ std::vector<ClipRow> ClipRows() {
          m.nodes[static_cast<std::size_t>(NodeIndex(m, "tall_body"))].name = "Head";
        }),
        "walk", Solved()},
+      {"clip.value_beyond_1e6", "tall", TallGlb([](tinygltf::Model& m) {
+         Floats(m, Sampler(m, "Hips", "translation").output)[3 * 40] = 2e6f;
+       }),
+       "walk", Refused("has a value not finite or beyond 1e6")},
+      {"clip.unknown_path", "tall",
+       TallGlb([](tinygltf::Model& m) { m.animations[0].channels[5].target_path = "pointer"; }),
+       "walk", Refused("clip 'walk' channel 5 animates 'pointer', not a node's transform")},
+      {"clip.channel_without_keys", "tall", TallGlb([](tinygltf::Model& m) {
+         const int times = Sampler(m, "Spine", "rotation").input;
+         tinygltf::Accessor none = m.accessors[static_cast<std::size_t>(times)];
+         none.count = 0;
+         m.accessors.push_back(none);
+         Sampler(m, "Spine", "rotation").input = static_cast<int>(m.accessors.size() - 1);
+       }),
+       "walk", Refused("clip 'walk' channel 2 has no keys")},
       {"clip.sampler_past_end", "tall",
        TallGlb([](tinygltf::Model& m) { m.animations[0].channels[2].sampler = 999; }), "walk",
        Refused("clip 'walk' channel 2 names sampler 999, which does not exist")},
