@@ -167,7 +167,7 @@ void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>
     const float ankle_y =
         floor_y - SoleBelowAnkle(chain, pose[chain.joint[chain.effector]].rotation_ws, s);
     const glm::vec3 on_pin(pin.x, ankle_y, pin.y);
-    target.position_ws = pinned == 1.0f ? on_pin : glm::mix(target.position_ws, on_pin, pinned);
+    target.position_ws = glm::mix(target.position_ws, on_pin, pinned);  // at 1: on_pin exactly
   }
 }
 
