@@ -83,23 +83,36 @@ std::vector<SpecConstant> ConstantsOf(const RigWords& words) {
 }
 
 // The order the kernel solves a chunk in (`order` in humanoid_solver.comp): within windows of
-// kOrderWindow humanoids, by their iterations in the last frame (a counting sort), so that the
-// humanoids of a SIMD group, which runs each chain until its slowest lane is done, tend to
-// finish together. Windows keep neighbours near each other in memory; a sort over the whole
-// crowd was measured to lose that and gain nothing. Only the speed depends on this order: a
-// humanoid's results never do. Measured on the bench's course walk (100,000 humanoids): a SIMD
-// group runs 32.3 chain iterations per frame instead of 37.6.
-constexpr std::size_t kOrderWindow = 256;
+// kOrderWindow humanoids, by their iterations in the last frame, chain by chain in rig order
+// (the legs first): the humanoids of a SIMD group run each chain until their slowest lane is
+// done, so each chain's loop costs a group the most iterations any of its lanes needs, and
+// lanes sorted on every chain's count at once finish each loop together. A sum of the counts
+// mixes a left leg of 3 and a right of 20 with the reverse. Windows keep neighbours near each
+// other in memory. Only the speed depends on this order: a humanoid's results never do.
+// Measured on the bench's course walk (100,000 humanoids; the legs need 10.1 iterations each
+// on average): a SIMD group runs 37.9 leg iterations per frame in crowd order, 34.2 sorted by
+// the sum in windows of 256, 22.5 sorted chain by chain in windows of 4,096.
+constexpr std::size_t kOrderWindow = 4096;
 constexpr std::uint32_t kMaxCost = 63;
 
-void OrderByCost(std::span<const std::uint8_t> cost, std::uint32_t* order) {
-  for (std::size_t window = 0; window < cost.size(); window += kOrderWindow) {
-    const std::size_t end = std::min(cost.size(), window + kOrderWindow);
-    std::array<std::uint32_t, kMaxCost + 2> next{};
-    for (std::size_t k = window; k < end; ++k) ++next[cost[k] + 1u];
-    for (std::uint32_t c = 0; c <= kMaxCost; ++c) next[c + 1] += next[c];
-    for (std::size_t k = window; k < end; ++k)
-      order[window + next[cost[k]]++] = static_cast<std::uint32_t>(k);
+// A least-significant-first radix sort of each window: one stable counting sort per chain,
+// from the last chain to the first. `cost` holds `chains` counts per humanoid.
+void OrderByCost(std::span<const std::uint8_t> cost, std::size_t chains, std::uint32_t* order,
+                 std::vector<std::uint32_t>& scratch) {
+  const std::size_t count = cost.size() / chains;
+  for (std::size_t k = 0; k < count; ++k) order[k] = static_cast<std::uint32_t>(k);
+  scratch.resize(std::min(count, kOrderWindow));
+  for (std::size_t window = 0; window < count; window += kOrderWindow) {
+    const std::size_t size = std::min(count, window + kOrderWindow) - window;
+    std::uint32_t* in = order + window;
+    for (std::size_t c = chains; c-- > 0;) {
+      std::array<std::uint32_t, kMaxCost + 2> next{};
+      for (std::size_t k = 0; k < size; ++k) ++next[cost[in[k] * chains + c] + 1u];
+      if (next[cost[in[0] * chains + c] + 1u] == size) continue;  // all alike: nothing to move
+      for (std::uint32_t v = 0; v <= kMaxCost; ++v) next[v + 1] += next[v];
+      for (std::size_t k = 0; k < size; ++k) scratch[next[cost[in[k] * chains + c]]++] = in[k];
+      std::copy_n(scratch.begin(), size, in);
+    }
   }
 }
 
@@ -134,9 +147,10 @@ struct HumanoidSolver::Impl {
   bool poison_outputs = false;
   // The rig's arm chains when kIdleArmsPipeline exists (asked for, and the rig has arms).
   std::vector<std::uint32_t> arm_chains;
-  // Each humanoid's FABRIK iterations (all chains, at most kMaxCost) in the last Solve, to
-  // order the next one: empty when there is none of the same size.
+  // Each humanoid's FABRIK iterations per chain (at most kMaxCost) in the last Solve, to order
+  // the next one: empty when there is none of the same size.
   std::vector<std::uint8_t> last_cost;
+  std::vector<std::uint32_t> sort_scratch;
   std::vector<std::uint32_t> by_cost;   // a chunk's order before the pipelines' parts are made
   std::vector<std::uint8_t> arms_idle;  // per humanoid of a chunk: no arm target weighs above 0
 
@@ -201,9 +215,11 @@ Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
 // last frame's cost (OrderByCost) where there is one. Returns the size of the first part.
 std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_t first,
                                           std::size_t n) {
+  const std::size_t chains = batch.rig->chains.size();
   by_cost.resize(n);
-  if (last_cost.size() == batch.humanoids.size()) {
-    OrderByCost(std::span<const std::uint8_t>(last_cost).subspan(first, n), by_cost.data());
+  if (chains > 0 && last_cost.size() == batch.humanoids.size() * chains) {
+    OrderByCost(std::span<const std::uint8_t>(last_cost).subspan(first * chains, n * chains),
+                chains, by_cost.data(), sort_scratch);
   } else {
     for (std::size_t k = 0; k < n; ++k) by_cost[k] = static_cast<std::uint32_t>(k);
   }
@@ -212,7 +228,6 @@ std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_
     std::copy(by_cost.begin(), by_cost.end(), order);
     return 0;
   }
-  const std::size_t chains = batch.rig->chains.size();
   const HumanoidTarget* targets = batch.targets.data() + first * chains;
   arms_idle.resize(n);
   for (std::size_t h = 0; h < n; ++h)
@@ -352,13 +367,10 @@ void HumanoidSolver::Impl::ReadBackChunk(const HumanoidOutput& output, const Hum
 void HumanoidSolver::Impl::RememberCosts(const HumanoidOutput& output, std::size_t total,
                                          std::size_t chains) {
   const auto start = std::chrono::steady_clock::now();
-  last_cost.resize(total);
-  for (std::size_t h = 0; h < total; ++h) {
-    std::uint32_t sum = 0;
-    for (std::size_t k = 0; k < chains; ++k)
-      sum += output.chain_statuses[h * chains + k].iterations;
-    last_cost[h] = static_cast<std::uint8_t>(std::min(sum, kMaxCost));
-  }
+  last_cost.resize(total * chains);
+  for (std::size_t k = 0; k < total * chains; ++k)
+    last_cost[k] =
+        static_cast<std::uint8_t>(std::min(output.chain_statuses[k].iterations, kMaxCost));
   timings.readback_ms += Milliseconds(start);
 }
 

@@ -231,9 +231,10 @@ TEST_CASE(
     "The order a solver takes from the last frame changes no bit, even when the crowd changes "
     "between frames",
     "[humanoid-equivalence]") {
-  // HumanoidSolver solves each frame in the order of the last one's iterations (within windows
-  // of 256). Here frame 2 is another crowd of the same size, in reverse, so that the order is
-  // stale; frame 3 is the first crowd again, with chunks of 700 humanoids (windows cut short).
+  // HumanoidSolver solves each frame in the order of the last one's iterations (chain by chain,
+  // within windows of 4,096). Here frame 2 is another crowd of the same size, in reverse, so that
+  // the order is stale; frame 3 is the first crowd again, with chunks of 700 humanoids (windows cut
+  // short).
   auto context = MakeHumanoidContext();
   Rig rig = DefaultHumanoidRig();
   vk::HumanoidSolverDesc desc;
