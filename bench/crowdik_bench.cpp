@@ -43,7 +43,7 @@ double SecondsOf(F&& f) {
 
 // Median seconds per run of each way to solve one batch.
 struct Timing {
-  std::vector<double> cpu_1, cpu_all, dispatch, end_to_end;
+  std::vector<double> cpu_1, cpu_all, dispatch, end_to_end, in_place;
 };
 
 struct Row {
@@ -52,6 +52,9 @@ struct Row {
   double cpu_1, cpu_all, dispatch, end_to_end;  // seconds per batch (median)
   bool matched;
   double generic_end_to_end = 0.0;  // chains: the generic chain kernel, end to end
+  // Humanoids: the kernel in place (written into its mapped inputs, read from its records); 0
+  // when the crowd is larger than one chunk, which is all it takes.
+  double in_place = 0.0;
 };
 
 void PrintRow(const Row& r) {
@@ -61,28 +64,35 @@ void PrintRow(const Row& r) {
                 r.joints, n / r.cpu_1, n / r.cpu_all, n / r.generic_end_to_end, n / r.dispatch,
                 n / r.end_to_end, r.cpu_1 / r.end_to_end, r.cpu_all / r.end_to_end,
                 r.matched ? "yes" : "no");
-  else
-    std::printf(
-        "| %u | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.2fx | %.2fx "
-        "| %s |\n",
-        r.count, n / r.cpu_1, r.cpu_1 * 1e3, n / r.cpu_all, r.cpu_all * 1e3, n / r.dispatch,
-        r.dispatch * 1e3, n / r.end_to_end, r.end_to_end * 1e3, r.cpu_1 / r.end_to_end,
-        r.cpu_all / r.end_to_end, r.matched ? "yes" : "no");
+  else {
+    std::printf("| %u | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | %.3g (%.3g ms) | ",
+                r.count, n / r.cpu_1, r.cpu_1 * 1e3, n / r.cpu_all, r.cpu_all * 1e3, n / r.dispatch,
+                r.dispatch * 1e3, n / r.end_to_end, r.end_to_end * 1e3);
+    if (r.in_place > 0.0)
+      std::printf("%.3g (%.3g ms) | %.2fx | %.2fx | ", n / r.in_place, r.in_place * 1e3,
+                  r.cpu_1 / r.in_place, r.cpu_all / r.in_place);
+    else
+      std::printf("- | - | - | ");
+    std::printf("%.2fx | %s |\n", r.cpu_all / r.end_to_end, r.matched ? "yes" : "no");
+  }
   std::fflush(stdout);
 }
 
-// Runs `runs` rounds of the four ways, each on the batch prepare(round) makes (untimed);
-// returns false (with the message printed) on a Vulkan error.
-template <class Prepare, class Cpu, class Gpu>
+// Runs `runs` rounds of the ways to solve, each on the batch prepare(round) makes (untimed):
+// the CPU reference on 1 thread and on all cores, the kernel end to end (and its dispatch),
+// and, where there is one (in_place returns false when there is none), the kernel in place.
+// Returns false (with the message printed) on a Vulkan error.
+template <class Prepare, class Cpu, class Gpu, class InPlace>
 bool Measure(int runs, unsigned cores, Timing& t, const Prepare& prepare, const Cpu& cpu,
-             const Gpu& gpu) {
+             const Gpu& gpu, const InPlace& in_place) {
   for (int r = 0; r < runs; ++r) {
     prepare(r);
     t.cpu_1.push_back(SecondsOf([&] { cpu(1u); }));
     t.cpu_all.push_back(SecondsOf([&] { cpu(cores); }));
     Error error;
-    double dispatch_s = 0.0;
+    double dispatch_s = 0.0, in_place_s = 0.0;
     t.end_to_end.push_back(SecondsOf([&] { error = gpu(dispatch_s); }));
+    if (!error && in_place(in_place_s, error)) t.in_place.push_back(in_place_s);
     if (error) {
       std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
       return false;
@@ -106,9 +116,14 @@ void ReachWithArms(const Rig& rig, std::vector<HumanoidTarget>& targets) {
 
 // One humanoid row: `size` walkers on the course, round r solving frame 60 + r of the walk (the
 // humanoid solver orders each frame by the one before, so a round must not repeat the frame it
-// last solved). Returns false (with the message printed) on a Vulkan error.
-bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terrain,
-                 std::uint32_t size, bool reaching, int runs, unsigned cores, Row& row) {
+// last solved). The kernel runs twice a round, end to end (`solver`: the batch copied in, the
+// results copied out into arrays) and in place (`in_place`, a solver of its own with its own
+// order: the frame written into its mapped inputs, untimed as the animation that would write
+// it there, and the results read from its records), when the crowd fits one chunk. Returns
+// false (with the message printed) on a Vulkan error.
+bool HumanoidRow(vk::HumanoidSolver& solver, vk::HumanoidSolver& in_place, const Rig& rig,
+                 const Terrain& terrain, std::uint32_t size, bool reaching, int runs,
+                 unsigned cores, Row& row) {
   CrowdDesc crowd_desc;
   crowd_desc.count = size;
   crowd_desc.seed = 7;
@@ -117,19 +132,35 @@ bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terr
   std::vector<glm::quat> locals;
   std::vector<HumanoidTarget> targets;
   const std::vector<GroundState> states(size, GroundState{});
+  vk::MappedHumanoids mapped;
+  const bool fits = size <= in_place.max_mapped_humanoids();
   const auto frame = [&](int r) {  // resizes nothing after the first call: `batch` stays valid
     AnimateCrowd(rig, terrain, walkers, 1.0f + static_cast<float>(r) / 60.0f, 1.0f / 60.0f,
                  humanoids, locals, targets);
     if (reaching) ReachWithArms(rig, targets);
+    if (!fits) return;
+    std::copy(humanoids.begin(), humanoids.end(), mapped.humanoids.begin());
+    std::copy(locals.begin(), locals.end(), mapped.locals.begin());
+    std::copy(targets.begin(), targets.end(), mapped.targets.begin());
+    std::copy(states.begin(), states.end(), mapped.states.begin());
   };
+  if (fits) {
+    if (Error e = in_place.MapHumanoids(size, mapped)) {
+      std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
+      return false;
+    }
+  }
   frame(0);
   const HumanoidBatch batch{&rig, &terrain, humanoids, locals, targets, states};
+  const HumanoidBatch mapped_batch{&rig,          &terrain,       mapped.humanoids,
+                                   mapped.locals, mapped.targets, mapped.states};
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   std::vector<JointPose> cpu_poses(size * joints), gpu_poses(size * joints);
   std::vector<ChainStatus> cpu_chains(size * chains), gpu_chains(size * chains);
   std::vector<HumanoidStatus> cpu_status(size), gpu_status(size);
   const HumanoidOutput cpu_out{cpu_poses, cpu_chains, cpu_status};
   const HumanoidOutput gpu_out{gpu_poses, gpu_chains, gpu_status};
+  vk::HumanoidRecords records;
   Timing t;
   if (!Measure(
           runs, cores, t, frame,
@@ -138,9 +169,21 @@ bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terr
             Error e = solver.Solve(batch, gpu_out);
             dispatch_s = solver.last_timings().dispatch_ms * 1e-3;
             return e;
+          },
+          [&](double& seconds, Error& e) {
+            if (fits) seconds = SecondsOf([&] { e = in_place.Solve(mapped_batch, records); });
+            return fits;
           }))
     return false;
-  const bool matched = HumanoidsDiffering(rig, cpu_out, gpu_out, size) == 0;
+  bool matched = HumanoidsDiffering(rig, cpu_out, gpu_out, size) == 0;
+  if (fits) {  // the records of the last frame, against the CPU reference's
+    for (std::size_t h = 0; h < size; ++h) {
+      std::ranges::copy(records.poses(h), gpu_poses.begin() + h * joints);
+      std::ranges::copy(records.chain_statuses(h), gpu_chains.begin() + h * chains);
+      gpu_status[h] = records.status(h);
+    }
+    matched = matched && HumanoidsDiffering(rig, cpu_out, gpu_out, size) == 0;
+  }
   row = {reaching ? "humanoids reaching" : "humanoids",
          size,
          static_cast<std::uint32_t>(joints),
@@ -149,6 +192,7 @@ bool HumanoidRow(vk::HumanoidSolver& solver, const Rig& rig, const Terrain& terr
          Median(t.dispatch),
          Median(t.end_to_end),
          matched};
+  if (fits) row.in_place = Median(t.in_place);
   return true;
 }
 
@@ -199,7 +243,7 @@ struct Solvers {
   std::unique_ptr<vk::Context> context;
   vk::ChainSolverDesc shaped_desc;
   std::unique_ptr<vk::ChainSolver> chain, generic_chain;
-  std::unique_ptr<vk::HumanoidSolver> humanoid;
+  std::unique_ptr<vk::HumanoidSolver> humanoid, humanoid_in_place;
 };
 
 Error CreateSolvers(const Options& o, const Rig& rig, const Terrain& terrain, Solvers& s) {
@@ -213,6 +257,7 @@ Error CreateSolvers(const Options& o, const Rig& rig, const Terrain& terrain, So
   if (!error) error = vk::ChainSolver::Create(*s.context, s.shaped_desc, s.chain);
   if (!error) error = vk::ChainSolver::Create(*s.context, {}, s.generic_chain);
   if (!error) error = vk::HumanoidSolver::Create(*s.context, rig, terrain, {}, s.humanoid);
+  if (!error) error = vk::HumanoidSolver::Create(*s.context, rig, terrain, {}, s.humanoid_in_place);
   return error;
 }
 
@@ -222,6 +267,8 @@ void PrintHeader(const Solvers& s, unsigned cores, int runs) {
               s.context->driver().c_str(), cores, runs);
   // Its pipeline is built for the rig at creation, the compile included: no row pays for it.
   std::printf("humanoid kernel built for the default rig in %.0f ms\n", s.humanoid->creation_ms());
+  std::printf("humanoid kernel in place: up to %zu humanoids (one chunk)\n",
+              s.humanoid_in_place->max_mapped_humanoids());
   std::printf("chain kernels built for %zu shapes in %.0f ms\n", s.shaped_desc.shapes.size(),
               s.chain->creation_ms());
 }
@@ -249,7 +296,8 @@ bool ChainRow(const Solvers& s, bool plain, std::uint32_t size, std::uint32_t jo
             Error e = s.chain->Solve(set.Batch(), gpu_out);
             dispatch_s = s.chain->last_timings().dispatch_ms * 1e-3;
             return e;
-          }))
+          },
+          [](double&, Error&) { return false; }))
     return false;
   const bool shaped_matched = CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical();
   std::vector<double> generic;
@@ -305,14 +353,15 @@ bool HumanoidRows(const Options& o, const Solvers& s, const Rig& rig, const Terr
                    "stairs-and-slopes course, full solve (FK, grounding, 2 legs, spine; the arms\n"
                    "where the walk swings them, IK weight 0):\n\n");
     std::printf(
-        "| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end | end "
-        "to end / CPU 1 | end to end / CPU %u | bit-identical |\n",
-        cores, cores);
-    std::printf("|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
+        "| humanoids | CPU 1 thread | CPU %u threads | kernel dispatch | kernel end to end, "
+        "copied | kernel end to end, in place | in place / CPU 1 | in place / CPU %u | copied / "
+        "CPU %u | bit-identical |\n",
+        cores, cores, cores);
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
     for (const std::uint32_t size : crowd_sizes) {
       rows.push_back({});
-      if (!HumanoidRow(*s.humanoid, rig, terrain, size, reaching, o.RunsFor(size), cores,
-                       rows.back()))
+      if (!HumanoidRow(*s.humanoid, *s.humanoid_in_place, rig, terrain, size, reaching,
+                       o.RunsFor(size), cores, rows.back()))
         return false;
       PrintRow(rows.back());
     }
@@ -347,6 +396,10 @@ nlohmann::json ResultsJson(const Solvers& s, unsigned cores, int runs,
                            {"bit_identical", r.matched}});
     if (r.kind == "chains")
       out["rows"].back()["generic_kernel_end_to_end_per_s"] = r.count / r.generic_end_to_end;
+    if (r.in_place > 0.0) {
+      out["rows"].back()["kernel_in_place_per_s"] = r.count / r.in_place;
+      out["rows"].back()["kernel_in_place_s"] = r.in_place;
+    }
   }
   return out;
 }
@@ -374,7 +427,8 @@ bool WritePlot(const std::string& path, const std::string& device_name, unsigned
   std::vector<bench::Series> series{{"CPU 1 thread", {}},
                                     {"CPU " + std::to_string(cores) + " threads", {}},
                                     {"kernel dispatch", {}},
-                                    {"kernel end to end", {}}};
+                                    {"end to end, copied", {}},
+                                    {"end to end, in place", {}}};
   for (const Row& r : rows) {
     if (r.kind != "humanoids") continue;
     const double n = r.count;
@@ -382,6 +436,7 @@ bool WritePlot(const std::string& path, const std::string& device_name, unsigned
     series[1].points.push_back({n, n / r.cpu_all});
     series[2].points.push_back({n, n / r.dispatch});
     series[3].points.push_back({n, n / r.end_to_end});
+    if (r.in_place > 0.0) series[4].points.push_back({n, n / r.in_place});
   }
   if (series[0].points.empty()) return true;
   const std::string title = "Humanoids per second, full solve: " + device_name;

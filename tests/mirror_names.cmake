@@ -116,8 +116,8 @@ mirror(NAME humanoid_solver
     # The API: batch checks, the thread split, the loop budget, forward kinematics and the
     # local transforms of a pose for callers, the session that carries the ground state
     # between frames.
-    SolveHumanoids SolveHumanoid ValidateHumanoidBatch HumanoidBatchProblem CheckLoopTrips
-    HumanoidLoopTrips ForwardKinematics WorldToLocal Batch Advance)
+    SolveHumanoids SolveHumanoid ValidateHumanoidBatch ValidateHumanoidInputs HumanoidBatchProblem
+    CheckLoopTrips HumanoidLoopTrips ForwardKinematics WorldToLocal Batch Advance)
 
 if(failures)
   list(JOIN failures "\n  " text)

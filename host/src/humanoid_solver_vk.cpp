@@ -6,6 +6,7 @@
 
 #include <humanoid_solver.spv.h>
 #include <humanoid_solver_32.spv.h>
+#include <parallel.h>
 
 #include <algorithm>
 #include <array>
@@ -95,26 +96,26 @@ std::vector<SpecConstant> ConstantsOf(const RigWords& words) {
 constexpr std::size_t kOrderWindow = 4096;
 constexpr std::uint32_t kMaxCost = 63;
 
-// A least-significant-first radix sort of each window: one stable counting sort per chain,
-// from the last chain to the first. `cost` holds `chains` counts per humanoid.
-void OrderByCost(std::span<const std::uint8_t> cost, std::size_t chains, std::uint32_t* order,
-                 std::vector<std::uint32_t>& scratch) {
-  const std::size_t count = cost.size() / chains;
-  for (std::size_t k = 0; k < count; ++k) order[k] = static_cast<std::uint32_t>(k);
-  scratch.resize(std::min(count, kOrderWindow));
-  for (std::size_t window = 0; window < count; window += kOrderWindow) {
-    const std::size_t size = std::min(count, window + kOrderWindow) - window;
-    std::uint32_t* in = order + window;
-    for (std::size_t c = chains; c-- > 0;) {
-      std::array<std::uint32_t, kMaxCost + 2> next{};
-      for (std::size_t k = 0; k < size; ++k) ++next[cost[in[k] * chains + c] + 1u];
-      if (next[cost[in[0] * chains + c] + 1u] == size) continue;  // all alike: nothing to move
-      for (std::uint32_t v = 0; v <= kMaxCost; ++v) next[v + 1] += next[v];
-      for (std::size_t k = 0; k < size; ++k) scratch[next[cost[in[k] * chains + c]]++] = in[k];
-      std::copy_n(scratch.begin(), size, in);
-    }
+// The order of humanoids [first, first + size) (one window): a least-significant-first radix
+// sort, one stable counting sort per chain, from the last chain to the first. `cost` holds
+// `chains` counts per humanoid of the chunk.
+void OrderWindow(std::span<const std::uint8_t> cost, std::size_t chains, std::size_t first,
+                 std::size_t size, std::uint32_t* order) {
+  for (std::size_t k = 0; k < size; ++k) order[k] = static_cast<std::uint32_t>(first + k);
+  std::array<std::uint32_t, kOrderWindow> sorted;
+  for (std::size_t c = chains; c-- > 0;) {
+    std::array<std::uint32_t, kMaxCost + 2> next{};
+    for (std::size_t k = 0; k < size; ++k) ++next[cost[order[k] * chains + c] + 1u];
+    if (next[cost[order[0] * chains + c] + 1u] == size) continue;  // all alike: nothing moves
+    for (std::uint32_t v = 0; v <= kMaxCost; ++v) next[v + 1] += next[v];
+    for (std::size_t k = 0; k < size; ++k) sorted[next[cost[order[k] * chains + c]]++] = order[k];
+    std::copy_n(sorted.begin(), size, order);
   }
 }
+
+// Humanoids are many below this: the host's work per humanoid (ordering, keeping the costs) is
+// split over every core from here on (a thread's start is ~50 us).
+constexpr std::size_t kSplitAbove = 16384;
 
 // The two pipelines of a rig with arms (CROWDIK_SPEC_ARM_IK): the full solve, and the one for
 // humanoids whose arms are idle (no arm target weight above 0), which gives them the same bits
@@ -150,7 +151,7 @@ struct HumanoidSolver::Impl {
   // Each humanoid's FABRIK iterations per chain (at most kMaxCost) in the last Solve, to order
   // the next one: empty when there is none of the same size.
   std::vector<std::uint8_t> last_cost;
-  std::vector<std::uint32_t> sort_scratch;
+  std::vector<std::uint8_t> next_cost;  // this Solve's, last_cost once it is done
   std::vector<std::uint32_t> by_cost;   // a chunk's order before the pipelines' parts are made
   std::vector<std::uint8_t> arms_idle;  // per humanoid of a chunk: no arm target weighs above 0
 
@@ -159,35 +160,44 @@ struct HumanoidSolver::Impl {
         rig_words(WordsOf(rig)),
         limit_count(static_cast<std::uint32_t>(rig.limits.size())),
         poison_outputs(desc.poison_outputs),
-        arm_chains(desc.idle_arms_pipeline ? ArmChains(rig) : std::vector<std::uint32_t>{}) {}
+        arm_chains(desc.idle_arms_pipeline ? ArmChains(rig) : std::vector<std::uint32_t>{}),
+        sizes{rig.joints.size(), rig.chains.size(),
+              CROWDIK_HUMANOID_RECORD_WORDS(rig.joints.size(), rig.chains.size()) *
+                  sizeof(std::uint32_t)} {}
   Error SetTerrain(const Terrain& t);
   std::uint32_t Order(const HumanoidBatch& batch, std::size_t first, std::size_t n);
   Error Solve(const HumanoidBatch& batch, const HumanoidOutput& output);
+  Error Solve(const HumanoidBatch& batch, HumanoidRecords& records);
+  Error MapHumanoids(std::size_t count, MappedHumanoids& mapped);
 
-  // What one humanoid of a batch takes: its rig's joints and chains, and the bytes of its
-  // output record (CROWDIK_HUMANOID_RECORD_WORDS).
+  // The stages of Solve, in order. No error when the batch is valid (and fits the output, when
+  // there is one), for this solver's terrain (the same object and grid) and rig, and none of
+  // its spans points into the mapped inputs other than at their start.
+  Error CheckBatch(const HumanoidBatch& batch, const HumanoidOutput* output) const;
+  // The most humanoids one chunk may hold; fails when not even one fits a buffer.
+  Error ChunkSize(std::size_t& chunk) const;
+  // Makes every per-humanoid buffer hold n humanoids.
+  Error ReserveChunk(std::size_t n);
+  // Copies the chunk batch[first, first + n) in (a span that is the mapped buffer's own: not)
+  // and writes its order (Order); returns the size of its first part, the humanoids whose arms
+  // are idle.
+  std::uint32_t UploadChunk(const HumanoidBatch& batch, std::size_t first, std::size_t n);
+  // Solves the chunk's `count` humanoids, the first `idle` of the order on kIdleArmsPipeline and
+  // the others on kFullPipeline, in one submission, and waits for them; then keeps their
+  // iterations (RememberCosts).
+  Error DispatchChunk(const PushConstants& grid, std::size_t first, std::uint32_t count,
+                      std::uint32_t idle);
+  // Copies the chunk's records into the caller's poses, chain statuses and statuses.
+  void ReadBackChunk(const HumanoidOutput& output, std::size_t first, std::size_t n);
+  // Keeps the iterations of the chunk's humanoids [first, first + n) of the batch from their
+  // records (next_cost), to order the next frame.
+  void RememberCosts(std::size_t first, std::size_t n);
+
+  // What one humanoid takes: the rig's joints and chains, and the bytes of its output record
+  // (CROWDIK_HUMANOID_RECORD_WORDS).
   struct HumanoidSizes {
     std::size_t joints, chains, record_bytes;
-  };
-  // The stages of Solve, in order. No error when the batch is valid and for this solver's
-  // terrain (the same object and grid) and rig.
-  Error CheckBatch(const HumanoidBatch& batch, const HumanoidOutput& output) const;
-  // The most humanoids one chunk may hold; fails when not even one fits a buffer.
-  Error ChunkSize(const HumanoidSizes& sizes, std::size_t& chunk) const;
-  // Makes every per-humanoid buffer hold n humanoids.
-  Error ReserveChunk(const HumanoidSizes& sizes, std::size_t n);
-  // Copies the chunk batch[first, first + n) in and writes its order (Order); returns the size
-  // of its first part, the humanoids whose arms are idle.
-  std::uint32_t UploadChunk(const HumanoidBatch& batch, const HumanoidSizes& sizes,
-                            std::size_t first, std::size_t n);
-  // Solves the chunk's `count` humanoids, the first `idle` of the order on kIdleArmsPipeline and
-  // the others on kFullPipeline, in one submission, and waits for them.
-  Error DispatchChunk(const PushConstants& grid, std::uint32_t count, std::uint32_t idle);
-  // Copies the chunk's records into the caller's poses, chain statuses and statuses.
-  void ReadBackChunk(const HumanoidOutput& output, const HumanoidSizes& sizes, std::size_t first,
-                     std::size_t n);
-  // Keeps each humanoid's iterations in this frame (last_cost), to order the next one.
-  void RememberCosts(const HumanoidOutput& output, std::size_t total, std::size_t chains);
+  } sizes;
 };
 
 Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
@@ -218,8 +228,15 @@ std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_
   const std::size_t chains = batch.rig->chains.size();
   by_cost.resize(n);
   if (chains > 0 && last_cost.size() == batch.humanoids.size() * chains) {
-    OrderByCost(std::span<const std::uint8_t>(last_cost).subspan(first * chains, n * chains),
-                chains, by_cost.data(), sort_scratch);
+    const auto cost = std::span<const std::uint8_t>(last_cost).subspan(first * chains, n * chains);
+    const std::size_t windows = (n + kOrderWindow - 1) / kOrderWindow;
+    detail::ParallelFor(
+        windows, n > kSplitAbove ? 0u : 1u, [&](std::size_t window, std::size_t count) {
+          for (std::size_t w = window; w < window + count; ++w) {
+            const std::size_t at = w * kOrderWindow;
+            OrderWindow(cost, chains, at, std::min(kOrderWindow, n - at), by_cost.data() + at);
+          }
+        });
   } else {
     for (std::size_t k = 0; k < n; ++k) by_cost[k] = static_cast<std::uint32_t>(k);
   }
@@ -245,45 +262,115 @@ std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_
 
 Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
   timings = {};
-  if (Error error = CheckBatch(batch, output)) return error;
-  const std::size_t joints = batch.rig->joints.size(), chains = batch.rig->chains.size();
+  if (Error error = CheckBatch(batch, &output)) return error;
   const std::size_t total = batch.humanoids.size();
   if (total == 0) return {};
   const PushConstants grid{0, 0, terrain->Grid()};
-  const HumanoidSizes sizes{joints, chains,
-                            CROWDIK_HUMANOID_RECORD_WORDS(joints, chains) * sizeof(std::uint32_t)};
   std::size_t chunk = 0;
-  if (Error e = ChunkSize(sizes, chunk)) return e;
+  if (Error e = ChunkSize(chunk)) return e;
+  next_cost.resize(total * sizes.chains);
   for (std::size_t first = 0; first < total; first += chunk) {
     const std::size_t n = std::min(chunk, total - first);
-    if (Error e = ReserveChunk(sizes, n)) return e;
-    const std::uint32_t idle = UploadChunk(batch, sizes, first, n);
-    if (Error e = DispatchChunk(grid, static_cast<std::uint32_t>(n), idle)) return e;
-    ReadBackChunk(output, sizes, first, n);
-    ++timings.chunks;
+    if (Error e = ReserveChunk(n)) return e;
+    const std::uint32_t idle = UploadChunk(batch, first, n);
+    if (Error e = DispatchChunk(grid, first, static_cast<std::uint32_t>(n), idle)) return e;
+    ReadBackChunk(output, first, n);
   }
-  RememberCosts(output, total, chains);
+  last_cost.swap(next_cost);
   return {};
 }
 
+Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, HumanoidRecords& records) {
+  timings = {};
+  records.count_ = 0;
+  if (Error error = CheckBatch(batch, nullptr)) return error;
+  const std::size_t n = batch.humanoids.size();
+  std::size_t chunk = 0;
+  if (Error e = ChunkSize(chunk)) return e;
+  if (n > chunk)
+    return {ErrorCode::kInvalidInput,
+            "a batch solved in place holds at most " + std::to_string(chunk) +
+                " humanoids (one chunk, max_mapped_humanoids()); this one has " +
+                std::to_string(n) + ": solve it into a HumanoidOutput"};
+  if (n == 0) return {};
+  if (Error e = ReserveChunk(n)) return e;
+  next_cost.resize(n * sizes.chains);
+  const std::uint32_t idle = UploadChunk(batch, 0, n);
+  if (Error e = DispatchChunk({0, 0, terrain->Grid()}, 0, static_cast<std::uint32_t>(n), idle))
+    return e;
+  last_cost.swap(next_cost);
+  records.records_ = static_cast<const unsigned char*>(kernel.Mapped(kRecords));
+  records.count_ = n;
+  records.record_bytes_ = sizes.record_bytes;
+  records.joints_ = sizes.joints;
+  records.chains_ = sizes.chains;
+  return {};
+}
+
+Error HumanoidSolver::Impl::MapHumanoids(std::size_t count, MappedHumanoids& mapped) {
+  mapped = {};
+  std::size_t chunk = 0;
+  if (Error e = ChunkSize(chunk)) return e;
+  if (count > chunk)
+    return {ErrorCode::kInvalidInput,
+            "MapHumanoids of " + std::to_string(count) + " humanoids: the solver maps at most " +
+                std::to_string(chunk) + " (one chunk, max_mapped_humanoids())"};
+  if (Error e = ReserveChunk(count)) return e;
+  mapped.humanoids = {static_cast<Humanoid*>(kernel.Mapped(kHumanoids)), count};
+  mapped.locals = {static_cast<glm::quat*>(kernel.Mapped(kLocals)), count * sizes.joints};
+  mapped.targets = {static_cast<HumanoidTarget*>(kernel.Mapped(kTargets)), count * sizes.chains};
+  mapped.states = {static_cast<GroundState*>(kernel.Mapped(kStatesIn)), count};
+  return {};
+}
+
+namespace {
+
+// Whether bytes [data, data + bytes) share a byte with the mapped buffer of a binding.
+bool Overlaps(const Kernel& kernel, std::uint32_t binding, const void* data, std::size_t bytes) {
+  const auto* begin = static_cast<const unsigned char*>(data);
+  const auto* mapped = static_cast<const unsigned char*>(kernel.Mapped(binding));
+  return mapped != nullptr && bytes > 0 && begin < mapped + kernel.MappedBytes(binding) &&
+         mapped < begin + bytes;
+}
+
+}  // namespace
+
 Error HumanoidSolver::Impl::CheckBatch(const HumanoidBatch& batch,
-                                       const HumanoidOutput& output) const {
+                                       const HumanoidOutput* output) const {
   // The same object with the grid it had: a grid resized in place would read past the heights.
   if (batch.terrain == nullptr || batch.terrain != terrain || terrain->samples_x != samples_x ||
       terrain->samples_z != samples_z)
     return {ErrorCode::kInvalidInput,
             "batch.terrain is not the solver's terrain: the solver keeps the heights on the device "
             "(give the terrain to Create or SetTerrain, and SetTerrain again after changing them)"};
-  if (Error error = ValidateHumanoidBatch(batch, output, TerrainHeights::kChecked)) return error;
+  if (Error error = output ? ValidateHumanoidBatch(batch, *output, TerrainHeights::kChecked)
+                           : ValidateHumanoidInputs(batch, TerrainHeights::kChecked))
+    return error;
   if (WordsOf(*batch.rig) != rig_words || batch.rig->limits.size() != limit_count)
     return {ErrorCode::kInvalidInput,
             "batch.rig is not the rig this solver was created for: a HumanoidSolver runs a kernel "
             "specialised for one rig (create one per rig)"};
+  // A span that is a mapped buffer's own is not copied; one elsewhere in it would be copied
+  // onto itself, in pieces on several threads.
+  for (const auto& [binding, data, bytes, name] :
+       {std::tuple{kHumanoids, static_cast<const void*>(batch.humanoids.data()),
+                   batch.humanoids.size_bytes(), "batch.humanoids"},
+        std::tuple{kLocals, static_cast<const void*>(batch.locals.data()),
+                   batch.locals.size_bytes(), "batch.locals"},
+        std::tuple{kTargets, static_cast<const void*>(batch.targets.data()),
+                   batch.targets.size_bytes(), "batch.targets"},
+        std::tuple{kStatesIn, static_cast<const void*>(batch.states.data()),
+                   batch.states.size_bytes(), "batch.states"}})
+    if (data != kernel.Mapped(binding) && Overlaps(kernel, binding, data, bytes))
+      return {ErrorCode::kInvalidInput,
+              std::string(name) +
+                  " points into the solver's mapped inputs other than at their start (give "
+                  "MapHumanoids' spans whole, or arrays of your own)"};
   return {};
 }
 
 // Chunks: as many humanoids as the largest per-humanoid buffer (the records) and a dispatch allow.
-Error HumanoidSolver::Impl::ChunkSize(const HumanoidSizes& sizes, std::size_t& chunk) const {
+Error HumanoidSolver::Impl::ChunkSize(std::size_t& chunk) const {
   const std::uint64_t per_humanoid =
       std::max({sizes.record_bytes, sizes.joints * sizeof(glm::quat),
                 sizes.chains * sizeof(HumanoidTarget), sizeof(Humanoid)});
@@ -300,7 +387,7 @@ Error HumanoidSolver::Impl::ChunkSize(const HumanoidSizes& sizes, std::size_t& c
   return {};
 }
 
-Error HumanoidSolver::Impl::ReserveChunk(const HumanoidSizes& sizes, std::size_t n) {
+Error HumanoidSolver::Impl::ReserveChunk(std::size_t n) {
   for (const auto& [binding, bytes, readback] :
        {std::tuple{kHumanoids, n * sizeof(Humanoid), false},
         std::tuple{kLocals, n * sizes.joints * sizeof(glm::quat), false},
@@ -313,16 +400,17 @@ Error HumanoidSolver::Impl::ReserveChunk(const HumanoidSizes& sizes, std::size_t
   return {};
 }
 
-std::uint32_t HumanoidSolver::Impl::UploadChunk(const HumanoidBatch& batch,
-                                                const HumanoidSizes& sizes, std::size_t first,
+std::uint32_t HumanoidSolver::Impl::UploadChunk(const HumanoidBatch& batch, std::size_t first,
                                                 std::size_t n) {
   const std::size_t joints = sizes.joints, chains = sizes.chains;
   const auto start = std::chrono::steady_clock::now();
-  const CopyJob uploads[] = {
-      Upload(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n)),
-      Upload(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints)),
-      Upload(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains)),
-      Upload(kernel.Mapped(kStatesIn), batch.states.subspan(first, n))};
+  std::vector<CopyJob> uploads;
+  for (const CopyJob& job :
+       {Upload(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n)),
+        Upload(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints)),
+        Upload(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains)),
+        Upload(kernel.Mapped(kStatesIn), batch.states.subspan(first, n))})
+    if (job.to != job.from) uploads.push_back(job);  // written in place (MapHumanoids)
   CopyOnAllCores(uploads);
   const std::uint32_t idle = Order(batch, first, n);
   if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
@@ -332,8 +420,8 @@ std::uint32_t HumanoidSolver::Impl::UploadChunk(const HumanoidBatch& batch,
   return idle;
 }
 
-Error HumanoidSolver::Impl::DispatchChunk(const PushConstants& grid, std::uint32_t count,
-                                          std::uint32_t idle) {
+Error HumanoidSolver::Impl::DispatchChunk(const PushConstants& grid, std::size_t first,
+                                          std::uint32_t count, std::uint32_t idle) {
   const auto start = std::chrono::steady_clock::now();
   PushConstants idle_push = grid, full_push = grid;
   idle_push.order_count = idle;
@@ -345,11 +433,12 @@ Error HumanoidSolver::Impl::DispatchChunk(const PushConstants& grid, std::uint32
   if (Error e = kernel.Run(dispatches)) return e;
   timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
   timings.dispatch_ms += Milliseconds(start);
+  ++timings.chunks;
+  RememberCosts(first, count);
   return {};
 }
-
-void HumanoidSolver::Impl::ReadBackChunk(const HumanoidOutput& output, const HumanoidSizes& sizes,
-                                         std::size_t first, std::size_t n) {
+void HumanoidSolver::Impl::ReadBackChunk(const HumanoidOutput& output, std::size_t first,
+                                         std::size_t n) {
   const auto start = std::chrono::steady_clock::now();
   // Each record's three parts into the caller's three arrays (layout.h,
   // CROWDIK_HUMANOID_RECORD_WORDS).
@@ -364,14 +453,36 @@ void HumanoidSolver::Impl::ReadBackChunk(const HumanoidOutput& output, const Hum
   timings.readback_ms += Milliseconds(start);
 }
 
-void HumanoidSolver::Impl::RememberCosts(const HumanoidOutput& output, std::size_t total,
-                                         std::size_t chains) {
+void HumanoidSolver::Impl::RememberCosts(std::size_t first, std::size_t n) {
   const auto start = std::chrono::steady_clock::now();
-  last_cost.resize(total * chains);
-  for (std::size_t k = 0; k < total * chains; ++k)
-    last_cost[k] =
-        static_cast<std::uint8_t>(std::min(output.chain_statuses[k].iterations, kMaxCost));
+  const std::size_t chains = sizes.chains;
+  const auto* records =
+      static_cast<const unsigned char*>(kernel.Mapped(kRecords)) + sizes.joints * sizeof(JointPose);
+  detail::ParallelFor(n, n > kSplitAbove ? 0u : 1u, [&](std::size_t from, std::size_t count) {
+    for (std::size_t h = from; h < from + count; ++h) {
+      ChainStatus status[CROWDIK_MAX_RIG_CHAINS];
+      std::memcpy(status, records + h * sizes.record_bytes, chains * sizeof(ChainStatus));
+      for (std::size_t k = 0; k < chains; ++k)
+        next_cost[(first + h) * chains + k] =
+            static_cast<std::uint8_t>(std::min(status[k].iterations, kMaxCost));
+    }
+  });
   timings.readback_ms += Milliseconds(start);
+}
+
+std::span<const JointPose> HumanoidRecords::poses(std::size_t h) const {
+  return {reinterpret_cast<const JointPose*>(records_ + h * record_bytes_), joints_};
+}
+
+std::span<const ChainStatus> HumanoidRecords::chain_statuses(std::size_t h) const {
+  return {reinterpret_cast<const ChainStatus*>(records_ + h * record_bytes_ +
+                                               joints_ * sizeof(JointPose)),
+          chains_};
+}
+
+const HumanoidStatus& HumanoidRecords::status(std::size_t h) const {
+  return *reinterpret_cast<const HumanoidStatus*>(
+      records_ + h * record_bytes_ + joints_ * sizeof(JointPose) + chains_ * sizeof(ChainStatus));
 }
 
 HumanoidSolver::HumanoidSolver(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -423,6 +534,19 @@ Error HumanoidSolver::Solve(HumanoidSession& session, const HumanoidFrame& frame
                             const HumanoidOutput& output) {
   if (Error error = impl_->Solve(session.Batch(frame), output)) return error;
   return session.Advance(output.statuses);
+}
+
+Error HumanoidSolver::MapHumanoids(std::size_t count, MappedHumanoids& mapped) {
+  return impl_->MapHumanoids(count, mapped);
+}
+
+std::size_t HumanoidSolver::max_mapped_humanoids() const {
+  std::size_t chunk = 0;
+  return impl_->ChunkSize(chunk) ? 0 : chunk;
+}
+
+Error HumanoidSolver::Solve(const HumanoidBatch& batch, HumanoidRecords& records) {
+  return impl_->Solve(batch, records);
 }
 
 const SolveTimings& HumanoidSolver::last_timings() const { return impl_->timings; }

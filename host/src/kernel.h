@@ -89,6 +89,8 @@ class Kernel {
   // prefer host-cached memory. Fails past max_buffer_bytes.
   Error Reserve(std::uint32_t binding, std::uint64_t size, bool readback);
   void* Mapped(std::uint32_t binding) const { return buffers[binding].mapped; }
+  // The bytes Mapped(binding) holds (0 before the first Reserve).
+  std::uint64_t MappedBytes(std::uint32_t binding) const { return buffers[binding].size; }
   // One dispatch: `invocations` invocations of a pipeline with these push constants.
   struct Dispatch {
     std::uint32_t pipeline = 0;

@@ -257,6 +257,85 @@ TEST_CASE(
   std::printf("stale order: %zu humanoids, %zu poses differing, %zu chains, %zu statuses\n",
               d.humanoids, d.poses_differing, d.chains_differing, d.statuses_differing);
   RequireAgreement(*context, d);
+  // In place, a batch is one chunk at most: this one is five.
+  const std::size_t chunk = solver->max_mapped_humanoids();
+  CHECK(chunk > 0);
+  CHECK(chunk < first.size());
+  vk::MappedHumanoids mapped;
+  const Error map_error = solver->MapHumanoids(chunk + 1, mapped);
+  CHECK(map_error.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(map_error.message, Catch::Contains("at most " + std::to_string(chunk)));
+  CHECK(mapped.humanoids.empty());
+  Animation a;
+  AnimateCrowd(rig, terrain, first, 0.6f, kDt, a.humanoids, a.locals, a.targets);
+  const HumanoidBatch whole{&rig, &terrain, a.humanoids, a.locals, a.targets, cpu_side.states};
+  vk::HumanoidRecords records;
+  const Error solve_error = solver->Solve(whole, records);
+  CHECK(solve_error.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(solve_error.message, Catch::Contains("at most " + std::to_string(chunk)) &&
+                                      Catch::Contains("has " + std::to_string(first.size())));
+  CHECK(records.size() == 0);
+}
+
+TEST_CASE(
+    "In place: frames animated into a solver's mapped inputs and read from its records match the "
+    "CPU reference bit for bit",
+    "[humanoid-equivalence]") {
+  // vk::HumanoidSolver::MapHumanoids and Solve(batch, records): nothing copied in or out. Each
+  // frame alternates how: mapped inputs into records, mapped inputs into arrays, arrays into
+  // records (copied in, read in place).
+  vk::Context& context = SharedHumanoidContext();
+  const Rig& rig = DefaultHumanoidRig();
+  const Terrain terrain = StairsTerrain(6.0f, 4.0f, 0.05f, 1.0f, 5, 0.15f, 0.3f);
+  vk::HumanoidSolver& solver = SharedDefaultSolver(terrain);
+  const std::vector<Walker> walkers = StairsWalkers(1500, 41);
+  const std::size_t n = walkers.size(), joints = rig.joints.size(), chains = rig.chains.size();
+  vk::MappedHumanoids mapped;
+  const Error mapped_error = solver.MapHumanoids(n, mapped);
+  INFO(mapped_error.message);
+  REQUIRE_FALSE(mapped_error);
+  REQUIRE(mapped.humanoids.size() == n);
+  REQUIRE(mapped.locals.size() == n * joints);
+  REQUIRE(mapped.targets.size() == n * chains);
+  REQUIRE(mapped.states.size() == n);
+  Side cpu_side(rig, n), gpu_side(rig, n);
+  HumanoidDifference d;
+  Animation a;
+  for (int frame = 0; frame < 6; ++frame) {
+    AnimateCrowd(rig, terrain, walkers, 0.5f + static_cast<float>(frame) * kDt,
+                 frame == 0 ? 0.0f : kDt, a.humanoids, a.locals, a.targets);
+    SolveCpu(rig, terrain, a, cpu_side);
+    std::ranges::copy(a.humanoids, mapped.humanoids.begin());
+    std::ranges::copy(a.locals, mapped.locals.begin());
+    std::ranges::copy(a.targets, mapped.targets.begin());
+    std::ranges::copy(gpu_side.states, mapped.states.begin());
+    const HumanoidBatch in_place{&rig,          &terrain,       mapped.humanoids,
+                                 mapped.locals, mapped.targets, mapped.states};
+    const HumanoidBatch copied{&rig, &terrain, a.humanoids, a.locals, a.targets, gpu_side.states};
+    vk::HumanoidRecords records;
+    Error error;
+    if (frame % 3 == 1) {
+      error = solver.Solve(in_place, gpu_side.View());
+    } else {
+      error = solver.Solve(frame % 3 == 0 ? in_place : copied, records);
+      REQUIRE(records.size() == n);
+      for (std::size_t h = 0; h < n; ++h) {
+        REQUIRE(records.poses(h).size() == joints);
+        REQUIRE(records.chain_statuses(h).size() == chains);
+        std::ranges::copy(records.poses(h), gpu_side.poses.begin() + h * joints);
+        std::ranges::copy(records.chain_statuses(h), gpu_side.chains.begin() + h * chains);
+        gpu_side.statuses[h] = records.status(h);
+      }
+    }
+    INFO(error.message);
+    REQUIRE_FALSE(error);
+    d.Add(cpu_side, gpu_side);
+    cpu_side.FeedBack();
+    gpu_side.FeedBack();
+  }
+  std::printf("in place: %zu humanoids, %zu poses differing, %zu chains, %zu statuses\n",
+              d.humanoids, d.poses_differing, d.chains_differing, d.statuses_differing);
+  RequireAgreement(context, d);
 }
 
 TEST_CASE("Rigs with no joint limit and with the 64 a rig may have match bit for bit",

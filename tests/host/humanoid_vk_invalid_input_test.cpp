@@ -182,3 +182,47 @@ TEST_CASE(
     CHECK(d.max_rotation <= kOtherDeviceRotationBound);
   }
 }
+
+TEST_CASE(
+    "In place: a batch whose span points into the mapped inputs other than at their start is "
+    "refused, naming the span; the mapped spans mixed with arrays of the caller's are taken",
+    "[humanoid-equivalence]") {
+  const Terrain t = CourseTerrain(0.02f);
+  vk::HumanoidSolver& solver = SharedDefaultSolver(t);
+  const Rig& rig = DefaultHumanoidRig();
+  CrowdDesc crowd;
+  crowd.count = 24;
+  crowd.seed = 5151;
+  Animation a;
+  AnimateCrowd(rig, t, MakeCrowd(crowd), 1.3f, kDt, a.humanoids, a.locals, a.targets);
+  vk::MappedHumanoids mapped;
+  REQUIRE_FALSE(solver.MapHumanoids(crowd.count, mapped));
+  std::ranges::copy(a.humanoids, mapped.humanoids.begin());
+  std::ranges::copy(a.locals, mapped.locals.begin());
+  std::ranges::copy(a.targets, mapped.targets.begin());
+  std::ranges::fill(mapped.states, GroundState{});
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  // Humanoids 1 .. 23 of the mapped buffers: each would be copied onto itself, shifted.
+  const HumanoidBatch shifted{&rig,
+                              &t,
+                              mapped.humanoids.subspan(1),
+                              mapped.locals.subspan(joints),
+                              mapped.targets.subspan(chains),
+                              mapped.states.subspan(1)};
+  vk::HumanoidRecords records;
+  const Error error = solver.Solve(shifted, records);
+  CHECK(error.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(error.message, Catch::StartsWith("batch.humanoids points into the solver's mapped "
+                                              "inputs other than at their start"));
+  CHECK(records.size() == 0);
+  // The mapped locals with the caller's humanoids and targets: the CPU reference's results.
+  Side cpu(rig, crowd.count), gpu(rig, crowd.count);
+  SolveCpu(rig, t, a, cpu);
+  const HumanoidBatch mixed{&rig, &t, a.humanoids, mapped.locals, a.targets, mapped.states};
+  const Error mixed_error = solver.Solve(mixed, gpu.View());
+  INFO(mixed_error.message);
+  REQUIRE_FALSE(mixed_error);
+  HumanoidDifference d;
+  d.Add(cpu, gpu);
+  RequireAgreement(SharedHumanoidContext(), d);
+}

@@ -84,8 +84,8 @@ Error CheckLoopTrips(const Rig& rig) {
 
 namespace {
 
-// ValidateHumanoidBatch's sentence, empty when the batch is usable.
-std::string HumanoidBatchProblem(const HumanoidBatch& batch, const HumanoidOutput& output,
+// ValidateHumanoidBatch's sentence, empty when the batch is usable; no output: its inputs alone.
+std::string HumanoidBatchProblem(const HumanoidBatch& batch, const HumanoidOutput* output,
                                  TerrainHeights heights) {
   if (batch.rig == nullptr || batch.terrain == nullptr)
     return "the batch needs a rig and a terrain";
@@ -105,12 +105,15 @@ std::string HumanoidBatchProblem(const HumanoidBatch& batch, const HumanoidOutpu
                        : std::string(what) + " has " + std::to_string(got) + " entries, " +
                              std::to_string(want) + " expected";
   };
+  for (const std::string& e : {sized(batch.locals.size(), n * joints, "locals"),
+                               sized(batch.targets.size(), n * chains, "targets"),
+                               sized(batch.states.size(), n, "states")})
+    if (!e.empty()) return e;
+  if (output == nullptr) return {};
   for (const std::string& e :
-       {sized(batch.locals.size(), n * joints, "locals"),
-        sized(batch.targets.size(), n * chains, "targets"), sized(batch.states.size(), n, "states"),
-        sized(output.poses.size(), n * joints, "output.poses"),
-        sized(output.chain_statuses.size(), n * chains, "output.chain_statuses"),
-        sized(output.statuses.size(), n, "output.statuses")})
+       {sized(output->poses.size(), n * joints, "output.poses"),
+        sized(output->chain_statuses.size(), n * chains, "output.chain_statuses"),
+        sized(output->statuses.size(), n, "output.statuses")})
     if (!e.empty()) return e;
   return {};
 }
@@ -119,7 +122,11 @@ std::string HumanoidBatchProblem(const HumanoidBatch& batch, const HumanoidOutpu
 
 Error ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
                             TerrainHeights heights) {
-  return InvalidInput(HumanoidBatchProblem(batch, output, heights));
+  return InvalidInput(HumanoidBatchProblem(batch, &output, heights));
+}
+
+Error ValidateHumanoidInputs(const HumanoidBatch& batch, TerrainHeights heights) {
+  return InvalidInput(HumanoidBatchProblem(batch, nullptr, heights));
 }
 
 HumanoidSession::HumanoidSession(const Rig& rig, const Terrain& terrain, std::size_t humanoid_count)

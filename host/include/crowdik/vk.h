@@ -139,6 +139,33 @@ struct HumanoidSolverDesc {
 #endif
 };
 
+// A humanoid solver's own input buffers for a number of humanoids, mapped
+// (HumanoidSolver::MapHumanoids): a frame animated straight into them is solved with nothing
+// copied in.
+struct MappedHumanoids {
+  std::span<Humanoid> humanoids;
+  std::span<glm::quat> locals;        // humanoids.size() * joints
+  std::span<HumanoidTarget> targets;  // humanoids.size() * chains
+  std::span<GroundState> states;      // humanoids.size()
+};
+
+// The results of HumanoidSolver::Solve(batch, records), read where the kernel wrote them: one
+// record per humanoid of the batch, in its order, nothing copied out. Valid until the solver's
+// next MapHumanoids or Solve, or its end.
+class HumanoidRecords {
+ public:
+  std::size_t size() const { return count_; }
+  // Humanoid h's joint poses (the rig's joints, world space) and chain statuses, and its status.
+  std::span<const JointPose> poses(std::size_t h) const;
+  std::span<const ChainStatus> chain_statuses(std::size_t h) const;
+  const HumanoidStatus& status(std::size_t h) const;
+
+ private:
+  friend class HumanoidSolver;
+  const unsigned char* records_ = nullptr;
+  std::size_t count_ = 0, record_bytes_ = 0, joints_ = 0, chains_ = 0;
+};
+
 // The humanoid kernel (shaders/humanoid_solver.comp): a dispatch or two per chunk of humanoids
 // solves a frame of the whole crowd, with the same outputs as crowdik::cpu::SolveHumanoids.
 // A solver is built for one rig: its pipelines have the rig's counts, topology and numbers as
@@ -171,6 +198,20 @@ class HumanoidSolver {
   // The session's next frame: Solve(session.Batch(frame), output), then
   // session.Advance(output.statuses). On an error the session is as it was.
   Error Solve(HumanoidSession& session, const HumanoidFrame& frame, const HumanoidOutput& output);
+
+  // In place: a frame written into the solver's memory and its results read there, with no copy
+  // in or out (on lavapipe those copies are about a tenth of a frame end to end).
+  // MapHumanoids gives the input buffers for `count` humanoids of the solver's rig, at most
+  // max_mapped_humanoids() (one chunk), else kInvalidInput; the spans are valid until the next
+  // MapHumanoids (a larger count may move the buffers) or the solver's end.
+  Error MapHumanoids(std::size_t count, MappedHumanoids& mapped);
+  // The most humanoids one chunk holds: MapHumanoids and Solve(batch, records) take up to this.
+  std::size_t max_mapped_humanoids() const;
+  // Solve with the results left in the solver's memory (records). A span of the batch that is
+  // the MapHumanoids one is not copied, any other is copied in (one that points into those
+  // buffers elsewhere is refused); the batch is at most max_mapped_humanoids() humanoids.
+  // Errors as Solve's.
+  Error Solve(const HumanoidBatch& batch, HumanoidRecords& records);
   const SolveTimings& last_timings() const;
   // Wall-clock milliseconds Create took: pipeline built and compiled by a first dispatch.
   double creation_ms() const;

@@ -98,6 +98,10 @@ struct HumanoidOutput {
 enum class TerrainHeights { kCheck, kChecked };
 Error ValidateHumanoidBatch(const HumanoidBatch& batch, const HumanoidOutput& output,
                             TerrainHeights heights = TerrainHeights::kCheck);
+// The same checks of the batch alone, for a solver that keeps the results in its own memory
+// (vk::HumanoidRecords).
+Error ValidateHumanoidInputs(const HumanoidBatch& batch,
+                             TerrainHeights heights = TerrainHeights::kCheck);
 
 // A frame's animated input, per humanoid as in HumanoidBatch; the ground states come from a
 // HumanoidSession.
