@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cstring>
 
 namespace crowdik::vk {
@@ -361,11 +362,15 @@ Error HumanoidSolver::Impl::CheckBatch(const HumanoidBatch& batch,
                    batch.targets.size_bytes(), "batch.targets"},
         std::tuple{kStatesIn, static_cast<const void*>(batch.states.data()),
                    batch.states.size_bytes(), "batch.states"}})
-    if (data != kernel.Mapped(binding) && Overlaps(kernel, binding, data, bytes))
+    if (data == kernel.Mapped(binding) ? bytes + kTexelPadding > kernel.MappedBytes(binding)
+                                       : Overlaps(kernel, binding, data, bytes))
       return {ErrorCode::kInvalidInput,
               std::string(name) +
-                  " points into the solver's mapped inputs other than at their start (give "
-                  "MapHumanoids' spans whole, or arrays of your own)"};
+                  (data == kernel.Mapped(binding)
+                       ? " starts at the solver's mapped inputs but runs past them"
+                       : " points into the solver's mapped inputs other than at "
+                         "their start") +
+                  " (give MapHumanoids' spans, or arrays of your own)"};
   return {};
 }
 
@@ -471,16 +476,19 @@ void HumanoidSolver::Impl::RememberCosts(std::size_t first, std::size_t n) {
 }
 
 std::span<const JointPose> HumanoidRecords::poses(std::size_t h) const {
+  assert(h < count_);
   return {reinterpret_cast<const JointPose*>(records_ + h * record_bytes_), joints_};
 }
 
 std::span<const ChainStatus> HumanoidRecords::chain_statuses(std::size_t h) const {
+  assert(h < count_);
   return {reinterpret_cast<const ChainStatus*>(records_ + h * record_bytes_ +
                                                joints_ * sizeof(JointPose)),
           chains_};
 }
 
 const HumanoidStatus& HumanoidRecords::status(std::size_t h) const {
+  assert(h < count_);
   return *reinterpret_cast<const HumanoidStatus*>(
       records_ + h * record_bytes_ + joints_ * sizeof(JointPose) + chains_ * sizeof(ChainStatus));
 }

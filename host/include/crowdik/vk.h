@@ -202,14 +202,15 @@ class HumanoidSolver {
   // In place: a frame written into the solver's memory and its results read there, with no copy
   // in or out (on lavapipe those copies are about a tenth of a frame end to end).
   // MapHumanoids gives the input buffers for `count` humanoids of the solver's rig, at most
-  // max_mapped_humanoids() (one chunk), else kInvalidInput; the spans are valid until the next
-  // MapHumanoids (a larger count may move the buffers) or the solver's end.
+  // max_mapped_humanoids() (one chunk), else kInvalidInput; the spans are valid until a
+  // MapHumanoids or Solve of more humanoids (which may move the buffers), or the solver's end.
   Error MapHumanoids(std::size_t count, MappedHumanoids& mapped);
   // The most humanoids one chunk holds: MapHumanoids and Solve(batch, records) take up to this.
   std::size_t max_mapped_humanoids() const;
   // Solve with the results left in the solver's memory (records). A span of the batch that is
   // the MapHumanoids one is not copied, any other is copied in (one that points into those
-  // buffers elsewhere is refused); the batch is at most max_mapped_humanoids() humanoids.
+  // buffers elsewhere, or past them, is refused); the batch is at most max_mapped_humanoids()
+  // humanoids. Records (poses(h), ...) are indexed below size(), asserted.
   // Errors as Solve's.
   Error Solve(const HumanoidBatch& batch, HumanoidRecords& records);
   const SolveTimings& last_timings() const;
