@@ -62,6 +62,9 @@ layout(std430, binding = 5) writeonly buffer Records { uvec4 record_blocks[]; };
 #define CROWDIK_BLOCK_WORDS 4u
 #endif
 
+// Humanoid h's iterations per chain, a byte each (CROWDIK_HUMANOID_COST_WORDS, layout.h).
+layout(std430, binding = 7) writeonly buffer Costs { uvec2 costs[]; };
+
 // This dispatch solves the humanoids order[order_first .. order_first + order_count) of the
 // buffers, on the terrain whose grid (TerrainGrid) comes here rather than as constants: one
 // pipeline per rig serves every terrain.
@@ -478,6 +481,12 @@ void main() {
     flags_out = CROWDIK_HUMANOID_INVALID;
     state_out = state_in;
   }
+  uvec2 cost = uvec2(0u);
+  CROWDIK_UNROLL for (uint c = 0u; c < info.chain_count; ++c) {
+    uint byte = min(chain_status[c].iterations, 255u) << (8u * (c & 3u));
+    if (c < 4u) cost.x |= byte; else cost.y |= byte;
+  }
+  costs[humanoid] = cost;
   uint blocks = CROWDIK_HUMANOID_RECORD_WORDS(info.joint_count, info.chain_count) / CROWDIK_BLOCK_WORDS;
   CROWDIK_UNROLL for (uint b = 0u; b < blocks; ++b) {
     uint f = b * CROWDIK_BLOCK_WORDS;

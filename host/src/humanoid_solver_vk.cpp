@@ -6,7 +6,6 @@
 
 #include <humanoid_solver.spv.h>
 #include <humanoid_solver_32.spv.h>
-#include <parallel.h>
 
 #include <algorithm>
 #include <array>
@@ -26,6 +25,7 @@ enum Binding : std::uint32_t {
   kStatesIn,
   kRecords,
   kOrder,
+  kCosts,
   kBindingCount
 };
 constexpr const char* kBindingNames[kBindingCount] = {
@@ -35,7 +35,8 @@ constexpr const char* kBindingNames[kBindingCount] = {
     "the chain targets",
     "the input ground states",
     "the output records (poses, chain and humanoid statuses)",
-    "the humanoid order"};
+    "the humanoid order",
+    "the humanoids' iterations per chain"};
 
 // The inputs, read by the kernel as texel buffers (kernel.h).
 constexpr std::uint32_t kTexelInputs = 1u << kHeights | 1u << kHumanoids | 1u << kLocals |
@@ -95,28 +96,30 @@ std::vector<SpecConstant> ConstantsOf(const RigWords& words) {
 // on average): a SIMD group runs 37.9 leg iterations per frame in crowd order, 34.2 sorted by
 // the sum in windows of 256, 22.5 sorted chain by chain in windows of 4,096.
 constexpr std::size_t kOrderWindow = 4096;
-constexpr std::uint32_t kMaxCost = 63;
+constexpr std::uint8_t kMaxCost = 63;
+// A humanoid's counts in the costs buffer (layout.h): a byte per chain.
+constexpr std::size_t kCostBytes = CROWDIK_HUMANOID_COST_WORDS * sizeof(std::uint32_t);
+static_assert(kCostBytes == CROWDIK_MAX_RIG_CHAINS);
 
 // The order of humanoids [first, first + size) (one window): a least-significant-first radix
-// sort, one stable counting sort per chain, from the last chain to the first. `cost` holds
-// `chains` counts per humanoid of the chunk.
+// sort, one stable counting sort per chain, from the last chain to the first, each count taken
+// up to kMaxCost. `cost` holds kCostBytes counts per humanoid of the chunk.
 void OrderWindow(std::span<const std::uint8_t> cost, std::size_t chains, std::size_t first,
                  std::size_t size, std::uint32_t* order) {
+  const auto count = [cost](std::uint32_t h, std::size_t c) {
+    return std::min(cost[h * kCostBytes + c], kMaxCost);
+  };
   for (std::size_t k = 0; k < size; ++k) order[k] = static_cast<std::uint32_t>(first + k);
   std::array<std::uint32_t, kOrderWindow> sorted;
   for (std::size_t c = chains; c-- > 0;) {
     std::array<std::uint32_t, kMaxCost + 2> next{};
-    for (std::size_t k = 0; k < size; ++k) ++next[cost[order[k] * chains + c] + 1u];
-    if (next[cost[order[0] * chains + c] + 1u] == size) continue;  // all alike: nothing moves
+    for (std::size_t k = 0; k < size; ++k) ++next[count(order[k], c) + 1u];
+    if (next[count(order[0], c) + 1u] == size) continue;  // all alike: nothing moves
     for (std::uint32_t v = 0; v <= kMaxCost; ++v) next[v + 1] += next[v];
-    for (std::size_t k = 0; k < size; ++k) sorted[next[cost[order[k] * chains + c]]++] = order[k];
+    for (std::size_t k = 0; k < size; ++k) sorted[next[count(order[k], c)]++] = order[k];
     std::copy_n(sorted.begin(), size, order);
   }
 }
-
-// Humanoids are many below this: the host's work per humanoid (ordering, keeping the costs) is
-// split over every core from here on (a thread's start is ~50 us).
-constexpr std::size_t kSplitAbove = 16384;
 
 // The two pipelines of a rig with arms (CROWDIK_SPEC_ARM_IK): the full solve, and the one for
 // humanoids whose arms are idle (no arm target weight above 0), which gives them the same bits
@@ -149,8 +152,8 @@ struct HumanoidSolver::Impl {
   bool poison_outputs = false;
   // The rig's arm chains when kIdleArmsPipeline exists (asked for, and the rig has arms).
   std::vector<std::uint32_t> arm_chains;
-  // Each humanoid's FABRIK iterations per chain (at most kMaxCost) in the last Solve, to order
-  // the next one: empty when there is none of the same size.
+  // Each humanoid's FABRIK iterations per chain in the last Solve (kCostBytes, as the kernel
+  // wrote them), to order the next one: empty when there is none of the same size.
   std::vector<std::uint8_t> last_cost;
   std::vector<std::uint8_t> next_cost;  // this Solve's, last_cost once it is done
   std::vector<std::uint32_t> by_cost;   // a chunk's order before the pipelines' parts are made
@@ -190,8 +193,8 @@ struct HumanoidSolver::Impl {
                       std::uint32_t idle);
   // Copies the chunk's records into the caller's poses, chain statuses and statuses.
   void ReadBackChunk(const HumanoidOutput& output, std::size_t first, std::size_t n);
-  // Keeps the iterations of the chunk's humanoids [first, first + n) of the batch from their
-  // records (next_cost), to order the next frame.
+  // Keeps the iterations of the chunk's humanoids [first, first + n) of the batch from the
+  // costs buffer (next_cost), to order the next frame.
   void RememberCosts(std::size_t first, std::size_t n);
 
   // What one humanoid takes: the rig's joints and chains, and the bytes of its output record
@@ -223,21 +226,16 @@ Error HumanoidSolver::Impl::SetTerrain(const Terrain& t) {
 
 // Writes the order of the chunk batch[first, first + n) into the order buffer: the humanoids
 // whose arms are idle first (when there is a pipeline for them), then the others, each part by its
-// last frame's cost (OrderByCost) where there is one. Returns the size of the first part.
+// last frame's counts (OrderWindow) where there are some. Returns the size of the first part.
 std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_t first,
                                           std::size_t n) {
   const std::size_t chains = batch.rig->chains.size();
   by_cost.resize(n);
-  if (chains > 0 && last_cost.size() == batch.humanoids.size() * chains) {
-    const auto cost = std::span<const std::uint8_t>(last_cost).subspan(first * chains, n * chains);
-    const std::size_t windows = (n + kOrderWindow - 1) / kOrderWindow;
-    detail::ParallelFor(
-        windows, n > kSplitAbove ? 0u : 1u, [&](std::size_t window, std::size_t count) {
-          for (std::size_t w = window; w < window + count; ++w) {
-            const std::size_t at = w * kOrderWindow;
-            OrderWindow(cost, chains, at, std::min(kOrderWindow, n - at), by_cost.data() + at);
-          }
-        });
+  if (chains > 0 && last_cost.size() == batch.humanoids.size() * kCostBytes) {
+    const auto cost =
+        std::span<const std::uint8_t>(last_cost).subspan(first * kCostBytes, n * kCostBytes);
+    for (std::size_t at = 0; at < n; at += kOrderWindow)
+      OrderWindow(cost, chains, at, std::min(kOrderWindow, n - at), by_cost.data() + at);
   } else {
     for (std::size_t k = 0; k < n; ++k) by_cost[k] = static_cast<std::uint32_t>(k);
   }
@@ -269,7 +267,7 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
   const PushConstants grid{0, 0, terrain->Grid()};
   std::size_t chunk = 0;
   if (Error e = ChunkSize(chunk)) return e;
-  next_cost.resize(total * sizes.chains);
+  next_cost.resize(total * kCostBytes);
   for (std::size_t first = 0; first < total; first += chunk) {
     const std::size_t n = std::min(chunk, total - first);
     if (Error e = ReserveChunk(n)) return e;
@@ -295,7 +293,7 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, HumanoidRecords& r
                 std::to_string(n) + ": solve it into a HumanoidOutput"};
   if (n == 0) return {};
   if (Error e = ReserveChunk(n)) return e;
-  next_cost.resize(n * sizes.chains);
+  next_cost.resize(n * kCostBytes);
   const std::uint32_t idle = UploadChunk(batch, 0, n);
   if (Error e = DispatchChunk({0, 0, terrain->Grid()}, 0, static_cast<std::uint32_t>(n), idle))
     return e;
@@ -399,7 +397,8 @@ Error HumanoidSolver::Impl::ReserveChunk(std::size_t n) {
         std::tuple{kTargets, n * sizes.chains * sizeof(HumanoidTarget), false},
         std::tuple{kStatesIn, n * sizeof(GroundState), false},
         std::tuple{kRecords, n * sizes.record_bytes, true},
-        std::tuple{kOrder, n * sizeof(std::uint32_t), false}})
+        std::tuple{kOrder, n * sizeof(std::uint32_t), false},
+        std::tuple{kCosts, n * kCostBytes, true}})
     if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
       return e;
   return {};
@@ -460,18 +459,7 @@ void HumanoidSolver::Impl::ReadBackChunk(const HumanoidOutput& output, std::size
 
 void HumanoidSolver::Impl::RememberCosts(std::size_t first, std::size_t n) {
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t chains = sizes.chains;
-  const auto* records =
-      static_cast<const unsigned char*>(kernel.Mapped(kRecords)) + sizes.joints * sizeof(JointPose);
-  detail::ParallelFor(n, n > kSplitAbove ? 0u : 1u, [&](std::size_t from, std::size_t count) {
-    for (std::size_t h = from; h < from + count; ++h) {
-      ChainStatus status[CROWDIK_MAX_RIG_CHAINS];
-      std::memcpy(status, records + h * sizes.record_bytes, chains * sizeof(ChainStatus));
-      for (std::size_t k = 0; k < chains; ++k)
-        next_cost[(first + h) * chains + k] =
-            static_cast<std::uint8_t>(std::min(status[k].iterations, kMaxCost));
-    }
-  });
+  std::memcpy(next_cost.data() + first * kCostBytes, kernel.Mapped(kCosts), n * kCostBytes);
   timings.readback_ms += Milliseconds(start);
 }
 

@@ -257,6 +257,11 @@ struct HumanoidStatus {
 // (shaders/humanoid_solver.comp, Records). The host copies the three parts out.
 #define CROWDIK_HUMANOID_RECORD_WORDS(joints, chains) \
   ((7u * (joints) + 3u * (chains) + 14u + 7u) / 8u * 8u)
+// Beside the records, the kernel writes each humanoid's FABRIK iterations per chain, one byte
+// each (at most 255; chain c in byte c % 4 of word c / 4), in a small buffer of its own: the
+// host orders the next frame by them (vk::HumanoidSolver) and reads them there, 8 bytes a
+// humanoid, rather than out of every 768-byte record.
+#define CROWDIK_HUMANOID_COST_WORDS 2u
 
 // ---- The humanoid kernel's specialisation constants ----
 // shaders/humanoid_solver.comp is specialised for one rig: every 32-bit word of the rig is a
