@@ -1,6 +1,6 @@
 // The humanoid solver on a Vulkan device: pipelines of shaders/humanoid_solver.comp specialised
 // for one rig (its words as specialisation constants, layout.h CROWDIK_SPEC_*; one with the arms'
-// solve, one without), the terrain's heights and one chunk of humanoids in seven buffers (the
+// solve, one without), the terrain's heights and one chunk of humanoids in eight buffers (the
 // inputs and the order read as texel buffers), one dispatch per chunk and pipeline.
 #include "kernel.h"
 
@@ -158,6 +158,16 @@ struct HumanoidSolver::Impl {
   std::vector<std::uint8_t> next_cost;  // this Solve's, last_cost once it is done
   std::vector<std::uint32_t> by_cost;   // a chunk's order before the pipelines' parts are made
   std::vector<std::uint8_t> arms_idle;  // per humanoid of a chunk: no arm target weighs above 0
+  std::uint32_t local_size;
+  std::size_t mapped_count = 0;  // humanoids the last MapHumanoids gave
+  // The last Solve's balance: sums while it runs (RememberCosts), means once it is done.
+  struct Balance : IterationBalance {
+    void Finish(std::size_t humanoids) {
+      humanoid /= static_cast<double>(humanoids);
+      workgroup /= static_cast<double>(std::max<std::size_t>(groups, 1));
+    }
+    std::size_t groups = 0;
+  } balance;
 
   Impl(Context::Impl& context, const Rig& rig, const HumanoidSolverDesc& desc)
       : c(context),
@@ -165,6 +175,7 @@ struct HumanoidSolver::Impl {
         limit_count(static_cast<std::uint32_t>(rig.limits.size())),
         poison_outputs(desc.poison_outputs),
         arm_chains(desc.idle_arms_pipeline ? ArmChains(rig) : std::vector<std::uint32_t>{}),
+        local_size(desc.local_size),
         sizes{rig.joints.size(), rig.chains.size(),
               CROWDIK_HUMANOID_RECORD_WORDS(rig.joints.size(), rig.chains.size()) *
                   sizeof(std::uint32_t)} {}
@@ -194,8 +205,9 @@ struct HumanoidSolver::Impl {
   // Copies the chunk's records into the caller's poses, chain statuses and statuses.
   void ReadBackChunk(const HumanoidOutput& output, std::size_t first, std::size_t n);
   // Keeps the iterations of the chunk's humanoids [first, first + n) of the batch from the
-  // costs buffer (next_cost), to order the next frame.
-  void RememberCosts(std::size_t first, std::size_t n);
+  // costs buffer (next_cost), to order the next frame, and adds them to the balance (`idle`:
+  // the size of the order's first part, Order).
+  void RememberCosts(std::size_t first, std::size_t n, std::size_t idle);
 
   // What one humanoid takes: the rig's joints and chains, and the bytes of its output record
   // (CROWDIK_HUMANOID_RECORD_WORDS).
@@ -261,6 +273,7 @@ std::uint32_t HumanoidSolver::Impl::Order(const HumanoidBatch& batch, std::size_
 
 Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutput& output) {
   timings = {};
+  balance = {};
   if (Error error = CheckBatch(batch, &output)) return error;
   const std::size_t total = batch.humanoids.size();
   if (total == 0) return {};
@@ -276,14 +289,17 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
     ReadBackChunk(output, first, n);
   }
   last_cost.swap(next_cost);
+  balance.Finish(total);
   return {};
 }
 
 Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, HumanoidRecords& records) {
   timings = {};
-  records.count_ = 0;
+  balance = {};
+  records = {};
   if (Error error = CheckBatch(batch, nullptr)) return error;
   const std::size_t n = batch.humanoids.size();
+  if (n == 0) return {};
   std::size_t chunk = 0;
   if (Error e = ChunkSize(chunk)) return e;
   if (n > chunk)
@@ -291,13 +307,13 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, HumanoidRecords& r
             "a batch solved in place holds at most " + std::to_string(chunk) +
                 " humanoids (one chunk, max_mapped_humanoids()); this one has " +
                 std::to_string(n) + ": solve it into a HumanoidOutput"};
-  if (n == 0) return {};
   if (Error e = ReserveChunk(n)) return e;
   next_cost.resize(n * kCostBytes);
   const std::uint32_t idle = UploadChunk(batch, 0, n);
   if (Error e = DispatchChunk({0, 0, terrain->Grid()}, 0, static_cast<std::uint32_t>(n), idle))
     return e;
   last_cost.swap(next_cost);
+  balance.Finish(n);
   records.records_ = static_cast<const unsigned char*>(kernel.Mapped(kRecords));
   records.count_ = n;
   records.record_bytes_ = sizes.record_bytes;
@@ -315,6 +331,7 @@ Error HumanoidSolver::Impl::MapHumanoids(std::size_t count, MappedHumanoids& map
             "MapHumanoids of " + std::to_string(count) + " humanoids: the solver maps at most " +
                 std::to_string(chunk) + " (one chunk, max_mapped_humanoids())"};
   if (Error e = ReserveChunk(count)) return e;
+  mapped_count = count;
   mapped.humanoids = {static_cast<Humanoid*>(kernel.Mapped(kHumanoids)), count};
   mapped.locals = {static_cast<glm::quat*>(kernel.Mapped(kLocals)), count * sizes.joints};
   mapped.targets = {static_cast<HumanoidTarget*>(kernel.Mapped(kTargets)), count * sizes.chains};
@@ -349,26 +366,28 @@ Error HumanoidSolver::Impl::CheckBatch(const HumanoidBatch& batch,
     return {ErrorCode::kInvalidInput,
             "batch.rig is not the rig this solver was created for: a HumanoidSolver runs a kernel "
             "specialised for one rig (create one per rig)"};
-  // A span that is a mapped buffer's own is not copied; one elsewhere in it would be copied
-  // onto itself, in pieces on several threads.
-  for (const auto& [binding, data, bytes, name] :
+  // A span that is a mapped buffer's own is not copied, and holds at most what MapHumanoids
+  // handed out; one elsewhere in it would be copied onto itself, in pieces on several threads.
+  for (const auto& [binding, data, bytes, unit, name] :
        {std::tuple{kHumanoids, static_cast<const void*>(batch.humanoids.data()),
-                   batch.humanoids.size_bytes(), "batch.humanoids"},
+                   batch.humanoids.size_bytes(), sizeof(Humanoid), "batch.humanoids"},
         std::tuple{kLocals, static_cast<const void*>(batch.locals.data()),
-                   batch.locals.size_bytes(), "batch.locals"},
+                   batch.locals.size_bytes(), sizes.joints * sizeof(glm::quat), "batch.locals"},
         std::tuple{kTargets, static_cast<const void*>(batch.targets.data()),
-                   batch.targets.size_bytes(), "batch.targets"},
+                   batch.targets.size_bytes(), sizes.chains * sizeof(HumanoidTarget),
+                   "batch.targets"},
         std::tuple{kStatesIn, static_cast<const void*>(batch.states.data()),
-                   batch.states.size_bytes(), "batch.states"}})
-    if (data == kernel.Mapped(binding) ? bytes + kTexelPadding > kernel.MappedBytes(binding)
-                                       : Overlaps(kernel, binding, data, bytes))
+                   batch.states.size_bytes(), sizeof(GroundState), "batch.states"}}) {
+    const bool at_start = data == kernel.Mapped(binding);
+    if (at_start ? bytes > mapped_count * unit : Overlaps(kernel, binding, data, bytes))
       return {ErrorCode::kInvalidInput,
               std::string(name) +
-                  (data == kernel.Mapped(binding)
-                       ? " starts at the solver's mapped inputs but runs past them"
-                       : " points into the solver's mapped inputs other than at "
-                         "their start") +
+                  (at_start ? " starts at the solver's mapped inputs but holds more than the " +
+                                  std::to_string(mapped_count) + " humanoids MapHumanoids gave"
+                            : std::string(" points into the solver's mapped inputs other than at "
+                                          "their start")) +
                   " (give MapHumanoids' spans, or arrays of your own)"};
+  }
   return {};
 }
 
@@ -438,9 +457,10 @@ Error HumanoidSolver::Impl::DispatchChunk(const PushConstants& grid, std::size_t
   timings.dispatches += static_cast<std::uint32_t>(dispatches.size());
   timings.dispatch_ms += Milliseconds(start);
   ++timings.chunks;
-  RememberCosts(first, count);
+  RememberCosts(first, count, idle);
   return {};
 }
+
 void HumanoidSolver::Impl::ReadBackChunk(const HumanoidOutput& output, std::size_t first,
                                          std::size_t n) {
   const auto start = std::chrono::steady_clock::now();
@@ -457,9 +477,24 @@ void HumanoidSolver::Impl::ReadBackChunk(const HumanoidOutput& output, std::size
   timings.readback_ms += Milliseconds(start);
 }
 
-void HumanoidSolver::Impl::RememberCosts(std::size_t first, std::size_t n) {
+void HumanoidSolver::Impl::RememberCosts(std::size_t first, std::size_t n, std::size_t idle) {
   const auto start = std::chrono::steady_clock::now();
-  std::memcpy(next_cost.data() + first * kCostBytes, kernel.Mapped(kCosts), n * kCostBytes);
+  const auto* costs = static_cast<const std::uint8_t*>(kernel.Mapped(kCosts));
+  std::memcpy(next_cost.data() + first * kCostBytes, costs, n * kCostBytes);
+  // The balance, workgroup by workgroup of each pipeline's part of the order.
+  const auto* order = static_cast<const std::uint32_t*>(kernel.Mapped(kOrder));
+  for (const auto& [begin, end] : {std::pair{std::size_t{0}, idle}, std::pair{idle, n}})
+    for (std::size_t group = begin; group < end; group += local_size) {
+      std::array<std::uint8_t, kCostBytes> most{};
+      for (std::size_t k = group; k < std::min(end, group + local_size); ++k)
+        for (std::size_t chain = 0; chain < sizes.chains; ++chain) {
+          const std::uint8_t count = costs[order[k] * kCostBytes + chain];
+          most[chain] = std::max(most[chain], count);
+          balance.humanoid += count;
+        }
+      for (std::size_t chain = 0; chain < sizes.chains; ++chain) balance.workgroup += most[chain];
+      ++balance.groups;
+    }
   timings.readback_ms += Milliseconds(start);
 }
 
@@ -546,6 +581,8 @@ Error HumanoidSolver::Solve(const HumanoidBatch& batch, HumanoidRecords& records
 }
 
 const SolveTimings& HumanoidSolver::last_timings() const { return impl_->timings; }
+
+const IterationBalance& HumanoidSolver::last_iteration_balance() const { return impl_->balance; }
 
 double HumanoidSolver::creation_ms() const { return impl_->creation_ms; }
 

@@ -338,6 +338,71 @@ TEST_CASE(
   RequireAgreement(context, d);
 }
 
+TEST_CASE(
+    "The iteration balance counts each humanoid's iterations and each workgroup's slowest lane, "
+    "and the order by the last frame brings the two together",
+    "[humanoid-equivalence]") {
+  // vk::HumanoidSolver::last_iteration_balance, from the counts the kernel writes beside its
+  // records (layout.h, CROWDIK_HUMANOID_COST_WORDS). The first frame is solved in crowd order
+  // (no last frame of this size), the second in the order of the first.
+  const Rig& rig = DefaultHumanoidRig();
+  const Terrain terrain = CourseTerrain(0.02f);
+  vk::HumanoidSolver& solver = SharedDefaultSolver(terrain);
+  CrowdDesc crowd;
+  crowd.count = 4003;  // a size no other test solves on the shared solver
+  crowd.seed = 77;
+  const std::vector<Walker> walkers = MakeCrowd(crowd);
+  const std::size_t n = walkers.size(), chains = rig.chains.size();
+  constexpr std::size_t kWorkgroup = 8;  // HumanoidSolverDesc::local_size's default
+  Side gpu(rig, n);
+  Animation a;
+  // Per humanoid, its iterations (each chain's up to 255), and per workgroup of 8 in batch order,
+  // the most each chain ran.
+  const auto crowd_order = [&](double& humanoid, double& workgroup) {
+    humanoid = workgroup = 0.0;
+    std::size_t groups = 0;
+    for (std::size_t g = 0; g < n; g += kWorkgroup, ++groups)
+      for (std::size_t c = 0; c < chains; ++c) {
+        std::uint32_t most = 0;
+        for (std::size_t h = g; h < std::min(n, g + kWorkgroup); ++h) {
+          const std::uint32_t count = std::min(gpu.chains[h * chains + c].iterations, 255u);
+          most = std::max(most, count);
+          humanoid += count;
+        }
+        workgroup += most;
+      }
+    humanoid /= static_cast<double>(n);
+    workgroup /= static_cast<double>(groups);
+  };
+  double unordered = 0.0;
+  for (int frame = 0; frame < 2; ++frame) {
+    AnimateCrowd(rig, terrain, walkers, 1.0f + static_cast<float>(frame) * kDt, kDt, a.humanoids,
+                 a.locals, a.targets);
+    // The walk's arms weigh 0: every humanoid on the idle-arms pipeline, one part of the order.
+    for (std::size_t k = 0; k < a.targets.size(); ++k)
+      if (rig.chains[k % chains].role == CROWDIK_ROLE_ARM) REQUIRE(a.targets[k].weight == 0.0f);
+    SolveVk(solver, rig, terrain, a, gpu);
+    gpu.FeedBack();
+    const vk::IterationBalance& balance = solver.last_iteration_balance();
+    double humanoid = 0.0, workgroup = 0.0;
+    crowd_order(humanoid, workgroup);
+    std::printf(
+        "iteration balance, frame %d: %.3f per humanoid, %.3f per workgroup (%.3f in crowd "
+        "order)\n",
+        frame, balance.humanoid, balance.workgroup, workgroup);
+    CHECK(balance.humanoid == Approx(humanoid).epsilon(1e-12));
+    CHECK(balance.humanoid > 10.0);  // the legs iterate
+    if (frame == 0) {
+      CHECK(balance.workgroup == Approx(workgroup).epsilon(1e-12));
+      unordered = workgroup;
+    } else {
+      CHECK(balance.workgroup >= balance.humanoid);
+      CHECK(balance.workgroup < 0.8 * workgroup);
+    }
+  }
+  CHECK(unordered > 0.0);
+}
+
 TEST_CASE("Rigs with no joint limit and with the 64 a rig may have match bit for bit",
           "[humanoid-equivalence][rig-shapes]") {
   // The kernel builds the rig's limit records up to its own count (CROWDIK_SPEC_RIG_LIMIT_COUNT,

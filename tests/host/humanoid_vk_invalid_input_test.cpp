@@ -215,6 +215,18 @@ TEST_CASE(
   CHECK_THAT(error.message, Catch::StartsWith("batch.humanoids points into the solver's mapped "
                                               "inputs other than at their start"));
   CHECK(records.size() == 0);
+  // The 24 humanoids' spans after a MapHumanoids of 23 (the same buffers): one too many.
+  vk::MappedHumanoids fewer;
+  REQUIRE_FALSE(solver.MapHumanoids(crowd.count - 1, fewer));
+  REQUIRE(fewer.humanoids.data() == mapped.humanoids.data());
+  const HumanoidBatch more{&rig,           &t,           mapped.humanoids, mapped.locals,
+                           mapped.targets, mapped.states};
+  const Error more_error = solver.Solve(more, records);
+  CHECK(more_error.code == ErrorCode::kInvalidInput);
+  CHECK_THAT(more_error.message,
+             Catch::StartsWith("batch.humanoids starts at the solver's mapped inputs but holds "
+                               "more than the 23 humanoids MapHumanoids gave"));
+  REQUIRE_FALSE(solver.MapHumanoids(crowd.count, mapped));
   // The mapped locals with the caller's humanoids and targets: the CPU reference's results.
   Side cpu(rig, crowd.count), gpu(rig, crowd.count);
   SolveCpu(rig, t, a, cpu);

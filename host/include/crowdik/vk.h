@@ -141,7 +141,8 @@ struct HumanoidSolverDesc {
 
 // A humanoid solver's own input buffers for a number of humanoids, mapped
 // (HumanoidSolver::MapHumanoids): a frame animated straight into them is solved with nothing
-// copied in.
+// copied in. Write them front to back: on a discrete GPU they may be write-combined memory,
+// slow to read back.
 struct MappedHumanoids {
   std::span<Humanoid> humanoids;
   std::span<glm::quat> locals;        // humanoids.size() * joints
@@ -166,6 +167,15 @@ class HumanoidRecords {
   std::size_t count_ = 0, record_bytes_ = 0, joints_ = 0, chains_ = 0;
 };
 
+// How evenly the last Solve's humanoids iterated within their workgroups: a SIMD group runs
+// each chain until its slowest lane is done (llvmpipe; a GPU's warps alike). Iterations summed
+// over a humanoid's chains, each chain's counted up to 255.
+struct IterationBalance {
+  double humanoid = 0.0;   // the mean over humanoids of their iterations
+  double workgroup = 0.0;  // the mean over workgroups of, per chain, the most a member ran
+  // humanoid / workgroup: how busy the lanes were in the FABRIK loops.
+};
+
 // The humanoid kernel (shaders/humanoid_solver.comp): a dispatch or two per chunk of humanoids
 // solves a frame of the whole crowd, with the same outputs as crowdik::cpu::SolveHumanoids.
 // A solver is built for one rig: its pipelines have the rig's counts, topology and numbers as
@@ -173,8 +183,8 @@ class HumanoidRecords {
 // two pipelines side by side: 11-13 s, 2.3-3.4 s from Mesa's disk cache), so no Solve
 // pays for it. The terrain goes to the device once, at creation or with SetTerrain; any terrain
 // works with the same pipeline. Buffers grow to the largest chunk seen. Each Solve remembers every
-// humanoid's iteration count and solves the next batch of the same size in that order (so that
-// the humanoids of a SIMD group finish together): only the speed depends on it, never a
+// humanoid's iteration counts per chain and solves the next batch of the same size in that order
+// (so that the humanoids of a SIMD group finish together): only the speed depends on it, never a
 // result. Not thread-safe.
 class HumanoidSolver {
  public:
@@ -204,15 +214,17 @@ class HumanoidSolver {
   // MapHumanoids gives the input buffers for `count` humanoids of the solver's rig, at most
   // max_mapped_humanoids() (one chunk), else kInvalidInput; the spans are valid until a
   // MapHumanoids or Solve of more humanoids (which may move the buffers), or the solver's end.
+  // A Solve of a batch that is not in them copies it into them, over what they held.
   Error MapHumanoids(std::size_t count, MappedHumanoids& mapped);
   // The most humanoids one chunk holds: MapHumanoids and Solve(batch, records) take up to this.
   std::size_t max_mapped_humanoids() const;
   // Solve with the results left in the solver's memory (records). A span of the batch that is
-  // the MapHumanoids one is not copied, any other is copied in (one that points into those
-  // buffers elsewhere, or past them, is refused); the batch is at most max_mapped_humanoids()
-  // humanoids. Records (poses(h), ...) are indexed below size(), asserted.
-  // Errors as Solve's.
+  // the MapHumanoids one is not copied, any other is copied in; the batch is at most
+  // max_mapped_humanoids() humanoids. Records (poses(h), ...) are indexed below size(),
+  // asserted. Errors as Solve's; either Solve refuses a span that points into the mapped
+  // inputs other than at their start, or holds more than MapHumanoids gave.
   Error Solve(const HumanoidBatch& batch, HumanoidRecords& records);
+  const IterationBalance& last_iteration_balance() const;
   const SolveTimings& last_timings() const;
   // Wall-clock milliseconds Create took: pipeline built and compiled by a first dispatch.
   double creation_ms() const;
