@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -284,13 +285,25 @@ bool ChainRow(const Solvers& s, bool plain, std::uint32_t size, std::uint32_t jo
   desc.min_joints = desc.max_joints = joints;
   desc.degenerate = false;
   desc.features = !plain;
-  const ChainSet set = RandomChains(desc);
+  ChainSet set = RandomChains(desc);
+  // Round r is a frame of the same chains: every target 1 cm further along its own direction
+  // than in the round before (the chain solver orders each batch by the last one's iterations,
+  // so a round must not repeat the batch it last solved).
+  const std::vector<Chain> first_frame = set.chains;
+  const auto frame = [&](int r) {
+    for (std::size_t k = 0; k < set.chains.size(); ++k) {
+      const float angle = static_cast<float>(k);
+      set.chains[k].target_position_ws =
+          first_frame[k].target_position_ws +
+          0.01f * static_cast<float>(r) * glm::vec3(std::sin(angle), 0.0f, std::cos(angle));
+    }
+  };
   std::vector<JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
   std::vector<ChainStatus> cpu_statuses(size), gpu_statuses(size);
   const ChainOutput cpu_out{cpu_poses, cpu_statuses}, gpu_out{gpu_poses, gpu_statuses};
   Timing t;
   if (!Measure(
-          runs, cores, t, [](int) {},
+          runs, cores, t, frame,
           [&](unsigned threads) { cpu::Solve(set.Batch(), cpu_out, threads); },
           [&](double& dispatch_s) {
             Error e = s.chain->Solve(set.Batch(), gpu_out);
@@ -302,6 +315,7 @@ bool ChainRow(const Solvers& s, bool plain, std::uint32_t size, std::uint32_t jo
   const bool shaped_matched = CompareOutputs(set.Batch(), cpu_out, gpu_out).BitIdentical();
   std::vector<double> generic;
   for (int r = 0; r < runs; ++r) {
+    frame(runs + r);  // frames the generic kernel's solver has not solved either
     Error e;
     generic.push_back(SecondsOf([&] { e = s.generic_chain->Solve(set.Batch(), gpu_out); }));
     if (e) {
@@ -309,6 +323,7 @@ bool ChainRow(const Solvers& s, bool plain, std::uint32_t size, std::uint32_t jo
       return false;
     }
   }
+  cpu::Solve(set.Batch(), cpu_out, cores);  // the generic kernel's last frame
   row = {"chains",
          size,
          joints,

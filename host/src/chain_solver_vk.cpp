@@ -73,28 +73,40 @@ std::uint32_t IterationsPerDispatch(std::uint32_t joints) {
 constexpr std::uint32_t kShapeJointsId = 1, kShapeEffectorId = 2;
 constexpr std::uint32_t kShapeSide = CROWDIK_MAX_SHAPE_JOINTS + 1;  // of the pipeline table
 static_assert(CROWDIK_MAX_ITERATIONS == 1024,
-              "kIterationClasses counts the classes of caps up to 1024");
+              "IterationClass gives caps up to 1024 the classes 1 .. 12");
 static_assert(CROWDIK_MAX_SHAPE_JOINTS * (CROWDIK_MAX_SHAPE_JOINTS - 1) / 2 + 1 <= 255,
               "every pipeline's index fits a byte (Impl::pipeline_of_chain)");
 
 // Within a pipeline's run the chains are ordered by how they are likely to iterate, so that the
 // 8 chains of a SIMD group, which runs until its slowest chain is done, tend to finish together:
 // first the chains whose target lies beyond their reach (they stretch without iterating), then
-// by iteration cap. Only the speed depends on this order, never a result. Measured on the
-// bench's feature mix (4 joints): a group runs 11.7 iterations instead of 18.5.
-constexpr std::uint32_t kIterationClasses = 13;  // 0, and 1 + bit_width(cap) for caps 0 .. 1024
-constexpr std::size_t kOrderWindow = 256;
-std::uint32_t IterationClass(std::span<const Joint> joints, const Chain& chain) {
-  if (chain.joint_count >= 2) {  // ValidateBatch kept the chain's joints inside the batch
-    const Joint* joint = joints.data() + chain.joint_offset;
-    const std::uint32_t effector = std::min(chain.effector, chain.joint_count - 1);
-    float reach = 0.0f;
-    for (std::uint32_t k = 0; k < effector; ++k)
-      reach += glm::length(joint[k + 1].position_ws - joint[k].position_ws);
-    if (glm::length(chain.target_position_ws - joint[0].position_ws) > reach) return 0;
-  }
-  return 1 + static_cast<std::uint32_t>(std::bit_width(std::min<std::uint32_t>(
-                 chain.max_iterations, CROWDIK_MAX_ITERATIONS)));  // 1 .. 12
+// by the iterations each ran in the last Solve of a batch of the same size (a frame of the same
+// chains), or else by iteration cap. Only the speed depends on this order, never a result.
+// Measured on the bench's feature mix (100,000 chains of 4 joints, each target moved 1 cm from
+// the last frame; the chains need 6.6 iterations on average): a SIMD group runs 18.5 iterations
+// in batch order, 12.0 by cap, 7.3 by the last frame's count in windows of 1,024 (7.6 in
+// windows of 256).
+constexpr std::uint32_t kMostCounted = 63;  // iterations counted up to this in the order
+// 0 (beyond reach), and 1 + the last count (up to kMostCounted) or 1 + bit_width(cap) (caps up
+// to 1024: 1 .. 12).
+constexpr std::uint32_t kIterationClasses = kMostCounted + 2;
+constexpr std::size_t kOrderWindow = 1024;
+bool BeyondReach(std::span<const Joint> joints, const Chain& chain) {
+  if (chain.joint_count < 2)
+    return false;  // ValidateBatch kept the chain's joints inside the batch
+  const Joint* joint = joints.data() + chain.joint_offset;
+  const std::uint32_t effector = std::min(chain.effector, chain.joint_count - 1);
+  float reach = 0.0f;
+  for (std::uint32_t k = 0; k < effector; ++k)
+    reach += glm::length(joint[k + 1].position_ws - joint[k].position_ws);
+  return glm::length(chain.target_position_ws - joint[0].position_ws) > reach;
+}
+// `last`: the chain's iterations in the last frame, or a negative number where there is none.
+std::uint32_t IterationClass(std::span<const Joint> joints, const Chain& chain, int last) {
+  if (BeyondReach(joints, chain)) return 0;
+  if (last >= 0) return 1 + std::min<std::uint32_t>(static_cast<std::uint32_t>(last), kMostCounted);
+  return 1 + static_cast<std::uint32_t>(std::bit_width(
+                 std::min<std::uint32_t>(chain.max_iterations, CROWDIK_MAX_ITERATIONS)));
 }
 
 // One past the chain's last joint, without overflow.
@@ -133,6 +145,9 @@ struct ChainSolver::Impl {
   std::uint64_t most_record_bytes = 0;            // of the shapes
   // A chunk's chains: each one's pipeline and iteration class, and their indices by pipeline.
   std::vector<std::uint8_t> pipeline_of_chain, class_of_chain;
+  // Each chain's iterations (up to kMostCounted) in the last Solve, to order the next batch of
+  // the same size by them, and this Solve's, which take their place once it is done.
+  std::vector<std::uint8_t> last_iterations, next_iterations;
   std::vector<std::uint32_t> by_pipeline, order, place_of_chain;  // place_of_chain: in order
   std::vector<CopyJob> readbacks;  // a chunk's runs of adjacent generic chains' statuses and poses
   SolveTimings timings;
@@ -195,6 +210,11 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     ++timings.chunks;
     first = chunk.last;
   }
+  next_iterations.resize(batch.chains.size());
+  for (std::size_t k = 0; k < batch.chains.size(); ++k)
+    next_iterations[k] =
+        static_cast<std::uint8_t>(std::min(output.statuses[k].iterations, kMostCounted));
+  last_iterations.swap(next_iterations);
   return {};
 }
 
@@ -258,8 +278,9 @@ void ChainSolver::Impl::ClassifyChunk(const ChainBatch& batch, Chunk& chunk) {
     const Chain& chain = batch.chains[k];
     const std::uint32_t p = PipelineOf(chain);
     pipeline_of_chain[k - chunk.first] = static_cast<std::uint8_t>(p);
-    class_of_chain[k - chunk.first] =
-        static_cast<std::uint8_t>(IterationClass(batch.joints, chain));
+    class_of_chain[k - chunk.first] = static_cast<std::uint8_t>(IterationClass(
+        batch.joints, chain,
+        last_iterations.size() == batch.chains.size() ? int{last_iterations[k]} : -1));
     ++run_first[p + 1];
     chunk.most_joints[p] = std::max(chunk.most_joints[p], chain.joint_count);
     chunk.most_iterations[p] =

@@ -218,6 +218,20 @@ TEST_CASE(
   CHECK(solver->last_timings().chunks > 1);
   CHECK(solver->last_timings().dispatches > solver->last_timings().chunks * desc.shapes.size());
   RequireEquivalent(*context, set, cpu_out, gpu);
+  // The next frames of the same chains, each solved in the order of the last one's iterations:
+  // every target moved 1 cm, then every target handed to the next chain (the order gone stale).
+  for (int frame = 0; frame < 2; ++frame) {
+    const std::vector<Chain> last = set.chains;
+    for (std::size_t k = 0; k < set.chains.size(); ++k)
+      set.chains[k].target_position_ws =
+          frame == 0 ? last[k].target_position_ws + glm::vec3(0.01f, 0.0f, -0.01f)
+                     : last[(k + 1) % last.size()].target_position_ws;
+    REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu_out.View(), 0));
+    const Error next_error = solver->Solve(set.Batch(), gpu.View());
+    INFO(next_error.message);
+    REQUIRE_FALSE(next_error);
+    RequireEquivalent(*context, set, cpu_out, gpu);
+  }
   // The shaped kernels' 32-bit build (devices without shaderInt64) on the same batch: records
   // stored 4 words at a time, padded (4 and 16 joints) or not (3), the 16-joint ones resumed.
   vk::ChainSolverDesc words32 = desc;

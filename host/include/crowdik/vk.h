@@ -96,7 +96,10 @@ struct SolveTimings {
 
 // The FABRIK kernel (shaders/chain_solver.comp). Creates and compiles its pipelines once, at
 // creation (no Solve pays for a compile); buffers grow to the largest chunk seen and are reused
-// across calls. Not thread-safe; one Solve at a time.
+// across calls. Each Solve remembers every chain's iteration count and solves the next batch of
+// the same size (the next frame of the same chains) in that order, so that the chains of a SIMD
+// group finish together: only the speed depends on it, never a result. Not thread-safe; one
+// Solve at a time.
 class ChainSolver {
  public:
   static Error Create(Context& context, const ChainSolverDesc& desc,
