@@ -210,8 +210,11 @@ struct Options {
   bool plain = false;
   bool no_chains = false, no_humanoids = false;
 
-  // Runs per cell for a batch of n: 3 at most past 100k.
-  int RunsFor(std::uint32_t n) const { return n > 100000 ? std::min(runs, 3) : runs; }
+  // Runs per cell for a batch of n: 3 at most past 100k; three times as many up to 10k, whose
+  // runs last a few milliseconds each and are the ones a burst of the VM's load can take whole.
+  int RunsFor(std::uint32_t n) const {
+    return n > 100000 ? std::min(runs, 3) : n <= 10000 ? 3 * runs : runs;
+  }
 };
 
 void AddOptions(CLI::App& app, Options& o) {
@@ -232,7 +235,8 @@ void AddOptions(CLI::App& app, Options& o) {
                  "Crowd sizes with both hands reaching for a target")
       ->delimiter(',')
       ->check(CLI::Range(1u, 100000000u));
-  app.add_option("--runs", o.runs, "Runs per cell (the median is reported; 3 at most past 100k)")
+  app.add_option("--runs", o.runs,
+                 "Runs per cell (the median is reported; 3 at most past 100k, 3x up to 10k)")
       ->check(CLI::Range(1, 101));
   app.add_option("--json", o.json_path, "Where to write the results");
   app.add_option("--plot", o.plot_path, "Where to write the humanoid plot (PNG)");
@@ -263,9 +267,11 @@ Error CreateSolvers(const Options& o, const Rig& rig, const Terrain& terrain, So
 }
 
 void PrintHeader(const Solvers& s, unsigned cores, int runs) {
-  std::printf("device: %s (%s, %s); CPU: %u hardware threads; median of %d runs\n",
-              s.context->device().name.c_str(), s.context->device().type.c_str(),
-              s.context->driver().c_str(), cores, runs);
+  std::printf(
+      "device: %s (%s, %s); CPU: %u hardware threads; median of %d runs (3x up to "
+      "10,000, 3 past 100,000)\n",
+      s.context->device().name.c_str(), s.context->device().type.c_str(),
+      s.context->driver().c_str(), cores, runs);
   // Its pipeline is built for the rig at creation, the compile included: no row pays for it.
   std::printf("humanoid kernel built for the default rig in %.0f ms\n", s.humanoid->creation_ms());
   std::printf("humanoid kernel in place: up to %zu humanoids (one chunk)\n",
