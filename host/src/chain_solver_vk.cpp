@@ -146,8 +146,8 @@ struct ChainSolver::Impl {
   // A chunk's chains: each one's pipeline and iteration class, and their indices by pipeline.
   std::vector<std::uint8_t> pipeline_of_chain, class_of_chain;
   // Each chain's iterations (up to kMostCounted) in the last Solve, to order the next batch of
-  // the same size by them, and this Solve's, which take their place once it is done.
-  std::vector<std::uint8_t> last_iterations, next_iterations;
+  // the same size by them (written once every chunk is solved).
+  std::vector<std::uint8_t> last_iterations;
   std::vector<std::uint32_t> by_pipeline, order, place_of_chain;  // place_of_chain: in order
   std::vector<CopyJob> readbacks;  // a chunk's runs of adjacent generic chains' statuses and poses
   SolveTimings timings;
@@ -210,11 +210,10 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
     ++timings.chunks;
     first = chunk.last;
   }
-  next_iterations.resize(batch.chains.size());
+  last_iterations.resize(batch.chains.size());
   for (std::size_t k = 0; k < batch.chains.size(); ++k)
-    next_iterations[k] =
+    last_iterations[k] =
         static_cast<std::uint8_t>(std::min(output.statuses[k].iterations, kMostCounted));
-  last_iterations.swap(next_iterations);
   return {};
 }
 

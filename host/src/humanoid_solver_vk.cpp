@@ -41,6 +41,8 @@ constexpr const char* kBindingNames[kBindingCount] = {
 // The inputs, read by the kernel as texel buffers (kernel.h).
 constexpr std::uint32_t kTexelInputs = 1u << kHeights | 1u << kHumanoids | 1u << kLocals |
                                        1u << kTargets | 1u << kStatesIn | 1u << kOrder;
+// The buffers the host reads back: host-cached memory where there is some.
+constexpr bool ReadBack(std::uint32_t binding) { return binding == kRecords || binding == kCosts; }
 // Every binding gets a buffer, even for a rig without chains: a binding of size 0 is not allowed.
 constexpr std::uint64_t kMinBinding = 16;
 
@@ -133,11 +135,6 @@ std::vector<std::uint32_t> ArmChains(const Rig& rig) {
   return arms;
 }
 
-template <class T>
-CopyJob Upload(void* to, std::span<const T> from) {
-  return {to, from.data(), from.size_bytes()};
-}
-
 }  // namespace
 
 struct HumanoidSolver::Impl {
@@ -185,12 +182,24 @@ struct HumanoidSolver::Impl {
   Error Solve(const HumanoidBatch& batch, HumanoidRecords& records);
   Error MapHumanoids(std::size_t count, MappedHumanoids& mapped);
 
+  // The bytes one humanoid takes in a per-humanoid buffer (every binding but kHeights).
+  std::uint64_t HumanoidBytes(Binding binding) const;
+  // A batch's four inputs: their bindings, their first bytes and their names for messages.
+  struct Input {
+    Binding binding;
+    const void* data;
+    const char* name;
+  };
+  static std::array<Input, 4> Inputs(const HumanoidBatch& batch);
+
   // The stages of Solve, in order. No error when the batch is valid (and fits the output, when
   // there is one), for this solver's terrain (the same object and grid) and rig, and none of
   // its spans points into the mapped inputs other than at their start.
   Error CheckBatch(const HumanoidBatch& batch, const HumanoidOutput* output) const;
   // The most humanoids one chunk may hold; fails when not even one fits a buffer.
   Error ChunkSize(std::size_t& chunk) const;
+  // Solves the chunk batch[first, first + n): ReserveChunk, UploadChunk, DispatchChunk.
+  Error SolveChunk(const HumanoidBatch& batch, std::size_t first, std::size_t n);
   // Makes every per-humanoid buffer hold n humanoids.
   Error ReserveChunk(std::size_t n);
   // Copies the chunk batch[first, first + n) in (a span that is the mapped buffer's own: not)
@@ -208,6 +217,9 @@ struct HumanoidSolver::Impl {
   // costs buffer (next_cost), to order the next frame, and adds them to the balance (`idle`:
   // the size of the order's first part, Order).
   void RememberCosts(std::size_t first, std::size_t n, std::size_t idle);
+  // A Solve of `total` humanoids went through: its counts order the next one, and the balance
+  // becomes means.
+  void FinishSolve(std::size_t total);
 
   // What one humanoid takes: the rig's joints and chains, and the bytes of its output record
   // (CROWDIK_HUMANOID_RECORD_WORDS).
@@ -277,19 +289,15 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, const HumanoidOutp
   if (Error error = CheckBatch(batch, &output)) return error;
   const std::size_t total = batch.humanoids.size();
   if (total == 0) return {};
-  const PushConstants grid{0, 0, terrain->Grid()};
   std::size_t chunk = 0;
   if (Error e = ChunkSize(chunk)) return e;
   next_cost.resize(total * kCostBytes);
   for (std::size_t first = 0; first < total; first += chunk) {
     const std::size_t n = std::min(chunk, total - first);
-    if (Error e = ReserveChunk(n)) return e;
-    const std::uint32_t idle = UploadChunk(batch, first, n);
-    if (Error e = DispatchChunk(grid, first, static_cast<std::uint32_t>(n), idle)) return e;
+    if (Error e = SolveChunk(batch, first, n)) return e;
     ReadBackChunk(output, first, n);
   }
-  last_cost.swap(next_cost);
-  balance.Finish(total);
+  FinishSolve(total);
   return {};
 }
 
@@ -307,13 +315,9 @@ Error HumanoidSolver::Impl::Solve(const HumanoidBatch& batch, HumanoidRecords& r
             "a batch solved in place holds at most " + std::to_string(chunk) +
                 " humanoids (one chunk, max_mapped_humanoids()); this one has " +
                 std::to_string(n) + ": solve it into a HumanoidOutput"};
-  if (Error e = ReserveChunk(n)) return e;
   next_cost.resize(n * kCostBytes);
-  const std::uint32_t idle = UploadChunk(batch, 0, n);
-  if (Error e = DispatchChunk({0, 0, terrain->Grid()}, 0, static_cast<std::uint32_t>(n), idle))
-    return e;
-  last_cost.swap(next_cost);
-  balance.Finish(n);
+  if (Error e = SolveChunk(batch, 0, n)) return e;
+  FinishSolve(n);
   records.records_ = static_cast<const unsigned char*>(kernel.Mapped(kRecords));
   records.count_ = n;
   records.record_bytes_ = sizes.record_bytes;
@@ -368,16 +372,8 @@ Error HumanoidSolver::Impl::CheckBatch(const HumanoidBatch& batch,
             "specialised for one rig (create one per rig)"};
   // A span that is a mapped buffer's own is not copied, and holds at most what MapHumanoids
   // handed out; one elsewhere in it would be copied onto itself, in pieces on several threads.
-  for (const auto& [binding, data, bytes, unit, name] :
-       {std::tuple{kHumanoids, static_cast<const void*>(batch.humanoids.data()),
-                   batch.humanoids.size_bytes(), sizeof(Humanoid), "batch.humanoids"},
-        std::tuple{kLocals, static_cast<const void*>(batch.locals.data()),
-                   batch.locals.size_bytes(), sizes.joints * sizeof(glm::quat), "batch.locals"},
-        std::tuple{kTargets, static_cast<const void*>(batch.targets.data()),
-                   batch.targets.size_bytes(), sizes.chains * sizeof(HumanoidTarget),
-                   "batch.targets"},
-        std::tuple{kStatesIn, static_cast<const void*>(batch.states.data()),
-                   batch.states.size_bytes(), sizeof(GroundState), "batch.states"}}) {
+  for (const auto& [binding, data, name] : Inputs(batch)) {
+    const std::uint64_t unit = HumanoidBytes(binding), bytes = batch.humanoids.size() * unit;
     const bool at_start = data == kernel.Mapped(binding);
     if (at_start ? bytes > mapped_count * unit : Overlaps(kernel, binding, data, bytes))
       return {ErrorCode::kInvalidInput,
@@ -393,9 +389,9 @@ Error HumanoidSolver::Impl::CheckBatch(const HumanoidBatch& batch,
 
 // Chunks: as many humanoids as the largest per-humanoid buffer (the records) and a dispatch allow.
 Error HumanoidSolver::Impl::ChunkSize(std::size_t& chunk) const {
-  const std::uint64_t per_humanoid =
-      std::max({sizes.record_bytes, sizes.joints * sizeof(glm::quat),
-                sizes.chains * sizeof(HumanoidTarget), sizeof(Humanoid)});
+  std::uint64_t per_humanoid = 0;
+  for (std::uint32_t binding = kHumanoids; binding < kBindingCount; ++binding)
+    per_humanoid = std::max(per_humanoid, HumanoidBytes(static_cast<Binding>(binding)));
   chunk = static_cast<std::size_t>(
       std::min<std::uint64_t>(kernel.max_buffer_bytes > kTexelPadding
                                   ? (kernel.max_buffer_bytes - kTexelPadding) / per_humanoid
@@ -409,32 +405,64 @@ Error HumanoidSolver::Impl::ChunkSize(std::size_t& chunk) const {
   return {};
 }
 
+std::uint64_t HumanoidSolver::Impl::HumanoidBytes(Binding binding) const {
+  switch (binding) {
+    case kHumanoids:
+      return sizeof(Humanoid);
+    case kLocals:
+      return sizes.joints * sizeof(glm::quat);
+    case kTargets:
+      return sizes.chains * sizeof(HumanoidTarget);
+    case kStatesIn:
+      return sizeof(GroundState);
+    case kRecords:
+      return sizes.record_bytes;
+    case kOrder:
+      return sizeof(std::uint32_t);
+    case kCosts:
+      return kCostBytes;
+    default:
+      return 0;  // kHeights: the terrain's, not a humanoid's
+  }
+}
+
+std::array<HumanoidSolver::Impl::Input, 4> HumanoidSolver::Impl::Inputs(
+    const HumanoidBatch& batch) {
+  return {{{kHumanoids, batch.humanoids.data(), "batch.humanoids"},
+           {kLocals, batch.locals.data(), "batch.locals"},
+           {kTargets, batch.targets.data(), "batch.targets"},
+           {kStatesIn, batch.states.data(), "batch.states"}}};
+}
+
+Error HumanoidSolver::Impl::SolveChunk(const HumanoidBatch& batch, std::size_t first,
+                                       std::size_t n) {
+  if (Error e = ReserveChunk(n)) return e;
+  const std::uint32_t idle = UploadChunk(batch, first, n);
+  return DispatchChunk({0, 0, terrain->Grid()}, first, static_cast<std::uint32_t>(n), idle);
+}
+
 Error HumanoidSolver::Impl::ReserveChunk(std::size_t n) {
-  for (const auto& [binding, bytes, readback] :
-       {std::tuple{kHumanoids, n * sizeof(Humanoid), false},
-        std::tuple{kLocals, n * sizes.joints * sizeof(glm::quat), false},
-        std::tuple{kTargets, n * sizes.chains * sizeof(HumanoidTarget), false},
-        std::tuple{kStatesIn, n * sizeof(GroundState), false},
-        std::tuple{kRecords, n * sizes.record_bytes, true},
-        std::tuple{kOrder, n * sizeof(std::uint32_t), false},
-        std::tuple{kCosts, n * kCostBytes, true}})
-    if (Error e = kernel.Reserve(binding, std::max<std::uint64_t>(bytes, kMinBinding), readback))
+  for (std::uint32_t binding = kHumanoids; binding < kBindingCount; ++binding)
+    if (Error e = kernel.Reserve(
+            binding,
+            std::max<std::uint64_t>(n * HumanoidBytes(static_cast<Binding>(binding)), kMinBinding),
+            ReadBack(binding)))
       return e;
   return {};
 }
 
 std::uint32_t HumanoidSolver::Impl::UploadChunk(const HumanoidBatch& batch, std::size_t first,
                                                 std::size_t n) {
-  const std::size_t joints = sizes.joints, chains = sizes.chains;
   const auto start = std::chrono::steady_clock::now();
-  std::vector<CopyJob> uploads;
-  for (const CopyJob& job :
-       {Upload(kernel.Mapped(kHumanoids), batch.humanoids.subspan(first, n)),
-        Upload(kernel.Mapped(kLocals), batch.locals.subspan(first * joints, n * joints)),
-        Upload(kernel.Mapped(kTargets), batch.targets.subspan(first * chains, n * chains)),
-        Upload(kernel.Mapped(kStatesIn), batch.states.subspan(first, n))})
-    if (job.to != job.from) uploads.push_back(job);  // written in place (MapHumanoids)
-  CopyOnAllCores(uploads);
+  std::array<CopyJob, 4> uploads;
+  std::size_t copies = 0;
+  for (const auto& [binding, data, name] : Inputs(batch))
+    if (data != kernel.Mapped(binding)) {  // not written in place (MapHumanoids)
+      const std::uint64_t unit = HumanoidBytes(binding);
+      uploads[copies++] = {kernel.Mapped(binding), static_cast<const char*>(data) + first * unit,
+                           n * unit};
+    }
+  CopyOnAllCores(std::span(uploads.data(), copies));
   const std::uint32_t idle = Order(batch, first, n);
   if (poison_outputs) {  // a result the kernel did not write shows as NaN, never as stale data
     std::memset(kernel.Mapped(kRecords), 0xff, n * sizes.record_bytes);
@@ -498,6 +526,11 @@ void HumanoidSolver::Impl::RememberCosts(std::size_t first, std::size_t n, std::
   timings.readback_ms += Milliseconds(start);
 }
 
+void HumanoidSolver::Impl::FinishSolve(std::size_t total) {
+  last_cost.swap(next_cost);
+  balance.Finish(total);
+}
+
 std::span<const JointPose> HumanoidRecords::poses(std::size_t h) const {
   assert(h < count_);
   return {reinterpret_cast<const JointPose*>(records_ + h * record_bytes_), joints_};
@@ -544,7 +577,7 @@ Error HumanoidSolver::Create(Context& context, const Rig& rig, const Terrain& te
   // The driver compiles a pipeline at its first dispatch (lavapipe: seconds for an unrolled
   // rig): run each here, for no humanoid, so that no Solve pays for it.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
-    error = impl->kernel.Reserve(binding, kMinBinding, binding == kRecords);
+    error = impl->kernel.Reserve(binding, kMinBinding, ReadBack(binding));
   const PushConstants none{};
   const Kernel::Dispatch warm_up[] = {{kFullPipeline, 1, &none}, {kIdleArmsPipeline, 1, &none}};
   if (!error) error = impl->kernel.Run(std::span(warm_up, pipeline_count));
