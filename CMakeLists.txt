@@ -37,13 +37,18 @@ target_compile_options(crowdik_fp INTERFACE -ffp-contract=off)
 if(CROWDIK_BUILD_TESTS)
   enable_testing()
 endif()
+# The rooms, each above the ones it links (docs/ARCHITECTURE.md): the model, the two solvers,
+# the solvers' inputs, files in and out; then the programs.
+add_subdirectory(core)
 add_subdirectory(cpu_reference)
 add_subdirectory(shaders)
 add_subdirectory(host)
-add_subdirectory(tools/motion)
-add_subdirectory(tools/export)
-add_subdirectory(tools/import)
-if(CROWDIK_BUILD_TESTS OR CROWDIK_BUILD_BENCH OR CROWDIK_BUILD_TOOLS OR CROWDIK_FUZZ)
+add_subdirectory(motion)
+add_subdirectory(io)
+if(CROWDIK_BUILD_BENCH OR CROWDIK_BUILD_TOOLS)
+  add_subdirectory(draw)
+endif()
+if(CROWDIK_BUILD_TESTS OR CROWDIK_BUILD_BENCH OR CROWDIK_FUZZ)
   add_subdirectory(tests/support)
 endif()
 if(CROWDIK_BUILD_TOOLS)
@@ -59,13 +64,13 @@ if(CROWDIK_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk, crowdik::motion,
-# crowdik::export and crowdik::import.
+# find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk, crowdik::motion and
+# crowdik::io.
 include(CMakePackageConfigHelpers)
-install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion crowdik_export crowdik_import
+install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion crowdik_io
         EXPORT crowdikTargets)
-install(DIRECTORY cpu_reference/core/include/ cpu_reference/include/ host/include/ tools/motion/include/
-        tools/export/include/ tools/import/include/ TYPE INCLUDE)
+install(DIRECTORY core/include/ cpu_reference/include/ host/include/ motion/include/ io/include/
+        TYPE INCLUDE)
 install(EXPORT crowdikTargets NAMESPACE crowdik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake [=[
 include(CMakeFindDependencyMacro)

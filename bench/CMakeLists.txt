@@ -1,11 +1,8 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # font_caches.h
 add_executable(crowdik_bench crowdik_bench.cpp plot.cpp)
-target_link_libraries(crowdik_bench PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik_test_support CLI11::CLI11 nlohmann_json::nlohmann_json
-  PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
+target_link_libraries(crowdik_bench PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::io crowdik_draw
+  crowdik_test_support CLI11::CLI11 nlohmann_json::nlohmann_json crowdik_warnings)
 if(CROWDIK_BUILD_TESTS)
   # Proves the benchmark runs and its kernel output matches; asserts nothing about time.
   add_test(NAME bench_smoke COMMAND crowdik_bench --sizes 1000 --joints 4 --humanoids 200 --reaching 200 --runs 1

@@ -9,8 +9,8 @@
 #include <crowdik/scenarios.h>
 #include <crowdik/vk.h>
 
-#include "../tools/font_caches.h"
-#include "../tools/write_whole.h"
+#include <crowdik/write_file.h>
+#include "font_caches.h"
 #include "plot.h"
 
 #include <CLI/CLI.hpp>
@@ -88,11 +88,12 @@ bool Measure(int runs, unsigned cores, Timing& t, const Prepare& prepare, const 
              const Gpu& gpu, const InPlace& in_place) {
   for (int r = 0; r < runs; ++r) {
     prepare(r);
-    t.cpu_1.push_back(SecondsOf([&] { cpu(1u); }));
-    t.cpu_all.push_back(SecondsOf([&] { cpu(cores); }));
-    Error error;
+    Error error, cpu_error;
+    t.cpu_1.push_back(SecondsOf([&] { error = cpu(1u); }));
+    t.cpu_all.push_back(SecondsOf([&] { cpu_error = cpu(cores); }));
+    if (!error) error = cpu_error;
     double dispatch_s = 0.0, in_place_s = 0.0;
-    t.end_to_end.push_back(SecondsOf([&] { error = gpu(dispatch_s); }));
+    if (!error) t.end_to_end.push_back(SecondsOf([&] { error = gpu(dispatch_s); }));
     if (!error && in_place(in_place_s, error)) t.in_place.push_back(in_place_s);
     if (error) {
       std::fprintf(stderr, "crowdik_bench: %s\n", error.message.c_str());
@@ -165,7 +166,7 @@ bool HumanoidRow(vk::HumanoidSolver& solver, vk::HumanoidSolver& in_place, const
   Timing t;
   if (!Measure(
           runs, cores, t, frame,
-          [&](unsigned threads) { cpu::SolveHumanoids(batch, cpu_out, threads); },
+          [&](unsigned threads) { return cpu::SolveHumanoids(batch, cpu_out, threads); },
           [&](double& dispatch_s) {
             Error e = solver.Solve(batch, gpu_out);
             dispatch_s = solver.last_timings().dispatch_ms * 1e-3;
@@ -310,7 +311,7 @@ bool ChainRow(const Solvers& s, bool plain, std::uint32_t size, std::uint32_t jo
   Timing t;
   if (!Measure(
           runs, cores, t, frame,
-          [&](unsigned threads) { cpu::Solve(set.Batch(), cpu_out, threads); },
+          [&](unsigned threads) { return cpu::Solve(set.Batch(), cpu_out, threads); },
           [&](double& dispatch_s) {
             Error e = s.chain->Solve(set.Batch(), gpu_out);
             dispatch_s = s.chain->last_timings().dispatch_ms * 1e-3;
@@ -329,7 +330,10 @@ bool ChainRow(const Solvers& s, bool plain, std::uint32_t size, std::uint32_t jo
       return false;
     }
   }
-  cpu::Solve(set.Batch(), cpu_out, cores);  // the generic kernel's last frame
+  if (Error e = cpu::Solve(set.Batch(), cpu_out, cores)) {  // the generic kernel's last frame
+    std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
+    return false;
+  }
   row = {"chains",
          size,
          joints,
@@ -427,14 +431,8 @@ nlohmann::json ResultsJson(const Solvers& s, unsigned cores, int runs,
 
 // Writes the results as JSON to `path`. Returns false (with the message printed) when it cannot.
 bool WriteJson(const std::string& path, const nlohmann::json& out) {
-  const std::string written = WriteWhole(path, [&](const std::string& to) {
-    std::ofstream file(to);
-    file << out.dump(2) << '\n';
-    file.close();
-    return file ? std::string() : "cannot write " + to;
-  });
-  if (!written.empty()) {
-    std::fprintf(stderr, "crowdik_bench: %s\n", written.c_str());
+  if (const Error written = WriteBytes(path, out.dump(2) + "\n")) {
+    std::fprintf(stderr, "crowdik_bench: %s\n", written.message.c_str());
     return false;
   }
   std::printf("\nwrote %s\n", path.c_str());
@@ -461,10 +459,9 @@ bool WritePlot(const std::string& path, const std::string& device_name, unsigned
   }
   if (series[0].points.empty()) return true;
   const std::string title = "Humanoids per second, full solve: " + device_name;
-  if (std::string e = bench::WriteLogLogPlot(path, title, "humanoids in the frame",
-                                             "humanoids per second", series);
-      !e.empty()) {
-    std::fprintf(stderr, "crowdik_bench: %s\n", e.c_str());
+  if (const Error e = bench::WriteLogLogPlot(path, title, "humanoids in the frame",
+                                             "humanoids per second", series)) {
+    std::fprintf(stderr, "crowdik_bench: %s\n", e.message.c_str());
     return false;
   }
   std::printf("wrote %s\n", path.c_str());

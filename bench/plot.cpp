@@ -1,10 +1,11 @@
 #include "plot.h"
 
-#include "../tools/write_whole.h"
+#include <crowdik/write_file.h>
 
 #include <cairo.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 
@@ -114,9 +115,8 @@ void DrawSeries(cairo_t* cr, const Axes& a, const Series& s, std::size_t k) {
 
 }  // namespace
 
-std::string WriteLogLogPlot(const std::string& path, const std::string& title,
-                            const std::string& x_label, const std::string& y_label,
-                            const std::vector<Series>& series) {
+Error WriteLogLogPlot(const std::string& path, const std::string& title, const std::string& x_label,
+                      const std::string& y_label, const std::vector<Series>& series) {
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, kWidth, kHeight);
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 1, 1, 1);
@@ -131,11 +131,12 @@ std::string WriteLogLogPlot(const std::string& path, const std::string& title,
   for (std::size_t k = 0; k < series.size(); ++k) DrawSeries(cr, axes, series[k], k);
   cairo_destroy(cr);
 
-  const std::string written = WriteWhole(path, [&](const std::string& to) {
+  Error written = WriteWhole(path, [&](const std::string& to) -> Error {
+    errno = 0;
     const cairo_status_t status = cairo_surface_write_to_png(surface, to.c_str());
-    return status == CAIRO_STATUS_SUCCESS
-               ? std::string()
-               : "cannot write " + to + ": " + cairo_status_to_string(status);
+    if (status == CAIRO_STATUS_SUCCESS) return {};
+    if (errno != 0) return IoError("write", to);
+    return {ErrorCode::kIo, "cannot write " + to + ": " + cairo_status_to_string(status)};
   });
   cairo_surface_destroy(surface);
   return written;

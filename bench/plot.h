@@ -2,6 +2,8 @@
 // batch size.
 #pragma once
 
+#include <crowdik/error.h>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,10 +15,9 @@ struct Series {
   std::vector<std::pair<double, double>> points;  // (x, y), both > 0, in x order
 };
 
-// Writes the plot to `path` (through a temporary file, renamed when complete). Empty when
-// written, else what went wrong.
-std::string WriteLogLogPlot(const std::string& path, const std::string& title,
-                            const std::string& x_label, const std::string& y_label,
-                            const std::vector<Series>& series);
+// Writes the plot to `path` whole (crowdik/write_file.h); kIo naming the file and the reason
+// when it cannot.
+Error WriteLogLogPlot(const std::string& path, const std::string& title, const std::string& x_label,
+                      const std::string& y_label, const std::vector<Series>& series);
 
 }  // namespace crowdik::bench

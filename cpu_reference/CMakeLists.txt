@@ -1,5 +1,3 @@
-add_subdirectory(core)
-
 # crowdik::cpu, the CPU reference solvers and nothing else: cpu::Solve (chains) and
 # cpu::SolveHumanoids, on the model of crowdik::core.
 add_library(crowdik_cpu src/chain_solver.cpp src/humanoid_solver.cpp)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # crowdik's one entry point on a fresh Debian 12 machine:
 #   scripts/dev.sh run    install what is missing, build, run the main job: the shipped scene
-#                         (crowdik run tools/scenes/hills.json: 1,000 walkers over a PNG
+#                         (crowdik run scenes/hills.json: 1,000 walkers over a PNG
 #                         heightfield, crowd.glb with its viewer page, walker.bvh, stats.json
 #                         in crowdik_out/)
 #   scripts/dev.sh test   install what is missing, build, run the whole test suite (ctest); then
@@ -134,7 +134,7 @@ case "${1:-}" in
   run)
     install_missing && install_npm && build
     shift
-    build/tools/crowdik run tools/scenes/hills.json "$@"
+    build/tools/crowdik run scenes/hills.json "$@"
     ;;
   test)
     install_missing && install_npm && build

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the heightfields the repository holds: the shipped scene's ground
-(tools/scenes/hills.png), the corpus's heightfield files (tests/corpus/data/heightfield_*.png,
+(scenes/hills.png), the corpus's heightfield files (tests/corpus/data/heightfield_*.png,
 good and bad, and heightfield_mesh.gltf, a ground of glTF meshes) and the heightfield fuzz
 target's seeds (tests/fuzz/corpus/heightfield). Run from the repository root; the files are
 committed, so this only runs when they change. Python's zlib, struct, base64 and json are all
@@ -43,7 +43,7 @@ def write(path, data):
         f.write(data)
 
 
-write("tools/scenes/hills.png", gray16(401, 161, hills))
+write("scenes/hills.png", gray16(401, 161, hills))
 data = "tests/corpus/data/"
 # Good: 3 x 2 samples, 0, 1/3, 2/3 of white on the first row, white, black, half on the second.
 write(data + "heightfield_3x2.png", gray16(3, 2, lambda x, z: [[0, 21845, 43690], [65535, 0, 32768]][z][x]))

@@ -4,7 +4,7 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 set(CROWDIK_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/include PARENT_SCOPE)
 set(shared_sources chain_solver.glsl fabrik_math.glsl humanoid_record.glsl humanoid_rig.glsl terrain.glsl
     texel_words.glsl validate.glsl
-    ${PROJECT_SOURCE_DIR}/cpu_reference/core/include/crowdik/layout.h
+    ${PROJECT_SOURCE_DIR}/core/include/crowdik/layout.h
     ${CMAKE_CURRENT_BINARY_DIR}/include/rig_constants.glsl
     ${CMAKE_CURRENT_BINARY_DIR}/include/rig_load.glsl)
 
@@ -15,7 +15,7 @@ set(shared_sources chain_solver.glsl fabrik_math.glsl humanoid_record.glsl human
 # keeps one entry per stored array element and copies them all at every branch of the unrolled
 # kernel; 1,804 words in arrays plus every record up to the maxima made the pipeline's creation
 # spend most of its time copying those entries.
-set(layout_h ${PROJECT_SOURCE_DIR}/cpu_reference/core/include/crowdik/layout.h)
+set(layout_h ${PROJECT_SOURCE_DIR}/core/include/crowdik/layout.h)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${layout_h})
 file(STRINGS ${layout_h} spec_defines REGEX "^#define CROWDIK_(SPEC|MAX_RIG)_[A-Z_]+ [0-9]+")
 foreach(line ${spec_defines})
@@ -78,7 +78,7 @@ function(add_kernel name symbol source)
     OUTPUT ${header}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/include
     COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 --quiet ${ARGN}
-            -I${PROJECT_SOURCE_DIR}/cpu_reference/core/include -I${CMAKE_CURRENT_SOURCE_DIR}
+            -I${PROJECT_SOURCE_DIR}/core/include -I${CMAKE_CURRENT_SOURCE_DIR}
             -I${CMAKE_CURRENT_BINARY_DIR}/include
             --vn ${symbol} -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${source}
     DEPENDS ${source} ${shared_sources}

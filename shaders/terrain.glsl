@@ -1,5 +1,5 @@
 // The terrain of docs/ALGORITHM.md, "Terrain", the same operations as
-// cpu_reference/core/src/terrain.h, its twin: the grid cell under a point and the ground normal.
+// core/src/terrain.h, its twin: the grid cell under a point and the ground normal.
 // The includer declares the texel buffer height_pair_texels (each sample with its neighbour in
 // x) and `grid`, the terrain's TerrainGrid.
 

@@ -1,5 +1,9 @@
 find_package(Catch2 2 REQUIRED)
 
+# The suites' shared headers (test_support.h, the folders' *_support.h), included from tests/.
+add_library(crowdik_test_headers INTERFACE)
+target_include_directories(crowdik_test_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_library(crowdik_test_main OBJECT test_main.cpp)
 target_link_libraries(crowdik_test_main PUBLIC Catch2::Catch2)
 # The main of the executables that drive the kernels: --skip-without-vulkan makes a machine
@@ -23,8 +27,9 @@ add_executable(cpu_reference_tests
   cpu_reference/humanoid_arms_test.cpp
   cpu_reference/humanoid_bones_test.cpp
   cpu_reference/humanoid_world_to_local_test.cpp)
-target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik::cpu crowdik::motion
+target_link_libraries(cpu_reference_tests PRIVATE crowdik_test_main crowdik_test_headers crowdik::cpu crowdik::motion
   crowdik_test_support crowdik_fp crowdik_warnings)
+target_compile_definitions(cpu_reference_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/rigs")
 add_test(NAME cpu_properties COMMAND cpu_reference_tests "~[humanoid]")
 add_test(NAME humanoid_edge_cases COMMAND cpu_reference_tests "[humanoid]")
 
@@ -36,9 +41,9 @@ add_executable(host_tests
   host/humanoid_vk_invalid_input_test.cpp
   host/humanoid_vk_motion_test.cpp
   host/humanoid_vk_support.cpp)
-target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_vk_test_main crowdik::cpu crowdik::vk crowdik::motion
-  crowdik::import crowdik_test_support crowdik_fp crowdik_warnings)
-target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs"
+target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_vk_test_main crowdik_test_headers crowdik::cpu
+  crowdik::vk crowdik::motion crowdik::io crowdik_test_support crowdik_fp crowdik_warnings)
+target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/rigs"
   CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
 add_test(NAME equivalence COMMAND host_tests ${skip_without_vulkan} "[equivalence]")
 add_test(NAME vk_validation COMMAND host_tests ${skip_without_vulkan} "[validation]")
@@ -62,47 +67,45 @@ add_test(NAME skip_without_vulkan COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:h
 # The validation run must not pick up a user's layer settings file.
 set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PATH=/nonexistent")
 
-# The solved crowd out (crowdik::export): the .glb read back with tinygltf, the BVH with a
-# reader of the tests' own.
+# Files in and out (crowdik::io): the .glb read back with tinygltf, the BVH with a reader of the
+# tests' own; scene files, PNG and mesh heightfields, glTF characters and their clips (their files
+# edited as JSON in the tests), and clips played by a crowd (crowdik::motion, on those clips).
 find_package(TinyGLTF REQUIRED)
-add_executable(export_tests export/crowd_glb_test.cpp export/bvh_test.cpp)
-target_link_libraries(export_tests PRIVATE crowdik_test_main crowdik::export crowdik::cpu
-  crowdik::motion TinyGLTF::TinyGLTF crowdik_warnings)
-add_test(NAME export_gltf COMMAND export_tests "[gltf]")
-add_test(NAME export_bvh COMMAND export_tests "[bvh]")
-
-# The user's own inputs in (crowdik::import): scene files, PNG and mesh heightfields, glTF
-# characters and their clips (their files edited as JSON in the tests), and clips played by a
-# crowd (crowdik::motion, on those clips).
 find_package(nlohmann_json REQUIRED)
-add_executable(import_tests import/scene_test.cpp import/heightfield_png_test.cpp
-  import/gltf_character_test.cpp import/gltf_clip_test.cpp motion/clip_test.cpp)
-target_link_libraries(import_tests PRIVATE crowdik_test_main crowdik::import TinyGLTF::TinyGLTF
-  nlohmann_json::nlohmann_json crowdik_warnings)
-target_compile_definitions(import_tests PRIVATE
+add_executable(io_tests io/crowd_glb_test.cpp io/bvh_test.cpp io/scene_test.cpp io/heightfield_png_test.cpp
+  io/gltf_character_test.cpp io/gltf_clip_test.cpp motion/clip_test.cpp)
+target_link_libraries(io_tests PRIVATE crowdik_test_main crowdik_test_headers crowdik::io crowdik::cpu
+  crowdik::motion TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json crowdik_warnings)
+target_compile_definitions(io_tests PRIVATE
   CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/corpus/data"
-  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/tools/scenes"
+  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes"
   CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
-add_test(NAME import_scene COMMAND import_tests "[scene]")
-add_test(NAME import_heightfield COMMAND import_tests "[heightfield]")
-add_test(NAME import_character COMMAND import_tests "[character]")
-add_test(NAME import_clip COMMAND import_tests "[clip]")
+add_test(NAME export_gltf COMMAND io_tests "[gltf]")
+add_test(NAME export_bvh COMMAND io_tests "[bvh]")
+add_test(NAME import_scene COMMAND io_tests "[scene]")
+add_test(NAME import_heightfield COMMAND io_tests "[heightfield]")
+add_test(NAME import_character COMMAND io_tests "[character]")
+add_test(NAME import_clip COMMAND io_tests "[clip]")
 
 # The kernels' GLSL and the CPU reference's C++ define the same helper and stage names.
 add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/mirror_names.cmake)
+
+# Every include points down the rooms of docs/ARCHITECTURE.md, none climbs ("../"); the check
+# itself catches both (its self-test).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_self_test COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layering.py --self-test)
 
 # The C++ sources as clang-format writes them (.clang-format at the top).
 find_program(CROWDIK_CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME format COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${CROWDIK_CLANG_FORMAT}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/format.cmake)
 
-# find_package(crowdik) from an installed tree, as a user's project does.
-add_test(NAME find_package COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-         -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
-         -DTEST_SUPPORT=$<TARGET_FILE:crowdik_test_support> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
-         # The consumer is built as this tree is (its compiler and flags: a sanitizer build's
-         # libraries need the sanitizer's runtime).
-         "-DCONSUMER_CXX=${CMAKE_CXX_COMPILER}" "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+# The installed package as users see it: find_package and the README's code (package/), the
+# installed headers' contracts (header_hygiene), linking beside an engine's own Vulkan (link/).
+include(package/tests.cmake)
+include(link/tests.cmake)
+# The model's types as users write them (core/).
+include(core/tests.cmake)
 add_subdirectory(corpus)

@@ -68,16 +68,16 @@ function(mirror)
   set(failures ${failures} PARENT_SCOPE)
 endfunction()
 
-mirror(NAME helpers GLSL shaders/fabrik_math.glsl CPP cpu_reference/core/src/fabrik_math.h
+mirror(NAME helpers GLSL shaders/fabrik_math.glsl CPP core/src/fabrik_math.h
   # Conversions between GLM's quaternion and the (x, y, z, w) vec4 of both solvers, and GLSL's
   # .xyz swizzle: GLSL has the vec4 natively.
   CPP_ONLY ToGlm ToQuat Xyz)
 
-mirror(NAME validation GLSL shaders/validate.glsl CPP cpu_reference/core/src/validate.h)
+mirror(NAME validation GLSL shaders/validate.glsl CPP core/src/validate.h)
 
 mirror(NAME chain_solver
   GLSL shaders/chain_solver.glsl shaders/chain_solver.comp
-  CPP cpu_reference/src/chain_solver.cpp cpu_reference/core/src/chain.cpp
+  CPP cpu_reference/src/chain_solver.cpp core/src/chain.cpp
   GLSL_ONLY
     # Records read from buffers and texels as words, outputs stored as 8-word blocks: the CPU
     # reads and writes the C++ structs.
@@ -91,7 +91,7 @@ mirror(NAME chain_solver
     # on the host, so that no solver evaluates a trigonometric function).
     Solve SolveChains ValidateBatch BatchProblem HingeLimit ConeLimit TwistLimit)
 
-mirror(NAME terrain GLSL shaders/terrain.glsl CPP cpu_reference/core/src/terrain.h cpu_reference/core/src/terrain.cpp
+mirror(NAME terrain GLSL shaders/terrain.glsl CPP core/src/terrain.h core/src/terrain.cpp
   # The API: the terrain's checks, the height and normal for callers; CellHeight and CellNormal
   # are the kernel's Height (humanoid_solver.comp) and TerrainNormal bodies, shared by the
   # CPU's solver and API.
@@ -99,8 +99,8 @@ mirror(NAME terrain GLSL shaders/terrain.glsl CPP cpu_reference/core/src/terrain
 
 mirror(NAME humanoid_solver
   GLSL shaders/humanoid_solver.comp shaders/humanoid_rig.glsl shaders/humanoid_record.glsl
-  CPP cpu_reference/src/humanoid_solver.cpp cpu_reference/core/src/animated_pose.h
-      cpu_reference/core/src/humanoid.cpp
+  CPP cpu_reference/src/humanoid_solver.cpp core/src/animated_pose.h
+      core/src/humanoid.cpp
   GLSL_ONLY
     # Records read from buffers and texels as words, the rig from specialisation constants, the
     # record stored as 8-word blocks: the CPU reads and writes the C++ structs.

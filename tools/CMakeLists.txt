@@ -1,10 +1,7 @@
 find_package(CLI11 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # font_caches.h
 add_subdirectory(viewer)
 find_package(nlohmann_json REQUIRED)  # the run's stats
-add_executable(crowdik crowdik.cpp chains.cpp picture.cpp crowd.cpp run.cpp progress.cpp crowd_pictures.cpp
+add_executable(crowdik crowdik.cpp chains.cpp random_chains.cpp picture.cpp crowd.cpp run.cpp progress.cpp crowd_pictures.cpp
                figure_walk.cpp figure_foot.cpp figure_folded_leg.cpp viewer_page.cpp)
 target_compile_definitions(crowdik PRIVATE CROWDIK_VERSION="${PROJECT_VERSION}")
 if(CROWDIK_VIEWER_DIR)
@@ -13,7 +10,9 @@ if(CROWDIK_VIEWER_DIR)
   set_source_files_properties(viewer_page.cpp PROPERTIES
     OBJECT_DEPENDS "${CROWDIK_VIEWER_DIR}/viewer.js;${CROWDIK_VIEWER_DIR}/index.html")
 endif()
-target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::export crowdik::import crowdik_test_support nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::CAIRO PkgConfig::FONTCONFIG crowdik_warnings)
+# crowdik_core_internal: the seeded generator of `crowdik chains` (rng.h).
+target_link_libraries(crowdik PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::io crowdik_draw
+  crowdik_core_internal nlohmann_json::nlohmann_json CLI11::CLI11 crowdik_warnings)
 install(TARGETS crowdik)
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME cli_chains COMMAND crowdik chains --count 5000)
@@ -42,7 +41,7 @@ endif()
 # program writes them unchanged). Never installed.
 find_package(TinyGLTF REQUIRED)
 add_executable(crowdik_make_characters characters/make_characters.cpp)
-target_link_libraries(crowdik_make_characters PRIVATE crowdik_import crowdik_cpu crowdik_motion
+target_link_libraries(crowdik_make_characters PRIVATE crowdik_io crowdik_cpu crowdik_motion
   TinyGLTF::TinyGLTF glm::glm crowdik_fp crowdik_warnings)
 target_compile_definitions(crowdik_make_characters PRIVATE
   CROWDIK_ROLES_DIR="${PROJECT_SOURCE_DIR}/tools/characters")

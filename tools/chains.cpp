@@ -1,10 +1,11 @@
-// `crowdik chains`: a seeded batch of random chains (crowdik/scenarios.h) solved by the CPU
+// `crowdik chains`: a seeded batch of random chains (random_chains.h) solved by the CPU
 // reference and by the Vulkan kernel, timed, and compared element by element.
 #include "chains.h"
 
+#include "random_chains.h"
+
 #include <crowdik/chain_solver.h>
 #include <crowdik/compare.h>
-#include <crowdik/scenarios.h>
 
 #include <chrono>
 #include <cstdio>
@@ -33,12 +34,7 @@ int RunChains(const ChainsOptions& o) {
   std::unique_ptr<vk::ChainSolver> solver;
   if (!error) error = vk::ChainSolver::Create(*context, {}, solver);
   if (error) return Fail(error);
-  RandomChainsDesc desc;
-  desc.count = o.count;
-  desc.seed = o.seed;
-  desc.max_joints = o.max_joints;
-  desc.wide = o.wide;
-  const ChainSet set = RandomChains(desc);
+  const RandomChainSet set = MakeRandomChains(o.count, o.seed, o.max_joints);
   std::vector<JointPose> cpu_poses(set.joints.size()), gpu_poses(set.joints.size());
   std::vector<ChainStatus> cpu_statuses(set.chains.size()), gpu_statuses(set.chains.size());
   const ChainOutput cpu_out{cpu_poses, cpu_statuses}, gpu_out{gpu_poses, gpu_statuses};
@@ -55,9 +51,8 @@ int RunChains(const ChainsOptions& o) {
   const unsigned threads = o.threads == 0 ? std::thread::hardware_concurrency() : o.threads;
   std::printf("device: %s (%s, %s)\n", context->device().name.c_str(),
               context->device().type.c_str(), context->driver().c_str());
-  std::printf("chains: %u (seed %llu, 2-%u joints, %zu joints in all%s)\n", o.count,
-              static_cast<unsigned long long>(o.seed), o.max_joints, set.joints.size(),
-              o.wide ? ", wide distributions" : "");
+  std::printf("chains: %u (seed %llu, 2-%u joints, %zu joints in all)\n", o.count,
+              static_cast<unsigned long long>(o.seed), o.max_joints, set.joints.size());
   std::printf(
       "matched: %zu of %zu chains bit for bit (largest difference: position %.3g m, "
       "rotation %.3g)\n",

@@ -14,7 +14,6 @@ struct ChainsOptions {
   std::uint64_t seed = 1;
   std::uint32_t max_joints = CROWDIK_MAX_JOINTS;  // the longest chain (the shortest has 2)
   unsigned threads = 0;                           // of the CPU reference; 0: all hardware threads
-  bool wide = false;                              // draw from RandomChainsDesc's wide distributions
   vk::ContextDesc device;
 };
 

@@ -16,12 +16,11 @@ struct PictureReport {
   std::size_t mismatches = 0;       // of them, those where any output bit differs
 };
 
-// Solves the picture scenes with `solver` and with the CPU reference: a humanoid walking the
-// course's stairs, one walking its slopes, and one standing with a foot on a box too high for
-// a straight leg. Writes crowd_stairs.png, crowd_slope.png, foot_step_edge.png and
-// folded_leg.png into `out_dir` (created when missing). Returns an error message (a solver
-// error, a file that cannot be written), empty on success.
-std::string WriteCrowdPictures(vk::HumanoidSolver& solver, const std::string& out_dir,
-                               PictureReport& report);
+// Solves the picture scenes on a humanoid solver of their own (the default rig, on `context`)
+// and with the CPU reference: a humanoid walking the course's stairs, one walking its slopes,
+// and one standing with a foot on a box too high for a straight leg. Writes crowd_stairs.png,
+// crowd_slope.png, foot_step_edge.png and folded_leg.png into `out_dir` (created when
+// missing). Returns a solver's error or kIo naming a file that cannot be written.
+Error WriteCrowdPictures(vk::Context& context, const std::string& out_dir, PictureReport& report);
 
 }  // namespace crowdik

@@ -61,8 +61,9 @@ int ListDevices() {
 }
 
 int RunPicture(const std::string& path) {
-  if (WritePicture(path)) return 0;
-  std::fprintf(stderr, "crowdik: cannot write %s\n", path.c_str());
+  const Error error = WritePicture(path);
+  if (!error) return 0;
+  std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
   return 1;
 }
 
@@ -82,10 +83,6 @@ CLI::App* AddChainsCommand(CLI::App& app, ChainsOptions& chains) {
       ->check(kNotNegative);
   command->add_flag("--validation", chains.device.validation,
                     "Enable the Khronos validation layer");
-  command->add_flag(
-      "--wide", chains.wide,
-      "Draw from wide distributions: bones 1e-3 to 1e2 m, roots to 1e9 m, "
-      "iteration caps to the maximum, locked hinges, rotations at the unit tolerance");
   return command;
 }
 

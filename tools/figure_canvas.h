@@ -3,7 +3,7 @@
 // SVG, lines, dots, arrows and labels.
 #pragma once
 
-#include "write_whole.h"
+#include <crowdik/write_file.h>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -12,6 +12,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -124,25 +125,21 @@ class Canvas {
   Canvas& operator=(const Canvas&) = delete;
 
   cairo_t* cr() const { return cr_; }
-  // Empty on success, else why the file could not be written. An SVG canvas is finished by it:
-  // save it once.
-  std::string Save(const std::string& path) {
+  // Writes the picture to `path` (kIo naming it and the reason on failure). An SVG canvas is
+  // finished by it: save it once.
+  Error Save(const std::string& path) {
     if (format_ == CanvasFormat::kSvg) cairo_surface_finish(surface_);
     cairo_surface_flush(surface_);
     const cairo_status_t drawn = cairo_surface_status(surface_);
     if (drawn != CAIRO_STATUS_SUCCESS)
-      return "cannot draw " + path + ": " + cairo_status_to_string(drawn);
-    return WriteWhole(path, [&](const std::string& to) {
-      if (format_ == CanvasFormat::kSvg) {
-        std::FILE* f = std::fopen(to.c_str(), "wb");
-        if (f == nullptr) return "cannot open " + to;
-        const bool written = std::fwrite(svg_.data(), 1, svg_.size(), f) == svg_.size();
-        return std::fclose(f) == 0 && written ? std::string() : "cannot write " + to;
-      }
+      return {ErrorCode::kIo, "cannot draw " + path + ": " + cairo_status_to_string(drawn)};
+    if (format_ == CanvasFormat::kSvg) return WriteBytes(path, svg_);
+    return WriteWhole(path, [&](const std::string& to) -> Error {
+      errno = 0;
       const cairo_status_t status = cairo_surface_write_to_png(surface_, to.c_str());
-      return status == CAIRO_STATUS_SUCCESS
-                 ? std::string()
-                 : "cannot write " + path + ": " + cairo_status_to_string(status);
+      if (status == CAIRO_STATUS_SUCCESS) return {};
+      if (errno != 0) return IoError("write", to);
+      return {ErrorCode::kIo, "cannot write " + to + ": " + cairo_status_to_string(status)};
     });
   }
 

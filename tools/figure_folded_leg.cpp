@@ -32,21 +32,22 @@ struct Standing {
 
 // Standing: the walk at the left leg's mid-stance (its cycle 0.25), the right foot set down
 // beside it instead of swinging. Returns an error message, empty on success.
-std::string Stand(Scene& scene, Standing& standing) {
+Error Stand(Scene& scene, Standing& standing) {
   const Rig& rig = scene.rig;
   Walker w = Stroller(1.0f, 0.0f);
   w.phase = 0.25f;
   Frame& frame = standing.frame;
   AnimateCrowd(rig, scene.terrain, {w}, 0.0f, 0.0f, frame.humanoids, frame.locals, frame.targets);
   const int left = rig.ChainIndex("leg_l"), right = rig.ChainIndex("leg_r");
-  if (left < 0 || right < 0) return "the default rig has no leg_l and leg_r chains";
+  if (left < 0 || right < 0)
+    return {ErrorCode::kInvalidInput, "the default rig has no leg_l and leg_r chains"};
   standing.left = static_cast<std::size_t>(left);
   standing.right = static_cast<std::size_t>(right);
   HumanoidTarget& right_target = frame.targets[standing.right];
   right_target.position_ws = frame.targets[standing.left].position_ws;
   right_target.position_ws.z = -right_target.position_ws.z;
   frame.states.assign(1, GroundState{});
-  if (std::string e = scene.Solve(frame); !e.empty()) return e;
+  if (Error e = scene.Solve(frame)) return e;
   standing.animated.resize(rig.joints.size());
   ForwardKinematics(rig, frame.humanoids[0], std::span(frame.locals).first(rig.joints.size()),
                     standing.animated);
@@ -91,11 +92,10 @@ void DrawFoldedPanel(cairo_t* cr, const Scene& scene, const Standing& standing,
   Label(cr, {knee.x + 12.0, knee.y + 4.0}, "left knee", 13.0, kBody);
 }
 
-std::string FoldedLegPicture(const std::string& path, vk::HumanoidSolver& solver,
-                             PictureReport& report) {
+Error FoldedLegPicture(const std::string& path, vk::HumanoidSolver& solver, PictureReport& report) {
   Scene scene(BoxTerrain(), solver, report);
   Standing standing;
-  if (std::string e = Stand(scene, standing); !e.empty()) return e;
+  if (Error e = Stand(scene, standing)) return e;
   const int width = 1400, height = 900;
   Canvas canvas(width, height);
   cairo_t* cr = canvas.cr();

@@ -156,11 +156,10 @@ void LabelFoot(cairo_t* cr, const View& v, const FootOnEdge& foot, const RigInfo
   label(foot.target, -12.0, 22.0, "animation's ankle target", kTarget);
 }
 
-std::string FootPicture(const std::string& path, const Scene& scene,
-                        const std::vector<Frame>& frames) {
+Error FootPicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames) {
   std::uint32_t f = 0, leg = 0;
   if (!FindFootOnEdge(scene, frames, f, leg))
-    return "no frame of the stairs walk has a foot on a step edge";
+    return {ErrorCode::kInvalidInput, "no frame of the stairs walk has a foot on a step edge"};
   const FootOnEdge foot = FootOf(scene, frames[f], leg);
   const int width = 900, height = 1000;
   const View v = FootView(foot, width, height);

@@ -50,7 +50,7 @@ struct Scene {
 
   // Solves the frame's input on the kernel into its outputs, and on the CPU reference, and
   // counts the humanoids whose outputs differ in any bit.
-  std::string Solve(Frame& f) {
+  Error Solve(Frame& f) {
     const std::size_t n = f.humanoids.size(), joints = rig.joints.size(),
                       chains = rig.chains.size();
     f.poses.resize(n * joints);
@@ -60,14 +60,14 @@ struct Scene {
     // The scenes share the solver, one scene after the other: each gives it its terrain at its
     // first solve (the course's grid has 640,000 heights: not copied every frame).
     if (!on_terrain)
-      if (Error e = solver.SetTerrain(terrain)) return e.message;
+      if (Error e = solver.SetTerrain(terrain)) return e;
     on_terrain = true;
-    if (Error e = solver.Solve(batch, {f.poses, f.chain_statuses, f.statuses})) return e.message;
+    if (Error e = solver.Solve(batch, {f.poses, f.chain_statuses, f.statuses})) return e;
     std::vector<JointPose> poses(f.poses.size());
     std::vector<ChainStatus> chain_statuses(f.chain_statuses.size());
     std::vector<HumanoidStatus> statuses(n);
     const HumanoidOutput cpu{poses, chain_statuses, statuses};
-    if (Error e = cpu::SolveHumanoids(batch, cpu)) return e.message;
+    if (Error e = cpu::SolveHumanoids(batch, cpu)) return e;
     report.humanoid_frames += n;
     report.mismatches += HumanoidsDiffering(rig, cpu, {f.poses, f.chain_statuses, f.statuses}, n);
     return {};
@@ -76,8 +76,8 @@ struct Scene {
 
 // `count` frames of the walkers at 60 fps from time 0, each solved from the previous one's
 // ground state.
-inline std::string Walk(Scene& scene, const std::vector<Walker>& walkers, std::uint32_t count,
-                        std::vector<Frame>& frames) {
+inline Error Walk(Scene& scene, const std::vector<Walker>& walkers, std::uint32_t count,
+                  std::vector<Frame>& frames) {
   frames.assign(count, Frame{});
   for (std::uint32_t f = 0; f < count; ++f) {
     Frame& frame = frames[f];
@@ -87,7 +87,7 @@ inline std::string Walk(Scene& scene, const std::vector<Walker>& walkers, std::u
     if (f > 0)
       for (std::size_t i = 0; i < walkers.size(); ++i)
         frame.states[i] = frames[f - 1].statuses[i].state;
-    if (std::string e = scene.Solve(frame); !e.empty()) return e;
+    if (Error e = scene.Solve(frame)) return e;
   }
   return {};
 }

@@ -6,10 +6,9 @@ namespace crowdik::figures {
 
 // Walker `who` of `frames` at `shown` frames overlaid, older ones lighter, over the terrain's
 // cut along its path, each labelled with its time.
-std::string WalkPicture(const std::string& path, const Scene& scene,
-                        const std::vector<Frame>& frames, std::size_t who,
-                        const std::vector<std::uint32_t>& shown, const std::string& title,
-                        int width, int height) {
+Error WalkPicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames,
+                  std::size_t who, const std::vector<std::uint32_t>& shown,
+                  const std::string& title, int width, int height) {
   Bounds b;
   for (std::uint32_t f : shown)
     for (const JointPose& p : scene.Pose(frames[f], who)) b.Add(p.position_ws.x, p.position_ws.y);
@@ -38,16 +37,14 @@ std::string WalkPicture(const std::string& path, const Scene& scene,
   return canvas.Save(path);
 }
 
-std::string StairsPicture(const std::string& path, const Scene& scene,
-                          const std::vector<Frame>& frames) {
+Error StairsPicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames) {
   std::vector<std::uint32_t> shown;
   for (std::uint32_t k = 0; k < 8; ++k) shown.push_back(51 + 18 * k);  // 0.85 s to 2.95 s
   return WalkPicture(path, scene, frames, 0, shown, "Walking up the stairs of the course", 1400,
                      900);
 }
 
-std::string SlopePicture(const std::string& path, const Scene& scene,
-                         const std::vector<Frame>& frames) {
+Error SlopePicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames) {
   std::vector<std::uint32_t> shown;
   for (std::uint32_t k = 0; k < 8; ++k) shown.push_back(30 + 60 * k);  // 0.5 s to 7.5 s
   return WalkPicture(path, scene, frames, 1, shown,

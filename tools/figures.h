@@ -1,5 +1,5 @@
-// The four pictures of `crowdik crowd` (crowd_pictures.h), one file each. Each returns an error
-// message (a solver error, a file that cannot be written), empty on success.
+// The four pictures of `crowdik crowd` (crowd_pictures.h), one file each. Each returns a
+// solver's error or kIo naming a file that cannot be written.
 #pragma once
 
 #include "figure_scene.h"
@@ -10,13 +10,9 @@
 
 namespace crowdik::figures {
 
-std::string StairsPicture(const std::string& path, const Scene& scene,
-                          const std::vector<Frame>& frames);
-std::string SlopePicture(const std::string& path, const Scene& scene,
-                         const std::vector<Frame>& frames);
-std::string FootPicture(const std::string& path, const Scene& scene,
-                        const std::vector<Frame>& frames);
-std::string FoldedLegPicture(const std::string& path, vk::HumanoidSolver& solver,
-                             PictureReport& report);
+Error StairsPicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames);
+Error SlopePicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames);
+Error FootPicture(const std::string& path, const Scene& scene, const std::vector<Frame>& frames);
+Error FoldedLegPicture(const std::string& path, vk::HumanoidSolver& solver, PictureReport& report);
 
 }  // namespace crowdik::figures

@@ -171,29 +171,30 @@ void DrawTargetAndPole(cairo_t* cr, const Panel& p, const std::vector<JointPose>
 }
 
 // The panels side by side, one cell each, each chain solved by the CPU reference.
-void DrawPanels(cairo_t* cr, const std::vector<Panel>& panels, double cell) {
+Error DrawPanels(cairo_t* cr, const std::vector<Panel>& panels, double cell) {
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const Panel& p = panels[k];
     std::vector<JointPose> out(p.joints.size());
     ChainStatus status{};
     const Chain chains[] = {p.chain};
-    cpu::Solve({chains, p.joints, p.limits}, {out, {&status, 1}});
+    if (Error e = cpu::Solve({chains, p.joints, p.limits}, {out, {&status, 1}})) return e;
     const CellView at = FitCell(p, out, cell, k);
     Captions(cr, p, status, at);
     DrawPoses(cr, p, out, at);
     DrawTargetAndPole(cr, p, out, at);
   }
+  return {};
 }
 
 }  // namespace
 
-bool WritePicture(const std::string& path) {
+Error WritePicture(const std::string& path) {
   const std::vector<Panel> panels = Panels();
   constexpr double kCell = 290.0;
   figures::Canvas canvas(static_cast<int>(kCell) * static_cast<int>(panels.size()),
                          static_cast<int>(kCell), figures::CanvasFormat::kSvg);
-  DrawPanels(canvas.cr(), panels, kCell);
-  return canvas.Save(path).empty();
+  if (Error e = DrawPanels(canvas.cr(), panels, kCell)) return e;
+  return canvas.Save(path);
 }
 
 }  // namespace crowdik

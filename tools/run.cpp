@@ -3,10 +3,10 @@
 // crowd on the CPU as well, to time it.
 #include "run.h"
 
+#include <crowdik/write_file.h>
 #include "crowd_pictures.h"
 #include "progress.h"
 #include "viewer_page.h"
-#include "write_whole.h"
 
 #include <crowdik/bvh.h>
 #include <crowdik/compare.h>
@@ -37,8 +37,8 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-int Fail(const std::string& message) {
-  std::fprintf(stderr, "crowdik: %s\n", message.c_str());
+int Fail(const Error& error) {
+  std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
   return 1;
 }
 
@@ -237,7 +237,7 @@ struct Run {
     return scene.clip ? "playing the clip '" + scene.clip->name + "'" : "the built-in walk";
   }
 
-  std::string WriteStats(const std::string& path) const {
+  Error WriteStats(const std::string& path) const {
     const double solved = static_cast<double>(walkers.size()) * scene.frames;
     nlohmann::json j = {
         {"scene", scene.name},
@@ -259,24 +259,20 @@ struct Run {
           {"invalid", t.invalid}}},
         {"pose_fnv1a", Hex(t.pose_hash)},
     };
-    return WriteWhole(path, [&j](const std::string& part) {
-      std::ofstream out(part);
-      out << j.dump(2) << "\n";
-      return out.flush() ? std::string() : "cannot write " + part;
-    });
+    return WriteBytes(path, j.dump(2) + "\n");
   }
 };
 
 // Creates the directory that will hold `path` and writes a file there, or says why it cannot:
 // before the run, not after it.
-std::string MakeParent(const std::string& path) {
+Error MakeParent(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  if (ec) return "cannot create the directory " + parent.string() + ": " + ec.message();
-  const std::string probe = path + ".probe";
-  if (!std::ofstream(probe)) return "cannot write " + path;
-  std::filesystem::remove(probe, ec);
+  if (ec)
+    return {ErrorCode::kIo, "cannot create the directory " + parent.string() + ": " + ec.message()};
+  if (Error e = WriteBytes(path + ".probe", {})) return e;
+  std::filesystem::remove(path + ".probe", ec);
   return {};
 }
 
@@ -292,21 +288,19 @@ int RunScene(const Scene& scene, const RunOptions& o) {
     Error error = vk::Context::Create(device, run.context);
     if (!error)
       error = vk::HumanoidSolver::Create(*run.context, rig, scene.terrain, {}, run.solver);
-    if (error) return Fail(error.message);
+    if (error) return Fail(error);
     std::fprintf(stderr, "crowdik: humanoid kernel built for the rig in %.0f ms\n",
                  run.solver->creation_ms());
     // The pictures first, so that a bad directory fails early.
     if (!o.pictures_dir.empty()) {
       std::fprintf(stderr, "crowdik: the pictures first, into %s\n", o.pictures_dir.c_str());
-      if (std::string e = WriteCrowdPictures(*run.solver, o.pictures_dir, pictures); !e.empty())
-        return Fail(e);
-      if (Error e = run.solver->SetTerrain(scene.terrain)) return Fail(e.message);
+      if (Error e = WriteCrowdPictures(*run.context, o.pictures_dir, pictures)) return Fail(e);
     }
     run.cpu_frames = std::min(kCpuTimedFrames, scene.frames);
   }
   for (const std::string* file : {&scene.outputs.glb, &scene.outputs.bvh, &scene.outputs.stats})
     if (!file->empty())
-      if (std::string e = MakeParent(run.Output(*file)); !e.empty()) return Fail(e);
+      if (Error e = MakeParent(run.Output(*file))) return Fail(e);
 
   const std::size_t n = run.walkers.size();
   const std::size_t sample = run.vulkan() ? std::min<std::size_t>(scene.check, n) : 0;
@@ -335,7 +329,7 @@ int RunScene(const Scene& scene, const RunOptions& o) {
     if (!e && recorded > 0) e = recording.AddFrame(sides.main.poses);
     if (e) {
       progress.Close();
-      return Fail(e.message);
+      return Fail(e);
     }
     // The CPU reference's timing of the first frames' whole crowd is not the run's pace.
     progress.Frame(f + 1,
@@ -346,21 +340,21 @@ int RunScene(const Scene& scene, const RunOptions& o) {
   run.Report(sample, o.pictures_dir.empty() ? nullptr : &pictures);
   if (!out.bvh.empty()) {
     const std::string path = run.Output(out.bvh);
-    if (Error e = WriteHumanoidBvh(recording, 0, path)) return Fail(e.message);
+    if (Error e = WriteHumanoidBvh(recording, 0, path)) return Fail(e);
     std::printf("bvh: %s (humanoid 0, %u frames)\n", path.c_str(), scene.frames);
   }
   if (!out.glb.empty()) {
     const std::string path = run.Output(out.glb);
-    if (Error e = WriteCrowdGlb(recording, path)) return Fail(e.message);
+    if (Error e = WriteCrowdGlb(recording, path)) return Fail(e);
     std::printf("glb: %s (%zu humanoids, %u frames)\n", path.c_str(), recorded, scene.frames);
     if (out.viewer) {
-      if (std::string e = WriteViewerPage(path); !e.empty()) return Fail(e);
+      if (Error e = WriteViewerPage(path)) return Fail(e);
       std::printf("viewer: the page beside it (.html, viewer.js)\n");
     }
   }
   if (!out.stats.empty()) {
     const std::string path = run.Output(out.stats);
-    if (std::string e = run.WriteStats(path); !e.empty()) return Fail(e);
+    if (Error e = run.WriteStats(path)) return Fail(e);
     std::printf("stats: %s\n", path.c_str());
   }
   if (!run.vulkan()) return 0;

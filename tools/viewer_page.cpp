@@ -1,6 +1,6 @@
 #include "viewer_page.h"
 
-#include "write_whole.h"
+#include <crowdik/write_file.h>
 
 #include <filesystem>
 #include <fstream>
@@ -29,40 +29,28 @@ extern "C" const char crowdik_viewer_js[], crowdik_viewer_js_end[], crowdik_view
 
 namespace crowdik {
 
-namespace {
-
-std::string WriteText(const std::string& path, std::string_view text) {
-  return WriteWhole(path, [&](const std::string& part) -> std::string {
-    std::ofstream out(part, std::ios::binary);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    return out ? "" : "cannot write " + path;
-  });
-}
-
-}  // namespace
-
-std::string WriteViewerPage(const std::string& glb) {
+Error WriteViewerPage(const std::string& glb) {
 #ifdef CROWDIK_VIEWER_DIR
   const std::filesystem::path path(glb);
   std::string html(crowdik_viewer_html, crowdik_viewer_html_end);
   // The page loads the .glb named by its body's data-glb (viewer.js).
   const std::string body = "<body>";
   const std::size_t at = html.find(body);
-  if (at == std::string::npos) return "the embedded viewer page has no <body>";
+  if (at == std::string::npos) return {ErrorCode::kIo, "the embedded viewer page has no <body>"};
   html.replace(at, body.size(), "<body data-glb=\"" + path.filename().string() + "\">");
   const std::filesystem::path dir = path.parent_path();
-  std::string error = WriteText((dir / path.stem()).string() + ".html", html);
-  if (error.empty())
-    error = WriteText(
+  Error error = WriteBytes((dir / path.stem()).string() + ".html", html);
+  if (!error)
+    error = WriteBytes(
         (dir / "viewer.js").string(),
         std::string_view(crowdik_viewer_js,
                          static_cast<std::size_t>(crowdik_viewer_js_end - crowdik_viewer_js)));
   return error;
 #else
   (void)glb;
-  return "this crowdik was built without the viewer page (npm ci --prefix tools/viewer, then "
-         "build again)";
+  return {ErrorCode::kUnsupported,
+          "this crowdik was built without the viewer page (npm ci --prefix tools/viewer, then "
+          "build again)"};
 #endif
 }
 

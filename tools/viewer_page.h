@@ -2,13 +2,15 @@
 // by `crowdik crowd --viewer`.
 #pragma once
 
+#include <crowdik/error.h>
+
 #include <string>
 
 namespace crowdik {
 
 // Writes <glb without .glb>.html and viewer.js beside `glb`, the page set to load that file;
-// each whole or not at all. Returns empty, or why not (among others: a crowdik built without
-// the viewer, whose packages npm had not installed).
-std::string WriteViewerPage(const std::string& glb);
+// each whole or not at all. kIo naming the file and the reason when one cannot be written;
+// kUnsupported from a crowdik built without the viewer (npm had not installed its packages).
+Error WriteViewerPage(const std::string& glb);
 
 }  // namespace crowdik

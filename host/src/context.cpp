@@ -39,7 +39,7 @@ Error VkError(const std::string& what, VkResult result) {
 }
 
 Error VkError(ErrorCode code, const std::string& what, VkResult result) {
-  return {code, what + " (" + ResultName(result) + ")"};
+  return {code, what + " (" + ResultName(result) + ")", static_cast<std::int32_t>(result)};
 }
 
 Context::Impl::~Impl() {

@@ -363,7 +363,7 @@ Error Kernel::WriteDescriptors(std::uint32_t binding, Buffer& b) const {
 }
 
 Error Kernel::Run(std::span<const Dispatch> dispatches) {
-  if (!broken.empty()) return {ErrorCode::kVulkan, broken};
+  if (broken) return broken;
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VkResult r = vkBeginCommandBuffer(command_buffer, &begin);
@@ -401,8 +401,9 @@ Error Kernel::Run(std::span<const Dispatch> dispatches) {
   r = vkWaitForFences(c->device, 1, &fence, VK_TRUE, UINT64_MAX);
   if (r == VK_SUCCESS) r = vkResetFences(c->device, 1, &fence);
   if (r != VK_SUCCESS) {
-    broken = VkError("waiting for the kernel failed; the solver cannot be used again", r).message;
-    return {ErrorCode::kVulkan, broken};
+    broken = VkError(ErrorCode::kVulkan,
+                     "waiting for the kernel failed; the solver cannot be used again", r);
+    return broken;
   }
   return {};
 }

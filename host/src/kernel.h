@@ -154,7 +154,7 @@ class Kernel {
   Error WriteDescriptors(std::uint32_t binding, Buffer& b) const;
   // Set when a submitted dispatch could not be waited for: the command buffer and the buffers
   // may still be in use, so the kernel refuses further work.
-  std::string broken;
+  Error broken;
 };
 
 }  // namespace crowdik::vk

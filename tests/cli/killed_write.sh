@@ -10,7 +10,7 @@
 set -u
 crowdik=$1
 dir=$2
-scene=$3/tools/scenes/hills.json
+scene=$3/scenes/hills.json
 rm -rf "$dir"
 mkdir -p "$dir"
 failed=0

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `crowdik run` on the shipped scene (tools/scenes/hills.json: the PNG heightfield, the walk),
+# `crowdik run` on the shipped scene (scenes/hills.json: the PNG heightfield, the walk),
 # cut to 300 humanoids and 24 frames, on both backends: progress printed, every pose the same
 # bits (the runs' pose hashes and their .glb files equal), the .glb passing the Khronos glTF
 # validator, the BVH file, the stats JSON, and the viewer page beside it shown by headless
@@ -12,7 +12,7 @@ src=$3
 rm -rf "$dir"
 mkdir -p "$dir"
 for backend in vulkan cpu; do
-  "$crowdik" run "$src/tools/scenes/hills.json" --count 300 --frames 24 --backend $backend \
+  "$crowdik" run "$src/scenes/hills.json" --count 300 --frames 24 --backend $backend \
     --out-dir "$dir/$backend" >"$dir/$backend.out" 2>"$dir/$backend.err"
   cat "$dir/$backend.out"
   grep -q "^crowdik: frame 24 of 24, " "$dir/$backend.err" || {

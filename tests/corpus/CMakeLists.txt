@@ -19,11 +19,11 @@ add_executable(corpus_tests
   corpus_rig_json_values_test.cpp
   corpus_scenes_test.cpp)
 target_link_libraries(corpus_tests PRIVATE crowdik_vk_test_main crowdik::cpu crowdik::vk
-  crowdik::motion crowdik::import TinyGLTF::TinyGLTF crowdik_test_support crowdik_fp crowdik_warnings)
+  crowdik::motion crowdik::io TinyGLTF::TinyGLTF crowdik_test_support crowdik_fp crowdik_warnings)
 target_compile_definitions(corpus_tests PRIVATE
-  CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/cpu_reference/rigs"
+  CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/rigs"
   CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/tools/scenes"
+  CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes"
   CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
 # The command-line rows run the crowdik binary, where it is built.
 if(TARGET crowdik)

@@ -22,11 +22,11 @@ struct RigFileRow {
   const char* fixme = nullptr;         // RowInfo::fixme
 };
 
-// The bytes of a file of tests/corpus/data/ or of a shipped rig (cpu_reference/rigs/).
+// The bytes of a file of tests/corpus/data/ or of a shipped rig (rigs/).
 std::string DataFile(const std::string& name);
 std::string ShippedRig(const std::string& name);
 
-// The default rig's file, cpu_reference/rigs/humanoid.json, parsed and edited by `edit`, as text.
+// The default rig's file, rigs/humanoid.json, parsed and edited by `edit`, as text.
 using JsonEdit = std::function<void(nlohmann::json&)>;
 std::string EditedRig(const JsonEdit& edit);
 nlohmann::json& JointNamed(nlohmann::json& doc, const std::string& name);

@@ -1,7 +1,7 @@
 // Corpus rows of rig files, the document as a whole: files that are no JSON or no rig, keys
 // misspelt or given twice, a value of the wrong kind where an object or array belongs, and the
 // extremes of size and nesting (LoadRig reads files up to 16 MiB, nested up to 32 levels) and
-// truncation. Files of tests/corpus/data/, or cpu_reference/rigs/humanoid.json edited.
+// truncation. Files of tests/corpus/data/, or rigs/humanoid.json edited.
 #include "corpus_rig_files.h"
 
 namespace crowdik::corpus {

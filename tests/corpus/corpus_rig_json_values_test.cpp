@@ -1,7 +1,7 @@
 // Corpus rows of rig files, the values: numbers out of range or of the wrong kind (iterations
 // 4294967296, 1e19, 2.9, -1), joints and chains that do not make a rig (parents, paths,
 // effectors, roles, the sub-base), limits and grounding settings out of range. Each row edits
-// cpu_reference/rigs/humanoid.json, or loads a file of tests/corpus/data/.
+// rigs/humanoid.json, or loads a file of tests/corpus/data/.
 #include "corpus_rig_files.h"
 
 namespace crowdik::corpus {

@@ -1,4 +1,4 @@
-// Corpus rows of the user's own inputs (crowdik::import): scene files (LoadScene, the files they
+// Corpus rows of the user's own inputs (crowdik::io): scene files (LoadScene, the files they
 // name read from tests/corpus/data/), PNG heightfields (LoadPngHeightfield on the files of
 // tests/corpus/data/, written by scripts/make_heightfields.py) and glTF characters
 // (LoadGltfCharacter on the test characters of tools/characters/, their file or role map
@@ -335,7 +335,7 @@ std::vector<HeightfieldRow> HeightfieldRows() {
       {"heightfield.png.zlib_bomb", "heightfield_zlib_bomb.png",
        Refused("heightfield PNG cannot be decoded (outofmem)")},
       // Found by fuzz_heightfield: a first IDAT chunk of length 0, where stb_image calls
-      // memcpy(NULL, p, 0) (tools/import/CMakeLists.txt); the rest is not a valid image.
+      // memcpy(NULL, p, 0) (io/CMakeLists.txt); the rest is not a valid image.
       {"heightfield.png.empty_idat", "heightfield_empty_idat.png",
        Refused("heightfield PNG cannot be decoded")},
   };

@@ -19,7 +19,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include "../test_support.h"
+#include "test_support.h"
 
 using namespace crowdik::test;
 

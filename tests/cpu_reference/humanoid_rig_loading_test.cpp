@@ -1,5 +1,5 @@
 // Tests of the humanoid rig loader (LoadRig and its messages, ValidateRig): the default rig, and
-// bad rigs made from its JSON (cpu_reference/rigs/humanoid.json) edited with nlohmann::json.
+// bad rigs made from its JSON (rigs/humanoid.json) edited with nlohmann::json.
 #include "humanoid_test_support.h"
 
 #include <nlohmann/json.hpp>
@@ -20,8 +20,7 @@ using nlohmann::json;
 // ---- Rig JSON ---------------------------------------------------------------------------------
 
 std::string DefaultRigText() {
-  const std::filesystem::path path = std::filesystem::path(__FILE__).parent_path() / ".." / ".." /
-                                     "cpu_reference" / "rigs" / "humanoid.json";
+  const std::filesystem::path path = std::filesystem::path(CROWDIK_RIG_DIR) / "humanoid.json";
   std::ifstream in(path);
   REQUIRE(in.good());
   std::stringstream text;

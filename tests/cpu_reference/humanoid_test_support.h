@@ -15,7 +15,7 @@
 #include <limits>
 #include <numbers>
 #include <vector>
-#include "../test_support.h"
+#include "test_support.h"
 
 using namespace crowdik::test;
 

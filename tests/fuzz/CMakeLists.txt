@@ -17,7 +17,7 @@ add_executable(fuzz_mesh_heightfield fuzz_mesh_heightfield.cpp)
 add_executable(fuzz_character fuzz_character.cpp)
 add_executable(fuzz_clip fuzz_clip.cpp)
 foreach(target fuzz_scene fuzz_heightfield fuzz_mesh_heightfield fuzz_character fuzz_clip)
-  target_link_libraries(${target} PRIVATE crowdik_import)
+  target_link_libraries(${target} PRIVATE crowdik_io)
 endforeach()
 # The files a scene (or a .gltf's buffers) names are read from the corpus's data.
 foreach(target fuzz_scene fuzz_mesh_heightfield)

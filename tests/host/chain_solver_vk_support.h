@@ -9,7 +9,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "../test_support.h"
+#include "test_support.h"
 
 #include <cstdio>
 #include <memory>

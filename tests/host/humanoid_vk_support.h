@@ -17,7 +17,7 @@
 #include <memory>
 #include <string>
 #include <vector>
-#include "../test_support.h"
+#include "test_support.h"
 
 using namespace crowdik;
 

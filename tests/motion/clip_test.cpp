@@ -3,7 +3,7 @@
 // start, at the walker's rate; planted feet stay pinned on the floor with no lift; walkers the
 // clip cannot play are flagged; ValidateClip and FindPlants refuse what they promise to. Clips:
 // the test characters' own (tools/characters).
-#include "../import/clip_test_support.h"
+#include "io/clip_test_support.h"
 
 #include <crowdik/crowd.h>
 

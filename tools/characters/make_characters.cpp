@@ -14,6 +14,7 @@
 #include <crowdik/character.h>
 #include <crowdik/crowd.h>
 #include <crowdik/humanoid_solver.h>
+#include <crowdik/write_file.h>
 
 #include <tiny_gltf.h>
 
@@ -22,6 +23,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -527,9 +529,11 @@ void AddClips(File& file, const std::string& path, const std::string& roles) {
   AddClip(file.model, character, file.world, file.parent, "run", along_z, run, seconds);
 }
 
-bool Write(tinygltf::Model& model, const std::string& path) {
+crowdik::Error Write(tinygltf::Model& model, const std::string& path) {
   tinygltf::TinyGLTF writer;
-  return writer.WriteGltfSceneToFile(&model, path, true, true, true, false);
+  errno = 0;
+  if (writer.WriteGltfSceneToFile(&model, path, true, true, true, false)) return {};
+  return crowdik::IoError("write", path);
 }
 
 }  // namespace
@@ -562,9 +566,9 @@ int main(int argc, char** argv) {
     const std::string path = dir + "/" + o.name + ".gltf";
     const std::string roles = std::string(CROWDIK_ROLES_DIR "/") + o.name + ".roles.json";
     try {
-      if (!Write(o.file.model, path)) throw std::runtime_error("cannot write " + path);
+      if (const crowdik::Error e = Write(o.file.model, path)) throw std::runtime_error(e.message);
       AddClips(o.file, path, roles);
-      if (!Write(o.file.model, path)) throw std::runtime_error("cannot write " + path);
+      if (const crowdik::Error e = Write(o.file.model, path)) throw std::runtime_error(e.message);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "crowdik_make_characters: %s: %s\n", o.name, e.what());
       return 1;

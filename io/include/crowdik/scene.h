@@ -1,0 +1,73 @@
+// crowdik/scene.h: scene files (crowdik::io), what `crowdik run scene.json` solves: the
+// character, its motion, the ground, the crowd, how long, on which backend, and what to write.
+// Every key, unit and default: docs/SCENE_FORMAT.md.
+#pragma once
+
+#include <crowdik/clip.h>
+#include <crowdik/crowd.h>
+#include <crowdik/error.h>
+#include <crowdik/humanoid.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace crowdik {
+
+enum class Backend { kVulkan, kCpu };
+
+// What a run writes, each file under the run's output directory (empty: not written).
+struct SceneOutputs {
+  std::string glb;                // the solved crowd as binary glTF (crowdik/gltf.h)
+  std::uint32_t glb_count = 100;  // its first humanoids in the .glb
+  bool viewer = false;            // the viewer page beside the .glb
+  std::string bvh;                // humanoid 0 as BVH (crowdik/bvh.h)
+  std::string stats;              // the run's figures as JSON
+};
+
+struct Scene {
+  std::string name;
+  Rig rig;  // the character's (a rig file's, or a glTF character's, crowdik/character.h),
+            // DefaultHumanoidRig() when the scene names none
+  Terrain terrain;
+  // What the walkers play: a glTF clip of the character (crowdik/clip.h), or none: the
+  // built-in walk (crowdik/crowd.h).
+  std::optional<Clip> clip;
+  CrowdDesc crowd;  // count, seed, where walkers start, their size and speed ranges (with a
+                    // clip: its speed times the motion's rates)
+  // The start area was fitted to the terrain (FitCrowdArea), the file giving none: a change of
+  // frames or fps is to fit it again.
+  bool area_fitted = true;
+  std::uint32_t frames = 240;
+  float fps = 60.0f;
+  Backend backend = Backend::kVulkan;
+  std::string device;        // the Vulkan device whose name contains this (empty: the first)
+  std::uint32_t check = 64;  // Vulkan: this many humanoids checked against the CPU every frame
+  SceneOutputs outputs;
+};
+
+// Upper bounds of a scene's sizes.
+inline constexpr std::uint32_t kMaxSceneHumanoids = 1u << 22;
+inline constexpr std::uint32_t kMaxSceneFrames = 1u << 20;
+
+// Reads a file whole: kIo naming the path and the system's reason when it cannot be read,
+// kInvalidInput when it is larger than `max_bytes`.
+Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::string& bytes);
+
+// Parses a scene document. Files it names (a rig, a heightfield) are read relative to
+// `base_dir`. kInvalidInput (kIo for a file that cannot be read), `scene` left as it was,
+// naming the key, value or file at fault: unknown keys with a "did you mean" where one is close.
+Error LoadScene(std::string_view json, const std::filesystem::path& base_dir, Scene& scene);
+
+// No error when the scene's .glb output fits in a .glb (its animation at most 3 GiB: glb_count
+// humanoids of the rig's joints over the frames, 28 bytes each joint-frame), else
+// kInvalidInput naming glb_count and frames. LoadScene checks it; a caller that changes the
+// count or the frames checks it again.
+Error CheckGlbSize(const Scene& scene);
+
+// ReadFile and LoadScene, the named files relative to the scene file's directory.
+Error ReadScene(const std::filesystem::path& path, Scene& scene);
+
+}  // namespace crowdik

@@ -1,0 +1,339 @@
+// WriteCrowdGlb (crowdik/gltf.h): the recording as a glTF 2.0 model built with tinygltf (Debian's
+// libtinygltf-dev), which writes the JSON and the binary chunk of the .glb with their padding.
+// All binary data lies in one buffer: a few buffer views, one per kind of data, and one accessor
+// per humanoid and joint into them, so that a crowd of 1,000 needs no more views than one.
+#include <crowdik/gltf.h>
+
+#include <crowdik/write_file.h>
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace crowdik {
+
+namespace {
+
+constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
+
+// The model under construction, its one buffer growing view by view.
+struct Builder {
+  tinygltf::Model model;
+
+  // A buffer view of `bytes` (padded to 4 bytes), `target` 0 for animation and skin data.
+  int View(const void* data, std::size_t bytes, int target) {
+    std::vector<unsigned char>& buffer = model.buffers[0].data;
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = buffer.size();
+    view.byteLength = bytes;
+    view.target = target;
+    const auto* p = static_cast<const unsigned char*>(data);
+    buffer.insert(buffer.end(), p, p + bytes);
+    buffer.resize((buffer.size() + 3) / 4 * 4, 0);
+    model.bufferViews.push_back(view);
+    return static_cast<int>(model.bufferViews.size() - 1);
+  }
+  int Accessor(int view, std::size_t byte_offset, int component, std::size_t count, int type) {
+    tinygltf::Accessor a;
+    a.bufferView = view;
+    a.byteOffset = byte_offset;
+    a.componentType = component;
+    a.count = count;
+    a.type = type;
+    model.accessors.push_back(a);
+    return static_cast<int>(model.accessors.size() - 1);
+  }
+  int Material(const char* name, double r, double g, double b) {
+    tinygltf::Material m;
+    m.name = name;
+    m.pbrMetallicRoughness.baseColorFactor = {r, g, b, 1.0};
+    m.pbrMetallicRoughness.metallicFactor = 0.0;
+    m.pbrMetallicRoughness.roughnessFactor = 0.9;
+    model.materials.push_back(m);
+    return static_cast<int>(model.materials.size() - 1);
+  }
+};
+
+// The componentwise bounds of vec3s, as glTF wants them on POSITION accessors.
+void Bounds(std::span<const glm::vec3> v, tinygltf::Accessor& a) {
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  for (const glm::vec3& p : v) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  a.minValues = {lo.x, lo.y, lo.z};
+  a.maxValues = {hi.x, hi.y, hi.z};
+}
+
+// A triangle mesh with normals (and, for a body, joints and weights), as one primitive.
+struct MeshData {
+  std::vector<glm::vec3> positions, normals;
+  std::vector<std::uint8_t> joints;  // 4 per vertex
+  std::vector<float> weights;        // 4 per vertex
+  std::vector<std::uint32_t> indices;
+
+  // A quad a b c d (counter-clockwise seen from outside), facing `normal`.
+  void Quad(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d, glm::vec3 normal,
+            std::uint8_t joint) {
+    const auto first = static_cast<std::uint32_t>(positions.size());
+    for (glm::vec3 p : {a, b, c, d}) {
+      positions.push_back(p);
+      normals.push_back(normal);
+      joints.insert(joints.end(), {joint, 0, 0, 0});
+      weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+    }
+    indices.insert(indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
+  }
+};
+
+int AddMesh(Builder& b, const MeshData& m, int material, bool skinned, const char* name) {
+  tinygltf::Primitive primitive;
+  primitive.mode = TINYGLTF_MODE_TRIANGLES;
+  primitive.material = material;
+  const std::size_t n = m.positions.size();
+  const int positions =
+      b.Accessor(b.View(m.positions.data(), n * sizeof(glm::vec3), TINYGLTF_TARGET_ARRAY_BUFFER), 0,
+                 kFloat, n, TINYGLTF_TYPE_VEC3);
+  Bounds(m.positions, b.model.accessors[static_cast<std::size_t>(positions)]);
+  primitive.attributes["POSITION"] = positions;
+  primitive.attributes["NORMAL"] =
+      b.Accessor(b.View(m.normals.data(), n * sizeof(glm::vec3), TINYGLTF_TARGET_ARRAY_BUFFER), 0,
+                 kFloat, n, TINYGLTF_TYPE_VEC3);
+  if (skinned) {
+    primitive.attributes["JOINTS_0"] =
+        b.Accessor(b.View(m.joints.data(), m.joints.size(), TINYGLTF_TARGET_ARRAY_BUFFER), 0,
+                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, n, TINYGLTF_TYPE_VEC4);
+    primitive.attributes["WEIGHTS_0"] = b.Accessor(
+        b.View(m.weights.data(), m.weights.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER), 0,
+        kFloat, n, TINYGLTF_TYPE_VEC4);
+  }
+  primitive.indices =
+      b.Accessor(b.View(m.indices.data(), m.indices.size() * sizeof(std::uint32_t),
+                        TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, m.indices.size(), TINYGLTF_TYPE_SCALAR);
+  tinygltf::Mesh mesh;
+  mesh.name = name;
+  mesh.primitives.push_back(primitive);
+  b.model.meshes.push_back(mesh);
+  return static_cast<int>(b.model.meshes.size() - 1);
+}
+
+// The rig's rest pose at scale 1: each joint's position.
+std::vector<glm::vec3> RestPositions(const Rig& rig) {
+  std::vector<glm::vec3> rest(rig.joints.size());
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    const RigJoint& joint = rig.joints[j];
+    rest[j] =
+        joint.parent == CROWDIK_NO_PARENT ? glm::vec3(0.0f) : rest[joint.parent] + joint.offset_ls;
+  }
+  return rest;
+}
+
+// The body in the rest pose: a box along each bone, bound to the bone's parent joint, a quarter
+// of the bone's length across (2-6 cm).
+MeshData Body(const Rig& rig, std::span<const glm::vec3> rest) {
+  MeshData m;
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    const std::uint32_t parent = rig.joints[j].parent;
+    if (parent == CROWDIK_NO_PARENT) continue;
+    const glm::vec3 a = rest[parent], bone = rest[j] - a;
+    const float length = glm::length(bone);
+    if (!(length > 1e-6f)) continue;
+    const glm::vec3 d = bone / length;
+    const glm::vec3 side = std::abs(d.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    const float half = 0.5f * std::clamp(0.25f * length, 0.02f, 0.06f);
+    const glm::vec3 u = glm::normalize(glm::cross(d, side)) * half;
+    const glm::vec3 v = glm::normalize(glm::cross(d, u)) * half;
+    const auto joint = static_cast<std::uint8_t>(parent);
+    // The corners: around the bone's start a, then around its end a + bone.
+    const glm::vec3 c[8] = {a - u - v,        a + u - v,        a + u + v,        a - u + v,
+                            a - u - v + bone, a + u - v + bone, a + u + v + bone, a - u + v + bone};
+    const glm::vec3 nu = glm::normalize(u), nv = glm::normalize(v);
+    m.Quad(c[0], c[3], c[2], c[1], -d, joint);
+    m.Quad(c[4], c[5], c[6], c[7], d, joint);
+    m.Quad(c[0], c[1], c[5], c[4], -nv, joint);
+    m.Quad(c[1], c[2], c[6], c[5], nu, joint);
+    m.Quad(c[2], c[3], c[7], c[6], nv, joint);
+    m.Quad(c[3], c[0], c[4], c[7], -nu, joint);
+  }
+  return m;
+}
+
+// The terrain's heightfield, every k-th sample so that no side has more than 257 vertices.
+MeshData TerrainMesh(const Terrain& t) {
+  constexpr std::uint32_t kMaxSide = 257;
+  const std::uint32_t k =
+      std::max((std::max(t.samples_x, t.samples_z) - 1 + kMaxSide - 2) / (kMaxSide - 1), 1u);
+  const std::uint32_t nx = (t.samples_x - 1) / k + 1, nz = (t.samples_z - 1) / k + 1;
+  const auto height = [&](std::uint32_t x, std::uint32_t z) {
+    return t.heights[static_cast<std::size_t>(std::min(z, t.samples_z - 1)) * t.samples_x +
+                     std::min(x, t.samples_x - 1)];
+  };
+  MeshData m;
+  const float step = t.cell * static_cast<float>(k);
+  for (std::uint32_t z = 0; z < nz; ++z)
+    for (std::uint32_t x = 0; x < nx; ++x) {
+      const std::uint32_t sx = x * k, sz = z * k;
+      m.positions.push_back(t.origin_ws + glm::vec3(static_cast<float>(sx) * t.cell, height(sx, sz),
+                                                    static_cast<float>(sz) * t.cell));
+      const float dx = height(sx + k, sz) - height(sx >= k ? sx - k : 0, sz);
+      const float dz = height(sx, sz + k) - height(sx, sz >= k ? sz - k : 0);
+      m.normals.push_back(glm::normalize(glm::vec3(-dx, 2.0f * step, -dz)));
+    }
+  for (std::uint32_t z = 0; z + 1 < nz; ++z)
+    for (std::uint32_t x = 0; x + 1 < nx; ++x) {
+      const std::uint32_t i = z * nx + x;
+      m.indices.insert(m.indices.end(), {i, i + nx, i + 1, i + 1, i + nx, i + nx + 1});
+    }
+  return m;
+}
+
+std::vector<double> Doubles(std::span<const float> v) { return {v.begin(), v.end()}; }
+
+}  // namespace
+
+Error WriteCrowdGlb(const CrowdRecording& r, const std::string& path) {
+  if (r.frames() == 0 || r.humanoids() == 0)
+    return InvalidInput("recording: no frame or no humanoid to write to " + path);
+  const Rig& rig = r.rig();
+  const std::size_t joints = rig.joints.size(), frames = r.frames(), n = r.humanoids();
+  Builder b;
+  b.model.asset.version = "2.0";
+  b.model.asset.generator = "crowdik";
+  b.model.buffers.resize(1);
+  tinygltf::Scene scene;
+  scene.name = "crowd";
+
+  if (r.terrain()) {
+    const int mesh = AddMesh(b, TerrainMesh(*r.terrain()), b.Material("terrain", 0.55, 0.55, 0.52),
+                             false, "terrain");
+    tinygltf::Node node;
+    node.name = "terrain";
+    node.mesh = mesh;
+    b.model.nodes.push_back(node);
+    scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
+  }
+
+  const std::vector<glm::vec3> rest = RestPositions(rig);
+  const int body = AddMesh(b, Body(rig, rest), b.Material("body", 0.9, 0.45, 0.1), true, "body");
+
+  // Local transforms of every humanoid, joint and frame, laid out humanoid by joint by frame so
+  // that each channel's keys are one run of a view.
+  std::vector<glm::quat> rotations(n * joints * frames);
+  std::vector<glm::vec3> translations(n * joints * frames);
+  std::vector<glm::quat> local_q(joints);
+  std::vector<glm::vec3> local_t(joints);
+  for (std::size_t f = 0; f < frames; ++f)
+    for (std::size_t h = 0; h < n; ++h) {
+      WorldToLocal(rig, r.Poses(f, h), local_q, local_t);
+      for (std::size_t j = 0; j < joints; ++j) {
+        rotations[(h * joints + j) * frames + f] = local_q[j];
+        translations[(h * joints + j) * frames + f] = local_t[j];
+      }
+    }
+  // glTF stores a quaternion x, y, z, w: glm::quat's order in memory here (no
+  // GLM_FORCE_QUAT_DATA_WXYZ); a check keeps it so.
+  static_assert(offsetof(glm::quat, x) == 0 && offsetof(glm::quat, w) == 3 * sizeof(float));
+  const int rotation_view = b.View(rotations.data(), rotations.size() * sizeof(glm::quat), 0);
+  const int translation_view =
+      b.View(translations.data(), translations.size() * sizeof(glm::vec3), 0);
+
+  std::vector<float> times(frames);
+  for (std::size_t f = 0; f < frames; ++f) times[f] = static_cast<float>(f) / r.fps();
+  const int time_accessor = b.Accessor(b.View(times.data(), frames * sizeof(float), 0), 0, kFloat,
+                                       frames, TINYGLTF_TYPE_SCALAR);
+  b.model.accessors[static_cast<std::size_t>(time_accessor)].minValues = {times.front()};
+  b.model.accessors[static_cast<std::size_t>(time_accessor)].maxValues = {times.back()};
+
+  // Inverse bind matrices per humanoid, column-major: from the rest pose at its scale into the
+  // joint's own frame, v -> conjugate(rest rotation) * s * (v - rest position).
+  std::vector<float> bind(n * joints * 16, 0.0f);
+  for (std::size_t h = 0; h < n; ++h)
+    for (std::size_t j = 0; j < joints; ++j) {
+      const float s = r.scale(h);
+      const glm::quat to_joint = glm::conjugate(
+          rig.rest_rotations.empty() ? glm::quat(1.0f, 0.0f, 0.0f, 0.0f) : rig.rest_rotations[j]);
+      const glm::mat3 m3 = glm::mat3_cast(to_joint) * s;
+      const glm::vec3 t = to_joint * (-s * rest[j]);
+      float* m = &bind[(h * joints + j) * 16];
+      for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 3; ++k) m[c * 4 + k] = m3[c][k];
+      m[12] = t.x;
+      m[13] = t.y;
+      m[14] = t.z;
+      m[15] = 1.0f;
+    }
+  const int bind_view = b.View(bind.data(), bind.size() * sizeof(float), 0);
+
+  tinygltf::Animation animation;
+  animation.name = "crowd";
+  for (std::size_t h = 0; h < n; ++h) {
+    const int first = static_cast<int>(b.model.nodes.size());
+    tinygltf::Skin skin;
+    skin.name = "h" + std::to_string(h);
+    skin.inverseBindMatrices =
+        b.Accessor(bind_view, h * joints * 16 * sizeof(float), kFloat, joints, TINYGLTF_TYPE_MAT4);
+    for (std::size_t j = 0; j < joints; ++j) {
+      const std::size_t key = (h * joints + j) * frames;
+      tinygltf::Node node;
+      node.name = "h" + std::to_string(h) + "/" + rig.joint_names[j];
+      const glm::quat q = rotations[key];
+      const glm::vec3 t = translations[key];
+      node.rotation = {q.x, q.y, q.z, q.w};
+      node.translation = Doubles(std::span<const float>(&t.x, 3));
+      b.model.nodes.push_back(node);
+      const int self = first + static_cast<int>(j);
+      if (rig.joints[j].parent == CROWDIK_NO_PARENT)
+        scene.nodes.push_back(self);
+      else
+        b.model.nodes[static_cast<std::size_t>(first) + rig.joints[j].parent].children.push_back(
+            self);
+      skin.joints.push_back(self);
+      const int outputs[2] = {
+          b.Accessor(rotation_view, key * sizeof(glm::quat), kFloat, frames, TINYGLTF_TYPE_VEC4),
+          b.Accessor(translation_view, key * sizeof(glm::vec3), kFloat, frames,
+                     TINYGLTF_TYPE_VEC3)};
+      const char* paths[2] = {"rotation", "translation"};
+      for (int k = 0; k < 2; ++k) {
+        tinygltf::AnimationSampler sampler;
+        sampler.input = time_accessor;
+        sampler.output = outputs[k];
+        sampler.interpolation = "LINEAR";
+        animation.samplers.push_back(sampler);
+        tinygltf::AnimationChannel channel;
+        channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+        channel.target_node = self;
+        channel.target_path = paths[k];
+        animation.channels.push_back(channel);
+      }
+    }
+    skin.skeleton = first;
+    b.model.skins.push_back(skin);
+    tinygltf::Node body_node;
+    body_node.name = "h" + std::to_string(h) + "/body";
+    body_node.mesh = body;
+    body_node.skin = static_cast<int>(b.model.skins.size() - 1);
+    b.model.nodes.push_back(body_node);
+    scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
+  }
+  b.model.animations.push_back(animation);
+  b.model.scenes.push_back(scene);
+  b.model.defaultScene = 0;
+
+  return WriteWhole(path, [&](const std::string& part) -> Error {
+    tinygltf::TinyGLTF writer;
+    errno = 0;
+    if (!writer.WriteGltfSceneToFile(&b.model, part, true, true, false, true))
+      return IoError("write", part);
+    return {};
+  });
+}
+
+}  // namespace crowdik

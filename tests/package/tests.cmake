@@ -1,0 +1,8 @@
+# find_package(crowdik) from an installed tree, as a user's project does.
+add_test(NAME find_package COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+         -DSOURCE=${CMAKE_CURRENT_LIST_DIR} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+         -DTEST_SUPPORT=$<TARGET_FILE:crowdik_test_support> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
+         # The consumer is built as this tree is (its compiler and flags: a sanitizer build's
+         # libraries need the sanitizer's runtime).
+         "-DCONSUMER_CXX=${CMAKE_CXX_COMPILER}" "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+         -P ${CMAKE_CURRENT_LIST_DIR}/run.cmake)
