@@ -11,7 +11,7 @@ namespace crowdik::json_reader {
 
 json Parse(std::string_view text, const std::string& what) {
   if (text.size() > kMaxDocumentBytes)
-    throw JsonError("a " + what + " file may have at most 16 MiB, this one has " +
+    throw ReadError("a " + what + " file may have at most 16 MiB, this one has " +
                     std::to_string(text.size()) + " bytes");
   std::vector<std::set<std::string>> keys;  // of each object being parsed, innermost last
   const json::parser_callback_t check = [&keys, &what](int depth, json::parse_event_t event,
@@ -22,12 +22,12 @@ json Parse(std::string_view text, const std::string& what) {
     const bool opens =
         event == json::parse_event_t::object_start || event == json::parse_event_t::array_start;
     if (depth > kMaxDocumentDepth || (opens && depth >= kMaxDocumentDepth))
-      throw JsonError(what + " JSON nests deeper than " + std::to_string(kMaxDocumentDepth) +
+      throw ReadError(what + " JSON nests deeper than " + std::to_string(kMaxDocumentDepth) +
                       " levels");
     if (event == json::parse_event_t::object_start) keys.emplace_back();
     if (event == json::parse_event_t::object_end) keys.pop_back();
     if (event == json::parse_event_t::key && !keys.back().insert(parsed.get<std::string>()).second)
-      throw JsonError("key '" + parsed.get<std::string>() + "' appears twice in one object");
+      throw ReadError("key '" + parsed.get<std::string>() + "' appears twice in one object");
     return true;
   };
   return json::parse(text, check);
@@ -48,7 +48,7 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 }
 
 void Keys(const json& j, const std::string& what, std::initializer_list<std::string_view> known) {
-  if (!j.is_object()) throw JsonError(what + " must be an object");
+  if (!j.is_object()) throw ReadError(what + " must be an object");
   for (const auto& item : j.items()) {
     if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
     std::string list, closest;
@@ -65,7 +65,7 @@ void Keys(const json& j, const std::string& what, std::initializer_list<std::str
       }
     }
     const std::string key = item.key().size() > 64 ? item.key().substr(0, 64) + "..." : item.key();
-    throw JsonError(what + " has an unknown key '" + key + "'" +
+    throw ReadError(what + " has an unknown key '" + key + "'" +
                     (closest.empty() ? "" : " (did you mean '" + closest + "'?)") +
                     " (known: " + list + ")");
   }
@@ -73,44 +73,44 @@ void Keys(const json& j, const std::string& what, std::initializer_list<std::str
 
 const json& Field(const json& j, const char* key, const std::string& what) {
   const auto found = j.find(key);
-  if (found == j.end()) throw JsonError(what + " has no '" + key + "'");
+  if (found == j.end()) throw ReadError(what + " has no '" + key + "'");
   return *found;
 }
 
 float Number(const json& j, const std::string& what) {
-  if (!j.is_number()) throw JsonError(what + " must be a number");
+  if (!j.is_number()) throw ReadError(what + " must be a number");
   // A double beyond float's range does not convert.
   const double v = j.get<double>();
   if (!std::isfinite(v) || std::abs(v) > std::numeric_limits<float>::max())
-    throw JsonError(what + " must be finite, within float's range");
+    throw ReadError(what + " must be finite, within float's range");
   return static_cast<float>(v);
 }
 
 std::uint32_t Count(const json& j, const std::string& what, std::uint32_t max) {
   if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max)
     return static_cast<std::uint32_t>(j.get<std::uint64_t>());
-  throw JsonError(what + " must be a whole number from 0 to " + std::to_string(max));
+  throw ReadError(what + " must be a whole number from 0 to " + std::to_string(max));
 }
 
 glm::vec3 Vec3(const json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 3) throw JsonError(what + " must be an array of 3 numbers");
+  if (!j.is_array() || j.size() != 3) throw ReadError(what + " must be an array of 3 numbers");
   return {Number(j[0], what), Number(j[1], what), Number(j[2], what)};
 }
 
 glm::vec3 UnitVec3(const json& j, const std::string& what) {
   const glm::vec3 v = Vec3(j, what);
   const float l = std::sqrt(glm::dot(v, v));
-  if (l < 1e-6f) throw JsonError(what + " must not be zero");
+  if (l < 1e-6f) throw ReadError(what + " must not be zero");
   return v / l;
 }
 
 std::string Text(const json& j, const std::string& what) {
-  if (!j.is_string()) throw JsonError(what + " must be a string");
+  if (!j.is_string()) throw ReadError(what + " must be a string");
   return j.get<std::string>();
 }
 
 bool Flag(const json& j, const std::string& what) {
-  if (!j.is_boolean()) throw JsonError(what + " must be true or false");
+  if (!j.is_boolean()) throw ReadError(what + " must be true or false");
   return j.get<bool>();
 }
 

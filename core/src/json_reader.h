@@ -1,8 +1,10 @@
 // The readers of crowdik's JSON documents (rig files, crowdik/humanoid.h; scene files and role
 // maps, crowdik::io): one parser with bounds, one way to refuse an unknown key, and the
-// typed fields, each throwing JsonError with a sentence that names the field. A reader catches
-// JsonError (and nlohmann's exceptions, for malformed text) and returns it as an Error.
+// typed fields, each throwing ReadError with a sentence that names the field. A reader runs its
+// body in ReadBoundary, which returns what was thrown as an Error.
 #pragma once
+
+#include <crowdik/error.h>
 
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
@@ -10,17 +12,36 @@
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
-#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace crowdik::json_reader {
 
 using nlohmann::json;
 
-struct JsonError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// The one exception inside crowdik's readers: an Error on its way out to the reader's boundary
+// (ReadBoundary), which returns it. Thrown with a sentence for a bad input (kInvalidInput), or
+// with an Error of another code as it came (a file that cannot be read: kIo).
+struct ReadError {
+  Error error;
+  explicit ReadError(std::string message) : error(ErrorCode::kInvalidInput, std::move(message)) {}
+  explicit ReadError(Error e) : error(std::move(e)) {}
 };
+
+// Runs `read` (returning an Error) and returns what it returned or threw: a ReadError's Error
+// as it is, nlohmann's exceptions (JSON it could not parse or convert) as kInvalidInput naming
+// the document `what`.
+template <class Read>
+Error ReadBoundary(std::string_view what, Read&& read) {
+  try {
+    return read();
+  } catch (const ReadError& e) {
+    return e.error;
+  } catch (const json::exception& e) {
+    return InvalidInput(std::string(what) + " JSON: " + e.what());
+  }
+}
 
 // A document is read whole and parsed: both are bounded before they are built (a hostile or
 // broken file must not exhaust memory or the stack). `what` names the document in messages

@@ -24,24 +24,24 @@ constexpr float kDegree = std::numbers::pi_v<float> / 180.0f;
 glm::vec3 RigVec3(const json& j, const std::string& what) {
   const glm::vec3 v = Vec3(j, what);
   if (std::abs(v.x) > 1e3f || std::abs(v.y) > 1e3f || std::abs(v.z) > 1e3f)
-    throw JsonError(what + " must be within 1000 m");
+    throw ReadError(what + " must be within 1000 m");
   return v;
 }
 
 // A rest rotation: a unit quaternion [x, y, z, w] (glTF's order), within 1e-3 of unit length,
 // stored normalised.
 glm::quat RestRotation(const json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 4) throw JsonError(what + " must be a quaternion [x, y, z, w]");
+  if (!j.is_array() || j.size() != 4) throw ReadError(what + " must be a quaternion [x, y, z, w]");
   const glm::quat q(Number(j[3], what), Number(j[0], what), Number(j[1], what), Number(j[2], what));
   const float length = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
   if (!(std::abs(length - 1.0f) <= 1e-3f))
-    throw JsonError(what + " must be a unit quaternion (length within 1e-3 of 1)");
+    throw ReadError(what + " must be a unit quaternion (length within 1e-3 of 1)");
   return q / length;
 }
 
 JointLimit ParseLimit(const json& j, const std::string& what) {
   Keys(j, what + " limit", {"hinge", "cone", "twist"});
-  if (j.empty()) throw JsonError(what + " limit must have a hinge, cone or twist");
+  if (j.empty()) throw ReadError(what + " limit must have a hinge, cone or twist");
   JointLimit limit{};
   if (j.contains("hinge")) {
     const json& h = j["hinge"];
@@ -50,30 +50,30 @@ JointLimit ParseLimit(const json& j, const std::string& what) {
     const glm::vec3 ref =
         UnitVec3(Field(h, "reference", what + " hinge"), what + " hinge reference");
     if (std::abs(glm::dot(axis, ref)) > 1e-3f)
-      throw JsonError(what + " hinge reference must be perpendicular to its axis");
+      throw ReadError(what + " hinge reference must be perpendicular to its axis");
     const json& range = Field(h, "range", what + " hinge");
     if (!range.is_array() || range.size() != 2)
-      throw JsonError(what + " hinge range must be [min, max]");
+      throw ReadError(what + " hinge range must be [min, max]");
     const float lo = Number(range[0], what + " hinge range"),
                 hi = Number(range[1], what + " hinge range");
-    if (lo > hi) throw JsonError(what + " hinge range must have min <= max");
+    if (lo > hi) throw ReadError(what + " hinge range must have min <= max");
     limit = HingeLimit(axis, ref, lo * kDegree, hi * kDegree);
   }
   if (j.contains("cone")) {
-    if (j.contains("hinge")) throw JsonError(what + " cannot have both a hinge and a cone");
+    if (j.contains("hinge")) throw ReadError(what + " cannot have both a hinge and a cone");
     const json& c = j["cone"];
     Keys(c, what + " cone", {"axis", "angle"});
     const float angle = Number(Field(c, "angle", what + " cone"), what + " cone angle");
-    if (angle < 0.0f || angle > 180.0f) throw JsonError(what + " cone angle must be in [0, 180]");
+    if (angle < 0.0f || angle > 180.0f) throw ReadError(what + " cone angle must be in [0, 180]");
     limit =
         ConeLimit(UnitVec3(Field(c, "axis", what + " cone"), what + " cone axis"), angle * kDegree);
   }
   if (j.contains("twist")) {
     const json& t = j["twist"];
-    if (!t.is_array() || t.size() != 2) throw JsonError(what + " twist must be [min, max]");
+    if (!t.is_array() || t.size() != 2) throw ReadError(what + " twist must be [min, max]");
     const float lo = Number(t[0], what + " twist"), hi = Number(t[1], what + " twist");
     if (lo < -180.0f || lo > 0.0f || hi < 0.0f || hi > 180.0f)
-      throw JsonError(what + " twist must have -180 <= min <= 0 <= max <= 180");
+      throw ReadError(what + " twist must have -180 <= min <= 0 <= max <= 180");
     limit = TwistLimit(limit, lo * kDegree, hi * kDegree);
   }
   return limit;
@@ -83,19 +83,19 @@ std::uint32_t Role(const std::string& role, const std::string& what) {
   if (role == "leg") return CROWDIK_ROLE_LEG;
   if (role == "spine") return CROWDIK_ROLE_SPINE;
   if (role == "arm") return CROWDIK_ROLE_ARM;
-  throw JsonError(what + " role must be leg, spine or arm, not '" + role + "'");
+  throw ReadError(what + " role must be leg, spine or arm, not '" + role + "'");
 }
 
 void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
   const json& joints = Field(doc, "joints", "a rig");
   if (!joints.is_array() || joints.empty() || joints.size() > CROWDIK_MAX_RIG_JOINTS)
-    throw JsonError("joints must be an array of 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) +
+    throw ReadError("joints must be an array of 1 to " + std::to_string(CROWDIK_MAX_RIG_JOINTS) +
                     " joints");
   for (const json& j : joints) {
-    if (!j.is_object()) throw JsonError("a joint must be an object");
+    if (!j.is_object()) throw ReadError("a joint must be an object");
     const std::string name = Text(Field(j, "name", "a joint"), "a joint's name");
     Keys(j, "joint '" + name + "'", {"name", "parent", "position", "rotation"});
-    if (rig.JointIndex(name) >= 0) throw JsonError("joint '" + name + "' is defined twice");
+    if (rig.JointIndex(name) >= 0) throw ReadError("joint '" + name + "' is defined twice");
     rig.joint_names.push_back(name);
   }
   for (std::size_t i = 0; i < joints.size(); ++i) {
@@ -107,21 +107,21 @@ void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
     const json& parent = Field(j, "parent", "joint '" + name + "'");
     if (parent.is_null()) {
       if (i != 0)
-        throw JsonError("joint '" + name + "' has no parent; only the first joint may be the root");
+        throw ReadError("joint '" + name + "' has no parent; only the first joint may be the root");
     } else {
       const std::string parent_name = Text(parent, "joint '" + name + "' parent");
       const int p = rig.JointIndex(parent_name);
       if (p < 0)
-        throw JsonError("joint '" + name + "' has parent '" + parent_name +
+        throw ReadError("joint '" + name + "' has parent '" + parent_name +
                         "', which is not a joint");
       if (p >= static_cast<int>(i))
-        throw JsonError("joint '" + name + "' comes before its parent '" + parent_name +
+        throw ReadError("joint '" + name + "' comes before its parent '" + parent_name +
                         "': list parents first (this also rules out cycles)");
       joint.parent = static_cast<std::uint32_t>(p);
       joint.offset_ls = rest_ms[i] - rest_ms[static_cast<std::size_t>(p)];
     }
     if (i == 0 && !parent.is_null())
-      throw JsonError("the first joint, '" + name + "', must be the root (parent null)");
+      throw ReadError("the first joint, '" + name + "', must be the root (parent null)");
     rig.joints.push_back(joint);
     if (j.contains("rotation")) {
       rig.rest_rotations.resize(joints.size(), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
@@ -135,23 +135,23 @@ void ParseJoints(const json& doc, Rig& rig, std::vector<glm::vec3>& rest_ms) {
 void ParseChainJoints(const json& c, const std::string& what, Rig& rig, RigChain& chain) {
   const json& names = Field(c, "joints", what);
   if (!names.is_array() || names.size() < 2 || names.size() > CROWDIK_MAX_RIG_CHAIN_JOINTS)
-    throw JsonError(what + " must list 2 to " + std::to_string(CROWDIK_MAX_RIG_CHAIN_JOINTS) +
+    throw ReadError(what + " must list 2 to " + std::to_string(CROWDIK_MAX_RIG_CHAIN_JOINTS) +
                     " joints");
   chain.joint_count = static_cast<std::uint32_t>(names.size());
   for (std::uint32_t k = 0; k < chain.joint_count; ++k) {
     const std::string joint_name = Text(names[k], what + " joint");
     const int j = rig.JointIndex(joint_name);
-    if (j < 0) throw JsonError(what + " names joint '" + joint_name + "', which is not a joint");
+    if (j < 0) throw ReadError(what + " names joint '" + joint_name + "', which is not a joint");
     if (k > 0 && rig.joints[static_cast<std::size_t>(j)].parent != chain.joint[k - 1])
-      throw JsonError(what + ": joint '" + joint_name + "' is not a child of '" +
+      throw ReadError(what + ": joint '" + joint_name + "' is not a child of '" +
                       rig.joint_names[chain.joint[k - 1]] + "': a chain must be a parent path");
     if (k > 0 && glm::dot(rig.joints[static_cast<std::size_t>(j)].offset_ls,
                           rig.joints[static_cast<std::size_t>(j)].offset_ls) < 1e-8f)
-      throw JsonError(what + ": the bone to joint '" + joint_name +
+      throw ReadError(what + ": the bone to joint '" + joint_name +
                       "' has zero length, so it has no direction");
     RigJoint& joint = rig.joints[static_cast<std::size_t>(j)];
     if (joint.chain != CROWDIK_NO_CHAIN)
-      throw JsonError(what + ": joint '" + joint_name + "' is already in chain '" +
+      throw ReadError(what + ": joint '" + joint_name + "' is already in chain '" +
                       rig.chain_names[joint.chain] + "'");
     joint.chain = static_cast<std::uint32_t>(rig.chains.size());
     chain.joint[k] = static_cast<std::uint32_t>(j);
@@ -161,36 +161,36 @@ void ParseChainJoints(const json& c, const std::string& what, Rig& rig, RigChain
 
 // A chain's "limits": an object from the chain's joint names to limits, appended to rig.limits.
 void ParseChainLimits(const json& limits, const std::string& what, Rig& rig, RigChain& chain) {
-  if (!limits.is_object()) throw JsonError(what + " limits must be an object of joint names");
+  if (!limits.is_object()) throw ReadError(what + " limits must be an object of joint names");
   for (const auto& [joint_name, limit] : limits.items()) {
     std::uint32_t k = 0;
     while (k < chain.joint_count && rig.joint_names[chain.joint[k]] != joint_name) ++k;
     if (k == chain.joint_count)
-      throw JsonError(what + " limits joint '" + joint_name + "', which is not in the chain");
+      throw ReadError(what + " limits joint '" + joint_name + "', which is not in the chain");
     chain.limit[k] = static_cast<std::uint32_t>(rig.limits.size());
     rig.limits.push_back(ParseLimit(limit, what + " joint '" + joint_name + "'"));
   }
 }
 
 void ParseChain(const json& c, Rig& rig) {
-  if (!c.is_object()) throw JsonError("a chain must be an object");
+  if (!c.is_object()) throw ReadError("a chain must be an object");
   const std::string name = Text(Field(c, "name", "a chain"), "a chain's name");
   const std::string what = "chain '" + name + "'";
   Keys(c, what,
        {"name", "role", "joints", "effector", "pole", "pole_weight", "iterations", "tolerance",
         "weight", "heel", "toe", "limits"});
-  if (rig.ChainIndex(name) >= 0) throw JsonError(what + " is defined twice");
+  if (rig.ChainIndex(name) >= 0) throw ReadError(what + " is defined twice");
   RigChain chain{};
   chain.role = Role(Text(Field(c, "role", what), what + " role"), what);
   ParseChainJoints(c, what, rig, chain);
   if (chain.joint[0] == 0)
-    throw JsonError(what + " must not contain the root joint '" + rig.joint_names[0] + "'");
+    throw ReadError(what + " must not contain the root joint '" + rig.joint_names[0] + "'");
   const std::string effector = Text(Field(c, "effector", what), what + " effector");
   chain.effector = CROWDIK_NO_LIMIT;
   for (std::uint32_t k = 1; k < chain.joint_count; ++k)
     if (rig.joint_names[chain.joint[k]] == effector) chain.effector = k;
   if (chain.effector == CROWDIK_NO_LIMIT)
-    throw JsonError(what + " effector '" + effector + "' is not one of its joints after the first");
+    throw ReadError(what + " effector '" + effector + "' is not one of its joints after the first");
   chain.max_iterations =
       Count(c.value("iterations", json(16u)), what + " iterations", CROWDIK_MAX_ITERATIONS);
   chain.tolerance = Number(c.value("tolerance", json(0.001)), what + " tolerance");
@@ -198,14 +198,14 @@ void ParseChain(const json& c, Rig& rig) {
   chain.pole_weight = Number(c.value("pole_weight", json(0.0)), what + " pole_weight");
   if (chain.tolerance < 0.0f || chain.weight < 0.0f || chain.pole_weight < 0.0f ||
       chain.pole_weight > 1.0f)
-    throw JsonError(what + ": tolerance and weight must be >= 0, pole_weight in [0, 1]");
+    throw ReadError(what + ": tolerance and weight must be >= 0, pole_weight in [0, 1]");
   chain.pole_ms =
       c.contains("pole") ? UnitVec3(c["pole"], what + " pole") : glm::vec3(0.0f, 0.0f, 1.0f);
   if (chain.role == CROWDIK_ROLE_LEG) {
     chain.heel_ls = RigVec3(Field(c, "heel", what), what + " heel");
     chain.toe_ls = RigVec3(Field(c, "toe", what), what + " toe");
   } else if (c.contains("heel") || c.contains("toe")) {  // a sole on another chain: a slip
-    throw JsonError(what + " has a " + (c.contains("heel") ? "heel" : "toe") +
+    throw ReadError(what + " has a " + (c.contains("heel") ? "heel" : "toe") +
                     ", which only a leg has: its role is '" + Text(c["role"], what + " role") +
                     "'");
   }
@@ -225,7 +225,7 @@ void ParseRigInfo(Rig& rig, const json& doc) {
   if (doc.contains("sub_base")) {
     const std::string sub_base = Text(doc["sub_base"], "sub_base");
     const int j = rig.JointIndex(sub_base);
-    if (j < 0) throw JsonError("sub_base '" + sub_base + "' is not a joint");
+    if (j < 0) throw ReadError("sub_base '" + sub_base + "' is not a joint");
     rig.info.sub_base = static_cast<std::uint32_t>(j);
   }
   const json grounding = doc.value("grounding", json::object());
@@ -235,7 +235,7 @@ void ParseRigInfo(Rig& rig, const json& doc) {
   const float ankle =
       Number(grounding.value("max_ankle_angle", json(45.0)), "grounding max_ankle_angle");
   if (ankle < 0.0f || ankle > 90.0f)
-    throw JsonError("grounding max_ankle_angle must be in [0, 90]");
+    throw ReadError("grounding max_ankle_angle must be in [0, 90]");
   rig.info.max_ankle_cos = std::cos(ankle * kDegree);
   rig.info.max_ankle_sin = std::sin(ankle * kDegree);
   rig.info.max_step = Number(grounding.value("max_step", json(0.45)), "grounding max_step");
@@ -254,26 +254,22 @@ void ParseRigInfo(Rig& rig, const json& doc) {
 
 Error LoadRig(std::string_view text, Rig& rig) {
   rig = Rig{};
-  try {
+  Error error = ReadBoundary("rig", [&]() -> Error {
     const json doc = Parse(text, "rig");
     Keys(doc, "a rig", {"comment", "name", "sub_base", "grounding", "joints", "chains"});
     std::vector<glm::vec3> rest_ms;
     ParseJoints(doc, rig, rest_ms);
     const json& chains = Field(doc, "chains", "a rig");
     if (!chains.is_array() || chains.size() > CROWDIK_MAX_RIG_CHAINS)
-      throw JsonError("chains must be an array of at most " +
+      throw ReadError("chains must be an array of at most " +
                       std::to_string(CROWDIK_MAX_RIG_CHAINS) + " chains");
     for (const json& c : chains) ParseChain(c, rig);
     ParseRigInfo(rig, doc);
-    if (Error invalid = ValidateRig(rig)) throw JsonError(invalid.message);
-  } catch (const JsonError& e) {
-    rig = Rig{};
-    return InvalidInput(e.what());
-  } catch (const json::exception& e) {
-    rig = Rig{};
-    return InvalidInput(std::string("rig JSON: ") + e.what());
-  }
-  return {};
+    if (Error invalid = ValidateRig(rig)) throw ReadError(std::move(invalid));
+    return {};
+  });
+  if (error) rig = Rig{};
+  return error;
 }
 
 const Rig& DefaultHumanoidRig() {

@@ -31,25 +31,25 @@ glm::dquat ToCrowdik(const std::string& forward) {
   if (forward == "-z") return glm::angleAxis(2.0 * quarter, up);
   if (forward == "+x") return glm::angleAxis(-quarter, up);
   if (forward == "-x") return glm::angleAxis(quarter, up);
-  throw JsonError("role map forward must be +z, -z, +x or -x, not '" + forward + "'");
+  throw ReadError("role map forward must be +z, -z, +x or -x, not '" + forward + "'");
 }
 
 }  // namespace
 
 Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesystem::path& base,
                         std::string_view roles_text, Character& out) {
-  try {
+  return ReadBoundary("role map", [&]() -> Error {
     const json roles = Parse(roles_text, "role map");
     Keys(roles, "a role map",
          {"comment", "name", "forward", "skin", "root", "leave_out", "sub_base", "grounding",
           "chains"});
     const tinygltf::Model m = gltf::ReadModel(file, base);
     if (m.skins.empty())
-      throw JsonError("glTF file has no skin: a character needs a skinned skeleton");
+      throw ReadError("glTF file has no skin: a character needs a skinned skeleton");
     const std::uint32_t skin_index =
         roles.contains("skin") ? Count(roles["skin"], "role map skin", 1u << 20) : 0u;
     if (skin_index >= m.skins.size())
-      throw JsonError("role map skin " + std::to_string(skin_index) + " is not one of the file's " +
+      throw ReadError("role map skin " + std::to_string(skin_index) + " is not one of the file's " +
                       std::to_string(m.skins.size()) + " skins");
     const tinygltf::Skin& skin = m.skins[skin_index];
     std::vector<int> parent;
@@ -60,10 +60,10 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
     std::vector<char> in_skin(m.nodes.size(), 0), left_out(m.nodes.size(), 0);
     for (const int j : skin.joints) {
       if (j < 0 || static_cast<std::size_t>(j) >= m.nodes.size())
-        throw JsonError("glTF skin " + std::to_string(skin_index) + " names node " +
+        throw ReadError("glTF skin " + std::to_string(skin_index) + " names node " +
                         std::to_string(j) + ", which does not exist");
       if (!joint_of.emplace(NodeName(m, static_cast<std::size_t>(j)), j).second)
-        throw JsonError("glTF skin " + std::to_string(skin_index) + " has two joints named '" +
+        throw ReadError("glTF skin " + std::to_string(skin_index) + " has two joints named '" +
                         NodeName(m, static_cast<std::size_t>(j)) + "'");
       in_skin[static_cast<std::size_t>(j)] = 1;
     }
@@ -71,19 +71,19 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
       const std::string name = Text(j, what);
       const auto found = joint_of.find(name);
       if (found == joint_of.end())
-        throw JsonError(what + " '" + name + "' is not a joint of the file's skin " +
+        throw ReadError(what + " '" + name + "' is not a joint of the file's skin " +
                         std::to_string(skin_index));
       return found->second;
     };
     if (roles.contains("leave_out")) {
       if (!roles["leave_out"].is_array())
-        throw JsonError("role map leave_out must be an array of joint names");
+        throw ReadError("role map leave_out must be an array of joint names");
       for (const json& name : roles["leave_out"])
         left_out[static_cast<std::size_t>(joint_named(name, "role map leave_out joint"))] = 1;
     }
     const int root = joint_named(Field(roles, "root", "a role map"), "role map root");
     if (left_out[static_cast<std::size_t>(root)])
-      throw JsonError("role map leave_out names the root '" +
+      throw ReadError("role map leave_out names the root '" +
                       NodeName(m, static_cast<std::size_t>(root)) + "'");
 
     // The rig's joints: the root and the skin's joints below it, depth first, parents first.
@@ -108,14 +108,14 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
         continue;
       }
       if (c.nodes.size() >= CROWDIK_MAX_RIG_JOINTS)
-        throw JsonError("the skin has more than " + std::to_string(CROWDIK_MAX_RIG_JOINTS) +
+        throw ReadError("the skin has more than " + std::to_string(CROWDIK_MAX_RIG_JOINTS) +
                         " joints under '" + NodeName(m, static_cast<std::size_t>(root)) +
                         "', the most a rig may have: leave some out (role map leave_out)");
       const std::string name = NodeName(m, static_cast<std::size_t>(node));
       const glm::dmat4& w = world[static_cast<std::size_t>(node)];
       const glm::dvec3 position = to_crowdik * glm::dvec3(w[3]);
       if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z))
-        throw JsonError("glTF joint '" + name + "' is not at a finite position at rest");
+        throw ReadError("glTF joint '" + name + "' is not at a finite position at rest");
       const glm::dquat frame = to_crowdik * gltf::JointFrame(w, name, "at rest");
       json joint = {{"name", name},
                     {"position", {position.x, position.y, position.z}},
@@ -132,14 +132,11 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
                 {"chains", Field(roles, "chains", "a role map")}};
     for (const char* key : {"sub_base", "grounding"})
       if (roles.contains(key)) rig[key] = roles[key];
-    if (Error error = LoadRig(rig.dump(), c.rig)) throw JsonError("role map: " + error.message);
+    if (Error error = LoadRig(rig.dump(), c.rig))
+      throw ReadError(Error(error.code, "role map: " + error.message));
     out = std::move(c);
-  } catch (const JsonError& e) {
-    return InvalidInput(e.what());
-  } catch (const json::exception& e) {
-    return InvalidInput(std::string("role map JSON: ") + e.what());
-  }
-  return {};
+    return {};
+  });
 }
 
 Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem::path& roles,

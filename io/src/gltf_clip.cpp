@@ -22,7 +22,8 @@ namespace crowdik {
 namespace {
 
 using gltf::NodeName;
-using json_reader::JsonError;
+using json_reader::ReadBoundary;
+using json_reader::ReadError;
 
 constexpr double kSamplesPerSecond = 60.0;
 constexpr double kMaxSeconds = 3600.0;
@@ -86,13 +87,13 @@ glm::dvec4 Evaluate(const Track& t, double sample_time) {
 
 const tinygltf::Animation& FindAnimation(const tinygltf::Model& m, std::string_view name,
                                          std::string& label) {
-  if (m.animations.empty()) throw JsonError("glTF file has no animation");
+  if (m.animations.empty()) throw ReadError("glTF file has no animation");
   std::string names;
   for (std::size_t a = 0; a < m.animations.size(); ++a)
     names += (a ? ", '" : "'") + m.animations[a].name + "'";
   if (name.empty()) {
     if (m.animations.size() != 1)
-      throw JsonError("glTF file has " + std::to_string(m.animations.size()) +
+      throw ReadError("glTF file has " + std::to_string(m.animations.size()) +
                       " animations: name one of " + names);
     label = m.animations[0].name.empty() ? "animation 0" : m.animations[0].name;
     return m.animations[0];
@@ -102,7 +103,7 @@ const tinygltf::Animation& FindAnimation(const tinygltf::Model& m, std::string_v
       label = a.name;
       return a;
     }
-  throw JsonError("glTF file has no animation '" + std::string(name) + "' (it has " + names + ")");
+  throw ReadError("glTF file has no animation '" + std::string(name) + "' (it has " + names + ")");
 }
 
 // The accessor's element count, or 0 for one that does not exist (ReadFloats refuses it).
@@ -132,22 +133,22 @@ std::vector<Track> ReadTracks(const tinygltf::Model& m, const tinygltf::Animatio
     else if (ch.target_path == "scale")
       t.path = Path::kScale, t.components = 3;
     else
-      throw JsonError(channel + " animates '" + ch.target_path + "', not a node's transform");
+      throw ReadError(channel + " animates '" + ch.target_path + "', not a node's transform");
     if (ch.target_node < 0 || static_cast<std::size_t>(ch.target_node) >= m.nodes.size())
-      throw JsonError(channel + " targets node " + std::to_string(ch.target_node) +
+      throw ReadError(channel + " targets node " + std::to_string(ch.target_node) +
                       ", which does not exist");
     t.node = static_cast<std::size_t>(ch.target_node);
     const auto bit = static_cast<std::uint8_t>(1u << static_cast<int>(t.path));
     if (animated[t.node] & bit)
-      throw JsonError(channel + " animates the " + ch.target_path + " of node '" +
+      throw ReadError(channel + " animates the " + ch.target_path + " of node '" +
                       NodeName(m, t.node) + "' a second time");
     animated[t.node] |= bit;
     if (m.nodes[t.node].matrix.size() == 16)
-      throw JsonError(channel + " animates node '" + NodeName(m, t.node) +
+      throw ReadError(channel + " animates node '" + NodeName(m, t.node) +
                       "', which has a matrix (glTF animates only nodes given by translation, "
                       "rotation and scale)");
     if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= animation.samplers.size())
-      throw JsonError(channel + " names sampler " + std::to_string(ch.sampler) +
+      throw ReadError(channel + " names sampler " + std::to_string(ch.sampler) +
                       ", which does not exist");
     const tinygltf::AnimationSampler& s = animation.samplers[static_cast<std::size_t>(ch.sampler)];
     if (s.interpolation == "LINEAR" || s.interpolation.empty())
@@ -157,37 +158,37 @@ std::vector<Track> ReadTracks(const tinygltf::Model& m, const tinygltf::Animatio
     else if (s.interpolation == "CUBICSPLINE")
       t.interpolation = Interpolation::kCubic;
     else
-      throw JsonError(channel + " interpolation must be LINEAR, STEP or CUBICSPLINE, not '" +
+      throw ReadError(channel + " interpolation must be LINEAR, STEP or CUBICSPLINE, not '" +
                       s.interpolation + "'");
     if (!posing[t.node]) continue;  // a node that does not move the rig's joints
     floats += Count(m, s.input) + Count(m, s.output) * static_cast<std::uint64_t>(t.components);
     if (floats > kMaxClipFloats)
-      throw JsonError(what + " has more than 2^24 floats of keys on the character's joints");
+      throw ReadError(what + " has more than 2^24 floats of keys on the character's joints");
     t.times = gltf::ReadFloats(m, s.input, 1, channel + " times");
     t.values = gltf::ReadFloats(m, s.output, t.components, channel + " values");
-    if (t.times.empty()) throw JsonError(channel + " has no keys");
+    if (t.times.empty()) throw ReadError(channel + " has no keys");
     for (std::size_t i = 0; i < t.times.size(); ++i)
       if (!std::isfinite(t.times[i]) || (i > 0 && !(t.times[i] > t.times[i - 1])))
-        throw JsonError(channel + " times must be finite and increasing");
+        throw ReadError(channel + " times must be finite and increasing");
     const std::size_t per_key = t.interpolation == Interpolation::kCubic ? 3u : 1u;
     if (t.values.size() != t.times.size() * per_key * static_cast<std::size_t>(t.components))
-      throw JsonError(
+      throw ReadError(
           channel + " has " + std::to_string(t.times.size()) + " times and values for " +
           std::to_string(t.values.size() / per_key / static_cast<std::size_t>(t.components)) +
           " keys");
     for (const float v : t.values)
       if (!std::isfinite(v) || std::abs(v) > 1e6f)
-        throw JsonError(channel + " has a value not finite or beyond 1e6");
+        throw ReadError(channel + " has a value not finite or beyond 1e6");
     if (t.path == Path::kRotation && t.interpolation != Interpolation::kCubic)
       for (std::size_t key = 0; key < t.times.size(); ++key) {
         const float* q = &t.values[4 * key];
         if (!(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 1e-12f))
-          throw JsonError(channel + " turns node '" + NodeName(m, t.node) +
+          throw ReadError(channel + " turns node '" + NodeName(m, t.node) +
                           "' by a rotation of zero length (key " + std::to_string(key) + ")");
       }
     tracks.push_back(std::move(t));
   }
-  if (tracks.empty()) throw JsonError(what + " moves none of the character's joints");
+  if (tracks.empty()) throw ReadError(what + " moves none of the character's joints");
   return tracks;
 }
 
@@ -216,10 +217,10 @@ std::vector<std::size_t> JointNodes(const tinygltf::Model& m, const Rig& rig,
     auto found = joint_of.find(rig.joint_names[j]);
     if (found == joint_of.end()) found = node_of.find(rig.joint_names[j]);
     if (found == node_of.end())
-      throw JsonError(what + " is for another skeleton: its file has no joint '" +
+      throw ReadError(what + " is for another skeleton: its file has no joint '" +
                       rig.joint_names[j] + "' of the character");
     if (found->second == ambiguous)
-      throw JsonError(what + ": its file has two joints named '" + rig.joint_names[j] + "'");
+      throw ReadError(what + ": its file has two joints named '" + rig.joint_names[j] + "'");
     node[j] = found->second;
   }
   return node;
@@ -253,7 +254,7 @@ void CloseLoop(std::size_t joints, Clip& clip) {
 
 Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::path& base,
                    const Character& character, std::string_view animation_name, Clip& out) {
-  try {
+  return ReadBoundary("clip", [&]() -> Error {
     const Rig& rig = character.rig;
     if (Error error = ValidateRig(rig)) return {error.code, "rig: " + error.message};
     if (rig.joint_names.size() != rig.joints.size())
@@ -282,7 +283,7 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
       const std::string bone =
           "its bone from '" + rig.joint_names[p] + "' to '" + rig.joint_names[j] + "'";
       if (!(std::abs(clip_length - rig_length) <= 0.02 * rig_length + 1e-3))
-        throw JsonError(what + " is for another skeleton: " + bone + " is " +
+        throw ReadError(what + " is for another skeleton: " + bone + " is " +
                         std::to_string(clip_length) + " m long, the character's " +
                         std::to_string(rig_length) + " m");
       if (rig_length > 1e-6 && clip_length > 1e-6) {
@@ -291,7 +292,7 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
                 std::clamp(glm::dot(clip_bone, rig_bone) / (clip_length * rig_length), -1.0, 1.0)) *
             180.0 / std::numbers::pi;
         if (degrees > kMaxBoneDegrees)
-          throw JsonError(what + " is for another rest pose: " + bone + " points " +
+          throw ReadError(what + " is for another rest pose: " + bone + " points " +
                           std::to_string(degrees) +
                           " degrees away from the character's at rest (at most 10)");
       }
@@ -319,7 +320,7 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
     }
     const double seconds = last - first;
     if (!(seconds >= kMinSeconds) || seconds > kMaxSeconds)
-      throw JsonError(what + " lasts " + std::to_string(seconds) +
+      throw ReadError(what + " lasts " + std::to_string(seconds) +
                       " s: a clip must last from 0.1 s to an hour");
     const auto intervals =
         static_cast<std::uint32_t>(std::max(1.0, std::round(seconds * kSamplesPerSecond)));
@@ -327,7 +328,7 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
     const std::uint64_t samples = std::uint64_t{intervals} + 1;
     if (samples * rig.joints.size() > kMaxClipJointSamples ||
         samples * (order.size() + tracks.size()) > kMaxClipNodeSamples)
-      throw JsonError(what + " is too long to sample: " + std::to_string(samples) + " samples of " +
+      throw ReadError(what + " is too long to sample: " + std::to_string(samples) + " samples of " +
                       std::to_string(rig.joints.size()) + " joints, " +
                       std::to_string(order.size()) + " nodes posing them and " +
                       std::to_string(tracks.size()) + " channels (at most 2^22 joint-samples " +
@@ -372,7 +373,7 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
         const glm::dquat l =
             glm::normalize(j == 0 ? turn[0] : glm::conjugate(turn[rig.joints[j].parent]) * turn[j]);
         if (k == intervals && Degrees(l, glm::dquat(clip.locals[j])) > kLoopDegrees)
-          throw JsonError(what + " does not loop: joint '" + rig.joint_names[j] + "' ends " +
+          throw ReadError(what + " does not loop: joint '" + rig.joint_names[j] + "' ends " +
                           std::to_string(Degrees(l, glm::dquat(clip.locals[j]))) +
                           " degrees from where it starts (at most 15)");
         // Each rotation on the side of the previous sample's, for interpolation.
@@ -382,20 +383,18 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
       }
       const glm::dvec3 root = to_crowdik * glm::dvec3(world[node[0]][3]);
       if (!(std::abs(root.x) <= 1e6 && std::abs(root.y) <= 1e6 && std::abs(root.z) <= 1e6))
-        throw JsonError(what + " moves the root beyond 1e6 m");
+        throw ReadError(what + " moves the root beyond 1e6 m");
       clip.root_positions[k] = glm::vec3(root);
     }
     if (std::abs(clip.root_positions.back().y - clip.root_positions.front().y) > kLoopHeight)
-      throw JsonError(what + " does not loop: its root ends " +
+      throw ReadError(what + " does not loop: its root ends " +
                       std::to_string(clip.root_positions.back().y - clip.root_positions.front().y) +
                       " m higher than it starts (at most 0.05 m either way)");
     CloseLoop(joints, clip);
-    if (Error error = FindPlants(rig, clip)) throw JsonError(error.message);
+    if (Error error = FindPlants(rig, clip)) throw ReadError(std::move(error));
     out = std::move(clip);
-  } catch (const JsonError& e) {
-    return InvalidInput(e.what());
-  }
-  return {};
+    return {};
+  });
 }
 
 Error ReadGltfClip(const std::filesystem::path& gltf, const Character& character,

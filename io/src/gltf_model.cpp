@@ -13,7 +13,7 @@
 
 namespace crowdik::gltf {
 
-using json_reader::JsonError;
+using json_reader::ReadError;
 
 namespace {
 
@@ -57,14 +57,14 @@ struct Span {
 
 Span AccessorSpan(const tinygltf::Model& m, int index, std::size_t size, const std::string& what) {
   if (index < 0 || static_cast<std::size_t>(index) >= m.accessors.size())
-    throw JsonError(what + " names accessor " + std::to_string(index) + ", which does not exist");
+    throw ReadError(what + " names accessor " + std::to_string(index) + ", which does not exist");
   const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
-  if (a.sparse.isSparse) throw JsonError(what + ": sparse accessors are not read");
+  if (a.sparse.isSparse) throw ReadError(what + ": sparse accessors are not read");
   if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= m.bufferViews.size())
-    throw JsonError(what + ": accessor " + std::to_string(index) + " has no buffer view");
+    throw ReadError(what + ": accessor " + std::to_string(index) + " has no buffer view");
   const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
   if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= m.buffers.size())
-    throw JsonError(what + ": buffer view " + std::to_string(a.bufferView) + " has no buffer");
+    throw ReadError(what + ": buffer view " + std::to_string(a.bufferView) + " has no buffer");
   const std::vector<unsigned char>& buffer = m.buffers[static_cast<std::size_t>(v.buffer)].data;
   const std::size_t stride = v.byteStride != 0 ? v.byteStride : size;
   const std::size_t count = a.count;
@@ -76,7 +76,7 @@ Span AccessorSpan(const tinygltf::Model& m, int index, std::size_t size, const s
   if (stride < size || count > (std::size_t{1} << 28) || a.byteOffset > v.byteLength ||
       need > v.byteLength || v.byteOffset > buffer.size() ||
       v.byteLength > buffer.size() - v.byteOffset)
-    throw JsonError(what + ": accessor " + std::to_string(index) +
+    throw ReadError(what + ": accessor " + std::to_string(index) +
                     " reads past its buffer view or buffer");
   return {buffer.data() + v.byteOffset + a.byteOffset, count, size, stride};
 }
@@ -117,9 +117,9 @@ std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>
   for (std::size_t i = 0; i < n; ++i)
     for (const int c : m.nodes[i].children) {
       if (c < 0 || static_cast<std::size_t>(c) >= n)
-        throw JsonError("glTF node '" + NodeName(m, i) + "' has a child that does not exist");
+        throw ReadError("glTF node '" + NodeName(m, i) + "' has a child that does not exist");
       if (parent[static_cast<std::size_t>(c)] >= 0)
-        throw JsonError("glTF node '" + NodeName(m, static_cast<std::size_t>(c)) +
+        throw ReadError("glTF node '" + NodeName(m, static_cast<std::size_t>(c)) +
                         "' has two parents");
       parent[static_cast<std::size_t>(c)] = static_cast<int>(i);
     }
@@ -131,7 +131,7 @@ std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>
     for (int k = static_cast<int>(i); k >= 0 && !done[static_cast<std::size_t>(k)];
          k = parent[static_cast<std::size_t>(k)]) {
       if (path.size() > n)
-        throw JsonError("glTF node '" + NodeName(m, path.back()) + "' is its own ancestor");
+        throw ReadError("glTF node '" + NodeName(m, path.back()) + "' is its own ancestor");
       path.push_back(static_cast<std::size_t>(k));
     }
     for (auto k = path.rbegin(); k != path.rend(); ++k) {
@@ -153,14 +153,14 @@ glm::dquat JointFrame(const glm::dmat4& world, const std::string& name, const st
       std::abs(glm::dot(r[0], r[1])) > 1e-3 * s * s ||
       std::abs(glm::dot(r[1], r[2])) > 1e-3 * s * s ||
       std::abs(glm::dot(r[0], r[2])) > 1e-3 * s * s)
-    throw JsonError("glTF joint '" + name + "' is scaled unevenly, sheared, mirrored or beyond " +
+    throw ReadError("glTF joint '" + name + "' is scaled unevenly, sheared, mirrored or beyond " +
                     "float " + when + ": a joint may only be turned and scaled evenly");
   return glm::normalize(glm::quat_cast(r / s));
 }
 
 tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesystem::path& base) {
   if (file.size() > kMaxGltfBytes)
-    throw JsonError("a glTF file may have at most 256 MiB, this one has " +
+    throw ReadError("a glTF file may have at most 256 MiB, this one has " +
                     std::to_string(file.size()) + " bytes");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&SkipImage, nullptr);
@@ -179,7 +179,7 @@ tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesys
                                                       static_cast<unsigned int>(file.size()), dir);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw JsonError(std::string("glTF file: ") + (err.empty() ? "cannot be read" : err));
+    throw ReadError(std::string("glTF file: ") + (err.empty() ? "cannot be read" : err));
   }
   return model;
 }
@@ -192,7 +192,7 @@ std::vector<float> ReadFloats(const tinygltf::Model& m, int accessor, int compon
   if (accessor >= 0 && static_cast<std::size_t>(accessor) < m.accessors.size()) {
     const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(accessor)];
     if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || a.type != type)
-      throw JsonError(what + " must be an accessor of float " +
+      throw ReadError(what + " must be an accessor of float " +
                       (components == 1   ? "SCALAR"
                        : components == 3 ? "VEC3"
                                          : "VEC4"));
@@ -222,7 +222,7 @@ std::vector<std::uint32_t> ReadIndices(const tinygltf::Model& m, int accessor,
       if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) size = 2;
       if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) size = 4;
     }
-    if (size == 0) throw JsonError(what + " must be an accessor of unsigned scalars");
+    if (size == 0) throw ReadError(what + " must be an accessor of unsigned scalars");
   }
   const Span s = AccessorSpan(m, accessor, size == 0 ? 1 : size, what);
   std::vector<std::uint32_t> out(s.count);

@@ -2,7 +2,7 @@
 // by tinygltf with its size bounded and its images left undecoded, node names for messages,
 // every node's world matrix at rest, local transforms, joint frames, and accessor data read with
 // every index and range checked. Each
-// throws json_reader::JsonError with a sentence naming the part of the file at fault.
+// throws json_reader::ReadError with a sentence naming the part of the file at fault.
 #pragma once
 
 #include <tiny_gltf.h>

@@ -40,7 +40,7 @@ Error LoadGltfHeightfield(std::span<const std::uint8_t> file, const std::filesys
   if (!(std::abs(origin_ws.x) <= 1e6f && std::abs(origin_ws.y) <= 1e6f &&
         std::abs(origin_ws.z) <= 1e6f))
     return InvalidInput("mesh heightfield origin must be finite, within 1e6 m");
-  try {
+  return json_reader::ReadBoundary("glTF", [&]() -> Error {
     const tinygltf::Model m = gltf::ReadModel(file, base);
     std::vector<int> parent;
     const std::vector<glm::dmat4> world = gltf::WorldMatrices(m, parent);
@@ -50,7 +50,7 @@ Error LoadGltfHeightfield(std::span<const std::uint8_t> file, const std::filesys
       const int mesh = m.nodes[n].mesh;
       if (mesh < 0) continue;
       if (static_cast<std::size_t>(mesh) >= m.meshes.size())
-        throw json_reader::JsonError("glTF node '" + gltf::NodeName(m, n) +
+        throw json_reader::ReadError("glTF node '" + gltf::NodeName(m, n) +
                                      "' names a mesh that does not exist");
       for (const tinygltf::Primitive& p : m.meshes[static_cast<std::size_t>(mesh)].primitives) {
         // Triangles (-1: the default), strips and fans; points and lines are no ground.
@@ -72,27 +72,27 @@ Error LoadGltfHeightfield(std::span<const std::uint8_t> file, const std::filesys
         }
         const std::vector<std::uint32_t> index = Triangles(p.mode, list);
         if (corners.size() / 3 + index.size() / 3 > kMaxTriangles)
-          throw json_reader::JsonError("the meshes have more than " +
+          throw json_reader::ReadError("the meshes have more than " +
                                        std::to_string(kMaxTriangles) +
                                        " triangles, the most a heightfield is made of");
         for (std::size_t i = 0; i + 2 < index.size(); i += 3)
           for (std::size_t k = 0; k < 3; ++k) {
             if (index[i + k] >= v.size())
-              throw json_reader::JsonError(what + " has an index past its vertices");
+              throw json_reader::ReadError(what + " has an index past its vertices");
             const glm::dvec4 w = world[n] * glm::dvec4(glm::dvec3(v[index[i + k]]), 1.0);
             if (!(std::abs(w.x) <= 1e6 && std::abs(w.y) <= 1e6 && std::abs(w.z) <= 1e6))
-              throw json_reader::JsonError(what + " has a vertex beyond 1e6 m or not finite");
+              throw json_reader::ReadError(what + " has a vertex beyond 1e6 m or not finite");
             corners.push_back(glm::dvec3(w));
           }
       }
     }
     if (corners.empty())
-      throw json_reader::JsonError("glTF file has no triangles to make ground of");
+      throw json_reader::ReadError("glTF file has no triangles to make ground of");
     glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
     for (const glm::dvec3& c : corners) lo = glm::min(lo, c), hi = glm::max(hi, c);
     const double side = static_cast<double>(kMaxHeightfieldSide - 1) * cell;
     if (hi.x - lo.x > side || hi.z - lo.z > side)
-      throw json_reader::JsonError(
+      throw json_reader::ReadError(
           "the meshes span " + std::to_string(hi.x - lo.x) + " x " + std::to_string(hi.z - lo.z) +
           " m: at a cell of " + std::to_string(cell) + " m that is more than " +
           std::to_string(kMaxHeightfieldSide) + " samples a side; use a larger cell");
@@ -132,7 +132,7 @@ Error LoadGltfHeightfield(std::span<const std::uint8_t> file, const std::filesys
       coverage += std::uint64_t{box.x1 - box.x0 + 1} * (box.z1 - box.z0 + 1);
     }
     if (coverage > kMaxCoverage)
-      throw json_reader::JsonError(
+      throw json_reader::ReadError(
           "the meshes' triangles cover more than 2^30 samples between them: use a larger cell");
     for (std::size_t i = 0; i < corners.size(); i += 3) {
       const glm::dvec3 a = corners[i], b = corners[i + 1], c = corners[i + 2];
@@ -158,10 +158,8 @@ Error LoadGltfHeightfield(std::span<const std::uint8_t> file, const std::filesys
       t.heights[i] = static_cast<float>(top[i] == unset ? lo.y : top[i]);
     if (Error invalid = t.Validate()) return invalid;
     out = std::move(t);
-  } catch (const json_reader::JsonError& e) {
-    return InvalidInput(e.what());
-  }
-  return {};
+    return {};
+  });
 }
 
 }  // namespace crowdik

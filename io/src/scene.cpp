@@ -26,20 +26,16 @@ constexpr float kDegree = std::numbers::pi_v<float> / 180.0f;
 // compression is 32 MiB).
 constexpr std::size_t kMaxPngBytes = std::size_t{64} << 20;
 
-// An Error thrown from inside the reader (a file that cannot be read, a heightfield refused),
-// returned as it is.
-struct ErrorThrown {
-  Error error;
-};
-
+// An Error from inside the reader (a file that cannot be read, a heightfield refused), thrown
+// to the reader's boundary as it is.
 void Throw(Error error) {
-  if (error) throw ErrorThrown{std::move(error)};
+  if (error) throw ReadError(std::move(error));
 }
 
 float NumberIn(const json& j, const std::string& what, float lo, float hi, bool open_lo = false) {
   const float v = Number(j, what);
   if (v < lo || v > hi || (open_lo && v == lo))
-    throw JsonError(what + " must be in " + (open_lo ? "(" : "[") + std::to_string(lo) + ", " +
+    throw ReadError(what + " must be in " + (open_lo ? "(" : "[") + std::to_string(lo) + ", " +
                     std::to_string(hi) + "]");
   return v;
 }
@@ -51,7 +47,7 @@ float OptionalIn(const json& j, const char* key, const std::string& what, float 
 }
 
 glm::vec2 Pair(const json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 2) throw JsonError(what + " must be an array of 2 numbers");
+  if (!j.is_array() || j.size() != 2) throw ReadError(what + " must be an array of 2 numbers");
   return {Number(j[0], what), Number(j[1], what)};
 }
 
@@ -59,14 +55,14 @@ glm::vec2 Pair(const json& j, const std::string& what) {
 glm::vec2 Range(const json& j, const std::string& what, float lo, float hi) {
   const glm::vec2 r = Pair(j, what);
   if (r.x > r.y || r.x < lo || r.y > hi)
-    throw JsonError(what + " must be [min, max] with " + std::to_string(lo) +
+    throw ReadError(what + " must be [min, max] with " + std::to_string(lo) +
                     " <= min <= max <= " + std::to_string(hi));
   return r;
 }
 
 std::string Path(const json& j, const std::string& what) {
   std::string path = Text(j, what);
-  if (path.empty()) throw JsonError(what + " must not be empty");
+  if (path.empty()) throw ReadError(what + " must not be empty");
   return path;
 }
 
@@ -76,10 +72,10 @@ std::string OutputPath(const json& j, const std::string& what) {
   std::string path = Path(j, what);
   const std::filesystem::path p(path);
   if (p.is_absolute())
-    throw JsonError(what + " must be a path within the output directory, not '" + path + "'");
+    throw ReadError(what + " must be a path within the output directory, not '" + path + "'");
   for (const auto& part : p.lexically_normal())
     if (part == "..")
-      throw JsonError(what + " must be a path within the output directory, not '" + path + "'");
+      throw ReadError(what + " must be a path within the output directory, not '" + path + "'");
   return path;
 }
 
@@ -92,16 +88,16 @@ Character ReadCharacter(const json& j, const std::filesystem::path& base,
   character.rig = DefaultHumanoidRig();
   if (j.contains("rig")) {
     if (j.contains("gltf") || j.contains("roles"))
-      throw JsonError("character names a rig or a glTF file with its roles, not both");
+      throw ReadError("character names a rig or a glTF file with its roles, not both");
     const std::string file = Path(j["rig"], "character rig");
     std::string text;
     Throw(ReadFile(base / file, kMaxDocumentBytes, text));
     if (Error error = LoadRig(text, character.rig))
-      throw JsonError("character rig " + file + ": " + error.message);
+      throw ReadError(Error(error.code, "character rig " + file + ": " + error.message));
     return character;
   }
   if (j.contains("gltf") != j.contains("roles"))
-    throw JsonError("character gltf and roles must be given together");
+    throw ReadError("character gltf and roles must be given together");
   if (!j.contains("gltf")) return character;
   gltf = base / Path(j["gltf"], "character gltf");
   Throw(ReadGltfCharacter(gltf, base / Path(j["roles"], "character roles"), character));
@@ -113,11 +109,11 @@ Clip ReadMotion(const json& j, const std::filesystem::path& base, const Characte
                 const std::filesystem::path& character_gltf, glm::vec2& rate) {
   Keys(j, "motion", {"clip", "gltf", "rate"});
   const std::string name = Text(Field(j, "clip", "motion"), "motion clip");
-  if (name.empty()) throw JsonError("motion clip must name an animation, not be empty");
+  if (name.empty()) throw ReadError("motion clip must name an animation, not be empty");
   std::filesystem::path file = character_gltf;
   if (j.contains("gltf")) file = base / Path(j["gltf"], "motion gltf");
   if (file.empty())
-    throw JsonError("motion gltf must name the clip's file: the character is not a glTF file");
+    throw ReadError("motion gltf must name the clip's file: the character is not a glTF file");
   rate = j.contains("rate") ? Range(j["rate"], "motion rate", 0.01f, 10.0f) : glm::vec2(0.9f, 1.1f);
   Clip clip;
   Throw(ReadGltfClip(file, character, name, clip));
@@ -134,13 +130,13 @@ Extent ReadExtent(const json& j, const std::string& what) {
            OptionalIn(j, "cell", what, 0.05f, 1e-3f, 100.0f)};
   const float side = static_cast<float>(kMaxHeightfieldSide - 1) * e.cell;
   if (e.length > side || e.depth > side)
-    throw JsonError(what + ": length and depth may be at most " +
+    throw ReadError(what + ": length and depth may be at most " +
                     std::to_string(kMaxHeightfieldSide - 1) + " cells");
   return e;
 }
 
 Terrain ReadTerrain(const json& j, const std::filesystem::path& base) {
-  if (!j.is_object()) throw JsonError("terrain must be an object");
+  if (!j.is_object()) throw ReadError("terrain must be an object");
   const std::string type = Text(Field(j, "type", "terrain"), "terrain type");
   const std::string what = "terrain '" + type + "'";
   if (type == "course") {
@@ -183,7 +179,7 @@ Terrain ReadTerrain(const json& j, const std::filesystem::path& base) {
     if (Error error =
             LoadPngHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
                                placement, terrain))
-      throw JsonError(what + " file " + file + ": " + error.message);
+      throw ReadError(Error(error.code, what + " file " + file + ": " + error.message));
     return terrain;
   }
   if (type == "gltf") {
@@ -198,10 +194,10 @@ Terrain ReadTerrain(const json& j, const std::filesystem::path& base) {
     if (Error error =
             LoadGltfHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
                                 (base / file).parent_path(), cell, origin, terrain))
-      throw JsonError(what + " file " + file + ": " + error.message);
+      throw ReadError(Error(error.code, what + " file " + file + ": " + error.message));
     return terrain;
   }
-  throw JsonError("terrain type must be course, plane, stairs, slope, png or gltf, not '" + type +
+  throw ReadError("terrain type must be course, plane, stairs, slope, png or gltf, not '" + type +
                   "'");
 }
 
@@ -210,24 +206,24 @@ void ReadCrowd(const json& j, Scene& scene) {
   CrowdDesc& d = scene.crowd;
   if (j.contains("count")) {
     d.count = Count(j["count"], "crowd count", kMaxSceneHumanoids);
-    if (d.count == 0) throw JsonError("crowd count must be at least 1");
+    if (d.count == 0) throw ReadError("crowd count must be at least 1");
   }
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned())
-      throw JsonError("crowd seed must be a whole number from 0 to 18446744073709551615");
+      throw ReadError("crowd seed must be a whole number from 0 to 18446744073709551615");
     d.seed = j["seed"].get<std::uint64_t>();
   }
   if (j.contains("area_min") != j.contains("area_max"))
-    throw JsonError("crowd area_min and area_max must be given together");
+    throw ReadError("crowd area_min and area_max must be given together");
   if (j.contains("area_min")) {
     scene.area_fitted = false;
     d.area_min = Pair(j["area_min"], "crowd area_min");
     d.area_max = Pair(j["area_max"], "crowd area_max");
     if (d.area_min.x > d.area_max.x || d.area_min.y > d.area_max.y)
-      throw JsonError("crowd area_min must not be beyond area_max");
+      throw ReadError("crowd area_min must not be beyond area_max");
     if (std::abs(d.area_min.x) > 1e6f || std::abs(d.area_min.y) > 1e6f ||
         std::abs(d.area_max.x) > 1e6f || std::abs(d.area_max.y) > 1e6f)
-      throw JsonError("crowd area must be within 1e6 m");
+      throw ReadError("crowd area must be within 1e6 m");
   }
   if (j.contains("scale")) {
     const glm::vec2 r = Range(j["scale"], "crowd scale", 0.01f, 100.0f);
@@ -245,10 +241,10 @@ void ReadOutputs(const json& j, SceneOutputs& o) {
   if (j.contains("glb")) o.glb = OutputPath(j["glb"], "outputs glb");
   if (j.contains("glb_count")) {
     o.glb_count = Count(j["glb_count"], "outputs glb_count", 100000);
-    if (o.glb_count == 0) throw JsonError("outputs glb_count must be at least 1");
+    if (o.glb_count == 0) throw ReadError("outputs glb_count must be at least 1");
   }
   if (j.contains("viewer")) o.viewer = Flag(j["viewer"], "outputs viewer");
-  if (o.viewer && o.glb.empty()) throw JsonError("outputs viewer needs outputs glb");
+  if (o.viewer && o.glb.empty()) throw ReadError("outputs viewer needs outputs glb");
   if (j.contains("bvh")) o.bvh = OutputPath(j["bvh"], "outputs bvh");
   if (j.contains("stats")) o.stats = OutputPath(j["stats"], "outputs stats");
   const auto same = [](const std::string& a, const std::string& b) {
@@ -256,14 +252,14 @@ void ReadOutputs(const json& j, SceneOutputs& o) {
                              std::filesystem::path(b).lexically_normal();
   };
   if (same(o.glb, o.bvh) || same(o.glb, o.stats) || same(o.bvh, o.stats))
-    throw JsonError("outputs name one file twice");
+    throw ReadError("outputs name one file twice");
 }
 
 Backend ReadBackend(const json& j) {
   const std::string name = Text(j, "backend");
   if (name == "vulkan") return Backend::kVulkan;
   if (name == "cpu") return Backend::kCpu;
-  throw JsonError("backend must be vulkan or cpu, not '" + name + "'");
+  throw ReadError("backend must be vulkan or cpu, not '" + name + "'");
 }
 
 }  // namespace
@@ -300,7 +296,7 @@ Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::st
 }
 
 Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene& out) {
-  try {
+  return ReadBoundary("scene", [&]() -> Error {
     const json doc = Parse(text, "scene");
     Keys(doc, "a scene",
          {"comment", "name", "character", "motion", "terrain", "crowd", "frames", "fps", "backend",
@@ -314,7 +310,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
       character = ReadCharacter(doc["character"], base, character_gltf);
     if (std::ranges::none_of(character.rig.chains,
                              [](const RigChain& c) { return c.role == CROWDIK_ROLE_LEG; }))
-      throw JsonError("character rig has no leg chain, which the walk needs");
+      throw ReadError("character rig has no leg chain, which the walk needs");
     glm::vec2 rate(1.0f);
     if (doc.contains("motion"))
       scene.clip = ReadMotion(doc["motion"], base, character, character_gltf, rate);
@@ -322,7 +318,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     scene.terrain = ReadTerrain(Field(doc, "terrain", "a scene"), base);
     if (doc.contains("frames")) {
       scene.frames = Count(doc["frames"], "frames", kMaxSceneFrames);
-      if (scene.frames == 0) throw JsonError("frames must be at least 1");
+      if (scene.frames == 0) throw ReadError("frames must be at least 1");
     }
     if (doc.contains("fps")) scene.fps = NumberIn(doc["fps"], "fps", 1.0f, 1000.0f);
     scene.crowd.max_heading = 6.0f * kDegree;
@@ -330,13 +326,13 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     if (scene.clip) {
       // A clip's walkers go at its speed times their rate.
       if (doc.contains("crowd") && doc["crowd"].contains("speed"))
-        throw JsonError(
+        throw ReadError(
             "crowd speed is the built-in walk's: a clip's crowd plays it at the motion's "
             "rate");
       scene.crowd.min_speed = scene.clip->Speed() * rate.x;
       scene.crowd.max_speed = scene.clip->Speed() * rate.y;
       if (scene.crowd.max_speed > 20.0f)
-        throw JsonError("motion rate makes the clip's walkers faster than 20 m/s");
+        throw ReadError("motion rate makes the clip's walkers faster than 20 m/s");
     }
     if (scene.area_fitted)
       FitCrowdArea(scene.terrain, static_cast<float>(scene.frames) / scene.fps, scene.crowd);
@@ -344,16 +340,10 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     if (doc.contains("device")) scene.device = Text(doc["device"], "device");
     if (doc.contains("check")) scene.check = Count(doc["check"], "check", kMaxSceneHumanoids);
     if (doc.contains("outputs")) ReadOutputs(doc["outputs"], scene.outputs);
-    if (Error error = CheckGlbSize(scene)) throw JsonError(error.message);
+    if (Error error = CheckGlbSize(scene)) throw ReadError(std::move(error));
     out = std::move(scene);
-  } catch (const JsonError& e) {
-    return InvalidInput(e.what());
-  } catch (const ErrorThrown& e) {
-    return e.error;
-  } catch (const json::exception& e) {
-    return InvalidInput(std::string("scene JSON: ") + e.what());
-  }
-  return {};
+    return {};
+  });
 }
 
 Error ReadScene(const std::filesystem::path& path, Scene& scene) {
