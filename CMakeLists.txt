@@ -64,22 +64,22 @@ if(CROWDIK_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# find_package(crowdik) for users: crowdik::core, crowdik::cpu, crowdik::vk, crowdik::motion and
-# crowdik::io.
+# find_package(crowdik [COMPONENTS core cpu vk motion io]) for users: one export set per
+# component (crowdik_<component>Targets.cmake), so that a user loads only the components asked
+# for and their prerequisites, and needs only their packages (cmake/crowdikConfig.cmake.in lists
+# them; tests/link configures a crowdik::cpu user with Vulkan, tinygltf and JSON disabled).
 include(CMakePackageConfigHelpers)
-install(TARGETS crowdik_core crowdik_cpu crowdik_vk crowdik_motion crowdik_io
-        EXPORT crowdikTargets)
+set(crowdik_config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
+set(crowdik_components core cpu vk motion io)  # each after the components it links
+foreach(component IN LISTS crowdik_components)
+  install(TARGETS crowdik_${component} EXPORT crowdik_${component})
+  install(EXPORT crowdik_${component} NAMESPACE crowdik:: FILE crowdik_${component}Targets.cmake
+          DESTINATION ${crowdik_config_dir})
+endforeach()
 install(DIRECTORY core/include/ cpu_reference/include/ host/include/ motion/include/ io/include/
         TYPE INCLUDE)
-install(EXPORT crowdikTargets NAMESPACE crowdik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake [=[
-include(CMakeFindDependencyMacro)
-find_dependency(glm)
-find_dependency(Threads)
-find_dependency(TinyGLTF)
-include(${CMAKE_CURRENT_LIST_DIR}/crowdikTargets.cmake)
-]=])
+configure_file(cmake/crowdikConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake @ONLY)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/crowdikConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfigVersion.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crowdik)
+  ${CMAKE_CURRENT_BINARY_DIR}/crowdikConfigVersion.cmake DESTINATION ${crowdik_config_dir})
