@@ -272,7 +272,7 @@ Error FindPlants(const Rig& rig, Clip& clip) {
 void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
                       const std::vector<Walker>& walkers, float time, float dt,
                       std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,
-                      std::vector<HumanoidTarget>& targets) {
+                      std::vector<HumanoidTarget>& targets, unsigned thread_count) {
   const std::vector<std::uint32_t> legs = LegChains(rig);
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   humanoids.resize(walkers.size());
@@ -284,7 +284,7 @@ void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
                     clip.locals.size() == n * joints && clip.root_positions.size() == n &&
                     clip.planted.size() == n * legs.size() &&
                     clip.plant_xz.size() == n * legs.size();
-  detail::ParallelFor(walkers.size(), 0, [&](std::size_t first, std::size_t count) {
+  detail::ParallelFor(walkers.size(), thread_count, [&](std::size_t first, std::size_t count) {
     for (std::size_t w = first; w < first + count; ++w) {
       if (fits && ValidClipWalker(walkers[w]))
         PlayClip(rig, clip, legs, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],

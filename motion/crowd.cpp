@@ -460,15 +460,16 @@ void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc) {
 
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
-                  std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets) {
+                  std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets,
+                  unsigned thread_count) {
   const WalkRig walk = FindWalkRig(rig);
   assert(!walk.legs.empty() && "the walk needs a rig with leg chains");
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   humanoids.resize(walkers.size());
   locals.resize(walkers.size() * joints);
   targets.resize(walkers.size() * chains);
-  // Walkers are independent: all hardware threads, the same result as one.
-  detail::ParallelFor(walkers.size(), 0, [&](std::size_t first, std::size_t count) {
+  // Walkers are independent: any thread count gives the same result as one.
+  detail::ParallelFor(walkers.size(), thread_count, [&](std::size_t first, std::size_t count) {
     for (std::size_t w = first; w < first + count; ++w) {
       if (ValidWalker(walkers[w])) {
         AnimateWalker(rig, walk, terrain, walkers[w], time, dt, humanoids[w], &locals[w * joints],

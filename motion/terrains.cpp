@@ -1,6 +1,6 @@
-// The built-in terrains of crowdik/crowd.h: heightfields that vary along x only (a plane,
+// The built-in terrains of crowdik/terrains.h: heightfields that vary along x only (a plane,
 // stairs, a slope, the demo course of stairs and slopes).
-#include <crowdik/crowd.h>
+#include <crowdik/terrains.h>
 
 #include <algorithm>
 #include <cmath>

@@ -115,9 +115,10 @@ mirror(NAME humanoid_solver
   CPP_ONLY
     # The API: batch checks, the thread split, the loop budget, forward kinematics and the
     # local transforms of a pose for callers, the session that carries the ground state
-    # between frames.
+    # between frames, the output sizes and the owning output.
     SolveHumanoids SolveHumanoid ValidateHumanoidBatch ValidateHumanoidInputs HumanoidBatchProblem
-    CheckLoopTrips HumanoidLoopTrips ForwardKinematics WorldToLocal Batch Advance)
+    CheckLoopTrips HumanoidLoopTrips ForwardKinematics WorldToLocal Batch Advance
+    HumanoidOutputSizes Resize)
 
 if(failures)
   list(JOIN failures "\n  " text)

@@ -1,6 +1,6 @@
 // The humanoid model's calls (crowdik/humanoid.h) besides the rig reader (rig.cpp) and the
-// terrain (terrain.cpp): forward kinematics, the loop budget, the frame batch's check and the
-// session.
+// terrain (terrain.cpp): the output sizes, forward kinematics, the loop budget, the frame
+// batch's check and the session.
 #include <crowdik/humanoid.h>
 
 #include "animated_pose.h"
@@ -11,6 +11,17 @@
 namespace crowdik {
 
 using namespace detail;
+
+HumanoidOutputCounts HumanoidOutputSizes(const Rig& rig, std::size_t humanoids) {
+  return {humanoids * rig.joints.size(), humanoids * rig.chains.size(), humanoids};
+}
+
+void HumanoidOutputs::Resize(const Rig& rig, std::size_t humanoids) {
+  const HumanoidOutputCounts counts = HumanoidOutputSizes(rig, humanoids);
+  poses.resize(counts.poses);
+  chain_statuses.resize(counts.chain_statuses);
+  statuses.resize(counts.statuses);
+}
 
 void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::quat> locals,
                        std::span<JointPose> pose) {

@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
+#include <new>
 
 namespace crowdik {
 
@@ -237,7 +239,11 @@ ChainStatus SolveRigChain(Body& s, std::uint32_t c, Vec3 target, Quat rotation,
   const RigChain& rc = s.rig.chains[c];
   // A chain with IK weight 0 keeps its pose: it is not solved (so not flagged either).
   if (!(ik_weight > 0.0f)) return {0u, 0u, Length3(s.p[rc.joint[rc.effector]] - target)};
-  Joint joints[CROWDIK_MAX_RIG_CHAIN_JOINTS];
+  // The chain's joints in storage left uninitialised, so that only the rig chain's joints are
+  // written: an array of Joint would first write every slot's defaults, on every chain solved.
+  // The byte array's storage holds the Joint array implicitly (Joint is an aggregate).
+  alignas(Joint) std::byte joint_storage[CROWDIK_MAX_RIG_CHAIN_JOINTS * sizeof(Joint)];
+  Joint* const joints = std::launder(reinterpret_cast<Joint*>(joint_storage));
   for (std::uint32_t k = 0; k < rc.joint_count; ++k)
     joints[k] = {s.p[rc.joint[k]], ToGlm(s.q[rc.joint[k]]), k == rc.effector ? 1.0f : 0.0f,
                  rc.limit[k]};

@@ -41,10 +41,19 @@ std::vector<ChainRow> Rows() {
        Invalid(kSubjectOnly)},
       {"limit.type.top_bit", [](ChainCase& c) { SubjectCone(c).type |= 0x80000000u; },
        Invalid(kSubjectOnly)},
-      // A twist bit on a record without a twist range: its half-angle pairs (0, 0) are no unit
-      // pairs.
+      // A twist bit on a record whose twist range was zeroed: its half-angle pairs (0, 0) are no
+      // unit pairs.
       {"limit.type.twist_without_range",
-       [](ChainCase& c) { SubjectHinge(c).type |= CROWDIK_LIMIT_TWIST; }, Invalid(kSubjectOnly)},
+       [](ChainCase& c) {
+         JointLimit& limit = SubjectHinge(c);
+         limit.type |= CROWDIK_LIMIT_TWIST;
+         limit.twist_min_half_cos = limit.twist_min_half_sin = 0.0f;
+         limit.twist_max_half_cos = limit.twist_max_half_sin = 0.0f;
+       },
+       Invalid(kSubjectOnly)},
+      // A twist bit on a hinge whose twist range is JointLimit's default, [0, 0]: twist locked.
+      {"limit.type.twist_default_range",
+       [](ChainCase& c) { SubjectHinge(c).type |= CROWDIK_LIMIT_TWIST; }, Solved()},
       {"limit.type.none", [](ChainCase& c) { SubjectHinge(c).type = 0; }, Solved()},
       {"limit.index.past_the_end",
        [](ChainCase& c) {

@@ -6,6 +6,7 @@
 
 #include <crowdik/chain.h>
 
+#include <cstddef>
 #include <span>
 #include <string>
 #include <string_view>
@@ -85,10 +86,33 @@ struct HumanoidBatch {
   std::span<const GroundState> states;      // humanoids.size()
 };
 
+// The output of one frame, in the caller's memory (HumanoidOutputs owns some to fit).
 struct HumanoidOutput {
   std::span<JointPose> poses;             // humanoids.size() * joints, world space
   std::span<ChainStatus> chain_statuses;  // humanoids.size() * chains
   std::span<HumanoidStatus> statuses;     // humanoids.size()
+};
+
+// How many records each span of a HumanoidOutput holds for `humanoids` humanoids on `rig`.
+struct HumanoidOutputCounts {
+  std::size_t poses = 0;           // humanoids * rig.joints.size()
+  std::size_t chain_statuses = 0;  // humanoids * rig.chains.size()
+  std::size_t statuses = 0;        // humanoids
+};
+HumanoidOutputCounts HumanoidOutputSizes(const Rig& rig, std::size_t humanoids);
+
+// A frame's output memory, owned: vectors of HumanoidOutputSizes(rig, humanoids) records, which
+// Output() lends to a solver as a HumanoidOutput. Its spans stay valid until the next Resize.
+struct HumanoidOutputs {
+  HumanoidOutputs() = default;
+  HumanoidOutputs(const Rig& rig, std::size_t humanoids) { Resize(rig, humanoids); }
+  // Sizes the vectors for `humanoids` humanoids on `rig`; records kept keep their values.
+  void Resize(const Rig& rig, std::size_t humanoids);
+  HumanoidOutput Output() { return {poses, chain_statuses, statuses}; }
+
+  std::vector<JointPose> poses;
+  std::vector<ChainStatus> chain_statuses;
+  std::vector<HumanoidStatus> statuses;
 };
 
 // Checks that the spans fit the rig and each other and that the terrain is valid. No error

@@ -7,10 +7,16 @@
 // so the C++ and GLSL layouts agree with no padding rule to remember; the C++ side checks it
 // with static_asserts below.
 //
+// Quaternion order: stored x, y, z, w (the GLSL float[4], glTF's order), but a glm::quat is
+// constructed w first, glm::quat(w, x, y, z). A literal written in storage order,
+// glm::quat{0, 0, 0, 1}, is w = 0, z = 1: a half turn about z, not the identity, and no
+// validation can refuse it (it is a unit quaternion). Write quaternions in storage order with
+// crowdik::QuatXYZW(x, y, z, w), and the identity as crowdik::kQuatIdentity; their order is
+// checked at compile time below.
+//
 // Layout choice: array of structs, one array per kind of record (chains, joints, limits, poses,
 // statuses). Chains have different joint counts, so a per-joint structure of arrays would need
-// a stride per chain; lavapipe scalarises memory access anyway (AoS vs SoA measured < 10 %
-// apart there), and each invocation reads its own chain's joints contiguously.
+// a stride per chain, and each invocation reads its own chain's records contiguously, whole.
 #ifndef CROWDIK_LAYOUT_H
 #define CROWDIK_LAYOUT_H
 
@@ -24,8 +30,13 @@
 #define CROWDIK_UINT std::uint32_t
 // A field's default in C++ (a job struct made with {} works as documented); GLSL has none.
 #define CROWDIK_DEFAULT(value) = value
-#define CROWDIK_UNIT_QUAT glm::quat(1.0f, 0.0f, 0.0f, 0.0f)
 namespace crowdik {
+// A quaternion from its components in storage order (x, y, z, w), whatever order glm's
+// constructor takes them in.
+constexpr glm::quat QuatXYZW(float x, float y, float z, float w) { return glm::quat(w, x, y, z); }
+// The unit rotation: QuatXYZW(0, 0, 0, 1).
+inline constexpr glm::quat kQuatIdentity = QuatXYZW(0.0f, 0.0f, 0.0f, 1.0f);
+#define CROWDIK_UNIT_QUAT ::crowdik::kQuatIdentity
 #else
 #define CROWDIK_VEC3(name) float name[3]
 #define CROWDIK_QUAT(name) float name[4]
@@ -98,29 +109,39 @@ struct Chain {
   float ik_weight CROWDIK_DEFAULT(1.0f);  // 0..1: 0 = input pose, 1 = solved pose
 };
 
-// One joint of a chain: its input (animated) pose and its solver settings. No defaults, unlike
-// Chain: the CPU reference keeps an array of a chain's joints on the stack for every chain it
-// solves, and default member initializers would write all of its slots each time (measured:
-// 1 % of a humanoid solve). Write each joint whole: {position, rotation, weight, limit}.
+// One joint of a chain: its input (animated) pose and its solver settings. In C++ a default
+// Joint is a joint at the origin with the unit rotation, no orientation pull and no limit: set
+// its position (and its rotation, where the input pose has one) and it is valid.
 struct Joint {
-  CROWDIK_VEC3(position_ws);
-  CROWDIK_QUAT(rotation_ws);  // unit
-  float orientation_weight;   // 0..1: "degree of dependency" on the orientation target
-  CROWDIK_UINT limit;         // index into the batch's limit array, or CROWDIK_NO_LIMIT
+  CROWDIK_VEC3(position_ws) CROWDIK_DEFAULT(glm::vec3(0.0f));
+  CROWDIK_QUAT(rotation_ws) CROWDIK_DEFAULT(CROWDIK_UNIT_QUAT);  // unit
+  // 0..1: "degree of dependency" on the orientation target; the pull is this times
+  // Chain::orientation_weight. 0: the joint ignores the target (with Chain's default of 0, no
+  // orientation target either way); 1 on the effector gives it the target orientation.
+  float orientation_weight CROWDIK_DEFAULT(0.0f);
+  // index into the batch's limit array, or CROWDIK_NO_LIMIT
+  CROWDIK_UINT limit CROWDIK_DEFAULT(CROWDIK_NO_LIMIT);
 };
 
 // A joint limit, in the frame of the joint's parent (see docs/ALGORITHM.md, "Joint limits").
 // Angles are stored as cosine/sine pairs so that no solver evaluates a trigonometric function:
-// build limits with crowdik::HingeLimit / ConeLimit / TwistLimit (crowdik/chain_solver.h).
+// build limits with crowdik::HingeLimit / ConeLimit / TwistLimit (crowdik/chain.h). In C++ a
+// default JointLimit limits nothing (type 0) and is valid; its axes are +z (axis_ls) and +x
+// (reference_ls), a right-handed pair with positive hinge angles toward +y, and its angles are
+// all 0 (cosine 1, sine 0), so that a type bit set without its angles locks that freedom.
 struct JointLimit {
-  CROWDIK_UINT type;                   // CROWDIK_LIMIT_* bits
-  CROWDIK_VEC3(axis_ls);               // hinge axis or cone axis, unit, parent-local
-  CROWDIK_VEC3(reference_ls);          // hinge angle 0 direction, unit, perpendicular to axis_ls
-  float hinge_min_cos, hinge_min_sin;  // hinge range: counter-clockwise about axis_ls ...
-  float hinge_max_cos, hinge_max_sin;  // ... from the min angle to the max angle
-  float cone_cos, cone_sin;            // cone half-angle
-  float twist_min_half_cos, twist_min_half_sin;  // twist range, half angles, in [-pi/2, pi/2]
-  float twist_max_half_cos, twist_max_half_sin;
+  CROWDIK_UINT type CROWDIK_DEFAULT(0u);  // CROWDIK_LIMIT_* bits; 0: no limit
+  // hinge axis or cone axis, unit, parent-local
+  CROWDIK_VEC3(axis_ls) CROWDIK_DEFAULT(glm::vec3(0.0f, 0.0f, 1.0f));
+  // hinge angle 0 direction, unit, perpendicular to axis_ls
+  CROWDIK_VEC3(reference_ls) CROWDIK_DEFAULT(glm::vec3(1.0f, 0.0f, 0.0f));
+  // hinge range: counter-clockwise about axis_ls from the min angle to the max angle
+  float hinge_min_cos CROWDIK_DEFAULT(1.0f), hinge_min_sin CROWDIK_DEFAULT(0.0f);
+  float hinge_max_cos CROWDIK_DEFAULT(1.0f), hinge_max_sin CROWDIK_DEFAULT(0.0f);
+  float cone_cos CROWDIK_DEFAULT(1.0f), cone_sin CROWDIK_DEFAULT(0.0f);  // cone half-angle
+  // twist range, half angles, in [-pi/2, pi/2]
+  float twist_min_half_cos CROWDIK_DEFAULT(1.0f), twist_min_half_sin CROWDIK_DEFAULT(0.0f);
+  float twist_max_half_cos CROWDIK_DEFAULT(1.0f), twist_max_half_sin CROWDIK_DEFAULT(0.0f);
 };
 
 // Solver output for one joint.
@@ -298,6 +319,10 @@ static_assert(sizeof(HumanoidStatus) == 56);
 static_assert(sizeof(glm::vec3) == 12 && alignof(glm::vec3) == 4);
 static_assert(sizeof(glm::quat) == 16 && alignof(glm::quat) == 4);
 static_assert(offsetof(glm::quat, x) == 0 && offsetof(glm::quat, w) == 12, "quat must be xyzw");
+static_assert(QuatXYZW(1.0f, 2.0f, 3.0f, 4.0f).x == 1.0f &&
+                  QuatXYZW(1.0f, 2.0f, 3.0f, 4.0f).w == 4.0f,
+              "QuatXYZW must take storage order");
+static_assert(kQuatIdentity.w == 1.0f && kQuatIdentity.x == 0.0f && kQuatIdentity.z == 0.0f);
 static_assert(sizeof(Chain) == 88 && offsetof(Chain, target_position_ws) == 16 &&
               offsetof(Chain, root_parent_rotation_ws) == 68);
 static_assert(sizeof(Joint) == 36 && offsetof(Joint, limit) == 32);

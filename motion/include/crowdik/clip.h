@@ -76,10 +76,11 @@ Error FindPlants(const Rig& rig, Clip& clip);
 // speed not in [0, 20] m/s, a start beyond 1e6 m, more than 1e12 loops in), and every walker
 // of a clip whose arrays do not fit the rig (not one FindPlants accepted for it), gets a
 // humanoid with a NaN root, which the solvers flag INVALID. Walker::stride and step_height
-// play no part. Runs on all hardware threads; the result does not depend on how many.
+// play no part. Runs on `thread_count` threads (0: all hardware threads); the result does not
+// depend on how many.
 void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
                       const std::vector<Walker>& walkers, float time, float dt,
                       std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,
-                      std::vector<HumanoidTarget>& targets);
+                      std::vector<HumanoidTarget>& targets, unsigned thread_count = 0);
 
 }  // namespace crowdik

@@ -1,29 +1,16 @@
-// crowdik/crowd.h: built-in terrains, a procedural walk cycle and a crowd generator: the
-// animated input the humanoid solvers ground and solve (crowdik/humanoid.h). Input generation
-// runs on the CPU only; both solvers then get the same frames.
+// crowdik/crowd.h: a procedural walk cycle and a crowd generator: the animated input the
+// humanoid solvers ground and solve (crowdik/humanoid.h), on a terrain such as the built-in
+// ones (crowdik/terrains.h, included). Input generation runs on the CPU only; both solvers
+// then get the same frames.
 #pragma once
 
 #include <crowdik/humanoid.h>
+#include <crowdik/terrains.h>
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 namespace crowdik {
-
-// Built-in terrains, walked along +x. All of them span z in [-depth/2, depth/2].
-// Any terrain whose height depends on x only: `height_at_x` is sampled every `cell` over
-// [0, length].
-Terrain ProfileTerrain(float length, float depth, float cell,
-                       const std::function<float(float)>& height_at_x);
-Terrain PlaneTerrain(float length, float depth, float cell, float height = 0.0f);
-// Flat for `approach` metres, then `steps` steps of `rise` up and `run` deep, then flat.
-Terrain StairsTerrain(float length, float depth, float cell, float approach, std::uint32_t steps,
-                      float rise, float run);
-// Flat for `approach` metres, then rising at `angle_degrees` until `length`.
-Terrain SlopeTerrain(float length, float depth, float cell, float approach, float angle_degrees);
-// The demo course along +x: flat, stairs up, a landing, a slope down, flat, a slope up.
-Terrain CourseTerrain(float cell = 0.01f);
 
 // One walker: where it starts, which way it goes, how it steps.
 struct Walker {
@@ -65,12 +52,14 @@ void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc);
 // terrain from this plant to the next, and the foot's floor (Humanoid::floor_y) says so. On
 // ground whose grade (rise over run of the walk's floor) is g, strides are 1 / (1 + 1.5 g^2) of
 // the walker's: a walker slows down on steep ramps and stairs, at its cadence.
-// Runs on all hardware threads; the result does not depend on how many. A walker the walk
+// Runs on `thread_count` threads (0: all hardware threads); the result does not depend on how
+// many. A walker the walk
 // cannot animate (a field not finite, stride not in (0, 10] m, scale not in (0, 100], speed
 // not in [0, 20] m/s, step height not in [0, 2] m, a start beyond 1e6 m) gets a humanoid with
 // a NaN root, which the solvers flag INVALID.
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
-                  std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets);
+                  std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets,
+                  unsigned thread_count = 0);
 
 }  // namespace crowdik
