@@ -19,10 +19,10 @@ int RunCrowd(const CrowdOptions& o) {
   scene.fps = 60.0f;
   FitCrowdArea(scene.terrain, static_cast<float>(scene.frames) / scene.fps, scene.crowd);
   scene.check = o.sample;
-  scene.outputs.glb = o.glb;
-  scene.outputs.glb_count = o.glb_count;
-  scene.outputs.viewer = o.viewer;
-  scene.outputs.bvh = o.bvh;
+  if (!o.bvh.empty()) scene.outputs.push_back({.format = OutputFormat::kBvh, .path = o.bvh});
+  if (!o.glb.empty())
+    scene.outputs.push_back(
+        {.format = OutputFormat::kGlb, .path = o.glb, .count = o.glb_count, .viewer = o.viewer});
   return RunScene(scene, {.out_dir = "", .pictures_dir = o.out_dir, .device = o.device});
 }
 

@@ -276,6 +276,32 @@ Error MakeParent(const std::string& path) {
   return {};
 }
 
+// Writes one of the scene's outputs from the run and its recording, and says so on stdout: one
+// writer per format (docs/EXTENDING.md: adding an output format).
+Error WriteOutput(const Run& run, const CrowdRecording& recording, const SceneOutput& file) {
+  const std::string path = run.Output(file.path);
+  const std::uint32_t frames = run.scene.frames;
+  switch (file.format) {
+    case OutputFormat::kBvh:
+      if (Error e = WriteHumanoidBvh(recording, 0, path)) return e;
+      std::printf("bvh: %s (humanoid 0, %u frames)\n", path.c_str(), frames);
+      return {};
+    case OutputFormat::kGlb:
+      if (Error e = WriteCrowdGlb(recording, path)) return e;
+      std::printf("glb: %s (%zu humanoids, %u frames)\n", path.c_str(), recording.humanoids(),
+                  frames);
+      if (!file.viewer) return {};
+      if (Error e = WriteViewerPage(path)) return e;
+      std::printf("viewer: the page beside it (.html, viewer.js)\n");
+      return {};
+    case OutputFormat::kStats:
+      if (Error e = run.WriteStats(path)) return e;
+      std::printf("stats: %s\n", path.c_str());
+      return {};
+  }
+  return {ErrorCode::kInvalidInput, "unknown output format"};
+}
+
 }  // namespace
 
 int RunScene(const Scene& scene, const RunOptions& o) {
@@ -298,9 +324,8 @@ int RunScene(const Scene& scene, const RunOptions& o) {
     }
     run.cpu_frames = std::min(kCpuTimedFrames, scene.frames);
   }
-  for (const std::string* file : {&scene.outputs.glb, &scene.outputs.bvh, &scene.outputs.stats})
-    if (!file->empty())
-      if (Error e = MakeParent(run.Output(*file))) return Fail(e);
+  for (const SceneOutput& file : scene.outputs)
+    if (Error e = MakeParent(run.Output(file.path))) return Fail(e);
 
   const std::size_t n = run.walkers.size();
   const std::size_t sample = run.vulkan() ? std::min<std::size_t>(scene.check, n) : 0;
@@ -314,9 +339,9 @@ int RunScene(const Scene& scene, const RunOptions& o) {
 
   // The solved walk of the first glb_count humanoids (.glb) or of the first one (BVH), recorded
   // frame after frame.
-  const SceneOutputs& out = scene.outputs;
+  const SceneOutput* glb = scene.Output(OutputFormat::kGlb);
   const std::size_t recorded = std::min<std::size_t>(
-      std::max<std::size_t>(out.glb.empty() ? 0 : out.glb_count, out.bvh.empty() ? 0 : 1), n);
+      std::max<std::size_t>(glb ? glb->count : 0, scene.Output(OutputFormat::kBvh) ? 1 : 0), n);
   std::vector<float> scales(recorded);
   for (std::size_t h = 0; h < recorded; ++h) scales[h] = run.walkers[h].scale;
   CrowdRecording recording(rig, &terrain, scales, scene.fps);
@@ -338,25 +363,8 @@ int RunScene(const Scene& scene, const RunOptions& o) {
                    run.t.cpu_one_s + run.t.cpu_all_s);
   }
   run.Report(sample, o.pictures_dir.empty() ? nullptr : &pictures);
-  if (!out.bvh.empty()) {
-    const std::string path = run.Output(out.bvh);
-    if (Error e = WriteHumanoidBvh(recording, 0, path)) return Fail(e);
-    std::printf("bvh: %s (humanoid 0, %u frames)\n", path.c_str(), scene.frames);
-  }
-  if (!out.glb.empty()) {
-    const std::string path = run.Output(out.glb);
-    if (Error e = WriteCrowdGlb(recording, path)) return Fail(e);
-    std::printf("glb: %s (%zu humanoids, %u frames)\n", path.c_str(), recorded, scene.frames);
-    if (out.viewer) {
-      if (Error e = WriteViewerPage(path)) return Fail(e);
-      std::printf("viewer: the page beside it (.html, viewer.js)\n");
-    }
-  }
-  if (!out.stats.empty()) {
-    const std::string path = run.Output(out.stats);
-    if (Error e = run.WriteStats(path)) return Fail(e);
-    std::printf("stats: %s\n", path.c_str());
-  }
+  for (const SceneOutput& file : scene.outputs)
+    if (Error e = WriteOutput(run, recording, file)) return Fail(e);
   if (!run.vulkan()) return 0;
   const bool identical = run.t.Mismatched() == 0 && pictures.mismatches == 0;
   if (!identical && !run.context->is_lavapipe())

@@ -47,7 +47,7 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
   return d[a.size()][b.size()];
 }
 
-void Keys(const json& j, const std::string& what, std::initializer_list<std::string_view> known) {
+void Keys(const json& j, const std::string& what, std::span<const std::string_view> known) {
   if (!j.is_object()) throw ReadError(what + " must be an object");
   for (const auto& item : j.items()) {
     if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -58,7 +59,11 @@ std::size_t EditDistance(std::string_view a, std::string_view b);
 // Refuses a key the reader does not know (a misspelt "pole_wieght" would otherwise silently
 // leave the default in place), with the known key it is closest to when that is at most two
 // edits (a third of the key's length for short ones) away. Also refuses a non-object.
-void Keys(const json& j, const std::string& what, std::initializer_list<std::string_view> known);
+void Keys(const json& j, const std::string& what, std::span<const std::string_view> known);
+inline void Keys(const json& j, const std::string& what,
+                 std::initializer_list<std::string_view> known) {
+  Keys(j, what, std::span(known.begin(), known.size()));
+}
 
 // j's member `key`, which the reader needs: refused, naming `what`, when missing.
 const json& Field(const json& j, const char* key, const std::string& what);

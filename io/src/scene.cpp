@@ -13,6 +13,7 @@
 #include <cstring>
 #include <fstream>
 #include <numbers>
+#include <span>
 #include <system_error>
 
 namespace crowdik {
@@ -135,70 +136,98 @@ Extent ReadExtent(const json& j, const std::string& what) {
   return e;
 }
 
+// The scene's terrain kinds: a kind's "type", its keys ("type" among them) and its reader, given
+// the terrain's JSON, its name for messages and the scene's folder. One table dispatches and
+// lists the kinds in the refusal (docs/EXTENDING.md: adding a ground type).
+struct TerrainKind {
+  std::string_view type;
+  std::span<const std::string_view> keys;
+  Terrain (*read)(const json& j, const std::string& what, const std::filesystem::path& base);
+};
+
+constexpr std::string_view kCourseKeys[] = {"type", "cell"};
+Terrain ReadCourse(const json& j, const std::string& what, const std::filesystem::path&) {
+  // The course is 16 m long: at most 4096 cells.
+  return CourseTerrain(OptionalIn(j, "cell", what, 0.01f, 0.004f, 1.0f));
+}
+
+constexpr std::string_view kPlaneKeys[] = {"type", "length", "depth", "cell", "height"};
+Terrain ReadPlane(const json& j, const std::string& what, const std::filesystem::path&) {
+  const Extent e = ReadExtent(j, what);
+  return PlaneTerrain(e.length, e.depth, e.cell, OptionalIn(j, "height", what, 0.0f, -1e6f, 1e6f));
+}
+
+constexpr std::string_view kStairsKeys[] = {"type",     "length", "depth", "cell",
+                                            "approach", "steps",  "rise",  "run"};
+Terrain ReadStairs(const json& j, const std::string& what, const std::filesystem::path&) {
+  const Extent e = ReadExtent(j, what);
+  return StairsTerrain(e.length, e.depth, e.cell, OptionalIn(j, "approach", what, 2.0f, 0.0f, 1e4f),
+                       j.contains("steps") ? Count(j["steps"], what + " steps", 1000) : 6u,
+                       OptionalIn(j, "rise", what, 0.15f, -10.0f, 10.0f),
+                       OptionalIn(j, "run", what, 0.30f, 0.0f, 100.0f, true));
+}
+
+constexpr std::string_view kSlopeKeys[] = {"type", "length", "depth", "cell", "approach", "angle"};
+Terrain ReadSlope(const json& j, const std::string& what, const std::filesystem::path&) {
+  const Extent e = ReadExtent(j, what);
+  return SlopeTerrain(e.length, e.depth, e.cell, OptionalIn(j, "approach", what, 2.0f, 0.0f, 1e4f),
+                      OptionalIn(j, "angle", what, 10.0f, -60.0f, 60.0f));
+}
+
+constexpr std::string_view kPngKeys[] = {"type", "file", "origin", "cell", "height"};
+Terrain ReadPng(const json& j, const std::string& what, const std::filesystem::path& base) {
+  const std::string file = Path(Field(j, "file", what), what + " file");
+  HeightfieldPlacement placement;
+  if (j.contains("origin")) placement.origin_ws = Vec3(j["origin"], what + " origin");
+  placement.cell = OptionalIn(j, "cell", what, placement.cell, 0.0f, 100.0f, true);
+  placement.height = OptionalIn(j, "height", what, placement.height, 0.0f, 1e4f);
+  std::string bytes;
+  Throw(ReadFile(base / file, kMaxPngBytes, bytes));
+  Terrain terrain;
+  if (Error error = LoadPngHeightfield(
+          {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, placement, terrain))
+    throw ReadError(Error(error.code, what + " file " + file + ": " + error.message));
+  return terrain;
+}
+
+constexpr std::string_view kGltfKeys[] = {"type", "file", "origin", "cell"};
+Terrain ReadGltfGround(const json& j, const std::string& what, const std::filesystem::path& base) {
+  const std::string file = Path(Field(j, "file", what), what + " file");
+  const glm::vec3 origin =
+      j.contains("origin") ? Vec3(j["origin"], what + " origin") : glm::vec3(0.0f);
+  const float cell = OptionalIn(j, "cell", what, 0.05f, 0.0f, 100.0f, true);
+  std::string bytes;
+  Throw(ReadFile(base / file, kMaxGltfBytes, bytes));
+  Terrain terrain;
+  if (Error error =
+          LoadGltfHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
+                              (base / file).parent_path(), cell, origin, terrain))
+    throw ReadError(Error(error.code, what + " file " + file + ": " + error.message));
+  return terrain;
+}
+
+constexpr TerrainKind kTerrainKinds[] = {
+    {"course", kCourseKeys, ReadCourse}, {"plane", kPlaneKeys, ReadPlane},
+    {"stairs", kStairsKeys, ReadStairs}, {"slope", kSlopeKeys, ReadSlope},
+    {"png", kPngKeys, ReadPng},          {"gltf", kGltfKeys, ReadGltfGround},
+};
+
 Terrain ReadTerrain(const json& j, const std::filesystem::path& base) {
   if (!j.is_object()) throw ReadError("terrain must be an object");
   const std::string type = Text(Field(j, "type", "terrain"), "terrain type");
   const std::string what = "terrain '" + type + "'";
-  if (type == "course") {
-    Keys(j, what, {"type", "cell"});
-    // The course is 16 m long: at most 4096 cells.
-    return CourseTerrain(OptionalIn(j, "cell", what, 0.01f, 0.004f, 1.0f));
+  for (const TerrainKind& kind : kTerrainKinds) {
+    if (kind.type != type) continue;
+    Keys(j, what, kind.keys);
+    return kind.read(j, what, base);
   }
-  if (type == "plane") {
-    Keys(j, what, {"type", "length", "depth", "cell", "height"});
-    const Extent e = ReadExtent(j, what);
-    return PlaneTerrain(e.length, e.depth, e.cell,
-                        OptionalIn(j, "height", what, 0.0f, -1e6f, 1e6f));
-  }
-  if (type == "stairs") {
-    Keys(j, what, {"type", "length", "depth", "cell", "approach", "steps", "rise", "run"});
-    const Extent e = ReadExtent(j, what);
-    return StairsTerrain(e.length, e.depth, e.cell,
-                         OptionalIn(j, "approach", what, 2.0f, 0.0f, 1e4f),
-                         j.contains("steps") ? Count(j["steps"], what + " steps", 1000) : 6u,
-                         OptionalIn(j, "rise", what, 0.15f, -10.0f, 10.0f),
-                         OptionalIn(j, "run", what, 0.30f, 0.0f, 100.0f, true));
-  }
-  if (type == "slope") {
-    Keys(j, what, {"type", "length", "depth", "cell", "approach", "angle"});
-    const Extent e = ReadExtent(j, what);
-    return SlopeTerrain(e.length, e.depth, e.cell,
-                        OptionalIn(j, "approach", what, 2.0f, 0.0f, 1e4f),
-                        OptionalIn(j, "angle", what, 10.0f, -60.0f, 60.0f));
-  }
-  if (type == "png") {
-    Keys(j, what, {"type", "file", "origin", "cell", "height"});
-    const std::string file = Path(Field(j, "file", what), what + " file");
-    HeightfieldPlacement placement;
-    if (j.contains("origin")) placement.origin_ws = Vec3(j["origin"], what + " origin");
-    placement.cell = OptionalIn(j, "cell", what, placement.cell, 0.0f, 100.0f, true);
-    placement.height = OptionalIn(j, "height", what, placement.height, 0.0f, 1e4f);
-    std::string bytes;
-    Throw(ReadFile(base / file, kMaxPngBytes, bytes));
-    Terrain terrain;
-    if (Error error =
-            LoadPngHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
-                               placement, terrain))
-      throw ReadError(Error(error.code, what + " file " + file + ": " + error.message));
-    return terrain;
-  }
-  if (type == "gltf") {
-    Keys(j, what, {"type", "file", "origin", "cell"});
-    const std::string file = Path(Field(j, "file", what), what + " file");
-    const glm::vec3 origin =
-        j.contains("origin") ? Vec3(j["origin"], what + " origin") : glm::vec3(0.0f);
-    const float cell = OptionalIn(j, "cell", what, 0.05f, 0.0f, 100.0f, true);
-    std::string bytes;
-    Throw(ReadFile(base / file, kMaxGltfBytes, bytes));
-    Terrain terrain;
-    if (Error error =
-            LoadGltfHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
-                                (base / file).parent_path(), cell, origin, terrain))
-      throw ReadError(Error(error.code, what + " file " + file + ": " + error.message));
-    return terrain;
-  }
-  throw ReadError("terrain type must be course, plane, stairs, slope, png or gltf, not '" + type +
-                  "'");
+  std::string types;
+  for (std::size_t k = 0; k < std::size(kTerrainKinds); ++k)
+    types += std::string(k == 0                              ? ""
+                         : k + 1 == std::size(kTerrainKinds) ? " or "
+                                                             : ", ") +
+             std::string(kTerrainKinds[k].type);
+  throw ReadError("terrain type must be " + types + ", not '" + type + "'");
 }
 
 void ReadCrowd(const json& j, Scene& scene) {
@@ -236,23 +265,42 @@ void ReadCrowd(const json& j, Scene& scene) {
   d.max_heading = OptionalIn(j, "max_heading", "crowd", 6.0f, 0.0f, 180.0f) * kDegree;
 }
 
-void ReadOutputs(const json& j, SceneOutputs& o) {
-  Keys(j, "outputs", {"glb", "glb_count", "viewer", "bvh", "stats"});
-  if (j.contains("glb")) o.glb = OutputPath(j["glb"], "outputs glb");
-  if (j.contains("glb_count")) {
-    o.glb_count = Count(j["glb_count"], "outputs glb_count", 100000);
-    if (o.glb_count == 0) throw ReadError("outputs glb_count must be at least 1");
+// The scene's output formats: a format's key in "outputs" and its options' keys (docs/EXTENDING.md:
+// adding an output format).
+struct OutputKind {
+  std::string_view key;
+  OutputFormat format;
+};
+// In the order a run writes them: the small BVH first, the .glb, then the stats.
+constexpr OutputKind kOutputKinds[] = {
+    {"bvh", OutputFormat::kBvh}, {"glb", OutputFormat::kGlb}, {"stats", OutputFormat::kStats}};
+constexpr std::string_view kOutputKeys[] = {"glb", "glb_count", "viewer", "bvh", "stats"};
+
+void ReadOutputs(const json& j, std::vector<SceneOutput>& outputs) {
+  Keys(j, "outputs", kOutputKeys);
+  outputs.clear();
+  for (const OutputKind& kind : kOutputKinds) {
+    const std::string key(kind.key);
+    if (!j.contains(key)) continue;
+    SceneOutput& o = outputs.emplace_back();
+    o.format = kind.format;
+    o.path = OutputPath(j[key], "outputs " + key);
+    for (const SceneOutput& other : outputs)
+      if (&other != &o && std::filesystem::path(other.path).lexically_normal() ==
+                              std::filesystem::path(o.path).lexically_normal())
+        throw ReadError("outputs name one file twice");
   }
-  if (j.contains("viewer")) o.viewer = Flag(j["viewer"], "outputs viewer");
-  if (o.viewer && o.glb.empty()) throw ReadError("outputs viewer needs outputs glb");
-  if (j.contains("bvh")) o.bvh = OutputPath(j["bvh"], "outputs bvh");
-  if (j.contains("stats")) o.stats = OutputPath(j["stats"], "outputs stats");
-  const auto same = [](const std::string& a, const std::string& b) {
-    return !a.empty() && std::filesystem::path(a).lexically_normal() ==
-                             std::filesystem::path(b).lexically_normal();
-  };
-  if (same(o.glb, o.bvh) || same(o.glb, o.stats) || same(o.bvh, o.stats))
-    throw ReadError("outputs name one file twice");
+  SceneOutput* glb = nullptr;
+  for (SceneOutput& o : outputs)
+    if (o.format == OutputFormat::kGlb) glb = &o;
+  if (j.contains("glb_count")) {
+    const std::uint32_t count = Count(j["glb_count"], "outputs glb_count", 100000);
+    if (count == 0) throw ReadError("outputs glb_count must be at least 1");
+    if (glb) glb->count = count;
+  }
+  const bool viewer = j.contains("viewer") && Flag(j["viewer"], "outputs viewer");
+  if (viewer && !glb) throw ReadError("outputs viewer needs outputs glb");
+  if (glb) glb->viewer = viewer;
 }
 
 Backend ReadBackend(const json& j) {
@@ -264,11 +312,18 @@ Backend ReadBackend(const json& j) {
 
 }  // namespace
 
+const SceneOutput* Scene::Output(OutputFormat format) const {
+  for (const SceneOutput& o : outputs)
+    if (o.format == format) return &o;
+  return nullptr;
+}
+
 Error CheckGlbSize(const Scene& scene) {
-  if (scene.outputs.glb.empty()) return {};
+  const SceneOutput* glb = scene.Output(OutputFormat::kGlb);
+  if (!glb) return {};
   // Each recorded joint-frame keys a rotation and a translation, 28 bytes; glTF's binary
   // chunk has a 32-bit length.
-  const std::uint64_t humanoids = std::min(scene.outputs.glb_count, scene.crowd.count);
+  const std::uint64_t humanoids = std::min(glb->count, scene.crowd.count);
   const std::uint64_t bytes = humanoids * scene.rig.joints.size() * scene.frames * 28;
   if (bytes > (std::uint64_t{3} << 30))
     return InvalidInput("outputs glb: " + std::to_string(humanoids) + " humanoids of " +

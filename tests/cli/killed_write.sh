@@ -3,7 +3,7 @@
 # to build) at moments spread over the writing of its outputs, and checks that every file it left
 # under its own name is whole (a .glb is as long as its header says, a BVH ends with its last
 # frame's line): each output is written to a ".part" name and renamed when complete
-# (tools/write_whole.h, the writer of every file the tools write, pictures included). The outputs
+# (crowdik/write_file.h, the writer of every file the tools write, pictures included). The outputs
 # are written after the last frame: walker.bvh, then the 17 MB crowd.glb, its viewer page, the
 # stats.
 # Usage: killed_write.sh path/to/crowdik scratch-dir source-dir

@@ -81,7 +81,8 @@ TEST_CASE("The shipped scene's heightfield loads at its size", "[heightfield]") 
   CHECK(scene.terrain.samples_z == 161);
   CHECK(scene.crowd.count == 1000);
   CHECK(scene.frames == 240);
-  CHECK(scene.outputs.viewer);
+  REQUIRE(scene.Output(OutputFormat::kGlb));
+  CHECK(scene.Output(OutputFormat::kGlb)->viewer);
   float highest = 0.0f;
   for (const float h : scene.terrain.heights) highest = std::max(highest, h);
   CHECK(highest > 0.3f);

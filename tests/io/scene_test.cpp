@@ -37,9 +37,9 @@ TEST_CASE("A minimal scene takes the documented defaults", "[scene]") {
   CHECK(scene.check == 64);
   CHECK(scene.area_fitted);
   CHECK(scene.crowd.max_heading == Approx(6.0 * 3.14159265358979 / 180.0));
-  CHECK(scene.outputs.glb.empty());
-  CHECK(scene.outputs.glb_count == 100);
-  CHECK_FALSE(scene.outputs.viewer);
+  CHECK(scene.outputs.empty());
+  CHECK(SceneOutput{}.count == 100);
+  CHECK_FALSE(SceneOutput{}.viewer);
 }
 
 TEST_CASE("Every key of a scene sets its value", "[scene]") {
@@ -70,11 +70,20 @@ TEST_CASE("Every key of a scene sets its value", "[scene]") {
   CHECK(scene.backend == Backend::kCpu);
   CHECK(scene.device == "llvm");
   CHECK(scene.check == 3);
-  CHECK(scene.outputs.glb == "o/a.glb");
-  CHECK(scene.outputs.glb_count == 5);
-  CHECK(scene.outputs.viewer);
-  CHECK(scene.outputs.bvh == "a.bvh");
-  CHECK(scene.outputs.stats == "s.json");
+  REQUIRE(scene.outputs.size() == 3);
+  const SceneOutput* glb = scene.Output(OutputFormat::kGlb);
+  REQUIRE(glb);
+  CHECK(glb->path == "o/a.glb");
+  CHECK(glb->count == 5);
+  CHECK(glb->viewer);
+  REQUIRE(scene.Output(OutputFormat::kBvh));
+  CHECK(scene.Output(OutputFormat::kBvh)->path == "a.bvh");
+  REQUIRE(scene.Output(OutputFormat::kStats));
+  CHECK(scene.Output(OutputFormat::kStats)->path == "s.json");
+  // In the order a run writes them.
+  CHECK(scene.outputs[0].format == OutputFormat::kBvh);
+  CHECK(scene.outputs[1].format == OutputFormat::kGlb);
+  CHECK(scene.outputs[2].format == OutputFormat::kStats);
 }
 
 TEST_CASE("Without an area, walkers start where the walk stays on the terrain", "[scene]") {

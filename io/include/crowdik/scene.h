@@ -13,18 +13,25 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace crowdik {
 
 enum class Backend { kVulkan, kCpu };
 
-// What a run writes, each file under the run's output directory (empty: not written).
-struct SceneOutputs {
-  std::string glb;                // the solved crowd as binary glTF (crowdik/gltf.h)
-  std::uint32_t glb_count = 100;  // its first humanoids in the .glb
-  bool viewer = false;            // the viewer page beside the .glb
-  std::string bvh;                // humanoid 0 as BVH (crowdik/bvh.h)
-  std::string stats;              // the run's figures as JSON
+// The kinds of file a run writes (docs/EXTENDING.md: adding one).
+enum class OutputFormat {
+  kGlb,    // the solved crowd as binary glTF (crowdik/gltf.h)
+  kBvh,    // humanoid 0 as BVH (crowdik/bvh.h)
+  kStats,  // the run's figures as JSON
+};
+
+// One file a run writes, under the run's output directory.
+struct SceneOutput {
+  OutputFormat format = OutputFormat::kStats;
+  std::string path;           // relative, within the output directory
+  std::uint32_t count = 100;  // kGlb: its first humanoids
+  bool viewer = false;        // kGlb: the viewer page beside it (.html and viewer.js)
 };
 
 struct Scene {
@@ -45,7 +52,11 @@ struct Scene {
   Backend backend = Backend::kVulkan;
   std::string device;        // the Vulkan device whose name contains this (empty: the first)
   std::uint32_t check = 64;  // Vulkan: this many humanoids checked against the CPU every frame
-  SceneOutputs outputs;
+  // What the run writes: at most one file of each format, no two of them the same path.
+  std::vector<SceneOutput> outputs;
+
+  // The output of that format, or null when the scene writes none.
+  const SceneOutput* Output(OutputFormat format) const;
 };
 
 // Upper bounds of a scene's sizes.
