@@ -1,5 +1,5 @@
 // Vector and quaternion helpers of docs/ALGORITHM.md ("Helpers"), operation for operation the
-// same as cpu_reference/src/fabrik_math.h. No GLSL builtin with its own evaluation order
+// same as core/src/fabrik_math.h. No GLSL builtin with its own evaluation order
 // (length, normalize, dot, cross, mix) is used: their lowering differs between drivers.
 // Quaternions are vec4 (x, y, z, w). Every result is `precise` so that a GPU compiler neither
 // fuses multiply-adds nor reorders (lavapipe does neither anyway).

@@ -8,7 +8,7 @@
 // specialisation constants, so every loop over its joints, chains and legs has a constant trip
 // count and is unrolled ([[unroll]]), and every index into the per-joint arrays is a constant.
 // llvmpipe then keeps those arrays in registers; a run-time index would make each access a
-// gather over the SIMD lanes (../shared/docs/lavapipe-notes.md). The chains are solved through
+// gather over the SIMD lanes (docs/ALGORITHM.md, "Kernels"). The chains are solved through
 // one call site each (main), since a loop over chains holding the iteration loop cannot unroll.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
@@ -26,8 +26,8 @@ layout(local_size_x_id = 0) in;
 // false: the pipeline for humanoids whose arm targets all have IK weight 0 (the host sends no
 // other here). Their arms are not solved either way (SolveRigChain, PullSubBase), but llvmpipe
 // runs the code of an `if` under a mask even when no lane takes it, so the arms' FABRIK cost a
-// group as much as a solve; here it is compiled out. Measured: the course walk's 100,000
-// humanoids 255 -> 115 ms per dispatch, the same bits.
+// group as much as a solve; here it is compiled out, with the same bits (what it saves:
+// docs/PERFORMANCE.md).
 layout(constant_id = CROWDIK_SPEC_ARM_IK) const bool kArmIk = true;
 
 #define CROWDIK_UNROLL [[unroll]]
@@ -52,8 +52,8 @@ layout(binding = CROWDIK_TEXEL_BINDING + 6) uniform usamplerBuffer order_texels;
 // its poses, its chain statuses and its status, word after word, padded to a whole number of
 // 8 words, which HumanoidSolver::Solve copies out into the caller's three arrays. llvmpipe
 // stores a vector in one loop over the SIMD lanes, whatever its component count, so the record
-// is written 8 words to a store (4 with 32-bit words only): for the 22-joint rig 24 store loops
-// instead of the 99 that 8-byte pairs into three arrays took (15 % of the dispatch, measured).
+// is written 8 words to a store (4 with 32-bit words only): for the 22-joint rig 24 store loops,
+// where 8-byte pairs into three arrays would take 99 (docs/PERFORMANCE.md).
 #if CROWDIK_INT64
 layout(std430, binding = 5) writeonly buffer Records { u64vec4 record_blocks[]; };
 #define CROWDIK_BLOCK_WORDS 8u

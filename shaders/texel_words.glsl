@@ -7,10 +7,10 @@
 // texel, so that the covering texels of the last record exist.
 //
 // The words are picked as they are used, never stored in arrays of words: lavapipe's copy
-// propagation keeps an entry per stored array element and copies the list at every branch, and
-// three arrays per record read (the texels' words, the record's, the caller's) cost the humanoid
-// kernel's creation 28.3 instead of 24.8 GB of copying (docs/ALGORITHM.md, "The cost is at
-// creation").
+// propagation keeps an entry per stored array element and copies the list at every branch, so
+// that arrays of words per record read (the texels' words, the record's, the caller's) would
+// add to the copying at the humanoid kernel's creation (docs/ALGORITHM.md, "Input words picked,
+// not stored").
 
 uvec4 read_texels[(CROWDIK_MAX_READ_WORDS + 6u) / 4u];
 uint read_shift;  // the record's first word in read_texels[0]

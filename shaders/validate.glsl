@@ -1,5 +1,5 @@
 // The input checks of docs/ALGORITHM.md ("Validate", "ValidateHumanoid") that both kernels
-// share, the same as cpu_reference/src/validate.h, its twin. Included by chain_solver.glsl;
+// share, the same as core/src/validate.h, its twin. Included by chain_solver.glsl;
 // the includer defines V3 (a record's float[3] as a vec3).
 
 // By the bits (exponent not all ones): isnan/isinf may be folded away by a driver that assumes

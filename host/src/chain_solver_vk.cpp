@@ -81,11 +81,10 @@ static_assert(CROWDIK_MAX_SHAPE_JOINTS * (CROWDIK_MAX_SHAPE_JOINTS - 1) / 2 + 1 
 // 8 chains of a SIMD group, which runs until its slowest chain is done, tend to finish together:
 // first the chains whose target lies beyond their reach (they stretch without iterating), then
 // by the iterations each ran in the last Solve of a batch of the same size (a frame of the same
-// chains), or else by iteration cap. Only the speed depends on this order, never a result.
-// Measured on the bench's feature mix (100,000 chains of 4 joints, each target moved 1 cm from
-// the last frame; the chains need 6.6 iterations on average): a SIMD group runs 18.5 iterations
-// in batch order, 12.0 by cap, 7.3 by the last frame's count in windows of 1,024 (7.6 in
-// windows of 256).
+// chains), or else by iteration cap. Only the speed depends on this order, never a result. A
+// frame's chains iterate about as often as they did the frame before, so the last count
+// predicts a group's slowest chain better than the cap does; windows keep neighbours near each
+// other in memory (how many iterations a group runs in each order: docs/PERFORMANCE.md).
 constexpr std::uint32_t kMostCounted = 63;  // iterations counted up to this in the order
 // 0 (beyond reach), and 1 + the last count (up to kMostCounted) or 1 + bit_width(cap) (caps up
 // to 1024: 1 .. 12).
@@ -263,9 +262,9 @@ Error ChainSolver::Impl::UploadChunk(const ChainBatch& batch, const Chunk& chunk
 // Finds each chain's pipeline and iteration class (pipeline_of_chain, class_of_chain) and, per
 // pipeline, where its run starts, its longest chain and its highest iteration cap: these two
 // decide how many dispatches the run takes (one, unless long chains iterate long).
-// One pass in batch order, the chains and their joints read once, front to back. Found in
-// pipeline order instead (every 7th chain for 7 shapes), the host's part of a Solve besides the
-// copies took twice as long: at 100,000 chains 18 -> 9 ms (8 joints), 12 -> 6 ms (4 joints).
+// One pass in batch order, the chains and their joints read once, front to back: found in
+// pipeline order instead (every 7th chain for 7 shapes), the reads would jump through memory
+// (docs/PERFORMANCE.md).
 void ChainSolver::Impl::ClassifyChunk(const ChainBatch& batch, Chunk& chunk) {
   std::vector<std::uint32_t>& run_first = chunk.run_first;
   run_first.assign(pipeline_count + 1, 0);
@@ -400,7 +399,7 @@ void ChainSolver::Impl::ReadBackGeneric(const ChainBatch& batch, const ChainOutp
 }
 
 // The shaped chains' records (CROWDIK_CHAIN_RECORD_WORDS), in batch order: the caller's arrays
-// are written front to back (in the order of the order buffer, 3x slower).
+// are written front to back, not scattered in the order of the order buffer.
 void ChainSolver::Impl::ReadBackShaped(const ChainBatch& batch, const ChainOutput& output,
                                        const Chunk& chunk) const {
   std::vector<const char*> run_records(pipeline_count);
@@ -460,8 +459,8 @@ Error ChainSolver::Create(Context& context, const ChainSolverDesc& desc,
       impl->kernel.Create(c, {pipelines, kBindingNames, kTexelInputs, sizeof(PushConstants),
                               desc.local_size, desc.max_buffer_bytes});
   impl->pipeline_count = static_cast<std::uint32_t>(pipelines.size());
-  // The driver compiles a pipeline at its first dispatch (lavapipe: 0.1-0.6 s for the generic
-  // kernel, seconds for a shaped one): run each here, for no chain, so that no Solve pays.
+  // The driver compiles a pipeline at its first dispatch (lavapipe does, longer for a shaped
+  // kernel than the generic one): run each here, for no chain, so that no Solve pays.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)
     error = impl->Reserve(static_cast<Binding>(binding), 1);
   const PushConstants none{};

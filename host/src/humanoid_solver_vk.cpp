@@ -93,10 +93,8 @@ std::vector<SpecConstant> ConstantsOf(const RigWords& words) {
 // done, so each chain's loop costs a group the most iterations any of its lanes needs, and
 // lanes sorted on every chain's count at once finish each loop together. A sum of the counts
 // mixes a left leg of 3 and a right of 20 with the reverse. Windows keep neighbours near each
-// other in memory. Only the speed depends on this order: a humanoid's results never do.
-// Measured on the bench's course walk (100,000 humanoids; the legs need 10.1 iterations each
-// on average): a SIMD group runs 37.9 leg iterations per frame in crowd order, 34.2 sorted by
-// the sum in windows of 256, 22.5 sorted chain by chain in windows of 4,096.
+// other in memory. Only the speed depends on this order: a humanoid's results never do. (How
+// many leg iterations a group runs in each order: docs/PERFORMANCE.md.)
 constexpr std::size_t kOrderWindow = 4096;
 constexpr std::uint8_t kMaxCost = 63;
 // A humanoid's counts in the costs buffer (layout.h): a byte per chain.

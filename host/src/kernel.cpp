@@ -2,7 +2,7 @@
 //
 // Memory: host-visible, coherent and persistently mapped, device-local too where the device
 // offers it (lavapipe, integrated GPUs, resizable BAR). Batches are written straight into the
-// mapped buffers: on lavapipe a staging copy measured 2-3.6x slower than that.
+// mapped buffers: a staging copy would move every byte twice (docs/PERFORMANCE.md).
 #include "kernel.h"
 
 #include <parallel.h>
@@ -22,9 +22,9 @@ namespace {
 // llvmpipe compiles a variant of the kernel for each "static state" of its texel buffers, and
 // that state depends on the buffer's byte size: whether it is a power of two (pot_width) and
 // whether its bits 8-15 are zero (lavapipe's buffer view size read as a texture's last_level).
-// Measured: a crowd of 3 after one of 2 paid an 8 s compile inside Solve. A texel buffer is
-// therefore a multiple of 64 KiB that is not a power of two, so that every size has the state
-// of the warm-up dispatch at creation (up to the device's maximum).
+// A new variant is a compile of seconds inside Solve. A texel buffer is therefore a multiple of 64
+// KiB that is not a power of two, so that every size has the state of the warm-up dispatch at
+// creation (up to the device's maximum).
 std::uint64_t TexelBufferSize(std::uint64_t size, std::uint64_t device_max) {
   constexpr std::uint64_t kStep = 64 << 10;
   std::uint64_t steps = std::max<std::uint64_t>((size + kStep - 1) / kStep, 3);
@@ -182,10 +182,10 @@ Error Kernel::CreateCommandBuffer() {
 }
 
 // lavapipe runs its NIR passes (the unrolling of a kernel specialised for a rig or a shape)
-// inside vkCreateComputePipelines, on the calling thread: measured 15-23 s per humanoid
-// pipeline on the 2-core VM, all but nothing of it in LLVM (its code is cached on disk). Vulkan
-// lets several threads create pipelines at once, so each core takes the next pipeline to build
-// (not ParallelFor's fixed ranges: a 16-joint shape costs ten times a 2-joint one).
+// inside vkCreateComputePipelines, on the calling thread, the longest part of a pipeline's
+// creation (the LLVM part is cached on disk, the NIR passes are not). Vulkan lets several threads
+// create pipelines at once, so each core takes the next pipeline to build (not ParallelFor's fixed
+// ranges: a 16-joint shape costs ten times a 2-joint one).
 Error Kernel::BuildPipelines(std::span<const PipelineDesc> descs) {
   pipelines.assign(descs.size(), VK_NULL_HANDLE);
   std::vector<Error> errors(descs.size());

@@ -22,7 +22,7 @@ struct SpecConstant {
 // as a uniform texel buffer of 4-word texels (VK_FORMAT_R32G32B32A32_UINT) at
 // CROWDIK_TEXEL_BINDING + b (layout.h). llvmpipe reads a texel buffer without branching, a whole
 // texel per lane in one load; a storage buffer it reads word by word, with a branch per lane
-// and per word (~4x the cost).
+// and per word.
 constexpr std::uint32_t kTexelBinding = CROWDIK_TEXEL_BINDING;
 // A record may start anywhere in a texel, and the kernels read the texels that cover it, one
 // past the last record's texel at most (shaders/texel_words.glsl): Reserve gives every texel
@@ -57,10 +57,11 @@ struct CopyJob {
   std::size_t bytes;
 };
 // Makes the copies, split over every core when they are large: the device is idle while the
-// host copies a batch in or its results out, and on the 2-vCPU VM one thread copied 6.5 GB/s,
-// two 9 GB/s. Below a few MiB, on the calling thread alone.
+// host copies a batch in or its results out, and one thread does not use all of the memory's
+// bandwidth (docs/PERFORMANCE.md). Below a few MiB, on the calling thread alone.
 void CopyOnAllCores(std::span<const CopyJob> jobs);
-// The size above which copies are split over the cores (a thread's start is ~50 us).
+// The size above which copies are split over the cores (below it, starting the threads costs
+// more than they save).
 constexpr std::size_t kCopySplitAbove = std::size_t{4} << 20;
 // One part of every record of a mapped buffer: bytes [offset, offset + bytes) of record r go to
 // to + r * bytes.
@@ -69,9 +70,9 @@ struct RecordPart {
   std::size_t offset, bytes;
 };
 // Copies `count` records of `record_bytes` each, from `from`, into their parts, record after
-// record, split over every core when they are large. Copying part after part instead (a pass
-// over the records for each) took twice as long: 100,000 humanoid records of 768 bytes in three
-// parts, 16-18 -> 7-9 ms on the 2-vCPU VM, as fast as one flat copy of the same bytes.
+// record, split over every core when they are large: each record is read once, front to back,
+// as fast as one flat copy of the same bytes, where a pass over the records for each part would
+// read them all again (docs/PERFORMANCE.md).
 void ScatterRecords(const void* from, std::size_t record_bytes, std::size_t count,
                     std::span<const RecordPart> parts);
 

@@ -9,6 +9,5 @@ add_executable(consumer_cpu consumer_cpu.cpp)
 target_link_libraries(consumer_cpu PRIVATE crowdik::cpu)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE crowdik::vk)
-# The README's "API in ten lines", extracted by run.cmake.
-add_executable(readme_api ${README_API})
-target_link_libraries(readme_api PRIVATE crowdik::vk crowdik::motion)
+# The README's and docs/API.md's code blocks are built by run.cmake, each as a project of its own
+# made of the README's CMake block.

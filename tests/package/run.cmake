@@ -1,9 +1,10 @@
 # ctest's find_package check: install the build tree into a scratch prefix, check that the
 # solver libraries hold none of the motion library's or the test support's code, and that the
 # Vulkan solvers hold none of the CPU reference's nor the model any solver's
-# (docs/ARCHITECTURE.md), then configure, build and run tests/package against it, as a user
-# would: a consumer of crowdik::cpu alone, one of crowdik::vk alone, and the README's "API in
-# ten lines", taken from the README as written.
+# (docs/ARCHITECTURE.md), then configure, build and run against it, as a user would:
+# tests/package (a consumer of crowdik::cpu alone, one of crowdik::vk alone), and every C++ block
+# of the README and of docs/API.md, taken from them as written, each built as its own project
+# whose CMakeLists.txt is the README's CMake block (the one with find_package(crowdik)).
 cmake_minimum_required(VERSION 3.25)  # policies for the script (IN_LIST)
 function(run)
   execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
@@ -12,13 +13,59 @@ function(run)
   endif()
   message("${out}")
 endfunction()
+
+# The fenced blocks of one language in a Markdown file, each written to ${dir}/<name>_<i>.txt;
+# their paths in ${out}. The text is searched, never split into a CMake list, so that the code's
+# semicolons and brackets stay as written.
+function(fenced_blocks file language dir name out)
+  file(READ ${file} rest)
+  set(paths "")
+  set(index 0)
+  string(LENGTH "```${language}\n" fence_length)
+  while(TRUE)
+    string(FIND "${rest}" "```${language}\n" start)
+    if(start EQUAL -1)
+      break()
+    endif()
+    math(EXPR start "${start} + ${fence_length}")
+    string(SUBSTRING "${rest}" ${start} -1 rest)
+    string(FIND "${rest}" "\n```" end)
+    if(end EQUAL -1)
+      message(FATAL_ERROR "${file}: a ```${language} block is not closed")
+    endif()
+    string(SUBSTRING "${rest}" 0 ${end} block)
+    math(EXPR index "${index} + 1")
+    file(WRITE ${dir}/${name}_${index}.txt "${block}\n")
+    list(APPEND paths ${dir}/${name}_${index}.txt)
+    string(SUBSTRING "${rest}" ${end} -1 rest)
+  endwhile()
+  set(${out} ${paths} PARENT_SCOPE)
+endfunction()
+
 file(REMOVE_RECURSE ${WORK})
-file(READ ${README} readme)
-string(REGEX MATCH "## The API in ten lines\n\n```cpp\n(.*)\n```\n\nChains alone" found "${readme}")
-if(NOT found)
-  message(FATAL_ERROR "README.md: no C++ block under \"## The API in ten lines\"")
+# The README's CMake block is the consumers' CMakeLists.txt; it builds main.cpp.
+fenced_blocks(${README} cmake ${WORK}/blocks readme_cmake cmake_blocks)
+set(consumer_cmake "")
+foreach(path IN LISTS cmake_blocks)
+  file(READ ${path} text)
+  if(text MATCHES "find_package\\(crowdik" AND consumer_cmake STREQUAL "")
+    set(consumer_cmake "${text}")
+  endif()
+endforeach()
+if(NOT consumer_cmake MATCHES "add_executable\\(([A-Za-z0-9_]+) main\\.cpp\\)")
+  message(FATAL_ERROR "README.md: no ```cmake block with find_package(crowdik) and add_executable(NAME main.cpp)")
 endif()
-file(WRITE ${WORK}/readme_api.cpp "${CMAKE_MATCH_1}\n")
+set(consumer_name ${CMAKE_MATCH_1})
+fenced_blocks(${README} cpp ${WORK}/blocks readme cpp_blocks)
+list(LENGTH cpp_blocks readme_count)
+if(readme_count LESS 2)
+  message(FATAL_ERROR "README.md: ${readme_count} ```cpp blocks, expected the chains' and the humanoids'")
+endif()
+if(DEFINED API_DOC)
+  fenced_blocks(${API_DOC} cpp ${WORK}/blocks api api_blocks)
+  list(APPEND cpp_blocks ${api_blocks})
+endif()
+
 run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${WORK}/prefix)
 
 # The strong code symbols of crowdik a static library defines, mangled.
@@ -87,9 +134,36 @@ if(EXISTS ${WORK}/prefix/bin/crowdik)
 endif()
 
 run(${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/build -DCMAKE_PREFIX_PATH=${WORK}/prefix
-    -DCMAKE_BUILD_TYPE=Release -DREADME_API=${WORK}/readme_api.cpp
+    -DCMAKE_BUILD_TYPE=Release
     -DCMAKE_CXX_COMPILER=${CONSUMER_CXX} "-DCMAKE_CXX_FLAGS=${CONSUMER_CXX_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK}/build)
 run(${WORK}/build/consumer_cpu)
 run(${WORK}/build/consumer)
-run(${WORK}/build/readme_api)
+
+# Each block of the docs, a project of its own: the README's CMake block and the block as main.cpp.
+foreach(path IN LISTS cpp_blocks)
+  get_filename_component(block ${path} NAME_WE)
+  set(project ${WORK}/${block})
+  file(WRITE ${project}/CMakeLists.txt "${consumer_cmake}")
+  configure_file(${path} ${project}/main.cpp COPYONLY)
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${project} -B ${project}/build
+                          -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_BUILD_TYPE=Release
+                          -DCMAKE_CXX_COMPILER=${CONSUMER_CXX} "-DCMAKE_CXX_FLAGS=${CONSUMER_CXX_FLAGS}"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(rc EQUAL 0)
+    execute_process(COMMAND ${CMAKE_COMMAND} --build ${project}/build
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  endif()
+  if(rc EQUAL 0)
+    execute_process(COMMAND ${project}/build/${consumer_name}
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  endif()
+  if(NOT rc EQUAL 0)
+    file(READ ${path} code)
+    message(FATAL_ERROR "${block} (blocks/${block}.txt, counted from the top of its file) "
+            "failed (${rc}):\n${out}\nThe block:\n${code}")
+  endif()
+  message("${block}: ${out}")
+endforeach()
+list(LENGTH cpp_blocks block_count)
+message("${block_count} C++ blocks of the docs built and run, with the README's CMake block")

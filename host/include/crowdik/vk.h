@@ -65,10 +65,10 @@ struct ChainShape {
 struct ChainSolverDesc {
   std::uint32_t local_size = 64;  // workgroup size (a specialization constant)
   // Shapes to build a kernel of their own for, at creation. Chains of such a shape are solved
-  // by it, with every loop over their joints unrolled and their inputs read as texels
-  // (lavapipe: ~5x faster than the generic kernel); the others by the generic kernel. Both give
-  // the same bits. Each shape costs a pipeline compile at creation (lavapipe: 0.4-1 s for 4
-  // joints, ~3.5 s for 8, cold; creation_ms() reports the total).
+  // by it, with every loop over their joints unrolled and their inputs read as texels, much
+  // faster than the generic kernel, which solves the others. Both give the same bits. Each shape
+  // costs a pipeline compile at creation, longer the more joints it has (creation_ms() reports
+  // the total; docs/PERFORMANCE.md has the figures).
   std::vector<ChainShape> shapes;
   // Largest buffer the solver allocates (0 = the device's maxStorageBufferRange, at most
   // 256 MiB). Batches that need more are solved in chunks.
@@ -125,15 +125,16 @@ class ChainSolver {
 struct HumanoidSolverDesc {
   // Workgroup size. Every SIMD group of a workgroup runs the whole solve on llvmpipe, even when
   // it has no humanoid left, so a small workgroup keeps a small crowd cheap; large crowds solve
-  // at the same speed from 8 to 256 (lavapipe-notes.md).
+  // at the same speed with any size from 8 to 256 (docs/PERFORMANCE.md).
   std::uint32_t local_size = 8;
   std::uint64_t max_buffer_bytes = 0;  // as in ChainSolverDesc
   // Store the outputs as 64-bit words where the device has shaderInt64 (faster on llvmpipe);
   // false: as 32-bit words everywhere. Both give the same results.
   bool int64_words = true;
   // For a rig with arms, also build the pipeline for humanoids whose arm targets all have IK
-  // weight 0 (an arm solve compiled out, the same results; 2x faster on the built-in walk on
-  // lavapipe). false halves the creation time, for crowds whose arms always reach.
+  // weight 0 (the arms' solve compiled out, the same results): llvmpipe runs the code of an `if`
+  // under a mask even when no lane takes it, so idle arms would cost a whole solve each. false
+  // halves the creation time, for crowds whose arms always reach.
   bool idle_arms_pipeline = true;
 #ifdef NDEBUG
   bool poison_outputs = false;  // as in ChainSolverDesc
@@ -182,13 +183,13 @@ struct IterationBalance {
 // The humanoid kernel (shaders/humanoid_solver.comp): a dispatch or two per chunk of humanoids
 // solves a frame of the whole crowd, with the same outputs as crowdik::cpu::SolveHumanoids.
 // A solver is built for one rig: its pipelines have the rig's counts, topology and numbers as
-// constants (every loop unrolled), compiled at creation (lavapipe, 2-core VM, the default rig's
-// two pipelines side by side: 11-13 s, 2.3-3.4 s from Mesa's disk cache), so no Solve
-// pays for it. The terrain goes to the device once, at creation or with SetTerrain; any terrain
-// works with the same pipeline. Buffers grow to the largest chunk seen. Each Solve remembers every
-// humanoid's iteration counts per chain and solves the next batch of the same size in that order
-// (so that the humanoids of a SIMD group finish together): only the speed depends on it, never a
-// result. Not thread-safe.
+// constants (every loop unrolled), compiled at creation, which takes seconds on lavapipe (less
+// once Mesa's disk cache holds their LLVM part; docs/PERFORMANCE.md), so that no Solve pays for
+// it: create solvers at start-up. The terrain goes to the device once, at creation or with
+// SetTerrain; any terrain works with the same pipeline. Buffers grow to the largest chunk seen.
+// Each Solve remembers every humanoid's iteration counts per chain and solves the next batch of
+// the same size in that order (so that the humanoids of a SIMD group finish together): only the
+// speed depends on it, never a result. Not thread-safe.
 class HumanoidSolver {
  public:
   // A solver for the rig on the terrain (SetTerrain). Fails with kInvalidInput "rig: ..." for a
@@ -213,7 +214,7 @@ class HumanoidSolver {
   Error Solve(HumanoidSession& session, const HumanoidFrame& frame, const HumanoidOutput& output);
 
   // In place: a frame written into the solver's memory and its results read there, with no copy
-  // in or out (on lavapipe those copies are about a tenth of a frame end to end).
+  // in or out (what the copies cost: docs/PERFORMANCE.md).
   // MapHumanoids gives the input buffers for `count` humanoids of the solver's rig, at most
   // max_mapped_humanoids() (one chunk), else kInvalidInput; the spans are valid until a
   // MapHumanoids or Solve of more humanoids (which may move the buffers), or the solver's end.

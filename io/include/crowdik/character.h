@@ -62,10 +62,10 @@ Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem
 // another length ("for another skeleton") or direction ("for another rest pose"), a channel's
 // data (a node's path animated twice, times not increasing, values not float or beyond 1e6,
 // counts that do not match, a rotation key of zero length, more than 2^24 floats of keys), a
-// joint scaled unevenly in the clip, a span under 0.1 s or over an hour, a clip too long to
-// sample (over 2^22 joint-samples, or 2^26 samples of posing nodes and channels), one that
-// does not loop (a joint ending more than 15 degrees from where it started, the root more
-// than 5 cm higher or lower), a foot never planted or dragged (FindPlants).
+// joint scaled unevenly in the clip, a span shorter than a tenth of a second or longer than an
+// hour, a clip too long to sample (over 2^22 joint-samples, or 2^26 samples of posing nodes and
+// channels), one that does not loop (a joint ending more than 15 degrees from where it started, the
+// root more than 5 cm higher or lower), a foot never planted or dragged (FindPlants).
 Error LoadGltfClip(std::span<const std::uint8_t> gltf, const std::filesystem::path& base_dir,
                    const Character& character, std::string_view animation, Clip& clip);
 
