@@ -102,9 +102,9 @@ run_sanitized_suite() {
 fuzz_one() {
   local target=$1 seconds=$2
   mkdir -p "build-fuzz/corpus/$target"
-  # The character and clip targets' seeds are the test characters (tools/characters).
+  # The character and clip targets' seeds are the test characters (scenes/characters).
   local seeds="tests/fuzz/corpus/$target"
-  if [ "$target" = character ] || [ "$target" = clip ]; then seeds=tools/characters; fi
+  if [ "$target" = character ] || [ "$target" = clip ]; then seeds=scenes/characters; fi
   local status=0
   "build-fuzz/tests/fuzz/fuzz_$target" \
     -max_total_time="$seconds" -timeout=60 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \

@@ -44,7 +44,7 @@ add_executable(host_tests
 target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_vk_test_main crowdik_test_headers crowdik::cpu
   crowdik::vk crowdik::motion crowdik::io crowdik_test_support crowdik_fp crowdik_warnings)
 target_compile_definitions(host_tests PRIVATE CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/rigs"
-  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
+  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 add_test(NAME equivalence COMMAND host_tests ${skip_without_vulkan} "[equivalence]")
 add_test(NAME vk_validation COMMAND host_tests ${skip_without_vulkan} "[validation]")
 add_test(NAME vk_errors COMMAND host_tests ${skip_without_vulkan} "[errors]")
@@ -54,7 +54,7 @@ add_test(NAME humanoid_equivalence COMMAND host_tests ${skip_without_vulkan}
          "[humanoid-equivalence]~[rig-shapes]")
 add_test(NAME humanoid_rig_shapes COMMAND host_tests ${skip_without_vulkan} "[rig-shapes]")
 add_test(NAME humanoid_motion COMMAND host_tests ${skip_without_vulkan} "[motion]")
-# The glTF test characters (tools/characters) walked by both solvers.
+# The glTF test characters (scenes/characters) walked by both solvers.
 add_test(NAME humanoid_characters COMMAND host_tests ${skip_without_vulkan} "[characters]")
 set_tests_properties(equivalence vk_validation vk_errors humanoid_equivalence humanoid_rig_shapes
   humanoid_motion humanoid_characters PROPERTIES SKIP_RETURN_CODE 77)
@@ -79,7 +79,7 @@ target_link_libraries(io_tests PRIVATE crowdik_test_main crowdik_test_headers cr
 target_compile_definitions(io_tests PRIVATE
   CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/corpus/data"
   CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes"
-  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
+  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 add_test(NAME export_gltf COMMAND io_tests "[gltf]")
 add_test(NAME export_bvh COMMAND io_tests "[bvh]")
 add_test(NAME import_scene COMMAND io_tests "[scene]")

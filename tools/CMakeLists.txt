@@ -37,14 +37,14 @@ if(CROWDIK_BUILD_TESTS)
   set_tests_properties(cli_out_of_memory PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
-# The test characters of tools/characters/ (committed; characters_up_to_date checks that this
+# The test characters of scenes/characters/ (committed; characters_up_to_date checks that this
 # program writes them unchanged). Never installed.
 find_package(TinyGLTF REQUIRED)
 add_executable(crowdik_make_characters characters/make_characters.cpp)
 target_link_libraries(crowdik_make_characters PRIVATE crowdik_io crowdik_cpu crowdik_motion
   TinyGLTF::TinyGLTF glm::glm crowdik_fp crowdik_warnings)
 target_compile_definitions(crowdik_make_characters PRIVATE
-  CROWDIK_ROLES_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
+  CROWDIK_ROLES_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 if(CROWDIK_BUILD_TESTS)
   add_test(NAME characters_up_to_date COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/characters_up_to_date.sh
            $<TARGET_FILE:crowdik_make_characters> ${CMAKE_CURRENT_BINARY_DIR}/characters ${PROJECT_SOURCE_DIR})

@@ -24,7 +24,7 @@ target_compile_definitions(corpus_tests PRIVATE
   CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/rigs"
   CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   CROWDIK_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes"
-  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
+  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 # The command-line rows run the crowdik binary, where it is built.
 if(TARGET crowdik)
   target_sources(corpus_tests PRIVATE corpus_cli_test.cpp)

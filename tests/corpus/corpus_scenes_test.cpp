@@ -1,7 +1,7 @@
 // Corpus rows of the user's own inputs (crowdik::io): scene files (LoadScene, the files they
 // name read from tests/corpus/data/), PNG heightfields (LoadPngHeightfield on the files of
 // tests/corpus/data/, written by scripts/make_heightfields.py) and glTF characters
-// (LoadGltfCharacter on the test characters of tools/characters/, their file or role map
+// (LoadGltfCharacter on the test characters of scenes/characters/, their file or role map
 // edited). Each bad input must be refused
 // with one sentence naming it, and the scene or terrain left as it was; the good ones load.
 #include "corpus.h"
@@ -83,8 +83,8 @@ std::string Png(const std::string& file, const std::string& more = "") {
 
 // The tall test character, from tests/corpus/data.
 const std::string kTall =
-    R"("character": {"gltf": "../../../tools/characters/tall.gltf",
-                     "roles": "../../../tools/characters/tall.roles.json"})";
+    R"("character": {"gltf": "../../../scenes/characters/tall.gltf",
+                     "roles": "../../../scenes/characters/tall.roles.json"})";
 
 std::vector<SceneRow> SceneRows() {
   const Expected missing = Refused("cannot read ", ErrorCode::kIo);
@@ -140,7 +140,7 @@ std::vector<SceneRow> SceneRows() {
        Course(kTall + R"(, "motion": {"clip": "walk", "gltf": "no_such_clip.glb"})"), missing},
       {"scene.motion.clip_for_another_skeleton",
        Course(kTall +
-              R"(, "motion": {"clip": "walk", "gltf": "../../../tools/characters/stocky.gltf"})"),
+              R"(, "motion": {"clip": "walk", "gltf": "../../../scenes/characters/stocky.gltf"})"),
        Refused("stocky.gltf: clip 'walk' is for another skeleton")},
       {"scene.terrain.gltf_mesh",
        R"({"terrain": {"type": "gltf", "file": "heightfield_mesh.gltf", "cell": 0.1}})", Solved()},
@@ -341,7 +341,7 @@ std::vector<HeightfieldRow> HeightfieldRows() {
   };
 }
 
-// ---- Characters: tools/characters/tall.gltf and its role map, edited ----
+// ---- Characters: scenes/characters/tall.gltf and its role map, edited ----
 
 const std::filesystem::path kCharacters = CROWDIK_CHARACTER_DIR;
 using nlohmann::json;

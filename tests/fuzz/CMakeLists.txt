@@ -26,7 +26,7 @@ endforeach()
 # The character and clip targets read the tall test character (its role map; the clip's rig);
 # their seeds are the test characters themselves (scripts/dev.sh).
 foreach(target fuzz_character fuzz_clip)
-  target_compile_definitions(${target} PRIVATE CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/tools/characters")
+  target_compile_definitions(${target} PRIVATE CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 endforeach()
 foreach(target fuzz_rig fuzz_chains fuzz_humanoids fuzz_scene fuzz_heightfield fuzz_mesh_heightfield
         fuzz_character fuzz_clip)

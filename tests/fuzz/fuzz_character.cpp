@@ -1,5 +1,5 @@
 // Fuzz target: glTF characters. The bytes are a glTF file (.gltf text or .glb), read through the
-// tall test character's role map (tools/characters/tall.roles.json): LoadGltfCharacter either
+// tall test character's role map (scenes/characters/tall.roles.json): LoadGltfCharacter either
 // refuses with a sentence and leaves the character as it was, or gives a rig that ValidateRig
 // accepts, one node per joint.
 #include <crowdik/character.h>

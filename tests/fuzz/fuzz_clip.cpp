@@ -1,5 +1,5 @@
 // Fuzz target: glTF clips. The bytes are a glTF file (.gltf text or .glb) whose animation "walk"
-// is read as a clip of the tall test character (tools/characters/tall.gltf and its role map):
+// is read as a clip of the tall test character (scenes/characters/tall.gltf and its role map):
 // LoadGltfClip either refuses with a sentence and leaves the clip as it was, or gives a clip
 // that ValidateClip accepts, its plants found for every leg, which a walker then plays to a
 // finite pose at any time.

@@ -369,7 +369,7 @@ void RequireMotion(const Walk& walk, double max_move, std::size_t least = 1000) 
   }
 }
 
-// The test character `name` (tools/characters) and one solver built for its rig, shared by the
+// The test character `name` (scenes/characters) and one solver built for its rig, shared by the
 // tests of this file (a kernel build each: 11-35 s under AddressSanitizer), set to `t`.
 struct TestCharacter {
   Character character;

@@ -1,5 +1,5 @@
 // What the clip tests share (tests/import/gltf_clip_test.cpp, tests/motion/clip_test.cpp): the
-// test characters of tools/characters/ and their clips, read or failing the test.
+// test characters of scenes/characters/ and their clips, read or failing the test.
 #pragma once
 
 #include <crowdik/character.h>

@@ -1,5 +1,5 @@
 // Tests of glTF characters (crowdik/character.h) on the two test characters of
-// tools/characters/: their rigs in crowdik's frame, their joints' own frames kept as rest
+// scenes/characters/: their rigs in crowdik's frame, their joints' own frames kept as rest
 // rotations (WorldToLocal gives the file's local transforms back), .gltf and .glb alike. The
 // refusals are corpus rows (tests/corpus/corpus_scenes_test.cpp).
 #include <crowdik/character.h>

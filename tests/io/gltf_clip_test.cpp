@@ -1,5 +1,5 @@
 // Tests of glTF clips (crowdik/character.h, LoadGltfClip) on the test characters' own clips
-// (tools/characters, "walk" and "run", written by crowdik_make_characters): sampled at 60 a
+// (scenes/characters, "walk" and "run", written by crowdik_make_characters): sampled at 60 a
 // second, in crowdik's frame whatever the file's, looping, their feet's plants found. A clip is
 // the same motion from a file with other joint frames. The refusals are corpus rows
 // (tests/corpus/corpus_scenes_test.cpp, "clip.").

@@ -2,7 +2,7 @@
 // clip's own poses, turned to the walker's heading and scaled, its root from the walker's
 // start, at the walker's rate; planted feet stay pinned on the floor with no lift; walkers the
 // clip cannot play are flagged; ValidateClip and FindPlants refuse what they promise to. Clips:
-// the test characters' own (tools/characters).
+// the test characters' own (scenes/characters).
 #include "io/clip_test_support.h"
 
 #include <crowdik/crowd.h>

@@ -1,4 +1,4 @@
-// crowdik_make_characters: writes the two test characters of tools/characters/, glTF 2.0 files
+// crowdik_make_characters: writes the two test characters of scenes/characters/, glTF 2.0 files
 // made by crowdik itself (nothing downloaded), of different proportions and conventions:
 //   tall.gltf    1.85 m, long legs, Blender's conventions: the skeleton under an "Armature"
 //                node that turns Blender's z-up into glTF's y-up and scales centimetres to
@@ -9,7 +9,7 @@
 // "run": crowdik's own motion solved by its CPU reference on flat ground (the built-in walk at
 // the character's size; a run made here, with a flight phase), turned into the file's joint
 // frames. Usage: crowdik_make_characters output-dir (the role maps are read from the source
-// tree's tools/characters). The files are committed; ctest's characters_up_to_date checks that
+// tree's scenes/characters). The files are committed; ctest's characters_up_to_date checks that
 // this program writes them unchanged.
 #include <crowdik/character.h>
 #include <crowdik/crowd.h>
