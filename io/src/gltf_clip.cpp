@@ -113,9 +113,81 @@ std::uint64_t Count(const tinygltf::Model& m, int accessor) {
              : 0;
 }
 
-// The animation's channels on the nodes that pose the rig (`posing`): each checked, read once
-// (a node's path animated by two channels is refused, as glTF requires), the keys of all of
-// them together at most kMaxClipFloats floats.
+// A channel's target and sampler (`channel` names it): the node and path it animates, checked
+// (a node's path animated by two channels is refused, as glTF requires; `animated` holds a bit
+// per node and path), and its interpolation. Its keys are read by ReadKeys.
+Track ReadTarget(const tinygltf::Model& m, const tinygltf::Animation& animation,
+                 const tinygltf::AnimationChannel& ch, const std::string& channel,
+                 std::vector<std::uint8_t>& animated) {
+  Track t{};
+  if (ch.target_path == "translation")
+    t.path = Path::kTranslation, t.components = 3;
+  else if (ch.target_path == "rotation")
+    t.path = Path::kRotation, t.components = 4;
+  else if (ch.target_path == "scale")
+    t.path = Path::kScale, t.components = 3;
+  else
+    throw ReadError(channel + " animates '" + ch.target_path + "', not a node's transform");
+  if (ch.target_node < 0 || static_cast<std::size_t>(ch.target_node) >= m.nodes.size())
+    throw ReadError(channel + " targets node " + std::to_string(ch.target_node) +
+                    ", which does not exist");
+  t.node = static_cast<std::size_t>(ch.target_node);
+  const auto bit = static_cast<std::uint8_t>(1u << static_cast<int>(t.path));
+  if (animated[t.node] & bit)
+    throw ReadError(channel + " animates the " + ch.target_path + " of node '" +
+                    NodeName(m, t.node) + "' a second time");
+  animated[t.node] |= bit;
+  if (m.nodes[t.node].matrix.size() == 16)
+    throw ReadError(channel + " animates node '" + NodeName(m, t.node) +
+                    "', which has a matrix (glTF animates only nodes given by translation, "
+                    "rotation and scale)");
+  if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= animation.samplers.size())
+    throw ReadError(channel + " names sampler " + std::to_string(ch.sampler) +
+                    ", which does not exist");
+  const tinygltf::AnimationSampler& s = animation.samplers[static_cast<std::size_t>(ch.sampler)];
+  if (s.interpolation == "LINEAR" || s.interpolation.empty())
+    t.interpolation = Interpolation::kLinear;
+  else if (s.interpolation == "STEP")
+    t.interpolation = Interpolation::kStep;
+  else if (s.interpolation == "CUBICSPLINE")
+    t.interpolation = Interpolation::kCubic;
+  else
+    throw ReadError(channel + " interpolation must be LINEAR, STEP or CUBICSPLINE, not '" +
+                    s.interpolation + "'");
+  return t;
+}
+
+// The sampler's times and values into `t`, checked: times finite and increasing, one value (a
+// cubic spline's: three) per time, values finite and within 1e6, rotation keys not of zero
+// length.
+void ReadKeys(const tinygltf::Model& m, const tinygltf::AnimationSampler& s,
+              const std::string& channel, Track& t) {
+  t.times = gltf::ReadFloats(m, s.input, 1, channel + " times");
+  t.values = gltf::ReadFloats(m, s.output, t.components, channel + " values");
+  if (t.times.empty()) throw ReadError(channel + " has no keys");
+  for (std::size_t i = 0; i < t.times.size(); ++i)
+    if (!std::isfinite(t.times[i]) || (i > 0 && !(t.times[i] > t.times[i - 1])))
+      throw ReadError(channel + " times must be finite and increasing");
+  const std::size_t per_key = t.interpolation == Interpolation::kCubic ? 3u : 1u;
+  if (t.values.size() != t.times.size() * per_key * static_cast<std::size_t>(t.components))
+    throw ReadError(
+        channel + " has " + std::to_string(t.times.size()) + " times and values for " +
+        std::to_string(t.values.size() / per_key / static_cast<std::size_t>(t.components)) +
+        " keys");
+  for (const float v : t.values)
+    if (!std::isfinite(v) || std::abs(v) > 1e6f)
+      throw ReadError(channel + " has a value not finite or beyond 1e6");
+  if (t.path == Path::kRotation && t.interpolation != Interpolation::kCubic)
+    for (std::size_t key = 0; key < t.times.size(); ++key) {
+      const float* q = &t.values[4 * key];
+      if (!(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 1e-12f))
+        throw ReadError(channel + " turns node '" + NodeName(m, t.node) +
+                        "' by a rotation of zero length (key " + std::to_string(key) + ")");
+    }
+}
+
+// The animation's channels on the nodes that pose the rig (`posing`): each checked, read once,
+// the keys of all of them together at most kMaxClipFloats floats.
 std::vector<Track> ReadTracks(const tinygltf::Model& m, const tinygltf::Animation& animation,
                               const std::vector<char>& posing, const std::string& what) {
   std::vector<Track> tracks;
@@ -125,67 +197,13 @@ std::vector<Track> ReadTracks(const tinygltf::Model& m, const tinygltf::Animatio
     const tinygltf::AnimationChannel& ch = animation.channels[k];
     const std::string channel = what + " channel " + std::to_string(k);
     if (ch.target_path == "weights") continue;  // morph targets: not a skeleton's
-    Track t{};
-    if (ch.target_path == "translation")
-      t.path = Path::kTranslation, t.components = 3;
-    else if (ch.target_path == "rotation")
-      t.path = Path::kRotation, t.components = 4;
-    else if (ch.target_path == "scale")
-      t.path = Path::kScale, t.components = 3;
-    else
-      throw ReadError(channel + " animates '" + ch.target_path + "', not a node's transform");
-    if (ch.target_node < 0 || static_cast<std::size_t>(ch.target_node) >= m.nodes.size())
-      throw ReadError(channel + " targets node " + std::to_string(ch.target_node) +
-                      ", which does not exist");
-    t.node = static_cast<std::size_t>(ch.target_node);
-    const auto bit = static_cast<std::uint8_t>(1u << static_cast<int>(t.path));
-    if (animated[t.node] & bit)
-      throw ReadError(channel + " animates the " + ch.target_path + " of node '" +
-                      NodeName(m, t.node) + "' a second time");
-    animated[t.node] |= bit;
-    if (m.nodes[t.node].matrix.size() == 16)
-      throw ReadError(channel + " animates node '" + NodeName(m, t.node) +
-                      "', which has a matrix (glTF animates only nodes given by translation, "
-                      "rotation and scale)");
-    if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= animation.samplers.size())
-      throw ReadError(channel + " names sampler " + std::to_string(ch.sampler) +
-                      ", which does not exist");
-    const tinygltf::AnimationSampler& s = animation.samplers[static_cast<std::size_t>(ch.sampler)];
-    if (s.interpolation == "LINEAR" || s.interpolation.empty())
-      t.interpolation = Interpolation::kLinear;
-    else if (s.interpolation == "STEP")
-      t.interpolation = Interpolation::kStep;
-    else if (s.interpolation == "CUBICSPLINE")
-      t.interpolation = Interpolation::kCubic;
-    else
-      throw ReadError(channel + " interpolation must be LINEAR, STEP or CUBICSPLINE, not '" +
-                      s.interpolation + "'");
+    Track t = ReadTarget(m, animation, ch, channel, animated);
     if (!posing[t.node]) continue;  // a node that does not move the rig's joints
+    const tinygltf::AnimationSampler& s = animation.samplers[static_cast<std::size_t>(ch.sampler)];
     floats += Count(m, s.input) + Count(m, s.output) * static_cast<std::uint64_t>(t.components);
     if (floats > kMaxClipFloats)
       throw ReadError(what + " has more than 2^24 floats of keys on the character's joints");
-    t.times = gltf::ReadFloats(m, s.input, 1, channel + " times");
-    t.values = gltf::ReadFloats(m, s.output, t.components, channel + " values");
-    if (t.times.empty()) throw ReadError(channel + " has no keys");
-    for (std::size_t i = 0; i < t.times.size(); ++i)
-      if (!std::isfinite(t.times[i]) || (i > 0 && !(t.times[i] > t.times[i - 1])))
-        throw ReadError(channel + " times must be finite and increasing");
-    const std::size_t per_key = t.interpolation == Interpolation::kCubic ? 3u : 1u;
-    if (t.values.size() != t.times.size() * per_key * static_cast<std::size_t>(t.components))
-      throw ReadError(
-          channel + " has " + std::to_string(t.times.size()) + " times and values for " +
-          std::to_string(t.values.size() / per_key / static_cast<std::size_t>(t.components)) +
-          " keys");
-    for (const float v : t.values)
-      if (!std::isfinite(v) || std::abs(v) > 1e6f)
-        throw ReadError(channel + " has a value not finite or beyond 1e6");
-    if (t.path == Path::kRotation && t.interpolation != Interpolation::kCubic)
-      for (std::size_t key = 0; key < t.times.size(); ++key) {
-        const float* q = &t.values[4 * key];
-        if (!(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 1e-12f))
-          throw ReadError(channel + " turns node '" + NodeName(m, t.node) +
-                          "' by a rotation of zero length (key " + std::to_string(key) + ")");
-      }
+    ReadKeys(m, s, channel, t);
     tracks.push_back(std::move(t));
   }
   if (tracks.empty()) throw ReadError(what + " moves none of the character's joints");
@@ -250,6 +268,204 @@ void CloseLoop(std::size_t joints, Clip& clip) {
   clip.root_positions[m].y = clip.root_positions[0].y;
 }
 
+// A bone of the clip file's rest pose (`clip_bone`, from joint j's parent to j in crowdik's
+// frame) checked against the character's: as long (within 2 % plus 1 mm) and pointing the same
+// way (within kMaxBoneDegrees), since a clip is its rotations from the file's rest pose.
+void CheckRestBone(const Rig& rig, std::size_t j, const glm::dvec3& clip_bone,
+                   const std::string& what) {
+  const std::size_t p = rig.joints[j].parent;
+  const glm::dvec3 rig_bone(rig.joints[j].offset_ls);
+  const double clip_length = glm::length(clip_bone), rig_length = glm::length(rig_bone);
+  const std::string bone =
+      "its bone from '" + rig.joint_names[p] + "' to '" + rig.joint_names[j] + "'";
+  if (!(std::abs(clip_length - rig_length) <= 0.02 * rig_length + 1e-3))
+    throw ReadError(what + " is for another skeleton: " + bone + " is " +
+                    std::to_string(clip_length) + " m long, the character's " +
+                    std::to_string(rig_length) + " m");
+  if (rig_length > 1e-6 && clip_length > 1e-6) {
+    const double degrees =
+        std::acos(
+            std::clamp(glm::dot(clip_bone, rig_bone) / (clip_length * rig_length), -1.0, 1.0)) *
+        180.0 / std::numbers::pi;
+    if (degrees > kMaxBoneDegrees)
+      throw ReadError(what + " is for another rest pose: " + bone + " points " +
+                      std::to_string(degrees) +
+                      " degrees away from the character's at rest (at most 10)");
+  }
+}
+
+// Each rig joint's rest frame in the clip file, in crowdik's frame (`rest`: every node's world
+// matrix at rest), its bones checked against the character's (CheckRestBone).
+std::vector<glm::dquat> RestFrames(const Character& character, const std::vector<std::size_t>& node,
+                                   const std::vector<glm::dmat4>& rest, const std::string& what) {
+  const Rig& rig = character.rig;
+  const glm::dquat to_crowdik(character.to_crowdik);
+  std::vector<glm::dquat> rest_frame(rig.joints.size());
+  std::vector<glm::dvec3> rest_position(rig.joints.size());
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    rest_frame[j] = to_crowdik * gltf::JointFrame(rest[node[j]], rig.joint_names[j], "at rest");
+    rest_position[j] = to_crowdik * glm::dvec3(rest[node[j]][3]);
+    if (j > 0) CheckRestBone(rig, j, rest_position[j] - rest_position[rig.joints[j].parent], what);
+  }
+  return rest_frame;
+}
+
+// The nodes that pose the rig's joints: the joints and every node above them (`posing`, per
+// node), in `order` parents first.
+struct Posing {
+  std::vector<char> posing;
+  std::vector<std::size_t> order;
+};
+Posing PosingNodes(std::size_t nodes, const std::vector<std::size_t>& node,
+                   const std::vector<int>& parent) {
+  Posing p{std::vector<char>(nodes, 0), {}};
+  std::vector<std::size_t> chain;
+  for (const std::size_t n : node) {
+    chain.clear();
+    for (int k = static_cast<int>(n); k >= 0 && !p.posing[static_cast<std::size_t>(k)];
+         k = parent[static_cast<std::size_t>(k)])
+      chain.push_back(static_cast<std::size_t>(k));
+    for (auto k = chain.rbegin(); k != chain.rend(); ++k) {
+      p.posing[*k] = 1;
+      p.order.push_back(*k);
+    }
+  }
+  return p;
+}
+
+// The clip's time span (from its tracks' first key to their last) and the intervals it is
+// sampled in, kSamplesPerSecond a second: refused when it lasts less than kMinSeconds or more
+// than kMaxSeconds, or when sampling it would take more than the bounded memory and work (the
+// clip's rotations, and every posing node and channel at every sample).
+struct Span {
+  double first, last, seconds;
+  std::uint32_t intervals;
+};
+Span SampleSpan(const std::vector<Track>& tracks, std::size_t joints, std::size_t posing_nodes,
+                const std::string& what) {
+  Span span{tracks[0].times.front(), tracks[0].times.back(), 0.0, 0};
+  for (const Track& t : tracks) {
+    span.first = std::min(span.first, static_cast<double>(t.times.front()));
+    span.last = std::max(span.last, static_cast<double>(t.times.back()));
+  }
+  span.seconds = span.last - span.first;
+  if (!(span.seconds >= kMinSeconds) || span.seconds > kMaxSeconds)
+    throw ReadError(what + " lasts " + std::to_string(span.seconds) +
+                    " s: a clip must last from 0.1 s to an hour");
+  span.intervals =
+      static_cast<std::uint32_t>(std::max(1.0, std::round(span.seconds * kSamplesPerSecond)));
+  const std::uint64_t samples = std::uint64_t{span.intervals} + 1;
+  if (samples * joints > kMaxClipJointSamples ||
+      samples * (posing_nodes + tracks.size()) > kMaxClipNodeSamples)
+    throw ReadError(what + " is too long to sample: " + std::to_string(samples) + " samples of " +
+                    std::to_string(joints) + " joints, " + std::to_string(posing_nodes) +
+                    " nodes posing them and " + std::to_string(tracks.size()) +
+                    " channels (at most 2^22 joint-samples " +
+                    "and 2^26 node- and channel-samples)");
+  return span;
+}
+
+// What sampling reads: the file, the rig, each rig joint's node and rest frame (RestFrames),
+// every node's parent, the posing nodes and the animation's tracks on them.
+struct Source {
+  const tinygltf::Model& m;
+  const Rig& rig;
+  glm::dquat to_crowdik;
+  std::vector<std::size_t> node;
+  std::vector<int> parent;
+  std::vector<glm::dquat> rest_frame;
+  Posing posing;
+  std::vector<Track> tracks;
+};
+
+// Every posing node's world matrix at `time` (into `world`): its rest transform (`rest_trs`)
+// with what the tracks give at that time in place of it.
+void PoseNodes(const Source& s, const std::vector<gltf::Trs>& rest_trs, double time,
+               std::vector<gltf::Trs>& pose, std::vector<glm::dmat4>& world) {
+  for (const std::size_t n : s.posing.order) pose[n] = rest_trs[n];
+  for (const Track& t : s.tracks) {
+    const glm::dvec4 v = Evaluate(t, time);
+    if (t.path == Path::kTranslation) pose[t.node].t = glm::dvec3(v);
+    if (t.path == Path::kScale) pose[t.node].s = glm::dvec3(v);
+    if (t.path == Path::kRotation) {
+      // A cubic spline's value may pass through zero between keys: then the rest's.
+      const glm::dquat q(v.w, v.x, v.y, v.z);
+      if (glm::length(q) > 1e-9) pose[t.node].r = glm::normalize(q);
+    }
+  }
+  for (const std::size_t n : s.posing.order) {
+    const glm::dmat4 local =
+        s.m.nodes[n].matrix.size() == 16 ? gltf::LocalMatrix(s.m.nodes[n]) : pose[n].Matrix();
+    const int p = s.parent[n];
+    world[n] = p < 0 ? local : world[static_cast<std::size_t>(p)] * local;
+  }
+}
+
+// Sample k of the clip from the nodes' world matrices: each joint's turn from rest in crowdik's
+// frame (its frame now times its rest frame's inverse; `turn` per joint), the rig's local
+// rotation that relative to its parent's, and the root's place.
+void SampleJoints(const Source& s, const std::vector<glm::dmat4>& world, std::uint32_t k,
+                  const std::string& what, const std::string& when, std::vector<glm::dquat>& turn,
+                  Clip& clip) {
+  const std::size_t joints = s.rig.joints.size();
+  for (std::size_t j = 0; j < joints; ++j) {
+    turn[j] = s.to_crowdik * gltf::JointFrame(world[s.node[j]], s.rig.joint_names[j], when) *
+              glm::conjugate(s.rest_frame[j]);
+    const glm::dquat l =
+        glm::normalize(j == 0 ? turn[0] : glm::conjugate(turn[s.rig.joints[j].parent]) * turn[j]);
+    // Each rotation on the side of the previous sample's, for interpolation.
+    glm::quat f(l);
+    if (k > 0 && glm::dot(f, clip.locals[(k - 1) * joints + j]) < 0.0f) f = -f;
+    clip.locals[k * joints + j] = f;
+  }
+  const glm::dvec3 root = s.to_crowdik * glm::dvec3(world[s.node[0]][3]);
+  if (!(std::abs(root.x) <= 1e6 && std::abs(root.y) <= 1e6 && std::abs(root.z) <= 1e6))
+    throw ReadError(what + " moves the root beyond 1e6 m");
+  clip.root_positions[k] = glm::vec3(root);
+}
+
+// The animation sampled over its span: the clip's locals and root positions, its last sample
+// at the span's last key.
+Clip SampleClip(const Source& s, const Span& span, const std::string& label,
+                const std::string& what) {
+  Clip clip;
+  clip.name = label;
+  clip.samples = span.intervals + 1;
+  clip.rate = static_cast<float>(span.intervals / span.seconds);
+  const std::size_t joints = s.rig.joints.size();
+  clip.locals.resize(clip.samples * joints);
+  clip.root_positions.resize(clip.samples);
+  std::vector<gltf::Trs> rest_trs(s.m.nodes.size()), pose(s.m.nodes.size());
+  for (const std::size_t n : s.posing.order) rest_trs[n] = gltf::NodeTrs(s.m.nodes[n]);
+  std::vector<glm::dmat4> world(s.m.nodes.size());
+  std::vector<glm::dquat> turn(joints);
+  for (std::uint32_t k = 0; k < clip.samples; ++k) {
+    const double time =
+        k == span.intervals ? span.last : span.first + span.seconds * k / span.intervals;
+    PoseNodes(s, rest_trs, time, pose, world);
+    SampleJoints(s, world, k, what, "in " + what + " at " + std::to_string(time) + " s", turn,
+                 clip);
+  }
+  return clip;
+}
+
+// Refuses a clip that does not loop: a joint whose last rotation is more than kLoopDegrees from
+// its first, or a root ending more than kLoopHeight higher or lower than it starts.
+void CheckLoop(const Rig& rig, const Clip& clip, const std::string& what) {
+  const std::size_t joints = rig.joints.size(), m = clip.samples - 1;
+  for (std::size_t j = 0; j < joints; ++j) {
+    const double degrees =
+        Degrees(glm::dquat(clip.locals[m * joints + j]), glm::dquat(clip.locals[j]));
+    if (degrees > kLoopDegrees)
+      throw ReadError(what + " does not loop: joint '" + rig.joint_names[j] + "' ends " +
+                      std::to_string(degrees) + " degrees from where it starts (at most 15)");
+  }
+  if (std::abs(clip.root_positions.back().y - clip.root_positions.front().y) > kLoopHeight)
+    throw ReadError(what + " does not loop: its root ends " +
+                    std::to_string(clip.root_positions.back().y - clip.root_positions.front().y) +
+                    " m higher than it starts (at most 0.05 m either way)");
+}
+
 }  // namespace
 
 Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::path& base,
@@ -263,134 +479,15 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
     std::string label;
     const tinygltf::Animation& animation = FindAnimation(m, animation_name, label);
     const std::string what = "clip '" + label + "'";
-    const std::vector<std::size_t> node = JointNodes(m, rig, what);
-
-    // The file's rest pose: its bones as long as the character's and pointing the same way (a
-    // clip is its rotations from the file's rest pose), its joints' rest frames.
-    std::vector<int> parent;
-    const std::vector<glm::dmat4> rest = gltf::WorldMatrices(m, parent);
-    const glm::dquat to_crowdik(character.to_crowdik);
-    std::vector<glm::dquat> rest_frame(rig.joints.size());
-    std::vector<glm::dvec3> rest_position(rig.joints.size());
-    for (std::size_t j = 0; j < rig.joints.size(); ++j) {
-      rest_frame[j] = to_crowdik * gltf::JointFrame(rest[node[j]], rig.joint_names[j], "at rest");
-      rest_position[j] = to_crowdik * glm::dvec3(rest[node[j]][3]);
-      if (j == 0) continue;
-      const std::size_t p = rig.joints[j].parent;
-      const glm::dvec3 clip_bone = rest_position[j] - rest_position[p];
-      const glm::dvec3 rig_bone(rig.joints[j].offset_ls);
-      const double clip_length = glm::length(clip_bone), rig_length = glm::length(rig_bone);
-      const std::string bone =
-          "its bone from '" + rig.joint_names[p] + "' to '" + rig.joint_names[j] + "'";
-      if (!(std::abs(clip_length - rig_length) <= 0.02 * rig_length + 1e-3))
-        throw ReadError(what + " is for another skeleton: " + bone + " is " +
-                        std::to_string(clip_length) + " m long, the character's " +
-                        std::to_string(rig_length) + " m");
-      if (rig_length > 1e-6 && clip_length > 1e-6) {
-        const double degrees =
-            std::acos(
-                std::clamp(glm::dot(clip_bone, rig_bone) / (clip_length * rig_length), -1.0, 1.0)) *
-            180.0 / std::numbers::pi;
-        if (degrees > kMaxBoneDegrees)
-          throw ReadError(what + " is for another rest pose: " + bone + " points " +
-                          std::to_string(degrees) +
-                          " degrees away from the character's at rest (at most 10)");
-      }
-    }
-
-    // The nodes that pose the rig's joints: the joints and every node above them, parents first.
-    std::vector<char> posing(m.nodes.size(), 0);
-    std::vector<std::size_t> chain, order;
-    for (const std::size_t n : node) {
-      chain.clear();
-      for (int k = static_cast<int>(n); k >= 0 && !posing[static_cast<std::size_t>(k)];
-           k = parent[static_cast<std::size_t>(k)])
-        chain.push_back(static_cast<std::size_t>(k));
-      for (auto k = chain.rbegin(); k != chain.rend(); ++k) {
-        posing[*k] = 1;
-        order.push_back(*k);
-      }
-    }
-
-    const std::vector<Track> tracks = ReadTracks(m, animation, posing, what);
-    double first = tracks[0].times.front(), last = tracks[0].times.back();
-    for (const Track& t : tracks) {
-      first = std::min(first, static_cast<double>(t.times.front()));
-      last = std::max(last, static_cast<double>(t.times.back()));
-    }
-    const double seconds = last - first;
-    if (!(seconds >= kMinSeconds) || seconds > kMaxSeconds)
-      throw ReadError(what + " lasts " + std::to_string(seconds) +
-                      " s: a clip must last from 0.1 s to an hour");
-    const auto intervals =
-        static_cast<std::uint32_t>(std::max(1.0, std::round(seconds * kSamplesPerSecond)));
-    // Bounded memory and work: the clip's rotations, and every posing node at every sample.
-    const std::uint64_t samples = std::uint64_t{intervals} + 1;
-    if (samples * rig.joints.size() > kMaxClipJointSamples ||
-        samples * (order.size() + tracks.size()) > kMaxClipNodeSamples)
-      throw ReadError(what + " is too long to sample: " + std::to_string(samples) + " samples of " +
-                      std::to_string(rig.joints.size()) + " joints, " +
-                      std::to_string(order.size()) + " nodes posing them and " +
-                      std::to_string(tracks.size()) + " channels (at most 2^22 joint-samples " +
-                      "and 2^26 node- and channel-samples)");
-
-    Clip clip;
-    clip.name = label;
-    clip.samples = intervals + 1;
-    clip.rate = static_cast<float>(intervals / seconds);
-    const std::size_t joints = rig.joints.size();
-    clip.locals.resize(clip.samples * joints);
-    clip.root_positions.resize(clip.samples);
-    std::vector<gltf::Trs> rest_trs(m.nodes.size()), pose(m.nodes.size());
-    for (const std::size_t n : order) rest_trs[n] = gltf::NodeTrs(m.nodes[n]);
-    std::vector<glm::dmat4> world(m.nodes.size());
-    std::vector<glm::dquat> turn(joints);
-    for (std::uint32_t k = 0; k < clip.samples; ++k) {
-      const double time = k == intervals ? last : first + seconds * k / intervals;
-      for (const std::size_t n : order) pose[n] = rest_trs[n];
-      for (const Track& t : tracks) {
-        const glm::dvec4 v = Evaluate(t, time);
-        if (t.path == Path::kTranslation) pose[t.node].t = glm::dvec3(v);
-        if (t.path == Path::kScale) pose[t.node].s = glm::dvec3(v);
-        if (t.path == Path::kRotation) {
-          // A cubic spline's value may pass through zero between keys: then the rest's.
-          const glm::dquat q(v.w, v.x, v.y, v.z);
-          if (glm::length(q) > 1e-9) pose[t.node].r = glm::normalize(q);
-        }
-      }
-      for (const std::size_t n : order) {
-        const glm::dmat4 local =
-            m.nodes[n].matrix.size() == 16 ? gltf::LocalMatrix(m.nodes[n]) : pose[n].Matrix();
-        const int p = parent[n];
-        world[n] = p < 0 ? local : world[static_cast<std::size_t>(p)] * local;
-      }
-      const std::string when = "in " + what + " at " + std::to_string(time) + " s";
-      // The joint's turn from rest in crowdik's frame: its frame now times its rest frame's
-      // inverse; the rig's local rotation is that relative to its parent's.
-      for (std::size_t j = 0; j < joints; ++j) {
-        turn[j] = to_crowdik * gltf::JointFrame(world[node[j]], rig.joint_names[j], when) *
-                  glm::conjugate(rest_frame[j]);
-        const glm::dquat l =
-            glm::normalize(j == 0 ? turn[0] : glm::conjugate(turn[rig.joints[j].parent]) * turn[j]);
-        if (k == intervals && Degrees(l, glm::dquat(clip.locals[j])) > kLoopDegrees)
-          throw ReadError(what + " does not loop: joint '" + rig.joint_names[j] + "' ends " +
-                          std::to_string(Degrees(l, glm::dquat(clip.locals[j]))) +
-                          " degrees from where it starts (at most 15)");
-        // Each rotation on the side of the previous sample's, for interpolation.
-        glm::quat f(l);
-        if (k > 0 && glm::dot(f, clip.locals[(k - 1) * joints + j]) < 0.0f) f = -f;
-        clip.locals[k * joints + j] = f;
-      }
-      const glm::dvec3 root = to_crowdik * glm::dvec3(world[node[0]][3]);
-      if (!(std::abs(root.x) <= 1e6 && std::abs(root.y) <= 1e6 && std::abs(root.z) <= 1e6))
-        throw ReadError(what + " moves the root beyond 1e6 m");
-      clip.root_positions[k] = glm::vec3(root);
-    }
-    if (std::abs(clip.root_positions.back().y - clip.root_positions.front().y) > kLoopHeight)
-      throw ReadError(what + " does not loop: its root ends " +
-                      std::to_string(clip.root_positions.back().y - clip.root_positions.front().y) +
-                      " m higher than it starts (at most 0.05 m either way)");
-    CloseLoop(joints, clip);
+    Source s{m, rig, glm::dquat(character.to_crowdik), JointNodes(m, rig, what), {}, {}, {}, {}};
+    const std::vector<glm::dmat4> rest = gltf::WorldMatrices(m, s.parent);
+    s.rest_frame = RestFrames(character, s.node, rest, what);
+    s.posing = PosingNodes(m.nodes.size(), s.node, s.parent);
+    s.tracks = ReadTracks(m, animation, s.posing.posing, what);
+    const Span span = SampleSpan(s.tracks, rig.joints.size(), s.posing.order.size(), what);
+    Clip clip = SampleClip(s, span, label, what);
+    CheckLoop(rig, clip, what);
+    CloseLoop(rig.joints.size(), clip);
     if (Error error = FindPlants(rig, clip)) throw ReadError(std::move(error));
     out = std::move(clip);
     return {};
