@@ -273,7 +273,9 @@ void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
                       const std::vector<Walker>& walkers, float time, float dt,
                       std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,
                       std::vector<HumanoidTarget>& targets, unsigned thread_count) {
-  const std::vector<std::uint32_t> legs = LegChains(rig);
+  // A rig or terrain ValidateCrowdInputs refuses plays no walker, and is read for its sizes only.
+  const bool usable = !ValidateCrowdInputs(rig, terrain);
+  const std::vector<std::uint32_t> legs = usable ? LegChains(rig) : std::vector<std::uint32_t>{};
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   humanoids.resize(walkers.size());
   locals.resize(walkers.size() * joints);

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 namespace crowdik {
 
@@ -458,16 +459,34 @@ void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc) {
       glm::vec2(std::max(x0, terrain.origin_ws.x + length - kFootMargin - longest), z_mid + z_half);
 }
 
+Error ValidateCrowdInputs(const Rig& rig, const Terrain& terrain) {
+  if (Error error = ValidateRig(rig)) return InvalidInput("rig: " + error.message);
+  if (Error error = terrain.Validate()) return error;
+  const char* fix =
+      "; the crowd animators plant feet on leg chains: give the rig at least one "
+      "chain of role leg";
+  if (rig.chains.empty()) return InvalidInput(std::string("rig: the rig has no chains") + fix);
+  if (rig.info.leg_count == 0)
+    return InvalidInput("rig: none of the rig's " + std::to_string(rig.chains.size()) +
+                        " chains is a leg" + fix);
+  return {};
+}
+
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets,
                   unsigned thread_count) {
-  const WalkRig walk = FindWalkRig(rig);
-  assert(!walk.legs.empty() && "the walk needs a rig with leg chains");
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   humanoids.resize(walkers.size());
   locals.resize(walkers.size() * joints);
   targets.resize(walkers.size() * chains);
+  if (ValidateCrowdInputs(rig, terrain)) {
+    // Refused: nothing the rig or the terrain says is read, only its sizes.
+    for (std::size_t w = 0; w < walkers.size(); ++w)
+      InvalidWalkerFrame(joints, chains, humanoids[w], &locals[w * joints], &targets[w * chains]);
+    return;
+  }
+  const WalkRig walk = FindWalkRig(rig);
   // Walkers are independent: any thread count gives the same result as one.
   detail::ParallelFor(walkers.size(), thread_count, [&](std::size_t first, std::size_t count) {
     for (std::size_t w = first; w < first + count; ++w) {

@@ -77,7 +77,9 @@ Error FindPlants(const Rig& rig, Clip& clip);
 // of a clip whose arrays do not fit the rig (not one FindPlants accepted for it), gets a
 // humanoid with a NaN root, which the solvers flag INVALID. Walker::stride and step_height
 // play no part. Runs on `thread_count` threads (0: all hardware threads); the result does not
-// depend on how many.
+// depend on how many. A rig or terrain ValidateCrowdInputs (crowdik/crowd.h) refuses, checked
+// first on every call, is read for its sizes only and plays no walker: every one gets that NaN
+// root; ValidateCrowdInputs says why.
 void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
                       const std::vector<Walker>& walkers, float time, float dt,
                       std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,

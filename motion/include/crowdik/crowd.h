@@ -4,6 +4,7 @@
 // then get the same frames.
 #pragma once
 
+#include <crowdik/error.h>
 #include <crowdik/humanoid.h>
 #include <crowdik/terrains.h>
 
@@ -44,6 +45,13 @@ std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
 // some walkers walk off the end (their statuses say OFF_TERRAIN).
 void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc);
 
+// No error when the crowd animators (AnimateCrowd, AnimateClipCrowd) can animate walkers on this
+// rig and terrain: ValidateRig and Terrain::Validate accept them and the rig has a leg chain
+// (the walk plants feet). Else kInvalidInput: the rig's problem prefixed "rig: " (as the solvers
+// say it), the terrain's, or that the rig has no chain or no leg. The animators return nothing:
+// call it once for the sentence of a crowd whose every walker came back with a NaN root.
+Error ValidateCrowdInputs(const Rig& rig, const Terrain& terrain);
+
 // One frame of input for the walkers at `time` seconds: per walker its Humanoid (dt as given),
 // rig.joints.size() local rotations and rig.chains.size() targets (arms and spine: weight 0,
 // the animation stands). The vectors are resized to fit. The walk's floor follows the terrain
@@ -56,7 +64,10 @@ void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc);
 // many. A walker the walk
 // cannot animate (a field not finite, stride not in (0, 10] m, scale not in (0, 100], speed
 // not in [0, 20] m/s, step height not in [0, 2] m, a start beyond 1e6 m) gets a humanoid with
-// a NaN root, which the solvers flag INVALID.
+// a NaN root, which the solvers flag INVALID. The rig and the terrain are checked first, on
+// every call (a Rig's fields are public): when ValidateCrowdInputs refuses them, nothing of
+// them but their sizes is read and every walker gets that NaN root, as a void call's refusal;
+// ValidateCrowdInputs says why, and both solvers refuse such a rig or terrain in its sentence.
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets,
