@@ -40,9 +40,10 @@ endif()
 # The test characters of scenes/characters/ (committed; characters_up_to_date checks that this
 # program writes them unchanged). Never installed.
 find_package(TinyGLTF REQUIRED)
-add_executable(crowdik_make_characters characters/make_characters.cpp)
+add_executable(crowdik_make_characters characters/make_characters.cpp characters/skeleton.cpp
+  characters/model.cpp characters/clips.cpp characters/wild.cpp)
 target_link_libraries(crowdik_make_characters PRIVATE crowdik_io crowdik_cpu crowdik_motion
-  TinyGLTF::TinyGLTF glm::glm crowdik_fp crowdik_warnings)
+  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm crowdik_fp crowdik_warnings)
 target_compile_definitions(crowdik_make_characters PRIVATE
   CROWDIK_ROLES_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 if(CROWDIK_BUILD_TESTS)
