@@ -109,3 +109,4 @@ include(link/tests.cmake)
 # The model's types as users write them (core/).
 include(core/tests.cmake)
 add_subdirectory(corpus)
+include(io/security.cmake)

@@ -3,6 +3,8 @@
 
 #include <crowdik/character.h>
 
+#include "file_rules.h"
+#include "gltf_checks.h"
 #include "json_reader.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -17,29 +19,48 @@ using json_reader::ReadError;
 
 namespace {
 
-// External files (buffers, images) are read only when they are regular files (a FIFO would
-// block) of at most kMaxGltfBytes, all of them together within that budget too: a small .gltf
-// must not make the reader take a disk image into memory.
-struct FileBudget {
+// tinygltf's file access, given only the buffer files CheckUris let through (it joins a URI to
+// the glTF file's folder and to the working directory, and asks whether each exists): the
+// question is answered without opening anything, and a file is read only when it is one of
+// those, a regular file when opened, and within kMaxGltfBytes with the others read before it.
+// A small .gltf must not make the reader take a disk image into memory.
+struct FileAccess {
+  ExternalFiles allowed;
   std::uint64_t left = kMaxGltfBytes;
+
+  bool Allowed(const std::string& path) const {
+    std::error_code ec;
+    const std::string resolved = std::filesystem::weakly_canonical(path, ec).string();
+    return !ec && allowed.buffers.contains(resolved);
+  }
 };
 
-bool ReadBoundedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+bool AllowedFileExists(const std::string& path, void* user) {
+  return static_cast<const FileAccess*>(user)->Allowed(path);
+}
+
+std::string SamePath(const std::string& path, void*) { return path; }
+
+bool ReadAllowedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                      void* user) {
-  auto* budget = static_cast<FileBudget*>(user);
-  std::error_code ec;
-  const bool regular = std::filesystem::is_regular_file(path, ec);
-  const std::uint64_t size = regular ? std::filesystem::file_size(path, ec) : 0;
-  if (!regular || ec) {
-    if (err) *err += "'" + path + "' is not a file that can be read";
+  auto* access = static_cast<FileAccess*>(user);
+  if (!access->Allowed(path)) {
+    if (err) *err += "'" + path + "' is not a buffer file of this glTF file";
     return false;
   }
-  if (size > budget->left) {
-    if (err) *err += "'" + path + "' makes the file's parts larger than 256 MiB";
+  std::string bytes;
+  if (const Error error = file_rules::ReadRegularFile(path, access->left, bytes)) {
+    if (err) *err += error.message;
     return false;
   }
-  budget->left -= size;
-  return tinygltf::ReadWholeFile(out, err, path, nullptr);
+  access->left -= bytes.size();
+  out->assign(bytes.begin(), bytes.end());
+  return true;
+}
+
+bool WriteNothing(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "the glTF reader writes no file";
+  return false;
 }
 
 // Images are never decoded: a character's textures play no part in its rig.
@@ -87,6 +108,24 @@ std::string NodeName(const tinygltf::Model& m, std::size_t node) {
   const std::string& name = m.nodes[node].name;
   return name.empty() ? "node " + std::to_string(node) : name;
 }
+
+namespace {
+
+// A node's rotation must be a quaternion of length about 1 (glTF requires unit quaternions);
+// one of zero length or not finite is refused rather than read as some rotation.
+void CheckRotations(const tinygltf::Model& m) {
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    const std::vector<double>& r = m.nodes[i].rotation;
+    if (r.size() != 4) continue;
+    const double norm2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3];
+    if (!(norm2 > 0.25 && norm2 < 4.0))
+      throw ReadError("glTF node '" + NodeName(m, i) +
+                      "' has a rotation that is not a unit quaternion (length " +
+                      std::to_string(std::sqrt(norm2)) + "): write [0, 0, 0, 1] for no rotation");
+  }
+}
+
+}  // namespace
 
 glm::dmat4 Trs::Matrix() const {
   return glm::scale(glm::translate(glm::dmat4(1.0), t) * glm::mat4_cast(r), s);
@@ -162,11 +201,12 @@ tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesys
   if (file.size() > kMaxGltfBytes)
     throw ReadError("a glTF file may have at most 256 MiB, this one has " +
                     std::to_string(file.size()) + " bytes");
+  const std::string_view json = GltfJson(file);
+  CheckNesting(json);
+  FileAccess access{CheckUris(json, base)};
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&SkipImage, nullptr);
-  FileBudget budget;
-  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &ReadBoundedFile,
-                         &tinygltf::WriteWholeFile, &budget});
+  loader.SetFsCallbacks({&AllowedFileExists, &SamePath, &ReadAllowedFile, &WriteNothing, &access});
   tinygltf::Model model;
   std::string err, warn;
   const bool binary =
@@ -181,6 +221,7 @@ tinygltf::Model ReadModel(std::span<const std::uint8_t> file, const std::filesys
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw ReadError(std::string("glTF file: ") + (err.empty() ? "cannot be read" : err));
   }
+  CheckRotations(model);
   return model;
 }
 
