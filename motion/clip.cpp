@@ -1,6 +1,6 @@
-// Clips played by a crowd (crowdik/clip.h): the feet's plants found in a clip,
-// and each walker's frame of it. Input generation, like the walk (crowd.cpp):
-// deterministic and plausible, not part of the solve.
+// Clips played by a crowd (crowdik/clip.h): the feet's plants found in a clip, and each walker's
+// frame of it. Input generation, like the walk (crowd.cpp): deterministic and plausible, not
+// part of the solve.
 #include <crowdik/clip.h>
 
 #include "parallel.h"
@@ -17,8 +17,7 @@ namespace {
 using namespace walk;
 
 constexpr glm::quat kNoRotation{1.0f, 0.0f, 0.0f, 0.0f};
-// Slower than this a clip plays in place: at its recorded rate, whatever a
-// walker's speed.
+// Slower than this a clip plays in place: at its recorded rate, whatever a walker's speed.
 constexpr float kInPlaceSpeed = 1e-3f;
 
 std::vector<std::uint32_t> LegChains(const Rig& rig) {
@@ -40,16 +39,15 @@ void SamplePose(const Rig& rig, const Clip& clip, std::uint32_t k, std::span<Joi
   ForwardKinematics(rig, h, std::span(clip.locals).subspan(k * joints, joints), pose);
 }
 
-// The lowest point of a foot's sole (heel or toe) below its ankle, turned by
-// the foot's rotation and scaled: what GroundFeet's lift adds to the ankle's
-// height (docs/ALGORITHM.md).
+// The lowest point of a foot's sole (heel or toe) below its ankle, turned by the foot's rotation
+// and scaled: what GroundFeet's lift adds to the ankle's height (docs/ALGORITHM.md).
 float SoleBelowAnkle(const RigChain& chain, glm::quat foot, float scale) {
   return std::min((foot * (chain.heel_ls * scale)).y, (foot * (chain.toe_ls * scale)).y);
 }
 
-// The clip's runs of planted samples of one leg, each pinned at its middle
-// sample: sets plant_xz for them. `planted` and `ankle` over samples 0 .. m - 1
-// of a loop of m (the loop's end left out), `travel` one loop's root motion.
+// The clip's runs of planted samples of one leg, each pinned at its middle sample: sets
+// plant_xz for them. `planted` and `ankle` over samples 0 .. m - 1 of a loop of m (the loop's
+// end left out), `travel` one loop's root motion.
 void PinPlants(const std::vector<std::uint8_t>& planted, const std::vector<glm::vec2>& ankle,
                glm::vec2 travel, std::vector<glm::vec2>& pin) {
   const std::size_t m = ankle.size();
@@ -58,9 +56,8 @@ void PinPlants(const std::vector<std::uint8_t>& planted, const std::vector<glm::
     std::fill(pin.begin(), pin.end(), ankle[m / 2]);
     return;
   }
-  // From the first sample after a lifted one, once round the loop: a run that
-  // wraps past the loop's end continues in the next loop, one travel further
-  // on.
+  // From the first sample after a lifted one, once round the loop: a run that wraps past the
+  // loop's end continues in the next loop, one travel further on.
   const std::size_t first = static_cast<std::size_t>(start - planted.begin()) + 1;
   std::vector<std::size_t> run;  // unwrapped indices, first .. first + m - 1
   const auto close_run = [&] {
@@ -79,8 +76,7 @@ void PinPlants(const std::vector<std::uint8_t>& planted, const std::vector<glm::
   close_run();
 }
 
-// Where in the clip `loops` loops from its start are: which loop, between which
-// samples.
+// Where in the clip `loops` loops from its start are: which loop, between which samples.
 struct ClipTime {
   float loop;
   std::uint32_t sample;  // between this sample and the next
@@ -99,8 +95,7 @@ glm::vec2 RootXz(const Clip& clip, const ClipTime& t) {
   return {p.x, p.z};
 }
 
-// The clip's locals `at` its time: each joint's rotation blended between the
-// two samples.
+// The clip's locals `at` its time: each joint's rotation blended between the two samples.
 void BlendLocals(const Clip& clip, std::size_t joints, const ClipTime& at, glm::quat* locals) {
   const std::uint32_t i = at.sample;
   for (std::size_t j = 0; j < joints; ++j) {
@@ -111,10 +106,9 @@ void BlendLocals(const Clip& clip, std::size_t joints, const ClipTime& at, glm::
   }
 }
 
-// Clip x and z (from the loop's start) to world x and z for one walker: the
-// clip's +z onto the heading's direction, its +x onto the character's left,
-// times the scale, the root at the walker's start at time 0 (`start`: where the
-// walker starts in the clip), `at` the loop now.
+// Clip x and z (from the loop's start) to world x and z for one walker: the clip's +z onto the
+// heading's direction, its +x onto the character's left, times the scale, the root at the
+// walker's start at time 0 (`start`: where the walker starts in the clip), `at` the loop now.
 struct Placement {
   glm::vec2 start_xz, dir, left, travel, origin;
   float scale, at_loop;
@@ -136,9 +130,8 @@ Placement Place(const Clip& clip, const Walker& walker, const ClipTime& at, cons
           at.loop};
 }
 
-// The leg targets of a walker's frame (`pose`: its animated pose): a planted
-// foot's ankle on its pin, on the floor; a lifted one where the clip has it;
-// blended between.
+// The leg targets of a walker's frame (`pose`: its animated pose): a planted foot's ankle on
+// its pin, on the floor; a lifted one where the clip has it; blended between.
 void PinLegs(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>& legs,
              const Placement& place, const ClipTime& at, float floor_y, const JointPose* pose,
              HumanoidTarget* targets) {
@@ -149,9 +142,9 @@ void PinLegs(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>&
     HumanoidTarget& target = targets[legs[l]];
     target.weight = 1.0f;
     const std::size_t here = i * legs.size() + l, next = (i + 1) * legs.size() + l;
-    // Planted at both samples: pinned. At one: the pinned place blended with
-    // the clip's ankle over the interval, so that the foot lands on and leaves
-    // its pin without a jump. At neither: lifted, where the clip has it.
+    // Planted at both samples: pinned. At one: the pinned place blended with the clip's ankle
+    // over the interval, so that the foot lands on and leaves its pin without a jump. At
+    // neither: lifted, where the clip has it.
     const bool from = clip.planted[here] != 0, to = clip.planted[next] != 0;
     const float pinned = from ? (to ? 1.0f : 1.0f - a) : (to ? a : 0.0f);
     if (pinned == 0.0f) continue;
@@ -165,16 +158,14 @@ void PinLegs(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>&
   }
 }
 
-// One walker's frame of the clip: its Humanoid, locals and targets
-// (AnimateClipCrowd).
+// One walker's frame of the clip: its Humanoid, locals and targets (AnimateClipCrowd).
 void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>& legs,
               const Terrain& terrain, const Walker& walker, float time, float dt,
               Humanoid& humanoid, glm::quat* locals, HumanoidTarget* targets) {
   const std::size_t joints = rig.joints.size();
   const float speed = clip.Speed();
   const double rate = speed >= kInPlaceSpeed ? walker.speed / speed : 1.0;
-  // In double: a long run's loops keep their fraction (a float at 1e6 loops
-  // steps by 1/16).
+  // In double: a long run's loops keep their fraction (a float at 1e6 loops steps by 1/16).
   const double phase = walker.phase - std::floor(static_cast<double>(walker.phase));
   const double loops = phase + static_cast<double>(time) * rate / clip.Duration();
   if (!std::isfinite(loops) || loops > 1e12) {
@@ -250,8 +241,7 @@ Error FindPlants(const Rig& rig, Clip& clip) {
   if (Error error = ValidateClip(rig, clip)) return error;
   const std::vector<std::uint32_t> legs = LegChains(rig);
   if (legs.empty()) return InvalidInput("rig has no leg chain: a clip's plants are its feet's");
-  const std::uint32_t n = clip.samples,
-                      m = n - 1;  // the loop's end repeats sample 0
+  const std::uint32_t n = clip.samples, m = n - 1;  // the loop's end repeats sample 0
   std::vector<JointPose> pose(rig.joints.size());
   std::vector<std::vector<glm::vec2>> ankle(legs.size(), std::vector<glm::vec2>(n));
   std::vector<std::vector<float>> sole(legs.size(), std::vector<float>(n));
@@ -310,16 +300,14 @@ void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
                       const std::vector<Walker>& walkers, float time, float dt,
                       std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,
                       std::vector<HumanoidTarget>& targets, unsigned thread_count) {
-  // A rig or terrain ValidateCrowdInputs refuses plays no walker, and is read
-  // for its sizes only.
+  // A rig or terrain ValidateCrowdInputs refuses plays no walker, and is read for its sizes only.
   const bool usable = !ValidateCrowdInputs(rig, terrain);
   const std::vector<std::uint32_t> legs = usable ? LegChains(rig) : std::vector<std::uint32_t>{};
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   humanoids.resize(walkers.size());
   locals.resize(walkers.size() * joints);
   targets.resize(walkers.size() * chains);
-  // A clip whose arrays do not fit the rig (not one FindPlants accepted for it)
-  // plays no walker.
+  // A clip whose arrays do not fit the rig (not one FindPlants accepted for it) plays no walker.
   const std::size_t n = clip.samples;
   const bool fits = n >= 2 && clip.rate > 0.0f && !legs.empty() &&
                     clip.locals.size() == n * joints && clip.root_positions.size() == n &&
