@@ -5,7 +5,9 @@
 
 #include "animated_pose.h"
 
-#include <cassert>
+#include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 namespace crowdik {
@@ -23,10 +25,36 @@ void HumanoidOutputs::Resize(const Rig& rig, std::size_t humanoids) {
   statuses.resize(counts.statuses);
 }
 
+namespace {
+
+// What forward kinematics and WorldToLocal index by, checked in time linear in the joints and
+// without allocating (ValidateRig checks far more and builds names): 1 to
+// CROWDIK_MAX_RIG_JOINTS joints, rig.info.joint_count their number, joint 0 the root and every
+// other joint's parent before it, one rest rotation per joint or none.
+bool JointsWalkable(const Rig& rig) {
+  const std::size_t joints = rig.joints.size();
+  if (joints < 1 || joints > CROWDIK_MAX_RIG_JOINTS || rig.info.joint_count != joints ||
+      !(rig.rest_rotations.empty() || rig.rest_rotations.size() == joints))
+    return false;
+  for (std::size_t j = 0; j < joints; ++j) {
+    const std::uint32_t parent = rig.joints[j].parent;
+    if ((j == 0) != (parent == CROWDIK_NO_PARENT) || (j > 0 && parent >= j)) return false;
+  }
+  return true;
+}
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+}  // namespace
+
 void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::quat> locals,
                        std::span<JointPose> pose) {
-  assert(rig.info.joint_count == rig.joints.size() && rig.joints.size() <= CROWDIK_MAX_RIG_JOINTS &&
-         locals.size() == rig.joints.size() && pose.size() == rig.joints.size());
+  if (!JointsWalkable(rig) || locals.size() != rig.joints.size() ||
+      pose.size() != rig.joints.size()) {
+    std::fill(pose.begin(), pose.end(),
+              JointPose{glm::vec3(kNaN), glm::quat(kNaN, kNaN, kNaN, kNaN)});
+    return;
+  }
   Vec3 p[CROWDIK_MAX_RIG_JOINTS];
   Quat q[CROWDIK_MAX_RIG_JOINTS];
   AnimatedPose(rig, h, locals.data(), p, q);
@@ -35,8 +63,12 @@ void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::q
 
 void WorldToLocal(const Rig& rig, std::span<const JointPose> world, std::span<glm::quat> rotations,
                   std::span<glm::vec3> translations) {
-  assert(world.size() == rig.joints.size() && rotations.size() == rig.joints.size() &&
-         translations.size() == rig.joints.size());
+  if (!JointsWalkable(rig) || world.size() != rig.joints.size() ||
+      rotations.size() != rig.joints.size() || translations.size() != rig.joints.size()) {
+    std::fill(rotations.begin(), rotations.end(), glm::quat(kNaN, kNaN, kNaN, kNaN));
+    std::fill(translations.begin(), translations.end(), glm::vec3(kNaN));
+    return;
+  }
   // The joint's own frame: its turn from rest times its rest rotation.
   const auto frame = [&](std::size_t j) {
     return rig.rest_rotations.empty() ? world[j].rotation_ws

@@ -60,6 +60,10 @@ Error LoadRig(std::string_view json, Rig& rig);
 // The humanoid shipped with crowdik: 22 joints, legs, arms and spine (rigs/humanoid.json).
 const Rig& DefaultHumanoidRig();
 
+// The smallest cell a terrain may have, metres: below it the slopes between heights 2e6 m apart
+// overflow float (and a denormal cell may be flushed to zero on a device).
+inline constexpr float kMinTerrainCell = 1e-6f;
+
 // A heightfield: heights[z * samples_x + x] at origin + (x * cell, 0, z * cell), plus origin.y.
 struct Terrain {
   glm::vec3 origin_ws{0.0f};
@@ -68,7 +72,8 @@ struct Terrain {
   std::vector<float> heights = std::vector<float>(4, 0.0f);
 
   // No error when usable, else kInvalidInput saying what is wrong (too few samples, size
-  // mismatch, non-finite height, origin out of range).
+  // mismatch, a cell not finite or below kMinTerrainCell, non-finite height, origin out of
+  // range).
   Error Validate() const;
   // The grid as the solvers read it (the heights aside).
   TerrainGrid Grid() const { return {origin_ws, cell, samples_x, samples_z}; }
@@ -166,7 +171,12 @@ class HumanoidSession {
 // The animated pose (docs/ALGORITHM.md, "AnimatedPose"): every joint's world position and
 // rotation from the humanoid's root, its local rotations (used normalised) and the rig's offsets
 // times h.scale, the pose both solvers start from, by the CPU reference's own forward
-// kinematics. Requires a rig ValidateRig accepts; `locals` and `pose` hold one entry per joint.
+// kinematics. Meant for a rig ValidateRig accepts, with one entry per joint in `locals` and
+// `pose`. Each call checks what it indexes by, in time linear in the joints (1 to
+// CROWDIK_MAX_RIG_JOINTS joints, rig.info.joint_count their number, joint 0 the root and every
+// other joint's parent before it, the spans' sizes); when that fails it reads nothing and sets
+// every entry of `pose` to NaN, position and rotation: a void call's refusal, as a walker the
+// animators cannot play gets a NaN root. ValidateRig says what is wrong.
 void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::quat> locals,
                        std::span<JointPose> pose);
 
@@ -176,14 +186,20 @@ void ForwardKinematics(const Rig& rig, const Humanoid& h, std::span<const glm::q
 // parent p, rotations[j] = conjugate(q_p) * q_j and translations[j] = conjugate(q_p) * (x_j -
 // x_p), the offset from the parent in the parent's frame; for the root, q_root and its
 // position. For engines and files that pose skeletons by local transforms (glTF, BVH). Rotations
-// are renormalised; the world pose comes back within float rounding. Requires a rig ValidateRig
-// accepts and one entry per joint in each span.
+// are renormalised; the world pose comes back within float rounding. Meant for a rig ValidateRig
+// accepts, with one entry per joint in each span; checked as ForwardKinematics checks (and
+// rest_rotations one per joint or none): when that fails it reads nothing and sets every entry
+// of `rotations` and `translations` to NaN.
 void WorldToLocal(const Rig& rig, std::span<const JointPose> world, std::span<glm::quat> rotations,
                   std::span<glm::vec3> translations);
 
 // Bilinear height and the ground normal of the terrain at (x, z) (docs/ALGORITHM.md,
 // "Terrain"), as grounding samples them. `outside` is set when (x, z) lies beyond the grid,
-// where the edge is extended. Requires a terrain Validate accepts.
+// where the edge is extended. Meant for a terrain Validate accepts; each call checks in
+// constant time what it indexes by (at least 2 x 2 samples, samples_x * samples_z heights, a
+// cell Validate accepts) and, when that fails or x or z is NaN, reads nothing and returns NaN
+// (the height, every component of the normal) with `outside` set. Heights are not checked per
+// call: one not finite makes the values around it so.
 float TerrainHeight(const Terrain& terrain, float x, float z, bool& outside);
 glm::vec3 TerrainNormal(const Terrain& terrain, float x, float z);
 
