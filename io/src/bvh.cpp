@@ -1,3 +1,5 @@
+// WriteHumanoidBvh and BvhJointNames (crowdik/bvh.h): the BVH text, its joint names made safe
+// for the readers that split it at white space.
 #include <crowdik/bvh.h>
 
 #include <crowdik/write_file.h>
@@ -7,6 +9,8 @@
 #include <cstdio>
 #include <glm/gtc/quaternion.hpp>
 #include <numbers>
+#include <set>
+#include <string_view>
 #include <vector>
 
 namespace crowdik {
@@ -34,7 +38,74 @@ glm::dvec3 EulerZxy(glm::quat q) {
   return {std::atan2(-r01, r11), x, std::atan2(-r20, r22)};
 }
 
+// The code point of the UTF-8 sequence at text[at] and its length in bytes; for a byte that
+// starts no valid sequence (a stray continuation, an overlong or truncated form, a surrogate,
+// past U+10FFFF) the length is 1 and the code point kInvalid.
+constexpr char32_t kInvalid = 0xFFFFFFFF;
+char32_t DecodeUtf8(std::string_view text, std::size_t at, std::size_t& length) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[at + k]); };
+  length = 1;
+  const unsigned char b0 = byte(0);
+  if (b0 < 0x80) return b0;
+  const std::size_t n = b0 >= 0xF0 ? 4 : b0 >= 0xE0 ? 3 : b0 >= 0xC0 ? 2 : 0;
+  if (n == 0 || b0 > 0xF4 || at + n > text.size()) return kInvalid;
+  char32_t c = b0 & (0x7F >> n);
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((byte(k) & 0xC0) != 0x80) return kInvalid;
+    c = (c << 6) | (byte(k) & 0x3F);
+  }
+  constexpr char32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
+  if (c < kSmallest[n] || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF)) return kInvalid;
+  length = n;
+  return c;
+}
+
+// A code point that some BVH reader splits a line or a name at: the C0 and C1 controls and DEL,
+// and every character that JavaScript's \s (three.js's BVHLoader), Python's str.split
+// (Blender's importer) or C's isspace takes for white space.
+bool Separates(char32_t c) {
+  if (c <= 0x20 || (c >= 0x7F && c <= 0xA0)) return true;
+  switch (c) {
+    case 0x1680:
+    case 0x180E:
+    case 0x2028:
+    case 0x2029:
+    case 0x202F:
+    case 0x205F:
+    case 0x3000:
+    case 0xFEFF:
+      return true;
+    default:
+      return c >= 0x2000 && c <= 0x200A;
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> BvhJointNames(const Rig& rig) {
+  std::vector<std::string> names;
+  std::set<std::string> taken;
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    const std::string_view given =
+        j < rig.joint_names.size() ? std::string_view(rig.joint_names[j]) : std::string_view();
+    std::string name;
+    for (std::size_t at = 0, length = 1; at < given.size(); at += length) {
+      const char32_t c = DecodeUtf8(given, at, length);
+      if (c == kInvalid || Separates(c))
+        name += '_';
+      else
+        name.append(given.substr(at, length));
+    }
+    if (name.empty()) name = "joint_" + std::to_string(j);
+    // A clash with an earlier joint's name (two joints named alike, or "Left Arm" beside
+    // "Left_Arm") takes the first free suffix.
+    std::string unique = name;
+    for (std::size_t k = 2; taken.count(unique) != 0; ++k) unique = name + "_" + std::to_string(k);
+    taken.insert(unique);
+    names.push_back(std::move(unique));
+  }
+  return names;
+}
 
 Error WriteHumanoidBvh(const CrowdRecording& r, std::size_t humanoid, const std::string& path) {
   if (r.frames() == 0 || humanoid >= r.humanoids())
@@ -46,6 +117,9 @@ Error WriteHumanoidBvh(const CrowdRecording& r, std::size_t humanoid, const std:
   Rig rig = r.rig();
   rig.rest_rotations.clear();
   const std::size_t joints = rig.joints.size();
+  if (Error error = ValidateRig(rig))
+    return InvalidInput("recording rig: " + error.message + "; nothing written to " + path);
+  const std::vector<std::string> names = BvhJointNames(rig);
   std::vector<std::uint32_t> order;
   DepthFirst(rig, 0, order);
   const float scale = r.scale(humanoid);
@@ -78,9 +152,9 @@ Error WriteHumanoidBvh(const CrowdRecording& r, std::size_t humanoid, const std:
       const glm::vec3 offset =
           parent == CROWDIK_NO_PARENT ? glm::vec3(0.0f) : rig.joints[j].offset_ls * scale;
       std::fprintf(f, "%s%s %s\n%s{\n%s  OFFSET %.9g %.9g %.9g\n", indent.c_str(),
-                   parent == CROWDIK_NO_PARENT ? "ROOT" : "JOINT", rig.joint_names[j].c_str(),
-                   indent.c_str(), indent.c_str(), static_cast<double>(offset.x),
-                   static_cast<double>(offset.y), static_cast<double>(offset.z));
+                   parent == CROWDIK_NO_PARENT ? "ROOT" : "JOINT", names[j].c_str(), indent.c_str(),
+                   indent.c_str(), static_cast<double>(offset.x), static_cast<double>(offset.y),
+                   static_cast<double>(offset.z));
       std::fprintf(f,
                    "%s  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n",
                    indent.c_str());

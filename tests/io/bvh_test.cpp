@@ -5,10 +5,12 @@
 
 #include <crowdik/bvh.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <glm/gtc/constants.hpp>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -164,4 +166,158 @@ TEST_CASE("A written BVH file, read back, poses every recorded frame of the huma
 
   CHECK(WriteHumanoidBvh(recording, 3, path).code == ErrorCode::kInvalidInput);
   CHECK(WriteHumanoidBvh(recording, 0, "/nonexistent/crowdik/walker.bvh").code == ErrorCode::kIo);
+}
+
+namespace {
+
+// The code points of UTF-8 text (a byte that starts no valid sequence: U+FFFD), for the
+// tokenizers below.
+std::vector<char32_t> CodePoints(const std::string& text) {
+  std::vector<char32_t> out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    std::size_t n = b < 0x80           ? 1
+                    : (b >> 5) == 0x6  ? 2
+                    : (b >> 4) == 0xE  ? 3
+                    : (b >> 3) == 0x1E ? 4
+                                       : 0;
+    if (n == 0 || i + n > text.size()) {
+      out.push_back(0xFFFD), ++i;
+      continue;
+    }
+    char32_t c = n == 1 ? b : b & (0xFF >> (n + 1));
+    bool ok = true;
+    for (std::size_t k = 1; k < n; ++k) {
+      const auto cb = static_cast<unsigned char>(text[i + k]);
+      ok = ok && (cb & 0xC0) == 0x80;
+      c = (c << 6) | (cb & 0x3F);
+    }
+    out.push_back(ok ? c : 0xFFFD);
+    i += ok ? n : 1;
+  }
+  return out;
+}
+
+// White space as the BVH readers split at it: JavaScript's \s (three.js's BVHLoader splits each
+// line with /[\s]+/) and Python's str.split() (Blender's importer), listed from their specs.
+bool JsOrPythonSpace(char32_t c) {
+  static const std::vector<char32_t> kSpaces = {
+      0x09,   0x0A,   0x0B,   0x0C,   0x0D,   0x1C,   0x1D,   0x1E,   0x1F,   0x20,
+      0x85,   0xA0,   0x1680, 0x2000, 0x2001, 0x2002, 0x2003, 0x2004, 0x2005, 0x2006,
+      0x2007, 0x2008, 0x2009, 0x200A, 0x2028, 0x2029, 0x202F, 0x205F, 0x3000, 0xFEFF};
+  return std::find(kSpaces.begin(), kSpaces.end(), c) != kSpaces.end();
+}
+
+// three.js-style: lines split at \r and \n, each split into tokens at white space.
+std::vector<std::vector<std::u32string>> Tokenize(const std::string& text) {
+  std::vector<std::vector<std::u32string>> lines(1);
+  std::u32string token;
+  const auto end_token = [&] {
+    if (!token.empty()) lines.back().push_back(token);
+    token.clear();
+  };
+  for (const char32_t c : CodePoints(text)) {
+    if (c == '\n' || c == '\r') {
+      end_token();
+      if (!lines.back().empty()) lines.emplace_back();
+    } else if (JsOrPythonSpace(c)) {
+      end_token();
+    } else {
+      token += c;
+    }
+  }
+  end_token();
+  return lines;
+}
+
+}  // namespace
+
+TEST_CASE("BVH joint names from a file: one word each, unique, the file parses back whole",
+          "[bvh][bvh-names]") {
+  constexpr int kFrames = 3;
+  Recorded r = SolveCrowd(1, kFrames);
+  const std::size_t joints = r.rig.joints.size();
+  const std::string plain_path = ScratchPath("plain_names.bvh");
+  REQUIRE_FALSE(WriteHumanoidBvh(Record(r, nullptr), 0, plain_path));
+  const Bvh plain = ReadBvh(plain_path);
+
+  // Names as strangers' files give them.
+  const std::vector<std::string> hostile = {
+      "Left Arm",
+      "Left_Arm",
+      "node 1",
+      "node 1",
+      "",
+      "hand\nMOTION\nFrames: 1\nFrame Time: 1\n0 0 0 0 0 0",
+      "tab\tname",
+      "cr\rname",
+      "}",
+      "{",
+      "End Site",
+      "x\x7fy\x1b[2J",
+      "nbsp\xc2\xa0x",
+      "line\xe2\x80\xa8sep",
+      "bom\xef\xbb\xbfx",
+      "\xff\xfe",
+      "\xe6\x97\xa5\xe6\x9c\xac",  // kept: UTF-8 that is no space
+      "joint_4",                   // the name made for the unnamed joint 4
+      "CHANNELS 6",
+      std::string("nul\0byte", 8),
+      "nel\xc2\x85x",
+      "em\xe2\x80\x83space"};
+  REQUIRE(hostile.size() == joints);
+  r.rig.joint_names = hostile;
+  const std::vector<std::string> names = BvhJointNames(r.rig);
+  REQUIRE(names.size() == joints);
+  CHECK(names[0] == "Left_Arm");
+  CHECK(names[1] == "Left_Arm_2");
+  CHECK(names[2] == "node_1");
+  CHECK(names[3] == "node_1_2");
+  CHECK(names[4] == "joint_4");
+  CHECK(names[5] == "hand_MOTION_Frames:_1_Frame_Time:_1_0_0_0_0_0_0");
+  CHECK(names[15] == "__");
+  CHECK(names[16] == hostile[16]);
+  CHECK(names[17] == "joint_4_2");
+  CHECK(names[19] == "nul_byte");
+  CHECK(std::set<std::string>(names.begin(), names.end()).size() == joints);
+
+  const std::string path = ScratchPath("hostile_names.bvh");
+  const Error written = WriteHumanoidBvh(Record(r, nullptr), 0, path);
+  INFO(written.message);
+  REQUIRE_FALSE(written);
+  const std::string text = ReadText(path);
+
+  // The test's own reader: the same hierarchy, channels and values as with plain names.
+  const Bvh b = ReadBvh(path);
+  REQUIRE(b.joints.size() == joints);
+  std::size_t channels = 0;
+  for (std::size_t k = 0; k < joints; ++k) {
+    CHECK(std::find(names.begin(), names.end(), b.joints[k].name) != names.end());
+    CHECK(b.joints[k].parent == plain.joints[k].parent);
+    CHECK(b.joints[k].channels == plain.joints[k].channels);
+    channels += b.joints[k].channels.size();
+  }
+  CHECK(channels == 6 * joints);
+  CHECK(b.frames == kFrames);
+  CHECK(b.values == plain.values);
+
+  // three.js-style tokens: one MOTION line, each ROOT or JOINT line two tokens, the name one
+  // of BvhJointNames.
+  std::size_t motion = 0, named = 0;
+  for (const auto& line : Tokenize(text)) {
+    if (line.empty()) continue;
+    motion += line[0] == U"MOTION";
+    if (line[0] != U"ROOT" && line[0] != U"JOINT") continue;
+    REQUIRE(line.size() == 2);
+    const std::vector<char32_t> token(line[1].begin(), line[1].end());
+    CHECK(std::any_of(names.begin(), names.end(),
+                      [&](const std::string& n) { return CodePoints(n) == token; }));
+    ++named;
+  }
+  CHECK(motion == 1);
+  CHECK(named == joints);
+  // No control character but the line breaks the writer puts.
+  CHECK(std::count_if(text.begin(), text.end(), [](char c) {
+          return (static_cast<unsigned char>(c) < 0x20 && c != '\n') || c == '\x7f';
+        }) == 0);
 }

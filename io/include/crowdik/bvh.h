@@ -5,8 +5,18 @@
 #include <crowdik/recording.h>
 
 #include <string>
+#include <vector>
 
 namespace crowdik {
+
+// The names WriteHumanoidBvh gives the rig's joints, one per joint: BVH is read as words split at
+// white space, so a name from a file ("Left Arm", a glTF node's "node 1", one with a line break
+// and "MOTION" after it) must be one word. Each character that a reader splits at (the C0 and C1
+// controls, DEL, and every Unicode white space: JavaScript's \s as three.js reads it, Python's
+// str.split as Blender does) and each byte that is not valid UTF-8 becomes '_'; other UTF-8 is
+// kept. An empty or missing name becomes "joint_<index>". Names stay unique: one equal to an
+// earlier joint's (as given or as made) takes the first free suffix "_2", "_3", ...
+std::vector<std::string> BvhJointNames(const Rig& rig);
 
 // Writes humanoid `humanoid` of the recording to `path` as BVH, whole or not at all (a
 // temporary name renamed when complete). The hierarchy is the rig's, depth first, each joint
@@ -17,8 +27,9 @@ namespace crowdik {
 // leaves end in an End Site. Every joint carries positions so that the file gives
 // back the solved world poses exactly (FABRIK keeps bone lengths to float rounding, not to the
 // bit), as Blender reads them: absolute, not added to the offset. One frame per recorded frame
-// at 1 / fps. kInvalidInput for no frame or a humanoid past the recording's; kIo naming the
-// path when it cannot be written.
+// at 1 / fps. Joints are named as BvhJointNames says. kInvalidInput for no frame, a humanoid
+// past the recording's or a rig ValidateRig refuses; kIo naming the path when it cannot be
+// written.
 Error WriteHumanoidBvh(const CrowdRecording& recording, std::size_t humanoid,
                        const std::string& path);
 

@@ -17,7 +17,7 @@ namespace crowdik {
 // value / 65535 * height, z * cell), so the image's top row is the terrain's -z edge.
 struct HeightfieldPlacement {
   glm::vec3 origin_ws{0.0f};  // metres, within 1e6 m
-  float cell = 0.05f;         // metres between samples, in (0, 100]
+  float cell = 0.05f;         // metres between samples, in [kMinTerrainCell, 100]
   float height = 1.0f;        // metres at the value 65535 (white), in [0, 1e4]
 };
 
@@ -25,8 +25,11 @@ struct HeightfieldPlacement {
 inline constexpr std::uint32_t kMaxHeightfieldSide = 4097;
 
 // Reads a PNG file's bytes as a heightfield. kInvalidInput, `terrain` untouched, with a sentence
-// naming what is wrong: not a PNG or truncated, not 16-bit grayscale (its bit depth and channels
-// named), a side under 2 or above kMaxHeightfieldSide, a placement out of range.
+// naming what is wrong: not a PNG (no PNG signature), damaged (a chunk whose CRC is wrong or
+// whose length runs past the file, named with its byte offset; no IHDR first; no IEND: cut
+// short), a side under 2 or above kMaxHeightfieldSide (its size named, from IHDR, before any
+// pixel is decoded), not 16-bit grayscale (its bit depth and channels named), pixel data that
+// does not decode, a placement out of range.
 Error LoadPngHeightfield(std::span<const std::uint8_t> png, const HeightfieldPlacement& placement,
                          Terrain& terrain);
 
