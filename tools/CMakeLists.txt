@@ -41,7 +41,7 @@ endif()
 # program writes them unchanged). Never installed.
 find_package(TinyGLTF REQUIRED)
 add_executable(crowdik_make_characters characters/make_characters.cpp characters/skeleton.cpp
-  characters/model.cpp characters/clips.cpp characters/wild.cpp)
+  characters/model.cpp characters/clips.cpp characters/wild.cpp characters/wild_traits.cpp)
 target_link_libraries(crowdik_make_characters PRIVATE crowdik_io crowdik_cpu crowdik_motion
   TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm crowdik_fp crowdik_warnings)
 target_compile_definitions(crowdik_make_characters PRIVATE
@@ -50,3 +50,26 @@ if(CROWDIK_BUILD_TESTS)
   add_test(NAME characters_up_to_date COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/characters_up_to_date.sh
            $<TARGET_FILE:crowdik_make_characters> ${CMAKE_CURRENT_BINARY_DIR}/characters ${PROJECT_SOURCE_DIR})
 endif()
+
+# The characters "as they come" (tools/characters/wild.cpp: one trait of real exported files
+# each, NAME.glb with NAME.truth.json and NAME.roles.json), written at build time into the build
+# tree, never the source tree. Tests reach the folder through CROWDIK_WILD_CHARACTER_DIR (a
+# compile definition of that name, or the path in a test's command) and depend on the target
+# crowdik_wild_characters (tests/characters/tests.cmake).
+set(CROWDIK_WILD_CHARACTERS tpose_metres mixamo centimetres crouch_rest unnamed arm_loop draco
+    CACHE INTERNAL "the characters as they come, NAME.glb each")
+set(CROWDIK_WILD_CHARACTER_DIR ${CMAKE_BINARY_DIR}/wild_characters
+    CACHE INTERNAL "where crowdik_make_characters --wild writes them")
+set(wild_outputs "")
+foreach(name IN LISTS CROWDIK_WILD_CHARACTERS)
+  foreach(suffix .glb .truth.json .roles.json)
+    list(APPEND wild_outputs ${CROWDIK_WILD_CHARACTER_DIR}/${name}${suffix})
+  endforeach()
+endforeach()
+add_custom_command(OUTPUT ${wild_outputs}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CROWDIK_WILD_CHARACTER_DIR}
+  COMMAND crowdik_make_characters --wild ${CROWDIK_WILD_CHARACTER_DIR}
+  DEPENDS crowdik_make_characters
+  COMMENT "Writing the characters as they come into ${CROWDIK_WILD_CHARACTER_DIR}"
+  VERBATIM)
+add_custom_target(crowdik_wild_characters ALL DEPENDS ${wild_outputs})

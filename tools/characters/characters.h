@@ -111,6 +111,8 @@ enum class Gait { kRun, kDriftingArmRun, kWalk };
 // long: the legs' targets planted and swung (solved by the CPU reference), the arms and spine
 // as animated.
 MakeInput GaitInput(const crowdik::Rig& rig, Gait gait, float& seconds);
+// The gait's speed on the rig, metres a second: the root's, or in place the planted foot's.
+float GaitSpeed(const crowdik::Rig& rig, Gait gait);
 
 // Where a clip's root goes: with the solved poses (root motion), or held over the origin in x
 // and z while the body moves as solved ("in place", as exported clips for engines come).
@@ -120,7 +122,8 @@ enum class Travel { kRootMotion, kInPlace };
 // reference on `plane`, added to the model as the animation `name` (empty: none): a rotation
 // channel per joint and the root's translation, in the file's joint frames. The poses are
 // brought back to the clip's own frame (the first frame's root at the origin in x and z,
-// facing +z; in place: each frame's root over the origin) and then to the file's. Throws
+// facing +z; in place: each frame's root over the origin but for a drift of 1 mm forward over
+// the loop, as exported in-place clips drift) and then to the file's. Throws
 // std::runtime_error when the solver fails or flags a frame.
 void AddClip(File& file, const crowdik::Character& character, const std::string& name,
              const crowdik::Terrain& plane, const MakeInput& input, float seconds,

@@ -176,6 +176,10 @@ Keys Solve(const File& file, const crowdik::Character& character, const std::str
     if (f == 0) heading = glm::conjugate(in.humanoid.root_rotation_ws);
     if (f == 0 || travel == Travel::kInPlace)
       origin = glm::vec3(in.humanoid.root_position_ws.x, 0.0f, in.humanoid.root_position_ws.z);
+    if (travel == Travel::kInPlace)  // the drift of an exported in-place clip: 1 mm a loop
+      origin -=
+          in.humanoid.root_rotation_ws *
+          glm::vec3(0.0f, 0.0f, 0.001f * static_cast<float>(f) / static_cast<float>(frames - 1));
     for (crowdik::JointPose& p : poses) {
       p.position_ws = heading * (p.position_ws - origin);
       p.rotation_ws = heading * p.rotation_ws;
@@ -258,6 +262,18 @@ MakeInput Walk(const crowdik::Rig& rig, const crowdik::Terrain& plane, float& se
     crowdik::AnimateCrowd(rig, plane, {w}, time, dt, h, in.locals, in.targets);
     in.humanoid = h[0];
   };
+}
+
+float GaitSpeed(const crowdik::Rig& rig, Gait gait) {
+  switch (gait) {
+    case Gait::kRun:
+      return Setup<RunStyle>(rig).speed;
+    case Gait::kDriftingArmRun:
+      return Setup<DriftingArmRunStyle>(rig).speed;
+    case Gait::kWalk:
+      break;
+  }
+  return Setup<WalkStyle>(rig).speed;
 }
 
 MakeInput GaitInput(const crowdik::Rig& rig, Gait gait, float& seconds) {
