@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
+#include <string>
 
 namespace crowdik {
 
@@ -19,6 +21,11 @@ using namespace walk;
 constexpr glm::quat kNoRotation{1.0f, 0.0f, 0.0f, 0.0f};
 // Slower than this a clip plays in place: at its recorded rate, whatever a walker's speed.
 constexpr float kInPlaceSpeed = 1e-3f;
+// Leg lengths: a foot of a clip recorded in place carries the root while its sole is this near
+// its floor (StepsFromPlants). A quarter of kPlantHeight: a foot landing or lifting off within
+// kPlantHeight still moves over the ground, and counting it makes the root slower than the
+// clip's feet go (by 5 % on the test characters' runs).
+constexpr float kStandHeight = 0.25f * kPlantHeight;
 
 std::vector<std::uint32_t> LegChains(const Rig& rig) {
   std::vector<std::uint32_t> legs;
@@ -74,6 +81,147 @@ void PinPlants(const std::vector<std::uint8_t>& planted, const std::vector<glm::
       close_run();
   }
   close_run();
+}
+
+// A clip's feet at each of its samples, from its forward kinematics at scale 1 in its frame:
+// per leg (the rig's leg chains, in order) the ankle's x and z, the heel's and toe's x and z,
+// the lowest sole point's height (heel or toe) and whether that is the toe, and the leg's
+// hip-to-ankle length; the clip's floor (the lowest any sole point comes).
+struct Feet {
+  std::vector<std::vector<glm::vec2>> ankle, heel, toe;
+  std::vector<std::vector<float>> sole;
+  std::vector<std::vector<std::uint8_t>> on_toe;
+  std::vector<float> leg;
+  float floor_y = std::numeric_limits<float>::infinity();
+};
+Feet SampleFeet(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>& legs) {
+  const std::uint32_t n = clip.samples;
+  const auto per_leg = [&](auto value) { return std::vector(legs.size(), std::vector(n, value)); };
+  Feet f{per_leg(glm::vec2(0.0f)), per_leg(glm::vec2(0.0f)),
+         per_leg(glm::vec2(0.0f)), per_leg(0.0f),
+         per_leg(std::uint8_t{0}), std::vector<float>(legs.size(), 0.0f)};
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    const RigChain& chain = rig.chains[legs[l]];
+    for (std::uint32_t k = 1; k <= chain.effector; ++k)
+      f.leg[l] += glm::length(rig.joints[chain.joint[k]].offset_ls);
+  }
+  std::vector<JointPose> pose(rig.joints.size());
+  for (std::uint32_t k = 0; k < n; ++k) {
+    SamplePose(rig, clip, k, pose);
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      const RigChain& chain = rig.chains[legs[l]];
+      const JointPose& foot = pose[chain.joint[chain.effector]];
+      const glm::vec3 heel = foot.rotation_ws * chain.heel_ls,
+                      toe = foot.rotation_ws * chain.toe_ls;
+      f.ankle[l][k] = {foot.position_ws.x, foot.position_ws.z};
+      f.heel[l][k] = {foot.position_ws.x + heel.x, foot.position_ws.z + heel.z};
+      f.toe[l][k] = {foot.position_ws.x + toe.x, foot.position_ws.z + toe.z};
+      f.sole[l][k] = foot.position_ws.y + SoleBelowAnkle(chain, foot.rotation_ws, 1.0f);
+      f.on_toe[l][k] = toe.y < heel.y;
+      f.floor_y = std::min(f.floor_y, f.sole[l][k]);
+    }
+  }
+  return f;
+}
+
+// The root's step in x and z over each interval of a clip recorded in place: minus the step of
+// the sole point its feet stand on (the lower of heel and toe at the interval's start), so that
+// a standing foot stays where it is. A foot stands in an interval where its sole is within
+// kStandHeight of its leg's length above the floor at both ends and that point goes back (-z,
+// against the clip's facing) or stays; feet standing together are averaged, each weighted by
+// how close to the floor it is (a sole at the floor counts fully, one lifting off less and
+// less). Intervals where no foot stands (a run's flight) take the steps of the nearest
+// intervals before and after where one does, blended linearly across the gap. Empty when no
+// foot ever stands.
+std::vector<glm::vec2> StepsFromPlants(const Clip& clip, const Feet& f) {
+  const std::uint32_t m = clip.samples - 1;
+  std::vector<glm::vec2> step(m, glm::vec2(0.0f));
+  std::vector<std::uint32_t> known;
+  for (std::uint32_t k = 0; k < m; ++k) {
+    glm::vec2 sum(0.0f);
+    float weight = 0.0f;
+    for (std::size_t l = 0; l < f.leg.size(); ++l) {
+      const float near = kStandHeight * f.leg[l];
+      const float lift = std::max(f.sole[l][k], f.sole[l][k + 1]) - f.floor_y;
+      const std::vector<glm::vec2>& point = f.on_toe[l][k] ? f.toe[l] : f.heel[l];
+      const glm::vec2 d = point[k + 1] - point[k];
+      if (!(lift <= near) || d.y > 0.0f) continue;
+      const float w = std::max(1.0f - lift / near, 1e-3f);
+      sum += w * d;
+      weight += w;
+    }
+    if (weight > 0.0f) {
+      step[k] = -sum / weight;
+      known.push_back(k);
+    }
+  }
+  if (known.empty()) return {};
+  for (std::size_t g = 0; g < known.size(); ++g) {  // each gap after a known interval
+    const std::uint32_t from = known[g], to = known[(g + 1) % known.size()];
+    const std::uint32_t gap = (to + m - from) % m;  // intervals from `from` to `to`, round the loop
+    for (std::uint32_t u = 1; u < (gap == 0 ? m : gap); ++u)
+      step[(from + u) % m] = glm::mix(
+          step[from], step[to], static_cast<float>(u) / static_cast<float>(gap == 0 ? m : gap));
+  }
+  return step;
+}
+
+// A clip recorded in place (its root travels less than kInPlaceTravel of its shortest leg's
+// length a loop in x and z) gets its root's motion from its plants (StepsFromPlants), added to
+// its root path, and root_motion kFromPlants. Left as it is when it walks on its own, when no
+// foot stands, or when the steps come to less than that travel too (a clip standing still).
+// True when the root was moved.
+bool MoveRootFromPlants(Clip& clip, const Feet& f) {
+  const float shortest = *std::min_element(f.leg.begin(), f.leg.end());
+  if (!(glm::length(clip.Travel()) < kInPlaceTravel * shortest)) return false;
+  const std::vector<glm::vec2> step = StepsFromPlants(clip, f);
+  glm::vec2 travel(0.0f);
+  for (const glm::vec2 s : step) travel += s;
+  if (step.empty() || !(glm::length(travel) >= kInPlaceTravel * shortest)) return false;
+  glm::vec2 moved(0.0f);
+  for (std::uint32_t k = 1; k < clip.samples; ++k) {
+    moved += step[k - 1];
+    clip.root_positions[k].x += moved.x;
+    clip.root_positions[k].z += moved.y;
+  }
+  clip.root_motion = RootMotion::kFromPlants;
+  return true;
+}
+
+// One leg's plants (Clip::planted and plant_xz at stride legs.size(), offset l) from its feet,
+// or the refusal of a foot never planted or planted throughout while the root moves.
+Error PlantLeg(const Rig& rig, const Clip& clip, const Feet& f, std::uint32_t chain_index,
+               std::size_t l, std::size_t legs, std::vector<std::uint8_t>& planted,
+               std::vector<glm::vec2>& plant_xz) {
+  const std::uint32_t n = clip.samples, m = n - 1;  // the loop's end repeats sample 0
+  const glm::vec2 travel = clip.Travel();
+  const float leg = f.leg[l];
+  const std::vector<glm::vec2>& ankle = f.ankle[l];
+  // The ankle's speed in x and z by central differences round the loop.
+  std::vector<std::uint8_t> down(m);
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const glm::vec2 before = k == 0 ? ankle[m - 1] - travel : ankle[k - 1];
+    const float speed = glm::length(ankle[k + 1] - before) * clip.rate * 0.5f;
+    down[k] = f.sole[l][k] - f.floor_y <= kPlantHeight * leg && speed <= kPlantSpeed * leg;
+  }
+  const std::string foot = "clip '" + clip.name + "': the foot of " + rig.chain_names[chain_index];
+  if (std::find(down.begin(), down.end(), 1) == down.end())
+    return InvalidInput(
+        foot + " is never planted (its sole never within " + std::to_string(kPlantHeight * leg) +
+        " m of the clip's floor with its ankle slower than " + std::to_string(kPlantSpeed * leg) +
+        " m/s): a crowd's clip must walk, a foot on the floor at a time");
+  if (std::find(down.begin(), down.end(), 0) == down.end() &&
+      glm::length(travel) > kPlantHeight * leg)
+    return InvalidInput(foot + " is planted throughout the clip while its root moves " +
+                        std::to_string(glm::length(travel)) +
+                        " m a loop: pinned, it would be dragged");
+  std::vector<glm::vec2> pin(m);
+  PinPlants(down, std::vector<glm::vec2>(ankle.begin(), ankle.begin() + m), travel, pin);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    planted[k * legs + l] = down[k % m];
+    plant_xz[k * legs + l] = k < m ? pin[k] : pin[0] + travel;
+  }
+  return {};
 }
 
 // Where in the clip `loops` loops from its start are: which loop, between which samples.
@@ -241,58 +389,18 @@ Error FindPlants(const Rig& rig, Clip& clip) {
   if (Error error = ValidateClip(rig, clip)) return error;
   const std::vector<std::uint32_t> legs = LegChains(rig);
   if (legs.empty()) return InvalidInput("rig has no leg chain: a clip's plants are its feet's");
-  const std::uint32_t n = clip.samples, m = n - 1;  // the loop's end repeats sample 0
-  std::vector<JointPose> pose(rig.joints.size());
-  std::vector<std::vector<glm::vec2>> ankle(legs.size(), std::vector<glm::vec2>(n));
-  std::vector<std::vector<float>> sole(legs.size(), std::vector<float>(n));
-  float floor_y = std::numeric_limits<float>::infinity();
-  for (std::uint32_t k = 0; k < n; ++k) {
-    SamplePose(rig, clip, k, pose);
-    for (std::size_t l = 0; l < legs.size(); ++l) {
-      const RigChain& chain = rig.chains[legs[l]];
-      const JointPose& foot = pose[chain.joint[chain.effector]];
-      ankle[l][k] = {foot.position_ws.x, foot.position_ws.z};
-      sole[l][k] = foot.position_ws.y + SoleBelowAnkle(chain, foot.rotation_ws, 1.0f);
-      floor_y = std::min(floor_y, sole[l][k]);
-    }
-  }
-  const glm::vec2 travel = clip.Travel();
-  std::vector<std::uint8_t> planted(std::size_t{n} * legs.size());
-  std::vector<glm::vec2> plant_xz(std::size_t{n} * legs.size(), glm::vec2(0.0f));
-  for (std::size_t l = 0; l < legs.size(); ++l) {
-    const RigChain& chain = rig.chains[legs[l]];
-    float leg = 0.0f;
-    for (std::uint32_t k = 1; k <= chain.effector; ++k)
-      leg += glm::length(rig.joints[chain.joint[k]].offset_ls);
-    // The ankle's speed in x and z by central differences round the loop.
-    std::vector<std::uint8_t> down(m);
-    for (std::uint32_t k = 0; k < m; ++k) {
-      const glm::vec2 before = k == 0 ? ankle[l][m - 1] - travel : ankle[l][k - 1];
-      const float speed = glm::length(ankle[l][k + 1] - before) * clip.rate * 0.5f;
-      down[k] = sole[l][k] - floor_y <= kPlantHeight * leg && speed <= kPlantSpeed * leg;
-    }
-    if (std::find(down.begin(), down.end(), 1) == down.end())
-      return InvalidInput(
-          "clip '" + clip.name + "': the foot of " + rig.chain_names[legs[l]] +
-          " is never planted (its sole never within " + std::to_string(kPlantHeight * leg) +
-          " m of the clip's floor with its ankle slower than " + std::to_string(kPlantSpeed * leg) +
-          " m/s): a crowd's clip must walk, a foot on the floor at a time");
-    if (std::find(down.begin(), down.end(), 0) == down.end() &&
-        glm::length(travel) > kPlantHeight * leg)
-      return InvalidInput("clip '" + clip.name + "': the foot of " + rig.chain_names[legs[l]] +
-                          " is planted throughout the clip while its root moves " +
-                          std::to_string(glm::length(travel)) +
-                          " m a loop: pinned, it would be dragged");
-    std::vector<glm::vec2> pin(m);
-    PinPlants(down, std::vector<glm::vec2>(ankle[l].begin(), ankle[l].begin() + m), travel, pin);
-    for (std::uint32_t k = 0; k < n; ++k) {
-      planted[k * legs.size() + l] = down[k % m];
-      plant_xz[k * legs.size() + l] = k < m ? pin[k] : pin[0] + travel;
-    }
-  }
-  clip.floor_y = floor_y;
-  clip.planted = std::move(planted);
-  clip.plant_xz = std::move(plant_xz);
+  Feet feet = SampleFeet(rig, clip, legs);
+  Clip moved = clip;
+  if (MoveRootFromPlants(moved, feet)) feet = SampleFeet(rig, moved, legs);
+  std::vector<std::uint8_t> planted(std::size_t{moved.samples} * legs.size());
+  std::vector<glm::vec2> plant_xz(std::size_t{moved.samples} * legs.size(), glm::vec2(0.0f));
+  for (std::size_t l = 0; l < legs.size(); ++l)
+    if (Error error = PlantLeg(rig, moved, feet, legs[l], l, legs.size(), planted, plant_xz))
+      return error;
+  moved.floor_y = feet.floor_y;
+  moved.planted = std::move(planted);
+  moved.plant_xz = std::move(plant_xz);
+  clip = std::move(moved);
   return {};
 }
 

@@ -85,25 +85,47 @@ glm::dvec4 Evaluate(const Track& t, double sample_time) {
   return {q.x, q.y, q.z, q.w};
 }
 
+// An animation as messages name it: 'walk', or "animation 2" for one without a name.
+std::string AnimationLabel(const tinygltf::Model& m, std::size_t a) {
+  return m.animations[a].name.empty() ? "animation " + std::to_string(a) : m.animations[a].name;
+}
+
+// The animation `name` picks (LoadGltfClip): the file's only one for an empty name, else the
+// one of that name, else, for a decimal number, the one of that index.
 const tinygltf::Animation& FindAnimation(const tinygltf::Model& m, std::string_view name,
                                          std::string& label) {
   if (m.animations.empty()) throw ReadError("glTF file has no animation");
   std::string names;
   for (std::size_t a = 0; a < m.animations.size(); ++a)
-    names += (a ? ", '" : "'") + m.animations[a].name + "'";
+    names += (a ? ", " : "") + (m.animations[a].name.empty()
+                                    ? "index " + std::to_string(a) + " (unnamed)"
+                                    : "'" + m.animations[a].name + "'");
+  const std::string indices = m.animations.size() == 1
+                                  ? "index 0"
+                                  : "index 0 to " + std::to_string(m.animations.size() - 1);
   if (name.empty()) {
     if (m.animations.size() != 1)
       throw ReadError("glTF file has " + std::to_string(m.animations.size()) +
-                      " animations: name one of " + names);
-    label = m.animations[0].name.empty() ? "animation 0" : m.animations[0].name;
+                      " animations: name one of " + names + " or give its " + indices);
+    label = AnimationLabel(m, 0);
     return m.animations[0];
   }
-  for (const tinygltf::Animation& a : m.animations)
-    if (a.name == name) {
-      label = a.name;
-      return a;
+  for (std::size_t a = 0; a < m.animations.size(); ++a)
+    if (m.animations[a].name == name) {
+      label = AnimationLabel(m, a);
+      return m.animations[a];
     }
-  throw ReadError("glTF file has no animation '" + std::string(name) + "' (it has " + names + ")");
+  const bool decimal = name.size() <= 9 && std::all_of(name.begin(), name.end(),
+                                                       [](char c) { return c >= '0' && c <= '9'; });
+  if (decimal) {
+    const std::size_t a = std::stoul(std::string(name));
+    if (a < m.animations.size()) {
+      label = AnimationLabel(m, a);
+      return m.animations[a];
+    }
+  }
+  throw ReadError("glTF file has no animation '" + std::string(name) + "' (it has " + names +
+                  "): name one, or give its " + indices);
 }
 
 // The accessor's element count, or 0 for one that does not exist (ReadFloats refuses it).
@@ -449,16 +471,41 @@ Clip SampleClip(const Source& s, const Span& span, const std::string& label,
   return clip;
 }
 
-// Refuses a clip that does not loop: a joint whose last rotation is more than kLoopDegrees from
-// its first, or a root ending more than kLoopHeight higher or lower than it starts.
-void CheckLoop(const Rig& rig, const Clip& clip, const std::string& what) {
+// The joints that move the feet and the pelvis: the joints of the rig's leg chains and every
+// joint above them.
+std::vector<char> FootJoints(const Rig& rig) {
+  std::vector<char> moves_feet(rig.joints.size(), 0);
+  for (const RigChain& chain : rig.chains) {
+    if (chain.role != CROWDIK_ROLE_LEG) continue;
+    for (std::uint32_t c = 0; c < chain.joint_count; ++c)
+      for (std::uint32_t j = chain.joint[c]; !moves_feet[j]; j = rig.joints[j].parent) {
+        moves_feet[j] = 1;
+        if (j == 0) break;
+      }
+  }
+  return moves_feet;
+}
+
+// Refuses a clip that does not loop where the feet depend on it: a joint that moves the feet or
+// the pelvis (FootJoints) whose last rotation is more than kLoopDegrees from its first, or a
+// root ending more than kLoopHeight higher or lower than it starts. Any other joint's miss is
+// CloseLoop's to spread, whatever its size. Sets the clip's loop_gap_degrees and
+// loop_gap_joint: the largest miss of any joint.
+void CheckLoop(const Rig& rig, Clip& clip, const std::string& what) {
   const std::size_t joints = rig.joints.size(), m = clip.samples - 1;
+  const std::vector<char> moves_feet = FootJoints(rig);
   for (std::size_t j = 0; j < joints; ++j) {
     const double degrees =
         Degrees(glm::dquat(clip.locals[m * joints + j]), glm::dquat(clip.locals[j]));
-    if (degrees > kLoopDegrees)
+    if (moves_feet[j] && degrees > kLoopDegrees)
       throw ReadError(what + " does not loop: joint '" + rig.joint_names[j] + "' ends " +
-                      std::to_string(degrees) + " degrees from where it starts (at most 15)");
+                      std::to_string(degrees) +
+                      " degrees from where it starts (at most 15 for a joint that moves a "
+                      "foot or the pelvis)");
+    if (degrees > clip.loop_gap_degrees) {
+      clip.loop_gap_degrees = static_cast<float>(degrees);
+      clip.loop_gap_joint = rig.joint_names[j];
+    }
   }
   if (std::abs(clip.root_positions.back().y - clip.root_positions.front().y) > kLoopHeight)
     throw ReadError(what + " does not loop: its root ends " +

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <numbers>
 #include <sstream>
 
 using namespace crowdik;
@@ -281,4 +282,162 @@ TEST_CASE(
     CHECK(moved.x == Approx(0.1f * along).margin(1e-5));
     CHECK(moved.y == Approx(0.0f).margin(1e-4));
   }
+}
+
+TEST_CASE(
+    "A clip recorded in place gets its root motion from its plants, at the recorded clip's "
+    "speed",
+    "[clip]") {
+  const std::string name = GENERATE("tall", "stocky");
+  const std::string motion = GENERATE("walk", "run");
+  INFO(name << " " << motion);
+  const Character c = ReadCharacter(name);
+  const Clip recorded = ReadClip(c, name, motion);
+  CHECK(recorded.root_motion == RootMotion::kOwn);
+  tinygltf::Model m = CharacterModel(name);
+  MakeInPlace(m, motion, c.rig.joint_names[0]);
+  const Clip clip = LoadClip(Glb(m), c, motion);
+  CHECK(clip.root_motion == RootMotion::kFromPlants);
+  // The feet carry the root as far as the recorded root went: within 1 %, forward (+z).
+  INFO("speed " << clip.Speed() << " m/s, recorded " << recorded.Speed() << " m/s");
+  CHECK(clip.Speed() == Approx(recorded.Speed()).epsilon(0.01));
+  CHECK(clip.Travel().y > 0.0f);
+  CHECK(std::abs(clip.Travel().x) < 0.01f * clip.Travel().y);
+  // Its root's height and every rotation are the recorded clip's: only x and z were made.
+  float worst_height = 0.0f;
+  for (std::uint32_t k = 0; k < clip.samples; ++k)
+    worst_height =
+        std::max(worst_height, std::abs(clip.root_positions[k].y - recorded.root_positions[k].y));
+  CHECK(worst_height < 1e-4f);
+  CHECK(WorstRotation(clip, recorded) < 1e-6f);
+  // The plants are found as on the recorded clip (within a few samples a loop), and a planted
+  // ankle stays where its plant pins it.
+  const std::size_t legs = 2;
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < clip.planted.size(); ++i)
+    differing += clip.planted[i] != recorded.planted[i];
+  CHECK(differing <= 8);
+  float worst_slide = 0.0f;
+  for (std::uint32_t k = 0; k < clip.samples; ++k) {
+    const std::vector<JointPose> pose = ClipPose(c.rig, clip, k);
+    for (std::size_t l = 0; l < legs; ++l) {
+      if (!clip.planted[k * legs + l]) continue;
+      const RigChain& chain = c.rig.chains[l];
+      const glm::vec3 ankle = pose[chain.joint[chain.effector]].position_ws;
+      worst_slide = std::max(
+          worst_slide, glm::length(glm::vec2(ankle.x, ankle.z) - clip.plant_xz[k * legs + l]));
+    }
+  }
+  INFO("a planted ankle is at most " << worst_slide << " m from its pin");
+  CHECK(worst_slide < 2e-3f);
+}
+
+TEST_CASE("A clip standing still in place stays in place", "[clip]") {
+  // A pose of the walk's double support held for the whole loop: in place, and its feet make no
+  // travel.
+  const Character c = ReadCharacter("tall");
+  Clip still = ReadClip(c, "tall", "walk");
+  std::uint32_t both = 0;
+  while (both < still.samples && !(still.planted[2 * both] && still.planted[2 * both + 1])) ++both;
+  REQUIRE(both < still.samples);
+  const std::size_t joints = c.rig.joints.size();
+  for (std::uint32_t k = 0; k < still.samples; ++k) {
+    std::copy_n(still.locals.begin() + both * joints, joints, still.locals.begin() + k * joints);
+    still.root_positions[k] = still.root_positions[both];
+  }
+  const std::vector<glm::vec3> before = still.root_positions;
+  REQUIRE_FALSE(FindPlants(c.rig, still));
+  CHECK(still.root_motion == RootMotion::kOwn);
+  CHECK(still.root_positions == before);
+  CHECK(still.Speed() == 0.0f);
+}
+
+TEST_CASE(
+    "The upper body's miss at a clip's wrap is spread over the clip and reported; a leg's "
+    "over 15 degrees is refused",
+    "[clip]") {
+  const Character c = ReadCharacter("tall");
+  const Clip recorded = ReadClip(c, "tall", "run");
+  CHECK(recorded.loop_gap_degrees < 1.0f);
+  const std::size_t joints = c.rig.joints.size();
+  const std::uint32_t arm = static_cast<std::uint32_t>(
+      std::find(c.rig.joint_names.begin(), c.rig.joint_names.end(), "LeftArm") -
+      c.rig.joint_names.begin());
+  REQUIRE(arm < joints);
+  for (const double degrees : {20.0, 90.0}) {
+    INFO(degrees << " degrees");
+    tinygltf::Model m = CharacterModel("tall");
+    MissLoop(m, "run", "LeftArm", degrees);
+    const Clip clip = LoadClip(Glb(m), c, "run");
+    CHECK(clip.loop_gap_joint == "LeftArm");
+    CHECK(clip.loop_gap_degrees == Approx(degrees).margin(0.5));
+    // The last sample meets the first, and no interval turns the arm by much more than the
+    // recorded clip's does: the drift and its spreading each add the miss's share of one.
+    const std::uint32_t last = clip.samples - 1;
+    CHECK(std::abs(glm::dot(clip.locals[arm], clip.locals[last * joints + arm])) > 0.99999f);
+    float worst_step = 0.0f, recorded_step = 0.0f;
+    for (std::uint32_t k = 1; k < clip.samples; ++k) {
+      const auto turn = [&](const Clip& x) {
+        const float d = std::min(
+            std::abs(glm::dot(x.locals[(k - 1) * joints + arm], x.locals[k * joints + arm])), 1.0f);
+        return 2.0f * std::acos(d) * 180.0f / std::numbers::pi_v<float>;
+      };
+      worst_step = std::max(worst_step, turn(clip));
+      recorded_step = std::max(recorded_step, turn(recorded));
+    }
+    INFO("the arm turns at most " << worst_step << " degrees an interval, recorded "
+                                  << recorded_step);
+    CHECK(worst_step <
+          recorded_step + 2.0f * static_cast<float>(degrees) / static_cast<float>(last) + 0.1f);
+    // The legs are the recorded clip's: the plants the same.
+    CHECK(clip.planted == recorded.planted);
+  }
+  // A knee missing by as much is refused: the feet depend on it.
+  tinygltf::Model m = CharacterModel("tall");
+  MissLoop(m, "run", "LeftLeg", 20.0);
+  Clip refused;
+  const Error error = LoadClip(Glb(m), c, "run", refused);
+  INFO(error.message);
+  CHECK(error.message.find("clip 'run' does not loop: joint 'LeftLeg' ends 19.9") !=
+        std::string::npos);
+  CHECK(error.message.find("at most 15 for a joint that moves a foot or the pelvis") !=
+        std::string::npos);
+}
+
+TEST_CASE("An animation is picked by name, then by index; a refusal lists both", "[clip]") {
+  const Character c = ReadCharacter("tall");
+  tinygltf::Model m = CharacterModel("tall");
+  const std::string file = Glb(m);
+  CHECK(LoadClip(file, c, "walk").name == "walk");
+  CHECK(LoadClip(file, c, "1").name == "run");
+  CHECK(LoadClip(file, c, "0").samples == ReadClip(c, "tall", "walk").samples);
+  const auto refusal = [&](const std::string& glb, const std::string& animation) {
+    Clip clip;
+    clip.name = "untouched";
+    const Error error = LoadClip(glb, c, animation, clip);
+    CHECK(error.code == ErrorCode::kInvalidInput);
+    CHECK(clip.name == "untouched");
+    return error.message;
+  };
+  for (const char* bad : {"2", "-1", "+1", " 1", "1.0", "01x", "99999999999999999999"})
+    CHECK(refusal(file, bad) == "glTF file has no animation '" + std::string(bad) +
+                                    "' (it has 'walk', 'run'): name one, or give its index 0 to "
+                                    "1");
+  CHECK(refusal(file, "") ==
+        "glTF file has 2 animations: name one of 'walk', 'run' or give its index 0 to 1");
+  // A name wins over an index: the walk named "1" is picked by "1".
+  tinygltf::Model named = m;
+  named.animations[0].name = "1";
+  CHECK(LoadClip(Glb(named), c, "1").samples == LoadClip(file, c, "walk").samples);
+  // Unnamed animations are picked by index, and named so in messages.
+  tinygltf::Model unnamed = m;
+  for (tinygltf::Animation& a : unnamed.animations) a.name.clear();
+  const std::string anonymous = Glb(unnamed);
+  CHECK(LoadClip(anonymous, c, "1").name == "animation 1");
+  CHECK(LoadClip(anonymous, c, "0").samples == LoadClip(file, c, "walk").samples);
+  CHECK(refusal(anonymous, "walk") ==
+        "glTF file has no animation 'walk' (it has index 0 (unnamed), index 1 (unnamed)): name "
+        "one, or give its index 0 to 1");
+  unnamed.animations.pop_back();
+  CHECK(LoadClip(Glb(unnamed), c, "").name == "animation 0");
 }

@@ -1,11 +1,13 @@
 // Tests of clips played by a crowd (crowdik/clip.h): AnimateClipCrowd on flat ground gives the
 // clip's own poses, turned to the walker's heading and scaled, its root from the walker's
 // start, at the walker's rate; planted feet stay pinned on the floor with no lift; walkers the
-// clip cannot play are flagged; ValidateClip and FindPlants refuse what they promise to. Clips:
-// the test characters' own (scenes/characters).
+// clip cannot play are flagged; ValidateClip and FindPlants refuse what they promise to; a clip
+// recorded in place walks at its speed with its feet still, solved by the CPU reference. Clips:
+// the test characters' own (scenes/characters), and edited as they come from elsewhere.
 #include "io/clip_test_support.h"
 
 #include <crowdik/crowd.h>
+#include <crowdik/humanoid_solver.h>
 
 #include <catch2/catch.hpp>
 
@@ -217,4 +219,94 @@ TEST_CASE("ValidateClip and FindPlants refuse clips that do not fit or do not wa
   Clip again = good;
   CHECK_FALSE(FindPlants(c.rig, again));
   CHECK(again.planted == good.planted);
+}
+
+TEST_CASE(
+    "Walkers playing a clip recorded in place go at the clip's speed, their planted feet still "
+    "and on the ground (CPU reference)",
+    "[clip]") {
+  const std::string motion = GENERATE("walk", "run");
+  INFO(motion);
+  const Character c = ReadCharacter("tall");
+  const Rig& rig = c.rig;
+  const Clip recorded = ReadClip(c, "tall", motion);
+  tinygltf::Model m = CharacterModel("tall");
+  MakeInPlace(m, motion, rig.joint_names[0]);
+  const Clip clip = LoadClip(Glb(m), c, motion);
+  REQUIRE(clip.root_motion == RootMotion::kFromPlants);
+  const float ground = 0.1f;
+  const Terrain plane = PlaneTerrain(40.0f, 8.0f, 0.05f, ground);
+  std::vector<Walker> walkers;
+  for (int i = 0; i < 4; ++i) {
+    Walker w;
+    w.start_xz = {2.0f, -1.5f + static_cast<float>(i)};
+    w.heading = 0.05f * static_cast<float>(i - 2);
+    w.phase = 0.29f * static_cast<float>(i);
+    w.speed = (0.9f + 0.07f * static_cast<float>(i)) * clip.Speed();  // the crowd's rates
+    w.scale = 0.9f + 0.06f * static_cast<float>(i);
+    walkers.push_back(w);
+  }
+  const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+  std::vector<GroundState> states(walkers.size());
+  std::vector<JointPose> poses(walkers.size() * joints);
+  std::vector<ChainStatus> chain_statuses(walkers.size() * chains);
+  std::vector<HumanoidStatus> statuses(walkers.size());
+  std::vector<glm::vec3> first_root(walkers.size());
+  std::vector<glm::vec2> plant_start(walkers.size() * 2);
+  std::vector<char> was_planted(walkers.size() * 2, 0);
+  float worst_slide = 0.0f, worst_ground = 0.0f;
+  std::size_t planted_frames = 0, flagged = 0;
+  const int frames = 240;
+  Frame f;
+  for (int frame = 0; frame <= frames; ++frame) {
+    const float time = static_cast<float>(frame) / 60.0f;
+    AnimateClipCrowd(rig, clip, plane, walkers, time, frame == 0 ? 0.0f : 1.0f / 60.0f, f.humanoids,
+                     f.locals, f.targets);
+    const HumanoidBatch batch{&rig, &plane, f.humanoids, f.locals, f.targets, states};
+    REQUIRE_FALSE(cpu::SolveHumanoids(batch, {poses, chain_statuses, statuses}, 1));
+    for (std::size_t w = 0; w < walkers.size(); ++w) {
+      const Humanoid& h = f.humanoids[w];
+      flagged += statuses[w].flags != 0;
+      states[w] = statuses[w].state;
+      if (frame == 0) first_root[w] = h.root_position_ws;
+      std::vector<JointPose> animated(joints);
+      ForwardKinematics(rig, h, std::span(f.locals).subspan(w * joints, joints), animated);
+      for (std::uint32_t l = 0; l < 2; ++l) {
+        const RigChain& chain = rig.chains[l];
+        const glm::vec3 target = f.targets[w * chains + l].position_ws;
+        const glm::quat foot = animated[chain.joint[chain.effector]].rotation_ws;
+        const float lift =
+            (target.y - h.floor_y[l]) +
+            std::min((foot * (chain.heel_ls * h.scale)).y, (foot * (chain.toe_ls * h.scale)).y);
+        const bool planted = std::abs(lift) < 1e-5f;  // pinned: no lift
+        const JointPose& solved = poses[w * joints + chain.joint[chain.effector]];
+        const glm::vec2 ankle(solved.position_ws.x, solved.position_ws.z);
+        const std::size_t i = w * 2 + l;
+        if (planted) {
+          ++planted_frames;
+          if (!was_planted[i]) plant_start[i] = ankle;
+          worst_slide = std::max(worst_slide, glm::length(ankle - plant_start[i]));
+          const float sole =
+              solved.position_ws.y + std::min((solved.rotation_ws * (chain.heel_ls * h.scale)).y,
+                                              (solved.rotation_ws * (chain.toe_ls * h.scale)).y);
+          worst_ground = std::max(worst_ground, std::abs(sole - ground));
+        }
+        was_planted[i] = planted;
+      }
+    }
+  }
+  INFO(planted_frames << " planted foot-frames: slide at most " << worst_slide
+                      << " m a plant, sole at most " << worst_ground << " m off the ground");
+  CHECK(flagged == 0);
+  CHECK(planted_frames > 2 * walkers.size() * frames / (motion == "walk" ? 3 : 6));
+  CHECK(worst_slide <= 0.01f);
+  CHECK(worst_ground <= 1e-3f);
+  // Each walker goes at its speed, at its scale, as it would on the recorded clip: 4 s at the
+  // recorded clip's speed, within 3 %.
+  for (std::size_t w = 0; w < walkers.size(); ++w) {
+    const glm::vec3 d = f.humanoids[w].root_position_ws - first_root[w];
+    const float went = glm::length(glm::vec2(d.x, d.z)) / (static_cast<float>(frames) / 60.0f);
+    const float expected = walkers[w].speed / clip.Speed() * recorded.Speed() * walkers[w].scale;
+    CHECK(went == Approx(expected).epsilon(0.03));
+  }
 }

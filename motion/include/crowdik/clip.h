@@ -14,6 +14,12 @@
 
 namespace crowdik {
 
+// How a clip's root moves in x and z (Clip::root_motion).
+enum class RootMotion : std::uint8_t {
+  kOwn,         // as recorded: the clip's own root motion, or in place
+  kFromPlants,  // recorded in place, made by FindPlants from the feet's plants
+};
+
 // One loop of a clip in the rig's own terms, sampled at a fixed rate. The clip's frame is the
 // rig's model space where it walks: metres at scale 1, y up, the character facing +z at rest,
 // its floor at `floor_y`.
@@ -33,6 +39,13 @@ struct Clip {
                                       // that foot is planted
   std::vector<glm::vec2> plant_xz;    // samples * legs: where a planted foot's ankle stays
                                       // (x, z in the clip's frame, in that sample's loop)
+  RootMotion root_motion = RootMotion::kOwn;  // kFromPlants where FindPlants made root_positions'
+                                              // x and z; FindPlants leaves kFromPlants as it is
+
+  // Set by LoadGltfClip: the largest turn by which a joint's last sample missed its first, spread
+  // over the clip to close the loop (degrees), and that joint's name (empty when none missed).
+  float loop_gap_degrees = 0.0f;
+  std::string loop_gap_joint;
 
   float Duration() const { return static_cast<float>(samples - 1) / rate; }
   // How far the root goes in x and z over one loop, and how fast (m/s at scale 1; 0 for a clip
@@ -52,11 +65,22 @@ Error ValidateClip(const Rig& rig, const Clip& clip);
 // clip's floor (the lowest any sole point comes) and its ankle moves slower than kPlantSpeed
 // leg lengths per second in x and z. Each run of planted samples pins its ankle where it is at
 // the run's middle sample: a foot that slides in the clip stands still in the crowd.
-// kInvalidInput when ValidateClip refuses the clip, the rig has no leg, or a foot is never
-// planted (a clip that does not walk) or planted throughout while the root moves (it would be
-// dragged), naming the leg.
+// A clip recorded in place (its root travels less than kInPlaceTravel of the shortest leg's
+// length a loop in x and z: the engine was to move the character) first gets its root's motion
+// from its feet, and root_motion kFromPlants: over each sample interval the root steps by
+// minus the step of the sole point (the lower of heel and toe) of each foot standing on the
+// floor (its sole within a quarter of kPlantHeight of its leg above the floor at both ends of
+// the interval, the point going back along -z or staying), feet standing together averaged,
+// weighted by how near the floor each is; intervals where no foot stands (a run's flight)
+// blend linearly between the steps around them. The standing foot then stands still, the
+// plants are found as above on the moved clip, and the clip's speed is its feet's. A clip in
+// place whose feet make less travel than that (a clip standing still) stays as it is.
+// kInvalidInput, `clip` left as it was, when ValidateClip refuses the clip, the rig has no leg,
+// or a foot is never planted (a clip that does not walk) or planted throughout while the root
+// moves (it would be dragged), naming the leg.
 inline constexpr float kPlantHeight = 0.04f;
 inline constexpr float kPlantSpeed = 0.3f;
+inline constexpr float kInPlaceTravel = 0.05f;
 Error FindPlants(const Rig& rig, Clip& clip);
 
 // One frame of the walkers playing `clip` at `time` seconds, as AnimateCrowd makes the walk's:
