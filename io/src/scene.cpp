@@ -80,11 +80,12 @@ std::string OutputPath(const json& j, const std::string& what) {
   return path;
 }
 
-// The character: a rig file, or a glTF character and its role map (its file kept in `gltf`,
-// where clips may come from).
+// The character: a rig file, or a glTF character, with its role map or with one inferred (its
+// file kept in `gltf`, where clips may come from), read at its bind pose or its node pose and
+// scaled to `height` metres when given.
 Character ReadCharacter(const json& j, const std::filesystem::path& base,
                         std::filesystem::path& gltf) {
-  Keys(j, "character", {"rig", "gltf", "roles"});
+  Keys(j, "character", {"rig", "gltf", "roles", "height", "pose"});
   Character character;
   character.rig = DefaultHumanoidRig();
   if (j.contains("rig")) {
@@ -97,20 +98,53 @@ Character ReadCharacter(const json& j, const std::filesystem::path& base,
       throw ReadError(Error(error.code, "character rig " + file + ": " + error.message));
     return character;
   }
-  if (j.contains("gltf") != j.contains("roles"))
-    throw ReadError("character gltf and roles must be given together");
-  if (!j.contains("gltf")) return character;
+  if (!j.contains("gltf")) {
+    for (const char* key : {"roles", "height", "pose"})
+      if (j.contains(key))
+        throw ReadError(std::string("character ") + key +
+                        " needs the character's glTF file (character gltf)");
+    return character;
+  }
+  CharacterOptions options;
+  if (j.contains("height")) {
+    options.height = Number(j["height"], "character height");
+    if (options.height < 0.1f || options.height > 10.0f)
+      throw ReadError("character height must be in [0.1, 10] m");
+  }
+  if (j.contains("pose")) {
+    const std::string pose = Text(j["pose"], "character pose");
+    if (pose != "bind" && pose != "node")
+      throw ReadError("character pose must be \"bind\" or \"node\", not '" + pose + "'");
+    options.node_pose = pose == "node";
+  }
   gltf = base / Path(j["gltf"], "character gltf");
-  Throw(ReadGltfCharacter(gltf, base / Path(j["roles"], "character roles"), character));
+    if (j.contains("height") || j.contains("pose"))
+      throw ReadError(
+          "character height and pose are a glTF character's: a rig file is in metres "
+          "at its rest pose already");
+  const std::filesystem::path roles =
+      j.contains("roles") ? base / Path(j["roles"], "character roles") : std::filesystem::path();
+  Throw(ReadGltfCharacter(gltf, roles, options, character));
   return character;
 }
 
-// The clip the crowd plays, from the character's glTF file or another; its playback rates.
+// The clip the crowd plays, from the character's glTF file or another; its playback rates. The
+// clip is an animation's name, or its index as a whole number (passed on as its decimal text).
 Clip ReadMotion(const json& j, const std::filesystem::path& base, const Character& character,
                 const std::filesystem::path& character_gltf, glm::vec2& rate) {
   Keys(j, "motion", {"clip", "gltf", "rate"});
-  const std::string name = Text(Field(j, "clip", "motion"), "motion clip");
-  if (name.empty()) throw ReadError("motion clip must name an animation, not be empty");
+  const json& clip_key = Field(j, "clip", "motion");
+  std::string name;
+  if (clip_key.is_number()) {
+    if (!clip_key.is_number_unsigned() || clip_key.get<std::uint64_t>() >= (1u << 20))
+      throw ReadError(
+          "motion clip must be an animation's name or its index, a whole number "
+          "from 0");
+    name = std::to_string(clip_key.get<std::uint64_t>());
+  } else {
+    name = Text(clip_key, "motion clip");
+    if (name.empty()) throw ReadError("motion clip must name an animation, not be empty");
+  }
   std::filesystem::path file = character_gltf;
   if (j.contains("gltf")) file = base / Path(j["gltf"], "motion gltf");
   if (file.empty())
@@ -132,6 +166,22 @@ Extent ReadExtent(const json& j, const std::string& what) {
   const float side = static_cast<float>(kMaxHeightfieldSide - 1) * e.cell;
   if (e.length > side || e.depth > side)
     throw ReadError(what + ": length and depth may be at most " +
+// The built-in walk's strides (1.25 s a cycle at its speed: crowd.h's kCycleSeconds) must be
+// within the reach of a glTF character's legs: the feet a quarter stride ahead of and behind
+// the hips at double support, so a quarter stride of the fastest walker, at most 90 % of the
+// leg's length (both scale with the walker's scale). A character from a file in other units,
+// or a doll's size, is refused here rather than walked in the splits.
+void CheckStride(const Scene& scene, float leg_length) {
+  if (scene.clip || !(leg_length > 0.0f)) return;
+  const float quarter = 0.25f * 1.25f * scene.crowd.max_speed;
+  if (quarter > 0.9f * leg_length)
+    throw ReadError("crowd speed up to " + std::to_string(scene.crowd.max_speed) +
+                    " m/s asks the built-in walk for steps of " + std::to_string(2.0f * quarter) +
+                    " m, beyond the reach of the character's legs (" + std::to_string(leg_length) +
+                    " m): give the character its height in metres (character height) or a "
+                    "lower crowd speed");
+}
+
                     std::to_string(kMaxHeightfieldSide - 1) + " cells");
   return e;
 }
@@ -398,6 +448,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     if (Error error = CheckGlbSize(scene)) throw ReadError(std::move(error));
     out = std::move(scene);
     return {};
+    if (!character_gltf.empty()) scene.character_report = CharacterReport(character);
   });
 }
 
@@ -408,5 +459,6 @@ Error ReadScene(const std::filesystem::path& path, Scene& scene) {
     return {error.code, path.string() + ": " + error.message};
   return {};
 }
+    if (!character_gltf.empty()) CheckStride(scene, character.leg_length);
 
 }  // namespace crowdik

@@ -20,14 +20,39 @@ namespace crowdik {
 
 // A character as the solvers take it: the rig, in crowdik's frame (metres, y up, facing +z,
 // the file's frame turned about y by `to_crowdik`), each joint's rest position from the file's
-// rest pose (node scales applied) and its own frame at rest (Rig::rest_rotations, turned the
-// same way), so that WorldToLocal and the .glb writer pose the file's joints as the file has
-// them; the rig's joint names are the file's node names.
+// rest pose (its bind pose, or its node pose; node and armature scales applied) and its own frame
+// at rest (Rig::rest_rotations, turned the same way), so that WorldToLocal and the .glb writer pose
+// the file's joints as the file has them; the rig's joint names are the file's node names.
 struct Character {
   Rig rig;
   std::vector<int> nodes;  // per rig joint, its node in the file
   glm::quat to_crowdik{1.0f, 0.0f, 0.0f, 0.0f};
+  // The rig's lengths are the file's world lengths (node and armature scales applied) times
+  // `scale`: 1, or what CharacterOptions::height asked for.
+  float scale = 1.0f;
+  float height = 0.0f;      // metres, the rig's, at the rest pose (the mesh's top, or the joints')
+  float leg_length = 0.0f;  // metres, the rig's, the longer leg's hip to ankle along the bones
+  float units = 1.0f;       // the file's unit in metres: the skeleton's parent's scale (armature)
+  bool bind_pose = false;   // the rest pose came from the skin's inverse bind matrices
+  // One line per chain the role map did not give and was inferred ("leg_l: LeftUpLeg > ...").
+  std::vector<std::string> inferred;
+  // What a run should tell the user, one sentence each: a node pose that is not the bind pose,
+  // a mesh skipped.
+  std::vector<std::string> notes;
 };
+
+// How a character is read (the scene's "character" keys "pose" and "height").
+struct CharacterOptions {
+  // The rest pose from the nodes' transforms (translation, rotation, scale), not from the
+  // skin's inverse bind matrices (the bind pose, the default: the pose the mesh is skinned in).
+  bool node_pose = false;
+  // Metres: the character is scaled to this height at its rest pose; 0 keeps the file's size.
+  float height = 0.0f;
+};
+
+// The lines a run prints about a character: its size (in metres and in the file's units), each
+// inferred chain, each note.
+std::vector<std::string> CharacterReport(const Character& character);
 
 // The largest glTF file a character may be read from.
 inline constexpr std::size_t kMaxGltfBytes = std::size_t{256} << 20;
@@ -38,12 +63,26 @@ inline constexpr std::size_t kMaxGltfBytes = std::size_t{256} << 20;
 // or inconsistent (tinygltf's own message), no skin, a role naming a joint the skin does not
 // have, a joint scaled unevenly or mirrored, more joints than a rig may have, and every
 // refusal LoadRig makes of the rig that results.
+// `roles` may be empty or lack `chains`: what it lacks (the root, the chains, the sub-base,
+// what is left out, grounding settings one by one) is inferred from the file
+// (crowdik/role_map.h) and listed in Character::inferred; a role map with chains is taken as
+// it is. The rest pose is the skin's bind pose unless `options` asks for the node pose; a node
+// pose more than 3 % of the height from the bind pose is noted (Character::notes), as is a
+// mesh that cannot be decoded (the skeleton is read without it). Also refused: a role-map
+// chain naming a skin joint outside the root's subtree (naming where it hangs), no chains, no
+// pelvis with two legs where they are inferred, `options.height` not 0 nor in [0.1, 10] m.
 Error LoadGltfCharacter(std::span<const std::uint8_t> gltf, const std::filesystem::path& base_dir,
                         std::string_view roles, Character& character);
+Error LoadGltfCharacter(std::span<const std::uint8_t> gltf, const std::filesystem::path& base_dir,
+                        std::string_view roles, const CharacterOptions& options,
+                        Character& character);
 
-// Reads both files (kIo naming one that cannot be read) and loads them as above.
+// Reads both files (kIo naming one that cannot be read; an empty `roles` path: the role map is
+// inferred) and loads them as above.
 Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem::path& roles,
                         Character& character);
+Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem::path& roles,
+                        const CharacterOptions& options, Character& character);
 
 // Reads the animation named `animation` (empty: the file's only one) of the glTF file `gltf`
 // as a clip of `character`, sampled at 60 samples a second (at least two a loop) over the

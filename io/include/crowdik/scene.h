@@ -38,6 +38,9 @@ struct Scene {
   std::string name;
   Rig rig;  // the character's (a rig file's, or a glTF character's, crowdik/character.h),
             // DefaultHumanoidRig() when the scene names none
+  // A glTF character's lines for the run to print (CharacterReport: its size, each inferred
+  // chain, each note); empty for a rig file's.
+  std::vector<std::string> character_report;
   Terrain terrain;
   // What the walkers play: a glTF clip of the character (crowdik/clip.h), or none: the
   // built-in walk (crowdik/crowd.h).
