@@ -84,9 +84,12 @@ Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem
 Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem::path& roles,
                         const CharacterOptions& options, Character& character);
 
-// Reads the animation named `animation` (empty: the file's only one) of the glTF file `gltf`
-// as a clip of `character`, sampled at 60 samples a second (at least two a loop) over the
-// animation's time span, its plants found (FindPlants). The file may be the character's own or
+// Reads the animation `animation` of the glTF file `gltf` as a clip of `character`: the one of
+// that name, else, when no animation has that name and it is a decimal number ("0", "12"), the
+// one of that index (so that unnamed animations can be picked; messages name them "animation
+// N"); empty: the file's only one. Sampled at 60 samples a second (at least two a loop) over the
+// animation's time span, its plants found (FindPlants: a clip recorded in place gets its root
+// motion from its plants, Clip::root_motion). The file may be the character's own or
 // another whose skeleton has the character's joint names (a skin's joints first, then other
 // nodes), bone lengths (within 2 % plus 1 mm) and rest pose (each bone within 10 degrees of
 // the character's direction): each rig joint's rotation is taken relative to that file's rest
@@ -95,16 +98,20 @@ Error ReadGltfCharacter(const std::filesystem::path& gltf, const std::filesystem
 // character.to_crowdik. Channels may be LINEAR, STEP or CUBICSPLINE, on translation, rotation
 // and scale (morph weights, and nodes that do not pose the rig's joints, are skipped); joints
 // below the root keep their bone lengths: only their rotations are read. The last sample is
-// made to close the loop: what it misses of the first pose (at most 15 degrees a joint, 5 cm
-// of root height) is spread over the clip. kInvalidInput, `clip` left as it was, naming what
-// is wrong: a rig ValidateRig refuses, no such animation, a joint the file lacks, a bone of
-// another length ("for another skeleton") or direction ("for another rest pose"), a channel's
-// data (a node's path animated twice, times not increasing, values not float or beyond 1e6,
-// counts that do not match, a rotation key of zero length, more than 2^24 floats of keys), a
-// joint scaled unevenly in the clip, a span shorter than a tenth of a second or longer than an
-// hour, a clip too long to sample (over 2^22 joint-samples, or 2^26 samples of posing nodes and
-// channels), one that does not loop (a joint ending more than 15 degrees from where it started, the
-// root more than 5 cm higher or lower), a foot never planted or dragged (FindPlants).
+// made to close the loop: what it misses of the first pose is spread over the clip, linearly in
+// time (at most 15 degrees at a joint that moves a foot or the pelvis: the leg chains' joints
+// and those above them; any miss elsewhere, the upper body's, whatever its size; at most 5 cm
+// of root height), the largest miss reported in Clip::loop_gap_degrees and loop_gap_joint.
+// kInvalidInput, `clip` left as it was, naming what is wrong: a rig ValidateRig refuses, no
+// such animation (the message lists the names and the indices), a joint the file lacks, a
+// bone of another length ("for another skeleton") or direction ("for another rest pose"), a
+// channel's data (a node's path animated twice, times not increasing, values not float or
+// beyond 1e6, counts that do not match, a rotation key of zero length, more than 2^24 floats
+// of keys), a joint scaled unevenly in the clip, a span shorter than a tenth of a second or
+// longer than an hour, a clip too long to sample (over 2^22 joint-samples, or 2^26 samples of
+// posing nodes and channels), one that does not loop (a joint that moves a foot or the pelvis
+// ending more than 15 degrees from where it started, the root more than 5 cm higher or lower),
+// a foot never planted or dragged (FindPlants).
 Error LoadGltfClip(std::span<const std::uint8_t> gltf, const std::filesystem::path& base_dir,
                    const Character& character, std::string_view animation, Clip& clip);
 
