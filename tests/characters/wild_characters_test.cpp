@@ -171,6 +171,25 @@ TEST_CASE("unnamed.glb names no node and no animation", "[wild]") {
   for (const tinygltf::Animation& a : m.animations) CHECK(a.name.empty());
   CHECK(twin.animations[0].name == "walk");
   CHECK(twin.animations[1].name == "run");
+  // Its role map names the joints as crowdik names a node without a name, "node N", each the
+  // twin's joint of that role.
+  std::ifstream in(kDir + "/unnamed.roles.json");
+  REQUIRE(in);
+  const json roles = json::parse(in);
+  REQUIRE(roles["root"] == "node " + std::to_string(m.skins[0].joints[0]));
+  std::size_t named = 0;
+  for (const json& chain : roles["chains"])
+    for (const json& joint : chain["joints"]) {
+      const std::string text = joint.get<std::string>();
+      REQUIRE(text.rfind("node ", 0) == 0);
+      const std::size_t k = std::stoul(text.substr(5));
+      REQUIRE(k < twin.nodes.size());
+      CHECK(std::find(m.skins[0].joints.begin(), m.skins[0].joints.end(), static_cast<int>(k)) !=
+            m.skins[0].joints.end());
+      if (chain["name"] == "leg_l") CHECK(twin.nodes[k].name.rfind("Left", 0) == 0);
+      ++named;
+    }
+  CHECK(named == 4 + 4 + 5 + 3 + 3);
 }
 
 namespace {

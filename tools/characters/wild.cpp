@@ -22,11 +22,13 @@
 //                      without buffer views as a compressed file's are; the skeleton and clips
 //                      are plain.
 // Beside each, NAME.truth.json (what the generator knows of it: wild_traits.cpp) and
-// NAME.roles.json (the role map its clips were solved with).
+// NAME.roles.json (the role map its clips were solved with; unnamed.roles.json names the
+// joints "node N", as crowdik calls a node without a name).
 #include "wild.h"
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 
 namespace characters {
@@ -151,10 +153,9 @@ json ArmChain(const std::string& side, const Name& n) {
              {{"hinge", {{"axis", {0, -x, 0}}, {"reference", {x, 0, 0}}, {"range", {3, 145}}}}}}}}};
 }
 
-// The role map of the wild skeleton whose joint names begin with `prefix`, in crowdik's frame
-// (as the committed tall.roles.json, sized to this body).
-json RoleMap(const std::string& name, const std::string& prefix) {
-  const auto n = [&](const std::string& joint) { return prefix + joint; };
+// The role map of the wild skeleton, in crowdik's frame (as the committed tall.roles.json,
+// sized to this body); `n` names a joint in the file from its name without Mixamo's prefix.
+json RoleMap(const std::string& name, const std::function<std::string(const std::string&)>& n) {
   json chains = {LegChain("Left", n), LegChain("Right", n)};
   chains.push_back({{"name", "spine"},
                     {"role", "spine"},
@@ -226,8 +227,8 @@ void WriteWildCharacters(const std::string& dir) {
   for (const WildFile& w : files) {
     const std::string base = dir + "/" + w.name;
     const std::string prefix = w.name == "mixamo" ? kMixamo : "";
-    const json roles = RoleMap(w.name, prefix);
-    WriteText(base + ".roles.json", roles.dump(1) + "\n");
+    WriteText(base + ".roles.json",
+              RoleMap(w.name, [&](const std::string& j) { return prefix + j; }).dump(1) + "\n");
     File file = Character(w.name, w.joints, w.convention);
     if (const crowdik::Error e = Write(file.model, base + ".glb"))
       throw std::runtime_error(e.message);
@@ -240,6 +241,12 @@ void WriteWildCharacters(const std::string& dir) {
       throw std::runtime_error(w.name + ": " + e.what());
     }
     ApplyTrait(w, file);
+    if (w.trait == Trait::kUnnamed) {  // its joints as crowdik names nodes without a name
+      const auto node = [&](const std::string& j) {
+        return "node " + std::to_string(IndexOf(w.joints, j));
+      };
+      WriteText(base + ".roles.json", RoleMap(w.name, node).dump(1) + "\n");
+    }
     if (const crowdik::Error e = Write(file.model, base + ".glb"))
       throw std::runtime_error(e.message);
     WriteText(base + ".truth.json", Truth(w, file, speeds).dump(1) + "\n");
