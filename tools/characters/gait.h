@@ -1,9 +1,11 @@
 // The gaits of the test characters' clips (clips.cpp): a cycle in which each foot is planted
 // for kStance of it and swings for the rest, the pelvis rising and falling twice a cycle,
 // leaning forward and turning against the legs, the arms swinging against them. Each style's
-// constants are compile-time values (the committed run's are folded as the compiler always
-// folded them, so that its files stay byte for byte the same). Angles in degrees, lengths and
-// speeds in metres (a second) for a leg of 0.9 m, scaled to the rig's legs.
+// constants are compile-time values: the compiler folds the expressions they enter (a cosine
+// of the stance among them) to the floats it folds for literals, which keeps the committed
+// characters byte for byte what characters_up_to_date expects; a runtime value could round a
+// library cosine differently. Angles in degrees, lengths and speeds in metres (a second) for a
+// leg of 0.9 m, scaled to the rig's legs.
 #pragma once
 
 namespace characters {
