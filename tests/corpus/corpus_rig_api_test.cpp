@@ -1,7 +1,9 @@
 // Corpus rows of rigs edited through the API: Rig's fields are public, and ValidateRig refuses
 // every edit that would reach an index out of range or solve wrong. Both solvers refuse a batch
-// of such a rig in its sentence, prefixed "rig: ", and so does vk::HumanoidSolver::Create. Each
-// row edits the default rig of BaseHumanoids(): chains leg_l, leg_r, spine, arm_l, arm_r (0-4).
+// of such a rig in its sentence, prefixed "rig: ", and so does vk::HumanoidSolver::Create; the
+// rows named ".animated" animate the frame on the edited rig first (AnimateCrowd checks it
+// before it indexes). Each row edits the default rig of BaseHumanoids(): chains leg_l, leg_r,
+// spine, arm_l, arm_r (0-4).
 #include "corpus_humanoids.h"
 
 namespace crowdik::corpus {
@@ -72,6 +74,22 @@ std::vector<HumanoidRow> Rows() {
        Refused("a rig has at most 64 joint limits, this one 65")},
       {"rig.api.parent.1000", [](HumanoidCase& c) { c.rig.joints[5].parent = 1000; },
        Refused("joint 'head': the root is joint 0 and every other joint's parent comes before it")},
+      // The same edits with the frame animated on the edited rig: the walk checks the rig
+      // before it indexes (every walker a NaN root), the solvers refuse it in its sentence.
+      {"rig.api.parent.1000.animated", [](HumanoidCase& c) { c.rig.joints[5].parent = 1000; },
+       Refused("joint 'head': the root is joint 0 and every other joint's parent comes before it"),
+       nullptr, true},
+      {"rig.api.joint_count.40.animated", [](HumanoidCase& c) { c.rig.info.joint_count = 40; },
+       Refused(
+           "rig.info.joint_count and chain_count must be the sizes of rig.joints and rig.chains"),
+       nullptr, true},
+      {"rig.api.chain.effector.uint32_max.animated",
+       [](HumanoidCase& c) { c.rig.chains[kLegL].effector = UINT32_MAX; }, leg_l_effector, nullptr,
+       true},
+      {"rig.api.chain.joint.200.animated",
+       [](HumanoidCase& c) { c.rig.chains[kLegL].joint[1] = 200; },
+       Refused("chain 'leg_l' joint 1 must be a joint of the rig other than the root"), nullptr,
+       true},
       {"rig.api.parent.after_child", [](HumanoidCase& c) { c.rig.joints[1].parent = 3; },
        Refused("joint 'spine_01': the root")},
       {"rig.api.parent.none_on_a_child",

@@ -1,10 +1,12 @@
 // Corpus rows of terrains: grids Terrain::Validate refuses (too few samples, a size mismatch,
-// heights not finite or beyond 1e6 m, an origin or extent beyond 1e9 m, a cell not a positive
-// number), refused by both solvers in its sentence (the kernel by Create and SetTerrain), and
-// odd grids that are still valid. Each row edits the terrain of BaseHumanoids().
+// heights not finite or beyond 1e6 m, an origin or extent beyond 1e9 m, a cell not a number of
+// at least 1e-6 m), refused by both solvers in its sentence (the kernel by Create and
+// SetTerrain) and, where the row animates the frame on it, by the walk; and odd grids that are
+// still valid. Each row edits the terrain of BaseHumanoids().
 #include "corpus_humanoids.h"
 
 #include <cmath>
+#include <limits>
 
 namespace crowdik::corpus {
 
@@ -19,7 +21,7 @@ std::function<void(HumanoidCase&)> EditTerrain(std::function<void(Terrain&)> edi
 std::vector<HumanoidRow> Rows() {
   const Expected samples = Refused("a terrain needs at least 2 x 2 height samples");
   const Expected size = Refused("terrain heights has ");
-  const Expected cell = Refused("terrain cell must be a positive number");
+  const Expected cell = Refused("terrain cell must be a positive number of at least 1e-6 m");
   const Expected origin = Refused("terrain origin and extent must be finite, within 1e9 m");
   std::vector<HumanoidRow> rows = {
       {"terrain.samples.0x0",
@@ -64,9 +66,23 @@ std::vector<HumanoidRow> Rows() {
       {"terrain.cell.nan", EditTerrain([](Terrain& t) { t.cell = kNaN; }), cell},
       {"terrain.cell.inf", EditTerrain([](Terrain& t) { t.cell = kInf; }), cell},
       {"terrain.cell.1e-3", EditTerrain([](Terrain& t) { t.cell = 1e-3f; }), Solved()},
-      // Positive and finite, so valid: every foot is off the grid, where the edge is extended.
-      {"terrain.cell.1e-30", EditTerrain([](Terrain& t) { t.cell = 1e-30f; }), Solved()},
-      {"terrain.cell.denormal", EditTerrain([](Terrain& t) { t.cell = kDenormal; }), Solved()},
+      // The smallest cell, kMinTerrainCell: valid, every foot off the grid, where the edge is
+      // extended. Below it the slopes between heights overflow float and the ground's normal
+      // comes out NaN or zero; a denormal may be flushed to zero on a device.
+      {"terrain.cell.1e-6", EditTerrain([](Terrain& t) { t.cell = kMinTerrainCell; }), Solved()},
+      {"terrain.cell.below_1e-6",
+       EditTerrain([](Terrain& t) { t.cell = std::nextafter(kMinTerrainCell, 0.0f); }), cell},
+      {"terrain.cell.1e-30", EditTerrain([](Terrain& t) { t.cell = 1e-30f; }),
+       Refused("terrain cell must be a positive number of at least 1e-6 m, not 1e-30")},
+      {"terrain.cell.flt_min",
+       EditTerrain([](Terrain& t) { t.cell = std::numeric_limits<float>::min(); }), cell},
+      {"terrain.cell.denormal", EditTerrain([](Terrain& t) { t.cell = kDenormal; }), cell},
+      // The frame animated on the terrain too: the walk refuses it (every walker a NaN root),
+      // and the solvers refuse the terrain in its sentence.
+      {"terrain.cell.1e-40.animated", EditTerrain([](Terrain& t) { t.cell = 1e-40f; }), cell,
+       nullptr, true},
+      {"terrain.heights.empty.animated", EditTerrain([](Terrain& t) { t.heights.clear(); }),
+       Refused("terrain heights has 0 values"), nullptr, true},
       // A terrain resized in place after the kernel took it: the kernel refuses it rather than
       // read past its heights, in the sentence the CPU reference's Validate gives.
       {"terrain.heights.resized_after_set",

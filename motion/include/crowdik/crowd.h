@@ -67,7 +67,8 @@ Error ValidateCrowdInputs(const Rig& rig, const Terrain& terrain);
 // a NaN root, which the solvers flag INVALID. The rig and the terrain are checked first, on
 // every call (a Rig's fields are public): when ValidateCrowdInputs refuses them, nothing of
 // them but their sizes is read and every walker gets that NaN root, as a void call's refusal;
-// ValidateCrowdInputs says why, and both solvers refuse such a rig or terrain in its sentence.
+// ValidateCrowdInputs says why, and both solvers refuse a rig ValidateRig or a terrain Validate
+// refuses in the same sentence.
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,
                   float time, float dt, std::vector<Humanoid>& humanoids,
                   std::vector<glm::quat>& locals, std::vector<HumanoidTarget>& targets,
