@@ -10,11 +10,14 @@
 //                                    (crowd.h)
 //   crowdik run scene.json ...       runs a scene file (crowdik/scene.h) on its backend and
 //                                    writes its outputs (run.h)
+//   crowdik inspect FILE.glb ...     what crowdik makes of a glTF character: joints, size,
+//                                    facing, animations, the inferred role map (inspect.h)
 #include <crowdik/vk.h>
 
 #include "chains.h"
 #include "crowd.h"
 #include "font_caches.h"
+#include "inspect.h"
 #include "picture.h"
 #include "run.h"
 
@@ -195,6 +198,7 @@ bool KnownCommand(const CLI::App& app, int argc, char** argv) {
 }
 
 }  // namespace
+    if (inspect_cmd->parsed()) return RunInspect(inspect);
 
 int main(int argc, char** argv) {
   const FontCaches font_caches;
@@ -214,6 +218,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = AddRunCommand(app, run);
   if (!KnownCommand(app, argc, argv)) return 1;  // 2 says that lavapipe disagreed
   CLI11_PARSE(app, argc, argv);
+  InspectOptions inspect;
+  CLI::App* inspect_cmd = AddInspectCommand(app, inspect);
   // A batch larger than the process may allocate ends here with a sentence, not an abort.
   try {
     if (devices->parsed()) return ListDevices();

@@ -85,7 +85,8 @@ Error LoadGltfCharacter(std::span<const std::uint8_t> file, const std::filesyste
     if (!(options.height == 0.0f || (options.height >= 0.1f && options.height <= 10.0f)))
       throw ReadError("character height must be in [0.1, 10] m (or 0: the file's own size), not " +
                       Figure(options.height));
-    const tinygltf::Model m = gltf::ReadModel(file, base);
+    std::string storage;
+    const tinygltf::Model m = gltf::ReadModel(gltf::WithoutDracoIndices(file, storage), base);
     if (m.skins.empty())
       throw ReadError("glTF file has no skin: a character needs a skinned skeleton");
     const std::uint32_t skin_index =

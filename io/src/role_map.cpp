@@ -9,6 +9,7 @@
 #include <crowdik/role_map.h>
 #include <crowdik/scene.h>
 
+#include "gltf_checks.h"
 #include "role_map_internal.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -530,12 +531,60 @@ double MeasureSize(const Tree& t, std::size_t skin, const glm::dvec3& forward,
 
 constexpr double kTallLeg = 0.94;  // tall.gltf's hip to ankle, metres: the lengths below are its
 
-json Vec(const glm::dvec3& v) {
-  const auto round = [](double x) { return std::round(x * 1e6) / 1e6 + 0.0; };
-  return json::array({round(v.x), round(v.y), round(v.z)});
-}
+// Lengths and directions rounded to a millionth (of a metre, in the file's world) for the
+// document a person reads; the reader takes them as written.
+double Round(double x) { return std::round(x * 1e6) / 1e6 + 0.0; }
+
+json Vec(const glm::dvec3& v) { return json::array({Round(v.x), Round(v.y), Round(v.z)}); }
 
 }  // namespace
+
+std::span<const std::uint8_t> WithoutDracoIndices(std::span<const std::uint8_t> file,
+                                                  std::string& storage) {
+  const std::string_view text(reinterpret_cast<const char*>(file.data()), file.size());
+  if (text.find("KHR_draco_mesh_compression") == std::string_view::npos) return file;
+  json doc;
+  std::string_view chunk;
+  try {
+    chunk = GltfJson(file);
+    CheckNesting(chunk);
+    doc = json::parse(chunk);
+  } catch (...) {
+    return file;  // the reader that follows says what is wrong with it
+  }
+  bool changed = false;
+  if (doc.contains("meshes") && doc["meshes"].is_array())
+    for (json& mesh : doc["meshes"]) {
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array())
+        continue;
+      for (json& p : mesh["primitives"])
+        if (p.is_object() && p.contains("extensions") && p["extensions"].is_object() &&
+            p["extensions"].contains("KHR_draco_mesh_compression") && p.contains("indices")) {
+          p.erase("indices");
+          changed = true;
+        }
+    }
+  if (!changed) return file;
+  std::string rebuilt = doc.dump(-1, ' ', false, json::error_handler_t::replace);
+  const bool binary = file.size() >= 20 && text.substr(0, 4) == "glTF";
+  if (!binary) {
+    storage = std::move(rebuilt);
+  } else {
+    while (rebuilt.size() % 4 != 0) rebuilt += ' ';
+    const std::size_t rest_at = 20 + chunk.size();  // the chunks after the JSON chunk, as they are
+    const std::string_view rest =
+        rest_at <= text.size() ? text.substr(rest_at) : std::string_view();
+    const auto word = [](std::uint32_t v) {
+      std::string w(4, '\0');
+      for (int b = 0; b < 4; ++b) w[static_cast<std::size_t>(b)] = static_cast<char>(v >> (8 * b));
+      return w;
+    };
+    storage =
+        "glTF" + word(2) + word(static_cast<std::uint32_t>(20 + rebuilt.size() + rest.size())) +
+        word(static_cast<std::uint32_t>(rebuilt.size())) + "JSON" + rebuilt + std::string(rest);
+  }
+  return {reinterpret_cast<const std::uint8_t*>(storage.data()), storage.size()};
+}
 
 glm::dquat ToCrowdik(const std::string& forward) {
   const double quarter = std::numbers::pi / 2.0;
@@ -765,7 +814,7 @@ Inferred InferRoleMap(const tinygltf::Model& m, std::size_t skin, const RestPose
                       {"pole", {0, 0, 1}},
                       {"pole_weight", 1},
                       {"iterations", 32},
-                      {"tolerance", 0.0002 * scale},
+                      {"tolerance", Round(0.0002 * scale)},
                       {"heel", Vec({0.0, -ankle_height, -back})},
                       {"toe", Vec({0.0, -ankle_height, front})},
                       {"limits", limits}});
@@ -839,8 +888,9 @@ Inferred InferRoleMap(const tinygltf::Model& m, std::size_t skin, const RestPose
     for (auto j = spine.begin() + 1; j <= chest_at; ++j)
       if (j - spine.begin() <= 2)
         limits[t.Name(*j)] = {{"cone", {{"axis", {0, 1, 0}}, {"angle", 30}}}};
-    json chain = {{"name", "spine"},           {"role", "spine"}, {"joints", list},
-                  {"effector", t.Name(chest)}, {"iterations", 8}, {"tolerance", 0.001 * scale}};
+    json chain = {{"name", "spine"}, {"role", "spine"},
+                  {"joints", list},  {"effector", t.Name(chest)},
+                  {"iterations", 8}, {"tolerance", Round(0.001 * scale)}};
     if (!limits.empty()) chain["limits"] = limits;
     chains.push_back(chain);
     out.lines.push_back("spine: " + line + " (chest " + t.Name(chest) + ")");
@@ -865,16 +915,16 @@ Inferred InferRoleMap(const tinygltf::Model& m, std::size_t skin, const RestPose
                       {"pole_weight", 1},
                       {"weight", 0.5},
                       {"iterations", 12},
-                      {"tolerance", 0.001 * scale},
+                      {"tolerance", Round(0.001 * scale)},
                       {"limits", limits}});
     out.lines.push_back("arm_" + side + ": " + line + " (" +
                         (arms[s]->named ? "by name" : "by shape") + ")");
   }
   roles["grounding"] = {{"max_ankle_angle", 45},
-                        {"max_step", 0.5 * scale},
-                        {"max_pelvis_drop", 0.45 * scale},
-                        {"max_offset_speed", 1.5 * scale},
-                        {"tilt_fade_height", 0.15 * scale},
+                        {"max_step", Round(0.5 * scale)},
+                        {"max_pelvis_drop", Round(0.45 * scale)},
+                        {"max_offset_speed", Round(1.5 * scale)},
+                        {"tilt_fade_height", Round(0.15 * scale)},
                         {"max_tilt_speed", 6},
                         {"soft_reach", 0.97}};
   roles["chains"] = chains;
@@ -1028,6 +1078,43 @@ InspectedAnimation InspectAnimation(const tinygltf::Model& m, std::size_t index,
   return out;
 }
 
+// A value on one line, with a space after each comma and colon.
+std::string Inline(const json& j) {
+  if (j.is_primitive()) return j.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::string out = j.is_object() ? "{ " : "[";
+  std::size_t k = 0;
+  for (auto it = j.begin(); it != j.end(); ++it, ++k) {
+    if (k > 0) out += ", ";
+    if (j.is_object())
+      out += json(it.key()).dump(-1, ' ', false, json::error_handler_t::replace) + ": ";
+    out += Inline(*it);
+  }
+  return out + (j.is_object() ? " }" : "]");
+}
+
+// A role map as a person edits it: an object's keys a line each down to a chain's limits, each
+// joint's limit on one line, arrays of numbers or names on one line.
+void WriteRoleMap(const json& j, int depth, std::string& out) {
+  const bool flat = j.is_primitive() || depth >= 4 ||
+                    (j.is_array() && std::all_of(j.begin(), j.end(),
+                                                 [](const json& v) { return v.is_primitive(); }));
+  if (flat) {
+    out += Inline(j);
+    return;
+  }
+  const std::string pad(static_cast<std::size_t>(2 * depth), ' ');
+  const bool object = j.is_object();
+  out += object ? "{\n" : "[\n";
+  std::size_t k = 0;
+  for (auto it = j.begin(); it != j.end(); ++it, ++k) {
+    out += pad + "  ";
+    if (object) out += json(it.key()).dump(-1, ' ', false, json::error_handler_t::replace) + ": ";
+    WriteRoleMap(*it, depth + 1, out);
+    out += k + 1 < j.size() ? ",\n" : "\n";
+  }
+  out += pad + (object ? "}" : "]");
+}
+
 }  // namespace
 
 }  // namespace gltf
@@ -1036,7 +1123,8 @@ Error InspectGltf(std::span<const std::uint8_t> file, const std::filesystem::pat
                   std::uint32_t skin, GltfInspection& out) {
   using namespace json_reader;
   return ReadBoundary("glTF file", [&]() -> Error {
-    const tinygltf::Model m = gltf::ReadModel(file, base);
+    std::string storage;
+    const tinygltf::Model m = gltf::ReadModel(gltf::WithoutDracoIndices(file, storage), base);
     if (m.skins.empty())
       throw ReadError("glTF file has no skin: a character needs a skinned skeleton");
     if (skin >= m.skins.size())
@@ -1088,7 +1176,10 @@ Error InspectGltf(std::span<const std::uint8_t> file, const std::filesystem::pat
     for (std::size_t a = 0; a < m.animations.size(); ++a)
       g.animations.push_back(
           gltf::InspectAnimation(m, a, pose.parent, root, inferred.measures.leg_length));
-    g.roles = inferred.roles.dump(2);
+    inferred.roles["comment"] =
+        "Inferred by crowdik from the file's joints (docs/CHARACTER_FORMAT.md, \"The automatic "
+        "role map\"): edit it and name it as the scene's character roles.";
+    gltf::WriteRoleMap(inferred.roles, 0, g.roles);
     g.chains = std::move(inferred.lines);
     g.notes = std::move(inferred.notes);
     if (pose.from_bind && pose.gap > 0.03 * g.height)

@@ -17,6 +17,13 @@ namespace crowdik::gltf {
 
 using json_reader::json;
 
+// The file with the indices of its KHR_draco_mesh_compression primitives removed (their
+// accessors have no buffer view, which tinygltf refuses), in `storage`: the skeleton can be read
+// and the compressed mesh skipped (noted where it is measured). A file that names no such
+// primitive, or whose JSON cannot be read, comes back as it is.
+std::span<const std::uint8_t> WithoutDracoIndices(std::span<const std::uint8_t> file,
+                                                  std::string& storage);
+
 // A skin's skeleton at rest.
 struct RestPose {
   std::vector<glm::dmat4> world;  // per node; a skin joint's is its bind pose unless node_pose

@@ -7,3 +7,17 @@ target_link_libraries(character_tests PRIVATE crowdik_test_main crowdik::io Tiny
 target_compile_definitions(character_tests PRIVATE
   CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 add_test(NAME import_character_as_it_comes COMMAND character_tests "[role-map]")
+# `crowdik inspect`'s text and JSON (tools/inspect.cpp, built in), and on the characters as
+# they come where crowdik_make_characters --wild writes them (tests/characters/tests.cmake).
+find_package(CLI11 REQUIRED)
+target_sources(character_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../cli/inspect_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/inspect.cpp)
+target_include_directories(character_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(character_tests PRIVATE CLI11::CLI11)
+add_test(NAME inspect_character COMMAND character_tests "[inspect]")
+if(TARGET crowdik_wild_characters)
+  target_compile_definitions(character_tests PRIVATE
+    CROWDIK_WILD_CHARACTER_DIR="${CROWDIK_WILD_CHARACTER_DIR}")
+  add_dependencies(character_tests crowdik_wild_characters)
+  add_test(NAME inspect_wild_characters COMMAND character_tests "[wild-inspect]")
+endif()

@@ -404,6 +404,8 @@ TEST_CASE("A mesh crowdik cannot decode is skipped and noted; the skeleton is re
   tinygltf::Value::Object draco;
   draco["bufferView"] = tinygltf::Value(0);
   m.meshes[0].primitives[0].extensions["KHR_draco_mesh_compression"] = tinygltf::Value(draco);
+  // As a compressed primitive's are, its indices in no buffer view (tinygltf refuses those).
+  m.accessors[static_cast<std::size_t>(m.meshes[0].primitives[0].indices)].bufferView = -1;
   const Character c = MustLoad(Glb(m), "");
   REQUIRE_FALSE(c.notes.empty());
   CHECK(c.notes[0].find("KHR_draco_mesh_compression, which crowdik does not decode: it was "
@@ -414,10 +416,10 @@ TEST_CASE("A mesh crowdik cannot decode is skipped and noted; the skeleton is re
 
 TEST_CASE("A scene may name a character by its glTF file alone, with its height", "[role-map]") {
   Scene scene;
-  const std::string gltf = (kCharacters / "tall.gltf").string();
+  const std::string gltf = "tall.gltf";  // beside the scene, in its folder
   Error error = LoadScene(R"({"terrain": {"type": "plane"}, "character": {"gltf": ")" + gltf +
                               R"("}, "motion": {"clip": 0}})",
-                          "/", scene);
+                          kCharacters, scene);
   INFO(error.message);
   REQUIRE_FALSE(error);
   CHECK(scene.rig.chains.size() == 5);
@@ -426,12 +428,12 @@ TEST_CASE("A scene may name a character by its glTF file alone, with its height"
   REQUIRE(scene.clip);  // "walk", by its index
   error = LoadScene(R"({"terrain": {"type": "plane"}, "character": {"gltf": ")" + gltf +
                         R"(", "height": 1.6, "pose": "bind"}})",
-                    "/", scene);
+                    kCharacters, scene);
   REQUIRE_FALSE(error);
   CHECK(scene.character_report[0].find("1.6 m tall") != std::string::npos);
   error = LoadScene(
       R"({"terrain": {"type": "plane"}, "character": {"gltf": ")" + gltf + R"(", "pose": "rest"}})",
-      "/", scene);
+      kCharacters, scene);
   CHECK(error.message.find("character pose must be \"bind\" or \"node\"") != std::string::npos);
   // A doll's size walks the built-in walk only at its height in metres.
   tinygltf::Model doll = Model("tall");
