@@ -10,6 +10,7 @@
 #include "gltf_clip_tracks.h"
 #include "gltf_model.h"
 #include "json_reader.h"
+#include "role_map_internal.h"
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -125,7 +126,8 @@ void CheckRestBone(const Rig& rig, std::size_t j, const glm::dvec3& clip_bone,
 }
 
 // Each rig joint's rest frame in the clip file, in crowdik's frame (`rest`: every node's world
-// matrix at rest), its bones checked against the character's (CheckRestBone).
+// matrix at rest), its bones, scaled as the character's (Character::scale), checked against the
+// character's (CheckRestBone).
 std::vector<glm::dquat> RestFrames(const Character& character, const std::vector<std::size_t>& node,
                                    const std::vector<glm::dmat4>& rest, const std::string& what) {
   const Rig& rig = character.rig;
@@ -134,10 +136,27 @@ std::vector<glm::dquat> RestFrames(const Character& character, const std::vector
   std::vector<glm::dvec3> rest_position(rig.joints.size());
   for (std::size_t j = 0; j < rig.joints.size(); ++j) {
     rest_frame[j] = to_crowdik * gltf::JointFrame(rest[node[j]], rig.joint_names[j], "at rest");
-    rest_position[j] = to_crowdik * glm::dvec3(rest[node[j]][3]);
+    rest_position[j] = to_crowdik * glm::dvec3(rest[node[j]][3]) * double{character.scale};
     if (j > 0) CheckRestBone(rig, j, rest_position[j] - rest_position[rig.joints[j].parent], what);
   }
   return rest_frame;
+}
+
+// Every node's world matrix at the clip file's rest pose (and every node's parent): the pose
+// the character's rest is, so that a clip is its rotations from that pose. Where the character
+// was read from its bind pose (Character::bind_pose) and a skin of the file has the rig's root
+// joint, that skin's bind pose (gltf::ReadRestPose: a file whose nodes rest in a crouch with
+// T-pose inverse bind matrices plays from the T-pose); else the nodes' transforms.
+std::vector<glm::dmat4> RestWorld(const tinygltf::Model& m, std::size_t root_node, bool bind_pose,
+                                  std::vector<int>& parent) {
+  std::vector<glm::dmat4> world = gltf::WorldMatrices(m, parent);
+  if (!bind_pose) return world;
+  for (std::size_t skin = 0; skin < m.skins.size(); ++skin) {
+    const std::vector<int>& joints = m.skins[skin].joints;
+    if (std::find(joints.begin(), joints.end(), static_cast<int>(root_node)) != joints.end())
+      return gltf::ReadRestPose(m, skin, false).world;
+  }
+  return world;
 }
 
 // The nodes that pose the rig's joints: the joints and every node above them (`posing`, per
@@ -201,6 +220,7 @@ struct Source {
   const tinygltf::Model& m;
   const Rig& rig;
   glm::dquat to_crowdik;
+  double scale;  // Character::scale: the clip's positions scaled as the rig's lengths are
   std::vector<std::size_t> node;
   std::vector<int> parent;
   std::vector<glm::dquat> rest_frame;
@@ -248,7 +268,7 @@ void SampleJoints(const Source& s, const std::vector<glm::dmat4>& world, std::ui
     if (k > 0 && glm::dot(f, clip.locals[(k - 1) * joints + j]) < 0.0f) f = -f;
     clip.locals[k * joints + j] = f;
   }
-  const glm::dvec3 root = s.to_crowdik * glm::dvec3(world[s.node[0]][3]);
+  const glm::dvec3 root = s.to_crowdik * glm::dvec3(world[s.node[0]][3]) * s.scale;
   if (!(std::abs(root.x) <= 1e6 && std::abs(root.y) <= 1e6 && std::abs(root.z) <= 1e6))
     throw ReadError(what + " moves the root beyond 1e6 m");
   clip.root_positions[k] = glm::vec3(root);
@@ -334,8 +354,16 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
     std::string label;
     const tinygltf::Animation& animation = FindAnimation(m, animation_name, label);
     const std::string what = "clip '" + label + "'";
-    Source s{m, rig, glm::dquat(character.to_crowdik), JointNodes(m, rig, what), {}, {}, {}, {}};
-    const std::vector<glm::dmat4> rest = gltf::WorldMatrices(m, s.parent);
+    Source s{m,
+             rig,
+             glm::dquat(character.to_crowdik),
+             character.scale,
+             JointNodes(m, rig, what),
+             {},
+             {},
+             {},
+             {}};
+    const std::vector<glm::dmat4> rest = RestWorld(m, s.node[0], character.bind_pose, s.parent);
     s.rest_frame = RestFrames(character, s.node, rest, what);
     s.posing = PosingNodes(m.nodes.size(), s.node, s.parent);
     s.tracks = ReadTracks(m, animation, s.posing.posing, what);

@@ -110,9 +110,8 @@ float WorstRotation(const Clip& a, const Clip& b) {
 
 TEST_CASE("A clip is the same motion from a file whose joints have other frames", "[clip]") {
   // The tall file re-exported with every joint's frame turned by a quarter about its own x
-  // (its children and the animation's rotations turned to match, the inverse bind matrices
-  // left as they are: no reader here uses them): the rig's rotations from rest come out the
-  // same.
+  // (its children, the animation's rotations and the inverse bind matrices turned to match):
+  // the rig's rotations from rest come out the same.
   const Character c = ReadCharacter("tall");
   const Clip reference = ReadClip(c, "tall", "walk");
   const glm::dquat turn = glm::angleAxis(std::acos(-1.0) / 2.0, glm::dvec3(1.0, 0.0, 0.0));
@@ -133,6 +132,19 @@ TEST_CASE("A clip is the same motion from a file whose joints have other frames"
         const glm::dvec3 t = glm::conjugate(turn) *
                              glm::dvec3(ch.translation[0], ch.translation[1], ch.translation[2]);
         ch.translation = {t.x, t.y, t.z};
+      }
+    }
+    // Each joint's inverse bind matrix: the inverse of its turned frame, turn^-1 * IBM.
+    {
+      const tinygltf::Accessor& ibm =
+          m.accessors[static_cast<std::size_t>(m.skins[0].inverseBindMatrices)];
+      const glm::mat4 undo(glm::mat4_cast(glm::quat(glm::conjugate(turn))));
+      float* matrices = AccessorFloats(m, m.skins[0].inverseBindMatrices);
+      for (std::size_t j = 0; j < ibm.count; ++j) {
+        glm::mat4 b;
+        std::memcpy(&b[0][0], matrices + 16 * j, sizeof b);
+        b = undo * b;
+        std::memcpy(matrices + 16 * j, &b[0][0], sizeof b);
       }
     }
     // The animation's keys of the joints, the same way (each rotation key of node n: turn its
@@ -440,4 +452,43 @@ TEST_CASE("An animation is picked by name, then by index; a refusal lists both",
         "one, or give its index 0 to 1");
   unnamed.animations.pop_back();
   CHECK(LoadClip(Glb(unnamed), c, "").name == "animation 0");
+}
+
+TEST_CASE(
+    "A clip is read from its file's bind pose, whatever its nodes rest in, and at the "
+    "character's size",
+    "[clip]") {
+  const Character c = ReadCharacter("tall");
+  const Clip reference = ReadClip(c, "tall", "walk");
+  // The file's nodes resting in a crouch (knees and spine bent 30 degrees), its inverse bind
+  // matrices the T-pose still: the clip's rotations are from the T-pose, the same motion.
+  if (c.bind_pose) {
+    tinygltf::Model m = CharacterModel("tall");
+    for (const char* joint : {"LeftLeg", "RightLeg", "Spine"}) {
+      std::vector<double>& r = m.nodes[static_cast<std::size_t>(NodeIndex(m, joint))].rotation;
+      const glm::dquat bent = glm::dquat(r[3], r[0], r[1], r[2]) *
+                              glm::angleAxis(std::acos(-1.0) / 6.0, glm::dvec3(1.0, 0.0, 0.0));
+      r = {bent.x, bent.y, bent.z, bent.w};
+    }
+    const Clip crouched = LoadClip(Glb(m), c, "walk");
+    CHECK(WorstRotation(crouched, reference) < 1e-6f);
+    CHECK(crouched.planted == reference.planted);
+  }
+  // The character made 1.5 times its file's height: the clip's root path and speed with it.
+  CharacterOptions taller;
+  taller.height = 1.5f * c.height;
+  Character big;
+  const Error error = ReadGltfCharacter(kCharacterDir / "tall.gltf",
+                                        kCharacterDir / "tall.roles.json", taller, big);
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  REQUIRE(big.scale == Approx(1.5f).epsilon(1e-4));
+  Clip scaled;
+  const Error read = ReadGltfClip(kCharacterDir / "tall.gltf", big, "walk", scaled);
+  INFO(read.message);
+  REQUIRE_FALSE(read);
+  CHECK(scaled.Speed() == Approx(reference.Speed() * big.scale).epsilon(1e-4));
+  CHECK(scaled.floor_y == Approx(reference.floor_y * big.scale).margin(1e-4));
+  CHECK(WorstRotation(scaled, reference) < 1e-6f);
+  CHECK(scaled.planted == reference.planted);
 }
