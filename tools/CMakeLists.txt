@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 add_subdirectory(viewer)
 find_package(nlohmann_json REQUIRED)  # the run's stats
-add_executable(crowdik crowdik.cpp chains.cpp random_chains.cpp picture.cpp crowd.cpp run.cpp progress.cpp crowd_pictures.cpp
+add_executable(crowdik crowdik.cpp chains.cpp random_chains.cpp picture.cpp crowd.cpp run.cpp progress.cpp crowd_pictures.cpp inspect.cpp
                figure_walk.cpp figure_foot.cpp figure_folded_leg.cpp viewer_page.cpp)
 target_compile_definitions(crowdik PRIVATE CROWDIK_VERSION="${PROJECT_VERSION}")
 if(CROWDIK_VIEWER_DIR)
