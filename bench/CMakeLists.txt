@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_executable(crowdik_bench crowdik_bench.cpp plot.cpp)
+add_executable(crowdik_bench crowdik_bench.cpp plot.cpp rows.cpp)
 target_link_libraries(crowdik_bench PRIVATE crowdik::cpu crowdik::vk crowdik::motion crowdik::io crowdik_draw
   crowdik_test_support CLI11::CLI11 nlohmann_json::nlohmann_json crowdik_warnings)
 if(CROWDIK_BUILD_TESTS)

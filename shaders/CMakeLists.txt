@@ -2,8 +2,8 @@
 # tree) and embedded in crowdik::vk, so nothing is looked up at run time.
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 set(CROWDIK_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/include PARENT_SCOPE)
-set(shared_sources chain_solver.glsl fabrik_math.glsl humanoid_record.glsl humanoid_rig.glsl terrain.glsl
-    texel_words.glsl validate.glsl
+set(shared_sources chain_solver.glsl fabrik_math.glsl humanoid_ground.glsl humanoid_record.glsl
+    humanoid_rig.glsl terrain.glsl texel_words.glsl validate.glsl
     ${PROJECT_SOURCE_DIR}/core/include/crowdik/layout.h
     ${CMAKE_CURRENT_BINARY_DIR}/include/rig_constants.glsl
     ${CMAKE_CURRENT_BINARY_DIR}/include/rig_load.glsl)

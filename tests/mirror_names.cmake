@@ -98,7 +98,8 @@ mirror(NAME terrain GLSL shaders/terrain.glsl CPP core/src/terrain.h core/src/te
   CPP_ONLY TerrainProblem Validate TerrainHeight CellHeight CellNormal)
 
 mirror(NAME humanoid_solver
-  GLSL shaders/humanoid_solver.comp shaders/humanoid_rig.glsl shaders/humanoid_record.glsl
+  GLSL shaders/humanoid_solver.comp shaders/humanoid_rig.glsl shaders/humanoid_ground.glsl
+       shaders/humanoid_record.glsl
   CPP cpu_reference/src/humanoid_solver.cpp core/src/animated_pose.h
       core/src/humanoid.cpp
   GLSL_ONLY

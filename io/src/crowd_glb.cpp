@@ -197,63 +197,67 @@ MeshData TerrainMesh(const Terrain& t) {
 
 std::vector<double> Doubles(std::span<const float> v) { return {v.begin(), v.end()}; }
 
-}  // namespace
+// The terrain as a mesh of its own and a root node of the scene.
+void AddTerrain(Builder& b, const Terrain& terrain, tinygltf::Scene& scene) {
+  const int mesh =
+      AddMesh(b, TerrainMesh(terrain), b.Material("terrain", 0.55, 0.55, 0.52), false, "terrain");
+  tinygltf::Node node;
+  node.name = "terrain";
+  node.mesh = mesh;
+  b.model.nodes.push_back(node);
+  scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
+}
 
-Error WriteCrowdGlb(const CrowdRecording& r, const std::string& path) {
-  if (r.frames() == 0 || r.humanoids() == 0)
-    return InvalidInput("recording: no frame or no humanoid to write to " + path);
+// The animation's keys: the local transforms of every humanoid, joint and frame, laid out
+// humanoid by joint by frame so that each channel's keys are one run of a view, and the times.
+struct Keys {
+  std::size_t joints = 0, frames = 0;
+  std::vector<glm::quat> rotations;
+  std::vector<glm::vec3> translations;
+  int rotation_view = -1, translation_view = -1, time_accessor = -1;
+  // The first key of humanoid h's joint j.
+  std::size_t First(std::size_t h, std::size_t j) const { return (h * joints + j) * frames; }
+};
+
+Keys AddKeys(Builder& b, const CrowdRecording& r) {
   const Rig& rig = r.rig();
-  const std::size_t joints = rig.joints.size(), frames = r.frames(), n = r.humanoids();
-  Builder b;
-  b.model.asset.version = "2.0";
-  b.model.asset.generator = "crowdik";
-  b.model.buffers.resize(1);
-  tinygltf::Scene scene;
-  scene.name = "crowd";
-
-  if (r.terrain()) {
-    const int mesh = AddMesh(b, TerrainMesh(*r.terrain()), b.Material("terrain", 0.55, 0.55, 0.52),
-                             false, "terrain");
-    tinygltf::Node node;
-    node.name = "terrain";
-    node.mesh = mesh;
-    b.model.nodes.push_back(node);
-    scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
-  }
-
-  const std::vector<glm::vec3> rest = RestPositions(rig);
-  const int body = AddMesh(b, Body(rig, rest), b.Material("body", 0.9, 0.45, 0.1), true, "body");
-
-  // Local transforms of every humanoid, joint and frame, laid out humanoid by joint by frame so
-  // that each channel's keys are one run of a view.
-  std::vector<glm::quat> rotations(n * joints * frames);
-  std::vector<glm::vec3> translations(n * joints * frames);
+  Keys keys;
+  keys.joints = rig.joints.size();
+  keys.frames = r.frames();
+  const std::size_t joints = keys.joints, frames = keys.frames, n = r.humanoids();
+  keys.rotations.resize(n * joints * frames);
+  keys.translations.resize(n * joints * frames);
   std::vector<glm::quat> local_q(joints);
   std::vector<glm::vec3> local_t(joints);
   for (std::size_t f = 0; f < frames; ++f)
     for (std::size_t h = 0; h < n; ++h) {
       WorldToLocal(rig, r.Poses(f, h), local_q, local_t);
       for (std::size_t j = 0; j < joints; ++j) {
-        rotations[(h * joints + j) * frames + f] = local_q[j];
-        translations[(h * joints + j) * frames + f] = local_t[j];
+        keys.rotations[keys.First(h, j) + f] = local_q[j];
+        keys.translations[keys.First(h, j) + f] = local_t[j];
       }
     }
   // glTF stores a quaternion x, y, z, w: glm::quat's order in memory here (no
   // GLM_FORCE_QUAT_DATA_WXYZ); a check keeps it so.
   static_assert(offsetof(glm::quat, x) == 0 && offsetof(glm::quat, w) == 3 * sizeof(float));
-  const int rotation_view = b.View(rotations.data(), rotations.size() * sizeof(glm::quat), 0);
-  const int translation_view =
-      b.View(translations.data(), translations.size() * sizeof(glm::vec3), 0);
+  keys.rotation_view = b.View(keys.rotations.data(), keys.rotations.size() * sizeof(glm::quat), 0);
+  keys.translation_view =
+      b.View(keys.translations.data(), keys.translations.size() * sizeof(glm::vec3), 0);
 
   std::vector<float> times(frames);
   for (std::size_t f = 0; f < frames; ++f) times[f] = static_cast<float>(f) / r.fps();
-  const int time_accessor = b.Accessor(b.View(times.data(), frames * sizeof(float), 0), 0, kFloat,
-                                       frames, TINYGLTF_TYPE_SCALAR);
-  b.model.accessors[static_cast<std::size_t>(time_accessor)].minValues = {times.front()};
-  b.model.accessors[static_cast<std::size_t>(time_accessor)].maxValues = {times.back()};
+  keys.time_accessor = b.Accessor(b.View(times.data(), frames * sizeof(float), 0), 0, kFloat,
+                                  frames, TINYGLTF_TYPE_SCALAR);
+  b.model.accessors[static_cast<std::size_t>(keys.time_accessor)].minValues = {times.front()};
+  b.model.accessors[static_cast<std::size_t>(keys.time_accessor)].maxValues = {times.back()};
+  return keys;
+}
 
-  // Inverse bind matrices per humanoid, column-major: from the rest pose at its scale into the
-  // joint's own frame, v -> conjugate(rest rotation) * s * (v - rest position).
+// Inverse bind matrices per humanoid, column-major: from the rest pose at its scale into the
+// joint's own frame, v -> conjugate(rest rotation) * s * (v - rest position). Returns their view.
+int AddInverseBinds(Builder& b, const CrowdRecording& r, std::span<const glm::vec3> rest) {
+  const Rig& rig = r.rig();
+  const std::size_t joints = rig.joints.size(), n = r.humanoids();
   std::vector<float> bind(n * joints * 16, 0.0f);
   for (std::size_t h = 0; h < n; ++h)
     for (std::size_t j = 0; j < joints; ++j) {
@@ -270,59 +274,90 @@ Error WriteCrowdGlb(const CrowdRecording& r, const std::string& path) {
       m[14] = t.z;
       m[15] = 1.0f;
     }
-  const int bind_view = b.View(bind.data(), bind.size() * sizeof(float), 0);
+  return b.View(bind.data(), bind.size() * sizeof(float), 0);
+}
 
+// The rotation and translation channels of node `self`, from its keys at `key`.
+void AddChannels(Builder& b, const Keys& keys, std::size_t key, int self,
+                 tinygltf::Animation& animation) {
+  const int outputs[2] = {b.Accessor(keys.rotation_view, key * sizeof(glm::quat), kFloat,
+                                     keys.frames, TINYGLTF_TYPE_VEC4),
+                          b.Accessor(keys.translation_view, key * sizeof(glm::vec3), kFloat,
+                                     keys.frames, TINYGLTF_TYPE_VEC3)};
+  const char* paths[2] = {"rotation", "translation"};
+  for (int k = 0; k < 2; ++k) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = keys.time_accessor;
+    sampler.output = outputs[k];
+    sampler.interpolation = "LINEAR";
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+    channel.target_node = self;
+    channel.target_path = paths[k];
+    animation.channels.push_back(channel);
+  }
+}
+
+// Humanoid h: its skeleton's nodes (posed at the first frame) with their channels, its skin
+// and the node of its body mesh.
+void AddHumanoid(Builder& b, const Rig& rig, const Keys& keys, int bind_view, int body,
+                 std::size_t h, tinygltf::Scene& scene, tinygltf::Animation& animation) {
+  const std::size_t joints = rig.joints.size();
+  const int first = static_cast<int>(b.model.nodes.size());
+  tinygltf::Skin skin;
+  skin.name = "h" + std::to_string(h);
+  skin.inverseBindMatrices =
+      b.Accessor(bind_view, h * joints * 16 * sizeof(float), kFloat, joints, TINYGLTF_TYPE_MAT4);
+  for (std::size_t j = 0; j < joints; ++j) {
+    const std::size_t key = keys.First(h, j);
+    tinygltf::Node node;
+    node.name = "h" + std::to_string(h) + "/" + rig.joint_names[j];
+    const glm::quat q = keys.rotations[key];
+    const glm::vec3 t = keys.translations[key];
+    node.rotation = {q.x, q.y, q.z, q.w};
+    node.translation = Doubles(std::span<const float>(&t.x, 3));
+    b.model.nodes.push_back(node);
+    const int self = first + static_cast<int>(j);
+    if (rig.joints[j].parent == CROWDIK_NO_PARENT)
+      scene.nodes.push_back(self);
+    else
+      b.model.nodes[static_cast<std::size_t>(first) + rig.joints[j].parent].children.push_back(
+          self);
+    skin.joints.push_back(self);
+    AddChannels(b, keys, key, self, animation);
+  }
+  skin.skeleton = first;
+  b.model.skins.push_back(skin);
+  tinygltf::Node body_node;
+  body_node.name = "h" + std::to_string(h) + "/body";
+  body_node.mesh = body;
+  body_node.skin = static_cast<int>(b.model.skins.size() - 1);
+  b.model.nodes.push_back(body_node);
+  scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
+}
+
+}  // namespace
+
+Error WriteCrowdGlb(const CrowdRecording& r, const std::string& path) {
+  if (r.frames() == 0 || r.humanoids() == 0)
+    return InvalidInput("recording: no frame or no humanoid to write to " + path);
+  const Rig& rig = r.rig();
+  Builder b;
+  b.model.asset.version = "2.0";
+  b.model.asset.generator = "crowdik";
+  b.model.buffers.resize(1);
+  tinygltf::Scene scene;
+  scene.name = "crowd";
+  if (r.terrain()) AddTerrain(b, *r.terrain(), scene);
+  const std::vector<glm::vec3> rest = RestPositions(rig);
+  const int body = AddMesh(b, Body(rig, rest), b.Material("body", 0.9, 0.45, 0.1), true, "body");
+  const Keys keys = AddKeys(b, r);
+  const int bind_view = AddInverseBinds(b, r, rest);
   tinygltf::Animation animation;
   animation.name = "crowd";
-  for (std::size_t h = 0; h < n; ++h) {
-    const int first = static_cast<int>(b.model.nodes.size());
-    tinygltf::Skin skin;
-    skin.name = "h" + std::to_string(h);
-    skin.inverseBindMatrices =
-        b.Accessor(bind_view, h * joints * 16 * sizeof(float), kFloat, joints, TINYGLTF_TYPE_MAT4);
-    for (std::size_t j = 0; j < joints; ++j) {
-      const std::size_t key = (h * joints + j) * frames;
-      tinygltf::Node node;
-      node.name = "h" + std::to_string(h) + "/" + rig.joint_names[j];
-      const glm::quat q = rotations[key];
-      const glm::vec3 t = translations[key];
-      node.rotation = {q.x, q.y, q.z, q.w};
-      node.translation = Doubles(std::span<const float>(&t.x, 3));
-      b.model.nodes.push_back(node);
-      const int self = first + static_cast<int>(j);
-      if (rig.joints[j].parent == CROWDIK_NO_PARENT)
-        scene.nodes.push_back(self);
-      else
-        b.model.nodes[static_cast<std::size_t>(first) + rig.joints[j].parent].children.push_back(
-            self);
-      skin.joints.push_back(self);
-      const int outputs[2] = {
-          b.Accessor(rotation_view, key * sizeof(glm::quat), kFloat, frames, TINYGLTF_TYPE_VEC4),
-          b.Accessor(translation_view, key * sizeof(glm::vec3), kFloat, frames,
-                     TINYGLTF_TYPE_VEC3)};
-      const char* paths[2] = {"rotation", "translation"};
-      for (int k = 0; k < 2; ++k) {
-        tinygltf::AnimationSampler sampler;
-        sampler.input = time_accessor;
-        sampler.output = outputs[k];
-        sampler.interpolation = "LINEAR";
-        animation.samplers.push_back(sampler);
-        tinygltf::AnimationChannel channel;
-        channel.sampler = static_cast<int>(animation.samplers.size() - 1);
-        channel.target_node = self;
-        channel.target_path = paths[k];
-        animation.channels.push_back(channel);
-      }
-    }
-    skin.skeleton = first;
-    b.model.skins.push_back(skin);
-    tinygltf::Node body_node;
-    body_node.name = "h" + std::to_string(h) + "/body";
-    body_node.mesh = body;
-    body_node.skin = static_cast<int>(b.model.skins.size() - 1);
-    b.model.nodes.push_back(body_node);
-    scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
-  }
+  for (std::size_t h = 0; h < r.humanoids(); ++h)
+    AddHumanoid(b, rig, keys, bind_view, body, h, scene, animation);
   b.model.animations.push_back(animation);
   b.model.scenes.push_back(scene);
   b.model.defaultScene = 0;

@@ -54,13 +54,24 @@ TEST_CASE("The humanoid host refuses a humanoid larger than a buffer, and solves
   CHECK(poses[29].position_ws.y == Approx(3.9f));
 }
 
-TEST_CASE("The host refuses bad batches and settings with a message", "[errors]") {
-  auto context = MakeContext();
+namespace {
+
+// The chains the refusals below start from: 10 chains of 64 joints or more, without features
+// or degenerate cases.
+RandomChainsDesc LongChainsDesc() {
   RandomChainsDesc desc;
   desc.count = 10;
   desc.min_joints = 64;
   desc.features = false;
   desc.degenerate = false;
+  return desc;
+}
+
+}  // namespace
+
+TEST_CASE("The host refuses bad batches with a message", "[errors]") {
+  auto context = MakeContext();
+  const RandomChainsDesc desc = LongChainsDesc();
   ChainSet set = RandomChains(desc);
 
   SECTION("output sized wrongly") {
@@ -80,6 +91,30 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     REQUIRE(error);
     CHECK_THAT(error.message, Catch::Contains("chain 3"));
   }
+  SECTION("a chain longer than any chain may be refuses the batch, as on the CPU") {
+    auto solver = MakeSolver(*context);
+    RandomChainsDesc long_desc = desc;
+    long_desc.count = 3;
+    long_desc.min_joints = long_desc.max_joints = 4;
+    ChainSet three = RandomChains(long_desc);
+    // Make chain 1 claim 200 joints (more than CROWDIK_MAX_JOINTS).
+    const std::uint32_t extra = 200 - three.chains[1].joint_count;
+    three.joints.insert(three.joints.begin() + three.chains[2].joint_offset, extra,
+                        three.joints[three.chains[1].joint_offset]);
+    three.chains[1].joint_count = 200;
+    three.chains[2].joint_offset += extra;
+    Outputs gpu(three), cpu_out(three);
+    const Error error = solver->Solve(three.Batch(), gpu.View());
+    REQUIRE(error);
+    CHECK_THAT(error.message, Catch::Contains("chain 1 has 200 joints"));
+    CHECK(cpu::Solve(three.Batch(), cpu_out.View()).message == error.message);
+  }
+}
+
+TEST_CASE("The host refuses chains and joint limits larger than a buffer", "[errors]") {
+  auto context = MakeContext();
+  ChainSet set = RandomChains(LongChainsDesc());
+
   SECTION("a chain larger than a buffer") {
     vk::ChainSolverDesc solver_desc;
     solver_desc.max_buffer_bytes = 1024;
@@ -102,24 +137,11 @@ TEST_CASE("The host refuses bad batches and settings with a message", "[errors]"
     CHECK_THAT(error.message,
                Catch::Contains("6816-byte buffer for the joint limits"));  // a texel of padding
   }
-  SECTION("a chain longer than any chain may be refuses the batch, as on the CPU") {
-    auto solver = MakeSolver(*context);
-    RandomChainsDesc long_desc = desc;
-    long_desc.count = 3;
-    long_desc.min_joints = long_desc.max_joints = 4;
-    ChainSet three = RandomChains(long_desc);
-    // Make chain 1 claim 200 joints (more than CROWDIK_MAX_JOINTS).
-    const std::uint32_t extra = 200 - three.chains[1].joint_count;
-    three.joints.insert(three.joints.begin() + three.chains[2].joint_offset, extra,
-                        three.joints[three.chains[1].joint_offset]);
-    three.chains[1].joint_count = 200;
-    three.chains[2].joint_offset += extra;
-    Outputs gpu(three), cpu_out(three);
-    const Error error = solver->Solve(three.Batch(), gpu.View());
-    REQUIRE(error);
-    CHECK_THAT(error.message, Catch::Contains("chain 1 has 200 joints"));
-    CHECK(cpu::Solve(three.Batch(), cpu_out.View()).message == error.message);
-  }
+}
+
+TEST_CASE("The host refuses settings and devices with a message", "[errors]") {
+  auto context = MakeContext();
+
   SECTION("chain shapes outside what a shaped kernel is built for") {
     for (const auto& [shape, words] :
          {std::pair{vk::ChainShape{1, 0},

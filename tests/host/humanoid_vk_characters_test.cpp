@@ -1,0 +1,74 @@
+// The motion quality of both solvers' output for the glTF test characters (scenes/characters),
+// walking and playing their clips (humanoid_vk_walk.h: the figures and their criteria).
+#include "humanoid_vk_support.h"
+#include "humanoid_vk_walk.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+TEST_CASE(
+    "The test characters (glTF, their own proportions and joint frames) on stairs and a slope: "
+    "feet, soles, knees, bones, smoothness, pelvis, both solvers bit for bit",
+    "[characters]") {
+  const std::string name = GENERATE("tall", "stocky");
+  INFO(name);
+  // The stocky one's steps are scaled to its legs (0.7 of the default rig's).
+  const float k = name == "stocky" ? 0.7f : 1.0f;
+  const Terrain stairs = StairsTerrain(14.0f, 4.0f, 0.01f, 3.0f, 10, 0.15f * k, 0.3f);
+  const Terrain slope = SlopeTerrain(12.0f, 4.0f, 0.01f, 3.0f, 10.0f);
+  const auto walkers = static_cast<std::uint32_t>(test::Scaled(64));
+  for (const Terrain* t : {&stairs, &slope}) {
+    std::printf("character %s on the %s\n", name.c_str(), t == &stairs ? "stairs" : "slope");
+    const TestCharacter c = ReadTestCharacter(name, *t);
+    const Walk walk = WalkOver(c.character.rig, *c.solver, *t, 0.5f * k, 0.62f * k, walkers);
+    CHECK(walk.furthest > 5.0f);  // onto the stairs or the slope
+    CHECK(walk.flagged <= 2);
+    RequireMotion(walk, 0.05);
+  }
+}
+
+TEST_CASE(
+    "The test characters' glTF clips on a slope and over hills: feet, soles, knees, bones, "
+    "smoothness, pelvis, both solvers bit for bit",
+    "[characters]") {
+  const std::string name = GENERATE("tall", "stocky");
+  // Rolling hills: 12 cm swells 3 m apart along x, 8 cm 2.4 m apart across.
+  const Terrain hills = [] {
+    Terrain t = PlaneTerrain(24.0f, 4.0f, 0.02f);
+    const float k = 2.0f * std::numbers::pi_v<float> * t.cell;
+    for (std::uint32_t z = 0; z < t.samples_z; ++z)
+      for (std::uint32_t x = 0; x < t.samples_x; ++x)
+        t.heights[z * t.samples_x + x] = 0.12f * std::sin(k * static_cast<float>(x) / 3.0f) +
+                                         0.08f * std::sin(k * static_cast<float>(z) / 2.4f);
+    return t;
+  }();
+  const Terrain slope = SlopeTerrain(24.0f, 4.0f, 0.01f, 2.0f, 10.0f);
+  const auto walkers = static_cast<std::uint32_t>(test::Scaled(32));
+  for (const char* motion : {"walk", "run"}) {
+    for (const Terrain* t : {&slope, &hills}) {
+      INFO(name << " " << motion);
+      std::printf("character %s playing its %s on the %s\n", name.c_str(), motion,
+                  t == &slope ? "slope" : "hills");
+      const TestCharacter c = ReadTestCharacter(name, *t);
+      Clip clip;
+      const std::filesystem::path dir = CROWDIK_CHARACTER_DIR;
+      const Error read = ReadGltfClip(dir / (name + ".gltf"), c.character, motion, clip);
+      INFO(read.message);
+      REQUIRE_FALSE(read);
+      // 5 s. The walk at 0.7-0.78 of its own speed, as the walk tests go (at most 0.9 m/s at
+      // scale 1: the tall one's clip walks at 1.15 m/s, where a swinging foot goes 6.5 cm a
+      // frame); the run at 0.9-1.1 of its own, where the root alone goes 5-6 cm a frame: the
+      // 5 cm holds at walking speed.
+      const bool walking = std::string(motion) == "walk";
+      const float slow = walking ? 0.7f : 0.9f, fast = walking ? 0.78f : 1.1f;
+      const Walk walk = WalkOver(c.character.rig, *c.solver, *t, slow * clip.Speed(),
+                                 fast * clip.Speed(), walkers, &clip, 300);
+      CHECK(walk.furthest > 4.0f);
+      CHECK(walk.flagged == 0);
+      RequireMotion(walk, walking ? 0.05 : 0.15, 400);
+    }
+  }
+}

@@ -1,0 +1,68 @@
+// The walks of the motion tests of the humanoid kernel (humanoid_vk_motion_test.cpp,
+// humanoid_vk_characters_test.cpp): a crowd walked over a terrain by both solvers, frame after
+// frame, with the motion-quality figures of each measured from the inputs and the output poses
+// alone (GLM, crowdik::TerrainHeight for the ground), and the criteria those figures must meet
+// (humanoid_vk_walk.cpp).
+#pragma once
+
+#include <crowdik/character.h>
+#include <crowdik/clip.h>
+#include <crowdik/humanoid.h>
+#include <crowdik/vk.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace crowdik::test {
+
+// Motion-quality figures of one solver over a whole walk.
+struct Motion {
+  std::size_t planted = 0, tilt_checked = 0, frames = 0, flagged = 0, knee_checks = 0,
+              knee_flips = 0;
+  std::size_t pelvis_checked = 0, pelvis_limited = 0, pelvis_mismatches = 0;
+  double planted_max = 0.0, planted_sum = 0.0;  // |lowest sole point - ground|, planted
+  double tilt_max = 0.0, tilt_sum = 0.0;        // sole normal vs ground normal, degrees
+  double below_max = 0.0;                       // deepest sole point below ground, any frame
+  double knee_min = 1e9;                        // smallest knee offset along forward
+  double bone_max = 0.0;                        // relative bone length error
+  double move_max = 0.0, move_sum = 0.0;        // joint displacement between frames
+  std::size_t move_count = 0, move_joint = 0, move_walker = 0, move_frame = 0;
+  std::size_t moves_over_5cm = 0;
+  std::size_t unflagged_moves_over_5cm = 0;            // in humanoid-frames not flagged
+  double pelvis_max = 0.0;                             // |pelvis offset - expected|, unlimited
+  double worst_tilt_ground = 0.0;                      // ground tilt at the worst sole tilt
+  double worst_tilt_animated = 0.0;                    // the animation's own foot tilt there
+  std::string planted_where, below_where, move_where;  // the worst cases, for the report
+};
+
+// A 10 s walk at 60 fps of `count` walkers at min_speed..max_speed (m/s at scale 1; scales are
+// 0.85-1.15) over `t`, solved by both solvers, with the motion measured on each and the two
+// compared bit for bit.
+struct Walk {
+  Motion cpu, gpu;
+  std::size_t flagged = 0, mismatched = 0;
+  float furthest = 0.0f;
+};
+
+// `solver` built for `rig` (and set to `t`). With `clip`, the walkers play it
+// (AnimateClipCrowd) instead of the walk, `frames` frames.
+Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, float min_speed,
+              float max_speed, std::uint32_t count = 64, const Clip* clip = nullptr,
+              int frames = 600);
+
+// On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk.
+Walk WalkOver(const Terrain& t, float min_speed, float max_speed);
+
+// The criteria on both solvers' figures of a walk, and their outputs the same bits on lavapipe.
+void RequireMotion(const Walk& walk, double max_move, std::size_t least = 1000);
+
+// The test character `name` (scenes/characters) and one solver built for its rig, shared by the
+// tests of host_tests (a kernel build each: 11-35 s under AddressSanitizer), set to `t`.
+struct TestCharacter {
+  Character character;
+  vk::HumanoidSolver* solver;
+};
+TestCharacter ReadTestCharacter(const std::string& name, const Terrain& t);
+
+}  // namespace crowdik::test
