@@ -14,6 +14,7 @@ add_executable(corpus_tests
   corpus_walkers_test.cpp
   corpus_terrains_test.cpp
   corpus_rig_api_test.cpp
+  corpus_png_structure_test.cpp
   corpus_rig_files.cpp
   corpus_rig_json_test.cpp
   corpus_rig_json_values_test.cpp

@@ -6,6 +6,11 @@
 // spine, arm_l, arm_r (0-4).
 #include "corpus_humanoids.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
 namespace crowdik::corpus {
 
 namespace {
@@ -197,6 +202,68 @@ std::vector<HumanoidRow> Rows() {
 }
 
 [[maybe_unused]] const bool kRegistered = AddHumanoidRows("rig_api", Rows());
+
+// The default rig with only the chains `keep`, every joint's chain renumbered: a rig that
+// ValidateRig accepts, with fewer chains.
+Rig KeepChains(const std::vector<std::uint32_t>& keep) {
+  const Rig& full = DefaultHumanoidRig();
+  Rig rig = full;
+  rig.chains.clear(), rig.chain_names.clear();
+  rig.info.leg_count = 0;
+  for (const std::uint32_t c : keep) {
+    rig.chains.push_back(full.chains[c]);
+    rig.chain_names.push_back(full.chain_names[c]);
+    rig.info.leg_count += full.chains[c].role == CROWDIK_ROLE_LEG;
+  }
+  rig.info.chain_count = static_cast<std::uint32_t>(keep.size());
+  for (RigJoint& joint : rig.joints) {
+    const auto at = std::find(keep.begin(), keep.end(), joint.chain);
+    joint.chain =
+        at == keep.end() ? CROWDIK_NO_CHAIN : static_cast<std::uint32_t>(at - keep.begin());
+  }
+  return rig;
+}
+
+// Rigs the solvers take and the crowd animators refuse (the walk plants feet): ValidateCrowdInputs
+// says why, and AnimateCrowd gives every walker of BaseHumanoids() a NaN root (which the solvers
+// flag INVALID). Checked on the CPU: the animators have no kernel.
+struct AnimatorRow {
+  const char* name;
+  std::vector<std::uint32_t> chains;
+  Expected expected;
+};
+
+std::string CheckAnimatorRow(const AnimatorRow& row) {
+  HumanoidCase c = BaseHumanoids();
+  c.rig = KeepChains(row.chains);
+  Report report;
+  if (Error valid = ValidateRig(c.rig)) report.Add("ValidateRig refuses the rig: ", valid.message);
+  CheckRefusal(row.expected, ValidateCrowdInputs(c.rig, c.terrain), "ValidateCrowdInputs", report);
+  AnimateCrowd(c.rig, c.terrain, c.walkers, c.time, c.dt, c.humanoids, c.locals, c.targets);
+  for (std::size_t h = 0; h < c.humanoids.size(); ++h)
+    if (!std::isnan(c.humanoids[h].root_position_ws.x))
+      report.Add("AnimateCrowd: walker ", h, " has a root that is not NaN");
+  if (c.humanoids.size() != c.walkers.size())
+    report.Add("AnimateCrowd: ", c.humanoids.size(), " humanoids for ", c.walkers.size(),
+               " walkers");
+  return report.text();
+}
+
+[[maybe_unused]] const bool kAnimatorRows = [] {
+  const std::vector<AnimatorRow> rows = {
+      {"rig.api.chains.none.animated",
+       {},
+       Refused("rig: the rig has no chains; the crowd "
+               "animators plant feet on leg chains")},
+      {"rig.api.chains.no_leg.animated",
+       {2, 3, 4},
+       Refused("rig: none of the rig's 3 chains is a leg; the crowd animators plant feet")},
+  };
+  for (const AnimatorRow& row : rows)
+    RegisterRow({row.name, "rig_api", row.expected.outcome, nullptr},
+                [row] { return CheckAnimatorRow(row); });
+  return true;
+}();
 
 }  // namespace
 

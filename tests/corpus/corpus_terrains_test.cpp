@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace crowdik::corpus {
 
@@ -81,7 +82,9 @@ std::vector<HumanoidRow> Rows() {
       // and the solvers refuse the terrain in its sentence.
       {"terrain.cell.1e-40.animated", EditTerrain([](Terrain& t) { t.cell = 1e-40f; }), cell,
        nullptr, true},
-      {"terrain.heights.empty.animated", EditTerrain([](Terrain& t) { t.heights.clear(); }),
+      // Its memory released, so that a sample read past it cannot find the old heights there.
+      {"terrain.heights.empty.animated",
+       EditTerrain([](Terrain& t) { t.heights = std::vector<float>(); }),
        Refused("terrain heights has 0 values"), nullptr, true},
       // A terrain resized in place after the kernel took it: the kernel refuses it rather than
       // read past its heights, in the sentence the CPU reference's Validate gives.
