@@ -50,7 +50,7 @@ target_compile_options(crowdik_volk PRIVATE ${volk_rename})
 target_link_libraries(crowdik_volk PUBLIC Vulkan::Headers)
 
 add_library(crowdik_vk src/context.cpp src/kernel.cpp src/chain_solver_vk.cpp src/humanoid_solver_vk.cpp
-            src/humanoid_solve_vk.cpp
+            src/humanoid_solve_vk.cpp src/address_space.cpp
             $<TARGET_OBJECTS:crowdik_volk>)
 add_library(crowdik::vk ALIAS crowdik_vk)
 add_dependencies(crowdik_vk crowdik_shaders)

@@ -49,6 +49,10 @@ constexpr std::uint64_t kRecordSize[kBindingCount] = {sizeof(Chain),
 
 // The inputs the shaped kernel reads as texel buffers (kernel.h).
 constexpr std::uint32_t kTexelInputs = 1u << kChains | 1u << kJoints | 1u << kLimits;
+// The address space the build of one pipeline of the kernel may take in the driver, checked
+// under an address-space limit (address_space.h): lavapipe's peak for the largest shape,
+// with room to spare.
+constexpr std::uint64_t kBuildBytes = std::uint64_t{32} << 20;
 
 struct PushConstants {  // `Dispatch` in the kernel
   std::uint32_t order_first;
@@ -455,9 +459,9 @@ Error ChainSolver::Create(Context& context, const ChainSolverDesc& desc,
     impl->pipeline_of[desc.shapes[s].joint_count * kShapeSide + desc.shapes[s].effector] =
         static_cast<std::uint32_t>(s + 1);
   }
-  Error error =
-      impl->kernel.Create(c, {pipelines, kBindingNames, kTexelInputs, sizeof(PushConstants),
-                              desc.local_size, desc.max_buffer_bytes});
+  Error error = impl->kernel.Create(
+      c, {pipelines, kBindingNames, kTexelInputs, sizeof(PushConstants), desc.local_size,
+          desc.max_buffer_bytes, "the chain kernel", kBuildBytes});
   impl->pipeline_count = static_cast<std::uint32_t>(pipelines.size());
   // The driver compiles a pipeline at its first dispatch (lavapipe does, longer for a shaped
   // kernel than the generic one): run each here, for no chain, so that no Solve pays.

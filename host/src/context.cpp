@@ -2,6 +2,8 @@
 // queue. The smallest host that gives clear errors; see niagara and vk-bootstrap for the idea.
 #include "context_impl.h"
 
+#include "address_space.h"
+
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -145,7 +147,7 @@ Error CreateInstance(Context::Impl& c, bool validation) {
                    "no Vulkan driver found: install one (Debian: mesa-vulkan-drivers for "
                    "lavapipe)",
                    r);
-  if (r != VK_SUCCESS) return VkError("vkCreateInstance failed", r);
+  if (r != VK_SUCCESS) return VkError("vkCreateInstance failed" + LimitHint(), r);
   // volk's function pointers are process-wide, and the next instance reloads them: device
   // functions are therefore taken as the loader's trampolines (volkLoadInstance, never
   // volkLoadDevice), which dispatch on the handle and so serve every context, and the one
@@ -173,7 +175,7 @@ std::vector<VkPhysicalDevice> PhysicalDevices(VkInstance instance, Error& error)
   std::vector<VkPhysicalDevice> devices(count);
   if (r == VK_SUCCESS) r = vkEnumeratePhysicalDevices(instance, &count, devices.data());
   if (r != VK_SUCCESS && r != VK_INCOMPLETE)
-    error = VkError("vkEnumeratePhysicalDevices failed", r);
+    error = VkError("vkEnumeratePhysicalDevices failed" + LimitHint(), r);
   else if (devices.empty())
     error = {ErrorCode::kNoDevice,
              "no Vulkan device found: install a driver (Debian: mesa-vulkan-drivers for lavapipe)"};
@@ -256,8 +258,10 @@ Error CreateDevice(Context::Impl& c) {
   features.shaderInt64 = supported.shaderInt64;
   c.int64 = supported.shaderInt64 == VK_TRUE;
   info.pEnabledFeatures = &features;
+  // lavapipe's start does not check every allocation it makes (address_space.h).
+  if (Error e = CheckAddressSpace(DeviceStartBytes(), "starting " + c.info.name)) return e;
   const VkResult r = vkCreateDevice(c.physical_device, &info, nullptr, &c.device);
-  if (r != VK_SUCCESS) return VkError("vkCreateDevice failed for " + c.info.name, r);
+  if (r != VK_SUCCESS) return VkError("vkCreateDevice failed for " + c.info.name + LimitHint(), r);
   vkGetDeviceQueue(c.device, c.queue_family, 0, &c.queue);
   return {};
 }

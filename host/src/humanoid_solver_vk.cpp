@@ -30,6 +30,11 @@ constexpr const char* kBindingNames[kBindingCount] = {
     "the humanoid order",
     "the humanoids' iterations per chain"};
 
+// The address space the build of one pipeline of the kernel may take in the driver, checked
+// under an address-space limit (address_space.h): lavapipe's peak for the unrolled kernel of the
+// largest shipped rig, with room to spare.
+constexpr std::uint64_t kBuildBytes = std::uint64_t{192} << 20;
+
 // The inputs, read by the kernel as texel buffers (kernel.h).
 constexpr std::uint32_t kTexelInputs = 1u << kHeights | 1u << kHumanoids | 1u << kLocals |
                                        1u << kTargets | 1u << kStatesIn | 1u << kOrder;
@@ -217,9 +222,9 @@ Error HumanoidSolver::Create(Context& context, const Rig& rig, const Terrain& te
   const PipelineDesc pipelines[] = {{spirv, full_constants},
                                     {spirv, idle_constants}};  // kFullPipeline, kIdleArmsPipeline
   const std::uint32_t pipeline_count = impl->arm_chains.empty() ? 1 : 2;
-  Error error =
-      impl->kernel.Create(c, {std::span(pipelines, pipeline_count), kBindingNames, kTexelInputs,
-                              sizeof(PushConstants), desc.local_size, desc.max_buffer_bytes});
+  Error error = impl->kernel.Create(
+      c, {std::span(pipelines, pipeline_count), kBindingNames, kTexelInputs, sizeof(PushConstants),
+          desc.local_size, desc.max_buffer_bytes, "the humanoid kernel", kBuildBytes});
   // The driver compiles a pipeline at its first dispatch (lavapipe: seconds for an unrolled
   // rig): run each here, for no humanoid, so that no Solve pays for it.
   for (std::uint32_t binding = 0; binding < kBindingCount && !error; ++binding)

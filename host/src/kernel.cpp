@@ -5,6 +5,8 @@
 // mapped buffers: a staging copy would move every byte twice (docs/PERFORMANCE.md).
 #include "kernel.h"
 
+#include "address_space.h"
+
 #include <parallel.h>
 
 #include <algorithm>
@@ -98,6 +100,8 @@ Error Kernel::Create(Context::Impl& context, const KernelDesc& desc) {
   push_constant_bytes = desc.push_constant_bytes;
   local_size = desc.local_size;
   texel_bindings = desc.texel_bindings;
+  name = desc.name;
+  build_bytes = desc.build_bytes;
   SetLimits(desc.max_buffer_bytes);
   if (Error e = CreateLayouts()) return e;
   if (Error e = BuildPipelines(desc.pipelines)) return e;
@@ -186,16 +190,30 @@ Error Kernel::CreateCommandBuffer() {
 // creation (the LLVM part is cached on disk, the NIR passes are not). Vulkan lets several threads
 // create pipelines at once, so each core takes the next pipeline to build (not ParallelFor's fixed
 // ranges: a 16-joint shape costs ten times a 2-joint one).
+// Under an address-space limit the builds run one after another on the calling thread, each
+// only where build_bytes still fit (address_space.h): builds at once take their peaks at once,
+// and a build that runs out inside lavapipe ends the process.
 Error Kernel::BuildPipelines(std::span<const PipelineDesc> descs) {
   pipelines.assign(descs.size(), VK_NULL_HANDLE);
+  dispatched.assign(descs.size(), false);
   std::vector<Error> errors(descs.size());
   std::atomic<std::size_t> next{0};
+  const bool limited = AddressSpaceLimited();
   const auto build = [&] {
-    for (std::size_t i; (i = next++) < descs.size();)
-      errors[i] = BuildPipeline(descs[i], pipelines[i]);
+    for (std::size_t i; (i = next++) < descs.size();) {
+      // A further build reuses most of the memory the first one freed.
+      if (limited)
+        errors[i] = CheckAddressSpace(i == 0 ? build_bytes : build_bytes / 4,
+                                      "building pipeline " + std::to_string(i + 1) + " of " +
+                                          std::to_string(descs.size()) + " of " + name);
+      if (!errors[i]) errors[i] = BuildPipeline(descs[i], pipelines[i]);
+      if (errors[i]) next = descs.size();  // no further build
+    }
   };
   const std::size_t threads =
-      std::min<std::size_t>(descs.size(), std::max(1u, std::thread::hardware_concurrency()));
+      limited
+          ? 1
+          : std::min<std::size_t>(descs.size(), std::max(1u, std::thread::hardware_concurrency()));
   {
     std::vector<std::jthread> helpers;
     for (std::size_t t = 1; t < threads; ++t) {
@@ -280,6 +298,11 @@ Error Kernel::CreateBuffer(std::uint32_t binding, std::uint64_t size, bool readb
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
                (texels ? VkBufferUsageFlags{VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT}
                        : VkBufferUsageFlags{0});
+  // The buffer's memory, mapped whole, and the driver's own allocations around it.
+  if (Error e =
+          CheckAddressSpace(size + kDriverBytes, "a " + std::to_string(size) + "-byte buffer for " +
+                                                     binding_names[binding]))
+    return e;
   VkResult r = vkCreateBuffer(c->device, &info, nullptr, &b.buffer);
   if (r != VK_SUCCESS)
     return VkError("vkCreateBuffer of " + std::to_string(size) + " bytes for " +
@@ -364,6 +387,22 @@ Error Kernel::WriteDescriptors(std::uint32_t binding, Buffer& b) const {
 
 Error Kernel::Run(std::span<const Dispatch> dispatches) {
   if (broken) return broken;
+  // The driver compiles a pipeline at its first dispatch (lavapipe: LLVM) with memory of its
+  // own: under an address-space limit, kDriverBytes for each pipeline not dispatched before.
+  if (AddressSpaceLimited()) {
+    std::vector<bool> first(pipelines.size(), false);
+    std::uint64_t count = 0;
+    for (const Dispatch& d : dispatches)
+      if (!dispatched[d.pipeline] && !first[d.pipeline]) {
+        first[d.pipeline] = true;
+        ++count;
+      }
+    if (count > 0)
+      if (Error e = CheckAddressSpace(count * kDriverBytes,
+                                      "the first dispatch of " + std::to_string(count) +
+                                          (count > 1 ? " pipelines of " : " pipeline of ") + name))
+        return e;
+  }
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VkResult r = vkBeginCommandBuffer(command_buffer, &begin);
@@ -405,6 +444,7 @@ Error Kernel::Run(std::span<const Dispatch> dispatches) {
                      "waiting for the kernel failed; the solver cannot be used again", r);
     return broken;
   }
+  for (const Dispatch& d : dispatches) dispatched[d.pipeline] = true;
   return {};
 }
 

@@ -45,6 +45,12 @@ struct KernelDesc {
   std::uint32_t push_constant_bytes = 0;
   std::uint32_t local_size = 64;       // specialization constant 0
   std::uint64_t max_buffer_bytes = 0;  // 0: the device's maxStorageBufferRange, <= 256 MiB
+  // For messages: what the pipelines are ("the humanoid kernel").
+  const char* name = "the kernel";
+  // The address space the first pipeline's build may take in the driver, checked before it
+  // under an address-space limit (address_space.h), a quarter of it before each further one;
+  // 0: not checked.
+  std::uint64_t build_bytes = 0;
 };
 
 // Wall-clock milliseconds since `since`, for the solvers' timings.
@@ -122,6 +128,9 @@ class Kernel {
   Context::Impl* c = nullptr;
   std::uint32_t binding_count = 0, push_constant_bytes = 0, local_size = 0, texel_bindings = 0;
   std::vector<const char*> binding_names;
+  std::string name;
+  std::uint64_t build_bytes = 0;
+  std::vector<bool> dispatched;  // per pipeline: Run has dispatched it (the driver compiled it)
   // The stages of Create, in order. Sets max_buffer_bytes (0: the device's), device_max_bytes
   // and max_invocations from the device's limits.
   void SetLimits(std::uint64_t wanted_max_buffer_bytes);
