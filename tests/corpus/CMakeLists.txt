@@ -19,7 +19,8 @@ add_executable(corpus_tests
   corpus_rig_json_test.cpp
   corpus_rig_json_values_test.cpp
   corpus_scenes_test.cpp
-  corpus_characters_test.cpp)
+  corpus_characters_test.cpp
+  corpus_clips_test.cpp)
 target_link_libraries(corpus_tests PRIVATE crowdik_vk_test_main crowdik::cpu crowdik::vk
   crowdik::motion crowdik::io TinyGLTF::TinyGLTF crowdik_test_support crowdik_fp crowdik_warnings)
 target_compile_definitions(corpus_tests PRIVATE
