@@ -643,7 +643,8 @@ RestPose ReadRestPose(const tinygltf::Model& m, std::size_t skin_index, bool nod
     for (std::size_t j = 0; j < skin.joints.size(); ++j) {
       const double d = glm::length(Position(space * bind[j]) -
                                    Position(p.world[static_cast<std::size_t>(skin.joints[j])]));
-      if (!(d <= most)) most = d, where = skin.joints[j];
+      if (!std::isfinite(d)) return std::numeric_limits<double>::infinity();
+      if (d > most) most = d, where = skin.joints[j];
     }
     return most;
   };

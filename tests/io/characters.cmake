@@ -21,3 +21,15 @@ if(TARGET crowdik_wild_characters)
   add_dependencies(character_tests crowdik_wild_characters)
   add_test(NAME inspect_wild_characters COMMAND character_tests "[wild-inspect]")
 endif()
+# The corpus rows of characters as they come (tests/corpus/corpus_role_map_test.cpp), each a
+# ctest test corpus.<row> beside the corpus's other rows.
+add_executable(character_corpus_tests ${CMAKE_CURRENT_LIST_DIR}/../corpus/corpus.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../corpus/corpus_role_map_test.cpp)
+target_include_directories(character_corpus_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+target_link_libraries(character_corpus_tests PRIVATE crowdik_test_main crowdik::io
+  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json crowdik_warnings)
+target_compile_definitions(character_corpus_tests PRIVATE
+  CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
+include(${Catch2_DIR}/Catch.cmake)
+catch_discover_tests(character_corpus_tests TEST_SPEC "[corpus]" TEST_PREFIX "corpus."
+  PROPERTIES TIMEOUT 120)
