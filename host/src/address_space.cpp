@@ -50,8 +50,14 @@ std::uint64_t DeviceStartBytes() {
       getrlimit(RLIMIT_STACK, &stack) == 0 && stack.rlim_cur != RLIM_INFINITY
           ? std::max<std::uint64_t>(stack.rlim_cur, std::uint64_t{2} << 20)
           : std::uint64_t{8} << 20;
-  const std::uint64_t threads = std::max(1u, std::thread::hardware_concurrency()) + 2;
-  return (std::uint64_t{24} << 20) + threads * stack_bytes;
+  // llvmpipe's threads: one per core (at most 16), its queue, its shader cache and its two
+  // compile queues. glibc gives each thread that allocates an arena of its own, 64 MiB of
+  // address space reserved at once (and twice that while it is aligned): threads that reserve
+  // theirs while the driver starts leave the calling thread's allocations without room.
+  constexpr std::uint64_t kArena = std::uint64_t{64} << 20;
+  const std::uint64_t threads =
+      std::min(std::max(1u, std::thread::hardware_concurrency()), 16u) + 4;
+  return (std::uint64_t{24} << 20) + kArena + threads * (stack_bytes + kArena);
 }
 
 std::string LimitHint() {

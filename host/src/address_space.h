@@ -23,7 +23,8 @@ constexpr std::uint64_t kDriverBytes = std::uint64_t{8} << 20;
 bool AddressSpaceLimited();
 
 // The address space the driver's start (vkCreateDevice) may take: lavapipe maps its own
-// allocations and a thread per core, each with a stack of RLIMIT_STACK's size.
+// allocations and starts a thread per core and a few more, each with a stack of RLIMIT_STACK's
+// size and a malloc arena.
 std::uint64_t DeviceStartBytes();
 // " (the process's address-space limit, ulimit -v N KiB, may be too small for the driver)"
 // under a limit, else empty: for the messages of Vulkan calls that failed.

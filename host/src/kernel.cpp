@@ -385,24 +385,26 @@ Error Kernel::WriteDescriptors(std::uint32_t binding, Buffer& b) const {
   return {};
 }
 
+// The driver compiles a pipeline at its first dispatch (lavapipe: LLVM) with memory of its own:
+// under an address-space limit, kDriverBytes for each pipeline not dispatched before.
+Error Kernel::CheckFirstDispatches(std::span<const Dispatch> dispatches) const {
+  if (!AddressSpaceLimited()) return {};
+  std::vector<bool> first(pipelines.size(), false);
+  std::uint64_t count = 0;
+  for (const Dispatch& d : dispatches)
+    if (!dispatched[d.pipeline] && !first[d.pipeline]) {
+      first[d.pipeline] = true;
+      ++count;
+    }
+  if (count == 0) return {};
+  return CheckAddressSpace(count * kDriverBytes,
+                           "the first dispatch of " + std::to_string(count) +
+                               (count > 1 ? " pipelines of " : " pipeline of ") + name);
+}
+
 Error Kernel::Run(std::span<const Dispatch> dispatches) {
   if (broken) return broken;
-  // The driver compiles a pipeline at its first dispatch (lavapipe: LLVM) with memory of its
-  // own: under an address-space limit, kDriverBytes for each pipeline not dispatched before.
-  if (AddressSpaceLimited()) {
-    std::vector<bool> first(pipelines.size(), false);
-    std::uint64_t count = 0;
-    for (const Dispatch& d : dispatches)
-      if (!dispatched[d.pipeline] && !first[d.pipeline]) {
-        first[d.pipeline] = true;
-        ++count;
-      }
-    if (count > 0)
-      if (Error e = CheckAddressSpace(count * kDriverBytes,
-                                      "the first dispatch of " + std::to_string(count) +
-                                          (count > 1 ? " pipelines of " : " pipeline of ") + name))
-        return e;
-  }
+  if (Error e = CheckFirstDispatches(dispatches)) return e;
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VkResult r = vkBeginCommandBuffer(command_buffer, &begin);

@@ -162,6 +162,9 @@ class Kernel {
   Error MapBuffer(Buffer& b) const;
   // Points the descriptor set's `binding` at b, and its texel binding at a new view of b.
   Error WriteDescriptors(std::uint32_t binding, Buffer& b) const;
+  // Under an address-space limit, fails when the first dispatches among `dispatches` may not
+  // fit (address_space.h).
+  Error CheckFirstDispatches(std::span<const Dispatch> dispatches) const;
   // Set when a submitted dispatch could not be waited for: the command buffer and the buffers
   // may still be in use, so the kernel refuses further work.
   Error broken;
