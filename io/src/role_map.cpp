@@ -608,6 +608,20 @@ RestPose ReadRestPose(const tinygltf::Model& m, std::size_t skin_index, bool nod
     p.in_skin[static_cast<std::size_t>(j)] = 1;
   }
   if (skin.inverseBindMatrices < 0 || skin.joints.empty()) return p;
+  // A node pose whose joints are not turned and evenly scaled frames (an uneven or mirrored
+  // scale, a joint beyond float) is kept: the reader refuses it, naming the joint, as it
+  // refuses such a joint in a clip, which poses the nodes.
+  for (const int j : skin.joints) {
+    try {
+      JointFrame(p.world[static_cast<std::size_t>(j)], "", "");
+    } catch (const ReadError&) {
+      return p;
+    }
+    if (!std::isfinite(Position(p.world[static_cast<std::size_t>(j)]).x) ||
+        !std::isfinite(Position(p.world[static_cast<std::size_t>(j)]).y) ||
+        !std::isfinite(Position(p.world[static_cast<std::size_t>(j)]).z))
+      return p;
+  }
   const std::vector<double> ibm =
       ReadNumbers(m, skin.inverseBindMatrices, 16,
                   "glTF skin " + std::to_string(skin_index) + " inverseBindMatrices");

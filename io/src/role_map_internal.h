@@ -41,7 +41,9 @@ struct RestPose {
 // parent node where that fits the node pose better: an exporter's armature). Where the two
 // poses agree within 1e-6 of the skeleton's size the node pose's matrices are kept as they are
 // (the same pose, without the inverse's rounding). A skin without inverse bind matrices keeps
-// its node pose.
+// its node pose, and so does one whose node pose has a joint that is not a turned and evenly
+// scaled frame at a finite place (the reader refuses it, naming the joint, as a clip's would
+// be). Refuses fewer inverse bind matrices than joints and matrices that cannot be inverted.
 RestPose ReadRestPose(const tinygltf::Model& m, std::size_t skin, bool node_pose);
 
 // A skeleton's size and shape at rest, in the file's world (y up) and crowdik's frame.
