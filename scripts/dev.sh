@@ -102,13 +102,15 @@ run_sanitized_suite() {
 fuzz_one() {
   local target=$1 seconds=$2
   mkdir -p "build-fuzz/corpus/$target"
-  # The character and clip targets' seeds are the test characters (scenes/characters).
-  local seeds="tests/fuzz/corpus/$target"
-  if [ "$target" = character ] || [ "$target" = clip ]; then seeds=scenes/characters; fi
+  # The character and clip targets' seeds are also the test characters (scenes/characters).
+  local seeds=("tests/fuzz/corpus/$target")
+  if [ "$target" = character ] || [ "$target" = clip ]; then seeds+=(scenes/characters); fi
   local status=0
+  # Inputs up to 1 MiB: the glTF seeds of deep nesting are 200 kB.
   "build-fuzz/tests/fuzz/fuzz_$target" \
-    -max_total_time="$seconds" -timeout=60 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \
-    "build-fuzz/corpus/$target" "$seeds" >"build-fuzz/fuzz_$target.log" 2>&1 || status=$?
+    -max_total_time="$seconds" -timeout=60 -max_len=1048576 -print_final_stats=1 \
+    -artifact_prefix=build-fuzz/crashes/ \
+    "build-fuzz/corpus/$target" "${seeds[@]}" >"build-fuzz/fuzz_$target.log" 2>&1 || status=$?
   echo "fuzz_$target: $seconds s, exit $status"
   cat "build-fuzz/fuzz_$target.log"
   return "$status"

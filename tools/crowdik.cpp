@@ -20,6 +20,7 @@
 #include "inspect.h"
 #include "picture.h"
 #include "run.h"
+#include "terminal.h"
 
 #include <CLI/CLI.hpp>
 
@@ -55,7 +56,7 @@ const CLI::Validator kSeed(
 int ListDevices() {
   std::vector<vk::PhysicalDeviceInfo> devices;
   if (const Error error = vk::Context::ListDevices(devices)) {
-    std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+    std::fprintf(stderr, "crowdik: %s\n", Printable(error.message).c_str());
     return 1;
   }
   for (const vk::PhysicalDeviceInfo& d : devices)
@@ -66,7 +67,7 @@ int ListDevices() {
 int RunPicture(const std::string& path) {
   const Error error = WritePicture(path);
   if (!error) return 0;
-  std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+  std::fprintf(stderr, "crowdik: %s\n", Printable(error.message).c_str());
   return 1;
 }
 
@@ -166,7 +167,7 @@ CLI::App* AddRunCommand(CLI::App& app, RunCommand& run) {
 int RunSceneFile(RunCommand& run) {
   Scene scene;
   if (const Error error = ReadScene(run.scene, scene)) {
-    std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+    std::fprintf(stderr, "crowdik: %s\n", Printable(error.message).c_str());
     return 1;
   }
   if (!run.backend.empty()) scene.backend = run.backend == "cpu" ? Backend::kCpu : Backend::kVulkan;
@@ -175,7 +176,7 @@ int RunSceneFile(RunCommand& run) {
   if (scene.area_fitted)
     FitCrowdArea(scene.terrain, static_cast<float>(scene.frames) / scene.fps, scene.crowd);
   if (const Error error = CheckGlbSize(scene)) {
-    std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+    std::fprintf(stderr, "crowdik: %s\n", Printable(error.message).c_str());
     return 1;
   }
   run.options.out_dir = run.out_dir;
@@ -193,12 +194,12 @@ bool KnownCommand(const CLI::App& app, int argc, char** argv) {
     known += (known.empty() ? "" : ", ") + command->get_name();
   }
   if (!found)
-    std::fprintf(stderr, "crowdik: unknown command '%s' (commands: %s)\n", argv[1], known.c_str());
+    std::fprintf(stderr, "crowdik: unknown command '%s' (commands: %s)\n",
+                 Printable(argv[1]).c_str(), known.c_str());
   return found;
 }
 
 }  // namespace
-    if (inspect_cmd->parsed()) return RunInspect(inspect);
 
 int main(int argc, char** argv) {
   const FontCaches font_caches;
@@ -216,15 +217,16 @@ int main(int argc, char** argv) {
   CLI::App* crowd_cmd = AddCrowdCommand(app, crowd);
   RunCommand run;
   CLI::App* run_cmd = AddRunCommand(app, run);
-  if (!KnownCommand(app, argc, argv)) return 1;  // 2 says that lavapipe disagreed
-  CLI11_PARSE(app, argc, argv);
   InspectOptions inspect;
   CLI::App* inspect_cmd = AddInspectCommand(app, inspect);
+  if (!KnownCommand(app, argc, argv)) return 1;  // 2 says that lavapipe disagreed
+  CLI11_PARSE(app, argc, argv);
   // A batch larger than the process may allocate ends here with a sentence, not an abort.
   try {
     if (devices->parsed()) return ListDevices();
     if (crowd_cmd->parsed()) return RunCrowd(crowd);
     if (run_cmd->parsed()) return RunSceneFile(run);
+    if (inspect_cmd->parsed()) return RunInspect(inspect);
     if (picture->parsed()) return RunPicture(picture_path);
     return RunChains(chains);
   } catch (const std::bad_alloc&) {

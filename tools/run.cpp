@@ -6,6 +6,7 @@
 #include <crowdik/write_file.h>
 #include "crowd_pictures.h"
 #include "progress.h"
+#include "terminal.h"
 #include "viewer_page.h"
 
 #include <crowdik/bvh.h>
@@ -38,7 +39,7 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 }
 
 int Fail(const Error& error) {
-  std::fprintf(stderr, "crowdik: %s\n", error.message.c_str());
+  std::fprintf(stderr, "crowdik: %s\n", Printable(error.message).c_str());
   return 1;
 }
 
@@ -192,8 +193,8 @@ struct Run {
       std::printf("backend: the CPU reference on %u threads\n", cores);
     std::printf("crowd: %zu humanoids (seed %llu) on %s, %u frames at %g fps, %s\n", n,
                 static_cast<unsigned long long>(scene.crowd.seed),
-                scene.name.empty() ? "the scene's terrain" : scene.name.c_str(), scene.frames,
-                static_cast<double>(scene.fps), Motion().c_str());
+                Printable(scene.name.empty() ? "the scene's terrain" : scene.name).c_str(),
+                scene.frames, static_cast<double>(scene.fps), Printable(Motion()).c_str());
     if (vulkan()) {
       std::printf(
           "mismatching: %zu of %zu humanoid-frames checked (the first %zu humanoids every "
@@ -263,16 +264,28 @@ struct Run {
   }
 };
 
-// Creates the directory that will hold `path` and writes a file there, or says why it cannot:
-// before the run, not after it.
-Error MakeParent(const std::string& path) {
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+// Creates the folder that will hold the output `name` (relative to `out_dir`) and writes a file
+// there, or says why it cannot: before the run, not after it. The output must resolve inside
+// the output folder before its folders are made and after (a linked sub-folder pointing
+// elsewhere is refused, not followed).
+Error MakeParent(const std::string& out_dir, const std::string& name) {
+  // An absolute name is the command line's own choice (crowdik crowd --glb): its folder is the
+  // output folder. A scene's outputs are relative (scene.h).
+  const std::filesystem::path written(name);
+  const std::filesystem::path folder = written.is_absolute() ? written.parent_path()
+                                       : out_dir.empty()     ? std::filesystem::path(".")
+                                                             : std::filesystem::path(out_dir);
+  const std::string relative = written.is_absolute() ? written.filename().string() : name;
+  std::filesystem::path path;
+  if (Error e = ResolveOutput(folder, relative, path)) return e;
+  const std::filesystem::path parent = path.parent_path();
   std::error_code ec;
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  std::filesystem::create_directories(parent, ec);
   if (ec)
     return {ErrorCode::kIo, "cannot create the directory " + parent.string() + ": " + ec.message()};
-  if (Error e = WriteBytes(path + ".probe", {})) return e;
-  std::filesystem::remove(path + ".probe", ec);
+  if (Error e = ResolveOutput(folder, relative, path)) return e;
+  if (Error e = WriteBytes(path.string() + ".probe", {})) return e;
+  std::filesystem::remove(path.string() + ".probe", ec);
   return {};
 }
 
@@ -284,19 +297,19 @@ Error WriteOutput(const Run& run, const CrowdRecording& recording, const SceneOu
   switch (file.format) {
     case OutputFormat::kBvh:
       if (Error e = WriteHumanoidBvh(recording, 0, path)) return e;
-      std::printf("bvh: %s (humanoid 0, %u frames)\n", path.c_str(), frames);
+      std::printf("bvh: %s (humanoid 0, %u frames)\n", Printable(path).c_str(), frames);
       return {};
     case OutputFormat::kGlb:
       if (Error e = WriteCrowdGlb(recording, path)) return e;
-      std::printf("glb: %s (%zu humanoids, %u frames)\n", path.c_str(), recording.humanoids(),
-                  frames);
+      std::printf("glb: %s (%zu humanoids, %u frames)\n", Printable(path).c_str(),
+                  recording.humanoids(), frames);
       if (!file.viewer) return {};
       if (Error e = WriteViewerPage(path)) return e;
       std::printf("viewer: the page beside it (.html, viewer.js)\n");
       return {};
     case OutputFormat::kStats:
       if (Error e = run.WriteStats(path)) return e;
-      std::printf("stats: %s\n", path.c_str());
+      std::printf("stats: %s\n", Printable(path).c_str());
       return {};
   }
   return {ErrorCode::kInvalidInput, "unknown output format"};
@@ -325,7 +338,7 @@ int RunScene(const Scene& scene, const RunOptions& o) {
     run.cpu_frames = std::min(kCpuTimedFrames, scene.frames);
   }
   for (const SceneOutput& file : scene.outputs)
-    if (Error e = MakeParent(run.Output(file.path))) return Fail(e);
+    if (Error e = MakeParent(o.out_dir, file.path)) return Fail(e);
 
   const std::size_t n = run.walkers.size();
   const std::size_t sample = run.vulkan() ? std::min<std::size_t>(scene.check, n) : 0;

@@ -29,6 +29,40 @@ extern "C" const char crowdik_viewer_js[], crowdik_viewer_js_end[], crowdik_view
 
 namespace crowdik {
 
+#ifdef CROWDIK_VIEWER_DIR
+namespace {
+
+// `text` as the value of a double-quoted HTML attribute: no character of it can end the value
+// or start markup, whatever file name a scene gave.
+std::string AttributeText(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+#endif
+
 Error WriteViewerPage(const std::string& glb) {
 #ifdef CROWDIK_VIEWER_DIR
   const std::filesystem::path path(glb);
@@ -37,7 +71,8 @@ Error WriteViewerPage(const std::string& glb) {
   const std::string body = "<body>";
   const std::size_t at = html.find(body);
   if (at == std::string::npos) return {ErrorCode::kIo, "the embedded viewer page has no <body>"};
-  html.replace(at, body.size(), "<body data-glb=\"" + path.filename().string() + "\">");
+  html.replace(at, body.size(),
+               "<body data-glb=\"" + AttributeText(path.filename().string()) + "\">");
   const std::filesystem::path dir = path.parent_path();
   Error error = WriteBytes((dir / path.stem()).string() + ".html", html);
   if (!error)

@@ -15,7 +15,7 @@
 namespace crowdik::file_rules {
 
 std::filesystem::path Inside(const std::filesystem::path& folder, std::string_view name,
-                             const std::string& what) {
+                             const std::string& what, Within within) {
   using json_reader::ReadError;
   // Built by appending: GCC 12 misreads "'" + std::string(...) as an overlapping copy
   // (-Wrestrict).
@@ -26,9 +26,7 @@ std::filesystem::path Inside(const std::filesystem::path& folder, std::string_vi
     throw ReadError(what + " holds a zero byte: it must name a file");
   const std::filesystem::path written(name);
   if (written.is_absolute())
-    throw ReadError(what + " " + quoted +
-                    " is an absolute path: name a file in the folder of the file that names it, "
-                    "relative to that folder");
+    throw ReadError(what + " " + quoted + " is an absolute path: name it relative to its folder");
   std::error_code ec;
   const std::filesystem::path root =
       std::filesystem::weakly_canonical(folder.empty() ? std::filesystem::path(".") : folder, ec);
@@ -38,10 +36,13 @@ std::filesystem::path Inside(const std::filesystem::path& folder, std::string_vi
   // Component by component: "/a/bc" is not inside "/a/b".
   const auto [r, p] = std::mismatch(root.begin(), root.end(), resolved.begin(), resolved.end());
   if (r != root.end())
-    throw ReadError(what + " " + quoted + " is outside the folder of the file that names it (" +
-                    root.string() +
-                    "), after its links are followed: a file may name only files in its own "
-                    "folder or below; copy the file there");
+    throw ReadError(what + " " + quoted + " is outside " +
+                    (within == Within::kNamingFile ? "the folder of the file that names it ("
+                                                   : "the output folder (") +
+                    root.string() + ") once its links are followed: " +
+                    (within == Within::kNamingFile
+                         ? "a file may name only files in its own folder or below; copy it there"
+                         : "outputs are written only inside the output folder"));
   return resolved;
 }
 

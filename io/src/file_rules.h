@@ -14,12 +14,14 @@
 
 namespace crowdik::file_rules {
 
-// `name`, as written in a file whose folder is `folder` (empty: the working directory), resolved
-// with every symbolic link followed (std::filesystem::weakly_canonical). Throws
-// json_reader::ReadError naming `what` and `name` when the name is empty or absolute or when
-// the resolved path is not `folder` itself or below it.
+// `name`, as written in a file whose folder is `folder` (empty: the working directory), or an
+// output's name in the output folder `folder`, resolved with every symbolic link followed
+// (std::filesystem::weakly_canonical: the parts that do not exist yet are taken as written).
+// Throws json_reader::ReadError naming `what` and `name` when the name is empty or absolute or
+// when the resolved path is not `folder` itself or below it; `within` words the rule.
+enum class Within { kNamingFile, kOutputFolder };
 std::filesystem::path Inside(const std::filesystem::path& folder, std::string_view name,
-                             const std::string& what);
+                             const std::string& what, Within within = Within::kNamingFile);
 
 // Reads the whole regular file at `path`, at most `max_bytes`, into `bytes`. The file is checked
 // with fstat on the descriptor opened non-blocking, before any byte is read: a FIFO, device or

@@ -6,8 +6,10 @@
 #include <crowdik/character.h>
 #include <crowdik/heightfield.h>
 
+#include "file_rules.h"
 #include "json_reader.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -77,6 +79,16 @@ std::string OutputPath(const json& j, const std::string& what) {
   for (const auto& part : p.lexically_normal())
     if (part == "..")
       throw ReadError(what + " must be a path within the output directory, not '" + path + "'");
+  // Output names go into the viewer page's HTML and onto the terminal: a small alphabet keeps
+  // them inert in both.
+  for (const char c : path)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-' &&
+        c != '/')
+      throw ReadError(what + " may hold only letters, digits, '.', '_', '-' and '/': rename '" +
+                      path + "'");
+  // The writers' own files beside an output (write_file.h).
+  if (p.extension() == ".part" || p.extension() == ".probe")
+    throw ReadError(what + " must not end in .part or .probe, the names crowdik writes through");
   return path;
 }
 
@@ -91,9 +103,13 @@ Character ReadCharacter(const json& j, const std::filesystem::path& base,
   if (j.contains("rig")) {
     if (j.contains("gltf") || j.contains("roles"))
       throw ReadError("character names a rig or a glTF file with its roles, not both");
+    if (j.contains("height") || j.contains("pose"))
+      throw ReadError(
+          "character height and pose are a glTF character's: a rig file is in metres "
+          "at its rest pose already");
     const std::string file = Path(j["rig"], "character rig");
     std::string text;
-    Throw(ReadFile(base / file, kMaxDocumentBytes, text));
+    Throw(ReadFile(file_rules::Inside(base, file, "character rig"), kMaxDocumentBytes, text));
     if (Error error = LoadRig(text, character.rig))
       throw ReadError(Error(error.code, "character rig " + file + ": " + error.message));
     return character;
@@ -117,13 +133,11 @@ Character ReadCharacter(const json& j, const std::filesystem::path& base,
       throw ReadError("character pose must be \"bind\" or \"node\", not '" + pose + "'");
     options.node_pose = pose == "node";
   }
-  gltf = base / Path(j["gltf"], "character gltf");
-    if (j.contains("height") || j.contains("pose"))
-      throw ReadError(
-          "character height and pose are a glTF character's: a rig file is in metres "
-          "at its rest pose already");
+  gltf = file_rules::Inside(base, Path(j["gltf"], "character gltf"), "character gltf");
   const std::filesystem::path roles =
-      j.contains("roles") ? base / Path(j["roles"], "character roles") : std::filesystem::path();
+      j.contains("roles")
+          ? file_rules::Inside(base, Path(j["roles"], "character roles"), "character roles")
+          : std::filesystem::path();
   Throw(ReadGltfCharacter(gltf, roles, options, character));
   return character;
 }
@@ -146,7 +160,8 @@ Clip ReadMotion(const json& j, const std::filesystem::path& base, const Characte
     if (name.empty()) throw ReadError("motion clip must name an animation, not be empty");
   }
   std::filesystem::path file = character_gltf;
-  if (j.contains("gltf")) file = base / Path(j["gltf"], "motion gltf");
+  if (j.contains("gltf"))
+    file = file_rules::Inside(base, Path(j["gltf"], "motion gltf"), "motion gltf");
   if (file.empty())
     throw ReadError("motion gltf must name the clip's file: the character is not a glTF file");
   rate = j.contains("rate") ? Range(j["rate"], "motion rate", 0.01f, 10.0f) : glm::vec2(0.9f, 1.1f);
@@ -155,17 +170,6 @@ Clip ReadMotion(const json& j, const std::filesystem::path& base, const Characte
   return clip;
 }
 
-// The built-in terrains' extent and cell: at most kMaxHeightfieldSide samples a side.
-struct Extent {
-  float length, depth, cell;
-};
-Extent ReadExtent(const json& j, const std::string& what) {
-  Extent e{OptionalIn(j, "length", what, 16.0f, 0.0f, 1e4f, true),
-           OptionalIn(j, "depth", what, 4.0f, 0.0f, 1e4f, true),
-           OptionalIn(j, "cell", what, 0.05f, 1e-3f, 100.0f)};
-  const float side = static_cast<float>(kMaxHeightfieldSide - 1) * e.cell;
-  if (e.length > side || e.depth > side)
-    throw ReadError(what + ": length and depth may be at most " +
 // The built-in walk's strides (1.25 s a cycle at its speed: crowd.h's kCycleSeconds) must be
 // within the reach of a glTF character's legs: the feet a quarter stride ahead of and behind
 // the hips at double support, so a quarter stride of the fastest walker, at most 90 % of the
@@ -182,6 +186,17 @@ void CheckStride(const Scene& scene, float leg_length) {
                     "lower crowd speed");
 }
 
+// The built-in terrains' extent and cell: at most kMaxHeightfieldSide samples a side.
+struct Extent {
+  float length, depth, cell;
+};
+Extent ReadExtent(const json& j, const std::string& what) {
+  Extent e{OptionalIn(j, "length", what, 16.0f, 0.0f, 1e4f, true),
+           OptionalIn(j, "depth", what, 4.0f, 0.0f, 1e4f, true),
+           OptionalIn(j, "cell", what, 0.05f, 1e-3f, 100.0f)};
+  const float side = static_cast<float>(kMaxHeightfieldSide - 1) * e.cell;
+  if (e.length > side || e.depth > side)
+    throw ReadError(what + ": length and depth may be at most " +
                     std::to_string(kMaxHeightfieldSide - 1) + " cells");
   return e;
 }
@@ -232,7 +247,7 @@ Terrain ReadPng(const json& j, const std::string& what, const std::filesystem::p
   placement.cell = OptionalIn(j, "cell", what, placement.cell, 0.0f, 100.0f, true);
   placement.height = OptionalIn(j, "height", what, placement.height, 0.0f, 1e4f);
   std::string bytes;
-  Throw(ReadFile(base / file, kMaxPngBytes, bytes));
+  Throw(ReadFile(file_rules::Inside(base, file, what + " file"), kMaxPngBytes, bytes));
   Terrain terrain;
   if (Error error = LoadPngHeightfield(
           {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, placement, terrain))
@@ -246,12 +261,13 @@ Terrain ReadGltfGround(const json& j, const std::string& what, const std::filesy
   const glm::vec3 origin =
       j.contains("origin") ? Vec3(j["origin"], what + " origin") : glm::vec3(0.0f);
   const float cell = OptionalIn(j, "cell", what, 0.05f, 0.0f, 100.0f, true);
+  const std::filesystem::path path = file_rules::Inside(base, file, what + " file");
   std::string bytes;
-  Throw(ReadFile(base / file, kMaxGltfBytes, bytes));
+  Throw(ReadFile(path, kMaxGltfBytes, bytes));
   Terrain terrain;
   if (Error error =
           LoadGltfHeightfield({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()},
-                              (base / file).parent_path(), cell, origin, terrain))
+                              path.parent_path(), cell, origin, terrain))
     throw ReadError(Error(error.code, what + " file " + file + ": " + error.message));
   return terrain;
 }
@@ -324,7 +340,34 @@ struct OutputKind {
 // In the order a run writes them: the small BVH first, the .glb, then the stats.
 constexpr OutputKind kOutputKinds[] = {
     {"bvh", OutputFormat::kBvh}, {"glb", OutputFormat::kGlb}, {"stats", OutputFormat::kStats}};
+std::string_view OutputKey(OutputFormat format) {
+  for (const OutputKind& kind : kOutputKinds)
+    if (kind.format == format) return kind.key;
+  return "?";
+}
+
 constexpr std::string_view kOutputKeys[] = {"glb", "glb_count", "viewer", "bvh", "stats"};
+
+// Every file the run writes, with the output that writes it: each output's file, and beside a
+// glb with the viewer its page (the glb's stem, .html) and viewer.js (tools/viewer_page.h).
+// Refuses two of them under one name, which would silently leave only the last one written.
+void RefuseSharedNames(const std::vector<SceneOutput>& outputs) {
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  for (const SceneOutput& o : outputs) {
+    const std::filesystem::path path = std::filesystem::path(o.path).lexically_normal();
+    const std::string key(OutputKey(o.format));
+    files.emplace_back(path, "outputs " + key);
+    if (!o.viewer) continue;
+    files.emplace_back(path.parent_path() / (path.stem().string() + ".html"),
+                       "the viewer page of outputs " + key);
+    files.emplace_back(path.parent_path() / "viewer.js", "the viewer script of outputs " + key);
+  }
+  for (std::size_t a = 0; a < files.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (files[a].first == files[b].first)
+        throw ReadError(files[b].second + " and " + files[a].second + " are both '" +
+                        files[a].first.string() + "': name them apart");
+}
 
 void ReadOutputs(const json& j, std::vector<SceneOutput>& outputs) {
   Keys(j, "outputs", kOutputKeys);
@@ -335,10 +378,6 @@ void ReadOutputs(const json& j, std::vector<SceneOutput>& outputs) {
     SceneOutput& o = outputs.emplace_back();
     o.format = kind.format;
     o.path = OutputPath(j[key], "outputs " + key);
-    for (const SceneOutput& other : outputs)
-      if (&other != &o && std::filesystem::path(other.path).lexically_normal() ==
-                              std::filesystem::path(o.path).lexically_normal())
-        throw ReadError("outputs name one file twice");
   }
   SceneOutput* glb = nullptr;
   for (SceneOutput& o : outputs)
@@ -351,6 +390,7 @@ void ReadOutputs(const json& j, std::vector<SceneOutput>& outputs) {
   const bool viewer = j.contains("viewer") && Flag(j["viewer"], "outputs viewer");
   if (viewer && !glb) throw ReadError("outputs viewer needs outputs glb");
   if (glb) glb->viewer = viewer;
+  RefuseSharedNames(outputs);
 }
 
 Backend ReadBackend(const json& j) {
@@ -386,18 +426,7 @@ Error CheckGlbSize(const Scene& scene) {
 }
 
 Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::string& bytes) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) return {ErrorCode::kIo, "cannot read " + path.string() + ": " + ec.message()};
-  if (size > max_bytes)
-    return InvalidInput(path.string() + " has " + std::to_string(size) +
-                        " bytes; it may have at most " + std::to_string(max_bytes));
-  std::ifstream in(path, std::ios::binary);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  if (!in.read(text.data(), static_cast<std::streamsize>(size)))
-    return {ErrorCode::kIo, "cannot read " + path.string() + ": " + std::strerror(errno)};
-  bytes = std::move(text);
-  return {};
+  return file_rules::ReadRegularFile(path, max_bytes, bytes);
 }
 
 Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene& out) {
@@ -413,6 +442,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     character.rig = DefaultHumanoidRig();
     if (doc.contains("character"))
       character = ReadCharacter(doc["character"], base, character_gltf);
+    if (!character_gltf.empty()) scene.character_report = CharacterReport(character);
     if (std::ranges::none_of(character.rig.chains,
                              [](const RigChain& c) { return c.role == CROWDIK_ROLE_LEG; }))
       throw ReadError("character rig has no leg chain, which the walk needs");
@@ -428,6 +458,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     if (doc.contains("fps")) scene.fps = NumberIn(doc["fps"], "fps", 1.0f, 1000.0f);
     scene.crowd.max_heading = 6.0f * kDegree;
     if (doc.contains("crowd")) ReadCrowd(doc["crowd"], scene);
+    if (!character_gltf.empty()) CheckStride(scene, character.leg_length);
     if (scene.clip) {
       // A clip's walkers go at its speed times their rate.
       if (doc.contains("crowd") && doc["crowd"].contains("speed"))
@@ -448,7 +479,6 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     if (Error error = CheckGlbSize(scene)) throw ReadError(std::move(error));
     out = std::move(scene);
     return {};
-    if (!character_gltf.empty()) scene.character_report = CharacterReport(character);
   });
 }
 
@@ -459,6 +489,5 @@ Error ReadScene(const std::filesystem::path& path, Scene& scene) {
     return {error.code, path.string() + ": " + error.message};
   return {};
 }
-    if (!character_gltf.empty()) CheckStride(scene, character.leg_length);
 
 }  // namespace crowdik

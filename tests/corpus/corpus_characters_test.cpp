@@ -84,8 +84,10 @@ std::vector<CharacterRow> CharacterRows() {
   return {
       {"character.tall", TallFile(), TallRoles(), Solved()},
       {"character.stocky_glb", StockyGlb(0), StockyRoles(), Solved()},
-      {"character.glb_truncated", StockyGlb(1000), StockyRoles(), Refused("glTF file: ")},
-      {"character.glb_header_only", StockyGlb(12), StockyRoles(), Refused("glTF file: ")},
+      {"character.glb_truncated", StockyGlb(1000), StockyRoles(),
+       Refused("GLB file: its first chunk is not a JSON chunk within the file")},
+      {"character.glb_header_only", StockyGlb(12), StockyRoles(),
+       Refused("GLB file: shorter than its 12-byte header and a chunk")},
       {"character.not_gltf", Text("not a glTF file"), TallRoles(), Refused("glTF file: ")},
       {"character.empty_file", Text(""), TallRoles(), Refused("glTF file: ")},
       {"character.no_skin", TallFile([](json& d) {

@@ -21,17 +21,21 @@ namespace crowdik::corpus {
 namespace {
 
 const std::filesystem::path kData = CROWDIK_CORPUS_DATA;
+// The shipped scene's folder, which holds the test characters (a scene names only files in its
+// own folder or below).
+const std::filesystem::path kSceneDir = CROWDIK_SCENE_DIR;
 
 struct SceneRow {
   std::string name;
-  std::string text;  // the scene file's text; files it names are in tests/corpus/data/
+  std::string text;  // the scene file's text
   Expected expected;
+  std::filesystem::path base = kData;  // the scene file's folder: where the files it names are
 };
 
 std::string CheckScene(const SceneRow& row) {
   Scene scene;
   scene.name = "untouched";
-  const Error error = LoadScene(row.text, kData, scene);
+  const Error error = LoadScene(row.text, row.base, scene);
   std::string report = CheckError(row.expected, error, "LoadScene");
   if (error && scene.name != "untouched") report += "LoadScene changed the scene it refused\n";
   if (!error && (ValidateRig(scene.rig) || scene.terrain.Validate()))
@@ -48,10 +52,9 @@ std::string Png(const std::string& file, const std::string& more = "") {
          (more.empty() ? "" : ", " + more) + "}}";
 }
 
-// The tall test character, from tests/corpus/data.
+// The tall test character, of a scene in scenes/ (base kSceneDir).
 const std::string kTall =
-    R"("character": {"gltf": "../../../scenes/characters/tall.gltf",
-                     "roles": "../../../scenes/characters/tall.roles.json"})";
+    R"("character": {"gltf": "characters/tall.gltf", "roles": "characters/tall.roles.json"})";
 
 std::vector<SceneRow> SceneRows() {
   const Expected missing = Refused("cannot read ", ErrorCode::kIo);
@@ -86,29 +89,30 @@ std::vector<SceneRow> SceneRows() {
        Refused("terrain 'plane': length and depth may be at most 4096 cells")},
       {"scene.terrain.png_missing_file", Png("no_such_heightfield.png"), missing},
       {"scene.motion.clip", Course(kTall + R"(, "motion": {"clip": "run", "rate": [0.5, 2]})"),
-       Solved()},
+       Solved(), kSceneDir},
       {"scene.motion.misspelt_key", Course(kTall + R"(, "motion": {"clpi": "walk"})"),
-       Refused("motion has an unknown key 'clpi' (did you mean 'clip'?)")},
-      {"scene.motion.no_clip", Course(kTall + R"(, "motion": {})"),
-       Refused("motion has no 'clip'")},
+       Refused("motion has an unknown key 'clpi' (did you mean 'clip'?)"), kSceneDir},
+      {"scene.motion.no_clip", Course(kTall + R"(, "motion": {})"), Refused("motion has no 'clip'"),
+       kSceneDir},
       {"scene.motion.clip_empty", Course(kTall + R"(, "motion": {"clip": ""})"),
-       Refused("motion clip must name an animation, not be empty")},
+       Refused("motion clip must name an animation, not be empty"), kSceneDir},
       {"scene.motion.crowd_speed",
        Course(kTall + R"(, "motion": {"clip": "walk"}, "crowd": {"speed": [1, 2]})"),
-       Refused("crowd speed is the built-in walk's: a clip's crowd plays it at the motion's rate")},
+       Refused("crowd speed is the built-in walk's: a clip's crowd plays it at the motion's rate"),
+       kSceneDir},
       {"scene.motion.rate_zero", Course(kTall + R"(, "motion": {"clip": "walk", "rate": [0, 1]})"),
-       Refused("motion rate must be [min, max] with 0.01")},
+       Refused("motion rate must be [min, max] with 0.01"), kSceneDir},
       {"scene.motion.too_fast", Course(kTall + R"(, "motion": {"clip": "run", "rate": [1, 10]})"),
-       Refused("motion rate makes the clip's walkers faster than 20 m/s")},
+       Refused("motion rate makes the clip's walkers faster than 20 m/s"), kSceneDir},
       {"scene.motion.rig_character_without_gltf",
        Course(R"("character": {"rig": "small_rig.json"}, "motion": {"clip": "walk"})"),
        Refused("motion gltf must name the clip's file: the character is not a glTF file")},
       {"scene.motion.missing_file",
-       Course(kTall + R"(, "motion": {"clip": "walk", "gltf": "no_such_clip.glb"})"), missing},
+       Course(kTall + R"(, "motion": {"clip": "walk", "gltf": "no_such_clip.glb"})"), missing,
+       kSceneDir},
       {"scene.motion.clip_for_another_skeleton",
-       Course(kTall +
-              R"(, "motion": {"clip": "walk", "gltf": "../../../scenes/characters/stocky.gltf"})"),
-       Refused("stocky.gltf: clip 'walk' is for another skeleton")},
+       Course(kTall + R"(, "motion": {"clip": "walk", "gltf": "characters/stocky.gltf"})"),
+       Refused("stocky.gltf: clip 'walk' is for another skeleton"), kSceneDir},
       {"scene.terrain.gltf_mesh",
        R"({"terrain": {"type": "gltf", "file": "heightfield_mesh.gltf", "cell": 0.1}})", Solved()},
       {"scene.terrain.gltf_not_gltf",
@@ -116,7 +120,7 @@ std::vector<SceneRow> SceneRows() {
        Refused("terrain 'gltf' file heightfield_3x2.png: glTF file: ")},
       {"scene.terrain.gltf_missing_file",
        R"({"terrain": {"type": "gltf", "file": "no_such_ground.glb"}})", missing},
-      {"scene.terrain.png_directory", Png("."), missing},
+      {"scene.terrain.png_directory", Png("."), Refused("is not a regular file")},
       {"scene.terrain.png_8_bit", Png("heightfield_gray8.png"),
        Refused("file heightfield_gray8.png: heightfield PNG must be 16-bit grayscale; this one "
                "is 8-bit with 1 channel")},
@@ -174,7 +178,33 @@ std::vector<SceneRow> SceneRows() {
       {"scene.outputs.parent_path", Course(R"("outputs": {"glb": "out/../../x.glb"})"),
        Refused("outputs glb must be a path within the output directory")},
       {"scene.outputs.one_file_twice", Course(R"("outputs": {"glb": "a", "stats": "./a"})"),
-       Refused("outputs name one file twice")},
+       Refused("outputs glb and outputs stats are both 'a': name them apart")},
+      // Files from strangers (docs/SECURITY.md): outputs that would overwrite the viewer's own
+      // files, names that would carry markup into the page, the writers' part names.
+      {"scene.outputs.glb_is_viewer_js",
+       Course(R"("outputs": {"glb": "viewer.js", "viewer": true})"),
+       Refused("outputs glb and the viewer script of outputs glb are both 'viewer.js'")},
+      {"scene.outputs.stats_is_viewer_page",
+       Course(R"("outputs": {"glb": "crowd.glb", "viewer": true, "stats": "crowd.html"})"),
+       Refused("the viewer page of outputs glb and outputs stats are both 'crowd.html'")},
+      {"scene.outputs.markup_in_name",
+       Course(R"json("outputs": {"glb": "crowd.glb\" onload=\"alert(1)", "viewer": true})json"),
+       Refused("outputs glb may hold only letters, digits, '.', '_', '-' and '/'")},
+      {"scene.outputs.part_name", Course(R"("outputs": {"stats": "stats.json.part"})"),
+       Refused("outputs stats must not end in .part or .probe")},
+      {"scene.files.png_climbs_out", Png("../outside.png"),
+       Refused(
+           "terrain 'png' file '../outside.png' is outside the folder of the file that names it")},
+      {"scene.files.png_absolute", Png("/etc/passwd"),
+       Refused("terrain 'png' file '/etc/passwd' is an absolute path")},
+      {"scene.files.ground_climbs_out",
+       R"({"terrain": {"type": "gltf", "file": "../../../scenes/characters/tall.gltf"}})",
+       Refused("terrain 'gltf' file '../../../scenes/characters/tall.gltf' is outside the folder")},
+      {"scene.files.character_climbs_out",
+       Course(R"("character": {"gltf": "../hills.png", "roles": "tall.roles.json"})"),
+       Refused("character gltf '../hills.png' is outside the folder"), kSceneDir / "characters"},
+      {"scene.files.rig_absolute", Course(R"("character": {"rig": "/etc/passwd"})"),
+       Refused("character rig '/etc/passwd' is an absolute path")},
       {"scene.outputs.glb_too_large",
        Course(R"("crowd": {"count": 1000}, "frames": 10000, "outputs": {"glb": "a.glb",
                  "glb_count": 1000})"),

@@ -139,11 +139,10 @@ TEST_CASE("A character reads the same from .glb as from .gltf", "[character]") {
 
 TEST_CASE("A scene walks a glTF character", "[character]") {
   Scene scene;
+  // The scene's files are named relative to its folder, inside it (docs/SECURITY.md).
   const std::string text =
-      std::string(R"({"terrain": {"type": "plane"}, "character": {"gltf": ")") +
-      (kCharacters / "tall.gltf").string() + R"(", "roles": ")" +
-      (kCharacters / "tall.roles.json").string() + R"("}})";
-  const Error error = LoadScene(text, "/", scene);
+      R"({"terrain": {"type": "plane"}, "character": {"gltf": "tall.gltf", "roles": "tall.roles.json"}})";
+  const Error error = LoadScene(text, kCharacters, scene);
   INFO(error.message);
   REQUIRE_FALSE(error);
   CHECK(scene.rig.joint_names[0] == "Hips");

@@ -66,12 +66,14 @@ struct Scene {
 inline constexpr std::uint32_t kMaxSceneHumanoids = 1u << 22;
 inline constexpr std::uint32_t kMaxSceneFrames = 1u << 20;
 
-// Reads a file whole: kIo naming the path and the system's reason when it cannot be read,
-// kInvalidInput when it is larger than `max_bytes`.
+// Reads a regular file whole: kIo naming the path and the system's reason when it cannot be
+// read, kInvalidInput when it is larger than `max_bytes` or not a regular file (a FIFO, device or
+// folder is refused without waiting on it).
 Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::string& bytes);
 
-// Parses a scene document. Files it names (a rig, a heightfield) are read relative to
-// `base_dir`. kInvalidInput (kIo for a file that cannot be read), `scene` left as it was,
+// Parses a scene document. Files it names (a rig, a character, a clip, a heightfield) are read
+// relative to `base_dir` and must resolve inside it once their links are followed (refused,
+// naming the file, when absolute or outside: docs/SECURITY.md). kInvalidInput (kIo for a file that cannot be read), `scene` left as it was,
 // naming the key, value or file at fault: unknown keys with a "did you mean" where one is close.
 Error LoadScene(std::string_view json, const std::filesystem::path& base_dir, Scene& scene);
 
