@@ -409,8 +409,17 @@ void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
                       std::vector<Humanoid>& humanoids, std::vector<glm::quat>& locals,
                       std::vector<HumanoidTarget>& targets, unsigned thread_count) {
   // A rig or terrain ValidateCrowdInputs refuses plays no walker, and is read for its sizes only.
-  const bool usable = !ValidateCrowdInputs(rig, terrain);
-  const std::vector<std::uint32_t> legs = usable ? LegChains(rig) : std::vector<std::uint32_t>{};
+  if (ValidateCrowdInputs(rig, terrain)) {
+    const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
+    humanoids.resize(walkers.size());
+    locals.resize(walkers.size() * joints);
+    targets.resize(walkers.size() * chains);
+    for (std::size_t w = 0; w < walkers.size(); ++w)
+      InvalidWalkerFrame(joints, chains, humanoids[w], locals.data() + w * joints,
+                         targets.data() + w * chains);
+    return;
+  }
+  const std::vector<std::uint32_t> legs = LegChains(rig);
   const std::size_t joints = rig.joints.size(), chains = rig.chains.size();
   humanoids.resize(walkers.size());
   locals.resize(walkers.size() * joints);

@@ -483,7 +483,8 @@ void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walk
   if (ValidateCrowdInputs(rig, terrain)) {
     // Refused: nothing the rig or the terrain says is read, only its sizes.
     for (std::size_t w = 0; w < walkers.size(); ++w)
-      InvalidWalkerFrame(joints, chains, humanoids[w], &locals[w * joints], &targets[w * chains]);
+      InvalidWalkerFrame(joints, chains, humanoids[w], locals.data() + w * joints,
+                         targets.data() + w * chains);
     return;
   }
   const WalkRig walk = FindWalkRig(rig);
