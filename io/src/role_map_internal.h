@@ -17,6 +17,19 @@ namespace crowdik::gltf {
 
 using json_reader::json;
 
+// A world matrix's place, and its scale (the mean of its axes' lengths).
+inline glm::dvec3 Position(const glm::dmat4& m) { return glm::dvec3(m[3]); }
+inline double UniformScale(const glm::dmat4& m) {
+  const glm::dmat3 r(m);
+  return (glm::length(r[0]) + glm::length(r[1]) + glm::length(r[2])) / 3.0;
+}
+
+// The elements of accessor `index`, `components` numbers each (1 SCALAR, 4 VEC4, 16 MAT4), of
+// float or unsigned integer components (normalised when the accessor says so), every range
+// checked, at most 2^26 elements.
+std::vector<double> ReadNumbers(const tinygltf::Model& m, int index, int components,
+                                const std::string& what);
+
 // The file with the indices of its KHR_draco_mesh_compression primitives removed (their
 // accessors have no buffer view, which tinygltf refuses), in `storage`: the skeleton can be read
 // and the compressed mesh skipped (noted where it is measured). A file that names no such
