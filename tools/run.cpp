@@ -234,8 +234,20 @@ struct Run {
     }
   }
 
+  // What the walkers play, with what was done to a clip to play it (crowdik/clip.h).
   std::string Motion() const {
-    return scene.clip ? "playing the clip '" + scene.clip->name + "'" : "the built-in walk";
+    if (!scene.clip) return "the built-in walk";
+    const Clip& clip = *scene.clip;
+    std::string text = "playing the clip '" + clip.name + "'";
+    if (clip.root_motion == RootMotion::kFromPlants)
+      text += " (recorded in place: its root moved by its planted feet)";
+    if (clip.loop_gap_degrees >= 0.05f) {
+      char gap[32];
+      std::snprintf(gap, sizeof gap, "%.1f", static_cast<double>(clip.loop_gap_degrees));
+      text += ", its loop closed over the clip (" + clip.loop_gap_joint + " " + gap +
+              " degrees apart at the wrap)";
+    }
+    return text;
   }
 
   Error WriteStats(const std::string& path) const {
@@ -359,6 +371,10 @@ int RunScene(const Scene& scene, const RunOptions& o) {
   for (std::size_t h = 0; h < recorded; ++h) scales[h] = run.walkers[h].scale;
   CrowdRecording recording(rig, &terrain, scales, scene.fps);
 
+  // What was read of a glTF character (its size, the role map inferred, notes) before the run.
+  for (const std::string& line : scene.character_report)
+    std::printf("%s\n", Printable(line).c_str());
+  std::fflush(stdout);
   std::fprintf(stderr, "crowdik: %zu humanoids, %u frames on the %s\n", n, scene.frames,
                run.vulkan() ? "Vulkan kernel" : "CPU reference");
   Progress progress("crowdik", scene.frames, n);
