@@ -350,7 +350,10 @@ Error LoadGltfClip(std::span<const std::uint8_t> file, const std::filesystem::pa
     if (Error error = ValidateRig(rig)) return {error.code, "rig: " + error.message};
     if (rig.joint_names.size() != rig.joints.size())
       return InvalidInput("rig: joint_names must name every joint");
-    const tinygltf::Model m = gltf::ReadModel(file, base);
+    // A Draco-compressed mesh plays no part in a clip: its indices are dropped as for the
+    // character (role_map_internal.h), so that tinygltf reads the rest.
+    std::string storage;
+    const tinygltf::Model m = gltf::ReadModel(gltf::WithoutDracoIndices(file, storage), base);
     std::string label;
     const tinygltf::Animation& animation = FindAnimation(m, animation_name, label);
     const std::string what = "clip '" + label + "'";

@@ -22,7 +22,8 @@ add_executable(corpus_tests
   corpus_characters_test.cpp
   corpus_clips_test.cpp)
 target_link_libraries(corpus_tests PRIVATE crowdik_vk_test_main crowdik::cpu crowdik::vk
-  crowdik::motion crowdik::io TinyGLTF::TinyGLTF crowdik_test_support crowdik_fp crowdik_warnings)
+  crowdik::motion crowdik::io TinyGLTF::TinyGLTF crowdik_test_support crowdik_test_headers crowdik_fp
+  crowdik_warnings)
 target_compile_definitions(corpus_tests PRIVATE
   CROWDIK_RIG_DIR="${PROJECT_SOURCE_DIR}/rigs"
   CROWDIK_CORPUS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -3,6 +3,7 @@
 // their clips, their files edited. Each bad input must be refused with one sentence naming it,
 // and the character or clip left as it was; the good ones load.
 #include "corpus_files.h"
+#include "io/character_files.h"
 
 #include <crowdik/character.h>
 
@@ -262,6 +263,7 @@ std::vector<ClipRow> ClipRows() {
          std::vector<double>& t =
              m.nodes[static_cast<std::size_t>(NodeIndex(m, "LeftFoot"))].translation;
          for (double& v : t) v *= 1.2;
+         test_characters::Rebind(m);  // the longer bone is the file's bind pose too
        }),
        "walk", Refused("clip 'walk' " + another + ": its bone from 'LeftLeg' to 'LeftFoot' is")},
       {"clip.no_such_animation", "tall", file("tall"), "jog",
@@ -372,6 +374,7 @@ std::vector<ClipRow> ClipRows() {
          const glm::dquat down = glm::angleAxis(0.25 * 3.14159265358979, glm::dvec3(0, 0, 1));
          const glm::dquat q = glm::dquat(r[3], r[0], r[1], r[2]) * down;
          r = {q.x, q.y, q.z, q.w};
+         test_characters::Rebind(m);  // the turned arm is the file's bind pose too
        }),
        "walk",
        Refused("clip 'walk' is for another rest pose: its bone from 'LeftArm' to "
