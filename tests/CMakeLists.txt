@@ -103,7 +103,6 @@ add_test(NAME layering_self_test COMMAND Python3::Interpreter ${CMAKE_CURRENT_SO
 find_program(CROWDIK_CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME format COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${CROWDIK_CLANG_FORMAT}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/format.cmake)
-include(io/characters.cmake)
 
 # The installed package as users see it: find_package and the README's code (package/), the
 # installed headers' contracts (header_hygiene), linking beside an engine's own Vulkan (link/).
@@ -113,5 +112,6 @@ include(link/tests.cmake)
 include(core/tests.cmake)
 add_subdirectory(corpus)
 include(io/security.cmake)
+include(io/characters.cmake)
 include(characters/tests.cmake)
 include(cli/memory_limit.cmake)
