@@ -1,7 +1,7 @@
 # crowdik::motion: the built-in walk cycle, clips played by a crowd, the crowd generator and the
 # built-in terrains, which make a solver's inputs; the solvers never link it
 # (docs/ARCHITECTURE.md).
-add_library(crowdik_motion clip.cpp crowd.cpp swing.cpp terrains.cpp)
+add_library(crowdik_motion clip.cpp crowd.cpp crowd_inputs.cpp swing.cpp terrains.cpp)
 add_library(crowdik::motion ALIAS crowdik_motion)
 set_target_properties(crowdik_motion PROPERTIES EXPORT_NAME motion POSITION_INDEPENDENT_CODE ON)
 target_include_directories(crowdik_motion PUBLIC

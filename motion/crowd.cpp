@@ -1,4 +1,5 @@
-// Seeded crowds and the procedural walk cycle of crowdik/crowd.h (the terrains: terrains.cpp).
+// Seeded crowds and the procedural walk cycle of crowdik/crowd.h (the terrains: terrains.cpp;
+// the start area and the input checks: crowd_inputs.cpp).
 //
 // This is input generation, not part of the solve: it only has to be deterministic and
 // plausible. The walk plants each ankle target still on the animation's floor for half a cycle
@@ -443,33 +444,6 @@ std::vector<Walker> MakeCrowd(const CrowdDesc& desc) {
     walker.step_height = rng.Range(0.10f, 0.14f);
   }
   return walkers;
-}
-
-void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc) {
-  constexpr float kFootMargin = 0.6f;  // how far beyond a walker's root its feet reach, metres
-  const float longest = seconds * desc.max_speed * desc.max_scale;
-  const float length = static_cast<float>(terrain.samples_x - 1) * terrain.cell;
-  const float depth = static_cast<float>(terrain.samples_z - 1) * terrain.cell;
-  const float drift = longest * std::sin(desc.max_heading);
-  const float x0 = terrain.origin_ws.x + kFootMargin;
-  const float z_mid = terrain.origin_ws.z + 0.5f * depth;
-  const float z_half = std::max(0.5f * depth - kFootMargin - drift, 0.0f);
-  desc.area_min = glm::vec2(x0, z_mid - z_half);
-  desc.area_max =
-      glm::vec2(std::max(x0, terrain.origin_ws.x + length - kFootMargin - longest), z_mid + z_half);
-}
-
-Error ValidateCrowdInputs(const Rig& rig, const Terrain& terrain) {
-  if (Error error = ValidateRig(rig)) return InvalidInput("rig: " + error.message);
-  if (Error error = terrain.Validate()) return error;
-  const char* fix =
-      "; the crowd animators plant feet on leg chains: give the rig at least one "
-      "chain of role leg";
-  if (rig.chains.empty()) return InvalidInput(std::string("rig: the rig has no chains") + fix);
-  if (rig.info.leg_count == 0)
-    return InvalidInput("rig: none of the rig's " + std::to_string(rig.chains.size()) +
-                        " chains is a leg" + fix);
-  return {};
 }
 
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,

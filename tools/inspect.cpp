@@ -1,6 +1,8 @@
 // `crowdik inspect` (inspect.h).
 #include "inspect.h"
 
+#include "terminal.h"
+
 #include <crowdik/write_file.h>
 
 #include <cstdio>
@@ -8,14 +10,6 @@
 namespace crowdik {
 
 namespace {
-
-// A name from the file, safe on a terminal: control characters become '?'.
-std::string Shown(const std::string& text) {
-  std::string out = text;
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return out;
-}
 
 std::string Figure(double value, const char* format = "%.3f") {
   char text[64];
@@ -26,7 +20,7 @@ std::string Figure(double value, const char* format = "%.3f") {
 std::string AnimationName(const InspectedAnimation& a) {
   return a.name.empty() ? "animation " + std::to_string(a.index) +
                               " (unnamed: \"clip\": " + std::to_string(a.index) + ")"
-                        : "'" + Shown(a.name) + "'";
+                        : "'" + Printable(a.name) + "'";
 }
 
 }  // namespace
@@ -45,7 +39,7 @@ CLI::App* AddInspectCommand(CLI::App& app, InspectOptions& options) {
 }
 
 std::string InspectionText(const GltfInspection& g, const std::string& file) {
-  std::string out = Shown(file) + ": skin " + std::to_string(g.skin) + " of " +
+  std::string out = Printable(file) + ": skin " + std::to_string(g.skin) + " of " +
                     std::to_string(g.skins) + ", " + std::to_string(g.joints.size()) + " joints\n";
   const double units = g.units > 0.0 ? g.units : 1.0;
   out += "units: " + Figure(units, "%g") + " m (the scale above the skeleton)\n";
@@ -57,18 +51,19 @@ std::string InspectionText(const GltfInspection& g, const std::string& file) {
   out += "facing: " + g.forward + "\n";
   if (g.bind_pose && !g.pose_gap_joint.empty())
     out += "node pose: " + Figure(g.pose_gap) + " m from the bind pose at '" +
-           Shown(g.pose_gap_joint) + "'\n";
+           Printable(g.pose_gap_joint) + "'\n";
   out += "joints:\n";
   for (const InspectedJoint& j : g.joints)
-    out += "  " + std::string(2 * static_cast<std::size_t>(j.depth), ' ') + Shown(j.name) + "\n";
+    out +=
+        "  " + std::string(2 * static_cast<std::size_t>(j.depth), ' ') + Printable(j.name) + "\n";
   out += "animations: " + std::to_string(g.animations.size()) + "\n";
   for (const InspectedAnimation& a : g.animations)
     out += "  " + AnimationName(a) + ": " + Figure(a.duration) + " s, " + std::to_string(a.keys) +
            " keys, root travel " + Figure(a.root_travel) + " m per loop, " +
            (a.in_place ? "in place" : "with root motion") + "\n";
   out += "inferred chains:\n";
-  for (const std::string& line : g.chains) out += "  " + Shown(line) + "\n";
-  for (const std::string& note : g.notes) out += "note: " + Shown(note) + "\n";
+  for (const std::string& line : g.chains) out += "  " + Printable(line) + "\n";
+  for (const std::string& note : g.notes) out += "note: " + Printable(note) + "\n";
   out += "role map:\n" + g.roles + "\n";  // JSON: its control characters are escaped
   return out;
 }
@@ -110,12 +105,12 @@ nlohmann::json InspectionJson(const GltfInspection& g) {
 int RunInspect(const InspectOptions& options) {
   GltfInspection inspection;
   if (const Error error = ReadGltfInspection(options.file, options.skin, inspection)) {
-    std::fprintf(stderr, "crowdik: %s\n", Shown(error.message).c_str());
+    std::fprintf(stderr, "crowdik: %s\n", Printable(error.message).c_str());
     return 1;
   }
   if (!options.roles_out.empty())
     if (const Error error = WriteBytes(options.roles_out, inspection.roles + "\n")) {
-      std::fprintf(stderr, "crowdik: %s\n", Shown(error.message).c_str());
+      std::fprintf(stderr, "crowdik: %s\n", Printable(error.message).c_str());
       return 1;
     }
   const std::string text = options.json ? InspectionJson(inspection).dump(2) + "\n"

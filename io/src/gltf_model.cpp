@@ -69,12 +69,7 @@ bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
   return true;
 }
 
-// The bytes an accessor reads: `count` elements of `size` bytes, `stride` apart, all within its
-// buffer (checked), from `data`.
-struct Span {
-  const unsigned char* data;
-  std::size_t count, size, stride;
-};
+}  // namespace
 
 Span AccessorSpan(const tinygltf::Model& m, int index, std::size_t size, const std::string& what) {
   if (index < 0 || static_cast<std::size_t>(index) >= m.accessors.size())
@@ -101,8 +96,6 @@ Span AccessorSpan(const tinygltf::Model& m, int index, std::size_t size, const s
                     " reads past its buffer view or buffer");
   return {buffer.data() + v.byteOffset + a.byteOffset, count, size, stride};
 }
-
-}  // namespace
 
 std::string NodeName(const tinygltf::Model& m, std::size_t node) {
   const std::string& name = m.nodes[node].name;

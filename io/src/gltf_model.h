@@ -44,6 +44,15 @@ std::vector<glm::dmat4> WorldMatrices(const tinygltf::Model& m, std::vector<int>
 // joint and `when` ("at rest", "in clip 'walk' at 0.5 s").
 glm::dquat JointFrame(const glm::dmat4& world, const std::string& name, const std::string& when);
 
+// The bytes an accessor reads: `count` elements of `size` bytes, `stride` apart, all within its
+// buffer (checked: sparse accessors, missing views and buffers, ranges past either and more than
+// 2^28 elements are refused naming `what`), from `data`.
+struct Span {
+  const unsigned char* data;
+  std::size_t count, size, stride;
+};
+Span AccessorSpan(const tinygltf::Model& m, int index, std::size_t size, const std::string& what);
+
 // The float VEC3 elements of an accessor (POSITION), its view's stride honoured.
 std::vector<glm::vec3> ReadVec3(const tinygltf::Model& m, int accessor, const std::string& what);
 // The float elements of an accessor of `components` floats each (SCALAR 1, VEC3 3, VEC4 4).

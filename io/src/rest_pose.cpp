@@ -34,24 +34,11 @@ std::vector<double> ReadNumbers(const tinygltf::Model& m, int index, int compone
   if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) size = 4;
   if (a.type != type || size == 0)
     throw ReadError(what + ": accessor " + std::to_string(index) + " is not of the type it needs");
-  if (a.sparse.isSparse) throw ReadError(what + ": sparse accessors are not read");
-  if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= m.bufferViews.size())
-    throw ReadError(what + ": accessor " + std::to_string(index) + " has no buffer view");
-  const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= m.buffers.size())
-    throw ReadError(what + ": buffer view " + std::to_string(a.bufferView) + " has no buffer");
-  const std::vector<unsigned char>& buffer = m.buffers[static_cast<std::size_t>(v.buffer)].data;
   const std::size_t element = size * static_cast<std::size_t>(components);
-  const std::size_t stride = v.byteStride != 0 ? v.byteStride : element;
-  const std::uint64_t count = a.count;
-  const std::uint64_t need =
-      count == 0 ? 0 : static_cast<std::uint64_t>(a.byteOffset) + stride * (count - 1) + element;
-  if (stride < element || count > (std::uint64_t{1} << 26) || need > v.byteLength ||
-      v.byteOffset > buffer.size() || v.byteLength > buffer.size() - v.byteOffset)
-    throw ReadError(what + ": accessor " + std::to_string(index) +
-                    " reads past its buffer view or buffer");
-  const unsigned char* data = buffer.data() + v.byteOffset + a.byteOffset;
-  std::vector<double> out(static_cast<std::size_t>(count) * static_cast<std::size_t>(components));
+  const Span span = AccessorSpan(m, index, element, what);
+  const unsigned char* data = span.data;
+  const std::size_t count = span.count, stride = span.stride;
+  std::vector<double> out(count * static_cast<std::size_t>(components));
   for (std::size_t i = 0; i < count; ++i)
     for (std::size_t k = 0; k < static_cast<std::size_t>(components); ++k) {
       const unsigned char* p = data + i * stride + k * size;
