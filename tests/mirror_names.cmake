@@ -95,7 +95,9 @@ mirror(NAME terrain GLSL shaders/terrain.glsl CPP core/src/terrain.h core/src/te
   # The API: the terrain's checks, the height and normal for callers; CellHeight and CellNormal
   # are the kernel's Height (humanoid_solver.comp) and TerrainNormal bodies, shared by the
   # CPU's solver and API.
-  CPP_ONLY TerrainProblem Validate TerrainHeight CellHeight CellNormal)
+  # CellUsable and GridUsable: the checks the terrain samplers make before they index a grid
+  # that may not have passed Validate (a caller's), which the kernel's validated terrain needs not.
+  CPP_ONLY TerrainProblem Validate TerrainHeight CellHeight CellNormal CellUsable GridUsable)
 
 mirror(NAME humanoid_solver
   GLSL shaders/humanoid_solver.comp shaders/humanoid_rig.glsl shaders/humanoid_ground.glsl
@@ -119,7 +121,9 @@ mirror(NAME humanoid_solver
     # between frames, the output sizes and the owning output.
     SolveHumanoids SolveHumanoid ValidateHumanoidBatch ValidateHumanoidInputs HumanoidBatchProblem
     CheckLoopTrips HumanoidLoopTrips ForwardKinematics WorldToLocal Batch Advance
-    HumanoidOutputSizes Resize)
+    HumanoidOutputSizes Resize
+    # Forward kinematics' check of a caller's rig before it indexes it.
+    JointsWalkable)
 
 if(failures)
   list(JOIN failures "\n  " text)

@@ -331,6 +331,9 @@ Error WriteOutput(const Run& run, const CrowdRecording& recording, const SceneOu
 
 int RunScene(const Scene& scene, const RunOptions& o) {
   const Rig& rig = scene.rig;
+  // The animators give a walker they cannot animate a NaN root and say nothing: a rig or
+  // terrain they refuse is said here, before anything is built.
+  if (Error e = ValidateCrowdInputs(rig, scene.terrain)) return Fail(e);
   Run run{scene, o, nullptr, nullptr, MakeCrowd(scene.crowd), 0, {}};
   PictureReport pictures;
   if (scene.backend == Backend::kVulkan) {

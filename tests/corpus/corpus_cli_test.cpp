@@ -59,7 +59,7 @@ std::vector<CliRow> Rows() {
       {"cli.unknown_command",
        {"foo"},
        kRefused,
-       "unknown command 'foo' (commands: devices, chains, picture, crowd, run)"},
+       "unknown command 'foo' (commands: devices, chains, picture, crowd, run, inspect)"},
       {"cli.unknown_option",
        {"chains", "--bogus"},
        kRefused,

@@ -73,8 +73,9 @@ Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::st
 
 // Parses a scene document. Files it names (a rig, a character, a clip, a heightfield) are read
 // relative to `base_dir` and must resolve inside it once their links are followed (refused,
-// naming the file, when absolute or outside: docs/SECURITY.md). kInvalidInput (kIo for a file that cannot be read), `scene` left as it was,
-// naming the key, value or file at fault: unknown keys with a "did you mean" where one is close.
+// naming the file, when absolute or outside: docs/SECURITY.md). kInvalidInput (kIo for a file that
+// cannot be read), `scene` left as it was, naming the key, value or file at fault: unknown keys
+// with a "did you mean" where one is close.
 Error LoadScene(std::string_view json, const std::filesystem::path& base_dir, Scene& scene);
 
 // No error when the scene's .glb output fits in a .glb (its animation at most 3 GiB: glb_count

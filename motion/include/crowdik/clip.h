@@ -66,7 +66,7 @@ Error ValidateClip(const Rig& rig, const Clip& clip);
 // leg lengths per second in x and z. Each run of planted samples pins its ankle where it is at
 // the run's middle sample: a foot that slides in the clip stands still in the crowd.
 // A clip recorded in place (its root travels less than kInPlaceTravel of the shortest leg's
-// length a loop in x and z: the engine was to move the character) first gets its root's motion
+// length a loop in x and z: an engine moves such a character) first gets its root's motion
 // from its feet, and root_motion kFromPlants: over each sample interval the root steps by
 // minus the step of the sole point (the lower of heel and toe) of each foot standing on the
 // floor (its sole within a quarter of kPlantHeight of its leg above the floor at both ends of
