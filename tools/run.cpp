@@ -276,11 +276,26 @@ struct Run {
   }
 };
 
-// Creates the folder that will hold the output `name` (relative to `out_dir`) and writes a file
-// there, or says why it cannot: before the run, not after it. The output must resolve inside
-// the output folder before its folders are made and after (a linked sub-folder pointing
+// About how many bytes an output will take, so that a full disk fails before the first frame:
+// a .glb's animation (GlbAnimationBytes) and a MiB for its meshes, a BVH's frames (a line of
+// numbers a frame, about 12 bytes each), the stats.
+std::uint64_t OutputBytes(const Scene& scene, const SceneOutput& file) {
+  switch (file.format) {
+    case OutputFormat::kGlb:
+      return GlbAnimationBytes(scene) + (std::uint64_t{1} << 20);
+    case OutputFormat::kBvh:
+      return std::uint64_t{scene.frames} * (3 * scene.rig.joints.size() + 3) * 12;
+    case OutputFormat::kStats:
+      return 4096;
+  }
+  return 0;
+}
+
+// Creates the folder that will hold the output `name` (relative to `out_dir`) and checks that
+// `bytes` fit there, or says why not: before the run, not after it. The output must resolve
+// inside the output folder before its folders are made and after (a linked sub-folder pointing
 // elsewhere is refused, not followed).
-Error MakeParent(const std::string& out_dir, const std::string& name) {
+Error MakeParent(const std::string& out_dir, const std::string& name, std::uint64_t bytes) {
   // An absolute name is the command line's own choice (crowdik crowd --glb): its folder is the
   // output folder. A scene's outputs are relative (scene.h).
   const std::filesystem::path written(name);
@@ -296,8 +311,7 @@ Error MakeParent(const std::string& out_dir, const std::string& name) {
   if (ec)
     return {ErrorCode::kIo, "cannot create the directory " + parent.string() + ": " + ec.message()};
   if (Error e = ResolveOutput(folder, relative, path)) return e;
-  if (Error e = WriteBytes(path.string() + ".probe", {})) return e;
-  std::filesystem::remove(path.string() + ".probe", ec);
+  if (Error e = CheckRoomFor(path.string(), bytes)) return e;
   return {};
 }
 
@@ -353,7 +367,7 @@ int RunScene(const Scene& scene, const RunOptions& o) {
     run.cpu_frames = std::min(kCpuTimedFrames, scene.frames);
   }
   for (const SceneOutput& file : scene.outputs)
-    if (Error e = MakeParent(o.out_dir, file.path)) return Fail(e);
+    if (Error e = MakeParent(o.out_dir, file.path, OutputBytes(scene, file))) return Fail(e);
 
   const std::size_t n = run.walkers.size();
   const std::size_t sample = run.vulkan() ? std::min<std::size_t>(scene.check, n) : 0;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -362,11 +363,18 @@ Error WriteCrowdGlb(const CrowdRecording& r, const std::string& path) {
   b.model.scenes.push_back(scene);
   b.model.defaultScene = 0;
 
+  // Written through a stream whose state is checked after the last byte is flushed: tinygltf's
+  // own file writer reports success on a full disk.
   return WriteWhole(path, [&](const std::string& part) -> Error {
-    tinygltf::TinyGLTF writer;
+    std::ofstream out(part, std::ios::binary | std::ios::trunc);
+    if (!out) return IoError("write", part);
     errno = 0;
-    if (!writer.WriteGltfSceneToFile(&b.model, part, true, true, false, true))
-      return IoError("write", part);
+    tinygltf::TinyGLTF writer;
+    const bool written = writer.WriteGltfSceneToStream(&b.model, out, false, true);
+    out.flush();
+    if (!written || !out) return IoError("write", part);
+    out.close();
+    if (!out) return IoError("write", part);
     return {};
   });
 }

@@ -408,13 +408,19 @@ const SceneOutput* Scene::Output(OutputFormat format) const {
   return nullptr;
 }
 
+std::uint64_t GlbAnimationBytes(const Scene& scene) {
+  const SceneOutput* glb = scene.Output(OutputFormat::kGlb);
+  if (!glb) return 0;
+  const std::uint64_t humanoids = std::min(glb->count, scene.crowd.count);
+  return humanoids * scene.rig.joints.size() * scene.frames * 28;
+}
+
 Error CheckGlbSize(const Scene& scene) {
   const SceneOutput* glb = scene.Output(OutputFormat::kGlb);
   if (!glb) return {};
-  // Each recorded joint-frame keys a rotation and a translation, 28 bytes; glTF's binary
-  // chunk has a 32-bit length.
+  // glTF's binary chunk has a 32-bit length.
   const std::uint64_t humanoids = std::min(glb->count, scene.crowd.count);
-  const std::uint64_t bytes = humanoids * scene.rig.joints.size() * scene.frames * 28;
+  const std::uint64_t bytes = GlbAnimationBytes(scene);
   if (bytes > (std::uint64_t{3} << 30))
     return InvalidInput("outputs glb: " + std::to_string(humanoids) + " humanoids of " +
                         std::to_string(scene.rig.joints.size()) + " joints over " +

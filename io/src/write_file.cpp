@@ -102,6 +102,23 @@ Error WriteBytes(const std::string& path, std::string_view bytes) {
   return Finish(path, part, made, error);
 }
 
+Error CheckRoomFor(const std::string& path, std::uint64_t bytes) {
+  const std::string probe = path + ".probe";
+  Part made;
+  if (Error error = CreatePart(probe, made)) return error;
+  Error error;
+  if (bytes > 0) {
+    const int reason = ::posix_fallocate(made.fd, 0, static_cast<off_t>(bytes));
+    if (reason != 0)
+      error = {ErrorCode::kIo, "cannot write " + path + " (about " +
+                                   std::to_string((bytes + (1u << 20) - 1) >> 20) +
+                                   " MiB): " + std::strerror(reason)};
+  }
+  ::close(made.fd);
+  if (SamePart(probe, made)) ::unlink(probe.c_str());
+  return error;
+}
+
 Error ResolveOutput(const std::filesystem::path& folder, const std::string& name,
                     std::filesystem::path& resolved) {
   // The folder that will hold the output is resolved, not the output's own name: a link there

@@ -83,5 +83,22 @@ fi
 grep -q "Not a directory" "$dir/late.stderr" || fail "late: no reason: $(cat "$dir/late.stderr")"
 grep -q "frames on the" "$dir/late.stderr" && fail "late: refused only after the run"
 
+# A full disk fails before the first frame too, with the system's reason and the size asked for:
+# a 1 MiB tmpfs (root may mount one; elsewhere the case says it did not run) cannot take a .glb
+# of 100 humanoids over 60 frames.
+mkdir -p "$dir/full"
+if mount -t tmpfs -o size=1m tmpfs "$dir/full" 2>/dev/null; then
+  printf '{"terrain": {"type": "plane"}, "crowd": {"count": 100}, "frames": 60, "backend": "cpu", "outputs": {"glb": "crowd.glb"}}\n' >"$dir/full.json"
+  if "$crowdik" run "$dir/full.json" --out-dir "$dir/full/out" >/dev/null 2>"$dir/full.stderr"; then
+    fail "full: the run succeeded"
+  fi
+  grep -q "No space left on device" "$dir/full.stderr" || fail "full: no reason: $(cat "$dir/full.stderr")"
+  grep -q "frames on the" "$dir/full.stderr" && fail "full: refused only after the run"
+  [ -z "$(ls -A "$dir/full/out" 2>/dev/null)" ] || fail "full: files were left: $(ls -A "$dir/full/out")"
+  umount "$dir/full"
+else
+  echo "full: not run (no tmpfs could be mounted here)"
+fi
+
 [ "$failed" -eq 0 ] && echo "hostile outputs: every case held"
 exit "$failed"

@@ -78,6 +78,11 @@ Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::st
 // with a "did you mean" where one is close.
 Error LoadScene(std::string_view json, const std::filesystem::path& base_dir, Scene& scene);
 
+// The bytes of the scene's .glb animation: glb_count humanoids (at most the crowd) of the rig's
+// joints over the frames, 28 bytes each joint-frame (a rotation and a translation key); 0 with no
+// .glb output.
+std::uint64_t GlbAnimationBytes(const Scene& scene);
+
 // No error when the scene's .glb output fits in a .glb (its animation at most 3 GiB: glb_count
 // humanoids of the rig's joints over the frames, 28 bytes each joint-frame), else
 // kInvalidInput naming glb_count and frames. LoadScene checks it; a caller that changes the

@@ -5,6 +5,7 @@
 
 #include <crowdik/error.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -26,6 +27,12 @@ Error WriteWhole(const std::string& path,
 
 // `bytes` written to `path` whole (WriteWhole), through the part's descriptor.
 Error WriteBytes(const std::string& path, std::string_view bytes);
+
+// Whether `bytes` fit beside `path` before it is written: a probe file (`path` + ".probe",
+// created as WriteWhole creates its part) gets that many bytes allocated (posix_fallocate) and
+// is removed. kIo with the system's reason ("No space left on device") and the size asked for
+// when they do not fit or the folder cannot be written.
+Error CheckRoomFor(const std::string& path, std::uint64_t bytes);
 
 // `name`, an output's path relative to the output folder `folder`, its folders resolved with
 // every link followed (they need not exist yet) and its file name kept as written (a link there
