@@ -73,8 +73,12 @@ build_fuzz() {
   cmake --build build-fuzz -j "$(nproc)"
 }
 
-# Leaks: only the Vulkan driver's own allocations are suppressed (tests/lsan.supp).
+# Leaks: only the Vulkan driver's own allocations are suppressed (tests/lsan.supp). The Vulkan
+# loader unloads lavapipe when the last instance is destroyed, before LeakSanitizer reports at
+# exit, and a leak from an unloaded module has no module name for a suppression to match: the
+# sanitizer runs preload lavapipe (sanitizer_preload) so that it stays mapped and named.
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
+sanitizer_preload=$(ls /usr/lib/*/libvulkan_lvp.so 2>/dev/null | head -n 1 || true)
 
 # What `test` leaves to the release suite (`sanitize` runs them too), for CI's 20 minutes: the
 # suites whose time under the sanitizers is lavapipe's compiler and kernels, not crowdik's
@@ -91,7 +95,8 @@ sanitized_suite_leaves_out='^(humanoid_rig_shapes|equivalence|bench_smoke|find_p
 # CPU reference runs 5-10x slower: `test` runs it with CROWDIK_TEST_SCALE=0.25, which the
 # tests of large crowds read (tests/test_support.h, Scaled), to keep CI under 20 minutes.
 run_sanitized_suite() {
-  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-fuzz -j "$(nproc)" --output-on-failure "$@"
+  LD_PRELOAD="$sanitizer_preload" UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-fuzz -j "$(nproc)" --output-on-failure "$@"
 }
 
 # Each fuzz target for $1 seconds (its start included), from the committed seeds
@@ -107,7 +112,7 @@ fuzz_one() {
   if [ "$target" = character ] || [ "$target" = clip ]; then seeds+=(scenes/characters); fi
   local status=0
   # Inputs up to 1 MiB: the glTF seeds of deep nesting are 200 kB.
-  "build-fuzz/tests/fuzz/fuzz_$target" \
+  LD_PRELOAD="$sanitizer_preload" "build-fuzz/tests/fuzz/fuzz_$target" \
     -max_total_time="$seconds" -timeout=60 -max_len=1048576 -print_final_stats=1 \
     -artifact_prefix=build-fuzz/crashes/ \
     "build-fuzz/corpus/$target" "${seeds[@]}" >"build-fuzz/fuzz_$target.log" 2>&1 || status=$?
