@@ -9,14 +9,12 @@
 #include "file_rules.h"
 #include "json_reader.h"
 
+#include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <numbers>
 #include <span>
-#include <system_error>
+#include <string>
 
 namespace crowdik {
 
