@@ -167,26 +167,71 @@ MeshData Body(const Rig& rig, std::span<const glm::vec3> rest) {
   return m;
 }
 
-// The terrain's heightfield, every k-th sample so that no side has more than 257 vertices.
+// The samples the terrain mesh keeps along one axis of `samples`: every k-th, the last (so that
+// the mesh spans the whole terrain), and both sides of each step, neighbours whose heights differ
+// by more than a cell (`jumps[i]`, the largest difference between samples i and i + 1 across the
+// other axis): the mesh's riser is then the terrain's own, one cell wide as the solvers'
+// bilinear heights have it, where a coarser grid would turn it into a ramp k cells wide. Steps
+// are kept largest first while the side stays within kMaxStepSide samples.
+std::vector<std::uint32_t> KeptSamples(std::uint32_t samples, std::uint32_t k,
+                                       std::span<const float> jumps, float cell) {
+  constexpr std::size_t kMaxStepSide = 513;
+  std::vector<bool> kept(samples, false);
+  std::size_t count = 0;
+  const auto keep = [&](std::uint32_t i) {
+    if (!kept[i]) ++count;
+    kept[i] = true;
+  };
+  for (std::uint32_t i = 0; i < samples; i += k) keep(i);
+  keep(samples - 1);
+  std::vector<std::uint32_t> steps;
+  for (std::uint32_t i = 0; i + 1 < samples; ++i)
+    if (jumps[i] > cell) steps.push_back(i);
+  std::stable_sort(steps.begin(), steps.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return jumps[a] > jumps[b]; });
+  for (const std::uint32_t i : steps) {
+    if (count + !kept[i] + !kept[i + 1] > kMaxStepSide) break;
+    keep(i);
+    keep(i + 1);
+  }
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < samples; ++i)
+    if (kept[i]) out.push_back(i);
+  return out;
+}
+
+// The terrain's heightfield on a grid of its samples: every k-th so that no side has more than
+// 257 vertices, with the last row and column and the steps' samples (KeptSamples).
 MeshData TerrainMesh(const Terrain& t) {
   constexpr std::uint32_t kMaxSide = 257;
   const std::uint32_t k =
       std::max((std::max(t.samples_x, t.samples_z) - 1 + kMaxSide - 2) / (kMaxSide - 1), 1u);
-  const std::uint32_t nx = (t.samples_x - 1) / k + 1, nz = (t.samples_z - 1) / k + 1;
   const auto height = [&](std::uint32_t x, std::uint32_t z) {
-    return t.heights[static_cast<std::size_t>(std::min(z, t.samples_z - 1)) * t.samples_x +
-                     std::min(x, t.samples_x - 1)];
+    return t.heights[static_cast<std::size_t>(z) * t.samples_x + x];
   };
+  std::vector<float> jumps_x(t.samples_x - 1, 0.0f), jumps_z(t.samples_z - 1, 0.0f);
+  for (std::uint32_t z = 0; z < t.samples_z; ++z)
+    for (std::uint32_t x = 0; x < t.samples_x; ++x) {
+      if (x + 1 < t.samples_x)
+        jumps_x[x] = std::max(jumps_x[x], std::abs(height(x + 1, z) - height(x, z)));
+      if (z + 1 < t.samples_z)
+        jumps_z[z] = std::max(jumps_z[z], std::abs(height(x, z + 1) - height(x, z)));
+    }
+  const std::vector<std::uint32_t> xs = KeptSamples(t.samples_x, k, jumps_x, t.cell);
+  const std::vector<std::uint32_t> zs = KeptSamples(t.samples_z, k, jumps_z, t.cell);
+  const auto nx = static_cast<std::uint32_t>(xs.size()), nz = static_cast<std::uint32_t>(zs.size());
   MeshData m;
-  const float step = t.cell * static_cast<float>(k);
   for (std::uint32_t z = 0; z < nz; ++z)
     for (std::uint32_t x = 0; x < nx; ++x) {
-      const std::uint32_t sx = x * k, sz = z * k;
+      const std::uint32_t sx = xs[x], sz = zs[z];
       m.positions.push_back(t.origin_ws + glm::vec3(static_cast<float>(sx) * t.cell, height(sx, sz),
                                                     static_cast<float>(sz) * t.cell));
-      const float dx = height(sx + k, sz) - height(sx >= k ? sx - k : 0, sz);
-      const float dz = height(sx, sz + k) - height(sx, sz >= k ? sz - k : 0);
-      m.normals.push_back(glm::normalize(glm::vec3(-dx, 2.0f * step, -dz)));
+      // The slope between the kept neighbours on either side.
+      const std::uint32_t x0 = xs[x > 0 ? x - 1 : x], x1 = xs[x + 1 < nx ? x + 1 : x];
+      const std::uint32_t z0 = zs[z > 0 ? z - 1 : z], z1 = zs[z + 1 < nz ? z + 1 : z];
+      const float dx = (height(x1, sz) - height(x0, sz)) / (static_cast<float>(x1 - x0) * t.cell);
+      const float dz = (height(sx, z1) - height(sx, z0)) / (static_cast<float>(z1 - z0) * t.cell);
+      m.normals.push_back(glm::normalize(glm::vec3(-dx, 1.0f, -dz)));
     }
   for (std::uint32_t z = 0; z + 1 < nz; ++z)
     for (std::uint32_t x = 0; x + 1 < nx; ++x) {

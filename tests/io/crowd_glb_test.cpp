@@ -4,9 +4,11 @@
 #include "export_test_support.h"
 
 #include <crowdik/gltf.h>
+#include <crowdik/terrains.h>
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -188,4 +190,53 @@ TEST_CASE("Recordings that cannot be written are refused with a sentence, and no
   std::string err, warn;
   REQUIRE(loader.LoadBinaryFromFile(&m, &err, &warn, path));
   CHECK(m.meshes.size() == 1);
+}
+
+TEST_CASE("The terrain mesh spans the whole terrain and keeps its risers one cell wide", "[gltf]") {
+  const Recorded r = SolveCrowd(1, 1);
+  // Stairs too fine for a 257-vertex side (the mesh keeps every 4th sample), on sides that 4
+  // does not divide: 1,003 and 403 samples.
+  const Terrain stairs = StairsTerrain(10.02f, 4.02f, 0.01f, 2.0f, 6, 0.15f, 0.3f);
+  REQUIRE(stairs.samples_x == 1003);
+  REQUIRE(stairs.samples_z == 403);
+  const std::string path = ScratchPath("stairs.glb");
+  REQUIRE_FALSE(WriteCrowdGlb(Record(r, &stairs), path));
+  tinygltf::Model m;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  REQUIRE(loader.LoadBinaryFromFile(&m, &err, &warn, path));
+  const auto terrain =
+      std::find_if(m.meshes.begin(), m.meshes.end(),
+                   [](const tinygltf::Mesh& mesh) { return mesh.name == "terrain"; });
+  REQUIRE(terrain != m.meshes.end());
+  const int positions = terrain->primitives.at(0).attributes.at("POSITION");
+  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(positions)];
+  const glm::vec3 lo = stairs.origin_ws;
+  const glm::vec3 hi = stairs.origin_ws + glm::vec3(static_cast<float>(stairs.samples_x - 1), 0.0f,
+                                                    static_cast<float>(stairs.samples_z - 1)) *
+                                              stairs.cell;
+  CHECK(a.minValues[0] == Approx(lo.x).margin(1e-6));
+  CHECK(a.minValues[2] == Approx(lo.z).margin(1e-6));
+  CHECK(a.maxValues[0] == Approx(hi.x).margin(1e-6));
+  CHECK(a.maxValues[2] == Approx(hi.z).margin(1e-6));
+  CHECK(a.maxValues[1] == Approx(0.9).margin(1e-6));
+  CHECK(a.count < 300u * 300u);
+  // Along the first row (z at the origin), every vertex on the terrain's height at its sample,
+  // and no two neighbours of different heights more than a cell apart: each riser is the
+  // terrain's own, not a ramp k cells wide.
+  std::vector<glm::vec3> row;
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const float* p = Element(m, positions, i, 3);
+    if (p[2] == lo.z) row.emplace_back(p[0], p[1], p[2]);
+  }
+  REQUIRE(row.size() > 250);
+  std::size_t risers = 0;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    const auto sample = static_cast<std::size_t>(std::lround((row[i].x - lo.x) / stairs.cell));
+    CHECK(row[i].y == stairs.heights[sample]);
+    if (i == 0 || std::abs(row[i].y - row[i - 1].y) < 1e-3f) continue;
+    ++risers;
+    CHECK(row[i].x - row[i - 1].x <= stairs.cell * 1.001f);
+  }
+  CHECK(risers == 6);
 }

@@ -14,9 +14,11 @@ namespace crowdik {
 // their local transforms (WorldToLocal) at frame 0; a body, one box per bone bound to the
 // bone's parent joint, skinned to that skeleton; and channels of the animation "crowd" that
 // key every joint's rotation and translation at every frame (time frame / fps, linear). The
-// terrain, when the recording has one, is a grey mesh of its heightfield (at most 257 x 257
-// vertices: coarser grids are sampled every k-th sample). kInvalidInput for a recording with no
-// frame or no humanoid; kIo naming the path when it cannot be written.
+// terrain, when the recording has one, is a grey mesh of its heightfield over its whole extent:
+// a grid of every k-th sample, at most 257 per side, with the last row and column, and both
+// samples of each step (neighbours more than a cell apart in height) so that risers stay one
+// cell wide, as the solvers' heights have them (at most 513 per side with steps). kInvalidInput
+// for a recording with no frame or no humanoid; kIo naming the path when it cannot be written.
 Error WriteCrowdGlb(const CrowdRecording& recording, const std::string& path);
 
 }  // namespace crowdik
