@@ -254,16 +254,28 @@ void AddTerrain(Builder& b, const Terrain& terrain, tinygltf::Scene& scene) {
   scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
 }
 
-// The animation's keys: the local transforms of every humanoid, joint and frame, laid out
-// humanoid by joint by frame so that each channel's keys are one run of a view, and the times.
+// The animation's keys. A joint's translation is keyed only where it leaves its rest offset (the
+// root's, which carries the walk, always is), a rotation only where it leaves its first frame's:
+// the solvers keep bone lengths, so translations would be 12 of every joint's 28 bytes a frame
+// for nothing. Keyed channels lie one run of frames each in two views, on one time accessor.
 struct Keys {
   std::size_t joints = 0, frames = 0;
+  // Per humanoid h and joint j, at h * joints + j: the node's own rotation and translation (the
+  // first frame's, or the rest offset where it is not keyed) and the index of the channel's first
+  // key in `rotations` or `translations`, kNotKeyed where it is not keyed.
+  std::vector<glm::quat> node_rotations;
+  std::vector<glm::vec3> node_translations;
+  std::vector<std::size_t> rotation_keys, translation_keys;
   std::vector<glm::quat> rotations;
   std::vector<glm::vec3> translations;
   int rotation_view = -1, translation_view = -1, time_accessor = -1;
-  // The first key of humanoid h's joint j.
-  std::size_t First(std::size_t h, std::size_t j) const { return (h * joints + j) * frames; }
 };
+
+constexpr std::size_t kNotKeyed = SIZE_MAX;
+// How far a channel may stay from its node's value and be left out: well below float rounding
+// of a pose that is read back within 1e-5 m through a chain of joints (0.5e-6 of a unit
+// quaternion's components is 1e-6 rad).
+constexpr float kStillTranslation = 1e-6f, kStillRotation = 0.5e-6f;
 
 Keys AddKeys(Builder& b, const CrowdRecording& r) {
   const Rig& rig = r.rig();
@@ -271,22 +283,70 @@ Keys AddKeys(Builder& b, const CrowdRecording& r) {
   keys.joints = rig.joints.size();
   keys.frames = r.frames();
   const std::size_t joints = keys.joints, frames = keys.frames, n = r.humanoids();
-  keys.rotations.resize(n * joints * frames);
-  keys.translations.resize(n * joints * frames);
+  keys.node_rotations.resize(n * joints);
+  keys.node_translations.resize(n * joints);
+  std::vector<float> moved_rotation(n * joints, 0.0f), moved_translation(n * joints, 0.0f);
   std::vector<glm::quat> local_q(joints);
   std::vector<glm::vec3> local_t(joints);
+  // First pass: each node's value, and how far each channel moves from it.
+  for (std::size_t h = 0; h < n; ++h)
+    for (std::size_t j = 0; j < joints; ++j) {
+      const std::uint32_t parent = rig.joints[j].parent;
+      if (parent == CROWDIK_NO_PARENT) continue;
+      const glm::quat parent_rest = rig.rest_rotations.empty() ? glm::quat(1.0f, 0.0f, 0.0f, 0.0f)
+                                                               : rig.rest_rotations[parent];
+      keys.node_translations[h * joints + j] =
+          glm::conjugate(parent_rest) * (rig.joints[j].offset_ls * r.scale(h));
+    }
   for (std::size_t f = 0; f < frames; ++f)
     for (std::size_t h = 0; h < n; ++h) {
       WorldToLocal(rig, r.Poses(f, h), local_q, local_t);
       for (std::size_t j = 0; j < joints; ++j) {
-        keys.rotations[keys.First(h, j) + f] = local_q[j];
-        keys.translations[keys.First(h, j) + f] = local_t[j];
+        const std::size_t i = h * joints + j;
+        if (f == 0) keys.node_rotations[i] = local_q[j];
+        if (f == 0 && j == 0) keys.node_translations[i] = local_t[j];
+        const glm::quat q = keys.node_rotations[i];
+        const glm::quat d = glm::dot(q, local_q[j]) < 0.0f ? local_q[j] + q : local_q[j] - q;
+        moved_rotation[i] =
+            std::max(moved_rotation[i], std::max(std::max(std::abs(d.x), std::abs(d.y)),
+                                                 std::max(std::abs(d.z), std::abs(d.w))));
+        const glm::vec3 t = glm::abs(local_t[j] - keys.node_translations[i]);
+        moved_translation[i] = std::max(moved_translation[i], std::max(std::max(t.x, t.y), t.z));
+      }
+    }
+  keys.rotation_keys.assign(n * joints, kNotKeyed);
+  keys.translation_keys.assign(n * joints, kNotKeyed);
+  std::size_t rotation_count = 0, translation_count = 0;
+  for (std::size_t i = 0; i < n * joints; ++i) {
+    if (moved_rotation[i] > kStillRotation) {
+      keys.rotation_keys[i] = rotation_count;
+      rotation_count += frames;
+    }
+    if (i % joints == 0 || moved_translation[i] > kStillTranslation) {
+      keys.translation_keys[i] = translation_count;
+      translation_count += frames;
+    }
+  }
+  // Second pass: the keys of the channels that move.
+  keys.rotations.resize(rotation_count);
+  keys.translations.resize(translation_count);
+  for (std::size_t f = 0; f < frames; ++f)
+    for (std::size_t h = 0; h < n; ++h) {
+      WorldToLocal(rig, r.Poses(f, h), local_q, local_t);
+      for (std::size_t j = 0; j < joints; ++j) {
+        const std::size_t i = h * joints + j;
+        if (keys.rotation_keys[i] != kNotKeyed)
+          keys.rotations[keys.rotation_keys[i] + f] = local_q[j];
+        if (keys.translation_keys[i] != kNotKeyed)
+          keys.translations[keys.translation_keys[i] + f] = local_t[j];
       }
     }
   // glTF stores a quaternion x, y, z, w: glm::quat's order in memory here (no
   // GLM_FORCE_QUAT_DATA_WXYZ); a check keeps it so.
   static_assert(offsetof(glm::quat, x) == 0 && offsetof(glm::quat, w) == 3 * sizeof(float));
-  keys.rotation_view = b.View(keys.rotations.data(), keys.rotations.size() * sizeof(glm::quat), 0);
+  if (!keys.rotations.empty())
+    keys.rotation_view =
+        b.View(keys.rotations.data(), keys.rotations.size() * sizeof(glm::quat), 0);
   keys.translation_view =
       b.View(keys.translations.data(), keys.translations.size() * sizeof(glm::vec3), 0);
 
@@ -323,26 +383,29 @@ int AddInverseBinds(Builder& b, const CrowdRecording& r, std::span<const glm::ve
   return b.View(bind.data(), bind.size() * sizeof(float), 0);
 }
 
-// The rotation and translation channels of node `self`, from its keys at `key`.
-void AddChannels(Builder& b, const Keys& keys, std::size_t key, int self,
+// The channels of node `self`, humanoid h's joint j at i = h * joints + j, that are keyed.
+void AddChannels(Builder& b, const Keys& keys, std::size_t i, int self,
                  tinygltf::Animation& animation) {
-  const int outputs[2] = {b.Accessor(keys.rotation_view, key * sizeof(glm::quat), kFloat,
-                                     keys.frames, TINYGLTF_TYPE_VEC4),
-                          b.Accessor(keys.translation_view, key * sizeof(glm::vec3), kFloat,
-                                     keys.frames, TINYGLTF_TYPE_VEC3)};
-  const char* paths[2] = {"rotation", "translation"};
-  for (int k = 0; k < 2; ++k) {
+  const auto add = [&](int output, const char* path) {
     tinygltf::AnimationSampler sampler;
     sampler.input = keys.time_accessor;
-    sampler.output = outputs[k];
+    sampler.output = output;
     sampler.interpolation = "LINEAR";
     animation.samplers.push_back(sampler);
     tinygltf::AnimationChannel channel;
     channel.sampler = static_cast<int>(animation.samplers.size() - 1);
     channel.target_node = self;
-    channel.target_path = paths[k];
+    channel.target_path = path;
     animation.channels.push_back(channel);
-  }
+  };
+  if (keys.rotation_keys[i] != kNotKeyed)
+    add(b.Accessor(keys.rotation_view, keys.rotation_keys[i] * sizeof(glm::quat), kFloat,
+                   keys.frames, TINYGLTF_TYPE_VEC4),
+        "rotation");
+  if (keys.translation_keys[i] != kNotKeyed)
+    add(b.Accessor(keys.translation_view, keys.translation_keys[i] * sizeof(glm::vec3), kFloat,
+                   keys.frames, TINYGLTF_TYPE_VEC3),
+        "translation");
 }
 
 // Humanoid h: its skeleton's nodes (posed at the first frame) with their channels, its skin
@@ -356,11 +419,11 @@ void AddHumanoid(Builder& b, const Rig& rig, const Keys& keys, int bind_view, in
   skin.inverseBindMatrices =
       b.Accessor(bind_view, h * joints * 16 * sizeof(float), kFloat, joints, TINYGLTF_TYPE_MAT4);
   for (std::size_t j = 0; j < joints; ++j) {
-    const std::size_t key = keys.First(h, j);
+    const std::size_t key = h * joints + j;
     tinygltf::Node node;
     node.name = "h" + std::to_string(h) + "/" + rig.joint_names[j];
-    const glm::quat q = keys.rotations[key];
-    const glm::vec3 t = keys.translations[key];
+    const glm::quat q = keys.node_rotations[key];
+    const glm::vec3 t = keys.node_translations[key];
     node.rotation = {q.x, q.y, q.z, q.w};
     node.translation = Doubles(std::span<const float>(&t.x, 3));
     b.model.nodes.push_back(node);

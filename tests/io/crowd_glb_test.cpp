@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -79,14 +80,22 @@ TEST_CASE("A written .glb, read back with tinygltf, poses every recorded frame a
   for (std::size_t i = 0; i < m.nodes.size(); ++i)
     for (int c : m.nodes[i].children) parent_of[static_cast<std::size_t>(c)] = static_cast<int>(i);
   std::map<std::pair<int, std::string>, int> output_of;
-  int input = -1;
+  std::set<int> inputs;
+  std::size_t translations = 0;
   for (const tinygltf::AnimationChannel& c : m.animations[0].channels) {
     const tinygltf::AnimationSampler& s =
         m.animations[0].samplers[static_cast<std::size_t>(c.sampler)];
     output_of[{c.target_node, c.target_path}] = s.output;
-    input = s.input;
+    inputs.insert(s.input);
+    translations += c.target_path == "translation";
   }
-  REQUIRE(input >= 0);
+  // One time accessor for the whole crowd; the roots' translations keyed, and no other joint's
+  // (the solvers keep every bone's length, so every other translation stays at its rest offset).
+  REQUIRE(inputs.size() == 1);
+  const int input = *inputs.begin();
+  CHECK(translations == kHumanoids);
+  for (std::size_t h = 0; h < kHumanoids; ++h)
+    CHECK(output_of.count({node_of[JointNode(h, r.rig.joint_names[0])], "translation"}) == 1);
   REQUIRE(m.accessors[static_cast<std::size_t>(input)].count == kFrames);
 
   // The rest pose at scale 1, for the skin: each joint's position.
@@ -103,13 +112,22 @@ TEST_CASE("A written .glb, read back with tinygltf, poses every recorded frame a
         const std::string name = JointNode(h, r.rig.joint_names[j]);
         REQUIRE(node_of.count(name) == 1);
         const int node = node_of[name];
-        REQUIRE(output_of.count({node, "rotation"}) == 1);
-        REQUIRE(output_of.count({node, "translation"}) == 1);
-        const float* rq = Element(m, output_of[{node, "rotation"}], static_cast<std::size_t>(f), 4);
-        const float* rt =
-            Element(m, output_of[{node, "translation"}], static_cast<std::size_t>(f), 3);
-        const glm::quat local(rq[3], rq[0], rq[1], rq[2]);
-        const glm::vec3 offset(rt[0], rt[1], rt[2]);
+        // A channel's key, or the node's own value where the channel is not keyed.
+        const tinygltf::Node& n = m.nodes[static_cast<std::size_t>(node)];
+        glm::quat local(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
+                        static_cast<float>(n.rotation[1]), static_cast<float>(n.rotation[2]));
+        glm::vec3 offset(static_cast<float>(n.translation[0]), static_cast<float>(n.translation[1]),
+                         static_cast<float>(n.translation[2]));
+        if (output_of.count({node, "rotation"})) {
+          const float* rq =
+              Element(m, output_of[{node, "rotation"}], static_cast<std::size_t>(f), 4);
+          local = glm::quat(rq[3], rq[0], rq[1], rq[2]);
+        }
+        if (output_of.count({node, "translation"})) {
+          const float* rt =
+              Element(m, output_of[{node, "translation"}], static_cast<std::size_t>(f), 3);
+          offset = glm::vec3(rt[0], rt[1], rt[2]);
+        }
         const std::uint32_t parent = r.rig.joints[j].parent;
         if (parent == CROWDIK_NO_PARENT) {
           CHECK(parent_of[static_cast<std::size_t>(node)] == -1);
