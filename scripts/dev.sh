@@ -23,7 +23,7 @@ packages=(
   libglm-dev catch2 libcli11-dev nlohmann-json3-dev libcairo2-dev libfontconfig-dev libtinygltf-dev
   libstb-dev
   clang libclang-rt-14-dev clang-format
-  chromium
+  chromium assimp-utils
 )
 
 install_missing() {

@@ -84,6 +84,12 @@ target_compile_definitions(io_tests PRIVATE
   CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 add_test(NAME export_gltf COMMAND io_tests "[gltf]")
 add_test(NAME export_bvh COMMAND io_tests "[bvh]")
+# A run's walker.bvh as three.js, assimp and the reader of bvh_test.cpp pose it (tests/web).
+if(TARGET crowdik)
+  add_test(NAME export_bvh_readers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bvh_readers.sh
+           $<TARGET_FILE:crowdik> $<TARGET_FILE:io_tests> ${CMAKE_CURRENT_BINARY_DIR}/bvh_readers
+           ${PROJECT_SOURCE_DIR})
+endif()
 add_test(NAME import_scene COMMAND io_tests "[scene]")
 add_test(NAME import_heightfield COMMAND io_tests "[heightfield]")
 add_test(NAME import_character COMMAND io_tests "[character]")

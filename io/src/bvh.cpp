@@ -155,9 +155,13 @@ Error WriteHumanoidBvh(const CrowdRecording& r, std::size_t humanoid, const std:
                    parent == CROWDIK_NO_PARENT ? "ROOT" : "JOINT", names[j].c_str(), indent.c_str(),
                    indent.c_str(), static_cast<double>(offset.x), static_cast<double>(offset.y),
                    static_cast<double>(offset.z));
-      std::fprintf(f,
-                   "%s  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n",
-                   indent.c_str());
+      // Positions on the root only: three.js's BVHLoader adds a joint's position channels to its
+      // OFFSET where Blender and assimp replace the OFFSET with them, so a joint with both poses
+      // differently in each; with rotations alone every reader places it at its OFFSET.
+      std::fprintf(f, "%s  CHANNELS %s\n", indent.c_str(),
+                   parent == CROWDIK_NO_PARENT
+                       ? "6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+                       : "3 Zrotation Xrotation Yrotation");
       open.push_back(j);
     }
     close_to(CROWDIK_NO_PARENT);
@@ -170,9 +174,11 @@ Error WriteHumanoidBvh(const CrowdRecording& r, std::size_t humanoid, const std:
       for (std::size_t k = 0; k < order.size(); ++k) {
         const std::uint32_t j = order[k];
         const glm::dvec3 e = EulerZxy(rotations[j]) * kDegrees;
-        std::fprintf(f, "%s%.9g %.9g %.9g %.9g %.9g %.9g", k ? " " : "",
-                     static_cast<double>(translations[j].x), static_cast<double>(translations[j].y),
-                     static_cast<double>(translations[j].z), e.x, e.y, e.z);
+        if (k == 0)
+          std::fprintf(f, "%.9g %.9g %.9g ", static_cast<double>(translations[j].x),
+                       static_cast<double>(translations[j].y),
+                       static_cast<double>(translations[j].z));
+        std::fprintf(f, "%s%.9g %.9g %.9g", k ? " " : "", e.x, e.y, e.z);
       }
       std::fprintf(f, "\n");
     }

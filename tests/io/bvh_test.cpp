@@ -1,12 +1,15 @@
 // WriteHumanoidBvh (crowdik/bvh.h): the BVH file, read back by a reader of this test's own
 // (hierarchy, offsets, channels in the order given, R = Rz * Rx * Ry in degrees, positions
-// absolute as Blender reads them), poses each recorded frame of the humanoid again.
+// absolute as Blender reads them), poses each recorded frame of the humanoid again. The hidden
+// case "[.bvh-file]" poses a file a run wrote for tests/cli/bvh_readers.sh, which compares it
+// with three.js's and assimp's readings.
 #include "export_test_support.h"
 
 #include <crowdik/bvh.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <glm/gtc/constants.hpp>
 #include <map>
@@ -84,6 +87,43 @@ Bvh ReadBvh(const std::string& path) {
   return b;
 }
 
+// The world poses of frame `frame` of the file, one per joint in file order: each joint's
+// OFFSET, replaced by its position channels where it has them (as Blender and assimp read them),
+// turned by its rotation channels in their order, under its parent.
+void PoseBvh(const Bvh& b, std::size_t frame, std::vector<glm::dvec3>& positions,
+             std::vector<glm::dquat>& rotations) {
+  std::size_t channels = 0;
+  for (const BvhJoint& j : b.joints) channels += j.channels.size();
+  REQUIRE(frame < b.frames);
+  REQUIRE(b.values.size() == b.frames * channels);
+  const double* v = &b.values[frame * channels];
+  const double radians = glm::pi<double>() / 180.0;
+  positions.resize(b.joints.size());
+  rotations.resize(b.joints.size());
+  for (std::size_t k = 0; k < b.joints.size(); ++k) {
+    const BvhJoint& j = b.joints[k];
+    glm::dvec3 t(j.offset);
+    glm::dquat local(1.0, 0.0, 0.0, 0.0);
+    for (const std::string& c : j.channels) {
+      const double value = *v++;
+      if (c == "Xposition") t.x = value;
+      if (c == "Yposition") t.y = value;
+      if (c == "Zposition") t.z = value;
+      if (c == "Xrotation") local = local * glm::angleAxis(value * radians, glm::dvec3(1, 0, 0));
+      if (c == "Yrotation") local = local * glm::angleAxis(value * radians, glm::dvec3(0, 1, 0));
+      if (c == "Zrotation") local = local * glm::angleAxis(value * radians, glm::dvec3(0, 0, 1));
+    }
+    if (j.parent < 0) {
+      rotations[k] = local;
+      positions[k] = t;
+    } else {
+      const auto parent = static_cast<std::size_t>(j.parent);
+      rotations[k] = rotations[parent] * local;
+      positions[k] = positions[parent] + rotations[parent] * t;
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("A written BVH file, read back, poses every recorded frame of the humanoid again",
@@ -102,52 +142,35 @@ TEST_CASE("A written BVH file, read back, poses every recorded frame of the huma
   REQUIRE(b.joints.size() == joints);
   REQUIRE(b.frames == kFrames);
   CHECK(b.frame_time == Approx(1.0 / 60.0));
-  std::size_t channels = 0;
   std::map<std::string, std::size_t> rig_index;
   for (std::size_t j = 0; j < joints; ++j) rig_index[r.rig.joint_names[j]] = j;
+  const std::vector<std::string> rotation_channels = {"Zrotation", "Xrotation", "Yrotation"};
+  const std::vector<std::string> root_channels = {"Xposition", "Yposition", "Zposition",
+                                                  "Zrotation", "Xrotation", "Yrotation"};
   for (const BvhJoint& j : b.joints) {
     REQUIRE(rig_index.count(j.name) == 1);
     const RigJoint& rj = r.rig.joints[rig_index[j.name]];
-    // The same parent as in the rig, and the rest offset at the walker's scale.
+    // The same parent as in the rig, and the rest offset at the walker's scale; positions on
+    // the root only.
     if (j.parent < 0) {
       CHECK(rj.parent == CROWDIK_NO_PARENT);
+      CHECK(j.offset == glm::vec3(0.0f));
+      CHECK(j.channels == root_channels);
     } else {
       CHECK(rig_index[b.joints[static_cast<std::size_t>(j.parent)].name] == rj.parent);
       const glm::vec3 rest = rj.offset_ls * r.walkers[humanoid].scale;
       CHECK(glm::length(j.offset - rest) <= 1e-6f);
+      CHECK(j.channels == rotation_channels);
     }
-    channels += j.channels.size();
   }
-  REQUIRE(b.values.size() == kFrames * channels);
 
   double worst_position = 0.0, worst_angle = 0.0;
-  const double radians = glm::pi<double>() / 180.0;
+  std::vector<glm::dvec3> p;
+  std::vector<glm::dquat> q;
   for (std::size_t f = 0; f < kFrames; ++f) {
-    const double* v = &b.values[f * channels];
-    std::vector<glm::dquat> q(b.joints.size());
-    std::vector<glm::dvec3> p(b.joints.size());
+    PoseBvh(b, f, p, q);
     for (std::size_t k = 0; k < b.joints.size(); ++k) {
-      const BvhJoint& j = b.joints[k];
-      glm::dvec3 t(j.offset);
-      glm::dquat local(1.0, 0.0, 0.0, 0.0);
-      for (const std::string& c : j.channels) {
-        const double value = *v++;
-        if (c == "Xposition") t.x = value;
-        if (c == "Yposition") t.y = value;
-        if (c == "Zposition") t.z = value;
-        if (c == "Xrotation") local = local * glm::angleAxis(value * radians, glm::dvec3(1, 0, 0));
-        if (c == "Yrotation") local = local * glm::angleAxis(value * radians, glm::dvec3(0, 1, 0));
-        if (c == "Zrotation") local = local * glm::angleAxis(value * radians, glm::dvec3(0, 0, 1));
-      }
-      if (j.parent < 0) {
-        q[k] = local;
-        p[k] = t;
-      } else {
-        const auto parent = static_cast<std::size_t>(j.parent);
-        q[k] = q[parent] * local;
-        p[k] = p[parent] + q[parent] * t;
-      }
-      const JointPose& solved = recording.Poses(f, humanoid)[rig_index[j.name]];
+      const JointPose& solved = recording.Poses(f, humanoid)[rig_index[b.joints[k].name]];
       worst_position = std::max(worst_position, glm::length(p[k] - glm::dvec3(solved.position_ws)));
       worst_angle = std::max(worst_angle, Angle(glm::quat(q[k]), solved.rotation_ws));
     }
@@ -166,6 +189,42 @@ TEST_CASE("A written BVH file, read back, poses every recorded frame of the huma
 
   CHECK(WriteHumanoidBvh(recording, 3, path).code == ErrorCode::kInvalidInput);
   CHECK(WriteHumanoidBvh(recording, 0, "/nonexistent/crowdik/walker.bvh").code == ErrorCode::kIo);
+}
+
+// Run alone by tests/cli/bvh_readers.sh: the world position of every joint of the BVH file
+// CROWDIK_BVH_FILE at every frame, as this test's reader poses it, written to the JSON file
+// CROWDIK_BVH_POSES: {"joints": [name, ...], "frames": [[[x, y, z] per joint] per frame]}.
+TEST_CASE("A BVH file posed by this test's reader, written out as JSON", "[.bvh-file]") {
+  const char* in = std::getenv("CROWDIK_BVH_FILE");
+  const char* out = std::getenv("CROWDIK_BVH_POSES");
+  REQUIRE(in != nullptr);
+  REQUIRE(out != nullptr);
+  const Bvh b = ReadBvh(in);
+  std::FILE* f = std::fopen(out, "w");
+  REQUIRE(f != nullptr);
+  std::fprintf(f, "{\"joints\": [");
+  for (std::size_t k = 0; k < b.joints.size(); ++k) {
+    std::fprintf(f, "%s\"", k ? ", " : "");
+    for (const char c : b.joints[k].name) {
+      if (c == '"' || c == '\\') std::fputc('\\', f);
+      std::fputc(c, f);
+    }
+    std::fprintf(f, "\"");
+  }
+  std::fprintf(f, "],\n\"frames\": [");
+  std::vector<glm::dvec3> p;
+  std::vector<glm::dquat> q;
+  for (std::size_t frame = 0; frame < b.frames; ++frame) {
+    PoseBvh(b, frame, p, q);
+    for (std::size_t k = 0; k < p.size(); ++k)
+      std::fprintf(f, "%s[%.17g, %.17g, %.17g]%s",
+                   k       ? ", "
+                   : frame ? ",\n["
+                           : "[",
+                   p[k].x, p[k].y, p[k].z, k + 1 < p.size() ? "" : "]");
+  }
+  std::fprintf(f, "]}\n");
+  CHECK(std::fclose(f) == 0);
 }
 
 namespace {
@@ -297,7 +356,7 @@ TEST_CASE("BVH joint names from a file: one word each, unique, the file parses b
     CHECK(b.joints[k].channels == plain.joints[k].channels);
     channels += b.joints[k].channels.size();
   }
-  CHECK(channels == 6 * joints);
+  CHECK(channels == 3 * joints + 3);
   CHECK(b.frames == kFrames);
   CHECK(b.values == plain.values);
 

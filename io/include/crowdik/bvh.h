@@ -20,16 +20,17 @@ std::vector<std::string> BvhJointNames(const Rig& rig);
 
 // Writes humanoid `humanoid` of the recording to `path` as BVH, whole or not at all (a
 // temporary name renamed when complete). The hierarchy is the rig's, depth first, each joint
-// with its rest offset (the rig's offset at the humanoid's scale) and six channels,
-// "Xposition Yposition Zposition Zrotation Xrotation Yrotation": its whole local translation
-// (the root's: its world position) and its local rotation R = Rz * Rx * Ry in degrees, from
-// WorldToLocal with the rig's rest rotations left out (BVH's joints rest in the world's frame);
-// leaves end in an End Site. Every joint carries positions so that the file gives
-// back the solved world poses exactly (FABRIK keeps bone lengths to float rounding, not to the
-// bit), as Blender reads them: absolute, not added to the offset. One frame per recorded frame
-// at 1 / fps. Joints are named as BvhJointNames says. kInvalidInput for no frame, a humanoid
-// past the recording's or a rig ValidateRig refuses; kIo naming the path when it cannot be
-// written.
+// but the root with its rest offset as OFFSET (the rig's offset at the humanoid's scale) and
+// three channels, "Zrotation Xrotation Yrotation": its local rotation R = Rz * Rx * Ry in
+// degrees, from WorldToLocal with the rig's rest rotations left out (BVH's joints rest in the
+// world's frame). The root has OFFSET 0 0 0 and six channels, "Xposition Yposition Zposition"
+// (its world position) before the same three rotations. Leaves end in an End Site. Position
+// channels on the root alone are read alike by three.js (which adds them to OFFSET), Blender and
+// assimp (which replace OFFSET with them); every other joint lies at its rest offset from its
+// parent, so the file gives back the solved world poses to within the float rounding of the
+// bone lengths (FABRIK keeps them to that, not to the bit). One frame per recorded frame at
+// 1 / fps. Joints are named as BvhJointNames says. kInvalidInput for no frame, a humanoid past
+// the recording's or a rig ValidateRig refuses; kIo naming the path when it cannot be written.
 Error WriteHumanoidBvh(const CrowdRecording& recording, std::size_t humanoid,
                        const std::string& path);
 
