@@ -10,7 +10,7 @@ find_package(TinyGLTF REQUIRED)
 add_library(crowdik_io src/scene.cpp src/heightfield_png.cpp src/heightfield_gltf.cpp
   src/gltf_model.cpp src/gltf_checks.cpp src/file_rules.cpp src/gltf_character.cpp src/role_map.cpp src/rest_pose.cpp src/gltf_inspect.cpp src/gltf_clip.cpp
   src/gltf_clip_tracks.cpp
-  src/recording.cpp src/crowd_glb.cpp src/bvh.cpp src/write_file.cpp)
+  src/recording.cpp src/crowd_glb.cpp src/crowd_glb_character.cpp src/bvh.cpp src/write_file.cpp)
 add_library(crowdik::io ALIAS crowdik_io)
 set_target_properties(crowdik_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_include_directories(crowdik_io PUBLIC

@@ -74,7 +74,7 @@ set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PAT
 # edited as JSON in the tests), and clips played by a crowd (crowdik::motion, on those clips).
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_executable(io_tests io/crowd_glb_test.cpp io/bvh_test.cpp io/scene_test.cpp io/heightfield_png_test.cpp
+add_executable(io_tests io/crowd_glb_test.cpp io/crowd_glb_character_test.cpp io/bvh_test.cpp io/scene_test.cpp io/heightfield_png_test.cpp
   io/gltf_character_test.cpp io/gltf_clip_test.cpp motion/clip_test.cpp)
 target_link_libraries(io_tests PRIVATE crowdik_test_main crowdik_test_headers crowdik::io crowdik::cpu
   crowdik::motion TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json crowdik_warnings)
@@ -84,6 +84,10 @@ target_compile_definitions(io_tests PRIVATE
   CROWDIK_CHARACTER_DIR="${PROJECT_SOURCE_DIR}/scenes/characters")
 add_test(NAME export_gltf COMMAND io_tests "[gltf]")
 add_test(NAME export_bvh COMMAND io_tests "[bvh]")
+# The crowd .glb with the tall character's own body as assimp reads it: one mesh and one skin per
+# walker, each bound to that walker's joints; the Khronos validator's 0 errors and 0 warnings.
+add_test(NAME export_gltf_assimp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/assimp_crowd_glb.sh
+         $<TARGET_FILE:io_tests> ${CMAKE_CURRENT_BINARY_DIR}/assimp_crowd_glb ${PROJECT_SOURCE_DIR})
 # A run's walker.bvh as three.js, assimp and the reader of bvh_test.cpp pose it (tests/web).
 if(TARGET crowdik)
   add_test(NAME export_bvh_readers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bvh_readers.sh

@@ -1,10 +1,16 @@
 // WriteCrowdGlb (crowdik/gltf.h): the recording as a glTF 2.0 model built with tinygltf (Debian's
 // libtinygltf-dev), which writes the JSON and the binary chunk of the .glb with their padding.
 // All binary data lies in one buffer: a few buffer views, one per kind of data, and one accessor
-// per humanoid and joint into them, so that a crowd of 1,000 needs no more views than one.
+// per humanoid and keyed channel into them, so that a crowd of 1,000 needs no more views than
+// one. Each humanoid has a mesh entry and a skin of its own, since assimp keeps one skin per
+// mesh and Blender makes one armature per skeleton root's parent; the meshes' accessors are
+// shared. The character's own body is crowd_glb_character.cpp's.
 #include <crowdik/gltf.h>
 
 #include <crowdik/write_file.h>
+
+#include "crowd_glb_builder.h"
+#include "json_reader.h"
 
 #include <tiny_gltf.h>
 
@@ -21,46 +27,8 @@ namespace crowdik {
 
 namespace {
 
-constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
-
-// The model under construction, its one buffer growing view by view.
-struct Builder {
-  tinygltf::Model model;
-
-  // A buffer view of `bytes` (padded to 4 bytes), `target` 0 for animation and skin data.
-  int View(const void* data, std::size_t bytes, int target) {
-    std::vector<unsigned char>& buffer = model.buffers[0].data;
-    tinygltf::BufferView view;
-    view.buffer = 0;
-    view.byteOffset = buffer.size();
-    view.byteLength = bytes;
-    view.target = target;
-    const auto* p = static_cast<const unsigned char*>(data);
-    buffer.insert(buffer.end(), p, p + bytes);
-    buffer.resize((buffer.size() + 3) / 4 * 4, 0);
-    model.bufferViews.push_back(view);
-    return static_cast<int>(model.bufferViews.size() - 1);
-  }
-  int Accessor(int view, std::size_t byte_offset, int component, std::size_t count, int type) {
-    tinygltf::Accessor a;
-    a.bufferView = view;
-    a.byteOffset = byte_offset;
-    a.componentType = component;
-    a.count = count;
-    a.type = type;
-    model.accessors.push_back(a);
-    return static_cast<int>(model.accessors.size() - 1);
-  }
-  int Material(const char* name, double r, double g, double b) {
-    tinygltf::Material m;
-    m.name = name;
-    m.pbrMetallicRoughness.baseColorFactor = {r, g, b, 1.0};
-    m.pbrMetallicRoughness.metallicFactor = 0.0;
-    m.pbrMetallicRoughness.roughnessFactor = 0.9;
-    model.materials.push_back(m);
-    return static_cast<int>(model.materials.size() - 1);
-  }
-};
+using crowd_glb::Builder;
+using crowd_glb::kFloat;
 
 // The componentwise bounds of vec3s, as glTF wants them on POSITION accessors.
 void Bounds(std::span<const glm::vec3> v, tinygltf::Accessor& a) {
@@ -94,7 +62,8 @@ struct MeshData {
   }
 };
 
-int AddMesh(Builder& b, const MeshData& m, int material, bool skinned, const char* name) {
+tinygltf::Mesh AddMesh(Builder& b, const MeshData& m, int material, bool skinned,
+                       const char* name) {
   tinygltf::Primitive primitive;
   primitive.mode = TINYGLTF_MODE_TRIANGLES;
   primitive.material = material;
@@ -122,8 +91,7 @@ int AddMesh(Builder& b, const MeshData& m, int material, bool skinned, const cha
   tinygltf::Mesh mesh;
   mesh.name = name;
   mesh.primitives.push_back(primitive);
-  b.model.meshes.push_back(mesh);
-  return static_cast<int>(b.model.meshes.size() - 1);
+  return mesh;
 }
 
 // The rig's rest pose at scale 1: each joint's position.
@@ -245,11 +213,11 @@ std::vector<double> Doubles(std::span<const float> v) { return {v.begin(), v.end
 
 // The terrain as a mesh of its own and a root node of the scene.
 void AddTerrain(Builder& b, const Terrain& terrain, tinygltf::Scene& scene) {
-  const int mesh =
-      AddMesh(b, TerrainMesh(terrain), b.Material("terrain", 0.55, 0.55, 0.52), false, "terrain");
+  b.model.meshes.push_back(
+      AddMesh(b, TerrainMesh(terrain), b.Material("terrain", 0.55, 0.55, 0.52), false, "terrain"));
   tinygltf::Node node;
   node.name = "terrain";
-  node.mesh = mesh;
+  node.mesh = static_cast<int>(b.model.meshes.size() - 1);
   b.model.nodes.push_back(node);
   scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
 }
@@ -408,39 +376,62 @@ void AddChannels(Builder& b, const Keys& keys, std::size_t i, int self,
         "translation");
 }
 
-// Humanoid h: its skeleton's nodes (posed at the first frame) with their channels, its skin
-// and the node of its body mesh.
-void AddHumanoid(Builder& b, const Rig& rig, const Keys& keys, int bind_view, int body,
+// The walkers' bodies: the box mesh and its inverse bind matrices (one per joint), or the
+// character's and theirs (CharacterBinds).
+struct Bodies {
+  const crowd_glb::CharacterBody* character = nullptr;
+  tinygltf::Mesh boxes;
+  int bind_view = -1;
+};
+
+// Humanoid h: a root node "h<h>" of the scene above its skeleton's nodes (posed at the first
+// frame) with their channels, its skin and its body's mesh, each its own, on root nodes.
+void AddHumanoid(Builder& b, const CrowdRecording& r, const Keys& keys, const Bodies& bodies,
                  std::size_t h, tinygltf::Scene& scene, tinygltf::Animation& animation) {
+  const Rig& rig = r.rig();
   const std::size_t joints = rig.joints.size();
-  const int first = static_cast<int>(b.model.nodes.size());
-  tinygltf::Skin skin;
-  skin.name = "h" + std::to_string(h);
-  skin.inverseBindMatrices =
-      b.Accessor(bind_view, h * joints * 16 * sizeof(float), kFloat, joints, TINYGLTF_TYPE_MAT4);
+  const std::string name = "h" + std::to_string(h);
+  tinygltf::Node walker;
+  walker.name = name;
+  b.model.nodes.push_back(walker);
+  const int walker_node = static_cast<int>(b.model.nodes.size() - 1);
+  scene.nodes.push_back(walker_node);
+  const int first = walker_node + 1;
   for (std::size_t j = 0; j < joints; ++j) {
     const std::size_t key = h * joints + j;
     tinygltf::Node node;
-    node.name = "h" + std::to_string(h) + "/" + rig.joint_names[j];
+    node.name = name + "/" + rig.joint_names[j];
     const glm::quat q = keys.node_rotations[key];
     const glm::vec3 t = keys.node_translations[key];
     node.rotation = {q.x, q.y, q.z, q.w};
     node.translation = Doubles(std::span<const float>(&t.x, 3));
     b.model.nodes.push_back(node);
     const int self = first + static_cast<int>(j);
-    if (rig.joints[j].parent == CROWDIK_NO_PARENT)
-      scene.nodes.push_back(self);
-    else
-      b.model.nodes[static_cast<std::size_t>(first) + rig.joints[j].parent].children.push_back(
-          self);
-    skin.joints.push_back(self);
+    const std::uint32_t parent = rig.joints[j].parent;
+    b.model
+        .nodes[static_cast<std::size_t>(
+            parent == CROWDIK_NO_PARENT ? walker_node : first + static_cast<int>(parent))]
+        .children.push_back(self);
     AddChannels(b, keys, key, self, animation);
   }
+  if (bodies.character) {
+    crowd_glb::AddCharacterInstance(b, *bodies.character, h, r.scale(h), first, bodies.bind_view,
+                                    scene);
+    return;
+  }
+  tinygltf::Skin skin;
+  skin.name = name;
+  skin.inverseBindMatrices = b.Accessor(bodies.bind_view, h * joints * 16 * sizeof(float), kFloat,
+                                        joints, TINYGLTF_TYPE_MAT4);
+  for (std::size_t j = 0; j < joints; ++j) skin.joints.push_back(first + static_cast<int>(j));
   skin.skeleton = first;
   b.model.skins.push_back(skin);
+  tinygltf::Mesh mesh = bodies.boxes;
+  mesh.name = name + "/body";
+  b.model.meshes.push_back(mesh);
   tinygltf::Node body_node;
-  body_node.name = "h" + std::to_string(h) + "/body";
-  body_node.mesh = body;
+  body_node.name = name + "/body";
+  body_node.mesh = static_cast<int>(b.model.meshes.size() - 1);
   body_node.skin = static_cast<int>(b.model.skins.size() - 1);
   b.model.nodes.push_back(body_node);
   scene.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
@@ -449,24 +440,51 @@ void AddHumanoid(Builder& b, const Rig& rig, const Keys& keys, int bind_view, in
 }  // namespace
 
 Error WriteCrowdGlb(const CrowdRecording& r, const std::string& path) {
+  return WriteCrowdGlb(r, path, CrowdGlbBody{});
+}
+
+Error WriteCrowdGlb(const CrowdRecording& r, const std::string& path, const CrowdGlbBody& body) {
   if (r.frames() == 0 || r.humanoids() == 0)
     return InvalidInput("recording: no frame or no humanoid to write to " + path);
   const Rig& rig = r.rig();
+  if (body.character && (body.character->rig.joint_names != rig.joint_names ||
+                         body.character->rig.rest_rotations != rig.rest_rotations))
+    return InvalidInput("the character of '" + body.gltf.string() +
+                        "' has another rig than the recording: its body cannot be written to " +
+                        path);
   Builder b;
   b.model.asset.version = "2.0";
   b.model.asset.generator = "crowdik";
   b.model.buffers.resize(1);
   tinygltf::Scene scene;
   scene.name = "crowd";
+  Bodies bodies;
+  crowd_glb::CharacterBody character;
+  std::vector<float> scales(r.humanoids());
+  for (std::size_t h = 0; h < r.humanoids(); ++h) scales[h] = r.scale(h);
+  if (body.character) {
+    // First: the file's materials keep their indices.
+    try {
+      crowd_glb::CopyCharacterBody(b, body.gltf, *body.character, character);
+    } catch (const json_reader::ReadError& e) {
+      return e.error;
+    }
+    bodies.character = &character;
+  }
   if (r.terrain()) AddTerrain(b, *r.terrain(), scene);
   const std::vector<glm::vec3> rest = RestPositions(rig);
-  const int body = AddMesh(b, Body(rig, rest), b.Material("body", 0.9, 0.45, 0.1), true, "body");
+  if (bodies.character) {
+    const std::vector<float> binds = crowd_glb::CharacterBinds(character, scales);
+    bodies.bind_view = b.View(binds.data(), binds.size() * sizeof(float), 0);
+  } else {
+    bodies.boxes = AddMesh(b, Body(rig, rest), b.Material("body", 0.9, 0.45, 0.1), true, "body");
+    bodies.bind_view = AddInverseBinds(b, r, rest);
+  }
   const Keys keys = AddKeys(b, r);
-  const int bind_view = AddInverseBinds(b, r, rest);
   tinygltf::Animation animation;
   animation.name = "crowd";
   for (std::size_t h = 0; h < r.humanoids(); ++h)
-    AddHumanoid(b, rig, keys, bind_view, body, h, scene, animation);
+    AddHumanoid(b, r, keys, bodies, h, scene, animation);
   b.model.animations.push_back(animation);
   b.model.scenes.push_back(scene);
   b.model.defaultScene = 0;

@@ -106,6 +106,14 @@ std::string BufferFile(const std::string& uri, const std::filesystem::path& base
 
 }  // namespace
 
+std::filesystem::path ImageFile(const std::string& uri, const std::filesystem::path& base,
+                                const std::string& what) {
+  if (HasScheme(uri))
+    throw ReadError(what + " '" + uri +
+                    "' is not a file name: crowdik reads only files beside the glTF file");
+  return file_rules::Inside(base, DecodeUri(uri, what), what);
+}
+
 std::string_view GltfJson(std::span<const std::uint8_t> file) {
   const bool binary =
       file.size() >= 4 && file[0] == 'g' && file[1] == 'l' && file[2] == 'T' && file[3] == 'F';

@@ -40,4 +40,10 @@ void CheckNesting(std::string_view json);
 // them, that must resolve inside `base` to a regular file (buffers; images are not opened).
 ExternalFiles CheckUris(std::string_view json, const std::filesystem::path& base);
 
+// The file an image's URI names (not a data: URI), resolved as a buffer's: percent escapes
+// decoded, inside `base` (file_rules::Inside); refuses a URI with a scheme or outside `base`,
+// naming `what`. Opens nothing.
+std::filesystem::path ImageFile(const std::string& uri, const std::filesystem::path& base,
+                                const std::string& what);
+
 }  // namespace crowdik::gltf

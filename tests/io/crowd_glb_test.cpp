@@ -130,7 +130,14 @@ TEST_CASE("A written .glb, read back with tinygltf, poses every recorded frame a
         }
         const std::uint32_t parent = r.rig.joints[j].parent;
         if (parent == CROWDIK_NO_PARENT) {
-          CHECK(parent_of[static_cast<std::size_t>(node)] == -1);
+          // Under the humanoid's own root node "h<h>", which does not move.
+          const int walker = parent_of[static_cast<std::size_t>(node)];
+          REQUIRE(walker >= 0);
+          std::string walker_name = "h";
+          walker_name += std::to_string(h);
+          CHECK(m.nodes[static_cast<std::size_t>(walker)].name == walker_name);
+          CHECK(parent_of[static_cast<std::size_t>(walker)] == -1);
+          CHECK(m.nodes[static_cast<std::size_t>(walker)].translation.empty());
           q[j] = local;
           p[j] = offset;
         } else {
@@ -201,13 +208,15 @@ TEST_CASE("Recordings that cannot be written are refused with a sentence, and no
   e = WriteCrowdGlb(recording, nowhere);
   CHECK(e.code == ErrorCode::kIo);
   CHECK_THAT(e.message, Catch::Contains(nowhere));
-  // Without a terrain the file holds the crowd alone.
+  // Without a terrain the file holds the crowd alone: a mesh of each humanoid's own, on the
+  // same accessors.
   REQUIRE_FALSE(WriteCrowdGlb(recording, path));
   tinygltf::Model m;
   tinygltf::TinyGLTF loader;
   std::string err, warn;
   REQUIRE(loader.LoadBinaryFromFile(&m, &err, &warn, path));
-  CHECK(m.meshes.size() == 1);
+  REQUIRE(m.meshes.size() == 2);
+  CHECK(m.meshes[0].primitives[0].attributes == m.meshes[1].primitives[0].attributes);
 }
 
 TEST_CASE("The terrain mesh spans the whole terrain and keeps its risers one cell wide", "[gltf]") {
