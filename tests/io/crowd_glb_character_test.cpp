@@ -117,6 +117,32 @@ std::string ReadText(const std::filesystem::path& path) {
   return s.str();
 }
 
+// RFC 4648 base64, '=' padded, as a data: URI carries bytes.
+std::string Base64(const std::string& bytes) {
+  constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])) << 16;
+    if (i + 1 < bytes.size())
+      v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 2]);
+    out += kDigits[(v >> 18) & 63];
+    out += kDigits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+// The bytes of image 0 of a .glb, as its buffer view holds them.
+std::string ImageBytes(const tinygltf::Model& m) {
+  const tinygltf::BufferView& view =
+      m.bufferViews.at(static_cast<std::size_t>(m.images.at(0).bufferView));
+  const std::vector<unsigned char>& buffer = m.buffers[static_cast<std::size_t>(view.buffer)].data;
+  return {buffer.begin() + static_cast<std::ptrdiff_t>(view.byteOffset),
+          buffer.begin() + static_cast<std::ptrdiff_t>(view.byteOffset + view.byteLength)};
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -278,12 +304,7 @@ TEST_CASE(
   REQUIRE(m.images.size() == 1);
   CHECK(m.images[0].mimeType == "image/png");
   CHECK(m.images[0].uri.empty());
-  const tinygltf::BufferView& view =
-      m.bufferViews.at(static_cast<std::size_t>(m.images[0].bufferView));
-  const std::vector<unsigned char>& buffer = m.buffers[static_cast<std::size_t>(view.buffer)].data;
-  CHECK(std::string(buffer.begin() + static_cast<std::ptrdiff_t>(view.byteOffset),
-                    buffer.begin() +
-                        static_cast<std::ptrdiff_t>(view.byteOffset + view.byteLength)) == png);
+  CHECK(ImageBytes(m) == png);
   REQUIRE(m.textures.size() == 1);
   CHECK(m.textures[0].source == 0);
   REQUIRE(m.materials.size() == 1);
@@ -291,6 +312,14 @@ TEST_CASE(
   CHECK(m.materials[0].pbrMetallicRoughness.baseColorTexture.index == 0);
   REQUIRE(m.meshes.size() == 2);
   for (const tinygltf::Mesh& mesh : m.meshes) CHECK(mesh.primitives.at(0).material == 0);
+
+  // An image the file carries as a data: URI comes through the same.
+  REQUIRE_FALSE(WriteCrowdGlb(recording, path,
+                              {write_variant("data:image/png;base64," + Base64(png)), &character}));
+  const tinygltf::Model embedded = Load(path);
+  REQUIRE(embedded.images.size() == 1);
+  CHECK(embedded.images[0].mimeType == "image/png");
+  CHECK(ImageBytes(embedded) == png);
 
   // A file beside the character's folder is not read, and nothing is written.
   std::filesystem::remove(path);
