@@ -3,17 +3,19 @@
 // one instance per walker whose skin is bound to that walker's joint nodes.
 //
 // A vertex v of a mesh lies, at the character's rest pose, at P_i * IBM_i * v in the file's
-// world for each joint i that moves it (P_i the joint's world matrix at rest: the inverse of its
-// inverse bind matrix IBM_i in the bind pose, its node's in the node pose). The rig's space at
-// scale 1 is that world moved so that the root joint lies at the origin, turned by
-// Character::to_crowdik and scaled by Character::scale (C). A walker at scale s has joint i at
-// rest at frame F_i (position s * p_i, rotation r_i), so its inverse bind matrix is
-// F_i^-1 * S(s) * C * P_i * IBM_i.
+// world for each joint i that moves it (P_i the joint's world matrix at that pose, as
+// gltf::ReadRestPose gives it to the character reader: in the bind pose the inverse of IBM_i
+// read in the space of the inverse bind matrices, the file's world or an armature's; in the node
+// pose its node's). The rig's space at scale 1 is that world moved so that the root joint lies
+// at the origin, turned by Character::to_crowdik and scaled by Character::scale (C). A walker at
+// scale s has joint i at rest at frame F_i (position s * p_i, rotation r_i), so its inverse bind
+// matrix is F_i^-1 * S(s) * C * P_i * IBM_i.
 #include "crowd_glb_builder.h"
 #include "file_rules.h"
 #include "gltf_checks.h"
 #include "gltf_model.h"
 #include "json_reader.h"
+#include "role_map_internal.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -158,45 +160,41 @@ void CopyImages(const tinygltf::Model& src, std::span<const std::uint8_t> file_b
   }
 }
 
-// Each node's world matrix at the character's rest pose: the inverse of its inverse bind matrix
-// in the bind pose (from the first skin that has it as a joint), else its node pose.
-// Also each node's parent (-1 for a root) and each skin's inverse bind matrices by joint.
-std::vector<glm::dmat4> RestWorld(const tinygltf::Model& src, const Character& character,
-                                  const std::string& file, std::vector<int>& parent,
-                                  std::map<std::pair<int, int>, glm::dmat4>& inverse_binds) {
-  std::vector<glm::dmat4> world = gltf::WorldMatrices(src, parent);
-  for (std::size_t s = 0; s < src.skins.size(); ++s) {
-    const tinygltf::Skin& skin = src.skins[s];
-    const std::string what = file + ": skin " + std::to_string(s) + "'s inverse bind matrices";
-    std::vector<float> m;
-    if (skin.inverseBindMatrices >= 0) {
-      const tinygltf::Accessor& a =
-          src.accessors.at(static_cast<std::size_t>(skin.inverseBindMatrices));
-      if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || a.type != TINYGLTF_TYPE_MAT4 ||
-          a.count < skin.joints.size())
-        throw ReadError(what + " are not one float MAT4 per joint");
-      const gltf::Span span = gltf::AccessorSpan(src, skin.inverseBindMatrices, 64, what);
-      m.resize(skin.joints.size() * 16);
-      for (std::size_t i = 0; i < skin.joints.size(); ++i)
-        std::memcpy(&m[i * 16], span.data + i * span.stride, 64);
-    }
-    for (std::size_t i = 0; i < skin.joints.size(); ++i) {
-      glm::dmat4 ibm(1.0);
-      if (!m.empty())
-        for (int c = 0; c < 4; ++c)
-          for (int r = 0; r < 4; ++r) ibm[c][r] = m[i * 16 + static_cast<std::size_t>(c * 4 + r)];
-      inverse_binds[{static_cast<int>(s), skin.joints[i]}] = ibm;
-    }
+// Skin `s`'s inverse bind matrices, one per joint (the identity where the skin has none).
+std::vector<glm::dmat4> InverseBinds(const tinygltf::Model& src, std::size_t s,
+                                     const std::string& file) {
+  const tinygltf::Skin& skin = src.skins[s];
+  std::vector<glm::dmat4> out(skin.joints.size(), glm::dmat4(1.0));
+  if (skin.inverseBindMatrices < 0) return out;
+  const std::string what = file + ": skin " + std::to_string(s) + "'s inverse bind matrices";
+  const auto accessor = static_cast<std::size_t>(skin.inverseBindMatrices);
+  if (accessor >= src.accessors.size() ||
+      src.accessors[accessor].componentType != TINYGLTF_COMPONENT_TYPE_FLOAT ||
+      src.accessors[accessor].type != TINYGLTF_TYPE_MAT4 ||
+      src.accessors[accessor].count < skin.joints.size())
+    throw ReadError(what + " are not one float MAT4 per joint");
+  const gltf::Span span = gltf::AccessorSpan(src, skin.inverseBindMatrices, 64, what);
+  for (std::size_t i = 0; i < skin.joints.size(); ++i) {
+    float m[16];
+    std::memcpy(m, span.data + i * span.stride, sizeof m);
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) out[i][c][r] = m[c * 4 + r];
   }
-  if (character.bind_pose) {
-    std::set<int> done;
-    for (std::size_t s = 0; s < src.skins.size(); ++s)
-      for (const int joint : src.skins[s].joints)
-        if (done.insert(joint).second)
-          world.at(static_cast<std::size_t>(joint)) =
-              glm::inverse(inverse_binds.at({static_cast<int>(s), joint}));
-  }
-  return world;
+  return out;
+}
+
+// The skin the character was read from: the first that has every rig joint (else the root).
+std::size_t CharacterSkin(const tinygltf::Model& src, const Character& character) {
+  const auto has = [&](const tinygltf::Skin& skin, int node) {
+    return std::find(skin.joints.begin(), skin.joints.end(), node) != skin.joints.end();
+  };
+  for (std::size_t s = 0; s < src.skins.size(); ++s)
+    if (std::all_of(character.nodes.begin(), character.nodes.end(),
+                    [&](int node) { return has(src.skins[s], node); }))
+      return s;
+  for (std::size_t s = 0; s < src.skins.size(); ++s)
+    if (has(src.skins[s], character.nodes[0])) return s;
+  return 0;
 }
 
 }  // namespace
@@ -214,7 +212,14 @@ void CopyCharacterBody(Builder& b, const std::filesystem::path& gltf, const Char
     throw ReadError(error);
   const std::span<const std::uint8_t> file_bytes(
       reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-  const tinygltf::Model src = gltf::ReadModel(file_bytes, gltf.parent_path());
+  // A Draco file parses without its compressed indices, and is then refused by name.
+  std::string storage;
+  tinygltf::Model src;
+  try {
+    src = gltf::ReadModel(gltf::WithoutDracoIndices(file_bytes, storage), gltf.parent_path());
+  } catch (const ReadError& e) {
+    throw ReadError(file + ": " + e.error.message);
+  }
   for (const std::string& e : src.extensionsRequired)
     if (e == "KHR_draco_mesh_compression" || e == "EXT_meshopt_compression")
       throw ReadError(file + " requires " + e + ": compressed meshes are not copied");
@@ -272,14 +277,32 @@ void CopyCharacterBody(Builder& b, const std::filesystem::path& gltf, const Char
   for (const std::string& e : src.extensionsRequired)
     if (used.count(e)) b.model.extensionsRequired.push_back(e);
 
-  // C: the file's world at rest into the rig's space at scale 1.
-  std::vector<int> file_parent;
-  std::map<std::pair<int, int>, glm::dmat4> inverse_binds;
-  const std::vector<glm::dmat4> world = RestWorld(src, character, file, file_parent, inverse_binds);
-  const glm::dvec3 root(world[static_cast<std::size_t>(character.nodes[0])][3]);
+  // The rest pose as the character took it (gltf::ReadRestPose: the bind pose, in the space of
+  // the skin's inverse bind matrices, or the node pose), and C: that world into the rig's space
+  // at scale 1.
+  const bool node_pose = !character.bind_pose;
+  const std::size_t main_skin = CharacterSkin(src, character);
+  const gltf::RestPose rest_pose = gltf::ReadRestPose(src, main_skin, node_pose);
+  const std::vector<int>& file_parent = rest_pose.parent;
+  const glm::dvec3 root(rest_pose.world[static_cast<std::size_t>(character.nodes[0])][3]);
   const glm::dmat4 to_rig =
       glm::scale(glm::dmat4(1.0), glm::dvec3(static_cast<double>(character.scale))) *
       glm::mat4_cast(glm::dquat(character.to_crowdik)) * glm::translate(glm::dmat4(1.0), -root);
+  // Each skin joint's world at rest, from the first skin that has it.
+  std::map<int, glm::dmat4> joint_world;
+  for (const auto& [file_skin, s] : skin_of) {
+    const auto index = static_cast<std::size_t>(file_skin);
+    const gltf::RestPose pose =
+        index == main_skin ? rest_pose : gltf::ReadRestPose(src, index, node_pose);
+    const std::vector<glm::dmat4> inverse_binds = InverseBinds(src, index, file);
+    CharacterBody::Skin& skin = body.skins[s];
+    for (std::size_t i = 0; i < skin.joints.size(); ++i) {
+      const glm::dmat4& world = pose.world[static_cast<std::size_t>(skin.joints[i])];
+      joint_world.emplace(skin.joints[i], world);
+      skin.mesh_to_rig.push_back(to_rig * world * inverse_binds[i]);
+    }
+    body.bind_count += skin.joints.size();
+  }
 
   std::vector<glm::dvec3> rest(rig.joints.size(), glm::dvec3(0.0));
   for (std::size_t j = 0; j < rig.joints.size(); ++j) {
@@ -313,18 +336,9 @@ void CopyCharacterBody(Builder& b, const std::filesystem::path& gltf, const Char
         extra.parent = up;
         break;
       }
-    const glm::dmat4 m = to_rig * world[static_cast<std::size_t>(joint)];
+    const glm::dmat4 m = to_rig * joint_world.at(joint);
     body.rest[joint] = {glm::dvec3(m[3]), gltf::JointFrame(m, extra.name, "at rest")};
     body.extras.push_back(extra);
-  }
-  for (std::size_t s = 0; s < body.skins.size(); ++s) {
-    const int file_skin = std::find_if(skin_of.begin(), skin_of.end(), [&](const auto& e) {
-                            return e.second == s;
-                          })->first;
-    for (const int joint : body.skins[s].joints)
-      body.skins[s].mesh_to_rig.push_back(to_rig * world[static_cast<std::size_t>(joint)] *
-                                          inverse_binds.at({file_skin, joint}));
-    body.bind_count += body.skins[s].joints.size();
   }
 }
 
