@@ -3,7 +3,10 @@
 # FILE.glb|.gltf [CLIP]. The file is copied into a folder of its own with the scene; inspect
 # --json --roles-out must exit 0 with the file's facing and joints, and a CPU run of a few
 # frames of the built-in walk (and of CLIP, by its index, when given) must accept the
-# written role map unchanged and exit 0.
+# written role map unchanged and exit 0; a scene naming the file alone (its role map
+# inferred), playing CLIP or the walk, must run on both backends with the same poses (their
+# FNV-1a hashes) and no humanoid-frame of the Vulkan run's sample differing from the CPU
+# reference.
 set -euo pipefail
 crowdik=$1 file=$2 clip=${3:-}
 dir=$(mktemp -d)
@@ -31,4 +34,19 @@ JSON
   "$crowdik" run "$dir/scene.json" --out-dir "$dir/out" >"$dir/run.log" 2>&1 ||
     { cat "$dir/run.log"; echo "crowdik run refused the written role map"; exit 1; }
 done
+# The glTF file alone, its role map inferred, playing CLIP (or the walk) on both backends: the
+# same poses.
+cat >"$dir/alone.json" <<JSON
+{"terrain": {"type": "plane"}, "character": {"gltf": "$name"},
+ "crowd": {"count": 4}, "frames": 12$motion}
+JSON
+for backend in vulkan cpu; do
+  "$crowdik" run "$dir/alone.json" --backend $backend --out-dir "$dir/$backend" \
+    >"$dir/$backend.log" 2>&1 ||
+    { cat "$dir/$backend.log"; echo "crowdik run of the glTF file alone failed ($backend)"; exit 1; }
+done
+grep -q "^mismatching: 0 of [1-9][0-9]* humanoid-frames checked" "$dir/vulkan.log" ||
+  { cat "$dir/vulkan.log"; echo "the Vulkan run did not match the CPU reference"; exit 1; }
+[[ "$(grep '^poses: ' "$dir/vulkan.log")" == "$(grep '^poses: ' "$dir/cpu.log")" ]] ||
+  { grep '^poses: ' "$dir/vulkan.log" "$dir/cpu.log"; echo "the backends' poses differ"; exit 1; }
 echo "inspect and run: $file"

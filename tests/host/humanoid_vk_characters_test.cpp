@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <numbers>
 #include <string>
 
 TEST_CASE(
@@ -35,16 +34,7 @@ TEST_CASE(
     "smoothness, pelvis, both solvers bit for bit",
     "[characters]") {
   const std::string name = GENERATE("tall", "stocky");
-  // Rolling hills: 12 cm swells 3 m apart along x, 8 cm 2.4 m apart across.
-  const Terrain hills = [] {
-    Terrain t = PlaneTerrain(24.0f, 4.0f, 0.02f);
-    const float k = 2.0f * std::numbers::pi_v<float> * t.cell;
-    for (std::uint32_t z = 0; z < t.samples_z; ++z)
-      for (std::uint32_t x = 0; x < t.samples_x; ++x)
-        t.heights[z * t.samples_x + x] = 0.12f * std::sin(k * static_cast<float>(x) / 3.0f) +
-                                         0.08f * std::sin(k * static_cast<float>(z) / 2.4f);
-    return t;
-  }();
+  const Terrain hills = RollingHills();
   const Terrain slope = SlopeTerrain(24.0f, 4.0f, 0.01f, 2.0f, 10.0f);
   const auto walkers = static_cast<std::uint32_t>(test::Scaled(32));
   for (const char* motion : {"walk", "run"}) {

@@ -14,6 +14,7 @@
 #include <glm/geometric.hpp>
 #include <map>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -134,10 +135,29 @@ void MeasurePlanted(const OneHumanoid& s, std::uint32_t c, glm::vec3 heel, glm::
   m.tilt_sum += tilt;
 }
 
-// Leg c: the sole against the ground (unflagged humanoids) and the knee's bend.
+// A planted ankle's drift along the ground (x, z) since its plant began, over the plants of
+// unflagged humanoids (a flagged frame ends the plant).
+void MeasureSlide(const OneHumanoid& s, std::uint32_t c, bool planted, Motion& m) {
+  const RigChain& chain = s.rig.chains[c];
+  const glm::vec3 ankle = s.pose[chain.joint[chain.effector]].position_ws;
+  const std::size_t i = s.h * s.rig.chains.size() + c;
+  if (planted) {
+    if (!m.was_planted[i]) {
+      m.plant_start[i] = {ankle.x, ankle.z};
+      ++m.plants;
+    }
+    const double slide = glm::length(glm::vec2(ankle.x, ankle.z) - m.plant_start[i]);
+    if (slide > m.slide_max) m.slide_where = s.WhereFoot(c, ankle);
+    m.slide_max = std::max(m.slide_max, slide);
+  }
+  m.was_planted[i] = planted;
+}
+
+// Leg c: the sole against the ground and its slide (unflagged humanoids), and the knee's bend.
 void MeasureLeg(const OneHumanoid& s, std::uint32_t c, glm::vec3 forward, Motion& m) {
   const RigChain& chain = s.rig.chains[c];
   const JointPose& foot = s.pose[chain.joint[chain.effector]];
+  MeasureSlide(s, c, !s.flagged && Planted(s, c), m);
   if (!s.flagged) {
     const glm::vec3 heel = foot.position_ws + Rotate(foot.rotation_ws, chain.heel_ls * s.hu.scale);
     const glm::vec3 toe = foot.position_ws + Rotate(foot.rotation_ws, chain.toe_ls * s.hu.scale);
@@ -183,6 +203,22 @@ void MeasureMoves(const OneHumanoid& s, const std::vector<JointPose>& previous, 
   }
 }
 
+// Every joint's move since the previous frame in the animated pose, the pose the solvers start
+// from: what the animation itself asks of the joints.
+void MeasureAnimatedMoves(const OneHumanoid& s, bool has_previous, Motion& m) {
+  const std::size_t joints = s.rig.joints.size();
+  std::vector<JointPose> animated(joints);
+  ForwardKinematics(s.rig, s.hu, std::span(s.a.locals).subspan(s.h * joints, joints), animated);
+  for (std::size_t j = 0; j < joints; ++j) {
+    glm::vec3& previous = m.animated_previous[s.h * joints + j];
+    if (has_previous)
+      m.animated_move_max =
+          std::max(m.animated_move_max,
+                   static_cast<double>(glm::length(animated[j].position_ws - previous)));
+    previous = animated[j].position_ws;
+  }
+}
+
 // The pelvis drop: the lower foot's deficit, clamped by max_pelvis_drop, times the ground
 // weight, where the speed limit lets it be.
 void MeasurePelvis(const OneHumanoid& s, float lower_foot, Motion& m) {
@@ -208,6 +244,9 @@ void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& s
              const std::vector<GroundState>& states_in, std::size_t frame, bool clip, Motion& m) {
   const std::size_t joints = rig.joints.size();
   ++m.frames;
+  m.was_planted.resize(a.humanoids.size() * rig.chains.size());
+  m.plant_start.resize(m.was_planted.size());
+  m.animated_previous.resize(a.humanoids.size() * joints);
   for (std::size_t h = 0; h < a.humanoids.size(); ++h) {
     // A flagged frame may miss its target (a foot on a step too high, down a hole): its feet
     // are not measured against the ground, everything else is.
@@ -237,6 +276,7 @@ void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& s
       m.bone_max = std::max(m.bone_max, std::abs(got - rest) / rest);
     }
     if (has_previous) MeasureMoves(s, previous, m);
+    MeasureAnimatedMoves(s, has_previous, m);
     MeasurePelvis(s, lower_foot, m);
   }
 }
@@ -249,7 +289,8 @@ void ReportMotion(const char* solver, const Rig& rig, const Motion& m) {
       "sole point below ground %.6f m [%s]; knees: %zu checks, "
       "%zu flips, smallest forward offset %.4f m; bone length error max %.3g; joint moves "
       "between frames: max %.4f m (%s of walker %zu at frame %zu, %s), mean %.4f m, %zu over 5 cm "
-      "(%zu of them in frames not flagged); "
+      "(%zu of them in frames not flagged), the animated pose's max %.4f m; %zu plants: ankle "
+      "slide max %.6f m [%s]; "
       "pelvis drop: %zu checked (max error %.3g m), %zu speed-limited, %zu mismatches\n",
       solver, m.frames, m.planted, m.planted_max, m.planted_sum / static_cast<double>(m.planted),
       m.planted_where.c_str(), m.tilt_checked, m.tilt_max, m.worst_tilt_ground,
@@ -257,11 +298,12 @@ void ReportMotion(const char* solver, const Rig& rig, const Motion& m) {
       m.below_where.c_str(), m.knee_checks, m.knee_flips, m.knee_min, m.bone_max, m.move_max,
       rig.joint_names[m.move_joint].c_str(), m.move_walker, m.move_frame, m.move_where.c_str(),
       m.move_sum / static_cast<double>(m.move_count), m.moves_over_5cm, m.unflagged_moves_over_5cm,
-      m.pelvis_checked, m.pelvis_max, m.pelvis_limited, m.pelvis_mismatches);
+      m.animated_move_max, m.plants, m.slide_max, m.slide_where.c_str(), m.pelvis_checked,
+      m.pelvis_max, m.pelvis_limited, m.pelvis_mismatches);
 }
 
-// The criteria; `max_move` is the largest joint move per frame allowed, `least` the
-// fewest planted feet and pelvis drops measured.
+// The criteria; `max_move` is the largest joint move per frame allowed (or 5 mm more than
+// the animated pose's largest), `least` the fewest planted feet and pelvis drops measured.
 void RequireMotion(const Motion& m, double max_move, std::size_t least = 1000) {
   CHECK(m.planted > least);
   CHECK(m.tilt_checked > least);
@@ -270,7 +312,8 @@ void RequireMotion(const Motion& m, double max_move, std::size_t least = 1000) {
   CHECK(m.below_max <= 1e-3);
   CHECK(m.knee_flips == 0);
   CHECK(m.bone_max <= 1e-4);
-  CHECK(m.move_max <= max_move);
+  CHECK(m.move_max <= std::max(max_move, m.animated_move_max + 0.005));
+  CHECK(m.slide_max <= 0.01);
   CHECK(m.pelvis_checked > least);
   CHECK(m.pelvis_mismatches == 0);
 }
@@ -294,6 +337,7 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
   std::vector<JointPose> cpu_previous, gpu_previous;
   Animation a;
   Walk walk;
+  std::vector<glm::vec3> roots(walkers.size());
   for (int frame = 0; frame < frames; ++frame) {
     const float time = static_cast<float>(frame) * kDt, dt = frame == 0 ? 0.0f : kDt;
     if (clip)
@@ -308,18 +352,25 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
             clip != nullptr, walk.gpu);
     for (const HumanoidStatus& s : cpu.statuses) walk.flagged += s.flags != 0;
     walk.mismatched += HumanoidsDiffering(rig, cpu.View(), gpu.View(), walkers.size());
-    for (const Humanoid& h : a.humanoids)
-      walk.furthest = std::max(walk.furthest, h.root_position_ws.x);
+    for (std::size_t h = 0; h < a.humanoids.size(); ++h) {
+      const glm::vec3 root = a.humanoids[h].root_position_ws;
+      walk.furthest = std::max(walk.furthest, root.x);
+      if (frame > 0)
+        walk.fastest = std::max(
+            walk.fastest, glm::length(glm::vec2(root.x - roots[h].x, root.z - roots[h].z)) / kDt);
+      roots[h] = root;
+    }
     cpu_previous = cpu.poses;
     gpu_previous = gpu.poses;
     cpu.FeedBack();
     gpu.FeedBack();
   }
   std::printf(
-      "motion: %zu walkers at %.2f-%.2f m/s, furthest root x %.2f m, %zu flagged humanoid frames, "
-      "%zu humanoid-frames differing between the solvers\n",
+      "motion: %zu walkers at %.2f-%.2f m/s, furthest root x %.2f m, fastest root %.3f m/s, %zu "
+      "flagged humanoid frames, %zu humanoid-frames differing between the solvers\n",
       walkers.size(), static_cast<double>(min_speed), static_cast<double>(max_speed),
-      static_cast<double>(walk.furthest), walk.flagged, walk.mismatched);
+      static_cast<double>(walk.furthest), static_cast<double>(walk.fastest), walk.flagged,
+      walk.mismatched);
   ReportMotion("CPU reference", rig, walk.cpu);
   ReportMotion(SharedHumanoidContext().device().name.c_str(), rig, walk.gpu);
   return walk;
@@ -328,6 +379,16 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
 // On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk.
 Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
   return WalkOver(DefaultHumanoidRig(), SharedDefaultSolver(t), t, min_speed, max_speed);
+}
+
+Terrain RollingHills() {
+  Terrain t = PlaneTerrain(24.0f, 4.0f, 0.02f);
+  const float k = 2.0f * std::numbers::pi_v<float> * t.cell;
+  for (std::uint32_t z = 0; z < t.samples_z; ++z)
+    for (std::uint32_t x = 0; x < t.samples_x; ++x)
+      t.heights[z * t.samples_x + x] = 0.12f * std::sin(k * static_cast<float>(x) / 3.0f) +
+                                       0.08f * std::sin(k * static_cast<float>(z) / 2.4f);
+  return t;
 }
 
 // The criteria on both solvers' figures of a walk, and their outputs the same bits on lavapipe.

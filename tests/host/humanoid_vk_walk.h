@@ -10,9 +10,13 @@
 #include <crowdik/humanoid.h>
 #include <crowdik/vk.h>
 
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace crowdik::test {
 
@@ -28,12 +32,20 @@ struct Motion {
   double bone_max = 0.0;                        // relative bone length error
   double move_max = 0.0, move_sum = 0.0;        // joint displacement between frames
   std::size_t move_count = 0, move_joint = 0, move_walker = 0, move_frame = 0;
+  double animated_move_max = 0.0;  // the same for the animated pose (AnimatedPose), the IK's input
   std::size_t moves_over_5cm = 0;
-  std::size_t unflagged_moves_over_5cm = 0;            // in humanoid-frames not flagged
-  double pelvis_max = 0.0;                             // |pelvis offset - expected|, unlimited
-  double worst_tilt_ground = 0.0;                      // ground tilt at the worst sole tilt
+  std::size_t unflagged_moves_over_5cm = 0;  // in humanoid-frames not flagged
+  double slide_max = 0.0;          // a planted ankle's drift along the ground since the plant began
+  std::size_t plants = 0;          // plants begun
+  double pelvis_max = 0.0;         // |pelvis offset - expected|, unlimited
+  double worst_tilt_ground = 0.0;  // ground tilt at the worst sole tilt
   double worst_tilt_animated = 0.0;                    // the animation's own foot tilt there
   std::string planted_where, below_where, move_where;  // the worst cases, for the report
+  std::string slide_where;
+  // Per walker and leg: planted in the frame before, and where its ankle was when planted.
+  std::vector<char> was_planted;
+  std::vector<glm::vec2> plant_start;
+  std::vector<glm::vec3> animated_previous;  // per walker and joint, the frame before's
 };
 
 // A 10 s walk at 60 fps of `count` walkers at min_speed..max_speed (m/s at scale 1; scales are
@@ -43,6 +55,7 @@ struct Walk {
   Motion cpu, gpu;
   std::size_t flagged = 0, mismatched = 0;
   float furthest = 0.0f;
+  float fastest = 0.0f;  // the fastest root over the ground between two frames, m/s
 };
 
 // `solver` built for `rig` (and set to `t`). With `clip`, the walkers play it
@@ -54,7 +67,12 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
 // On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk.
 Walk WalkOver(const Terrain& t, float min_speed, float max_speed);
 
+// Rolling hills, 24 m by 4 m at 2 cm: 12 cm swells 3 m apart along x, 8 cm 2.4 m apart across.
+Terrain RollingHills();
+
 // The criteria on both solvers' figures of a walk, and their outputs the same bits on lavapipe.
+// A joint moves at most `max_move` between frames, or, where the animation itself moves one
+// further (a clip's swinging foot at its own pace), at most 5 mm more than the animation does.
 void RequireMotion(const Walk& walk, double max_move, std::size_t least = 1000);
 
 // The test character `name` (scenes/characters) and one solver built for its rig, shared by the

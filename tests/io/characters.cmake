@@ -35,7 +35,8 @@ catch_discover_tests(character_corpus_tests TEST_SPEC "[corpus]" TEST_PREFIX "co
   PROPERTIES TIMEOUT 120)
 # The program end to end (tests/cli/inspect_run.sh): `crowdik inspect --json --roles-out`, then
 # `crowdik run` of the built-in walk and of a clip picked by index with the role map written,
-# on the committed characters and on the characters as they come.
+# then of the file alone on both backends, on the committed characters and on the characters as
+# they come.
 if(TARGET crowdik)
   set(inspect_run ${CMAKE_CURRENT_LIST_DIR}/../cli/inspect_run.sh)
   add_test(NAME inspect_run_tall COMMAND bash ${inspect_run} $<TARGET_FILE:crowdik>
@@ -44,14 +45,8 @@ if(TARGET crowdik)
            ${PROJECT_SOURCE_DIR}/scenes/characters/stocky.gltf 0)
   if(TARGET crowdik_wild_characters)
     foreach(name IN LISTS CROWDIK_WILD_CHARACTERS)
-      # A Draco file's clips are read by the clip reader, which does not skip its mesh: the
-      # built-in walk only.
-      set(clip 0)
-      if(name STREQUAL "draco")
-        set(clip "")
-      endif()
       add_test(NAME inspect_run_wild_${name} COMMAND bash ${inspect_run} $<TARGET_FILE:crowdik>
-               ${CROWDIK_WILD_CHARACTER_DIR}/${name}.glb ${clip})
+               ${CROWDIK_WILD_CHARACTER_DIR}/${name}.glb 0)
     endforeach()
   endif()
 endif()
