@@ -60,6 +60,10 @@ for f in failed:
 print(f"assimp: {len(meshes)} meshes, {len(skinned)} skinned, one per walker: {not failed}")
 sys.exit(1 if failed else 0)
 PY
+if [ ! -d "$src/tests/web/node_modules/gltf-validator" ]; then
+  echo "FAILED: the web checks are not installed (scripts/dev.sh runs npm ci in tests/web)"
+  exit 1
+fi
 node "$src/tests/web/validate_gltf.mjs" "$glb" | tee "$dir/validator.out"
 grep -q ": 0 errors, 0 warnings," "$dir/validator.out" || {
   echo "FAILED: the validator reports errors or warnings"; exit 1; }
