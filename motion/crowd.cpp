@@ -15,9 +15,11 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 
 namespace crowdik {
 
@@ -424,9 +426,112 @@ void AnimateWalker(const Rig& rig, const WalkRig& walk, const Terrain& terrain,
   StandingTargets(rig, humanoid, locals, targets);
 }
 
-}  // namespace
+// ---- Room to stand: the lanes of MakeCrowd ----
 
-std::vector<Walker> MakeCrowd(const CrowdDesc& desc) {
+// Walkers on one heading whose ground speeds (speed times scale) differ move relative to each
+// other along that heading only, so walkers on lines along it that are `spacing` apart across
+// never come nearer, and walkers on one line at one speed keep their distance. Lanes are such
+// lines, and each lane has one speed. The layout is computed in doubles, so that a lane on the
+// area's edge is not lost to rounding.
+constexpr std::uint64_t kHeadingStream = 0x68656164696e67ull;  // the seeds' streams, apart from
+constexpr std::uint64_t kLaneStream = 0x6c616e65ull;           // the walkers' Mix64(w)
+constexpr std::uint64_t kOrderStream = 0x6f72646572ull;
+constexpr double kEdge = 1e-9;  // metres: a slot this near the area's edge is inside
+
+// One place a walker can start: lane `lane`, `u` metres along the heading, `w` across.
+struct Slot {
+  double u, w;
+  std::uint64_t lane;
+};
+
+struct Lanes {
+  glm::dvec2 dir, across;  // the heading's direction and the lanes' across, world xz
+  glm::dvec2 lo, hi;       // the area the slots lie in
+  double cell;             // metres between lanes, and between slots of a lane
+
+  // Narrows [u0, u1] to where lo <= a u + b <= hi; false where that leaves nothing.
+  static bool Clip(double a, double b, double lo, double hi, double& u0, double& u1) {
+    if (std::abs(a) < 1e-12) return b >= lo - kEdge && b <= hi + kEdge;
+    double t0 = (lo - b) / a, t1 = (hi - b) / a;
+    if (t0 > t1) std::swap(t0, t1);
+    u0 = std::max(u0, t0 - kEdge), u1 = std::min(u1, t1 + kEdge);
+    return u0 <= u1;
+  }
+
+  // The slots, lane by lane from one side of the area to the other, until `limit` of them:
+  // their number, and each of them in `out` when given. Lanes and slots are centred in the
+  // area, `cell` apart.
+  std::uint64_t Fill(std::uint64_t limit, std::vector<Slot>* out) const {
+    const glm::dvec2 corners[] = {lo, {hi.x, lo.y}, {lo.x, hi.y}, hi};
+    double w_min = glm::dot(corners[0], across), w_max = w_min;
+    for (const glm::dvec2 c : corners)
+      w_min = std::min(w_min, glm::dot(c, across)), w_max = std::max(w_max, glm::dot(c, across));
+    const double lanes = std::floor((w_max - w_min) / cell + kEdge) + 1.0;
+    const double w_first = 0.5 * (w_min + w_max) - 0.5 * (lanes - 1.0) * cell;
+    std::uint64_t slots = 0;
+    for (double k = 0.0; k < lanes && slots < limit; k += 1.0) {
+      const double w = w_first + k * cell;
+      double u0 = -std::numeric_limits<double>::max(), u1 = std::numeric_limits<double>::max();
+      if (!Clip(dir.x, w * across.x, lo.x, hi.x, u0, u1) ||
+          !Clip(dir.y, w * across.y, lo.y, hi.y, u0, u1))
+        continue;
+      const double here =
+          std::min(std::floor((u1 - u0) / cell + kEdge) + 1.0, static_cast<double>(limit - slots));
+      const double u_first = 0.5 * (u0 + u1) - 0.5 * (here - 1.0) * cell;
+      if (out)
+        for (double m = 0.0; m < here; m += 1.0)
+          out->push_back({u_first + m * cell, w, static_cast<std::uint64_t>(k)});
+      slots += static_cast<std::uint64_t>(here);
+    }
+    return slots;
+  }
+};
+
+// The crowd's one heading when it keeps a spacing.
+float CrowdHeading(const CrowdDesc& desc) {
+  detail::Rng rng(detail::Mix64(desc.seed ^ kHeadingStream));
+  return rng.Range(-desc.max_heading, desc.max_heading);
+}
+
+// The lanes `cell` apart, in the area shrunk by `margin` (at most half its smaller side) on
+// each side.
+Lanes LanesOf(const CrowdDesc& desc, double cell, double margin) {
+  const double h = static_cast<double>(CrowdHeading(desc));
+  const glm::dvec2 lo(desc.area_min), hi(desc.area_max);
+  return {{std::cos(h), -std::sin(h)}, {std::sin(h), std::cos(h)}, lo + margin, hi - margin, cell};
+}
+
+// The jitter a walker's start may take along and across its lane, at lanes `cell` apart: 40 % of
+// the slack beyond the spacing, so that two neighbours stay a fifth of it beyond the spacing,
+// and small enough for the area to hold the slots EdgeMargin in from its edges.
+double Jitter(const CrowdDesc& desc, double cell) {
+  const glm::dvec2 size = glm::dvec2(desc.area_max) - glm::dvec2(desc.area_min);
+  return std::min(0.4 * (cell - static_cast<double>(desc.spacing)),
+                  0.5 * std::min(size.x, size.y) / 1.5);
+}
+// How far in from the area's edges the slots lie: a start's jitter in x or z is at most
+// sqrt(2) times its jitter along and across.
+double EdgeMargin(const CrowdDesc& desc, double cell) { return 1.5 * Jitter(desc, cell); }
+
+// The widest cell from the spacing up at which the lanes hold the count (the spacing itself
+// holds it: ValidateCrowd): bisected.
+double SpreadCell(const CrowdDesc& desc) {
+  const double spacing = static_cast<double>(desc.spacing);
+  const auto holds = [&](double cell) {
+    return LanesOf(desc, cell, EdgeMargin(desc, cell)).Fill(desc.count, nullptr) >= desc.count;
+  };
+  const glm::dvec2 size = glm::dvec2(desc.area_max) - glm::dvec2(desc.area_min);
+  double lo = spacing, hi = spacing + std::sqrt(glm::dot(size, size)) + spacing;
+  if (holds(hi)) return hi;
+  for (int k = 0; k < 40; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (holds(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// MakeCrowd at spacing 0: every walker on its own.
+std::vector<Walker> ScatteredCrowd(const CrowdDesc& desc) {
   std::vector<Walker> walkers(desc.count);
   for (std::uint32_t w = 0; w < desc.count; ++w) {
     // One generator per walker, so that a crowd of n is a prefix of a crowd of n + 1. Every draw
@@ -444,6 +549,83 @@ std::vector<Walker> MakeCrowd(const CrowdDesc& desc) {
     walker.step_height = rng.Range(0.10f, 0.14f);
   }
   return walkers;
+}
+
+// MakeCrowd at a spacing: the lanes at the widest cell that holds the count, the slots taken in
+// an order drawn from the seed (a partial Fisher-Yates shuffle), so that the crowd's first
+// walkers are spread over the whole area.
+std::vector<Walker> LaneCrowd(const CrowdDesc& desc) {
+  const double cell = SpreadCell(desc);
+  const double jitter = Jitter(desc, cell);
+  const Lanes lanes = LanesOf(desc, cell, EdgeMargin(desc, cell));
+  std::vector<Slot> slots;
+  lanes.Fill(std::numeric_limits<std::uint64_t>::max(), &slots);
+  detail::Rng order(detail::Mix64(desc.seed ^ kOrderStream));
+  const float heading = CrowdHeading(desc);
+  const float min_ground = desc.min_speed * desc.min_scale;
+  const float max_ground = desc.max_speed * desc.max_scale;
+  std::vector<Walker> walkers(desc.count);
+  for (std::uint32_t w = 0; w < desc.count; ++w) {
+    const std::uint64_t pick = w + order.Next() % (slots.size() - w);
+    std::swap(slots[w], slots[pick]);
+    const Slot& slot = slots[w];
+    detail::Rng lane(detail::Mix64(desc.seed ^ kLaneStream) ^ detail::Mix64(slot.lane));
+    const float ground = lane.Range(min_ground, max_ground);
+    detail::Rng rng(detail::Mix64(desc.seed) ^ detail::Mix64(w));
+    Walker& walker = walkers[w];
+    const double along = slot.u + jitter * static_cast<double>(rng.Range(-1.0f, 1.0f));
+    const double across = slot.w + jitter * static_cast<double>(rng.Range(-1.0f, 1.0f));
+    walker.start_xz = glm::vec2(lanes.dir * along + lanes.across * across);
+    walker.heading = heading;
+    walker.phase = rng.Unit();
+    // The scales at which this lane's ground speed is a speed within the range.
+    const float small =
+        desc.max_speed > 0.0f ? std::max(desc.min_scale, ground / desc.max_speed) : desc.min_scale;
+    const float large =
+        desc.min_speed > 0.0f ? std::min(desc.max_scale, ground / desc.min_speed) : desc.max_scale;
+    walker.scale = rng.Range(small, std::max(small, large));
+    walker.speed = walker.scale > 0.0f ? ground / walker.scale : 0.0f;
+    walker.stride = walker.speed * kCycleSeconds;
+    walker.step_height = rng.Range(0.10f, 0.14f);
+  }
+  return walkers;
+}
+
+// A length for a sentence: three significant digits.
+std::string Metres(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+}  // namespace
+
+std::vector<Walker> MakeCrowd(const CrowdDesc& desc) {
+  if (ValidateCrowd(desc)) return {};
+  return desc.spacing > 0.0f ? LaneCrowd(desc) : ScatteredCrowd(desc);
+}
+
+Error ValidateCrowd(const CrowdDesc& desc) {
+  if (!(desc.spacing >= 0.0f) || !std::isfinite(desc.spacing))
+    return InvalidInput("crowd spacing must be a finite number of metres, 0 or more, not " +
+                        Metres(static_cast<double>(desc.spacing)));
+  if (desc.spacing == 0.0f || desc.count == 0) return {};
+  const float corners[] = {desc.area_min.x, desc.area_min.y, desc.area_max.x, desc.area_max.y};
+  for (const float v : corners)
+    if (!std::isfinite(v)) return InvalidInput("crowd area must be finite");
+  if (desc.area_min.x > desc.area_max.x || desc.area_min.y > desc.area_max.y)
+    return InvalidInput("crowd area_min must not be beyond area_max");
+  if (!std::isfinite(desc.max_heading)) return InvalidInput("crowd max_heading must be finite");
+  const double spacing = static_cast<double>(desc.spacing);
+  const std::uint64_t holds = LanesOf(desc, spacing, 0.0).Fill(desc.count, nullptr);
+  if (holds >= desc.count) return {};
+  const glm::vec2 size = desc.area_max - desc.area_min;
+  return InvalidInput(
+      "a crowd of " + std::to_string(desc.count) + " walkers does not fit its start area of " +
+      Metres(static_cast<double>(size.x)) + " m x " + Metres(static_cast<double>(size.y)) +
+      " m at a spacing of " + Metres(spacing) + " m (it holds " + std::to_string(holds) +
+      "): give a larger area (for a fitted one, a larger terrain or a shorter "
+      "run), fewer walkers or a smaller crowd spacing");
 }
 
 void AnimateCrowd(const Rig& rig, const Terrain& terrain, const std::vector<Walker>& walkers,

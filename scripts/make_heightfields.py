@@ -30,7 +30,9 @@ def gray16(width, height, value):
 
 def hills(x, z):
     """The shipped scene's ground, 20 m x 8 m at 5 cm: flat for 2 m, then rolling hills along
-    the walk (+x) with a cross slope, grades up to about 25 %; 1.5 m at white."""
+    the walk (+x) with a cross slope, grades up to about 25 %; 1.5 m at white. scenes/hills.json
+    lays it out twice as large (10 cm a sample, 3 m at white: 40 m x 16 m, the same grades), room
+    for its 1,000 walkers at shoulder width."""
     xm, zm = x * 0.05, z * 0.05
     ramp = min(max((xm - 2.0) / 4.0, 0.0), 1.0)
     h = ramp * (0.3 + 0.2 * math.sin(xm * 0.6) + 0.06 * math.sin(xm * 1.5 + 1.3)

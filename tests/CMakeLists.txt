@@ -75,7 +75,7 @@ set_tests_properties(vk_validation PROPERTIES ENVIRONMENT "VK_LAYER_SETTINGS_PAT
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_executable(io_tests io/crowd_glb_test.cpp io/crowd_glb_character_test.cpp io/bvh_test.cpp io/scene_test.cpp io/heightfield_png_test.cpp
-  io/gltf_character_test.cpp io/gltf_clip_test.cpp motion/clip_test.cpp)
+  io/gltf_character_test.cpp io/gltf_clip_test.cpp motion/clip_test.cpp motion/crowd_test.cpp)
 target_link_libraries(io_tests PRIVATE crowdik_test_main crowdik_test_headers crowdik::io crowdik::cpu
   crowdik::motion TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json crowdik_warnings)
 target_compile_definitions(io_tests PRIVATE
@@ -98,6 +98,8 @@ add_test(NAME import_scene COMMAND io_tests "[scene]")
 add_test(NAME import_heightfield COMMAND io_tests "[heightfield]")
 add_test(NAME import_character COMMAND io_tests "[character]")
 add_test(NAME import_clip COMMAND io_tests "[clip]")
+# Room to stand: the shipped scenes' walkers never within their spacing, areas too small refused.
+add_test(NAME crowd_room COMMAND io_tests "[crowd]")
 
 # The kernels' GLSL and the CPU reference's C++ define the same helper and stage names.
 add_test(NAME mirror_names COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}

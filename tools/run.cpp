@@ -18,9 +18,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <span>
 #include <thread>
@@ -88,12 +90,80 @@ std::string Hex(std::uint64_t value) {
   return text;
 }
 
+// Where two walkers' roots came nearest in x and z over the run: metres, frame, walkers.
+struct Approach {
+  double metres = std::numeric_limits<double>::infinity();
+  std::uint32_t frame = 0;
+  std::size_t a = 0, b = 0;
+};
+
+// The nearest two roots of one frame, in x and z, into `best` when nearer than it. The roots
+// are bucketed in a grid of cells no smaller than the nearest pair found so far could be, so
+// that each root is compared with its neighbours only (a cell and the next ones); where no two
+// roots share a neighbourhood the cells double, down to one cell, every pair.
+void ClosestRoots(std::span<const Humanoid> humanoids, std::uint32_t frame, Approach& best) {
+  const std::size_t n = humanoids.size();
+  if (n < 2) return;
+  glm::dvec2 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  std::vector<glm::dvec2> xz(n);
+  for (std::size_t h = 0; h < n; ++h) {
+    xz[h] = glm::dvec2(humanoids[h].root_position_ws.x, humanoids[h].root_position_ws.z);
+    // A walker the animators could not animate (a NaN root) is nowhere.
+    if (std::isfinite(xz[h].x) && std::isfinite(xz[h].y))
+      lo = glm::min(lo, xz[h]), hi = glm::max(hi, xz[h]);
+  }
+  if (!(lo.x <= hi.x)) return;
+  const glm::dvec2 extent = glm::max(hi - lo, glm::dvec2(1e-9));
+  // About one root a cell over the crowd's box: sqrt(n) cells a side at most.
+  auto side = static_cast<std::size_t>(std::sqrt(static_cast<double>(n))) + 1;
+  for (;; side = (side + 1) / 2) {
+    const glm::dvec2 cell = extent / static_cast<double>(side);
+    std::vector<std::size_t> first(side * side + 1, 0), order(n);
+    std::vector<std::size_t> home(n, side * side);
+    for (std::size_t h = 0; h < n; ++h) {
+      if (!std::isfinite(xz[h].x) || !std::isfinite(xz[h].y)) continue;
+      const auto cx = std::min(static_cast<std::size_t>((xz[h].x - lo.x) / cell.x), side - 1);
+      const auto cz = std::min(static_cast<std::size_t>((xz[h].y - lo.y) / cell.y), side - 1);
+      home[h] = cz * side + cx;
+      ++first[home[h] + 1];
+    }
+    for (std::size_t c = 0; c < side * side; ++c) first[c + 1] += first[c];
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t h = 0; h < n; ++h)
+      if (home[h] < side * side) order[fill[home[h]]++] = h;
+    // Pairs within one cell's width are all found; nearer than that, the nearest is exact.
+    const double reach = std::min(cell.x, cell.y);
+    Approach found;
+    for (std::size_t c = 0; c < side * side; ++c) {
+      const std::size_t cx = c % side, cz = c / side;
+      for (std::size_t k = first[c]; k < first[c + 1]; ++k)
+        for (std::size_t z = cz; z <= std::min(cz + 1, side - 1); ++z)
+          for (std::size_t x = cx > 0 && z > cz ? cx - 1 : cx; x <= std::min(cx + 1, side - 1);
+               ++x) {
+            const std::size_t other = z * side + x;
+            for (std::size_t m = other == c ? k + 1 : first[other]; m < first[other + 1]; ++m) {
+              const std::size_t i = std::min(order[k], order[m]), j = std::max(order[k], order[m]);
+              const double d = glm::distance(xz[i], xz[j]);
+              if (d < found.metres ||
+                  (d == found.metres && (i < found.a || (i == found.a && j < found.b))))
+                found = {d, frame, i, j};
+            }
+          }
+    }
+    if (found.metres <= reach || side == 1) {
+      if (found.metres < best.metres) best = found;
+      return;
+    }
+  }
+}
+
 // The run's tallies: humanoid-frames checked and mismatching, grounding flags, times, the hash.
 struct Tally {
   double solve_s = 0.0, dispatch_ms = 0.0, cpu_one_s = 0.0, cpu_all_s = 0.0;
   std::size_t checked = 0, mismatched = 0, full_checked = 0, one_mismatched = 0, all_mismatched = 0;
   std::size_t off_terrain = 0, step_too_high = 0, off_ground = 0, unreached = 0, invalid = 0;
   std::uint64_t pose_hash = 0xcbf29ce484222325ull;
+  Approach closest;
 
   void CountFlags(std::span<const HumanoidStatus> statuses) {
     for (const HumanoidStatus& s : statuses) {
@@ -152,6 +222,7 @@ struct Run {
     else
       AnimateCrowd(rig, scene.terrain, walkers, time, dt, frame.humanoids, frame.locals,
                    frame.targets);
+    ClosestRoots(frame.humanoids, f, t.closest);
     const HumanoidFrame whole = frame.First(rig, s.main.size());
     const auto start = std::chrono::steady_clock::now();
     if (Error e = vulkan() ? solver->Solve(s.main.session, whole, s.main.Output())
@@ -206,6 +277,7 @@ struct Run {
             "(CPU on 1 thread and on %u)\n",
             t.one_mismatched, t.all_mismatched, t.full_checked, cpu_frames - 1, cores);
     }
+    std::printf("room: %s\n", Room().c_str());
     std::printf(
         "grounding: %zu humanoid-frames off the terrain, %zu with a step too high, %zu with "
         "a foot held off the ground, %zu with a foot unreached, %zu invalid\n",
@@ -232,6 +304,30 @@ struct Run {
                   pictures->mismatches);
       for (const std::string& file : pictures->files) std::printf("  %s\n", file.c_str());
     }
+  }
+
+  // The start area and its walkers per square metre.
+  glm::dvec2 AreaSize() const {
+    return glm::dvec2(scene.crowd.area_max) - glm::dvec2(scene.crowd.area_min);
+  }
+  double Density() const {
+    const glm::dvec2 size = AreaSize();
+    return static_cast<double>(walkers.size()) / (size.x * size.y);
+  }
+
+  // The report's line on room: density, spacing, closest approach.
+  std::string Room() const {
+    const glm::dvec2 size = AreaSize();
+    char text[320];
+    int used = std::snprintf(text, sizeof text,
+                             "%.3g walkers per square metre of the %.3g m x %.3g m start area "
+                             "(spacing %.3g m)",
+                             Density(), size.x, size.y, static_cast<double>(scene.crowd.spacing));
+    if (std::isfinite(t.closest.metres))
+      std::snprintf(text + used, sizeof text - static_cast<std::size_t>(used),
+                    "; closest approach %.3g m, walkers %zu and %zu at frame %u", t.closest.metres,
+                    t.closest.a, t.closest.b, t.closest.frame);
+    return text;
   }
 
   // What the walkers play, with what was done to a clip to play it (crowdik/clip.h).
@@ -271,7 +367,17 @@ struct Run {
           {"foot_unreached", t.unreached},
           {"invalid", t.invalid}}},
         {"pose_fnv1a", Hex(t.pose_hash)},
+        {"start_area_m", {AreaSize().x, AreaSize().y}},
+        {"density_per_m2", Density()},
+        {"spacing_m", scene.crowd.spacing},
+        {"closest_approach", nullptr},
     };
+    // JSON has no infinity: a whole area of 0 m^2 has no density, one walker no approach.
+    if (!std::isfinite(Density())) j["density_per_m2"] = nullptr;
+    if (std::isfinite(t.closest.metres))
+      j["closest_approach"] = {{"metres", t.closest.metres},
+                               {"frame", t.closest.frame},
+                               {"walkers", {t.closest.a, t.closest.b}}};
     return WriteBytes(path, j.dump(2) + "\n");
   }
 };
@@ -348,6 +454,8 @@ int RunScene(const Scene& scene, const RunOptions& o) {
   // The animators give a walker they cannot animate a NaN root and say nothing: a rig or
   // terrain they refuse is said here, before anything is built.
   if (Error e = ValidateCrowdInputs(rig, scene.terrain)) return Fail(e);
+  // The area may have been fitted again for a count or frames of the command line's.
+  if (Error e = ValidateCrowd(scene.crowd)) return Fail(e);
   Run run{scene, o, nullptr, nullptr, MakeCrowd(scene.crowd), 0, {}};
   PictureReport pictures;
   if (scene.backend == Backend::kVulkan) {

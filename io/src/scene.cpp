@@ -295,7 +295,8 @@ Terrain ReadTerrain(const json& j, const std::filesystem::path& base) {
 }
 
 void ReadCrowd(const json& j, Scene& scene) {
-  Keys(j, "crowd", {"count", "seed", "area_min", "area_max", "scale", "speed", "max_heading"});
+  Keys(j, "crowd",
+       {"count", "seed", "area_min", "area_max", "scale", "speed", "max_heading", "spacing"});
   CrowdDesc& d = scene.crowd;
   if (j.contains("count")) {
     d.count = Count(j["count"], "crowd count", kMaxSceneHumanoids);
@@ -327,6 +328,7 @@ void ReadCrowd(const json& j, Scene& scene) {
     d.min_speed = r.x, d.max_speed = r.y;
   }
   d.max_heading = OptionalIn(j, "max_heading", "crowd", 6.0f, 0.0f, 180.0f) * kDegree;
+  d.spacing = OptionalIn(j, "spacing", "crowd", kShoulderWidth, 0.0f, 100.0f);
 }
 
 // The scene's output formats: a format's key in "outputs" and its options' keys (docs/EXTENDING.md:
@@ -460,7 +462,11 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
       if (scene.frames == 0) throw ReadError("frames must be at least 1");
     }
     if (doc.contains("fps")) scene.fps = NumberIn(doc["fps"], "fps", 1.0f, 1000.0f);
+    // A crowd that the default terrains (16 m x 4 m) hold at shoulder width over the default
+    // run, with room to spare: about 100 fit there.
+    scene.crowd.count = 50;
     scene.crowd.max_heading = 6.0f * kDegree;
+    scene.crowd.spacing = kShoulderWidth;
     if (doc.contains("crowd")) ReadCrowd(doc["crowd"], scene);
     if (!character_gltf.empty()) CheckStride(scene, character.leg_length);
     if (scene.clip) {
@@ -481,6 +487,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     if (doc.contains("check")) scene.check = Count(doc["check"], "check", kMaxSceneHumanoids);
     if (doc.contains("outputs")) ReadOutputs(doc["outputs"], scene.outputs);
     if (Error error = CheckGlbSize(scene)) throw ReadError(std::move(error));
+    if (Error error = ValidateCrowd(scene.crowd)) throw ReadError(std::move(error));
     out = std::move(scene);
     return {};
   });

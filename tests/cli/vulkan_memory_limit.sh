@@ -15,7 +15,8 @@ if ! "$crowdik" devices > /dev/null 2>&1; then
   exit 77
 fi
 # The shipped scene's crowd, terrain and character with no output but the stats (a build
-# without the viewer page still runs it), beside copies of the files it names.
+# without the viewer page still runs it), beside copies of the files it names; spacing 0, since
+# 100,000 walkers do not fit its hills at shoulder width and the memory is what is tested.
 scene_dir="$scratch/scene"
 rm -rf "$scene_dir"
 mkdir -p "$scene_dir"
@@ -26,7 +27,7 @@ cat > "$scene_dir/hills.json" << 'SCENE'
   "character": { "gltf": "characters/tall.gltf", "roles": "characters/tall.roles.json" },
   "motion": { "clip": "walk", "rate": [0.85, 1.15] },
   "terrain": { "type": "png", "file": "hills.png", "origin": [0, 0, -4], "cell": 0.05, "height": 1.5 },
-  "crowd": { "count": 100000, "seed": 1, "scale": [0.85, 1.15], "max_heading": 6 },
+  "crowd": { "count": 100000, "seed": 1, "scale": [0.85, 1.15], "max_heading": 6, "spacing": 0 },
   "frames": 2,
   "fps": 60,
   "backend": "vulkan",

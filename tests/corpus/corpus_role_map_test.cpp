@@ -210,7 +210,9 @@ std::vector<SceneRow> SceneRows() {
 }
 
 std::string CheckScene(const SceneRow& row) {
-  std::string text = R"({"terrain": {"type": "plane"}, "character": )" + row.character;
+  // One walker: the default plane holds one however far a clip's walk goes.
+  std::string text =
+      R"({"terrain": {"type": "plane"}, "crowd": {"count": 1}, "character": )" + row.character;
   if (!row.motion.empty()) text += R"(, "motion": )" + row.motion;
   text += "}";
   Scene scene;

@@ -29,8 +29,9 @@ TEST_CASE("A minimal scene takes the documented defaults", "[scene]") {
   CHECK(scene.rig.joint_names == DefaultHumanoidRig().joint_names);
   CHECK(scene.terrain.samples_x == 321);  // 16 m at 5 cm
   CHECK(scene.terrain.samples_z == 81);   // 4 m
-  CHECK(scene.crowd.count == 10000);
+  CHECK(scene.crowd.count == 50);
   CHECK(scene.crowd.seed == 1);
+  CHECK(scene.crowd.spacing == kShoulderWidth);
   CHECK(scene.frames == 240);
   CHECK(scene.fps == 60.0f);
   CHECK(scene.backend == Backend::kVulkan);
@@ -48,7 +49,7 @@ TEST_CASE("Every key of a scene sets its value", "[scene]") {
     "terrain": {"type": "stairs", "length": 8, "depth": 2, "cell": 0.02, "approach": 1,
                 "steps": 4, "rise": 0.1, "run": 0.4},
     "crowd": {"count": 7, "seed": 99, "area_min": [1, -0.5], "area_max": [2, 0.5],
-              "scale": [0.9, 1.1], "speed": [0.5, 1.5], "max_heading": 10},
+              "scale": [0.9, 1.1], "speed": [0.5, 1.5], "max_heading": 10, "spacing": 0.3},
     "frames": 30, "fps": 30, "backend": "cpu", "device": "llvm", "check": 3,
     "outputs": {"glb": "o/a.glb", "glb_count": 5, "viewer": true, "bvh": "a.bvh",
                 "stats": "s.json"}})");
@@ -60,6 +61,7 @@ TEST_CASE("Every key of a scene sets its value", "[scene]") {
   CHECK(TerrainHeight(scene.terrain, 7.0f, 0.0f, outside) == Approx(0.4f).margin(1e-5));
   CHECK(scene.crowd.count == 7);
   CHECK(scene.crowd.seed == 99);
+  CHECK(scene.crowd.spacing == 0.3f);
   CHECK_FALSE(scene.area_fitted);
   CHECK(scene.crowd.area_min == glm::vec2(1.0f, -0.5f));
   CHECK(scene.crowd.area_max == glm::vec2(2.0f, 0.5f));

@@ -46,9 +46,11 @@ struct Scene {
   // built-in walk (crowdik/crowd.h).
   std::optional<Clip> clip;
   CrowdDesc crowd;  // count, seed, where walkers start, their size and speed ranges (with a
-                    // clip: its speed times the motion's rates)
+                    // clip: its speed times the motion's rates), their spacing (kShoulderWidth
+                    // when the file gives none)
   // The start area was fitted to the terrain (FitCrowdArea), the file giving none: a change of
-  // frames or fps is to fit it again.
+  // frames or fps is to fit it again, and a change of those or of the count is for
+  // ValidateCrowd to check again.
   bool area_fitted = true;
   std::uint32_t frames = 240;
   float fps = 60.0f;
@@ -75,7 +77,8 @@ Error ReadFile(const std::filesystem::path& path, std::size_t max_bytes, std::st
 // relative to `base_dir` and must resolve inside it once their links are followed (refused,
 // naming the file, when absolute or outside: docs/SECURITY.md). kInvalidInput (kIo for a file that
 // cannot be read), `scene` left as it was, naming the key, value or file at fault: unknown keys
-// with a "did you mean" where one is close.
+// with a "did you mean" where one is close; a start area that cannot hold the crowd at its
+// spacing in ValidateCrowd's sentence (crowdik/crowd.h).
 Error LoadScene(std::string_view json, const std::filesystem::path& base_dir, Scene& scene);
 
 // The bytes of the scene's .glb animation: glb_count humanoids (at most the crowd) of the rig's

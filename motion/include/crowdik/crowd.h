@@ -25,6 +25,11 @@ struct Walker {
   float scale = 1.0f;         // rig scale
 };
 
+// A person's width across the shoulders, the default room between walkers (metres between roots,
+// at scale 1): adults' shoulder breadth is about 0.36-0.41 m (anthropometric surveys such as
+// ANSUR II), and crowd-planning guides allow 0.45 m a person with clothing and arm swing.
+inline constexpr float kShoulderWidth = 0.45f;
+
 struct CrowdDesc {
   std::uint32_t count = 10000;
   std::uint64_t seed = 1;
@@ -33,16 +38,39 @@ struct CrowdDesc {
   float min_scale = 0.85f, max_scale = 1.15f;
   float min_speed = 0.6f, max_speed = 1.0f;  // at scale 1
   float max_heading = 0.15f;                 // radians either side of +x
+  // The least distance between two walkers' roots in x and z, metres (kShoulderWidth: a
+  // person's). 0: walkers start anywhere in the area, each on its own heading and speed, and may
+  // stand inside each other (the solvers' test batches); > 0: the crowd walks in lanes
+  // (MakeCrowd).
+  float spacing = 0.0f;
 };
 
-// Seeded walkers: random phases, headings, sizes and speeds within the description.
+// Seeded walkers within the description. Spacing 0: each walker draws its start, heading,
+// phase, size and speed alone (a crowd of n is the first n of a crowd of n + 1). Spacing > 0:
+// the crowd walks in lanes: one heading for all, drawn within max_heading; lanes along it at
+// least `spacing` apart across, as far apart as the count lets them spread over the area; the
+// walkers of a lane at least `spacing` apart along it (starts jittered within the slack, inside
+// the area, in an order drawn from the seed) and at one ground speed (speed times scale, drawn
+// per lane; each walker's scale drawn where its speed stays within the range). Walkers whose
+// roots keep to their line at their speed (the built-in walk on level ground; a clip whose root
+// goes straight at its mean speed) then keep the spacing for all time; the built-in walk's
+// shorter strides on steep ground, or a clip's root sway, can close it. There is no steering:
+// walkers never turn or wait for one another. Returns no walkers when ValidateCrowd refuses the
+// description.
 std::vector<Walker> MakeCrowd(const CrowdDesc& desc);
+
+// No error when MakeCrowd can place the description's walkers: at spacing 0 always; at a
+// spacing > 0 when it is finite, the area finite with area_min <= area_max, and the lanes hold
+// the count. Else kInvalidInput: the bad field, or one sentence naming the count, the area
+// (metres by metres), the spacing and how many walkers the area holds, and what to do.
+Error ValidateCrowd(const CrowdDesc& desc);
 
 // Sets desc.area_min and area_max to where walkers start so that the crowd stays on `terrain`
 // for `seconds`: far enough from its +x end and its sides for the longest walk the description
 // allows (its biggest walker at full speed, drifting sideways at the largest heading), from
 // 0.6 m past its -x edge. A walk too long for the terrain leaves the area at that edge and
-// some walkers walk off the end (their statuses say OFF_TERRAIN).
+// some walkers walk off the end (their statuses say OFF_TERRAIN). An area too small for the
+// count at the spacing is ValidateCrowd's to refuse.
 void FitCrowdArea(const Terrain& terrain, float seconds, CrowdDesc& desc);
 
 // No error when the crowd animators (AnimateCrowd, AnimateClipCrowd) can animate walkers on this
