@@ -387,8 +387,16 @@ struct Run {
 // numbers a frame, about 12 bytes each), the stats.
 std::uint64_t OutputBytes(const Scene& scene, const SceneOutput& file) {
   switch (file.format) {
-    case OutputFormat::kGlb:
-      return GlbAnimationBytes(scene) + (std::uint64_t{1} << 20);
+    case OutputFormat::kGlb: {
+      // The character's file, copied once, and each walker's inverse bind matrices.
+      std::uint64_t body = 0;
+      if (scene.character && !file.boxes) {
+        std::error_code ec;
+        const std::uintmax_t size = std::filesystem::file_size(scene.character_gltf, ec);
+        body = (ec ? 0 : size) + std::uint64_t{file.count} * scene.rig.joints.size() * 64;
+      }
+      return GlbAnimationBytes(scene) + body + (std::uint64_t{1} << 20);
+    }
     case OutputFormat::kBvh:
       return std::uint64_t{scene.frames} * (3 * scene.rig.joints.size() + 3) * 12;
     case OutputFormat::kStats:
@@ -431,14 +439,27 @@ Error WriteOutput(const Run& run, const CrowdRecording& recording, const SceneOu
       if (Error e = WriteHumanoidBvh(recording, 0, path)) return e;
       std::printf("bvh: %s (humanoid 0, %u frames)\n", Printable(path).c_str(), frames);
       return {};
-    case OutputFormat::kGlb:
-      if (Error e = WriteCrowdGlb(recording, path)) return e;
+    case OutputFormat::kGlb: {
+      // The character's own body where it came from a glTF file, else (or by choice) boxes. A
+      // body that cannot be copied (a compressed mesh, an image outside the character's folder)
+      // gives way to boxes, saying why: the solved crowd is not lost for it.
+      CrowdGlbBody body;
+      if (run.scene.character && !file.boxes)
+        body = {run.scene.character_gltf, &*run.scene.character};
+      Error written = WriteCrowdGlb(recording, path, body);
+      if (written.code == ErrorCode::kInvalidInput && body.character) {
+        std::printf("glb: box bodies, as the character's own cannot be copied: %s\n",
+                    Printable(written.message).c_str());
+        written = WriteCrowdGlb(recording, path);
+      }
+      if (written) return written;
       std::printf("glb: %s (%zu humanoids, %u frames)\n", Printable(path).c_str(),
                   recording.humanoids(), frames);
       if (!file.viewer) return {};
       if (Error e = WriteViewerPage(path)) return e;
       std::printf("viewer: the page beside it (.html, viewer.js)\n");
       return {};
+    }
     case OutputFormat::kStats:
       if (Error e = run.WriteStats(path)) return e;
       std::printf("stats: %s\n", Printable(path).c_str());

@@ -346,7 +346,8 @@ std::string_view OutputKey(OutputFormat format) {
   return "?";
 }
 
-constexpr std::string_view kOutputKeys[] = {"glb", "glb_count", "viewer", "bvh", "stats"};
+constexpr std::string_view kOutputKeys[] = {"glb",    "glb_count", "glb_body",
+                                            "viewer", "bvh",       "stats"};
 
 // Every file the run writes, with the output that writes it: each output's file, and beside a
 // glb with the viewer its page (the glb's stem, .html) and viewer.js (tools/viewer_page.h).
@@ -386,6 +387,13 @@ void ReadOutputs(const json& j, std::vector<SceneOutput>& outputs) {
     const std::uint32_t count = Count(j["glb_count"], "outputs glb_count", 100000);
     if (count == 0) throw ReadError("outputs glb_count must be at least 1");
     if (glb) glb->count = count;
+  }
+  if (j.contains("glb_body")) {
+    const std::string body = Text(j["glb_body"], "outputs glb_body");
+    if (body != "character" && body != "boxes")
+      throw ReadError("outputs glb_body must be \"character\" or \"boxes\", not '" + body + "'");
+    if (!glb) throw ReadError("outputs glb_body needs outputs glb");
+    glb->boxes = body == "boxes";
   }
   const bool viewer = j.contains("viewer") && Flag(j["viewer"], "outputs viewer");
   if (viewer && !glb) throw ReadError("outputs viewer needs outputs glb");
@@ -455,7 +463,11 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     glm::vec2 rate(1.0f);
     if (doc.contains("motion"))
       scene.clip = ReadMotion(doc["motion"], base, character, character_gltf, rate);
-    scene.rig = std::move(character.rig);
+    scene.rig = character.rig;
+    if (!character_gltf.empty()) {
+      scene.character_gltf = character_gltf;
+      scene.character = std::move(character);
+    }
     scene.terrain = ReadTerrain(Field(doc, "terrain", "a scene"), base);
     if (doc.contains("frames")) {
       scene.frames = Count(doc["frames"], "frames", kMaxSceneFrames);
@@ -468,7 +480,7 @@ Error LoadScene(std::string_view text, const std::filesystem::path& base, Scene&
     scene.crowd.max_heading = 6.0f * kDegree;
     scene.crowd.spacing = kShoulderWidth;
     if (doc.contains("crowd")) ReadCrowd(doc["crowd"], scene);
-    if (!character_gltf.empty()) CheckStride(scene, character.leg_length);
+    if (scene.character) CheckStride(scene, scene.character->leg_length);
     if (scene.clip) {
       // A clip's walkers go at its speed times their rate.
       if (doc.contains("crowd") && doc["crowd"].contains("speed"))

@@ -6,7 +6,7 @@
 # written role map unchanged and exit 0; a scene naming the file alone (its role map
 # inferred), playing CLIP or the walk, must run on both backends with the same poses (their
 # FNV-1a hashes) and no humanoid-frame of the Vulkan run's sample differing from the CPU
-# reference.
+# reference, writing a .glb with the character's own body (boxes only for a compressed mesh).
 set -euo pipefail
 crowdik=$1 file=$2 clip=${3:-}
 dir=$(mktemp -d)
@@ -38,7 +38,7 @@ done
 # same poses.
 cat >"$dir/alone.json" <<JSON
 {"terrain": {"type": "plane"}, "character": {"gltf": "$name"},
- "crowd": {"count": 4}, "frames": 12$motion}
+ "crowd": {"count": 4}, "frames": 12$motion, "outputs": {"glb": "crowd.glb", "glb_count": 2}}
 JSON
 for backend in vulkan cpu; do
   "$crowdik" run "$dir/alone.json" --backend $backend --out-dir "$dir/$backend" \
@@ -49,4 +49,10 @@ grep -q "^mismatching: 0 of [1-9][0-9]* humanoid-frames checked" "$dir/vulkan.lo
   { cat "$dir/vulkan.log"; echo "the Vulkan run did not match the CPU reference"; exit 1; }
 [[ "$(grep '^poses: ' "$dir/vulkan.log")" == "$(grep '^poses: ' "$dir/cpu.log")" ]] ||
   { grep '^poses: ' "$dir/vulkan.log" "$dir/cpu.log"; echo "the backends' poses differ"; exit 1; }
+# The .glb carries the character's own body, or boxes where it cannot be copied, saying why.
+[[ -f "$dir/cpu/crowd.glb" ]] || { cat "$dir/cpu.log"; echo "no crowd.glb written"; exit 1; }
+if grep -q '^glb: box bodies' "$dir/cpu.log"; then
+  grep -q '^glb: box bodies, as the character.s own cannot be copied: .*compressed' "$dir/cpu.log" ||
+    { cat "$dir/cpu.log"; echo "box bodies for a body that could be copied"; exit 1; }
+fi
 echo "inspect and run: $file"

@@ -233,6 +233,11 @@ std::vector<SceneRow> SceneRows() {
        Solved()},
       {"scene.outputs.glb_count_zero", Course(R"("outputs": {"glb": "a.glb", "glb_count": 0})"),
        Refused("outputs glb_count must be at least 1")},
+      {"scene.outputs.glb_body_unknown",
+       Course(R"("outputs": {"glb": "a.glb", "glb_body": "capsules"})"),
+       Refused("outputs glb_body must be \"character\" or \"boxes\", not 'capsules'")},
+      {"scene.outputs.glb_body_without_glb", Course(R"("outputs": {"glb_body": "boxes"})"),
+       Refused("outputs glb_body needs outputs glb")},
   };
 }
 

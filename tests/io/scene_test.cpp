@@ -51,8 +51,8 @@ TEST_CASE("Every key of a scene sets its value", "[scene]") {
     "crowd": {"count": 7, "seed": 99, "area_min": [1, -0.5], "area_max": [2, 0.5],
               "scale": [0.9, 1.1], "speed": [0.5, 1.5], "max_heading": 10, "spacing": 0.3},
     "frames": 30, "fps": 30, "backend": "cpu", "device": "llvm", "check": 3,
-    "outputs": {"glb": "o/a.glb", "glb_count": 5, "viewer": true, "bvh": "a.bvh",
-                "stats": "s.json"}})");
+    "outputs": {"glb": "o/a.glb", "glb_count": 5, "glb_body": "boxes", "viewer": true,
+                "bvh": "a.bvh", "stats": "s.json"}})");
   CHECK(scene.name == "all");
   CHECK(scene.rig.joints.size() < DefaultHumanoidRig().joints.size());  // small_rig.json
   CHECK(scene.terrain.samples_x == 401);
@@ -77,6 +77,7 @@ TEST_CASE("Every key of a scene sets its value", "[scene]") {
   REQUIRE(glb);
   CHECK(glb->path == "o/a.glb");
   CHECK(glb->count == 5);
+  CHECK(glb->boxes);
   CHECK(glb->viewer);
   REQUIRE(scene.Output(OutputFormat::kBvh));
   CHECK(scene.Output(OutputFormat::kBvh)->path == "a.bvh");

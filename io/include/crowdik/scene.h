@@ -3,6 +3,7 @@
 // Every key, unit and default: docs/SCENE_FORMAT.md.
 #pragma once
 
+#include <crowdik/character.h>
 #include <crowdik/clip.h>
 #include <crowdik/crowd.h>
 #include <crowdik/error.h>
@@ -32,6 +33,7 @@ struct SceneOutput {
   std::string path;           // relative, within the output directory
   std::uint32_t count = 100;  // kGlb: its first humanoids
   bool viewer = false;        // kGlb: the viewer page beside it (.html and viewer.js)
+  bool boxes = false;         // kGlb: box bodies even for a glTF character ("glb_body": "boxes")
 };
 
 struct Scene {
@@ -41,6 +43,10 @@ struct Scene {
   // A glTF character's lines for the run to print (CharacterReport: its size, each inferred
   // chain, each note); empty for a rig file's.
   std::vector<std::string> character_report;
+  // A glTF character and the file it was read from (resolved), for the .glb's bodies
+  // (crowdik/gltf.h, CrowdGlbBody): its rig is `rig`. Empty for a rig file's or the default rig.
+  std::filesystem::path character_gltf;
+  std::optional<Character> character;
   Terrain terrain;
   // What the walkers play: a glTF clip of the character (crowdik/clip.h), or none: the
   // built-in walk (crowdik/crowd.h).
