@@ -9,6 +9,8 @@
 
 #include <tiny_gltf.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -279,20 +281,18 @@ TEST_CASE(
   const std::string png = ReadText(std::filesystem::path(CROWDIK_SCENE_DIR) / "hills.png");
   std::ofstream(dir / "skin tone.png", std::ios::binary) << png;
   std::ofstream(dir.parent_path() / "outside.png", std::ios::binary) << png;
-  std::string text = ReadText(kCharacters + "/tall.gltf");
+  const nlohmann::json tall = nlohmann::json::parse(ReadText(kCharacters + "/tall.gltf"));
   const auto write_variant = [&](const std::string& uri) {
-    std::string t = text;
-    const std::string extra = R"("materials": [{"name": "skin", "pbrMetallicRoughness": )"
-                              R"({"baseColorTexture": {"index": 0}}}], )"
-                              R"("textures": [{"source": 0, "sampler": 0}], "samplers": [{}], )"
-                              R"("images": [{"uri": ")" +
-                              uri + R"("}], )";
-    t.insert(t.find('{') + 1, extra);
-    const std::string mode = "\"mode\": 4";
-    REQUIRE(t.find(mode) != std::string::npos);
-    t.insert(t.find(mode), "\"material\": 0, ");
+    nlohmann::json t = tall;
+    t["materials"] = nlohmann::json::parse(
+        R"([{"name": "skin", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}])");
+    t["textures"] = nlohmann::json::parse(R"([{"source": 0, "sampler": 0}])");
+    t["samplers"] = nlohmann::json::parse("[{}]");
+    t["images"] = nlohmann::json::array({{{"uri", uri}}});
+    REQUIRE(t["meshes"][0]["primitives"][0]["mode"] == 4);
+    t["meshes"][0]["primitives"][0]["material"] = 0;
     const std::filesystem::path file = dir / "textured.gltf";
-    std::ofstream(file, std::ios::binary) << t;
+    std::ofstream(file, std::ios::binary) << t.dump();
     return file;
   };
   const std::string path = ScratchPath("textured.glb");

@@ -166,6 +166,15 @@ void AddBody(Writer& w, tinygltf::Scene& scene, const std::string& name, const M
       w.Accessor(w.View(m.indices.data(), m.indices.size() * sizeof(std::uint16_t),
                         TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, m.indices.size(), TINYGLTF_TYPE_SCALAR);
+  // A material of its own, a blue apart from the orange of crowdik's box bodies (crowd_glb.cpp),
+  // so that a crowd's .glb shows which body it carries.
+  tinygltf::Material cloth;
+  cloth.name = name + "_cloth";
+  cloth.pbrMetallicRoughness.baseColorFactor = {0.15, 0.35, 0.85, 1.0};
+  cloth.pbrMetallicRoughness.metallicFactor = 0.0;
+  cloth.pbrMetallicRoughness.roughnessFactor = 0.8;
+  w.model.materials.push_back(cloth);
+  primitive.material = static_cast<int>(w.model.materials.size() - 1);
   tinygltf::Mesh mesh;
   mesh.name = name + "_body";
   mesh.primitives.push_back(primitive);
