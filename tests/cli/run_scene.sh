@@ -2,8 +2,9 @@
 # `crowdik run` on the shipped scene (scenes/hills.json: the PNG heightfield, the walk),
 # cut to 300 humanoids and 24 frames, on both backends: progress printed, every pose the same
 # bits (the runs' pose hashes and their .glb files equal), the .glb passing the Khronos glTF
-# validator, the BVH file, the stats JSON, and the viewer page beside it shown by headless
-# Chromium (check_viewer.sh).
+# validator and read by assimp as its 100 walkers, one skinned mesh each bound to its own
+# walker's joints (assimp_walkers.sh), the BVH file, the stats JSON, and the viewer page beside
+# it shown by headless Chromium (check_viewer.sh).
 # Usage: run_scene.sh path/to/crowdik scratch-dir source-dir
 set -euo pipefail
 crowdik=$1
@@ -33,6 +34,7 @@ if [ "$vulkan_hash" != "$cpu_hash" ]; then
 fi
 cmp "$dir/vulkan/crowd.glb" "$dir/cpu/crowd.glb"
 node "$src/tests/web/validate_gltf.mjs" "$dir/cpu/crowd.glb"
+bash "$src/tests/cli/assimp_walkers.sh" "$dir/cpu/crowd.glb" 100
 echo "both backends: $cpu_hash"
 bash "$src/tests/cli/check_viewer.sh" "$dir/cpu/crowd.html" \
   "crowdik viewer ok: playing: 100 humanoids, 24 frames" "$src"
