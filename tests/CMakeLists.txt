@@ -88,6 +88,10 @@ add_test(NAME export_bvh COMMAND io_tests "[bvh]")
 # walker, each bound to that walker's joints; the Khronos validator's 0 errors and 0 warnings.
 add_test(NAME export_gltf_assimp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/assimp_crowd_glb.sh
          $<TARGET_FILE:io_tests> ${CMAKE_CURRENT_BINARY_DIR}/assimp_crowd_glb ${PROJECT_SOURCE_DIR})
+# The crowd .glb with the tall character's own body posed by three.js's GLTFLoader in node: every
+# walker's every joint within 1e-5 m of the solved pose at the first, a middle and the last frame.
+add_test(NAME export_gltf_three COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/three_crowd_glb.sh
+         $<TARGET_FILE:io_tests> ${CMAKE_CURRENT_BINARY_DIR}/three_crowd_glb ${PROJECT_SOURCE_DIR})
 # A run's walker.bvh as three.js, assimp and the reader of bvh_test.cpp pose it (tests/web).
 if(TARGET crowdik)
   add_test(NAME export_bvh_readers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bvh_readers.sh

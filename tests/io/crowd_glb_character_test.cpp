@@ -1,7 +1,9 @@
 // WriteCrowdGlb with a character's own body (crowdik/gltf.h): the tall test character's skinned
 // mesh, one instance per walker bound to that walker's joints, skins every vertex where the
 // solved poses carry it; the file's materials, textures and images come through, image bytes
-// unchanged, and an image outside the character's folder is refused.
+// unchanged, and an image outside the character's folder is refused. The hidden case
+// "[.glb-poses]" writes such a crowd and its solved joint positions for
+// tests/cli/three_crowd_glb.sh, which poses the file with three.js's GLTFLoader.
 #include "export_test_support.h"
 
 #include <crowdik/character.h>
@@ -12,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
@@ -23,6 +26,16 @@
 namespace {
 
 const std::string kCharacters = CROWDIK_CHARACTER_DIR;
+
+// The tall test character, read from its glTF file and role map.
+Character ReadTall() {
+  Character character;
+  const Error read =
+      ReadGltfCharacter(kCharacters + "/tall.gltf", kCharacters + "/tall.roles.json", character);
+  INFO(read.message);
+  REQUIRE_FALSE(read);
+  return character;
+}
 
 bool KeepImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                const unsigned char*, int, void*) {
@@ -151,11 +164,8 @@ TEST_CASE(
     "A crowd .glb with the character's own body: a mesh and a skin per walker, bound to "
     "its joints, skin the mesh where the solved poses carry it",
     "[gltf][character_glb]") {
-  Character character;
+  const Character character = ReadTall();
   const std::filesystem::path gltf = kCharacters + "/tall.gltf";
-  const Error read = ReadGltfCharacter(gltf, kCharacters + "/tall.roles.json", character);
-  INFO(read.message);
-  REQUIRE_FALSE(read);
   constexpr std::size_t kWalkers = 3;
   constexpr int kFrames = 12;
   const Recorded r = SolveCrowd(kWalkers, kFrames, character.rig);
@@ -269,9 +279,7 @@ TEST_CASE(
     "A character's materials, textures and images come through, the images' bytes "
     "unchanged; an image outside its folder is refused",
     "[gltf]") {
-  Character character;
-  REQUIRE_FALSE(
-      ReadGltfCharacter(kCharacters + "/tall.gltf", kCharacters + "/tall.roles.json", character));
+  const Character character = ReadTall();
   const Recorded r = SolveCrowd(2, 2, character.rig);
   const CrowdRecording recording = Record(r, nullptr);
   // tall.gltf with a textured material, its image a PNG file beside it (any PNG: it is never
@@ -335,4 +343,46 @@ TEST_CASE(
   CHECK(other.code == ErrorCode::kInvalidInput);
   CHECK_THAT(other.message, Catch::Contains("another rig"));
   CHECK_FALSE(std::filesystem::exists(path));
+}
+
+TEST_CASE(
+    "A crowd .glb with the character's own body, written with its solved joint positions as "
+    "JSON",
+    "[.glb-poses]") {
+  // The file's path and the JSON's: {"fps": 60, "walkers": N, "joints": [name, ...], "frames":
+  // [{"frame": f, "positions": [[[x, y, z] per joint] per walker]}]} at the first, a middle and
+  // the last frame, the world positions the solver gave (the truth the file must pose).
+  const char* glb = std::getenv("CROWDIK_GLB_FILE");
+  const char* poses = std::getenv("CROWDIK_GLB_POSES");
+  REQUIRE(glb != nullptr);
+  REQUIRE(poses != nullptr);
+  const Character character = ReadTall();
+  constexpr std::size_t kWalkers = 20;
+  constexpr int kFrames = 30;
+  const Recorded r = SolveCrowd(kWalkers, kFrames, character.rig);
+  const Error written =
+      WriteCrowdGlb(Record(r, &r.course), glb, {kCharacters + "/tall.gltf", &character});
+  INFO(written.message);
+  REQUIRE_FALSE(written);
+  const std::size_t joints = character.rig.joints.size();
+  nlohmann::json out = {{"fps", 60},  // SolveCrowd's and Record's rate
+                        {"walkers", kWalkers},
+                        {"joints", character.rig.joint_names},
+                        {"frames", nlohmann::json::array()}};
+  for (const std::size_t f : {std::size_t{0}, std::size_t{kFrames / 2}, std::size_t{kFrames - 1}}) {
+    nlohmann::json walkers = nlohmann::json::array();
+    for (std::size_t h = 0; h < kWalkers; ++h) {
+      nlohmann::json positions = nlohmann::json::array();
+      for (std::size_t j = 0; j < joints; ++j) {
+        const glm::vec3 p = r.poses[f][h * joints + j].position_ws;
+        positions.push_back({p.x, p.y, p.z});
+      }
+      walkers.push_back(positions);
+    }
+    out["frames"].push_back({{"frame", f}, {"positions", walkers}});
+  }
+  std::ofstream file(poses);
+  file << out.dump() << "\n";
+  file.close();
+  CHECK(file.good());
 }

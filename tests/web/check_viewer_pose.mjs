@@ -5,11 +5,11 @@
 // shows the first frame at the slider's end fails.
 // Usage: node check_viewer_pose.mjs crowd.glb frame "x y z"
 import * as THREE from 'three';
-import { keyTimes, loadGlb, pose } from './three_pose.mjs';
+import { crowdClip, keyTimes, loadGlb, pose } from './three_pose.mjs';
 
 const [glbPath, frameText, rootText] = process.argv.slice(2);
 const gltf = await loadGlb(glbPath);
-const clip = gltf.animations.find((a) => a.name === 'crowd') || gltf.animations[0];
+const clip = crowdClip(gltf);
 const last = keyTimes(clip).length - 1;
 const root = await gltf.parser.getDependency('node', gltf.parser.json.skins[0].joints[0]);
 const [atLast, atFirst] = pose(gltf.scene, clip, new Map([['root', root]]), [last, 0]).map((m) => m.get('root'));

@@ -10,7 +10,7 @@
 import { readFileSync } from 'node:fs';
 import * as THREE from 'three';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
-import { glbNodes, keyTimes, loadGlb, pose } from './three_pose.mjs';
+import { crowdClip, glbNodes, keyTimes, loadGlb, pose } from './three_pose.mjs';
 
 const kTolerance = 1e-5;
 
@@ -28,10 +28,10 @@ const crowd = await loadGlb(glbPath);
 const skinJoints = new Set(crowd.parser.json.skins[0].joints);
 const truthNodes = await glbNodes(crowd, (i) => skinJoints.has(i));
 const truthJoints = new Map([...truthNodes].map(([name, o]) => [name.slice(name.lastIndexOf('/') + 1), o]));
-const crowdClip = crowd.animations.find((a) => a.name === 'crowd') || crowd.animations[0];
-if (keyTimes(crowdClip).length !== frameCount)
-  throw new Error(`${glbPath} has ${keyTimes(crowdClip).length} frames, ${bvhPath} ${frameCount}`);
-const truth = pose(crowd.scene, crowdClip, truthJoints, frames);
+const glbClip = crowdClip(crowd);
+if (keyTimes(glbClip).length !== frameCount)
+  throw new Error(`${glbPath} has ${keyTimes(glbClip).length} frames, ${bvhPath} ${frameCount}`);
+const truth = pose(crowd.scene, glbClip, truthJoints, frames);
 
 for (const other of others) {
   const [reader, path] = other.split(/=(.*)/s);

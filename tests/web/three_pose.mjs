@@ -10,6 +10,11 @@ export function loadGlb(path) {
   return new Promise((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
 }
 
+// The crowd's clip of a .glb the project wrote ("crowd"; else the file's first).
+export function crowdClip(gltf) {
+  return gltf.animations.find((a) => a.name === 'crowd') || gltf.animations[0];
+}
+
 // The key times of the clip's longest track: one per frame.
 export function keyTimes(clip) {
   return clip.tracks.reduce((longest, t) => (t.times.length > longest.length ? t.times : longest), []);
