@@ -97,6 +97,9 @@ if(TARGET crowdik)
   add_test(NAME export_bvh_readers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bvh_readers.sh
            $<TARGET_FILE:crowdik> $<TARGET_FILE:io_tests> ${CMAKE_CURRENT_BINARY_DIR}/bvh_readers
            ${PROJECT_SOURCE_DIR})
+  # A scene's .glb in parts (glb_per_file): each walker in them keyed as in the one .glb.
+  add_test(NAME export_gltf_parts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/glb_parts.sh
+           $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/glb_parts ${PROJECT_SOURCE_DIR})
 endif()
 add_test(NAME import_scene COMMAND io_tests "[scene]")
 add_test(NAME import_heightfield COMMAND io_tests "[heightfield]")

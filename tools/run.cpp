@@ -429,6 +429,37 @@ Error MakeParent(const std::string& out_dir, const std::string& name, std::uint6
   return {};
 }
 
+// The parts a .glb output writes of `recorded` humanoids: (first, count) each, one part of all
+// of them unless it writes files of per_file.
+std::vector<std::pair<std::size_t, std::size_t>> GlbParts(const SceneOutput& glb,
+                                                          std::size_t recorded) {
+  if (glb.per_file == 0) return {{0, recorded}};
+  std::vector<std::pair<std::size_t, std::size_t>> parts;
+  for (std::size_t first = 0; first < recorded; first += glb.per_file)
+    parts.emplace_back(first, std::min<std::size_t>(glb.per_file, recorded - first));
+  return parts;
+}
+
+// Writes the .glb of `recording` to `path`: the character's own body where it came from a glTF
+// file, else (or by choice) boxes. A body that cannot be copied (a compressed mesh, an image
+// outside the character's folder) gives way to boxes, saying why: the solved crowd is not lost
+// for it.
+Error WriteGlb(const Scene& scene, const CrowdRecording& recording, const SceneOutput& file,
+               const std::string& path) {
+  CrowdGlbBody body;
+  if (scene.character && !file.boxes) body = {scene.character_gltf, &*scene.character};
+  Error written = WriteCrowdGlb(recording, path, body);
+  if (written.code == ErrorCode::kInvalidInput && body.character) {
+    std::printf("glb: box bodies, as the character's own cannot be copied: %s\n",
+                Printable(written.message).c_str());
+    written = WriteCrowdGlb(recording, path);
+  }
+  if (written) return written;
+  std::printf("glb: %s (%zu humanoids from %zu, %zu frames)\n", Printable(path).c_str(),
+              recording.humanoids(), recording.first_humanoid(), recording.frames());
+  return {};
+}
+
 // Writes one of the scene's outputs from the run and its recording, and says so on stdout: one
 // writer per format (docs/EXTENDING.md: adding an output format).
 Error WriteOutput(const Run& run, const CrowdRecording& recording, const SceneOutput& file) {
@@ -440,21 +471,14 @@ Error WriteOutput(const Run& run, const CrowdRecording& recording, const SceneOu
       std::printf("bvh: %s (humanoid 0, %u frames)\n", Printable(path).c_str(), frames);
       return {};
     case OutputFormat::kGlb: {
-      // The character's own body where it came from a glTF file, else (or by choice) boxes. A
-      // body that cannot be copied (a compressed mesh, an image outside the character's folder)
-      // gives way to boxes, saying why: the solved crowd is not lost for it.
-      CrowdGlbBody body;
-      if (run.scene.character && !file.boxes)
-        body = {run.scene.character_gltf, &*run.scene.character};
-      Error written = WriteCrowdGlb(recording, path, body);
-      if (written.code == ErrorCode::kInvalidInput && body.character) {
-        std::printf("glb: box bodies, as the character's own cannot be copied: %s\n",
-                    Printable(written.message).c_str());
-        written = WriteCrowdGlb(recording, path);
+      if (file.per_file == 0) {
+        if (Error e = WriteGlb(run.scene, recording, file, path)) return e;
+      } else {
+        for (const auto& [first, count] : GlbParts(file, recording.humanoids()))
+          if (Error e = WriteGlb(run.scene, recording.Part(first, count, first == 0), file,
+                                 run.Output(GlbPartPath(file, first))))
+            return e;
       }
-      if (written) return written;
-      std::printf("glb: %s (%zu humanoids, %u frames)\n", Printable(path).c_str(),
-                  recording.humanoids(), frames);
       if (!file.viewer) return {};
       if (Error e = WriteViewerPage(path)) return e;
       std::printf("viewer: the page beside it (.html, viewer.js)\n");
@@ -495,8 +519,18 @@ int RunScene(const Scene& scene, const RunOptions& o) {
     }
     run.cpu_frames = std::min(kCpuTimedFrames, scene.frames);
   }
-  for (const SceneOutput& file : scene.outputs)
+  for (const SceneOutput& file : scene.outputs) {
+    if (file.format == OutputFormat::kGlb && file.per_file > 0) {
+      // Each part's room: its share of the whole.
+      const std::size_t recorded = std::min<std::size_t>(file.count, run.walkers.size());
+      for (const auto& [first, count] : GlbParts(file, recorded))
+        if (Error e = MakeParent(o.out_dir, GlbPartPath(file, first),
+                                 OutputBytes(scene, file) * count / recorded + (1u << 20)))
+          return Fail(e);
+      continue;
+    }
     if (Error e = MakeParent(o.out_dir, file.path, OutputBytes(scene, file))) return Fail(e);
+  }
 
   const std::size_t n = run.walkers.size();
   const std::size_t sample = run.vulkan() ? std::min<std::size_t>(scene.check, n) : 0;

@@ -390,7 +390,8 @@ void AddHumanoid(Builder& b, const CrowdRecording& r, const Keys& keys, const Bo
                  std::size_t h, tinygltf::Scene& scene, tinygltf::Animation& animation) {
   const Rig& rig = r.rig();
   const std::size_t joints = rig.joints.size();
-  const std::string name = "h" + std::to_string(h);
+  // Named by its index in the crowd: the files of one crowd's parts name their walkers apart.
+  const std::string name = "h" + std::to_string(r.first_humanoid() + h);
   tinygltf::Node walker;
   walker.name = name;
   b.model.nodes.push_back(walker);
@@ -415,8 +416,8 @@ void AddHumanoid(Builder& b, const CrowdRecording& r, const Keys& keys, const Bo
     AddChannels(b, keys, key, self, animation);
   }
   if (bodies.character) {
-    crowd_glb::AddCharacterInstance(b, *bodies.character, h, r.scale(h), first, bodies.bind_view,
-                                    scene);
+    crowd_glb::AddCharacterInstance(b, *bodies.character, h, name, r.scale(h), first,
+                                    bodies.bind_view, scene);
     return;
   }
   tinygltf::Skin skin;

@@ -110,11 +110,13 @@ void CopyCharacterBody(Builder& b, const std::filesystem::path& gltf, const Char
 // frame at rest.
 std::vector<float> CharacterBinds(const CharacterBody& body, std::span<const float> scales);
 
-// Walker h's body: a node per extra joint (children of its joint nodes; the rig's joint j is node
-// first_joint + j), a skin per skin of the body bound to those nodes, whose inverse bind
-// matrices are CharacterBinds' in `bind_view`, and per part a mesh of its own (the part's
-// accessors shared) on a root node of `scene` named "h<h>/<part's node name>".
-void AddCharacterInstance(Builder& b, const CharacterBody& body, std::size_t h, float scale,
-                          int first_joint, int bind_view, tinygltf::Scene& scene);
+// Walker h's body (named `name`, "h<index in the crowd>"): a node per extra joint (children of
+// its joint nodes; the rig's joint j is node first_joint + j), a skin per skin of the body bound
+// to those nodes, whose inverse bind matrices are CharacterBinds' in `bind_view` (walker h's
+// after the h before it), and per part a mesh of its own (the part's accessors shared) on a root
+// node of `scene` named "<name>/<part's node name>".
+void AddCharacterInstance(Builder& b, const CharacterBody& body, std::size_t h,
+                          const std::string& name, float scale, int first_joint, int bind_view,
+                          tinygltf::Scene& scene);
 
 }  // namespace crowdik::crowd_glb

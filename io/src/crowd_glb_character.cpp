@@ -363,9 +363,10 @@ std::vector<float> CharacterBinds(const CharacterBody& body, std::span<const flo
   return out;
 }
 
-void AddCharacterInstance(Builder& b, const CharacterBody& body, std::size_t h, float scale,
-                          int first_joint, int bind_view, tinygltf::Scene& scene) {
-  const std::string prefix = "h" + std::to_string(h) + "/";
+void AddCharacterInstance(Builder& b, const CharacterBody& body, std::size_t h,
+                          const std::string& name, float scale, int first_joint, int bind_view,
+                          tinygltf::Scene& scene) {
+  const std::string prefix = name + "/";
   std::map<int, int> instance;
   for (const auto& [node, joint] : body.rig_joint) instance[node] = first_joint + joint;
   for (const CharacterBody::Extra& e : body.extras) {
@@ -387,7 +388,7 @@ void AddCharacterInstance(Builder& b, const CharacterBody& body, std::size_t h, 
   std::size_t offset = h * body.bind_count;
   for (const CharacterBody::Skin& s : body.skins) {
     tinygltf::Skin skin;
-    skin.name = "h" + std::to_string(h);
+    skin.name = name;
     for (const int joint : s.joints) skin.joints.push_back(instance.at(joint));
     skin.skeleton = first_joint;
     skin.inverseBindMatrices = b.Accessor(bind_view, offset * 16 * sizeof(float), kFloat,

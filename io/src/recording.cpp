@@ -6,8 +6,23 @@
 namespace crowdik {
 
 CrowdRecording::CrowdRecording(const Rig& rig, const Terrain* terrain, std::vector<float> scales,
-                               float fps)
-    : rig_(&rig), terrain_(terrain), scales_(std::move(scales)), fps_(fps) {}
+                               float fps, std::size_t first)
+    : rig_(&rig), terrain_(terrain), scales_(std::move(scales)), fps_(fps), first_(first) {}
+
+CrowdRecording CrowdRecording::Part(std::size_t first, std::size_t count, bool with_terrain) const {
+  const auto from = scales_.begin() + static_cast<std::ptrdiff_t>(first);
+  CrowdRecording part(*rig_, with_terrain ? terrain_ : nullptr,
+                      std::vector<float>(from, from + static_cast<std::ptrdiff_t>(count)), fps_,
+                      first_ + first);
+  const std::size_t joints = rig_->joints.size();
+  part.poses_.reserve(frames_ * count * joints);
+  for (std::size_t f = 0; f < frames_; ++f) {
+    const JointPose* start = Poses(f, first).data();
+    part.poses_.insert(part.poses_.end(), start, start + count * joints);
+  }
+  part.frames_ = frames_;
+  return part;
+}
 
 Error CrowdRecording::AddFrame(std::span<const JointPose> poses) {
   const std::size_t n = humanoids() * rig_->joints.size();

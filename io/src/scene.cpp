@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <numbers>
 #include <span>
 #include <string>
@@ -346,28 +348,47 @@ std::string_view OutputKey(OutputFormat format) {
   return "?";
 }
 
-constexpr std::string_view kOutputKeys[] = {"glb",    "glb_count", "glb_body",
+constexpr std::string_view kOutputKeys[] = {"glb",    "glb_count", "glb_body", "glb_per_file",
                                             "viewer", "bvh",       "stats"};
+
+}  // namespace
+
+std::string GlbPartPath(const SceneOutput& glb, std::size_t first) {
+  const std::filesystem::path path(glb.path);
+  std::string index = std::to_string(first);
+  if (index.size() < 4) index.insert(0, 4 - index.size(), '0');
+  const std::string stem = path.stem().string();
+  std::string name = stem;
+  name += '_';
+  name += index;
+  name += ".glb";
+  return (path.parent_path() / stem / name).string();
+}
+
+namespace {
 
 // Every file the run writes, with the output that writes it: each output's file, and beside a
 // glb with the viewer its page (the glb's stem, .html) and viewer.js (tools/viewer_page.h).
 // Refuses two of them under one name, which would silently leave only the last one written.
 void RefuseSharedNames(const std::vector<SceneOutput>& outputs) {
-  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  // By name, so that a .glb in thousands of parts is checked in n log n.
+  std::map<std::filesystem::path, std::string> files;
+  const auto add = [&files](const std::filesystem::path& path, std::string what) {
+    const auto [it, added] = files.emplace(path.lexically_normal(), what);
+    if (!added)
+      throw ReadError(it->second + " and " + what + " are both '" + it->first.string() +
+                      "': name them apart");
+  };
   for (const SceneOutput& o : outputs) {
-    const std::filesystem::path path = std::filesystem::path(o.path).lexically_normal();
+    const std::filesystem::path path(o.path);
     const std::string key(OutputKey(o.format));
-    files.emplace_back(path, "outputs " + key);
+    add(path, "outputs " + key);
+    for (std::size_t first = 0; o.per_file > 0 && first < o.count; first += o.per_file)
+      add(GlbPartPath(o, first), "a part of outputs " + key);
     if (!o.viewer) continue;
-    files.emplace_back(path.parent_path() / (path.stem().string() + ".html"),
-                       "the viewer page of outputs " + key);
-    files.emplace_back(path.parent_path() / "viewer.js", "the viewer script of outputs " + key);
+    add(path.parent_path() / (path.stem().string() + ".html"), "the viewer page of outputs " + key);
+    add(path.parent_path() / "viewer.js", "the viewer script of outputs " + key);
   }
-  for (std::size_t a = 0; a < files.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b)
-      if (files[a].first == files[b].first)
-        throw ReadError(files[b].second + " and " + files[a].second + " are both '" +
-                        files[a].first.string() + "': name them apart");
 }
 
 void ReadOutputs(const json& j, std::vector<SceneOutput>& outputs) {
@@ -395,8 +416,16 @@ void ReadOutputs(const json& j, std::vector<SceneOutput>& outputs) {
     if (!glb) throw ReadError("outputs glb_body needs outputs glb");
     glb->boxes = body == "boxes";
   }
+  if (j.contains("glb_per_file")) {
+    const std::uint32_t per_file = Count(j["glb_per_file"], "outputs glb_per_file", 100000);
+    if (per_file == 0) throw ReadError("outputs glb_per_file must be at least 1");
+    if (!glb) throw ReadError("outputs glb_per_file needs outputs glb");
+    glb->per_file = per_file;
+  }
   const bool viewer = j.contains("viewer") && Flag(j["viewer"], "outputs viewer");
   if (viewer && !glb) throw ReadError("outputs viewer needs outputs glb");
+  if (viewer && glb->per_file > 0)
+    throw ReadError("outputs viewer shows one .glb, and glb_per_file writes several: drop one");
   if (glb) glb->viewer = viewer;
   RefuseSharedNames(outputs);
 }

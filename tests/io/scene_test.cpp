@@ -78,6 +78,7 @@ TEST_CASE("Every key of a scene sets its value", "[scene]") {
   CHECK(glb->path == "o/a.glb");
   CHECK(glb->count == 5);
   CHECK(glb->boxes);
+  CHECK(glb->per_file == 0);
   CHECK(glb->viewer);
   REQUIRE(scene.Output(OutputFormat::kBvh));
   CHECK(scene.Output(OutputFormat::kBvh)->path == "a.bvh");

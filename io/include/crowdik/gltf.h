@@ -23,8 +23,9 @@ struct CrowdGlbBody {
 };
 
 // Writes the recording to `path` as a .glb, whole or not at all (a temporary name renamed when
-// complete). Per humanoid h: a root node "h<h>" of the scene above joint nodes "h<h>/<joint
-// name>" in the rig's hierarchy, posed by their local transforms (WorldToLocal) at frame 0; a
+// complete). Per humanoid h: a root node "h<h>" (h counted in the crowd: the recording's
+// first_humanoid() plus its own index) of the scene above joint nodes "h<h>/<joint name>" in the
+// rig's hierarchy, posed by their local transforms (WorldToLocal) at frame 0; a
 // skin "h<h>" of its own bound to those joints, and a mesh of its own (accessors shared between
 // the humanoids) on a root node "h<h>/body"; and channels of the animation "crowd" at every
 // frame (time frame / fps, linear, one time accessor for all): the root's translation, every

@@ -34,7 +34,15 @@ struct SceneOutput {
   std::uint32_t count = 100;  // kGlb: its first humanoids
   bool viewer = false;        // kGlb: the viewer page beside it (.html and viewer.js)
   bool boxes = false;         // kGlb: box bodies even for a glTF character ("glb_body": "boxes")
+  // kGlb: 0, one file; else the humanoids in files of at most this many each, named by
+  // GlbPartPath, the terrain in the first.
+  std::uint32_t per_file = 0;
 };
+
+// The .glb of `glb`'s humanoids from `first` on, when it writes them in parts (per_file): in a
+// folder named after the file's stem beside it, the stem and the first humanoid's index in
+// four digits or more ("crowd.glb", first 100: "crowd/crowd_0100.glb").
+std::string GlbPartPath(const SceneOutput& glb, std::size_t first);
 
 struct Scene {
   std::string name;
