@@ -41,7 +41,7 @@ struct SceneOutput {
 
 // The .glb of `glb`'s humanoids from `first` on, when it writes them in parts (per_file): in a
 // folder named after the file's stem beside it, the stem and the first humanoid's index in
-// four digits or more ("crowd.glb", first 100: "crowd/crowd_0100.glb").
+// four digits or more ("crowd.glb", first 100: crowd_0100.glb in the folder crowd).
 std::string GlbPartPath(const SceneOutput& glb, std::size_t first);
 
 struct Scene {
