@@ -60,9 +60,18 @@ TEST_CASE(
                 hills = RollingHills();
   SharedHumanoidContext();  // constructed first, destroyed after the solver
   const auto solver = MakeHumanoidSolver(SharedHumanoidContext(), plane, c.rig);
+  // 5 s of 16 walkers; in the sanitizer run (CROWDIK_TEST_SCALE) fewer walkers over 2 s at the
+  // least, still several strides of each clip.
   const auto walkers = static_cast<std::uint32_t>(test::Scaled(16));
-  // A second of planted feet and pelvis drops a walker, at the least.
-  const std::size_t least = 60 * walkers;
+  const int frames = static_cast<int>(std::max<std::size_t>(120, test::Scaled(300)));
+  const float seconds = static_cast<float>(frames) * kDt;
+  // A fifth of the frames' planted feet and pelvis drops a walker, at the least.
+  const std::size_t least = walkers * static_cast<std::size_t>(frames) / 5;
+  // The crowd on its way: the furthest root beyond the start area by half the slowest
+  // walker's way (speeds at scale 1; scales 0.85-1.15).
+  const auto travelled = [&](const Walk& w, float min_speed) {
+    return w.furthest > 1.5f + 0.5f * min_speed * seconds;
+  };
   const Clip walk = ReadWildClip(name, c, "0"), run = ReadWildClip(name, c, "1");
   struct Terrains {
     const char* name;
@@ -73,12 +82,12 @@ TEST_CASE(
     REQUIRE_FALSE(solver->SetTerrain(*t.terrain));
     {
       // The built-in walk at its pace for this character's legs (0.52-0.62 m/s for legs of
-      // 0.94 m), 5 s.
+      // 0.94 m).
       INFO("the built-in walk on the " << t.name);
       std::printf("%s: the built-in walk on the %s\n", name.c_str(), t.name);
       const Walk w = WalkOver(c.rig, *solver, *t.terrain, 0.55f * c.leg_length,
-                              0.66f * c.leg_length, walkers, nullptr, 300);
-      CHECK(w.furthest > 3.0f);
+                              0.66f * c.leg_length, walkers, nullptr, frames);
+      CHECK(travelled(w, 0.55f * c.leg_length));
       CHECK(w.flagged == 0);
       CHECK(w.fastest <= 2.5f);
       RequireMotion(w, 0.05, least);
@@ -94,8 +103,8 @@ TEST_CASE(
       std::printf("%s: its own %s (%.3f m/s) on the %s\n", name.c_str(), walking ? "walk" : "run",
                   static_cast<double>(clip->Speed()), t.name);
       const Walk w = WalkOver(c.rig, *solver, *t.terrain, 0.9f * clip->Speed(),
-                              1.1f * clip->Speed(), walkers, clip, 300);
-      CHECK(w.furthest > 3.0f);
+                              1.1f * clip->Speed(), walkers, clip, frames);
+      CHECK(travelled(w, 0.9f * clip->Speed()));
       CHECK(w.flagged == 0);
       if (walking) CHECK(w.fastest <= 2.5f);
       RequireMotion(w, walking ? 0.05 : 0.15, least);
