@@ -523,9 +523,10 @@ int RunScene(const Scene& scene, const RunOptions& o) {
     if (file.format == OutputFormat::kGlb && file.per_file > 0) {
       // Each part's room: its share of the whole.
       const std::size_t recorded = std::min<std::size_t>(file.count, run.walkers.size());
+      const std::uint64_t whole = OutputBytes(scene, file);
       for (const auto& [first, count] : GlbParts(file, recorded))
         if (Error e = MakeParent(o.out_dir, GlbPartPath(file, first),
-                                 OutputBytes(scene, file) * count / recorded + (1u << 20)))
+                                 whole * count / recorded + (1u << 20)))
           return Fail(e);
       continue;
     }
