@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # crowdik's one entry point on a fresh Debian 12 machine:
-#   scripts/dev.sh run    install what is missing, build, run the main job: the shipped scene
+#   scripts/dev.sh run    install what is missing, build (the Python package crowdik installed
+#                         for python3 too), run the main job: the shipped scene
 #                         (crowdik run scenes/hills.json: 1,000 walkers over a PNG
 #                         heightfield, crowd.glb with its viewer page, walker.bvh, stats.json
 #                         in crowdik_out/)
@@ -24,6 +25,7 @@ packages=(
   libstb-dev
   clang libclang-rt-14-dev clang-format
   chromium assimp-utils
+  python3-dev python3-numpy python3-pybind11 python3-pytest python3-dask python3-distributed
 )
 
 install_missing() {
@@ -58,8 +60,18 @@ build() {
   # CI builds with warnings as errors; a developer's build warns.
   local werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCROWDIK_WARNINGS_AS_ERRORS=$werror >/dev/null
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCROWDIK_WARNINGS_AS_ERRORS=$werror \
+    -DCROWDIK_PYTHON=ON >/dev/null
   cmake --build build -j "$(nproc)"
+  install_python
+}
+
+# The Python package crowdik (python/, docs/PYTHON.md) where Debian's python3 finds it:
+# /usr/local/lib/python3.X/dist-packages.
+install_python() {
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo cmake --install build --component python --prefix /usr/local >/dev/null
 }
 
 build_fuzz() {
