@@ -4,12 +4,16 @@ find_package(Catch2 2 REQUIRED)
 add_library(crowdik_test_headers INTERFACE)
 target_include_directories(crowdik_test_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Catch2's implementation, compiled once for both mains below (a static library: an object
+# library's objects would reach only the targets that link it directly).
+add_library(crowdik_catch STATIC catch_session.cpp)
+target_link_libraries(crowdik_catch PUBLIC Catch2::Catch2)
 add_library(crowdik_test_main OBJECT test_main.cpp)
-target_link_libraries(crowdik_test_main PUBLIC Catch2::Catch2)
+target_link_libraries(crowdik_test_main PUBLIC crowdik_catch)
 # The main of the executables that drive the kernels: --skip-without-vulkan makes a machine
 # without a Vulkan device skip their tests (exit 77) instead of failing them.
 add_library(crowdik_vk_test_main OBJECT vk_test_main.cpp)
-target_link_libraries(crowdik_vk_test_main PUBLIC Catch2::Catch2 crowdik::vk)
+target_link_libraries(crowdik_vk_test_main PUBLIC crowdik_catch crowdik::vk)
 set(skip_without_vulkan --skip-without-vulkan)
 
 # Tests mirror the sources: tests/cpu_reference for cpu_reference/, tests/host for host/.

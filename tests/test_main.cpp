@@ -1,3 +1,4 @@
 // The one Catch2 main of the test executables.
-#define CATCH_CONFIG_MAIN
-#include <catch2/catch.hpp>
+#include "catch_session.h"
+
+int main(int argc, char** argv) { return crowdik::test::RunCatchSession(argc, argv); }

@@ -2,8 +2,7 @@
 // --skip-without-vulkan as its first argument, it first looks for a Vulkan device and, on a
 // machine without one, says so and exits with 77, which ctest reports as skipped
 // (SKIP_RETURN_CODE, tests/CMakeLists.txt) rather than failed.
-#define CATCH_CONFIG_RUNNER
-#include <catch2/catch.hpp>
+#include "catch_session.h"
 
 #include <crowdik/vk.h>
 
@@ -20,7 +19,7 @@ int main(int argc, char** argv) {
       return 77;
     }
     argv[1] = argv[0];
-    return Catch::Session().run(argc - 1, argv + 1);
+    return crowdik::test::RunCatchSession(argc - 1, argv + 1);
   }
-  return Catch::Session().run(argc, argv);
+  return crowdik::test::RunCatchSession(argc, argv);
 }
