@@ -7,4 +7,6 @@ if(CROWDIK_BUILD_TESTS)
   # Proves the benchmark runs and its kernel output matches; asserts nothing about time.
   add_test(NAME bench_smoke COMMAND crowdik_bench --sizes 1000 --joints 4 --humanoids 200 --reaching 200 --runs 1
            --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json --plot ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.png)
+  # About twice its release seconds: ctest starts the longest first (tests/CMakeLists.txt).
+  set_tests_properties(bench_smoke PROPERTIES COST 60)
 endif()

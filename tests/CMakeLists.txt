@@ -64,9 +64,6 @@ add_test(NAME humanoid_motion COMMAND host_tests ${skip_without_vulkan} "[motion
 add_test(NAME humanoid_characters COMMAND host_tests ${skip_without_vulkan} "[characters]")
 set_tests_properties(equivalence vk_validation vk_errors humanoid_equivalence humanoid_rig_shapes
   humanoid_motion humanoid_characters PROPERTIES SKIP_RETURN_CODE 77)
-# The longest first (ctest starts tests of a higher cost first).
-set_tests_properties(humanoid_equivalence humanoid_rig_shapes humanoid_motion humanoid_characters
-  PROPERTIES COST 100)
 # Without a Vulkan driver (the loader pointed at none) the kernels' tests say "skipped".
 add_test(NAME skip_without_vulkan COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:host_tests>
          -P ${CMAKE_CURRENT_SOURCE_DIR}/skip_without_vulkan.cmake)
@@ -138,3 +135,27 @@ include(io/security.cmake)
 include(io/characters.cmake)
 include(characters/tests.cmake)
 include(cli/memory_limit.cmake)
+
+# The longest first, so that no core idles at the end of a run: ctest starts the tests of a
+# higher COST first (in a fresh tree, before it has timed them; CI's is fresh). Each cost is
+# the test's seconds in CI's sanitizer run (CROWDIK_TEST_SCALE=0.25); for the tests that run in
+# the release suite only (scripts/dev.sh), about twice their release seconds, as the others.
+set_tests_properties(humanoid_rig_shapes PROPERTIES COST 300)
+set_tests_properties(humanoid_motion PROPERTIES COST 142)
+set_tests_properties(equivalence PROPERTIES COST 130)
+set_tests_properties(humanoid_characters PROPERTIES COST 112)
+set_tests_properties(humanoid_equivalence PROPERTIES COST 74)
+set_tests_properties(vk_validation PROPERTIES COST 30)
+set_tests_properties(find_package PROPERTIES COST 25)
+set_tests_properties(crowd_room PROPERTIES COST 14)
+if(TARGET crowdik)
+  set_tests_properties(inspect_run_tall inspect_run_stocky PROPERTIES COST 25)
+endif()
+foreach(name IN LISTS CROWDIK_WILD_CHARACTERS)
+  if(TEST inspect_run_wild_${name})
+    set_tests_properties(inspect_run_wild_${name} PROPERTIES COST 25)
+  endif()
+endforeach()
+if(TEST wild_characters_motion)
+  set_tests_properties(wild_characters_motion PROPERTIES COST 187)
+endif()

@@ -42,6 +42,8 @@ catch_discover_tests(corpus_tests TEST_SPEC "[corpus]~[fixme]" TEST_PREFIX "corp
   PROPERTIES TIMEOUT 120)
 add_test(NAME corpus.kernel.chains COMMAND corpus_tests ${skip_without_vulkan} "[kernel-chains]")
 add_test(NAME corpus.kernel.humanoids COMMAND corpus_tests ${skip_without_vulkan} "[kernel-humanoids]")
+# Its seconds in CI's sanitizer run: ctest starts the longest first (tests/CMakeLists.txt).
+set_tests_properties(corpus.kernel.humanoids PROPERTIES COST 17)
 add_test(NAME corpus.summary COMMAND corpus_tests "[summary]")
 set_tests_properties(corpus.kernel.chains corpus.kernel.humanoids PROPERTIES TIMEOUT 600
   SKIP_RETURN_CODE 77)
