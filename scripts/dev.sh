@@ -79,7 +79,7 @@ build_fuzz() {
   # with clang under AddressSanitizer and UndefinedBehaviorSanitizer (any report stops the run),
   # in a tree of its own.
   cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCROWDIK_FUZZ=ON \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCROWDIK_FUZZ=ON -DCROWDIK_PYTHON=ON \
     "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link" \
     >/dev/null
   cmake --build build-fuzz -j "$(nproc)"
