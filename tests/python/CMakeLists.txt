@@ -21,3 +21,9 @@ foreach(name IN LISTS crowdik_python_tests)
   set_tests_properties(python_${name} PROPERTIES LABELS python ENVIRONMENT
     "${crowdik_python_env}PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CROWDIK_PYTHON_DIR};CROWDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR};CROWDIK_TOOL=$<TARGET_FILE:crowdik>")
 endforeach()
+# Their seconds in CI's sanitizer run as COST (python_dataset: release only, about twice its
+# release seconds), so that ctest starts them first (tests/CMakeLists.txt).
+set_tests_properties(python_solvers PROPERTIES COST 49)
+if(TEST python_dataset)
+  set_tests_properties(python_dataset PROPERTIES COST 38)
+endif()
