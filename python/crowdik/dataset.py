@@ -35,6 +35,7 @@ import json
 import os
 import sys
 import time
+import uuid
 import zipfile
 
 import numpy as np
@@ -191,9 +192,11 @@ def generate(spec, client, out_dir, base_dir=".", progress=sys.stderr):
     elif pending:
         from distributed import as_completed
         resources = {"vulkan": 1} if spec.get("backend") == "vulkan" else None
+        # Keys of this run's own: a key still held from an earlier run would give its result
+        # back without running the task again.
+        run = uuid.uuid4().hex[:8]
         futures = [client.submit(run_shard, s, base_dir, paths[s["id"]], pure=False,
-                                 key=f"crowdik-{s['id']}-{hashlib.sha1(_canonical(s['scene']).encode()).hexdigest()[:12]}",
-                                 resources=resources)
+                                 key=f"crowdik-{s['id']}-{run}", resources=resources)
                    for s in pending]
         for future in as_completed(futures):
             entry = future.result()
