@@ -3,7 +3,7 @@
 # The GLSL is kept in the same style by hand (clang-format does not parse it).
 cmake_minimum_required(VERSION 3.25)
 set(patterns "")
-foreach(folder core cpu_reference host motion io draw tools bench tests)
+foreach(folder core cpu_reference host motion io draw tools python bench tests)
   list(APPEND patterns ${ROOT}/${folder}/*.cpp ${ROOT}/${folder}/*.h)
 endforeach()
 file(GLOB_RECURSE files RELATIVE ${ROOT} ${patterns})

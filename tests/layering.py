@@ -29,6 +29,7 @@ ROOMS = {
     "draw": {"core", "io"},
     "tests/support": {"core"},
     "tools": {"core", "cpu_reference", "host", "motion", "io", "draw"},
+    "python": {"core", "cpu_reference", "host", "motion", "io"},
     "bench": {"core", "cpu_reference", "host", "motion", "io", "draw", "tests/support"},
 }
 SOURCE = re.compile(r".*\.(c|cc|cpp|h|hpp|glsl|comp)$")
