@@ -75,14 +75,15 @@ install_python() {
 }
 
 build_fuzz() {
-  # The whole project (tests, tools, the benchmark) and the fuzz targets of tests/fuzz, built
-  # with clang under AddressSanitizer and UndefinedBehaviorSanitizer (any report stops the run),
-  # in a tree of its own. -O1 and line tables only, not RelWithDebInfo's -O2 -g: the reports'
+  # The whole project (tests, tools, the benchmark unless $1 is OFF: `test` leaves bench_smoke,
+  # its one test, to the release suite) and the fuzz targets of tests/fuzz, built with clang
+  # under AddressSanitizer and UndefinedBehaviorSanitizer (any report stops the run), in a tree
+  # of its own. -O1 and line tables only, not RelWithDebInfo's -O2 -g: the reports'
   # stack traces keep their files and lines, the suite runs as fast, and the tree compiles in
   # less time, its objects 40 % smaller.
   cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
-    -DCROWDIK_FUZZ=ON -DCROWDIK_PYTHON=ON \
+    -DCROWDIK_FUZZ=ON -DCROWDIK_PYTHON=ON -DCROWDIK_BUILD_BENCH="${1:-ON}" \
     "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link" \
     >/dev/null
   cmake --build build-fuzz -j "$(nproc)"
@@ -161,7 +162,7 @@ case "${1:-}" in
   test)
     install_missing && install_npm && build
     ctest --test-dir build -j "$(nproc)" --output-on-failure
-    build_fuzz
+    build_fuzz OFF
     CROWDIK_TEST_SCALE=0.25 run_sanitized_suite -E "$sanitized_suite_leaves_out"
     run_fuzz "${CROWDIK_FUZZ_SECONDS:-12}"
     ;;
