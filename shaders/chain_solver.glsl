@@ -31,7 +31,7 @@ bool direction_limits;  // some bone has a hinge or cone limit
 bool orientation_pull;  // the orientation target pulls some bone
 float bone_length[CROWDIK_CHAIN_CAPACITY];
 vec3 input_dir[CROWDIK_CHAIN_CAPACITY];
-vec3 dir[CROWDIK_CHAIN_CAPACITY];
+vec3 dir[CROWDIK_CHAIN_CAPACITY];  // bone directions of the final pose (Rotations)
 vec3 p[CROWDIK_CHAIN_CAPACITY];
 vec4 q[CROWDIK_CHAIN_CAPACITY];
 
@@ -95,18 +95,25 @@ void Setup() {
   limited = false;
 }
 
-vec4 ParentFrame(uint i) {
+// The frame a limit of joint i is expressed in: the parent's swing rotation to its bone's
+// direction from the placed joints, the one Rotations gives it. `parent` is joint i - 1's
+// normalised input rotation.
+vec4 ParentFrameOf(uint i, vec4 parent) {
   if (i == 0u) return root_parent;
-  // q holds the normalised input rotations until Rotations (Setup): the same values as
-  // InputRotation, without normalising again in every iteration.
-  if (bone_length[i - 1u] > kTiny)
-    return QuatMul(SwingBetween(input_dir[i - 1u], dir[i - 1u]), q[i - 1u]);
-  return q[i - 1u];
+  if (bone_length[i - 1u] > kTiny) {
+    precise vec3 bone = p[i] - p[i - 1u];
+    vec3 d = SafeNormalize(bone, input_dir[i - 1u]);
+    return QuatMul(SwingBetween(input_dir[i - 1u], d), parent);
+  }
+  return parent;
 }
 
-vec3 ApplyJointLimit(uint i, vec3 u) {
+// While iterating: q holds the normalised input rotations until Rotations (Setup), the same
+// values as InputRotation, without normalising again in every iteration.
+vec4 ParentFrame(uint i) { return ParentFrameOf(i, i == 0u ? kIdentity : q[i - 1u]); }
+
+vec3 ApplyJointLimitIn(uint i, vec3 u, vec4 frame) {
   JointLimit l = JointLimitOf(i);
-  vec4 frame = ParentFrame(i);
   vec3 axis = QuatRotate(frame, V3(l.axis_ls));
   if ((l.type & CROWDIK_LIMIT_HINGE) != 0u) {
     // The bend: the bone's angle from `ref`, positive toward `side`; its plane is left free.
@@ -153,10 +160,11 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
     precise vec3 result = ref * x + side * y;
     return result;
   }
-  // Cone.
+  // Cone. The sine test resolves small cones, whose cosine rounds to 1.
   precise float c = Dot3(u, axis);
-  if (c < l.cone_cos) {
-    precise vec3 away = u - axis * c;
+  precise vec3 away = u - axis * c;
+  precise float sin2 = l.cone_sin * l.cone_sin;
+  if (c < l.cone_cos || (l.cone_cos > 0.0 && Dot3(away, away) > sin2)) {
     away = away - axis * Dot3(away, axis);  // across the axis twice: see the CPU reference
     vec3 perp = SafeNormalize(away, AnyPerpendicular(axis));
     limited = true;
@@ -165,6 +173,8 @@ vec3 ApplyJointLimit(uint i, vec3 u) {
   }
   return u;
 }
+
+vec3 ApplyJointLimit(uint i, vec3 u) { return ApplyJointLimitIn(i, u, ParentFrame(i)); }
 
 bool HasDirectionLimit(uint i) {
   uint index = LimitIndex(i);
@@ -178,10 +188,7 @@ void StretchToward(vec3 to_target, float root_distance) {
   limited = false;
   CROWDIK_UNROLL for (uint i = 0u; i < e; ++i) {
     vec3 u = toward;
-    if (direction_limits) {  // dir[] is the parent frame of the next joint's limit
-      if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
-      dir[i] = u;
-    }
+    if (direction_limits && HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
     precise vec3 next = p[i] + u * bone_length[i];
     p[i + 1u] = next;
   }
@@ -243,29 +250,49 @@ void ForwardReach() {
   vec3 previous = root;  // p[i], kept in registers
   CROWDIK_UNROLL for (uint i = 0u; i < e; ++i) {
     vec3 u = SafeNormalize(p[i + 1u] - previous, input_dir[i]);
-    if (direction_limits) {  // dir[] is the parent frame of the next joint's limit
-      if (HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
-      dir[i] = u;
-    }
+    if (direction_limits && HasDirectionLimit(i)) u = ApplyJointLimit(i, u);
     precise vec3 placed = previous + u * bone_length[i];
     p[i + 1u] = placed;
     previous = placed;
   }
 }
 
-vec4 ClampTwist(JointLimit l, vec4 twist, vec3 axis) {
-  float h = Dot3(twist.xyz, axis);
-  if (h > l.twist_max_half_sin) {
-    limited = true;
-    precise vec3 v = axis * l.twist_max_half_sin;
-    return vec4(v, l.twist_max_half_cos);
+bool HasTwistLimit(uint i) {
+  return LimitIndex(i) != CROWDIK_NO_LIMIT && (JointLimitOf(i).type & CROWDIK_LIMIT_TWIST) != 0u;
+}
+
+// Bounds joint i's twist about its bone (unit direction b) in its parent frame, whatever turned
+// it. In Rotations: q[0 .. i) hold output rotations, so the parent's input rotation is read.
+void ClampTwist(uint i, vec3 b) {
+  JointLimit l = JointLimitOf(i);
+  vec4 frame = ParentFrameOf(i, i == 0u ? kIdentity : InputRotation(i - 1u));
+  vec4 local = QuatMul(QuatConjugate(frame), q[i]);
+  vec3 a = QuatRotate(QuatConjugate(frame), b);
+  precise float h = Dot3(local.xyz, a);
+  precise float w = local.w;
+  if (w < 0.0) {
+    h = -h;
+    w = -w;
   }
-  if (h < l.twist_min_half_sin) {
-    limited = true;
-    precise vec3 v = axis * l.twist_min_half_sin;
-    return vec4(v, l.twist_min_half_cos);
+  precise float len = sqrt(h * h + w * w);
+  if (!(len > 1e-3)) return;  // a swing near a half turn: no twist to speak of
+  h = h / len;
+  w = w / len;
+  float limit_sin = 0.0, limit_cos = 0.0;
+  // The sine resolves small twists, the cosine those near a full turn.
+  if (h > l.twist_max_half_sin || (h > 0.0 && w < l.twist_max_half_cos)) {
+    limit_sin = l.twist_max_half_sin;
+    limit_cos = l.twist_max_half_cos;
+  } else if (h < l.twist_min_half_sin || (h < 0.0 && w < l.twist_min_half_cos)) {
+    limit_sin = l.twist_min_half_sin;
+    limit_cos = l.twist_min_half_cos;
+  } else {
+    return;
   }
-  return twist;
+  limited = true;
+  precise vec3 to_limit = b * limit_sin;
+  precise vec3 back = b * -h;
+  q[i] = QuatMul(QuatMul(vec4(to_limit, limit_cos), vec4(back, w)), q[i]);
 }
 
 void PullTwist(uint i, vec4 orient) {
@@ -277,10 +304,26 @@ void PullTwist(uint i, vec4 orient) {
   vec4 twist = QuatNormalize(vec4(along, delta.w));
   if (twist.w < 0.0) twist = -twist;
   twist = QuatNlerp(kIdentity, twist, pull);
-  uint index = LimitIndex(i);
-  if (index != CROWDIK_NO_LIMIT && (JointLimitOf(i).type & CROWDIK_LIMIT_TWIST) != 0u)
-    twist = ClampTwist(JointLimitOf(i), twist, axis);
   q[i] = QuatMul(twist, q[i]);
+}
+
+// The effector's own limit, on the bone after it: the host refuses one on an effector without
+// that bone.
+void LimitEffector() {
+  if (e + 1u >= n || !(bone_length[e] > kTiny) || LimitIndex(e) == CROWDIK_NO_LIMIT) return;
+  vec3 b = SafeNormalize(QuatRotate(QuatMul(q[e], QuatConjugate(InputRotation(e))), input_dir[e]),
+                         input_dir[e]);
+  if (HasDirectionLimit(e)) {
+    bool was = limited;
+    limited = false;
+    vec3 u = ApplyJointLimitIn(e, b, ParentFrameOf(e, InputRotation(e - 1u)));
+    if (limited) {
+      q[e] = QuatMul(SwingBetween(b, u), q[e]);
+      b = u;
+    }
+    limited = limited || was;
+  }
+  if (HasTwistLimit(e)) ClampTwist(e, b);
 }
 
 void Rotations(vec4 orient) {
@@ -289,12 +332,14 @@ void Rotations(vec4 orient) {
     vec4 swing = bone_length[i] > kTiny ? SwingBetween(input_dir[i], dir[i]) : kIdentity;
     q[i] = QuatMul(swing, InputRotation(i));
     PullTwist(i, orient);
+    if (bone_length[i] > kTiny && HasTwistLimit(i)) ClampTwist(i, dir[i]);
   }
   vec4 carried = QuatMul(QuatMul(q[e - 1u], QuatConjugate(InputRotation(e - 1u))),
                          InputRotation(e));
   vec4 target = target_rotation;
   precise float pull = chain.orientation_weight * InputOrientationWeight(e);
   q[e] = pull >= 1.0 ? target : pull > 0.0 ? QuatNlerp(carried, target, pull) : carried;
+  LimitEffector();
 }
 
 void CarryTail() {

@@ -45,6 +45,7 @@ add_executable(host_tests
   host/humanoid_vk_invalid_input_test.cpp
   host/humanoid_vk_motion_test.cpp
   host/humanoid_vk_characters_test.cpp
+  host/humanoid_vk_limits_test.cpp
   host/humanoid_vk_walk.cpp
   host/humanoid_vk_support.cpp)
 target_link_libraries(host_tests PRIVATE ${CMAKE_DL_LIBS} crowdik_vk_test_main crowdik_test_headers crowdik::cpu

@@ -86,10 +86,13 @@ mirror(NAME chain_solver
     # A long solve split over dispatches (docs/ALGORITHM.md, "The chain kernel"): the CPU runs
     # SolveChain's parts in one call.
     StartChain StretchIfBeyondReach IterateUntil FinishChain LoadProgress Progress ProgressPosition
+    # q[] holds the input rotations only until Rotations overwrites it (the CPU keeps them
+    # apart): ParentFrame and ApplyJointLimit with the parent's input rotation passed in.
+    ParentFrameOf ApplyJointLimitIn
   CPP_ONLY
     # The API: batch checks, the thread split, the limit builders (angles to cosine/sine pairs
     # on the host, so that no solver evaluates a trigonometric function).
-    Solve SolveChains ValidateBatch BatchProblem HingeLimit ConeLimit TwistLimit)
+    Solve SolveChains ValidateBatch BatchProblem IdleLimitProblem HingeLimit ConeLimit TwistLimit)
 
 mirror(NAME terrain GLSL shaders/terrain.glsl CPP core/src/terrain.h core/src/terrain.cpp
   # The API: the terrain's checks, the height and normal for callers; CellHeight and CellNormal

@@ -13,6 +13,29 @@ namespace {
 // Hinge ranges narrower than this (radians) are locked, ranges within this of a full turn free.
 constexpr float kHingeTinyWidth = 1e-5f;
 
+// A limit that could never act (ALGORITHM.md, "Validate"): on a joint after chain c's effector,
+// which CarryTail carries rigidly, or on an effector that is the chain's last joint, with no
+// bone to bound. Chains whose effector is out of range are left to be flagged INVALID.
+std::string IdleLimitProblem(const ChainBatch& batch, std::size_t c) {
+  const Chain& chain = batch.chains[c];
+  if (chain.effector < 1 || chain.effector >= chain.joint_count) return {};
+  const std::uint32_t last = chain.joint_count - 1;
+  for (std::uint32_t i = chain.effector == last ? last : chain.effector + 1; i <= last; ++i) {
+    const std::uint32_t limit = batch.joints[chain.joint_offset + i].limit;
+    if (limit == CROWDIK_NO_LIMIT || limit >= batch.limits.size() || batch.limits[limit].type == 0)
+      continue;
+    const std::string where = "chain " + std::to_string(c) + ": joint " + std::to_string(i);
+    if (i == chain.effector)
+      return where + ", its effector, is its last joint, so its limit " + std::to_string(limit) +
+             " has no bone to bound and could never act; remove the limit or give the chain a "
+             "joint after the effector";
+    return where + " comes after the effector (joint " + std::to_string(chain.effector) +
+           "), which carries it rigidly, so its limit " + std::to_string(limit) +
+           " could never act; remove the limit or move the effector past the joint";
+  }
+  return {};
+}
+
 // ValidateBatch's sentence, empty when the batch is usable.
 std::string BatchProblem(const ChainBatch& batch, const ChainOutput& output) {
   if (output.poses.size() != batch.joints.size())
@@ -38,6 +61,7 @@ std::string BatchProblem(const ChainBatch& batch, const ChainOutput& output) {
              " overlaps or precedes the previous chain's joints (which end at " +
              std::to_string(previous_end) + "); chains must index ascending, disjoint ranges";
     previous_end = end;
+    if (std::string problem = IdleLimitProblem(batch, c); !problem.empty()) return problem;
   }
   return {};
 }

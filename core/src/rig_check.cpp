@@ -86,6 +86,15 @@ std::string ChainJointProblem(const Rig& rig, std::size_t c) {
     if (chain.limit[k] != CROWDIK_NO_LIMIT &&
         (chain.limit[k] >= rig.limits.size() || !detail::ValidLimit(rig.limits[chain.limit[k]])))
       return what + " limit of " + JointName(rig, j) + " must index a valid limit of rig.limits";
+    // A limit that could never act (ALGORITHM.md, "Validate").
+    const bool idle = k > chain.effector || (k == chain.effector && k + 1 == chain.joint_count);
+    if (idle && chain.limit[k] != CROWDIK_NO_LIMIT && rig.limits[chain.limit[k]].type != 0)
+      return what + ": the limit of " + JointName(rig, j) + " could never act: " +
+             (k == chain.effector
+                  ? "it is the effector and the chain's last joint, with no bone after it to "
+                    "bound; remove the limit, or end the chain with a joint after the effector"
+                  : "it comes after the effector, which carries it rigidly; remove the limit, "
+                    "or make a later joint the effector");
   }
   if (std::count_if(rig.joints.begin(), rig.joints.end(), [c](const RigJoint& j) {
         return j.chain == c;

@@ -39,7 +39,7 @@ struct ChainState {
   bool orientation_pull = false;  // the orientation target pulls some bone
   float bone_length[CROWDIK_MAX_JOINTS];
   Vec3 input_dir[CROWDIK_MAX_JOINTS];
-  Vec3 dir[CROWDIK_MAX_JOINTS];  // bone directions as placed by the last ForwardReach
+  Vec3 dir[CROWDIK_MAX_JOINTS];  // bone directions of the final pose (Rotations)
   Vec3 p[CROWDIK_MAX_JOINTS];
   Quat q[CROWDIK_MAX_JOINTS];
   Quat q_in[CROWDIK_MAX_JOINTS];          // the input rotations, normalised once in Setup
@@ -88,12 +88,14 @@ void Setup(ChainState& s) {
   s.limited = false;
 }
 
-// The frame a limit of joint i is expressed in: the parent's swing rotation (ALGORITHM.md,
-// "Joint limits").
+// The frame a limit of joint i is expressed in: the parent's swing rotation to its bone's
+// direction from the placed joints, the one Rotations gives it (ALGORITHM.md, "Joint limits").
 Quat ParentFrame(const ChainState& s, std::uint32_t i) {
   if (i == 0) return s.root_parent;
-  if (s.bone_length[i - 1] > kTiny)
-    return QuatMul(SwingBetween(s.input_dir[i - 1], s.dir[i - 1]), s.InputRotation(i - 1));
+  if (s.bone_length[i - 1] > kTiny) {
+    const Vec3 d = SafeNormalize(s.p[i] - s.p[i - 1], s.input_dir[i - 1]);
+    return QuatMul(SwingBetween(s.input_dir[i - 1], d), s.InputRotation(i - 1));
+  }
   return s.InputRotation(i - 1);
 }
 
@@ -146,12 +148,12 @@ Vec3 ApplyJointLimit(ChainState& s, std::uint32_t i, Vec3 u) {
     }
     return ref * x + side * y;
   }
-  // Cone.
+  // Cone. The sine test resolves small cones, whose cosine rounds to 1.
   const float c = Dot3(u, axis);
-  if (c < l.cone_cos) {
+  Vec3 away = u - axis * c;
+  if (c < l.cone_cos || (l.cone_cos > 0.0f && Dot3(away, away) > l.cone_sin * l.cone_sin)) {
     // Across the axis twice: for u nearly opposite the axis the first difference is rounding
     // noise that is not perpendicular to it, and the result would not be unit.
-    Vec3 away = u - axis * c;
     away = away - axis * Dot3(away, axis);
     const Vec3 perp = SafeNormalize(away, AnyPerpendicular(axis));
     s.limited = true;
@@ -165,10 +167,7 @@ void StretchToward(ChainState& s, Vec3 to_target, float root_distance) {
   s.limited = false;
   for (std::uint32_t i = 0; i < s.e; ++i) {
     Vec3 u = toward;
-    if (s.direction_limits) {
-      if (HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
-      s.dir[i] = u;
-    }
+    if (s.direction_limits && HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
     s.p[i + 1] = s.p[i] + u * s.bone_length[i];
   }
 }
@@ -223,27 +222,48 @@ void ForwardReach(ChainState& s) {
   Vec3 previous = s.root;  // p[i]
   for (std::uint32_t i = 0; i < s.e; ++i) {
     Vec3 u = SafeNormalize(s.p[i + 1] - previous, s.input_dir[i]);
-    if (s.direction_limits) {  // dir[] is the parent frame of the next joint's limit
-      if (HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
-      s.dir[i] = u;
-    }
+    if (s.direction_limits && HasDirectionLimit(s, i)) u = ApplyJointLimit(s, i, u);
     const Vec3 placed = previous + u * s.bone_length[i];
     s.p[i + 1] = placed;
     previous = placed;
   }
 }
 
-Quat ClampTwist(ChainState& s, const JointLimit& l, Quat twist, Vec3 axis) {
-  const float h = Dot3(Xyz(twist), axis);
-  if (h > l.twist_max_half_sin) {
-    s.limited = true;
-    return Quat(axis * l.twist_max_half_sin, l.twist_max_half_cos);
+bool HasTwistLimit(const ChainState& s, std::uint32_t i) {
+  const JointLimit* l = s.JointLimitOf(i);
+  return l != nullptr && (l->type & CROWDIK_LIMIT_TWIST) != 0;
+}
+
+// Bounds joint i's twist about its bone (unit direction b) in its parent frame, whatever
+// turned it (ALGORITHM.md, "Rotations").
+void ClampTwist(ChainState& s, std::uint32_t i, Vec3 b) {
+  const JointLimit& l = *s.JointLimitOf(i);
+  const Quat frame = ParentFrame(s, i);
+  const Quat local = QuatMul(QuatConjugate(frame), s.q[i]);
+  const Vec3 a = QuatRotate(QuatConjugate(frame), b);
+  float h = Dot3(Xyz(local), a);
+  float w = local.w;
+  if (w < 0.0f) {
+    h = -h;
+    w = -w;
   }
-  if (h < l.twist_min_half_sin) {
-    s.limited = true;
-    return Quat(axis * l.twist_min_half_sin, l.twist_min_half_cos);
+  const float len = std::sqrt(h * h + w * w);
+  if (!(len > 1e-3f)) return;  // a swing near a half turn: no twist to speak of
+  h = h / len;
+  w = w / len;
+  float limit_sin = 0.0f, limit_cos = 0.0f;
+  // The sine resolves small twists, the cosine those near a full turn.
+  if (h > l.twist_max_half_sin || (h > 0.0f && w < l.twist_max_half_cos)) {
+    limit_sin = l.twist_max_half_sin;
+    limit_cos = l.twist_max_half_cos;
+  } else if (h < l.twist_min_half_sin || (h < 0.0f && w < l.twist_min_half_cos)) {
+    limit_sin = l.twist_min_half_sin;
+    limit_cos = l.twist_min_half_cos;
+  } else {
+    return;
   }
-  return twist;
+  s.limited = true;
+  s.q[i] = QuatMul(QuatMul(Quat(b * limit_sin, limit_cos), Quat(b * -h, w)), s.q[i]);
 }
 
 void PullTwist(ChainState& s, std::uint32_t i, Quat orient) {
@@ -254,9 +274,28 @@ void PullTwist(ChainState& s, std::uint32_t i, Quat orient) {
   Quat twist = QuatNormalize(Quat(axis * Dot3(Xyz(delta), axis), delta.w));
   if (twist.w < 0.0f) twist = -twist;
   twist = QuatNlerp(kIdentity, twist, pull);
-  const JointLimit* l = s.JointLimitOf(i);
-  if (l != nullptr && (l->type & CROWDIK_LIMIT_TWIST) != 0) twist = ClampTwist(s, *l, twist, axis);
   s.q[i] = QuatMul(twist, s.q[i]);
+}
+
+// The effector's own limit, on the bone after it (ALGORITHM.md, "Rotations"): ValidateBatch
+// refuses one on an effector without that bone.
+void LimitEffector(ChainState& s) {
+  const std::uint32_t e = s.e;
+  if (e + 1 >= s.n || !(s.bone_length[e] > kTiny) || s.JointLimitOf(e) == nullptr) return;
+  Vec3 b =
+      SafeNormalize(QuatRotate(QuatMul(s.q[e], QuatConjugate(s.InputRotation(e))), s.input_dir[e]),
+                    s.input_dir[e]);
+  if (HasDirectionLimit(s, e)) {
+    const bool was = s.limited;
+    s.limited = false;
+    const Vec3 u = ApplyJointLimit(s, e, b);
+    if (s.limited) {
+      s.q[e] = QuatMul(SwingBetween(b, u), s.q[e]);
+      b = u;
+    }
+    s.limited = s.limited || was;
+  }
+  if (HasTwistLimit(s, e)) ClampTwist(s, e, b);
 }
 
 void Rotations(ChainState& s, Quat orient) {
@@ -266,6 +305,7 @@ void Rotations(ChainState& s, Quat orient) {
         s.bone_length[i] > kTiny ? SwingBetween(s.input_dir[i], s.dir[i]) : kIdentity;
     s.q[i] = QuatMul(swing, s.InputRotation(i));
     PullTwist(s, i, orient);
+    if (s.bone_length[i] > kTiny && HasTwistLimit(s, i)) ClampTwist(s, i, s.dir[i]);
   }
   const std::uint32_t e = s.e;
   const Quat carried =
@@ -273,6 +313,7 @@ void Rotations(ChainState& s, Quat orient) {
   const Quat target = s.target_rotation;
   const float pull = s.chain.orientation_weight * s.joint[e].orientation_weight;
   s.q[e] = pull >= 1.0f ? target : pull > 0.0f ? QuatNlerp(carried, target, pull) : carried;
+  LimitEffector(s);
 }
 
 void CarryTail(ChainState& s) {

@@ -69,6 +69,24 @@ std::vector<ChainRow> Rows() {
       {"limit.index.shared", [](ChainCase& c) { SubjectJoint(c, 1).limit = 1; }, Solved()},
       {"limit.index.on_tail_joint", [](ChainCase& c) { SubjectJoint(c, 5).limit = UINT32_MAX - 1; },
        Invalid(kSubjectOnly)},
+      // A limit that could never act refuses the batch (docs/ALGORITHM.md, "Validate"): on a
+      // joint after the effector (joint 4 of the subject's 6), or on an effector that is the
+      // last joint. A record of no type limits nothing and is accepted there.
+      {"limit.after_effector", [](ChainCase& c) { SubjectJoint(c, 5).limit = 0; },
+       Refused("chain 7: joint 5 comes after the effector (joint 4), which carries it rigidly, "
+               "so its limit 0 could never act")},
+      {"limit.effector_last_joint",
+       [](ChainCase& c) {
+         Subject(c).effector = 5;
+         SubjectJoint(c, 5).limit = 2 * kSubject;
+       },
+       Refused("chain 7: joint 5, its effector, is its last joint, so its limit 14 has no bone")},
+      {"limit.after_effector.type_none",
+       [](ChainCase& c) {
+         SubjectJoint(c, 5).limit = static_cast<std::uint32_t>(c.set.limits.size());
+         c.set.limits.push_back(JointLimit{});
+       },
+       Solved()},
       {"limit.axis.x.nan", [](ChainCase& c) { SubjectHinge(c).axis_ls.x = kNaN; },
        Invalid(kSubjectOnly)},
       {"limit.axis.y.inf", [](ChainCase& c) { SubjectCone(c).axis_ls.y = kInf; },

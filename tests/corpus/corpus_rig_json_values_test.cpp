@@ -243,6 +243,21 @@ std::vector<RigFileRow> Rows() {
           [](json& doc) { ChainNamed(doc, "leg_l")["limits"]["thigh_l"]["twist"] = 30; },
           Refused("chain 'leg_l' joint 'thigh_l' twist must be [min, max]")),
       EditRow(
+          "rig.json.limits.after_effector",
+          [](json& doc) {
+            ChainNamed(doc, "leg_l")["limits"]["toe_l"] = {{"twist", {-10, 10}}};
+          },
+          Refused("chain 'leg_l': the limit of joint 'toe_l' could never act: it comes after the "
+                  "effector, which carries it rigidly")),
+      EditRow(
+          "rig.json.limits.last_joint_effector",
+          [](json& doc) {
+            ChainNamed(doc, "arm_l")["limits"]["hand_l"] = {
+                {"cone", {{"axis", {1, 0, 0}}, {"angle", 40}}}};
+          },
+          Refused("chain 'arm_l': the limit of joint 'hand_l' could never act: it is the effector "
+                  "and the chain's last joint")),
+      EditRow(
           "rig.json.grounding.max_ankle_angle.91",
           [](json& doc) { doc["grounding"]["max_ankle_angle"] = 91; },
           Refused("grounding max_ankle_angle must be in [0, 90]")),

@@ -264,6 +264,25 @@ TEST_CASE("ValidateBatchRejectsOverlap", "[edge][batch]") {
     bad.chains[2].joint_count = 5;
     REQUIRE_THAT(message(bad, poses, statuses), Catch::Contains("chain 2"));
   }
+  SECTION("a limit after the effector, which could never act") {
+    ChainSet bad = set;
+    bad.chains[1].effector = 1;
+    bad.limits.push_back(crowdik::ConeLimit({0, 1, 0}, 0.5f));
+    bad.joints[bad.chains[1].joint_offset + 2].limit = 0;
+    const std::string text = message(bad, poses, statuses);
+    REQUIRE_THAT(text, Catch::Contains("chain 1: joint 2 comes after the effector"));
+    REQUIRE_THAT(text, Catch::Contains("limit 0 could never act"));
+    // A limit record of no type limits nothing, and is accepted there.
+    bad.limits[0] = JointLimit{};
+    REQUIRE_FALSE(crowdik::ValidateBatch(bad.Batch(), {poses, statuses}));
+  }
+  SECTION("a limit on an effector that is the last joint") {
+    ChainSet bad = set;
+    bad.limits.push_back(crowdik::TwistLimit(JointLimit{}, -0.5f, 0.5f));
+    bad.joints[bad.chains[2].joint_offset + 2].limit = 0;
+    REQUIRE_THAT(message(bad, poses, statuses),
+                 Catch::Contains("chain 2: joint 2, its effector, is its last joint"));
+  }
   SECTION("output spans of the wrong size") {
     std::vector<JointPose> short_poses(set.joints.size() - 1);
     REQUIRE_THAT(message(set, short_poses, statuses), Catch::Contains("poses"));

@@ -298,3 +298,122 @@ TEST_CASE("A cone keeps the bone's length and angle for a direction opposite its
     CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_LIMITED));
   }
 }
+
+TEST_CASE("A million limited chains with parents turned up to half a turn keep every limit",
+          "[properties][limits]") {
+  // crowdik::LimitedChains: hinges and cones of every width down to zero, a twist range on
+  // every limited joint, the effector's own limit, bones turned by the solve up to and
+  // including half a turn. Each limit is measured in the frame ALGORITHM.md defines from the
+  // output pose (crowdik::MeasureLimitExcess). In slices, to keep the memory small; a quarter of
+  // the chains in the sanitizer run.
+  constexpr double kResolution = 1e-5;  // radians
+  const auto slice = static_cast<std::uint32_t>(Scaled(100000));
+  crowdik::LimitExcess total;
+  std::size_t limited = 0, chains = 0;
+  for (std::uint64_t s = 0; s < 10; ++s) {
+    const ChainSet set = crowdik::LimitedChains(slice, 20261225 + s);
+    const Output out = SolveSet(set, 2);
+    const crowdik::LimitExcess e =
+        crowdik::MeasureLimitExcess(set, out.poses, out.statuses, kResolution);
+    chains += set.chains.size();
+    for (const ChainStatus& st : out.statuses) limited += IsFlagged(st, CROWDIK_STATUS_LIMITED);
+    total.hinges += e.hinges, total.cones += e.cones, total.twists += e.twists;
+    total.unmoved_chains += e.unmoved_chains, total.undefined_twists += e.undefined_twists;
+    total.hinge = std::max(total.hinge, e.hinge), total.cone = std::max(total.cone, e.cone);
+    total.twist = std::max(total.twist, e.twist);
+    total.over += e.over;
+    for (const std::string& x : e.examples)
+      if (total.examples.size() < 8) total.examples.push_back(x);
+  }
+  WARN(chains << " chains (" << limited << " LIMITED, " << total.unmoved_chains
+              << " not moved): " << total.hinges << " hinges, " << total.cones << " cones, "
+              << total.twists << " twists checked (" << total.undefined_twists
+              << " twists near a half-turn swing left out); largest excess: hinge " << total.hinge
+              << ", cone " << total.cone << ", twist " << total.twist << " rad");
+  for (const std::string& x : total.examples) UNSCOPED_INFO(x);
+  CHECK(total.over == 0);
+  CHECK(total.hinges > chains);
+  CHECK(total.cones > chains);
+  CHECK(total.twists > 2 * chains);
+  CHECK(limited > chains / 2);
+}
+
+TEST_CASE("ZeroWidthCone holds its bone on the axis", "[edge][limits]") {
+  // A bone 2.3e-4 rad off the cone's axis: its cosine rounds to 1, so only the sine test sees
+  // it (docs/ALGORITHM.md, "Joint limits").
+  // (The bone's y and the cone's cosine both round to 1: the cosine test admitted it.)
+  const glm::vec3 axis(0.0f, 1.0f, 0.0f);
+  for (const float half_angle : {0.0f, 1e-5f, 1e-4f}) {
+    CAPTURE(half_angle);
+    const glm::vec3 bone = glm::normalize(glm::vec3(2.3e-4f, 1.0f, 0.0f));
+    ChainSet set = OneChain({{0, 0, 0}, bone}, bone * 2.0f);  // beyond reach: stretched
+    set.limits.push_back(crowdik::ConeLimit(axis, half_angle));
+    set.joints[0].limit = 0;
+    const Output out = SolveSet(set);
+    const glm::dvec3 u = glm::normalize(glm::dvec3(out.poses[1].position_ws));
+    const double angle =
+        std::atan2(glm::length(glm::cross(u, glm::dvec3(axis))), glm::dot(u, glm::dvec3(axis)));
+    CHECK(angle <= half_angle + 1e-6);
+    CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_LIMITED));
+  }
+}
+
+namespace {
+
+// Joint i's twist about its bone in `frame` (ALGORITHM.md, ClampTwist), in radians.
+double TwistIn(glm::quat frame, glm::quat q, glm::vec3 bone) {
+  const glm::dquat local = glm::conjugate(glm::dquat(frame)) * glm::dquat(q);
+  const glm::dvec3 a = glm::conjugate(glm::dquat(frame)) * glm::normalize(glm::dvec3(bone));
+  double h = glm::dot(glm::dvec3(local.x, local.y, local.z), a), w = local.w;
+  if (w < 0.0) h = -h, w = -w;
+  return 2.0 * std::atan2(h, w);
+}
+
+}  // namespace
+
+TEST_CASE("A twist limit holds without an orientation target", "[limits]") {
+  // The thigh's case: a joint whose input is twisted 60 degrees about its bone relative to its
+  // parent, a twist range of +-30 degrees, no orientation pull. The twist comes out at 30.
+  const glm::quat parent = glm::angleAxis(0.4f, glm::normalize(glm::vec3(1, 1, 0)));
+  for (const float degrees : {60.0f, -60.0f, 20.0f}) {
+    CAPTURE(degrees);
+    const glm::vec3 bone = parent * glm::vec3(0, -1, 0);
+    ChainSet set = OneChain({{0, 0, 0}, bone * 0.4f, bone * 0.8f},
+                            bone * 0.7f + parent * glm::vec3(0, 0, 0.2f));
+    set.chains[0].root_parent_rotation_ws = parent;
+    set.joints[0].rotation_ws = parent * glm::angleAxis(degrees * kDegree, glm::vec3(0, -1, 0));
+    set.limits.push_back(crowdik::TwistLimit(JointLimit{}, -30.0f * kDegree, 30.0f * kDegree));
+    set.joints[0].limit = 0;
+    const Output out = SolveSet(set);
+    const double twist = TwistIn(parent, out.poses[0].rotation_ws,
+                                 out.poses[1].position_ws - out.poses[0].position_ws);
+    const double expected = std::clamp(degrees, -30.0f, 30.0f) * double{kDegree};
+    CHECK(twist == Approx(expected).margin(1e-5));
+    CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_LIMITED) == (std::abs(degrees) > 30.0f));
+  }
+}
+
+TEST_CASE("An effector's limit bounds the bone after it", "[limits]") {
+  // A 3-joint chain whose effector (joint 1) is turned by its orientation target so that the
+  // bone after it would stand 90 degrees off its parent's; a 10-degree cone and a +-5 degree
+  // twist on the effector keep it within both.
+  ChainSet set = OneChain({{0, 0, 0}, {0, 1, 0}, {0, 2, 0}}, {0.3f, 0.9f, 0.0f});
+  Chain& c = set.chains[0];
+  c.effector = 1;
+  c.target_rotation_ws =
+      glm::angleAxis(1.5707964f, glm::vec3(0, 0, 1)) * glm::angleAxis(0.5f, glm::vec3(0, 1, 0));
+  c.orientation_weight = 1.0f;
+  set.joints[1].orientation_weight = 1.0f;
+  set.limits.push_back(crowdik::TwistLimit(crowdik::ConeLimit({0, 1, 0}, 10.0f * kDegree),
+                                           -5.0f * kDegree, 5.0f * kDegree));
+  set.joints[1].limit = 0;
+  const Output out = SolveSet(set);
+  const glm::vec3 parent_bone = out.poses[1].position_ws - out.poses[0].position_ws;
+  const glm::vec3 tail = out.poses[2].position_ws - out.poses[1].position_ws;
+  const glm::quat frame = Swing({0, 1, 0}, glm::normalize(parent_bone));
+  const glm::vec3 axis = frame * glm::vec3(0, 1, 0);
+  CHECK(AngleBetween(tail, axis) <= 10.0f * kDegree + 1e-5f);
+  CHECK(std::abs(TwistIn(frame, out.poses[1].rotation_ws, tail)) <= 5.0 * kDegree + 1e-5);
+  CHECK(glm::length(tail) == Approx(1.0f).margin(1e-5));
+  CHECK(IsFlagged(out.statuses[0], CROWDIK_STATUS_LIMITED));
+}

@@ -73,7 +73,8 @@ TEST_CASE("Orientation weight 1 gives the effector exactly the target rotation",
   REQUIRE_NONE(violations);
 }
 
-TEST_CASE("Orientation weight 0 leaves each rotation swing times input", "[properties]") {
+TEST_CASE("Orientation weight 0 leaves each rotation swing times input, but for a twist limit",
+          "[properties]") {
   const Solved s = SolveRandom({true, false, 42});
   std::size_t checked = 0, skipped = 0;
   float worst = 0.0f;
@@ -98,7 +99,14 @@ TEST_CASE("Orientation weight 0 leaves each rotation swing times input", "[prope
         expected = Swing(a, b) * in[i].rotation_ws;
       }
       ++checked;
-      const float difference = QuatDifference(o[i].rotation_ws, expected);
+      float difference = QuatDifference(o[i].rotation_ws, expected);
+      if (in[i].limit != CROWDIK_NO_LIMIT &&
+          (s.set.limits[in[i].limit].type & CROWDIK_LIMIT_TWIST) != 0) {
+        // A twist limit may turn the joint about its output bone (ClampTwist): what is left of
+        // the difference is off that axis.
+        const glm::quat d = o[i].rotation_ws * glm::conjugate(expected);
+        difference = glm::length(glm::cross(glm::vec3(d.x, d.y, d.z), glm::normalize(out_bone)));
+      }
       worst = std::max(worst, difference);
       if (!(difference <= 1e-4f))
         violations.Add("chain ", ci, " joint ", i, ": rotation off swing x input by ", difference);

@@ -217,6 +217,13 @@ TEST_CASE("LoadRig refuses bad rigs and names the culprit", "[humanoid][rig]") {
     limits["calf_l"] = json::object();
     RequireRefused(doc.dump(), {"calf_l", "hinge, cone or twist"});
   }
+  SECTION("a limit that could never act: after the effector, or on a last-joint effector") {
+    ChainNamed(doc, "leg_l")["limits"]["toe_l"] = {{"twist", {-10, 10}}};
+    RequireRefused(doc.dump(), {"leg_l", "toe_l", "could never act", "after the effector"});
+    ChainNamed(doc, "leg_l")["limits"].erase("toe_l");
+    ChainNamed(doc, "arm_l")["limits"]["hand_l"] = {{"cone", {{"axis", {1, 0, 0}}, {"angle", 40}}}};
+    RequireRefused(doc.dump(), {"arm_l", "hand_l", "could never act", "last joint"});
+  }
   SECTION("a document nested a million levels deep") {
     std::string text = doc.dump();
     text.insert(text.size() - 1,

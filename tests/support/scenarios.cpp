@@ -7,8 +7,10 @@
 // between C libraries.
 #include <crowdik/scenarios.h>
 
+#include "fabrik_math.h"
 #include "rng.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -416,6 +418,223 @@ ChainSet HalfTurnChains(std::uint32_t count, std::uint64_t seed) {
     set.chains.push_back(c);
   }
   return set;
+}
+
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+// One of the tiny widths, or uniform in (0, most).
+float LimitWidth(Rng& rng, float most) {
+  constexpr float kTinyWidths[] = {0.0f, 1e-6f, 1e-5f, 1e-4f, 1e-3f};
+  if (rng.Chance(0.25f)) return kTinyWidths[rng.Between(0, 4)];
+  return rng.Range(0.0f, most);
+}
+
+glm::vec3 AxisDirection(Rng& rng) {
+  glm::vec3 d(0.0f);
+  d[static_cast<int>(rng.Between(0, 2))] = rng.Chance(0.5f) ? 1.0f : -1.0f;
+  return d;
+}
+
+JointLimit AnyLimit(Rng& rng) {
+  JointLimit limit{};
+  const glm::vec3 axis = rng.OnSphere();
+  if (rng.Chance(0.5f)) {
+    const glm::vec3 reference = glm::normalize(glm::cross(axis, rng.OnSphere()));
+    const float lo = rng.Range(-kPi, kPi);
+    limit = HingeLimit(axis, reference, lo, lo + LimitWidth(rng, 2.0f * kPi));
+  } else {
+    limit = ConeLimit(axis, LimitWidth(rng, kPi));
+  }
+  const bool zero = rng.Chance(0.25f);
+  const float lo = zero ? 0.0f : -rng.Range(0.0f, kPi);
+  const float hi = zero ? 0.0f : rng.Range(0.0f, kPi);
+  return TwistLimit(limit, lo, hi);
+}
+
+}  // namespace
+
+ChainSet LimitedChains(std::uint32_t count, std::uint64_t seed) {
+  ChainSet set;
+  for (std::uint32_t k = 0; k < count; ++k) {
+    Rng rng = ChainRng(seed, k);
+    const std::uint32_t n = rng.Between(3, 6);
+    const auto first = static_cast<std::uint32_t>(set.joints.size());
+    Chain c = PlainChain(rng, first, n);
+    c.effector = rng.Chance(0.5f) ? n - 1 : n - 2;
+    c.max_iterations = rng.Between(1, 16);
+    c.root_parent_rotation_ws = rng.Rotation();
+    const bool straight = rng.Chance(0.25f);
+    const glm::vec3 line = AxisDirection(rng);
+    glm::vec3 at = rng.InCube();
+    float reach = 0.0f;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      set.joints.push_back(
+          {at, rng.Rotation(), rng.Chance(0.5f) ? rng.Unit() : 0.0f, CROWDIK_NO_LIMIT});
+      const float length = rng.Range(0.2f, 1.0f);
+      if (i < c.effector) reach += length;
+      at += (straight ? line : rng.OnSphere()) * length;
+    }
+    const glm::vec3 root = set.joints[first].position_ws;
+    const float pick = rng.Unit();
+    if (straight)
+      c.target_position_ws = root - line * (reach * rng.Range(0.3f, 1.5f));
+    else if (pick < 0.4f)  // behind the first bone
+      c.target_position_ws = root - glm::normalize(set.joints[first + 1].position_ws - root) *
+                                        (reach * rng.Range(0.3f, 1.5f));
+    else
+      c.target_position_ws = root + rng.InBall() * (reach * 1.3f);
+    if (rng.Chance(0.5f)) {
+      c.target_rotation_ws = rng.Rotation();
+      c.orientation_weight = rng.Chance(0.5f) ? 1.0f : rng.Unit();
+    }
+    if (rng.Chance(0.5f)) {
+      c.pole_direction_ws = rng.OnSphere();
+      c.pole_weight = rng.Chance(0.5f) ? 1.0f : rng.Unit();
+    }
+    const std::uint32_t limited = c.effector + 1 < n ? c.effector + 1 : c.effector;
+    for (std::uint32_t i = 0; i < limited; ++i) {
+      set.joints[first + i].limit = static_cast<std::uint32_t>(set.limits.size());
+      set.limits.push_back(AnyLimit(rng));
+    }
+    set.chains.push_back(c);
+  }
+  return set;
+}
+
+namespace {
+
+using detail::Quat;
+using detail::Vec3;
+
+glm::dquat Dquat(Quat q) { return glm::dquat(q.w, q.x, q.y, q.z); }
+
+// How far `angle` lies outside the arc from `lo` counterclockwise by `width` (both radians).
+double OutsideArc(double angle, double lo, double width) {
+  const double turn = 2.0 * std::numbers::pi;
+  double d = std::fmod(angle - lo, turn);
+  if (d < 0.0) d += turn;
+  return d <= width ? 0.0 : std::min(d - width, turn - d);
+}
+
+struct LimitMeasure {
+  LimitExcess& out;
+  double resolution;
+  std::size_t chain = 0;
+  std::uint32_t joint = 0;
+
+  // `allowance`: rounding of this measure beyond `resolution`.
+  void Record(const char* kind, double excess, double& worst, double allowance = 0.0) {
+    worst = std::max(worst, excess);
+    if (!(excess <= resolution + allowance)) {
+      ++out.over;
+      if (out.examples.size() < 8)
+        out.examples.push_back("chain " + std::to_string(chain) + " joint " +
+                               std::to_string(joint) + ": " + kind + " exceeded by " +
+                               std::to_string(excess) + " rad");
+    }
+  }
+
+  // u: the bone's output direction; frame: the limit's parent frame.
+  void Hinge(const JointLimit& l, glm::dvec3 u, glm::dquat frame) {
+    const glm::dvec3 axis = frame * glm::dvec3(l.axis_ls);
+    const glm::dvec3 ref = frame * glm::dvec3(l.reference_ls);
+    const glm::dvec3 positive = glm::normalize(glm::cross(axis, ref));
+    const double x = glm::dot(u, ref);
+    const glm::dvec3 across = u - ref * x;
+    const double bend = glm::length(across);
+    const double lo = std::atan2(double{l.hinge_min_sin}, double{l.hinge_min_cos});
+    const double hi = std::atan2(double{l.hinge_max_sin}, double{l.hinge_max_cos});
+    const bool locked = l.hinge_min_cos == l.hinge_max_cos && l.hinge_min_sin == l.hinge_max_sin;
+    double width =
+        locked ? 0.0 : std::fmod(hi - lo + 4.0 * std::numbers::pi, 2.0 * std::numbers::pi);
+    const double side = bend > 0.0 ? glm::dot(across, positive) / bend : 0.0;
+    const double angle = std::atan2(side >= 0.0 ? bend : -bend, x);
+    double excess = OutsideArc(angle, lo, width);
+    // Where the spec's sign is rounding's: a bend of less than 1e-4 (taken as none) or one
+    // within 1e-4 of the hinge's axis.
+    if (bend < 2e-4 || std::abs(side) < 1e-4)
+      excess = std::min(
+          {excess, OutsideArc(-angle, lo, width), OutsideArc(std::atan2(0.0, x), lo, width)});
+    ++out.hinges;
+    Record("hinge", excess, out.hinge);
+  }
+
+  void Cone(const JointLimit& l, glm::dvec3 u, glm::dquat frame) {
+    const glm::dvec3 axis = frame * glm::dvec3(l.axis_ls);
+    const double angle = std::atan2(glm::length(glm::cross(u, axis)), glm::dot(u, axis));
+    ++out.cones;
+    Record("cone", angle - std::atan2(double{l.cone_sin}, double{l.cone_cos}), out.cone);
+  }
+
+  void Twist(const JointLimit& l, glm::dvec3 u, glm::dquat frame, glm::dquat q) {
+    const glm::dquat local = glm::conjugate(frame) * q;
+    const glm::dvec3 a = glm::conjugate(frame) * u;
+    double h = glm::dot(glm::dvec3(local.x, local.y, local.z), a), w = local.w;
+    if (w < 0.0) h = -h, w = -w;
+    const double length = std::sqrt(h * h + w * w);
+    if (length < 2e-3) {
+      ++out.undefined_twists;
+      return;
+    }
+    const double angle = 2.0 * std::atan2(h, w);
+    const double lo = 2.0 * std::atan2(double{l.twist_min_half_sin}, double{l.twist_min_half_cos});
+    const double hi = 2.0 * std::atan2(double{l.twist_max_half_sin}, double{l.twist_max_half_cos});
+    ++out.twists;
+    // The twist's own rounding grows as the swing nears a half turn (1 / length).
+    Record("twist", std::max(lo - angle, angle - hi), out.twist, 4e-6 / length);
+  }
+};
+
+}  // namespace
+
+LimitExcess MeasureLimitExcess(const ChainSet& set, const std::vector<JointPose>& poses,
+                               const std::vector<ChainStatus>& statuses, double resolution) {
+  using namespace detail;
+  LimitExcess out;
+  LimitMeasure m{out, resolution};
+  for (std::size_t ci = 0; ci < set.chains.size(); ++ci) {
+    const Chain& c = set.chains[ci];
+    if ((statuses[ci].flags & CROWDIK_STATUS_INVALID) != 0) continue;
+    assert(c.ik_weight == 1.0f);
+    const Joint* in = set.joints.data() + c.joint_offset;
+    const JointPose* o = poses.data() + c.joint_offset;
+    float reach = 0.0f;
+    for (std::uint32_t i = 0; i < c.effector; ++i)
+      reach = reach + Length3(in[i + 1].position_ws - in[i].position_ws);
+    if (statuses[ci].iterations == 0 &&
+        !(Length3(c.target_position_ws - in[0].position_ws) > reach)) {
+      ++out.unmoved_chains;
+      continue;
+    }
+    m.chain = ci;
+    for (std::uint32_t i = 0; i + 1 < c.joint_count && i <= c.effector; ++i) {
+      if (in[i].limit == CROWDIK_NO_LIMIT) continue;
+      const JointLimit& l = set.limits[in[i].limit];
+      if (!(Length3(in[i + 1].position_ws - in[i].position_ws) > kTiny)) continue;
+      // ParentFrame, with the solvers' operations on the output positions.
+      Quat frame = QuatNormalize(ToQuat(c.root_parent_rotation_ws));
+      if (i > 0) {
+        const Vec3 bone_in = in[i].position_ws - in[i - 1].position_ws;
+        const Quat parent = QuatNormalize(ToQuat(in[i - 1].rotation_ws));
+        frame = parent;
+        if (Length3(bone_in) > kTiny) {
+          const Vec3 input_dir = SafeNormalize(bone_in, Vec3(0.0f));
+          const Vec3 d = SafeNormalize(o[i].position_ws - o[i - 1].position_ws, input_dir);
+          frame = QuatMul(SwingBetween(input_dir, d), parent);
+        }
+      }
+      m.joint = i;
+      const glm::dquat f = Dquat(frame);
+      const glm::dvec3 u =
+          glm::normalize(glm::dvec3(o[i + 1].position_ws) - glm::dvec3(o[i].position_ws));
+      if ((l.type & CROWDIK_LIMIT_HINGE) != 0) m.Hinge(l, u, f);
+      if ((l.type & CROWDIK_LIMIT_CONE) != 0) m.Cone(l, u, f);
+      if ((l.type & CROWDIK_LIMIT_TWIST) != 0) m.Twist(l, u, f, glm::dquat(o[i].rotation_ws));
+    }
+  }
+  return out;
 }
 
 ChainSet RandomChains(const RandomChainsDesc& desc) {

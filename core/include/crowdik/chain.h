@@ -29,8 +29,10 @@ struct ChainOutput {
 // Checks the batch's structure (not each chain's contents, which the solvers flag per chain):
 // output spans sized to the batch, and each chain's joint range inside the joint array, in
 // ascending order without overlap (so that chunks of chains map to contiguous joint ranges and
-// no two chains write the same pose). Returns no error when usable, else kInvalidInput with a
-// sentence that names the first bad chain.
+// no two chains write the same pose), and no limit that could never act: none on a joint after
+// a chain's effector (carried rigidly with it) or on an effector that is its chain's last joint
+// (no bone after it to bound). Returns no error when usable, else kInvalidInput with a sentence
+// that names the first bad chain.
 Error ValidateBatch(const ChainBatch& batch, const ChainOutput& output);
 
 // Limit builders: angles in radians, axes unit vectors in the parent joint's local frame.
