@@ -32,7 +32,9 @@ layout(std430, binding = 5) readonly buffer Order { uint order[]; };
 
 // This dispatch solves chains[order[order_first + x]] for x in [0, order_count); chain
 // joint_offset values are relative to the whole batch, the joint buffers hold the batch's
-// joints from joint_base on. It runs the iteration loop up to iteration_end: a long solve takes
+// joints from joint_base on; joint limit indices are too, the limit buffer holds the batch's
+// limits from limit_base on (at least every one the chunk's joints index below limit_count,
+// the batch's count). It runs the iteration loop up to iteration_end: a long solve takes
 // several dispatches (layout.h, CROWDIK_LOOP_TRIP_BUDGET), the first with iteration_begin 0,
 // each next one resuming the chains the previous one left unfinished.
 layout(push_constant) uniform Dispatch {
@@ -43,6 +45,7 @@ layout(push_constant) uniform Dispatch {
   uint iteration_begin;
   uint iteration_end;
   uint record_first;  // the shaped build: this run's first record, in blocks
+  uint limit_base;
 };
 
 vec3 V3(float a[3]) { return vec3(a[0], a[1], a[2]); }
@@ -96,7 +99,7 @@ void ReadJoints() {
   // Every joint's limit record is read; a joint without one reads record 0 (the buffer holds
   // at least one), which is never used.
   CROWDIK_UNROLL for (uint i = 0u; i < kShapeJoints; ++i) {
-    uint limit = joint_in[i].limit < limit_count ? joint_in[i].limit : 0u;
+    uint limit = joint_in[i].limit < limit_count ? joint_in[i].limit - limit_base : 0u;
     ReadTexels(limit_texels, limit * 17u, 17u);
     limit_in[i] = JointLimit(ReadWord(0u), float[3](ReadFloat(1u), ReadFloat(2u), ReadFloat(3u)),
                              float[3](ReadFloat(4u), ReadFloat(5u), ReadFloat(6u)), ReadFloat(7u), ReadFloat(8u), ReadFloat(9u), ReadFloat(10u),
@@ -113,7 +116,7 @@ vec3 InputPosition(uint i) { return V3(joints[first_joint + i].position_ws); }
 vec4 RawInputRotation(uint i) { return Q4(joints[first_joint + i].rotation_ws); }
 float InputOrientationWeight(uint i) { return joints[first_joint + i].orientation_weight; }
 uint LimitIndex(uint i) { return joints[first_joint + i].limit; }
-JointLimit JointLimitOf(uint i) { return limits[LimitIndex(i)]; }
+JointLimit JointLimitOf(uint i) { return limits[LimitIndex(i) - limit_base]; }
 // The chain's shape comes from a buffer: no loop over its joints can be unrolled.
 #define CROWDIK_UNROLL
 #define CROWDIK_CHAIN_CAPACITY CROWDIK_MAX_JOINTS

@@ -62,6 +62,7 @@ struct PushConstants {  // `Dispatch` in the kernel
   std::uint32_t iteration_begin;
   std::uint32_t iteration_end;
   std::uint32_t record_first;  // in blocks of block_words
+  std::uint32_t limit_base;    // the batch's first limit record in the limit buffer
 };
 
 // Iterations one dispatch may run for chains of up to `joints` joints, so that no SIMD group
@@ -157,13 +158,16 @@ struct ChainSolver::Impl {
   double creation_ms = 0.0;
   bool poison_outputs = false;
 
-  // One chunk of a Solve: the chains [first, last) of the batch and the joint_count joints from
-  // joint_base on that they reference. Per pipeline p: its run [run_first[p], run_first[p + 1])
+  // One chunk of a Solve: the chains [first, last) of the batch, the joint_count joints from
+  // joint_base on that they reference and, when the batch's limits do not fit one buffer
+  // (limits_whole false), the limits [limit_first, limit_end) that those joints index. Per
+  // pipeline p: its run [run_first[p], run_first[p + 1])
   // of the order buffer, the longest chain and the highest iteration cap in it, and the first
   // block of its records (record_bytes in all).
   struct Chunk {
     std::size_t first = 0, last = 0;
     std::uint64_t joint_base = 0, joint_count = 0;
+    std::uint64_t limit_first = 0, limit_end = 0;
     std::vector<std::uint32_t> run_first, most_joints, most_iterations, record_first;
     std::uint64_t record_bytes = 0;
     std::size_t chains() const { return last - first; }
@@ -181,8 +185,10 @@ struct ChainSolver::Impl {
                           binding == kPoses || binding == kStatuses || binding == kRecords);
   }
   Error Solve(const ChainBatch& batch, const ChainOutput& output);
-  Error PlanChunk(const ChainBatch& batch, std::size_t first, Chunk& chunk) const;
-  Error UploadChunk(const ChainBatch& batch, const Chunk& chunk);
+  std::uint64_t BufferRoom() const;
+  Error PlanChunk(const ChainBatch& batch, std::size_t first, bool limits_whole,
+                  Chunk& chunk) const;
+  Error UploadChunk(const ChainBatch& batch, bool limits_whole, const Chunk& chunk);
   void ClassifyChunk(const ChainBatch& batch, Chunk& chunk);
   void OrderChunk(const Chunk& chunk);
   Error ReserveRecords(Chunk& chunk);
@@ -197,13 +203,17 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
   timings = {};
   if (Error error = ValidateBatch(batch, output)) return error;
   if (batch.chains.empty()) return {};
-  if (Error e = Reserve(kLimits, batch.limits.size())) return e;
-  if (!batch.limits.empty())
-    std::memcpy(kernel.Mapped(kLimits), batch.limits.data(), batch.limits.size_bytes());
+  // The limit array goes up once when one buffer holds it, else each chunk's part of it.
+  const bool limits_whole = batch.limits.size_bytes() <= BufferRoom();
+  if (limits_whole) {
+    if (Error e = Reserve(kLimits, batch.limits.size())) return e;
+    if (!batch.limits.empty())
+      std::memcpy(kernel.Mapped(kLimits), batch.limits.data(), batch.limits.size_bytes());
+  }
   for (std::size_t first = 0; first < batch.chains.size();) {
     Chunk chunk;
-    if (Error e = PlanChunk(batch, first, chunk)) return e;
-    if (Error e = UploadChunk(batch, chunk)) return e;
+    if (Error e = PlanChunk(batch, first, limits_whole, chunk)) return e;
+    if (Error e = UploadChunk(batch, limits_whole, chunk)) return e;
     ClassifyChunk(batch, chunk);
     OrderChunk(chunk);
     if (Error e = ReserveRecords(chunk)) return e;
@@ -220,19 +230,54 @@ Error ChainSolver::Impl::Solve(const ChainBatch& batch, const ChainOutput& outpu
   return {};
 }
 
+// The bytes one buffer may hold: the buffer limit less the texel padding.
+std::uint64_t ChainSolver::Impl::BufferRoom() const {
+  return kernel.max_buffer_bytes - std::min<std::uint64_t>(kernel.max_buffer_bytes, kTexelPadding);
+}
+
 // Makes `chunk` the chains from `first` on: as many as fit the buffer limit (less the texel
-// padding) and one dispatch's workgroup count. Fails when chain `first` alone does not fit.
-Error ChainSolver::Impl::PlanChunk(const ChainBatch& batch, std::size_t first, Chunk& chunk) const {
-  const std::uint64_t room =
-      kernel.max_buffer_bytes - std::min<std::uint64_t>(kernel.max_buffer_bytes, kTexelPadding);
+// padding) and one dispatch's workgroup count, and unless `limits_whole`, whose limits (the
+// span of the limit array their joints index) fit it too. Fails when chain `first` alone does
+// not fit.
+Error ChainSolver::Impl::PlanChunk(const ChainBatch& batch, std::size_t first, bool limits_whole,
+                                   Chunk& chunk) const {
+  const std::uint64_t room = BufferRoom();
+  const std::uint64_t max_limits = room / sizeof(JointLimit);
   const std::uint64_t max_chains = std::min(
       room / std::max<std::uint64_t>(sizeof(Chain), most_record_bytes), kernel.max_invocations);
   const std::uint64_t max_joints = room / std::max(sizeof(Joint), sizeof(JointPose));
   const std::uint64_t joint_base = batch.chains[first].joint_offset;
   std::size_t last = first;  // one past the chunk's last chain
+  // The limits the chunk's joints index, [limit_first, limit_end) (none: empty at the batch's
+  // end), when the limit array goes up in parts.
+  std::uint64_t limit_first = batch.limits.size(), limit_end = 0;
+  bool limits_fit = true;
   while (last < batch.chains.size() && last - first < max_chains &&
-         JointEnd(batch.chains[last]) - joint_base <= max_joints)
+         JointEnd(batch.chains[last]) - joint_base <= max_joints) {
+    if (!limits_whole) {
+      std::uint64_t lo = limit_first, end = limit_end;
+      const Chain& chain = batch.chains[last];
+      for (std::uint64_t j = chain.joint_offset; j < JointEnd(chain); ++j) {
+        const std::uint32_t limit = batch.joints[j].limit;
+        if (limit >= batch.limits.size()) continue;  // none, or a chain the solve flags INVALID
+        lo = std::min<std::uint64_t>(lo, limit);
+        end = std::max<std::uint64_t>(end, std::uint64_t{limit} + 1);
+      }
+      if (end > lo && end - lo > max_limits) {
+        limits_fit = last > first;
+        break;
+      }
+      limit_first = lo;
+      limit_end = end;
+    }
     ++last;
+  }
+  if (!limits_fit)
+    return {ErrorCode::kUnsupported,
+            "chain " + std::to_string(first) +
+                "'s joints index joint limits further apart than one storage buffer of " +
+                std::to_string(kernel.max_buffer_bytes) + " bytes holds on " + c.info.name +
+                " (a chunk uploads the span of the limit array its chains index)"};
   if (last == first)
     return {ErrorCode::kUnsupported, "chain " + std::to_string(first) + " has " +
                                          std::to_string(batch.chains[first].joint_count) +
@@ -243,21 +288,31 @@ Error ChainSolver::Impl::PlanChunk(const ChainBatch& batch, std::size_t first, C
   chunk.last = last;
   chunk.joint_base = joint_base;
   chunk.joint_count = JointEnd(batch.chains[last - 1]) - joint_base;
+  chunk.limit_first = limit_end > limit_first ? limit_first : 0;
+  chunk.limit_end = limit_end > limit_first ? limit_end : 0;
   return {};
 }
 
-// Reserves the chunk's buffers (but the records') and copies its chains and joints in.
-Error ChainSolver::Impl::UploadChunk(const ChainBatch& batch, const Chunk& chunk) {
+// Reserves the chunk's buffers (but the records') and copies its chains, joints and, unless
+// `limits_whole`, its limits in.
+Error ChainSolver::Impl::UploadChunk(const ChainBatch& batch, bool limits_whole,
+                                     const Chunk& chunk) {
   for (const auto& [binding, records] :
        {std::pair{kChains, chunk.chains()}, std::pair{kStatuses, chunk.chains()},
         std::pair{kOrder, chunk.chains()}, std::pair{kJoints, chunk.joint_count},
         std::pair{kPoses, chunk.joint_count}})
     if (Error e = Reserve(binding, records)) return e;
+  const std::uint64_t limits = chunk.limit_end - chunk.limit_first;
+  if (!limits_whole)
+    if (Error e = Reserve(kLimits, limits)) return e;
   const auto start = std::chrono::steady_clock::now();
-  const CopyJob uploads[] = {
+  std::vector<CopyJob> uploads = {
       {kernel.Mapped(kChains), batch.chains.data() + chunk.first, chunk.chains() * sizeof(Chain)},
       {kernel.Mapped(kJoints), batch.joints.data() + chunk.joint_base,
        chunk.joint_count * sizeof(Joint)}};
+  if (!limits_whole && limits > 0)
+    uploads.push_back({kernel.Mapped(kLimits), batch.limits.data() + chunk.limit_first,
+                       limits * sizeof(JointLimit)});
   CopyOnAllCores(uploads);
   timings.upload_ms += Milliseconds(start);
   return {};
@@ -353,7 +408,7 @@ Error ChainSolver::Impl::DispatchChunk(const ChainBatch& batch, const Chunk& chu
       pushes.push_back({run_first[p], run_first[p + 1] - run_first[p],
                         static_cast<std::uint32_t>(chunk.joint_base),
                         static_cast<std::uint32_t>(batch.limits.size()), begin, begin + step,
-                        chunk.record_first[p]});
+                        chunk.record_first[p], static_cast<std::uint32_t>(chunk.limit_first)});
       dispatches.push_back({p, pushes.back().order_count, nullptr});
       begin += step;
     } while (begin < chunk.most_iterations[p]);

@@ -334,3 +334,51 @@ TEST_CASE("A million chains: every bone's rotation carries its input bone onto i
     for (const std::string& v : check.violations) FAIL_CHECK(v);
   }
 }
+
+TEST_CASE("Limited chains keep every limit on the kernel, their limit array in chunks",
+          "[equivalence]") {
+  // crowdik::LimitedChains (every width down to zero, a twist range on every limited joint, the
+  // effector's own limit, parents turned up to half a turn) on a solver of 1 MiB buffers: the
+  // limit array (3.5 MB at the sanitizer run's quarter) goes up a chunk's span at a time. The
+  // generic kernel and two shaped ones, bit for bit the CPU reference, every limit held.
+  const ChainSet set = LimitedChains(static_cast<std::uint32_t>(Scaled(60000)), 20261226);
+  REQUIRE(set.limits.size() * sizeof(JointLimit) > (std::size_t{17} << 20) / 10);
+  auto context = MakeContext();
+  vk::ChainSolverDesc desc;
+  desc.max_buffer_bytes = 1 << 20;
+  desc.shapes = {{4, 3}, {4, 2}};
+  auto solver = MakeSolver(*context, desc);
+  Outputs cpu_out(set), gpu(set);
+  REQUIRE_FALSE(cpu::Solve(set.Batch(), cpu_out.View(), 0));
+  const Error error = solver->Solve(set.Batch(), gpu.View());
+  INFO(error.message);
+  REQUIRE_FALSE(error);
+  std::printf("%zu chains, %zu limits (%zu bytes) in %u chunks\n", set.chains.size(),
+              set.limits.size(), set.limits.size() * sizeof(JointLimit),
+              solver->last_timings().chunks);
+  CHECK(solver->last_timings().chunks > 1);
+  RequireEquivalent(*context, set, cpu_out, gpu);
+  const LimitExcess e = MeasureLimitExcess(set, gpu.poses, gpu.statuses, 1e-5);
+  std::printf(
+      "kernel: %zu hinges, %zu cones, %zu twists; largest excess hinge %.3g, cone %.3g, "
+      "twist %.3g rad\n",
+      e.hinges, e.cones, e.twists, e.hinge, e.cone, e.twist);
+  for (const std::string& x : e.examples) UNSCOPED_INFO(x);
+  CHECK(e.over == 0);
+}
+
+TEST_CASE("A chain whose limits lie further apart than one buffer is refused", "[equivalence]") {
+  // Two joints of one chain index the first and the last of 20,000 limits (1.36 MB): no chunk of
+  // a 1 MiB solver holds that span.
+  ChainSet set = LimitedChains(1, 5);
+  set.limits.resize(20000, set.limits[0]);
+  set.joints[set.chains[0].joint_offset + 1].limit = 19999;
+  auto context = MakeContext();
+  vk::ChainSolverDesc desc;
+  desc.max_buffer_bytes = 1 << 20;
+  auto solver = MakeSolver(*context, desc);
+  Outputs gpu(set);
+  const Error error = solver->Solve(set.Batch(), gpu.View());
+  CHECK(error.code == ErrorCode::kUnsupported);
+  CHECK_THAT(error.message, Catch::Contains("chain 0's joints index joint limits further apart"));
+}

@@ -111,7 +111,7 @@ TEST_CASE("The host refuses bad batches with a message", "[errors]") {
   }
 }
 
-TEST_CASE("The host refuses chains and joint limits larger than a buffer", "[errors]") {
+TEST_CASE("The host refuses chains and spans of joint limits larger than a buffer", "[errors]") {
   auto context = MakeContext();
   ChainSet set = RandomChains(LongChainsDesc());
 
@@ -125,17 +125,21 @@ TEST_CASE("The host refuses chains and joint limits larger than a buffer", "[err
     CHECK(error.code == ErrorCode::kUnsupported);
     CHECK_THAT(error.message, Catch::Contains("chain 0 has 64 joints"));
   }
-  SECTION("joint limits larger than a buffer: named in the message") {
+  SECTION("a chain whose limits lie further apart than a buffer: named in the message") {
     vk::ChainSolverDesc solver_desc;
     solver_desc.max_buffer_bytes = 4096;  // the chains fit, 100 limits of 68 bytes do not
     auto solver = MakeSolver(*context, solver_desc);
     set.limits.assign(100, JointLimit{});
     Outputs out(set);
+    // No joint indexes them: the chunks upload none of the limit array.
+    REQUIRE_FALSE(solver->Solve(set.Batch(), out.View()));
+    set.joints[set.chains[0].joint_offset].limit = 0;
+    set.joints[set.chains[0].joint_offset + 1].limit = 99;
     const Error error = solver->Solve(set.Batch(), out.View());
     REQUIRE(error);
     CHECK(error.code == ErrorCode::kUnsupported);
-    CHECK_THAT(error.message,
-               Catch::Contains("6816-byte buffer for the joint limits"));  // a texel of padding
+    CHECK_THAT(error.message, Catch::Contains("chain 0's joints index joint limits further apart "
+                                              "than one storage buffer of 4096 bytes"));
   }
 }
 

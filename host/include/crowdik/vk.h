@@ -71,7 +71,10 @@ struct ChainSolverDesc {
   // the total; docs/PERFORMANCE.md has the figures).
   std::vector<ChainShape> shapes;
   // Largest buffer the solver allocates (0 = the device's maxStorageBufferRange, at most
-  // 256 MiB). Batches that need more are solved in chunks.
+  // 256 MiB). Batches that need more are solved in chunks of whole chains, each chunk with its
+  // chains' joints and, when the limit array does not fit one buffer, the span of the limit
+  // array that its joints index; kUnsupported only for a chain whose own joints (or the limits
+  // they index, from the lowest index to the highest) need more than one buffer.
   std::uint64_t max_buffer_bytes = 0;
   // The shaped kernels store their outputs as 64-bit words where the device has shaderInt64
   // (faster on llvmpipe); false: as 32-bit words everywhere. Both give the same results.
