@@ -2,8 +2,8 @@
 // point, the speed limits of a foot's offset and tilt, and GroundFeet, DropPelvis and ClampStep
 // of docs/ALGORITHM.md "Humanoids", with the float operations of
 // cpu_reference/src/humanoid_solver.cpp. Included after the body's globals (bp, bq, h,
-// state_in, state_out, flags_out, leg_target, leg_rotation) and the rig, before the chain
-// solves.
+// state_in, state_out, flags_out, leg_target, leg_rotation, leg_lift), the rig and Reach, before
+// the chain solves.
 // The terrain's grid, from the push constants (main).
 TerrainGrid grid;
 
@@ -104,15 +104,41 @@ void GroundFeet() {
     precise float y = t.y + offset;
     leg_target[leg] = vec3(t.x, y, t.z);
     leg_rotation[leg] = grounded;
+    leg_lift[leg] = lift;
   }
 }
 
+// PelvisVote of the CPU reference: how high a leg would put the pelvis.
+float PelvisVote(uint leg) {
+  float offset = state_out.foot_offset[leg];
+  RigChain chain = rig_chains[leg];
+  precise vec3 to = V3(Target(leg).position_ws) - bp[chain.joint[0]];
+  precise float reach = 0.995 * (info.soft_reach * Reach(chain));
+  precise float across = to.x * to.x + to.z * to.z;
+  precise float room = to.y + sqrt(Max(reach * reach - across, 0.0));
+  if (leg_lift[leg] == 0.0) room = Min(room, 0.0);
+  precise float vote = offset + room;
+  return vote;
+}
+
 void DropPelvis() {
-  float drop = 0.0;
-  CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg) drop = Min(drop, state_out.foot_offset[leg]);
+  float drop = PelvisVote(0u);
+  float lowest = state_out.foot_offset[0];
+  bool planted = leg_lift[0] == 0.0;
+  CROWDIK_UNROLL for (uint leg = 1u; leg < info.leg_count; ++leg) {
+    drop = Min(drop, PelvisVote(leg));
+    lowest = Min(lowest, state_out.foot_offset[leg]);
+    planted = planted || leg_lift[leg] == 0.0;
+  }
+  if (!planted) drop = lowest;
   precise float floor_drop = -(info.max_pelvis_drop * h.scale);
-  precise float weighted = Max(drop, floor_drop) * h.ground_weight;
+  precise float ceiling = info.max_step * h.scale;
+  precise float weighted = Min(Max(drop, floor_drop), ceiling) * h.ground_weight;
   drop = LimitChange(weighted, state_in.pelvis_offset);
+  if (h.dt > 0.0) {
+    precise float rise = state_in.pelvis_offset + 0.5 * (info.max_offset_speed * h.scale * h.dt);
+    drop = Min(drop, rise);
+  }
   state_out.pelvis_offset = drop;
   CROWDIK_UNROLL for (uint j = 0u; j < info.joint_count; ++j) {
     precise float y = bp[j].y + drop;

@@ -105,6 +105,7 @@ vec3 bp[CROWDIK_MAX_RIG_JOINTS];
 vec4 bq[CROWDIK_MAX_RIG_JOINTS];
 vec3 leg_target[CROWDIK_MAX_LEGS];
 vec4 leg_rotation[CROWDIK_MAX_LEGS];
+float leg_lift[CROWDIK_MAX_LEGS];  // GroundFeet's lift: 0 for a planted foot
 
 // The humanoid's inputs, each read from its buffer once (every buffer access is a loop over
 // the SIMD lanes on llvmpipe) into arrays that the unrolled loops index by constants.
@@ -177,8 +178,6 @@ void AnimatedPose() {
   }
 }
 
-#include "humanoid_ground.glsl"
-
 // Reach of cpu_reference/src/humanoid_solver.cpp: the chain's bone lengths up to its effector.
 float Reach(RigChain chain) {
   precise float reach = 0.0;
@@ -186,6 +185,8 @@ float Reach(RigChain chain) {
     reach = reach + Length3(bp[chain.joint[k + 1u]] - bp[chain.joint[k]]);
   return reach;
 }
+
+#include "humanoid_ground.glsl"
 
 void SoftenReach() {
   CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg) {
@@ -280,6 +281,20 @@ void CarryUnsolved(bool arms_solved) {
 
 // One chain of the rig, in rig order: legs, spine, arms (the arms' parents carried first).
 bool arms_carried;
+// FootOnGround of the CPU reference: a planted leg's sole, after its solve, within 1 mm (at
+// scale 1) of the ground.
+void FootOnGround(uint leg) {
+  if (leg_lift[leg] != 0.0) return;
+  RigChain chain = rig_chains[leg];
+  uint foot = chain.joint[chain.effector];
+  precise vec3 heel = bp[foot] + QuatRotate(bq[foot], V3(chain.heel_ls) * h.scale);
+  precise vec3 toe = bp[foot] + QuatRotate(bq[foot], V3(chain.toe_ls) * h.scale);
+  precise float heel_gap = heel.y - Height(heel.x, heel.z);
+  precise float toe_gap = toe.y - Height(toe.x, toe.z);
+  precise float bound = 1e-3 * h.scale;
+  if (!(abs(Min(heel_gap, toe_gap)) <= bound)) flags_out |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
+}
+
 ChainStatus chain_status[CROWDIK_MAX_RIG_CHAINS];
 void SolveChainOfRig(uint c) {
   uint role = rig_chains[c].role;
@@ -304,8 +319,10 @@ void SolveChainOfRig(uint c) {
   }
   ChainStatus status = SolveRigChain(c, position, rotation, orientation_weight, ik_weight);
   chain_status[c] = status;
-  if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0 && (status.flags & CROWDIK_STATUS_REACHED) == 0u)
-    flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
+  if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0) {
+    if ((status.flags & CROWDIK_STATUS_REACHED) == 0u) flags_out |= CROWDIK_HUMANOID_FOOT_UNREACHED;
+    FootOnGround(c);
+  }
 }
 
 #include "humanoid_record.glsl"

@@ -3,7 +3,7 @@
 // and the spine, CarryUnsolved, the arms, CarryUnsolved again. Every chain is solved by the chain
 // solver (chain_solver.cpp). shaders/humanoid_solver.comp is the same, operation for operation.
 // Grounding after FinalIK's Grounder and Unreal's Foot Placement: feet to the ground with the
-// animation's lift kept, the pelvis down by the lower foot's deficit, offsets speed-limited.
+// animation's lift kept, the pelvis following the feet, offsets speed-limited.
 #include <crowdik/humanoid_solver.h>
 
 #include "animated_pose.h"
@@ -42,6 +42,7 @@ struct Body {
   Quat q[CROWDIK_MAX_RIG_JOINTS];
   Vec3 leg_target[CROWDIK_MAX_LEGS];
   Quat leg_rotation[CROWDIK_MAX_LEGS];
+  float leg_lift[CROWDIK_MAX_LEGS] = {};  // GroundFeet's lift: 0 for a planted foot
 
   Body(const HumanoidBatch& b, std::size_t index)
       : batch(b),
@@ -185,15 +186,52 @@ void GroundFeet(Body& s) {
     s.state_out.foot_offset[leg] = offset;
     s.leg_target[leg] = Vec3(t.x, t.y + offset, t.z);
     s.leg_rotation[leg] = grounded;
+    s.leg_lift[leg] = lift;
   }
 }
 
+// The sum of the chain's bone lengths up to its effector, in the body's pose.
+float Reach(const Body& s, const RigChain& chain) {
+  float reach = 0.0f;
+  for (std::uint32_t k = 0; k < chain.effector; ++k)
+    reach = reach + Length3(s.p[chain.joint[k + 1]] - s.p[chain.joint[k]]);
+  return reach;
+}
+
+// A vote keeps its leg half a percent inside soft_reach, so that rounding never softens it.
+constexpr float kVoteReach = 0.995f;
+
+// How high a leg would put the pelvis: a lifted foot as high as its leg still reaches its target
+// (inside soft_reach), a planted one where its leg is as extended as the animation has it, or
+// lower where that does not reach.
+float PelvisVote(const Body& s, std::uint32_t leg) {
+  const float offset = s.state_out.foot_offset[leg];
+  const RigChain& chain = s.rig.chains[leg];
+  const Vec3 to = s.target[leg].position_ws - s.p[chain.joint[0]];
+  const float reach = kVoteReach * (s.info.soft_reach * Reach(s, chain));
+  const float across = to.x * to.x + to.z * to.z;
+  const float room = to.y + std::sqrt(Max(reach * reach - across, 0.0f));
+  return offset + (s.leg_lift[leg] == 0.0f ? Min(room, 0.0f) : room);
+}
+
 void DropPelvis(Body& s) {
-  float drop = 0.0f;
-  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg)
-    drop = Min(drop, s.state_out.foot_offset[leg]);
-  drop = Max(drop, -(s.info.max_pelvis_drop * s.h.scale)) * s.h.ground_weight;
-  drop = LimitChange(s, drop, s.state_in.pelvis_offset);
+  float drop = PelvisVote(s, 0), lowest = s.state_out.foot_offset[0];
+  bool planted = s.leg_lift[0] == 0.0f;
+  for (std::uint32_t leg = 1; leg < s.info.leg_count; ++leg) {
+    drop = Min(drop, PelvisVote(s, leg));
+    lowest = Min(lowest, s.state_out.foot_offset[leg]);
+    planted = planted || s.leg_lift[leg] == 0.0f;
+  }
+  // With no foot planted (a run's flight) the pelvis follows the lower foot.
+  if (!planted) drop = lowest;
+  drop = Min(Max(drop, -(s.info.max_pelvis_drop * s.h.scale)), s.info.max_step * s.h.scale) *
+         s.h.ground_weight;
+  // Rising at half the speed limit: the hips climb a step over its single support, not at
+  // once (a stance leg straightened in a few frames swings its knee by centimetres a frame).
+  const float previous = s.state_in.pelvis_offset;
+  drop = LimitChange(s, drop, previous);
+  if (s.h.dt > 0.0f)
+    drop = Min(drop, previous + 0.5f * (s.info.max_offset_speed * s.h.scale * s.h.dt));
   s.state_out.pelvis_offset = drop;
   for (std::uint32_t j = 0; j < s.info.joint_count; ++j) s.p[j].y = s.p[j].y + drop;
 }
@@ -206,14 +244,6 @@ void ClampStep(Body& s) {
     s.state_out.foot_offset[leg] = bound;
     s.leg_target[leg].y = s.target[leg].position_ws.y + bound;
   }
-}
-
-// The sum of the chain's bone lengths up to its effector, in the body's pose.
-float Reach(const Body& s, const RigChain& chain) {
-  float reach = 0.0f;
-  for (std::uint32_t k = 0; k < chain.effector; ++k)
-    reach = reach + Length3(s.p[chain.joint[k + 1]] - s.p[chain.joint[k]]);
-  return reach;
 }
 
 void SoftenReach(Body& s) {
@@ -269,6 +299,17 @@ ChainStatus SolveRigChain(Body& s, std::uint32_t c, Vec3 target, Quat rotation,
       s.q[rc.joint[k]] = ToQuat(poses[k].rotation_ws);
     }
   return status;
+}
+
+// FootOnGround: a planted leg's sole, after its solve, within 1 mm (at scale 1) of the ground.
+void FootOnGround(Body& s, std::uint32_t leg) {
+  if (s.leg_lift[leg] != 0.0f) return;
+  const RigChain& chain = s.rig.chains[leg];
+  const std::uint32_t foot = chain.joint[chain.effector];
+  const Vec3 heel = s.p[foot] + QuatRotate(s.q[foot], chain.heel_ls * s.h.scale);
+  const Vec3 toe = s.p[foot] + QuatRotate(s.q[foot], chain.toe_ls * s.h.scale);
+  const float gap = Min(heel.y - Height(s, heel.x, heel.z), toe.y - Height(s, toe.x, toe.z));
+  if (!(std::abs(gap) <= 1e-3f * s.h.scale)) s.flags |= CROWDIK_HUMANOID_FOOT_OFF_GROUND;
 }
 
 // The sub-base target: the weighted centroid of where the trunk has it (weight 1) and where
@@ -345,9 +386,11 @@ void SolveHumanoid(const HumanoidBatch& batch, const HumanoidOutput& output, std
       ik_weight = 1.0f;
     }
     chain_status[c] = SolveRigChain(s, c, position, rotation, orientation_weight, ik_weight);
-    if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0f &&
-        (chain_status[c].flags & CROWDIK_STATUS_REACHED) == 0)
-      s.flags |= CROWDIK_HUMANOID_FOOT_UNREACHED;
+    if (role == CROWDIK_ROLE_LEG && ik_weight > 0.0f) {
+      if ((chain_status[c].flags & CROWDIK_STATUS_REACHED) == 0)
+        s.flags |= CROWDIK_HUMANOID_FOOT_UNREACHED;
+      FootOnGround(s, c);
+    }
   }
   CarryUnsolved(s, true);
   for (std::uint32_t j = 0; j < joints; ++j) poses[j] = {s.p[j], ToGlm(s.q[j])};
