@@ -254,56 +254,205 @@ void BlendLocals(const Clip& clip, std::size_t joints, const ClipTime& at, glm::
   }
 }
 
-// Clip x and z (from the loop's start) to world x and z for one walker: the clip's +z onto the
-// heading's direction, its +x onto the character's left, times the scale, the root at the
-// walker's start at time 0 (`start`: where the walker starts in the clip), `at` the loop now.
+// The clip's travel laid along a walker's path, shortened on steep ground as the walk's stride is
+// (StrideOnGrade), the clip playing at its rate: metres of the clip's scaled travel from the
+// walker's start to metres along the path. Integrated from the start in steps of kStep (the
+// midpoint rule, as the walk's Route), so every frame of a walker sees the same path.
+class Warp {
+ public:
+  explicit Warp(const GroundLine& path, float scale) : path_(path), step_(kStep * scale) {}
+
+  float At(float travel) {
+    if (!(travel > 0.0f)) return travel * Factor(0.0f);
+    // Beyond kMaxSteps (a walk of kilometres, off any terrain): level ground.
+    const float steps = travel / step_;
+    const float held = std::min(steps, static_cast<float>(kMaxSteps - 2));
+    const auto k = static_cast<std::size_t>(held);
+    while (along_.size() < k + 2) {
+      const float d = along_.back();
+      const float half = d + 0.5f * step_ * Factor(d);
+      along_.push_back(d + step_ * Factor(half));
+    }
+    return along_[k] + (along_[k + 1] - along_[k]) * (held - static_cast<float>(k)) +
+           (steps - held) * step_;
+  }
+
+ private:
+  static constexpr float kStep = 0.02f;  // metres of travel at scale 1
+  static constexpr std::size_t kMaxSteps = std::size_t{1} << 16;
+  float Factor(float along) const { return StrideOnGrade(GradeAt(path_, along)); }
+
+  const GroundLine& path_;
+  float step_;
+  std::vector<float> along_{0.0f};
+};
+
+// Clip x and z (from the loop's start) to world x and z for one walker: the clip's direction of
+// travel (its +z where it travels none) along the walker's heading, through the walker's Warp,
+// the clip's left of it onto the character's left, times the scale, the root at the walker's
+// start at time 0 (`start`: where the walker starts in the clip), `at` the loop now. `turn`
+// turns the clip's +z onto the heading, as the walker's heading turns +x.
 struct Placement {
-  glm::vec2 start_xz, dir, left, travel, origin;
-  float scale, at_loop;
+  glm::vec2 start_xz, dir, left;  // the walker's start, heading and left, world x and z
+  glm::vec2 forward, side;        // the clip's direction of travel and its left, clip x and z
+  glm::vec2 travel, origin;       // one loop's travel; the clip at the walker's start
+  float scale, at_loop, turn;
+  Warp& warp;
 
   glm::vec2 ToWorld(glm::vec2 clip_xz) const {
     const glm::vec2 m = (clip_xz + at_loop * travel - origin) * scale;
-    return start_xz + left * m.x + dir * m.y;
+    return start_xz + dir * warp.At(glm::dot(m, forward)) + left * glm::dot(m, side);
   }
 };
-Placement Place(const Clip& clip, const Walker& walker, const ClipTime& at, const ClipTime& start) {
-  const float cos_h = std::cos(walker.heading), sin_h = std::sin(walker.heading);
+Placement Place(const Clip& clip, const Walker& walker, const ClipTime& at, const ClipTime& start,
+                Warp& warp) {
   const glm::vec2 travel = clip.Travel();
+  // The clip's direction of travel from its +z toward its +x, 0 for a clip in place.
+  const float travels = clip.Speed() >= kInPlaceSpeed ? std::atan2(travel.x, travel.y) : 0.0f;
+  const float cos_h = std::cos(walker.heading), sin_h = std::sin(walker.heading);
+  const glm::vec2 forward =
+      travels == 0.0f ? glm::vec2(0.0f, 1.0f) : glm::vec2(std::sin(travels), std::cos(travels));
   return {walker.start_xz,
           {cos_h, -sin_h},
           {-sin_h, -cos_h},
+          forward,
+          {forward.y, -forward.x},
           travel,
           RootXz(clip, start) + start.loop * travel,
           walker.scale,
-          at.loop};
+          at.loop,
+          walker.heading - travels,
+          warp};
 }
 
-// The leg targets of a walker's frame (`pose`: its animated pose): a planted foot's ankle on
-// its pin, on the floor; a lifted one where the clip has it; blended between.
-void PinLegs(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>& legs,
-             const Placement& place, const ClipTime& at, float floor_y, const JointPose* pose,
-             HumanoidTarget* targets) {
-  const std::uint32_t i = at.sample;
-  const float a = at.fraction;
-  for (std::size_t l = 0; l < legs.size(); ++l) {
-    const RigChain& chain = rig.chains[legs[l]];
-    HumanoidTarget& target = targets[legs[l]];
-    target.weight = 1.0f;
-    const std::size_t here = i * legs.size() + l, next = (i + 1) * legs.size() + l;
-    // Planted at both samples: pinned. At one: the pinned place blended with the clip's ankle
-    // over the interval, so that the foot lands on and leaves its pin without a jump. At
-    // neither: lifted, where the clip has it.
-    const bool from = clip.planted[here] != 0, to = clip.planted[next] != 0;
-    const float pinned = from ? (to ? 1.0f : 1.0f - a) : (to ? a : 0.0f);
-    if (pinned == 0.0f) continue;
-    const glm::vec2 pin =
-        place.ToWorld(from && to ? glm::mix(clip.plant_xz[here], clip.plant_xz[next], a)
-                                 : clip.plant_xz[from ? here : next]);
-    const float ankle_y =
-        floor_y - SoleBelowAnkle(chain, pose[chain.joint[chain.effector]].rotation_ws, place.scale);
-    const glm::vec3 on_pin(pin.x, ankle_y, pin.y);
-    target.position_ws = glm::mix(target.position_ws, on_pin, pinned);  // at 1: on_pin exactly
+// The clip's samples counted on from the start of the walker's loop now (before it: negative,
+// in the loops after: from samples - 1 on), for one leg: planted, its plant, its ankle and lift.
+struct Unwrapped {
+  const Clip& clip;
+  std::size_t legs, leg;
+  std::int64_t m;  // samples a loop: the last sample is the next loop's first
+
+  std::size_t Sample(std::int64_t u) const { return static_cast<std::size_t>((u % m + m) % m); }
+  float Loops(std::int64_t u) const {
+    return static_cast<float>((u - static_cast<std::int64_t>(Sample(u))) / m);
   }
+  bool Planted(std::int64_t u) const { return clip.planted[Sample(u) * legs + leg] != 0; }
+  glm::vec2 Plant(std::int64_t u) const {
+    return clip.plant_xz[Sample(u) * legs + leg] + Loops(u) * clip.Travel();
+  }
+  glm::vec2 Root(std::int64_t u) const {
+    const glm::vec3 p = clip.root_positions[Sample(u)];
+    return glm::vec2(p.x, p.z) + Loops(u) * clip.Travel();
+  }
+  // Between samples, blended linearly.
+  glm::vec2 Ankle(double u) const {
+    const auto k = static_cast<std::int64_t>(std::floor(u));
+    const auto f = static_cast<float>(u - static_cast<double>(k));
+    const auto at = [&](std::int64_t v) {
+      return clip.ankle_xz[Sample(v) * legs + leg] + Loops(v) * clip.Travel();
+    };
+    return glm::mix(at(k), at(k + 1), f);
+  }
+  float Lift(double u) const {
+    const auto k = static_cast<std::int64_t>(std::floor(u));
+    const auto f = static_cast<float>(u - static_cast<double>(k));
+    return glm::mix(clip.sole_lift[Sample(k) * legs + leg],
+                    clip.sole_lift[Sample(k + 1) * legs + leg], f);
+  }
+};
+
+// How far a plant may move to land on a tread: a quarter of the stride, at most 15 cm (at scale
+// 1, as the walk's), so that the legs still reach the plants the clip put within their reach.
+constexpr float kTreadWindow = 0.15f;
+
+// One walker's feet this frame, as the walk's footstep planner places them (swing.h): what
+// PlaceLeg reads.
+struct Footing {
+  const Terrain& terrain;
+  const Placement& place;
+  float window;  // how far a plant may move to land on a tread: a quarter of the stride
+};
+
+// Where the plant at world `xz` lands: moved along the walking direction onto a tread.
+glm::vec2 OnTread(const Footing& f, glm::vec2 xz, float heel_back, float toe_ahead) {
+  const GroundLine line{f.terrain, xz, f.place.dir};
+  return xz + f.place.dir * PlantOnTread(line, 0.0f, heel_back, toe_ahead, f.window);
+}
+
+// Leg l's target and floor this frame (`at`; `foot`: its rotation in the animated pose): planted,
+// on its plant moved onto a tread, on the walk's floor; in swing, from one moved plant to the
+// next at the clip's own pace and lift over the ground, clear of the edges between
+// (AnimateClipCrowd).
+void PlaceLeg(const RigChain& chain, const Unwrapped& clip, const Footing& f, const ClipTime& at,
+              float floor_y, glm::quat foot, HumanoidTarget& target, float& foot_floor) {
+  const Placement& place = f.place;
+  const float s = place.scale;
+  const float heel_back = -chain.heel_ls.z * s, toe_ahead = chain.toe_ls.z * s;
+  const float below = SoleBelowAnkle(chain, foot, s);
+  const auto i = static_cast<std::int64_t>(at.sample);
+  target.weight = 1.0f;
+  if (clip.Planted(i) && clip.Planted(i + 1)) {
+    const glm::vec2 xz = OnTread(f, place.ToWorld(clip.Plant(i)), heel_back, toe_ahead);
+    target.position_ws = glm::vec3(xz.x, floor_y - below, xz.y);
+    foot_floor = floor_y;
+    return;
+  }
+  // The swing from the last plant to the next: both within a loop of now (FindPlants: every
+  // foot is planted somewhere in the loop).
+  std::int64_t take_off = i, landing = i + 1;
+  while (!clip.Planted(take_off)) --take_off;
+  while (!clip.Planted(landing)) ++landing;
+  const double span = static_cast<double>(landing - take_off);
+  const double now = static_cast<double>(i) + static_cast<double>(at.fraction);
+  const auto w = static_cast<float>((now - static_cast<double>(take_off)) / span);
+  const glm::vec2 from = OnTread(f, place.ToWorld(clip.Plant(take_off)), heel_back, toe_ahead);
+  const glm::vec2 to = OnTread(f, place.ToWorld(clip.Plant(landing)), heel_back, toe_ahead);
+  const glm::vec2 dir = place.dir, left = place.left;
+  const float stride = glm::dot(to - from, dir);
+  // The clip's own swing along the walking direction, scaled to the moved stride (where the
+  // clip's ankle hardly moves along it, a smoothstep), and its sole's lift above its floor less
+  // the lift it has at the plants, at each sample of the swing.
+  const auto ankle = [&](float v) {
+    return place.ToWorld(clip.Ankle(static_cast<double>(take_off) + span * static_cast<double>(v)));
+  };
+  const auto own_lift = [&](float v) {
+    const double u = static_cast<double>(take_off) + span * static_cast<double>(v);
+    return std::max(clip.Lift(u) - ((1.0f - v) * clip.Lift(static_cast<double>(take_off)) +
+                                    v * clip.Lift(static_cast<double>(landing))),
+                    0.0f) *
+           s;
+  };
+  const float own_from = glm::dot(ankle(0.0f), dir),
+              own_span = glm::dot(ankle(1.0f), dir) - own_from;
+  float along[kSwingSamples + 1], lift[kSwingSamples + 1];
+  for (int k = 0; k <= kSwingSamples; ++k) {
+    const float v = SwingSample(k);
+    along[k] = own_span > 0.01f * s ? (glm::dot(ankle(v), dir) - own_from) / own_span * stride
+                                    : Smoothstep(v) * stride;
+    lift[k] = own_lift(v);
+  }
+  along[0] = 0.0f;
+  along[kSwingSamples] = stride;
+  const GroundLine line{f.terrain, from, dir};
+  const PathProfile path(line, -heel_back, stride + toe_ahead);
+  const SwingPlan plan = PlanOwnSwing(line, path, along, lift, heel_back, toe_ahead, s);
+  const float blend = Smoothstep(w);
+  // Across the walking direction: from one plant's line to the next's, with the clip's own sway.
+  const auto across = [&](float v) { return glm::dot(ankle(v) - from, left); };
+  const float sideways = glm::dot(to - from, left) * blend + across(w) -
+                         (1.0f - blend) * across(0.0f) - blend * across(1.0f);
+  const glm::vec2 xz = from + dir * plan.Along(w) + left * sideways;
+  const float sole = plan.OwnSole(w, own_lift(w));
+  // What grounding is to add: the plants' deficits below the walk's floor then, blended.
+  const auto walk_floor = [&](std::int64_t v) {
+    return WalkFloor({f.terrain, place.ToWorld(clip.Root(v)), dir});
+  };
+  const float deficit_from = plan.from_ground - walk_floor(take_off);
+  const float deficit_to = plan.to_ground - walk_floor(landing);
+  const float deficit = deficit_from + (deficit_to - deficit_from) * blend;
+  const GroundLine here{f.terrain, xz, dir};
+  foot_floor = here.Sole(-heel_back, toe_ahead) - deficit;
+  target.position_ws = glm::vec3(xz.x, sole - deficit - below, xz.y);
 }
 
 // One walker's frame of the clip: its Humanoid, locals and targets (AnimateClipCrowd).
@@ -322,7 +471,10 @@ void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>
   }
   const ClipTime at = At(clip, loops);
   BlendLocals(clip, joints, at, locals);
-  const Placement place = Place(clip, walker, at, At(clip, phase));
+  const GroundLine path{terrain, walker.start_xz,
+                        glm::vec2(std::cos(walker.heading), -std::sin(walker.heading))};
+  Warp warp(path, walker.scale);
+  const Placement place = Place(clip, walker, at, At(clip, phase), warp);
   const glm::vec3 root =
       glm::mix(clip.root_positions[at.sample], clip.root_positions[at.sample + 1], at.fraction);
   const glm::vec2 root_xz = place.ToWorld({root.x, root.z});
@@ -332,8 +484,7 @@ void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>
   humanoid.root_position_ws =
       glm::vec3(root_xz.x, floor_y + (root.y - clip.floor_y) * place.scale, root_xz.y);
   humanoid.scale = place.scale;
-  humanoid.root_rotation_ws = glm::angleAxis(0.5f * kPi + walker.heading, glm::vec3(0, 1, 0));
-  for (const std::uint32_t c : legs) humanoid.floor_y[c] = floor_y;
+  humanoid.root_rotation_ws = glm::angleAxis(0.5f * kPi + place.turn, glm::vec3(0, 1, 0));
   humanoid.ground_weight = 1.0f;
   humanoid.dt = dt;
 
@@ -343,7 +494,26 @@ void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>
     const RigChain& chain = rig.chains[c];
     targets[c] = {pose[chain.joint[chain.effector]].position_ws, 0.0f, kNoRotation, 0.0f};
   }
-  PinLegs(rig, clip, legs, place, at, floor_y, pose, targets);
+  const Footing footing{terrain, place,
+                        std::min(0.25f * glm::length(clip.Travel()), kTreadWindow) * place.scale};
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    const RigChain& chain = rig.chains[legs[l]];
+    const Unwrapped unwrapped{clip, legs.size(), l, static_cast<std::int64_t>(clip.samples - 1)};
+    PlaceLeg(chain, unwrapped, footing, at, floor_y, pose[chain.joint[chain.effector]].rotation_ws,
+             targets[legs[l]], humanoid.floor_y[legs[l]]);
+  }
+}
+
+// Every foot planted at some sample of the loop (FindPlants refuses a clip where one is not):
+// a swing runs from one plant to the next.
+bool EveryFootPlants(const Clip& clip, std::size_t legs) {
+  for (std::size_t l = 0; l < legs; ++l) {
+    bool planted = false;
+    for (std::size_t k = 0; k + 1 < clip.samples && !planted; ++k)
+      planted = clip.planted[k * legs + l] != 0;
+    if (!planted) return false;
+  }
+  return true;
 }
 
 bool ValidClipWalker(const Walker& w) {
@@ -400,6 +570,13 @@ Error FindPlants(const Rig& rig, Clip& clip) {
   moved.floor_y = feet.floor_y;
   moved.planted = std::move(planted);
   moved.plant_xz = std::move(plant_xz);
+  moved.ankle_xz.resize(std::size_t{moved.samples} * legs.size());
+  moved.sole_lift.resize(moved.ankle_xz.size());
+  for (std::uint32_t k = 0; k < moved.samples; ++k)
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      moved.ankle_xz[k * legs.size() + l] = feet.ankle[l][k];
+      moved.sole_lift[k * legs.size() + l] = feet.sole[l][k] - feet.floor_y;
+    }
   clip = std::move(moved);
   return {};
 }
@@ -426,10 +603,11 @@ void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
   targets.resize(walkers.size() * chains);
   // A clip whose arrays do not fit the rig (not one FindPlants accepted for it) plays no walker.
   const std::size_t n = clip.samples;
-  const bool fits = n >= 2 && clip.rate > 0.0f && !legs.empty() &&
-                    clip.locals.size() == n * joints && clip.root_positions.size() == n &&
-                    clip.planted.size() == n * legs.size() &&
-                    clip.plant_xz.size() == n * legs.size();
+  const bool fits =
+      n >= 2 && clip.rate > 0.0f && !legs.empty() && clip.locals.size() == n * joints &&
+      clip.root_positions.size() == n && clip.planted.size() == n * legs.size() &&
+      clip.plant_xz.size() == n * legs.size() && clip.ankle_xz.size() == n * legs.size() &&
+      clip.sole_lift.size() == n * legs.size() && EveryFootPlants(clip, legs.size());
   detail::ParallelFor(walkers.size(), thread_count, [&](std::size_t first, std::size_t count) {
     for (std::size_t w = first; w < first + count; ++w) {
       if (fits && ValidClipWalker(walkers[w]))

@@ -41,7 +41,7 @@ constexpr float kCycleSeconds = 1.25f;  // stride / speed: one left and one righ
 constexpr float kBob = 0.02f;                  // pelvis rise from double support to mid-stance
 constexpr float kReach = 0.96f;                // of the leg's length: the stretch of a planted leg
 constexpr float kPelvisYaw = 4.0f * kDegree;   // toward the forward leg
-constexpr float kPelvisRoll = 3.0f * kDegree;  // the swing side dips
+constexpr float kPelvisRoll = 3.0f * kDegree;  // the swing side dips (narrow hips: RollOf)
 constexpr float kChestYaw = 3.0f * kDegree;    // counter to the pelvis
 constexpr float kArmDown = 75.0f * kDegree;    // from the T-pose toward the body
 constexpr float kArmSwing = 20.0f * kDegree;   // forward and back, against the same-side leg
@@ -65,6 +65,7 @@ struct WalkRig {
   std::vector<Arm> arms;
   std::uint32_t spine_base = CROWDIK_NO_PARENT;
   float leg_length = 0.0f;  // hip to ankle along the bones, at scale 1
+  float roll = 0.0f;        // the pelvis roll's amplitude (RollOf)
   float root_above_hip = 0.0f;
   float ankle_height = 0.0f;  // above the sole
   float heel_back = 0.0f;     // the sole's extent behind and ahead of the ankle, at scale 1
@@ -76,6 +77,17 @@ std::vector<glm::vec3> RestPositionsMs(const Rig& rig) {
   for (std::size_t j = 1; j < rig.joints.size(); ++j)
     rest[j] = rest[rig.joints[j].parent] + rig.joints[j].offset_ls;
   return rest;
+}
+
+// The pelvis roll lifts the stance hip by hip_x * sin(roll) above the walk's planned stretch of
+// the leg (kReach): at most kRollRise of the leg's length, so that the leg stays inside the
+// grounding's soft_reach (97 % by default, 1 % above kReach) on wide hips too. Narrow hips (the
+// default rig's: 0.1 m beside a 0.84 m leg) roll by kPelvisRoll, wider ones less.
+constexpr float kRollRise = 0.0065f;
+float RollOf(float hip_x, float leg_length) {
+  const float hip = std::abs(hip_x);
+  if (!(hip > 0.0f)) return kPelvisRoll;
+  return std::min(kPelvisRoll, std::asin(std::min(kRollRise * leg_length / hip, 1.0f)));
 }
 
 WalkRig FindWalkRig(const Rig& rig) {
@@ -99,6 +111,7 @@ WalkRig FindWalkRig(const Rig& rig) {
         walk.heel_back = -chain.heel_ls.z;
         walk.toe_ahead = chain.toe_ls.z;
       }
+      if (walk.legs.empty()) walk.roll = RollOf(leg.hip_x, walk.leg_length);
       walk.legs.push_back(leg);
     } else if (chain.role == CROWDIK_ROLE_ARM) {
       walk.arms.push_back(
@@ -118,7 +131,6 @@ WalkRig FindWalkRig(const Rig& rig) {
 // integrated from the start in fixed steps of the cycle, so every frame of a walker sees the
 // same route (and the same plants), at a cost that grows with the cycles walked: 4 height
 // samples per step.
-float StrideOnGrade(float grade) { return 1.0f / (1.0f + 1.5f * grade * grade); }
 
 class Route {
  public:
@@ -149,10 +161,7 @@ class Route {
   float StrideAt(float d) const { return stride_ * Factor(d); }
 
  private:
-  float Factor(float d) const {
-    return StrideOnGrade((path_.Height(d + kFloorHalfWindow) - path_.Height(d - kFloorHalfWindow)) /
-                         (2.0f * kFloorHalfWindow));
-  }
+  float Factor(float d) const { return StrideOnGrade(GradeAt(path_, d)); }
 
   const GroundLine& path_;
   float stride_;
@@ -180,29 +189,8 @@ FootPhase FootAt(float phi, float offset, float phase) {
   return {plant, 2.0f * f - 1.0f, take_off, landing, false};
 }
 
-// Where along the path (metres from the start) a foot meant for `along` is planted: the nearest
-// place within 15 cm where no step edge lies under its sole, from 3 cm behind the heel to 3 cm
-// past the toe (no rise of more than 1 cm between ground samples 1 cm apart), so that feet land
-// on treads, as people place them on stairs; where a tread is too short for that, with 2 cm or
-// 1 cm to spare. Slopes have no edges and change nothing.
-float PlantOnTread(const GroundLine& foot, float along, float heel_back, float toe_ahead) {
-  auto clear = [&](float at, float spare) {
-    float previous = 0.0f;
-    const int samples = static_cast<int>((heel_back + toe_ahead + 2.0f * spare) / 0.01f) + 1;
-    for (int k = 0; k < samples; ++k) {
-      const float h = foot.Height(at - heel_back - spare + 0.01f * static_cast<float>(k));
-      if (k > 0 && !(std::abs(h - previous) <= 0.01f)) return false;
-      previous = h;
-    }
-    return true;
-  };
-  for (const float spare : {0.03f, 0.02f, 0.01f})
-    for (int k = 0; k <= 15; ++k)
-      for (const float at :
-           {along + 0.01f * static_cast<float>(k), along - 0.01f * static_cast<float>(k)})
-        if (clear(at, spare)) return at;
-  return along;
-}
+// How far a plant of the walk may move to land on a tread (PlantOnTread).
+constexpr float kTreadWindow = 0.15f;
 
 // One leg's foot in one frame of the walk: its target in the animation's frame (on the walk's
 // floor, which grounding maps onto the ground), and the floor it has under it.
@@ -258,8 +246,8 @@ float HipAboveAnkle(const WalkerFrame& f) {
 // blends from the take-off's to the landing's. Sets the foot's height and floor; returns where
 // along the line it is.
 float SwingFoot(const WalkerFrame& f, const GroundLine& line, float from, LegFrame& foot) {
-  const float to =
-      PlantOnTread(line, f.route.At(foot.phase.plant + 1.0f), f.heel_back, f.toe_ahead);
+  const float to = PlantOnTread(line, f.route.At(foot.phase.plant + 1.0f), f.heel_back, f.toe_ahead,
+                                kTreadWindow);
   const PathProfile path(line, from - f.heel_back, to + f.toe_ahead);
   const SwingPlan plan =
       PlanSwing(line, path, from, to, f.heel_back, f.toe_ahead, f.walker.step_height * f.s, f.s);
@@ -286,7 +274,8 @@ LegFrame FootFrame(const WalkerFrame& f, const Leg& leg) {
   foot.phase = FootAt(f.cycle + leg.phase_offset, leg.phase_offset, f.walker.phase);
   const glm::vec2 lateral = f.left * (leg.hip_x * f.s);
   const GroundLine line{f.terrain, f.walker.start_xz, f.dir, lateral};
-  const float from = PlantOnTread(line, f.route.At(foot.phase.plant), f.heel_back, f.toe_ahead);
+  const float from =
+      PlantOnTread(line, f.route.At(foot.phase.plant), f.heel_back, f.toe_ahead, kTreadWindow);
   float along = from;
   foot.height = 0.0f;
   foot.floor_y = f.floor_y;
@@ -314,7 +303,7 @@ void PlaceHumanoid(const WalkRig& walk, const WalkerFrame& f, const LegFrame* fe
 // the shoulders the other way. Returns the pelvis's rotation.
 glm::quat PoseTorso(const WalkRig& walk, float cycle, float sway, glm::quat* locals) {
   const glm::quat pelvis = glm::angleAxis(-kPelvisYaw * sway, kAxisY) *
-                           glm::angleAxis(kPelvisRoll * std::sin(2.0f * kPi * cycle), kAxisZ);
+                           glm::angleAxis(walk.roll * std::sin(2.0f * kPi * cycle), kAxisZ);
   locals[0] = pelvis;
   if (walk.spine_base != CROWDIK_NO_PARENT)
     locals[walk.spine_base] = glm::conjugate(pelvis) * glm::angleAxis(kChestYaw * sway, kAxisY);

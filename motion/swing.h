@@ -1,7 +1,7 @@
-// The swing of a foot in the walk cycle (crowd.cpp): the ground along the foot's path and the
-// planned arc of its sole from one plant to the next, clear of every step between; and the
-// animation's floor under a root, which clips (clip.cpp) walk on too. Internal to
-// crowdik::motion.
+// The swing of a foot, for the walk cycle (crowd.cpp) and for clips (clip.cpp) alike: where a
+// plant lands on the terrain, the ground along the foot's path, and the planned height of its
+// sole from one plant to the next, clear of every step between; and the animation's floor under
+// a root. Internal to crowdik::motion.
 #pragma once
 
 #include <crowdik/humanoid.h>
@@ -45,6 +45,18 @@ inline float WalkFloor(const GroundLine& around) {
     sum += around.Height(kFloorHalfWindow * static_cast<float>(k) /
                          static_cast<float>(kFloorSamplesPerSide));
   return sum / static_cast<float>(2 * kFloorSamplesPerSide + 1);
+}
+
+// How much shorter a stride is on ground of grade g (the walk floor's): 1 / (1 + 1.5 g^2), on a
+// 40-degree ramp 49 %, on the course's stairs 73 %, so that both feet stay within the legs'
+// reach of the pelvis and a swing covers less path than on level ground (the walk's and a
+// clip's alike).
+inline float StrideOnGrade(float grade) { return 1.0f / (1.0f + 1.5f * grade * grade); }
+
+// The grade of the walk floor at `along` metres on `path`.
+inline float GradeAt(const GroundLine& path, float along) {
+  return (path.Height(along + kFloorHalfWindow) - path.Height(along - kFloorHalfWindow)) /
+         (2.0f * kFloorHalfWindow);
 }
 
 // A walker the animation cannot play, in one frame: a humanoid with a NaN root (the solvers
@@ -102,6 +114,14 @@ class PathProfile {
   std::vector<float> samples_;
 };
 
+// Where along a foot's line a plant meant for `along` lands: the nearest place within `window`
+// (metres) where no step edge lies under its sole, from 3 cm behind the heel to 3 cm past the
+// toe (no rise of more than 1 cm between ground samples 1 cm apart), so that feet land on
+// treads, as people place them on stairs; where a tread is too short for that, with 2 cm or
+// 1 cm to spare; where none is, at `along`. Slopes have no edges and change nothing.
+float PlantOnTread(const GroundLine& foot, float along, float heel_back, float toe_ahead,
+                   float window);
+
 // A swing from one plant to the next, planned over the terrain, since the walk knows both
 // (grounding cannot: it sees one frame). Along the path the foot glides (Glide), after a
 // lift-off lead (it rises before it moves, as up stairs) or before a landing lag (it moves,
@@ -131,36 +151,56 @@ inline float SwingSample(int k) {
   return static_cast<float>(k) / static_cast<float>(kSwingSamples);
 }
 
+// A rise-limited envelope over a swing's samples: at each inner sample the least height that is
+// at least `need` there and approaches and leaves every other inner sample's `need` at `rise`
+// (per swing); the ends at `first` and `last`.
+inline void RiseEnvelope(const float (&need)[kSwingSamples + 1], float first, float last,
+                         float rise, float (&envelope)[kSwingSamples + 1]) {
+  envelope[0] = first;
+  envelope[kSwingSamples] = last;
+  for (int k = 1; k < kSwingSamples; ++k) {
+    envelope[k] = need[k];
+    for (int j = 1; j < kSwingSamples; ++j)
+      envelope[k] =
+          std::max(envelope[k], need[j] - rise * std::abs(SwingSample(k) - SwingSample(j)));
+  }
+}
+
+// A table over a swing's samples, read at `w` (0..1), linearly between samples.
+inline float AtSample(const float (&table)[kSwingSamples + 1], float w) {
+  const float at = std::clamp(w, 0.0f, 1.0f) * static_cast<float>(kSwingSamples);
+  const int k = std::min(static_cast<int>(at), kSwingSamples - 1);
+  return table[k] + (table[k + 1] - table[k]) * (at - static_cast<float>(k));
+}
+
 struct SwingPlan {
   float from = 0.0f, to = 0.0f;  // plants along the path
   SwingTiming timing{0.0f, 0.0f};
+  // Where a source of swings has the foot's own path (a clip's swing, PlanOwnSwing): the foot's
+  // place along the line at each sample of the source's own time, which the timing's lead and
+  // lag retime; otherwise the foot glides from `from` to `to` (the walk's).
+  bool own_path = false;
+  float path[kSwingSamples + 1] = {};
   float from_ground = 0.0f, to_ground = 0.0f;  // under the sole at the plants
   float arc = 0.0f, rise = 0.0f;
-  // The least sole height at each sample that approaches and leaves what every sample needs
-  // (`clear`) at `rise`, the ends on the ground.
+  // The walk's: the least sole height at each sample that approaches and leaves what every
+  // sample needs (`clear`) at `rise`, the ends on the ground. An own swing's: how far above its
+  // own lift over the plants' line the sole must rise, the ends at 0 (PlanOwnSwing).
   float envelope[kSwingSamples + 1] = {};
 
   float Along(float w) const {
-    const float moving = (w - timing.lead) / (1.0f - timing.lead - timing.lag);
-    return from + (to - from) * Glide(std::clamp(moving, 0.0f, 1.0f));
+    const float moving =
+        std::clamp((w - timing.lead) / (1.0f - timing.lead - timing.lag), 0.0f, 1.0f);
+    if (own_path) return AtSample(path, moving);
+    return from + (to - from) * Glide(moving);
   }
   void Envelope(const float (&clear)[kSwingSamples + 1]) {
-    envelope[0] = from_ground;
-    envelope[kSwingSamples] = to_ground;
-    for (int k = 1; k < kSwingSamples; ++k) {
-      envelope[k] = clear[k];
-      for (int j = 1; j < kSwingSamples; ++j)
-        envelope[k] =
-            std::max(envelope[k], clear[j] - rise * std::abs(SwingSample(k) - SwingSample(j)));
-    }
+    RiseEnvelope(clear, from_ground, to_ground, rise, envelope);
   }
   float Sole(float w) const {
     const float base =
         from_ground + (to_ground - from_ground) * Smoothstep(w) + arc * std::sin(kPi * w);
-    const float at = std::clamp(w, 0.0f, 1.0f) * static_cast<float>(kSwingSamples);
-    const int k = std::min(static_cast<int>(at), kSwingSamples - 1);
-    const float needed =
-        envelope[k] + (envelope[k + 1] - envelope[k]) * (at - static_cast<float>(k));
+    const float needed = AtSample(envelope, w);
     // Near the ends the sole leaves and meets the ground at `rise` (plus the arc's) at most;
     // where the plants lie further apart in height than that allows, on the straight line
     // between them.
@@ -169,11 +209,38 @@ struct SwingPlan {
         from_ground + (to_ground - from_ground) * w);
     return std::min(std::max(base, needed), cap);
   }
+
+  // The straight line from the take-off's ground to the landing's, `along` the path.
+  float Line(float along) const {
+    if (!(std::abs(to - from) > 0.0f)) return from_ground;
+    return from_ground +
+           (to_ground - from_ground) * std::clamp((along - from) / (to - from), 0.0f, 1.0f);
+  }
+  // An own swing's sole with the source's own lift `lift` (above the plants' line) at `w`:
+  // raised by the envelope, which leaves and meets the line at `rise` at most.
+  float OwnSole(float w, float lift) const {
+    return Line(Along(w)) + lift + std::min(AtSample(envelope, w), rise * std::min(w, 1.0f - w));
+  }
 };
 
 // The swing from the plant at `from` to the one at `to` (along the foot's path) whose sole
 // clears `path` best, then moves slowest: the first of kSwingTimings that does.
 SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from, float to,
                     float heel_back, float toe_ahead, float step_height, float scale);
+
+// A swing whose source has its own path and lift (a clip's): `along` its place on the line at
+// each sample of the source's time, from one plant at along[0] to the next at
+// along[kSwingSamples], `lift` its sole's own height above the plants' line there. The sole
+// keeps that lift above the straight line from the take-off's ground to the landing's (on
+// level ground and slopes, the ground itself: the source's swing as it is), clear of the ground
+// right under it where that rises above the line; where the ground under the sole between two
+// samples rises above that line (a step's nosing, a crest), it is raised to clear it by
+// kSwingClearance, leaving and meeting the line at kSwingRise at most. The source's own pace,
+// unless one of kSwingTimings clears a centimetre more (a lead before a riser up: the foot rises
+// before it moves; a lag before a riser down).
+SwingPlan PlanOwnSwing(const GroundLine& foot, const PathProfile& path,
+                       const float (&along)[kSwingSamples + 1],
+                       const float (&lift)[kSwingSamples + 1], float heel_back, float toe_ahead,
+                       float scale);
 
 }  // namespace crowdik::walk
