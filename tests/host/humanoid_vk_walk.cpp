@@ -124,6 +124,21 @@ void MeasurePlanted(const OneHumanoid& s, std::uint32_t c, glm::vec3 heel, glm::
       ground_normal = n;
     }
   }
+  // The ground under the sole from heel to toe, a sample a centimetre: a rise of more than 1 cm
+  // between two is a step edge under the foot.
+  const glm::vec3 along = toe - heel;
+  const int samples = static_cast<int>(glm::length(glm::vec2(along.x, along.z)) / 0.01f) + 1;
+  bool outside = false;
+  float previous = TerrainHeight(s.t, heel.x, heel.z, outside);
+  for (int k = 1; k <= samples; ++k) {
+    const glm::vec3 at = heel + along * (static_cast<float>(k) / static_cast<float>(samples));
+    const float h = TerrainHeight(s.t, at.x, at.z, outside);
+    if (std::abs(h - previous) > 0.01f) {
+      if (m.over_edge++ == 0) m.over_edge_where = s.WhereFoot(c, foot.position_ws);
+      break;
+    }
+    previous = h;
+  }
   const double ground_tilt = AngleDegrees(ground_normal, glm::vec3(0.0f, 1.0f, 0.0f));
   if (ground_tilt > ankle_limit) return;
   ++m.tilt_checked;
@@ -153,6 +168,40 @@ void MeasureSlide(const OneHumanoid& s, std::uint32_t c, bool planted, Motion& m
   m.was_planted[i] = planted;
 }
 
+constexpr double kNoStanceYet = -2.0;  // Posture::swing_peak before the leg's first stance
+
+// Leg c's posture (Posture): its knee's flexion at mid-stance, over a swing and at contact.
+void MeasurePosture(const OneHumanoid& s, std::uint32_t c, glm::vec3 forward, Posture& p) {
+  const RigChain& chain = s.rig.chains[c];
+  const glm::vec3 hip = s.pose[chain.joint[0]].position_ws;
+  const glm::vec3 knee = s.pose[chain.joint[1]].position_ws;
+  const glm::vec3 ankle = s.pose[chain.joint[chain.effector]].position_ws;
+  double leg = 0.0;
+  for (std::uint32_t k = 1; k <= chain.effector; ++k)
+    leg += glm::length(s.rig.joints[chain.joint[k]].offset_ls) * s.hu.scale;
+  const double flexion = AngleDegrees(knee - hip, ankle - knee);
+  const std::size_t i = s.h * s.rig.chains.size() + c;
+  p.swing_peak.resize(s.a.humanoids.size() * s.rig.chains.size(), kNoStanceYet);
+  p.take_off_y.resize(p.swing_peak.size(), 0.0f);
+  if (!Planted(s, c)) {
+    if (p.swing_peak[i] != kNoStanceYet && !s.flagged)  // a swing seen from its take-off
+      p.swing_peak[i] = std::max(p.swing_peak[i], flexion);
+    return;
+  }
+  if (p.swing_peak[i] >= 0.0 && !s.flagged) {  // foot contact
+    p.swing_peak_knee.Add(p.swing_peak[i]);
+    const double rise = static_cast<double>(ankle.y - p.take_off_y[i]);
+    if (rise >= 0.05 * static_cast<double>(s.hu.scale)) p.climb_contact_knee.Add(flexion);
+    if (rise <= -0.05 * static_cast<double>(s.hu.scale)) p.descent_contact_knee.Add(flexion);
+  }
+  p.swing_peak[i] = -1.0;
+  p.take_off_y[i] = ankle.y;
+  if (!s.flagged && std::abs(static_cast<double>(glm::dot(ankle - hip, forward))) <= 0.05 * leg) {
+    p.mid_stance_knee.Add(flexion);
+    p.mid_stance_extension.Add(static_cast<double>(glm::length(ankle - hip)) / leg);
+  }
+}
+
 // Leg c: the sole against the ground and its slide (unflagged humanoids), and the knee's bend.
 void MeasureLeg(const OneHumanoid& s, std::uint32_t c, glm::vec3 forward, Motion& m) {
   const RigChain& chain = s.rig.chains[c];
@@ -177,14 +226,16 @@ void MeasureLeg(const OneHumanoid& s, std::uint32_t c, glm::vec3 forward, Motion
   ++m.knee_checks;
   m.knee_flips += !(along > 0.0);
   m.knee_min = std::min(m.knee_min, along);
+  MeasurePosture(s, c, forward, m.posture);
 }
 
-// Every joint's move since the previous frame.
+// Every joint's move since the previous frame, over the walker's scale: a small walker's joints
+// are held to a bound as tight, for their size, as a large one's.
 void MeasureMoves(const OneHumanoid& s, const std::vector<JointPose>& previous, Motion& m) {
   const std::size_t joints = s.rig.joints.size();
   for (std::size_t j = 0; j < joints; ++j) {
     const glm::vec3 from = previous[s.h * joints + j].position_ws, to = s.pose[j].position_ws;
-    const double move = glm::length(to - from);
+    const double move = glm::length(to - from) / static_cast<double>(s.hu.scale);
     m.move_sum += move;
     ++m.move_count;
     m.moves_over_5cm += move > 0.05;
@@ -204,39 +255,78 @@ void MeasureMoves(const OneHumanoid& s, const std::vector<JointPose>& previous, 
 }
 
 // Every joint's move since the previous frame in the animated pose, the pose the solvers start
-// from: what the animation itself asks of the joints.
-void MeasureAnimatedMoves(const OneHumanoid& s, bool has_previous, Motion& m) {
-  const std::size_t joints = s.rig.joints.size();
-  std::vector<JointPose> animated(joints);
-  ForwardKinematics(s.rig, s.hu, std::span(s.a.locals).subspan(s.h * joints, joints), animated);
-  for (std::size_t j = 0; j < joints; ++j) {
-    glm::vec3& previous = m.animated_previous[s.h * joints + j];
+// from (what the animation itself asks of the joints), over the walker's scale.
+void MeasureAnimatedMoves(const OneHumanoid& s, const std::vector<JointPose>& animated,
+                          bool has_previous, Motion& m) {
+  for (std::size_t j = 0; j < animated.size(); ++j) {
+    glm::vec3& previous = m.animated_previous[s.h * animated.size() + j];
     if (has_previous)
       m.animated_move_max =
           std::max(m.animated_move_max,
-                   static_cast<double>(glm::length(animated[j].position_ws - previous)));
+                   static_cast<double>(glm::length(animated[j].position_ws - previous)) /
+                       static_cast<double>(s.hu.scale));
     previous = animated[j].position_ws;
   }
 }
 
-// The pelvis drop: the lower foot's deficit, clamped by max_pelvis_drop, times the ground
-// weight, where the speed limit lets it be.
-void MeasurePelvis(const OneHumanoid& s, float lower_foot, Motion& m) {
+// The pelvis offset docs/ALGORITHM.md (DropPelvis) asks for, from the solver's foot offsets and
+// the animated pose, in doubles: each leg's vote (its offset plus the room its leg leaves the
+// hips to rise, for a planted foot none above 0), the lowest (with no foot planted, the lowest
+// offset), clamped, times the ground weight.
+double ExpectedPelvis(const OneHumanoid& s, const std::vector<JointPose>& animated) {
   const RigInfo& info = s.rig.info;
-  const float expected =
-      std::max(lower_foot, -(info.max_pelvis_drop * s.hu.scale)) * s.hu.ground_weight;
-  const float got = s.side.statuses[s.h].state.pelvis_offset;
-  const float before = s.states_in[s.h].pelvis_offset;
-  const float step = info.max_offset_speed * s.hu.scale * s.hu.dt;
-  if (s.hu.dt > 0.0f && std::abs(expected - before) > step) {
-    ++m.pelvis_limited;
-    m.pelvis_mismatches += std::abs(std::abs(got - before) - step) > 1e-6f;
-  } else {
-    ++m.pelvis_checked;
-    m.pelvis_max = std::max(m.pelvis_max, static_cast<double>(std::abs(got - expected)));
-    m.pelvis_mismatches += got != expected;
+  const double scale = s.hu.scale;
+  double drop = 1e30, lowest = 1e30;
+  bool planted = false;
+  for (std::uint32_t c = 0; c < s.rig.chains.size(); ++c) {
+    const RigChain& chain = s.rig.chains[c];
+    if (chain.role != CROWDIK_ROLE_LEG) continue;
+    const double offset = s.side.statuses[s.h].state.foot_offset[c];
+    const glm::dvec3 t(s.a.targets[s.h * s.rig.chains.size() + c].position_ws);
+    const glm::dquat foot(glm::normalize(animated[chain.joint[chain.effector]].rotation_ws));
+    const double lift = (t.y - static_cast<double>(s.hu.floor_y[c])) +
+                        std::min((foot * (glm::dvec3(chain.heel_ls) * scale)).y,
+                                 (foot * (glm::dvec3(chain.toe_ls) * scale)).y);
+    const bool lifted = lift > 1e-3 * scale;
+    planted = planted || !lifted;
+    double reach = 0.0;
+    for (std::uint32_t k = 0; k < chain.effector; ++k)
+      reach += glm::length(glm::dvec3(animated[chain.joint[k + 1]].position_ws) -
+                           glm::dvec3(animated[chain.joint[k]].position_ws));
+    reach *= 0.995 * static_cast<double>(info.soft_reach);
+    const glm::dvec3 to = t - glm::dvec3(animated[chain.joint[0]].position_ws);
+    const double room = to.y + std::sqrt(std::max(reach * reach - to.x * to.x - to.z * to.z, 0.0));
+    const double vote = offset + (lifted ? room : std::min(room, 0.0));
+    drop = std::min(drop, vote);
+    lowest = std::min(lowest, offset);
   }
-  m.pelvis_mismatches += s.pose[0].position_ws.y != s.hu.root_position_ws.y + got;
+  return std::clamp(planted ? drop : lowest, -static_cast<double>(info.max_pelvis_drop) * scale,
+                    static_cast<double>(info.max_step) * scale) *
+         static_cast<double>(s.hu.ground_weight);
+}
+
+// The pelvis offset: what DropPelvis asks for (ExpectedPelvis, within 1e-5 m at scale 1 for the
+// rounding of floats against doubles), where the speed limit (half of it rising) lets it be, and
+// the root moved by it.
+void MeasurePelvis(const OneHumanoid& s, const std::vector<JointPose>& animated, Motion& m) {
+  const RigInfo& info = s.rig.info;
+  const double expected = ExpectedPelvis(s, animated);
+  const double got = s.side.statuses[s.h].state.pelvis_offset;
+  const double before = s.states_in[s.h].pelvis_offset;
+  // The speed limit, half of it rising.
+  const double step = static_cast<double>(info.max_offset_speed * s.hu.scale * s.hu.dt) *
+                      (expected > before ? 0.5 : 1.0);
+  const double tolerance = 1e-5 * static_cast<double>(s.hu.scale);
+  if (s.hu.dt > 0.0f && std::abs(expected - before) > step + tolerance) {
+    ++m.pelvis_limited;
+    m.pelvis_mismatches += std::abs(std::abs(got - before) - step) > 1e-6;
+  } else if (!(s.hu.dt > 0.0f && std::abs(expected - before) > step - tolerance)) {
+    ++m.pelvis_checked;
+    m.pelvis_max = std::max(m.pelvis_max, std::abs(got - expected));
+    m.pelvis_mismatches += std::abs(got - expected) > tolerance;
+  }
+  m.pelvis_mismatches +=
+      s.pose[0].position_ws.y != s.hu.root_position_ws.y + s.side.statuses[s.h].state.pelvis_offset;
 }
 
 void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& side,
@@ -263,12 +353,8 @@ void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& s
                         clip};
     m.flagged += s.flagged;
     const glm::vec3 forward = Rotate(s.hu.root_rotation_ws, glm::vec3(0.0f, 0.0f, 1.0f));
-    float lower_foot = 0.0f;
-    for (std::uint32_t c = 0; c < rig.chains.size(); ++c) {
-      if (rig.chains[c].role != CROWDIK_ROLE_LEG) continue;
-      lower_foot = std::min(lower_foot, side.statuses[h].state.foot_offset[c]);
-      MeasureLeg(s, c, forward, m);
-    }
+    for (std::uint32_t c = 0; c < rig.chains.size(); ++c)
+      if (rig.chains[c].role == CROWDIK_ROLE_LEG) MeasureLeg(s, c, forward, m);
     for (std::size_t j = 1; j < joints; ++j) {
       const double rest = glm::length(rig.joints[j].offset_ls) * s.hu.scale;
       const double got =
@@ -276,8 +362,10 @@ void Measure(const Rig& rig, const Terrain& t, const Animation& a, const Side& s
       m.bone_max = std::max(m.bone_max, std::abs(got - rest) / rest);
     }
     if (has_previous) MeasureMoves(s, previous, m);
-    MeasureAnimatedMoves(s, has_previous, m);
-    MeasurePelvis(s, lower_foot, m);
+    std::vector<JointPose> animated(joints);
+    ForwardKinematics(rig, s.hu, std::span(a.locals).subspan(h * joints, joints), animated);
+    MeasureAnimatedMoves(s, animated, has_previous, m);
+    MeasurePelvis(s, animated, m);
   }
 }
 
@@ -288,10 +376,12 @@ void ReportMotion(const char* solver, const Rig& rig, const Motion& m) {
       "(ground tilt there %.2f deg, the animated foot's own tilt %.2f deg), mean %.4f deg; deepest "
       "sole point below ground %.6f m [%s]; knees: %zu checks, "
       "%zu flips, smallest forward offset %.4f m; bone length error max %.3g; joint moves "
-      "between frames: max %.4f m (%s of walker %zu at frame %zu, %s), mean %.4f m, %zu over 5 cm "
+      "between frames over the walker's scale: max %.4f m (%s of walker %zu at frame %zu, %s), "
+      "mean %.4f m, %zu over 5 cm "
       "(%zu of them in frames not flagged), the animated pose's max %.4f m; %zu plants: ankle "
       "slide max %.6f m [%s]; "
-      "pelvis drop: %zu checked (max error %.3g m), %zu speed-limited, %zu mismatches\n",
+      "pelvis drop: %zu checked (max error %.3g m), %zu speed-limited, %zu mismatches; planted "
+      "soles over a step edge: %zu [%s]\n",
       solver, m.frames, m.planted, m.planted_max, m.planted_sum / static_cast<double>(m.planted),
       m.planted_where.c_str(), m.tilt_checked, m.tilt_max, m.worst_tilt_ground,
       m.worst_tilt_animated, m.tilt_sum / static_cast<double>(m.tilt_checked), m.below_max,
@@ -299,7 +389,19 @@ void ReportMotion(const char* solver, const Rig& rig, const Motion& m) {
       rig.joint_names[m.move_joint].c_str(), m.move_walker, m.move_frame, m.move_where.c_str(),
       m.move_sum / static_cast<double>(m.move_count), m.moves_over_5cm, m.unflagged_moves_over_5cm,
       m.animated_move_max, m.plants, m.slide_max, m.slide_where.c_str(), m.pelvis_checked,
-      m.pelvis_max, m.pelvis_limited, m.pelvis_mismatches);
+      m.pelvis_max, m.pelvis_limited, m.pelvis_mismatches, m.over_edge, m.over_edge_where.c_str());
+  const Posture& p = m.posture;
+  const auto range = [](const Range& r) {
+    char text[96];
+    std::snprintf(text, sizeof text, "%.1f-%.1f (mean %.1f, %zu)", r.min, r.max, r.Mean(), r.count);
+    return std::string(text);
+  };
+  std::printf(
+      "posture (%s): knee flexion, degrees: mid-stance %s, swing peak %s, at contact climbing a "
+      "step %s, descending %s; hip-ankle over leg length at mid-stance %.3f-%.3f (mean %.3f)\n",
+      solver, range(p.mid_stance_knee).c_str(), range(p.swing_peak_knee).c_str(),
+      range(p.climb_contact_knee).c_str(), range(p.descent_contact_knee).c_str(),
+      p.mid_stance_extension.min, p.mid_stance_extension.max, p.mid_stance_extension.Mean());
 }
 
 // The criteria; `max_move` is the largest joint move per frame allowed (or 5 mm more than
@@ -350,7 +452,10 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
             clip != nullptr, walk.cpu);
     Measure(rig, t, a, gpu, gpu_previous, frame > 0, gpu.states, static_cast<std::size_t>(frame),
             clip != nullptr, walk.gpu);
-    for (const HumanoidStatus& s : cpu.statuses) walk.flagged += s.flags != 0;
+    for (const HumanoidStatus& s : cpu.statuses) {
+      walk.flagged += s.flags != 0;
+      for (std::uint32_t bit = 0; bit < 8; ++bit) walk.flag_counts[bit] += (s.flags >> bit) & 1u;
+    }
     walk.mismatched += HumanoidsDiffering(rig, cpu.View(), gpu.View(), walkers.size());
     for (std::size_t h = 0; h < a.humanoids.size(); ++h) {
       const glm::vec3 root = a.humanoids[h].root_position_ws;
@@ -367,9 +472,11 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
   }
   std::printf(
       "motion: %zu walkers at %.2f-%.2f m/s, furthest root x %.2f m, fastest root %.3f m/s, %zu "
-      "flagged humanoid frames, %zu humanoid-frames differing between the solvers\n",
+      "flagged humanoid frames (off terrain %zu, step too high %zu, foot off ground %zu, foot "
+      "unreached %zu), %zu humanoid-frames differing between the solvers\n",
       walkers.size(), static_cast<double>(min_speed), static_cast<double>(max_speed),
       static_cast<double>(walk.furthest), static_cast<double>(walk.fastest), walk.flagged,
+      walk.flag_counts[1], walk.flag_counts[2], walk.flag_counts[3], walk.flag_counts[4],
       walk.mismatched);
   ReportMotion("CPU reference", rig, walk.cpu);
   ReportMotion(SharedHumanoidContext().device().name.c_str(), rig, walk.gpu);
@@ -380,6 +487,40 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
 Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
   return WalkOver(DefaultHumanoidRig(), SharedDefaultSolver(t), t, min_speed, max_speed);
 }
+
+namespace {
+
+constexpr float kRampTangent = 0.83909963f;  // tan 40 degrees, inside the ankle's 45
+
+float RampsHeight(float x) {
+  const float top = 1.2f * kRampTangent;
+  if (x < 1.0f) return 0.0f;
+  if (x < 2.2f) return (x - 1.0f) * kRampTangent;
+  if (x < 3.2f) return top;
+  if (x < 4.4f) return (4.4f - x) * kRampTangent;
+  return 0.0f;
+}
+
+float NarrowStairsHeight(float x) {
+  constexpr float kRises[12] = {0.06f, 0.09f, 0.07f, 0.10f, 0.08f, 0.06f,
+                                0.10f, 0.09f, 0.07f, 0.08f, 0.10f, 0.06f};
+  const auto climbed = [&](float u) {  // height after u metres of stairs
+    float h = 0.0f;
+    for (int k = 0; k < 12 && u >= 0.1f * static_cast<float>(k); ++k) h += kRises[k];
+    return h;
+  };
+  if (x < 1.0f) return 0.0f;
+  if (x < 2.2f) return climbed(x - 1.0f);
+  if (x < 3.2f) return climbed(1.2f);
+  if (x < 4.3f) return climbed(4.3f - x);
+  return 0.0f;
+}
+
+}  // namespace
+
+Terrain RampsTerrain() { return ProfileTerrain(14.0f, 4.0f, 0.01f, RampsHeight); }
+
+Terrain NarrowStairsTerrain() { return ProfileTerrain(14.0f, 4.0f, 0.01f, NarrowStairsHeight); }
 
 Terrain RollingHills() {
   Terrain t = PlaneTerrain(24.0f, 4.0f, 0.02f);

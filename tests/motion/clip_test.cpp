@@ -88,6 +88,48 @@ TEST_CASE("A walker playing a clip on flat ground poses the clip, turned, scaled
   CHECK(worst < 1e-4f);
 }
 
+TEST_CASE(
+    "A clip recorded walking along +x plays along each walker's heading, as the same clip along "
+    "+z does",
+    "[clip]") {
+  const Character c = ReadCharacter("tall");
+  const Rig& rig = c.rig;
+  const Clip along_z = ReadClip(c, "tall", "walk");
+  // The same walk turned by 90 degrees about y in the clip's frame: its root travels along +x.
+  const glm::quat turn = glm::angleAxis(0.5f * std::numbers::pi_v<float>, glm::vec3(0, 1, 0));
+  Clip along_x = along_z;
+  for (glm::vec3& p : along_x.root_positions) p = turn * p;
+  for (std::uint32_t k = 0; k < along_x.samples; ++k)
+    along_x.locals[k * rig.joints.size()] = turn * along_x.locals[k * rig.joints.size()];
+  REQUIRE_FALSE(FindPlants(rig, along_x));
+  REQUIRE(std::abs(along_x.Travel().y) < 1e-3f * along_x.Travel().x);
+  const Terrain plane = PlaneTerrain(30.0f, 30.0f, 0.05f);
+  const float heading = GENERATE(-2.5f, -0.7f, 0.0f, 0.4f, 2.0f);
+  INFO("heading " << heading);
+  Walker w;
+  w.start_xz = {15.0f, 15.0f};
+  w.heading = heading;
+  w.phase = 0.1f;
+  w.speed = along_z.Speed();
+  w.scale = 1.05f;
+  float worst = 0.0f;
+  for (int k = 0; k <= 120; k += 4) {
+    const float time = static_cast<float>(k) / 60.0f;
+    const Frame x = Play(rig, along_x, plane, w, time), z = Play(rig, along_z, plane, w, time);
+    const std::vector<JointPose> px = Pose(rig, x), pz = Pose(rig, z);
+    for (std::size_t j = 0; j < rig.joints.size(); ++j)
+      worst = std::max(worst, glm::length(px[j].position_ws - pz[j].position_ws));
+    for (std::size_t l = 0; l < 2; ++l)
+      worst = std::max(worst, glm::length(x.targets[l].position_ws - z.targets[l].position_ws));
+  }
+  CHECK(worst < 1e-3f);
+  // Both walk the heading: +x turned by it about y.
+  const Frame end = Play(rig, along_x, plane, w, 2.0f);
+  const glm::vec2 went(end.humanoids[0].root_position_ws.x - w.start_xz.x,
+                       end.humanoids[0].root_position_ws.z - w.start_xz.y);
+  CHECK(glm::dot(glm::normalize(went), glm::vec2(std::cos(heading), -std::sin(heading))) > 0.999f);
+}
+
 TEST_CASE("A walker's planted feet stay pinned on the floor with no lift", "[clip]") {
   const Character c = ReadCharacter("tall");
   const Rig& rig = c.rig;
