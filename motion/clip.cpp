@@ -337,6 +337,12 @@ struct Unwrapped {
     return static_cast<float>((u - static_cast<std::int64_t>(Sample(u))) / m);
   }
   bool Planted(std::int64_t u) const { return clip.planted[Sample(u) * legs + leg] != 0; }
+  // Planted somewhere in the loop (FindPlants refuses a clip where a foot is not).
+  bool Plants() const {
+    for (std::int64_t u = 0; u < m; ++u)
+      if (Planted(u)) return true;
+    return false;
+  }
   glm::vec2 Plant(std::int64_t u) const {
     return clip.plant_xz[Sample(u) * legs + leg] + Loops(u) * clip.Travel();
   }
@@ -391,10 +397,11 @@ void PlaceLeg(const RigChain& chain, const Unwrapped& clip, const Footing& f, co
   const float below = SoleBelowAnkle(chain, foot, s);
   const auto i = static_cast<std::int64_t>(at.sample);
   target.weight = 1.0f;
+  foot_floor = floor_y;
+  if (!clip.Plants()) return;  // where the clip has it, as animated
   if (clip.Planted(i) && clip.Planted(i + 1)) {
     const glm::vec2 xz = OnTread(f, place.ToWorld(clip.Plant(i)), heel_back, toe_ahead);
     target.position_ws = glm::vec3(xz.x, floor_y - below, xz.y);
-    foot_floor = floor_y;
     return;
   }
   // The swing from the last plant to the next: both within a loop of now (FindPlants: every
@@ -504,18 +511,6 @@ void PlayClip(const Rig& rig, const Clip& clip, const std::vector<std::uint32_t>
   }
 }
 
-// Every foot planted at some sample of the loop (FindPlants refuses a clip where one is not):
-// a swing runs from one plant to the next.
-bool EveryFootPlants(const Clip& clip, std::size_t legs) {
-  for (std::size_t l = 0; l < legs; ++l) {
-    bool planted = false;
-    for (std::size_t k = 0; k + 1 < clip.samples && !planted; ++k)
-      planted = clip.planted[k * legs + l] != 0;
-    if (!planted) return false;
-  }
-  return true;
-}
-
 bool ValidClipWalker(const Walker& w) {
   const float values[] = {w.start_xz.x, w.start_xz.y, w.heading, w.phase, w.speed, w.scale};
   for (const float v : values)
@@ -607,7 +602,7 @@ void AnimateClipCrowd(const Rig& rig, const Clip& clip, const Terrain& terrain,
       n >= 2 && clip.rate > 0.0f && !legs.empty() && clip.locals.size() == n * joints &&
       clip.root_positions.size() == n && clip.planted.size() == n * legs.size() &&
       clip.plant_xz.size() == n * legs.size() && clip.ankle_xz.size() == n * legs.size() &&
-      clip.sole_lift.size() == n * legs.size() && EveryFootPlants(clip, legs.size());
+      clip.sole_lift.size() == n * legs.size();
   detail::ParallelFor(walkers.size(), thread_count, [&](std::size_t first, std::size_t count) {
     for (std::size_t w = first; w < first + count; ++w) {
       if (fits && ValidClipWalker(walkers[w]))

@@ -122,12 +122,14 @@ float PelvisVote(uint leg) {
 }
 
 void DropPelvis() {
-  float drop = PelvisVote(0u);
-  float lowest = state_out.foot_offset[0];
-  bool planted = leg_lift[0] == 0.0;
-  CROWDIK_UNROLL for (uint leg = 1u; leg < info.leg_count; ++leg) {
-    drop = Min(drop, PelvisVote(leg));
-    lowest = Min(lowest, state_out.foot_offset[leg]);
+  float drop = 0.0;
+  float lowest = 0.0;
+  bool planted = info.leg_count == 0u;
+  CROWDIK_UNROLL for (uint leg = 0u; leg < info.leg_count; ++leg) {
+    float vote = PelvisVote(leg);
+    float offset = state_out.foot_offset[leg];
+    drop = leg == 0u ? vote : Min(drop, vote);
+    lowest = leg == 0u ? offset : Min(lowest, offset);
     planted = planted || leg_lift[leg] == 0.0;
   }
   if (!planted) drop = lowest;

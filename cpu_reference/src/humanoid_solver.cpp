@@ -215,11 +215,13 @@ float PelvisVote(const Body& s, std::uint32_t leg) {
 }
 
 void DropPelvis(Body& s) {
-  float drop = PelvisVote(s, 0), lowest = s.state_out.foot_offset[0];
-  bool planted = s.leg_lift[0] == 0.0f;
-  for (std::uint32_t leg = 1; leg < s.info.leg_count; ++leg) {
-    drop = Min(drop, PelvisVote(s, leg));
-    lowest = Min(lowest, s.state_out.foot_offset[leg]);
+  // A rig without legs: 0.
+  float drop = 0.0f, lowest = 0.0f;
+  bool planted = s.info.leg_count == 0;
+  for (std::uint32_t leg = 0; leg < s.info.leg_count; ++leg) {
+    const float vote = PelvisVote(s, leg), offset = s.state_out.foot_offset[leg];
+    drop = leg == 0 ? vote : Min(drop, vote);
+    lowest = leg == 0 ? offset : Min(lowest, offset);
     planted = planted || s.leg_lift[leg] == 0.0f;
   }
   // With no foot planted (a run's flight) the pelvis follows the lower foot.

@@ -104,6 +104,8 @@ Clip StandingClip(const Rig& rig) {
   const std::size_t legs = 2;
   clip.planted.assign(2 * legs, 0);
   clip.plant_xz.assign(2 * legs, glm::vec2(0.0f));
+  clip.ankle_xz.assign(2 * legs, glm::vec2(0.0f));
+  clip.sole_lift.assign(2 * legs, 0.0f);
   return clip;
 }
 
