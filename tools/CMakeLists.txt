@@ -24,12 +24,15 @@ if(CROWDIK_BUILD_TESTS)
            ${CMAKE_CURRENT_BINARY_DIR}/crowd ${PROJECT_SOURCE_DIR})
   add_test(NAME cli_run COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/run_scene.sh $<TARGET_FILE:crowdik>
            ${CMAKE_CURRENT_BINARY_DIR}/run ${PROJECT_SOURCE_DIR})
+  add_test(NAME cli_stairs_scenes COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/stairs_scenes.sh
+           $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/stairs_scenes ${PROJECT_SOURCE_DIR})
   add_test(NAME cli_killed_write COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/killed_write.sh
            $<TARGET_FILE:crowdik> ${CMAKE_CURRENT_BINARY_DIR}/killed ${PROJECT_SOURCE_DIR})
   # Their seconds in CI's sanitizer run: ctest starts the longest first (tests/CMakeLists.txt).
   set_tests_properties(cli_run PROPERTIES COST 67)
   set_tests_properties(cli_crowd PROPERTIES COST 63)
   set_tests_properties(cli_killed_write PROPERTIES COST 16)
+  set_tests_properties(cli_stairs_scenes PROPERTIES COST 60)
   # AddressSanitizer reserves terabytes of address space and ends the process on a failed `new`
   # instead of throwing: under it the check cannot run, and says so (skipped, exit code 77).
   set(sanitized "")
