@@ -21,7 +21,7 @@ if(TARGET crowdik_wild_characters)
     CROWDIK_WILD_CHARACTER_DIR="${CROWDIK_WILD_CHARACTER_DIR}")
   add_dependencies(host_tests crowdik_wild_characters)
   add_test(NAME wild_characters_motion COMMAND host_tests ${skip_without_vulkan} "[wild-motion]")
-  set_tests_properties(wild_characters_motion PROPERTIES SKIP_RETURN_CODE 77 COST 100)
+  set_tests_properties(wild_characters_motion PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME wild_characters_valid COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/characters/validate.sh
            ${PROJECT_SOURCE_DIR} ${wild_files})
 endif()

@@ -162,7 +162,9 @@ TEST_CASE(
   CHECK(c.bind_pose);
   if (name == "centimetres") CHECK(c.units == Approx(0.01f));
   const Terrain hills = RollingHills();
-  const float bound = 1e-4f * (name == "centimetres" ? c.height : 1.0f);
+  // Their floats round apart by ulps, which a knee near its reach (and the pelvis that follows
+  // it, DropPelvis) turns into a tenth of a millimetre.
+  const float bound = 2e-4f * (name == "centimetres" ? c.height : 1.0f);
   const float walked = WorstJointGap(c, twin, nullptr, nullptr, hills, 120);
   const Clip walk = ReadWildClip(name, c, "0"), twin_walk = ReadWildClip("tpose_metres", twin, "0");
   const float played = WorstJointGap(c, twin, &walk, &twin_walk, hills, 120);

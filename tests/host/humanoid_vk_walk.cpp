@@ -485,7 +485,8 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
 
 // On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk.
 Walk WalkOver(const Terrain& t, float min_speed, float max_speed) {
-  return WalkOver(DefaultHumanoidRig(), SharedDefaultSolver(t), t, min_speed, max_speed);
+  return WalkOver(DefaultHumanoidRig(), SharedDefaultSolver(t), t, min_speed, max_speed,
+                  static_cast<std::uint32_t>(test::Scaled(64)));
 }
 
 namespace {

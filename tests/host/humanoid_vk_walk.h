@@ -95,7 +95,8 @@ Walk WalkOver(const Rig& rig, vk::HumanoidSolver& solver, const Terrain& t, floa
               float max_speed, std::uint32_t count = 64, const Clip* clip = nullptr,
               int frames = 600);
 
-// On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk.
+// On the shared solver of the default rig (SharedDefaultSolver): one kernel for every walk, 64
+// walkers (test::Scaled: fewer in the sanitizer run).
 Walk WalkOver(const Terrain& t, float min_speed, float max_speed);
 
 // Rolling hills, 24 m by 4 m at 2 cm: 12 cm swells 3 m apart along x, 8 cm 2.4 m apart across.
