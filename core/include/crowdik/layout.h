@@ -180,7 +180,9 @@ struct ChainStatus {
 #define CROWDIK_HUMANOID_FOOT_OFF_GROUND \
   8u  // a foot held off its ground by a speed limit (a
       // planted one either way, a lifted one below it):
-      // the ground under it jumped or turned
+      // the ground under it jumped or turned; or a
+      // planted sole the solve left more than 1 mm (at
+      // scale 1) off its ground
 #define CROWDIK_HUMANOID_FOOT_UNREACHED \
   16u  // a foot missed its grounded target: beyond
        // soft_reach of its leg (pulled in, SoftenReach),
