@@ -284,3 +284,34 @@ TEST_CASE("A heightfield of one cell grounds feet on its plane", "[humanoid][gro
     CHECK((s.chains[leg].flags & CROWDIK_STATUS_REACHED) != 0);
   }
 }
+
+TEST_CASE(
+    "A planted foot a leg's loose tolerance leaves off its ground is flagged FOOT_OFF_GROUND "
+    "(FootOnGround); at the rig's own tolerance it is on the ground, not flagged",
+    "[humanoid][grounding]") {
+  // Legs solved to 3 cm only end within that of their targets, REACHED: a sole more than 1 mm
+  // off the ground, which nothing flagged before FootOnGround.
+  const bool loose = GENERATE(true, false);
+  INFO((loose ? "legs to 3 cm" : "legs to the rig's 0.2 mm"));
+  Rig rig = DefaultHumanoidRig();
+  if (loose)
+    for (const char* leg : {"leg_l", "leg_r"}) rig.chains[ChainOf(leg)].tolerance = 0.03f;
+  REQUIRE_FALSE(ValidateRig(rig));
+  const Terrain t = PlaneTerrain(4.0f, 2.0f, 0.01f);
+  const Walker walker = StandingWalker({1.5f, 0.0f});
+  const Frame f = Animate(rig, t, {walker}, 0.0f, 0.0f);
+  const Solved s = Solve(rig, t, f);
+  float worst = 0.0f;
+  for (const char* leg : {"leg_l", "leg_r"})
+    worst = std::max(worst, std::abs(SoleClearance(rig, t, s, 0, ChainOf(leg), walker.scale)));
+  std::printf("planted soles' largest gap to the ground after the solve: %.4f m, flags %u\n", worst,
+              s.statuses[0].flags);
+  CHECK((s.statuses[0].flags & CROWDIK_HUMANOID_FOOT_UNREACHED) == 0);
+  if (loose) {
+    REQUIRE(worst > 1e-3f);  // the loose tolerance leaves a sole off
+    CHECK((s.statuses[0].flags & CROWDIK_HUMANOID_FOOT_OFF_GROUND) != 0);
+  } else {
+    CHECK(worst <= 1e-3f);
+    CHECK(s.statuses[0].flags == 0);
+  }
+}
