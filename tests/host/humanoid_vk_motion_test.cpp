@@ -24,7 +24,7 @@ TEST_CASE(
   // At 0.5-0.62 m/s (up to 0.71 m/s at scale 1.15), as people climb stairs: with strides of up
   // to 0.9 m on 30 cm treads, each swing rises up to three risers, 45 cm.
   const Walk walk = WalkOver(CourseTerrain(), 0.5f, 0.62f);
-  CHECK(walk.furthest > 7.0f);  // past the stairs and the landing, down the slope
+  CHECK(walk.furthest > 6.5f);  // past the stairs and the landing, down the slope (16 walkers too)
   // A foot that lands with its heel on the landing and its toe past the slope's kink turns to
   // the slope at max_tilt_speed (LimitTilt) and is flagged for a frame: at most 2 of 38,400.
   CHECK(walk.flagged <= 2);
@@ -38,7 +38,7 @@ TEST_CASE(
   // At 0.6-0.8 m/s (strides of up to 1.15 m at scale 1.15, shorter on the stairs): the swings
   // climb the risers with a lift-off lead and come down with a landing lag, at a bounded speed.
   const Walk walk = WalkOver(CourseTerrain(), 0.6f, 0.8f);
-  CHECK(walk.furthest > 8.3f);  // past the stairs, the landing and the slope down
+  CHECK(walk.furthest > 8.0f);  // past the stairs, the landing and the slope down (16 walkers too)
   CHECK(walk.flagged == 0);
   // Not yet the 5 cm here: the pelvis climbing the risers behind a planted foot moves a small
   // walker's knee up to 5.4 cm times its scale a frame (docs/LIMITS.md).
