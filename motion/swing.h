@@ -235,9 +235,10 @@ SwingPlan PlanSwing(const GroundLine& foot, const PathProfile& path, float from,
 // level ground and slopes, the ground itself: the source's swing as it is), clear of the ground
 // right under it where that rises above the line; where the ground under the sole between two
 // samples rises above that line (a step's nosing, a crest), it is raised to clear it by
-// kSwingClearance, leaving and meeting the line at kSwingRise at most. The source's own pace,
-// unless one of kSwingTimings clears a centimetre more (a lead before a riser up: the foot rises
-// before it moves; a lag before a riser down).
+// kSwingClearance, leaving and meeting the line at kSwingRise at most. Of kSwingTimings (the
+// source's own pace first), the one that clears best, then moves slowest at its fastest, as
+// PlanSwing chooses (a lead before a riser up: the foot rises before it moves; a lag before a
+// riser down).
 SwingPlan PlanOwnSwing(const GroundLine& foot, const PathProfile& path,
                        const float (&along)[kSwingSamples + 1],
                        const float (&lift)[kSwingSamples + 1], float heel_back, float toe_ahead,
